@@ -1,0 +1,50 @@
+//! # flexspace
+//!
+//! Verified numerical kernels for the dynamics and control of large flexible space structures,
+//! after NASA CR-169360, *The Dynamics and Control of Large Flexible Space Structures V*
+//! (Howard University, 1982).
+//!
+//! * [`structure`] — sparsity patterns, digraphs, strongly connected components, term rank,
+//!   reachability, structural controllability, minimum actuators (Ch. II §III, Ch. III, Ch. V §3).
+//! * [`linalg`] — numerical rank by SVD, eigenvalues by blocks (Ch. II §III, Ch. III).
+//! * [`model`] — second-order systems and modal models to state space (Ch. III, Ch. V).
+//! * [`io`] — Matrix Market files (nalgebra-sparse) and the report's Fortran numbers.
+//! * [`report`] — `reproduce`: the report's published numbers, recomputed.
+//! * [`app`] — the summaries the command line prints (no numerics of its own).
+//!
+//! Indices are 0-based everywhere in the API and in JSON output; tables that mirror the report
+//! print its 1-based numbering and say so.
+
+#![warn(missing_docs)]
+
+pub mod app;
+pub mod io;
+pub mod linalg;
+pub mod model;
+pub mod report;
+pub mod structure;
+#[cfg(feature = "rerun")]
+pub mod viz;
+
+/// Any error of the library, for callers (like the command line) that handle them alike.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Structure kernels.
+    #[error(transparent)]
+    Structure(#[from] structure::StructureError),
+    /// Linear algebra.
+    #[error(transparent)]
+    Linalg(#[from] linalg::LinalgError),
+    /// Models.
+    #[error(transparent)]
+    Model(#[from] model::ModelError),
+    /// Files.
+    #[error(transparent)]
+    Io(#[from] io::IoError),
+    /// Reproduction of the report.
+    #[error(transparent)]
+    Report(#[from] report::ReportError),
+    /// Invalid use (bad option combination, wrong kind of file).
+    #[error("{0}")]
+    Usage(String),
+}

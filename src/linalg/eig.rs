@@ -1,0 +1,181 @@
+//! Eigenvalues of reducible matrices by their diagonal blocks.
+
+use faer::c64;
+use nalgebra_sparse::CsrMatrix;
+use serde::Serialize;
+
+use super::{check_finite, LinalgError};
+use crate::structure::{strongly_connected_components, Pattern};
+
+/// Options for [`eigenvalues_by_blocks`].
+#[derive(Clone, Debug, Default)]
+#[non_exhaustive]
+pub struct EigOptions {
+    /// Entries with `|a| ≤ zero_tol` are dropped from the *pattern* that decides the blocks
+    /// (default 0: only exact zeros). Dropping a nonzero coupling perturbs the eigenvalues by up to
+    /// its size divided by the separation of the blocks' spectra; inside a block the exact values
+    /// are used.
+    pub zero_tol: f64,
+}
+
+/// The eigenvalues of a matrix as the union of those of its diagonal blocks.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BlockEigen {
+    /// The blocks (0-based states, sorted), in block-lower-triangular order.
+    pub blocks: Vec<Vec<usize>>,
+    /// `eigenvalues[k]` are the eigenvalues of block `k` (as faer returns them, sorted by real
+    /// part then imaginary part).
+    #[serde(serialize_with = "ser_complex_blocks")]
+    pub eigenvalues: Vec<Vec<c64>>,
+}
+
+impl BlockEigen {
+    /// All eigenvalues, block by block.
+    pub fn all(&self) -> Vec<c64> {
+        self.eigenvalues.iter().flatten().copied().collect()
+    }
+    /// The order of the largest block.
+    pub fn largest_block(&self) -> usize {
+        self.blocks.iter().map(Vec::len).max().unwrap_or(0)
+    }
+}
+
+fn ser_complex_blocks<S: serde::Serializer>(v: &[Vec<c64>], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(v.len()))?;
+    for block in v {
+        let pairs: Vec<[f64; 2]> = block.iter().map(|z| [z.re, z.im]).collect();
+        seq.serialize_element(&pairs)?;
+    }
+    seq.end()
+}
+
+/// Eigenvalues of a sparse square matrix by the graph-theoretic block decomposition: the
+/// strongly connected components of its digraph give a permutation `P` with `P A Pᵀ` block
+/// lower triangular, and the spectrum of `A` is the union, with multiplicity, of the spectra of
+/// the diagonal blocks (NASA CR-169360 Chapter II §III, Fig. 3 and Table II).
+///
+/// # Algorithm
+/// Pattern (with `zero_tol`), Tarjan's SCC (linear), then per block a dense eigenvalue solve with
+/// faer (Hessenberg QR); 1 × 1 blocks are read off the diagonal.
+///
+/// # Complexity
+/// O(n + nnz + Σ b_k³) instead of O(n³): for an `n = 2000` matrix of 40 blocks of 50 the dense
+/// work drops by a factor of ≈ 40² = 1600 (see the `eig_blocks` bench).
+///
+/// # Numerical behaviour
+/// Each block's eigenvalues are computed backward-stably for that block; with `zero_tol = 0` the
+/// decomposition is exact, so the result is at least as accurate as a dense solve of the whole
+/// matrix, and often more accurate (smaller blocks, smaller norms). Ill-conditioned eigenvalues
+/// (non-normal blocks, Jordan structure) are as sensitive as they are in any dense solver.
+///
+/// # Errors
+/// [`LinalgError::NotSquare`], [`LinalgError::NonFinite`] (naming the entry),
+/// [`LinalgError::BadTolerance`], [`LinalgError::NoConvergence`] (naming the block).
+///
+/// # Examples
+/// ```
+/// use flexspace::linalg::{eigenvalues_by_blocks, EigOptions};
+/// use nalgebra_sparse::{CooMatrix, CsrMatrix};
+/// let coo = CooMatrix::try_from_triplets(2, 2, vec![0, 1, 1], vec![0, 0, 1], vec![2.0, 5.0, 3.0]).unwrap();
+/// let e = eigenvalues_by_blocks(&CsrMatrix::from(&coo), &EigOptions::default()).unwrap();
+/// assert_eq!(e.blocks, vec![vec![0], vec![1]]);
+/// assert_eq!(e.all().iter().map(|z| z.re).collect::<Vec<_>>(), vec![2.0, 3.0]);
+/// ```
+pub fn eigenvalues_by_blocks(
+    a: &CsrMatrix<f64>,
+    opts: &EigOptions,
+) -> Result<BlockEigen, LinalgError> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(LinalgError::NotSquare {
+            what: "matrix",
+            nrows: n,
+            ncols: a.ncols(),
+        });
+    }
+    if !(opts.zero_tol.is_finite() && opts.zero_tol >= 0.0) {
+        return Err(LinalgError::BadTolerance {
+            what: "zero tolerance",
+            value: opts.zero_tol,
+        });
+    }
+    let (offsets, cols, vals) = (a.row_offsets(), a.col_indices(), a.values());
+    let mut entries = Vec::with_capacity(vals.len());
+    for i in 0..n {
+        for k in offsets[i]..offsets[i + 1] {
+            let v = vals[k];
+            if !v.is_finite() {
+                return Err(LinalgError::NonFinite {
+                    what: "matrix",
+                    row: i,
+                    col: cols[k],
+                    value: v,
+                });
+            }
+            if v.abs() > opts.zero_tol {
+                entries.push((i, cols[k]));
+            }
+        }
+    }
+    let pattern = Pattern::from_entries(n, n, entries)?;
+    let scc = strongly_connected_components(&pattern)?;
+    let mut local = vec![usize::MAX; n];
+    let mut eigenvalues = Vec::with_capacity(scc.blocks.len());
+    for (b, members) in scc.blocks.iter().enumerate() {
+        let m = members.len();
+        for (k, &s) in members.iter().enumerate() {
+            local[s] = k;
+        }
+        let mut block = faer::Mat::<f64>::zeros(m, m);
+        for (r, &i) in members.iter().enumerate() {
+            for k in offsets[i]..offsets[i + 1] {
+                let c = local[cols[k]];
+                if c != usize::MAX {
+                    block[(r, c)] += vals[k];
+                }
+            }
+        }
+        for &s in members {
+            local[s] = usize::MAX;
+        }
+        let ev = if m == 1 {
+            vec![c64::new(block[(0, 0)], 0.0)]
+        } else {
+            block
+                .eigenvalues()
+                .map_err(|_| LinalgError::NoConvergence {
+                    what: "eigenvalue iteration",
+                    block: Some(b),
+                })?
+        };
+        eigenvalues.push(ev);
+    }
+    Ok(BlockEigen {
+        blocks: scc.blocks,
+        eigenvalues,
+    })
+}
+
+/// Eigenvalues of a dense square matrix (faer), validated: the oracle for
+/// [`eigenvalues_by_blocks`] and the baseline of its bench.
+///
+/// # Errors
+/// [`LinalgError::NotSquare`], [`LinalgError::NonFinite`], [`LinalgError::NoConvergence`].
+pub fn dense_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, LinalgError> {
+    if a.nrows() != a.ncols() {
+        return Err(LinalgError::NotSquare {
+            what: "matrix",
+            nrows: a.nrows(),
+            ncols: a.ncols(),
+        });
+    }
+    check_finite(a, "matrix")?;
+    if a.nrows() == 0 {
+        return Ok(Vec::new());
+    }
+    a.eigenvalues().map_err(|_| LinalgError::NoConvergence {
+        what: "eigenvalue iteration",
+        block: None,
+    })
+}

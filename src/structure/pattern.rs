@@ -1,0 +1,407 @@
+//! Boolean sparsity patterns in compressed sparse row (CSR) form.
+
+use super::StructureError;
+
+/// A Boolean sparsity pattern of an `nrows × ncols` matrix, stored as CSR with sorted, unique
+/// column indices in every row.
+///
+/// A pattern is what the graph-theoretic kernels of Chapter III of NASA CR-169360 work on: which
+/// entries of a system matrix are (structurally) nonzero, never their values.
+///
+/// # Construction
+/// * [`Pattern::from_entries`] — from `(row, col)` pairs; duplicates are merged.
+/// * [`Pattern::from_triplets`] — from numeric `(row, col, value)` triplets with a zero threshold:
+///   duplicates are **summed first** (the usual COO convention, as nalgebra-sparse and SciPy do),
+///   then `|a| ≤ zero_tol` counts as zero. NaN and ±Inf are rejected with their position.
+/// * [`Pattern::from_dense`] — from a dense row-major matrix with a zero threshold.
+///
+/// # Complexity
+/// Construction is a counting sort: O(nnz + nrows) time and memory; no dense `nrows × ncols`
+/// storage is ever allocated.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Pattern {
+    nrows: usize,
+    ncols: usize,
+    row_ptr: Vec<usize>,
+    col_idx: Vec<usize>,
+}
+
+impl Pattern {
+    /// The empty (all-zero) pattern of the given shape.
+    pub fn empty(nrows: usize, ncols: usize) -> Self {
+        Pattern {
+            nrows,
+            ncols,
+            row_ptr: vec![0; nrows + 1],
+            col_idx: Vec::new(),
+        }
+    }
+
+    /// The identity pattern of order `n`.
+    pub fn identity(n: usize) -> Self {
+        Pattern {
+            nrows: n,
+            ncols: n,
+            row_ptr: (0..=n).collect(),
+            col_idx: (0..n).collect(),
+        }
+    }
+
+    /// Builds a pattern from `(row, col)` pairs (0-based). Duplicates are merged.
+    ///
+    /// # Errors
+    /// [`StructureError::IndexOutOfRange`] naming the first pair outside the shape.
+    pub fn from_entries<I>(nrows: usize, ncols: usize, entries: I) -> Result<Self, StructureError>
+    where
+        I: IntoIterator<Item = (usize, usize)>,
+    {
+        let entries: Vec<(usize, usize)> = entries.into_iter().collect();
+        for &(i, j) in &entries {
+            if i >= nrows || j >= ncols {
+                return Err(StructureError::IndexOutOfRange {
+                    row: i,
+                    col: j,
+                    nrows,
+                    ncols,
+                });
+            }
+        }
+        Ok(Self::from_valid_entries(nrows, ncols, &entries))
+    }
+
+    /// Counting-sort construction from in-range pairs.
+    fn from_valid_entries(nrows: usize, ncols: usize, entries: &[(usize, usize)]) -> Self {
+        let mut count = vec![0usize; nrows + 1];
+        for &(i, _) in entries {
+            count[i + 1] += 1;
+        }
+        for i in 0..nrows {
+            count[i + 1] += count[i];
+        }
+        let mut next = count.clone();
+        let mut cols = vec![0usize; entries.len()];
+        for &(i, j) in entries {
+            cols[next[i]] = j;
+            next[i] += 1;
+        }
+        // Sort and dedup each row, compacting in place.
+        let mut row_ptr = vec![0usize; nrows + 1];
+        let mut out = 0usize;
+        for i in 0..nrows {
+            let (s, e) = (count[i], count[i + 1]);
+            let row = &mut cols[s..e];
+            row.sort_unstable();
+            let mut last = usize::MAX;
+            for k in s..e {
+                let j = cols[k];
+                if j != last {
+                    cols[out] = j;
+                    out += 1;
+                    last = j;
+                }
+            }
+            row_ptr[i + 1] = out;
+        }
+        cols.truncate(out);
+        Pattern {
+            nrows,
+            ncols,
+            row_ptr,
+            col_idx: cols,
+        }
+    }
+
+    /// Builds a pattern from numeric triplets `(row, col, value)`.
+    ///
+    /// Duplicate positions are summed, then an entry is structurally nonzero when
+    /// `|sum| > zero_tol` (so `zero_tol = 0` keeps every exact nonzero; the report uses `1e-5`
+    /// for Table 5.2).
+    ///
+    /// # Errors
+    /// * [`StructureError::NonFinite`] for a NaN/±Inf value or a negative/NaN `zero_tol`;
+    /// * [`StructureError::IndexOutOfRange`] for a position outside the shape.
+    pub fn from_triplets(
+        nrows: usize,
+        ncols: usize,
+        triplets: &[(usize, usize, f64)],
+        zero_tol: f64,
+    ) -> Result<Self, StructureError> {
+        check_zero_tol(zero_tol)?;
+        let mut summed: Vec<(usize, usize, f64)> = Vec::with_capacity(triplets.len());
+        for &(i, j, v) in triplets {
+            if i >= nrows || j >= ncols {
+                return Err(StructureError::IndexOutOfRange {
+                    row: i,
+                    col: j,
+                    nrows,
+                    ncols,
+                });
+            }
+            if !v.is_finite() {
+                return Err(StructureError::NonFinite {
+                    row: i,
+                    col: j,
+                    value: v,
+                });
+            }
+            summed.push((i, j, v));
+        }
+        summed.sort_unstable_by_key(|&(i, j, _)| (i, j));
+        let mut entries = Vec::with_capacity(summed.len());
+        let mut k = 0;
+        while k < summed.len() {
+            let (i, j, mut s) = summed[k];
+            k += 1;
+            while k < summed.len() && summed[k].0 == i && summed[k].1 == j {
+                s += summed[k].2;
+                k += 1;
+            }
+            if s.abs() > zero_tol {
+                entries.push((i, j));
+            }
+        }
+        Ok(Self::from_valid_entries(nrows, ncols, &entries))
+    }
+
+    /// Builds a pattern from a dense row-major matrix (`rows[i][j]`), with `|a| ≤ zero_tol`
+    /// counting as zero.
+    ///
+    /// # Errors
+    /// [`StructureError::Ragged`] when rows differ in length, [`StructureError::NonFinite`] for
+    /// NaN/±Inf.
+    pub fn from_dense(rows: &[Vec<f64>], zero_tol: f64) -> Result<Self, StructureError> {
+        check_zero_tol(zero_tol)?;
+        let nrows = rows.len();
+        let ncols = rows.first().map_or(0, |r| r.len());
+        let mut entries = Vec::new();
+        for (i, r) in rows.iter().enumerate() {
+            if r.len() != ncols {
+                return Err(StructureError::Ragged {
+                    row: i,
+                    len: r.len(),
+                    expected: ncols,
+                });
+            }
+            for (j, &v) in r.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(StructureError::NonFinite {
+                        row: i,
+                        col: j,
+                        value: v,
+                    });
+                }
+                if v.abs() > zero_tol {
+                    entries.push((i, j));
+                }
+            }
+        }
+        Ok(Self::from_valid_entries(nrows, ncols, &entries))
+    }
+
+    /// Builds a pattern from a faer matrix, with `|a| ≤ zero_tol` counting as zero.
+    ///
+    /// # Errors
+    /// [`StructureError::NonFinite`] for NaN/±Inf.
+    pub fn from_faer(a: faer::MatRef<'_, f64>, zero_tol: f64) -> Result<Self, StructureError> {
+        check_zero_tol(zero_tol)?;
+        let mut entries = Vec::new();
+        for i in 0..a.nrows() {
+            for j in 0..a.ncols() {
+                let v = a[(i, j)];
+                if !v.is_finite() {
+                    return Err(StructureError::NonFinite {
+                        row: i,
+                        col: j,
+                        value: v,
+                    });
+                }
+                if v.abs() > zero_tol {
+                    entries.push((i, j));
+                }
+            }
+        }
+        Ok(Self::from_valid_entries(a.nrows(), a.ncols(), &entries))
+    }
+
+    /// Number of rows.
+    pub fn nrows(&self) -> usize {
+        self.nrows
+    }
+    /// Number of columns.
+    pub fn ncols(&self) -> usize {
+        self.ncols
+    }
+    /// Number of structurally nonzero entries.
+    pub fn nnz(&self) -> usize {
+        self.col_idx.len()
+    }
+    /// Whether the pattern is square.
+    pub fn is_square(&self) -> bool {
+        self.nrows == self.ncols
+    }
+    /// The sorted column indices of row `i`.
+    #[track_caller]
+    pub fn row(&self, i: usize) -> &[usize] {
+        &self.col_idx[self.row_ptr[i]..self.row_ptr[i + 1]]
+    }
+    /// CSR row pointers (length `nrows + 1`).
+    pub fn row_ptr(&self) -> &[usize] {
+        &self.row_ptr
+    }
+    /// CSR column indices.
+    pub fn col_idx(&self) -> &[usize] {
+        &self.col_idx
+    }
+    /// Whether entry `(i, j)` is structurally nonzero (binary search, O(log row length)).
+    pub fn contains(&self, i: usize, j: usize) -> bool {
+        i < self.nrows && self.row(i).binary_search(&j).is_ok()
+    }
+    /// All `(row, col)` entries in row-major order.
+    pub fn entries(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.nrows).flat_map(move |i| self.row(i).iter().map(move |&j| (i, j)))
+    }
+
+    /// The transposed pattern, O(nnz + n).
+    pub fn transpose(&self) -> Pattern {
+        let mut count = vec![0usize; self.ncols + 1];
+        for &j in &self.col_idx {
+            count[j + 1] += 1;
+        }
+        for j in 0..self.ncols {
+            count[j + 1] += count[j];
+        }
+        let mut next = count.clone();
+        let mut rows = vec![0usize; self.col_idx.len()];
+        for i in 0..self.nrows {
+            for &j in self.row(i) {
+                rows[next[j]] = i;
+                next[j] += 1;
+            }
+        }
+        // Rows were visited in increasing order, so every transposed row is already sorted.
+        Pattern {
+            nrows: self.ncols,
+            ncols: self.nrows,
+            row_ptr: count,
+            col_idx: rows,
+        }
+    }
+
+    /// Horizontal concatenation `[self other]`.
+    ///
+    /// # Errors
+    /// [`StructureError::ShapeMismatch`] when the row counts differ.
+    pub fn hcat(&self, other: &Pattern) -> Result<Pattern, StructureError> {
+        if self.nrows != other.nrows {
+            return Err(StructureError::ShapeMismatch {
+                what: "horizontal concatenation [A B]",
+                expected: format!("{} rows", self.nrows),
+                found: format!("{} rows", other.nrows),
+            });
+        }
+        let mut row_ptr = Vec::with_capacity(self.nrows + 1);
+        let mut col_idx = Vec::with_capacity(self.nnz() + other.nnz());
+        row_ptr.push(0);
+        for i in 0..self.nrows {
+            col_idx.extend_from_slice(self.row(i));
+            col_idx.extend(other.row(i).iter().map(|&j| j + self.ncols));
+            row_ptr.push(col_idx.len());
+        }
+        Ok(Pattern {
+            nrows: self.nrows,
+            ncols: self.ncols + other.ncols,
+            row_ptr,
+            col_idx,
+        })
+    }
+
+    /// The submatrix made of the given columns, in the given order.
+    ///
+    /// # Errors
+    /// [`StructureError::IndexOutOfRange`] for a column outside the pattern.
+    pub fn select_columns(&self, cols: &[usize]) -> Result<Pattern, StructureError> {
+        let mut new_index = vec![usize::MAX; self.ncols];
+        for (k, &c) in cols.iter().enumerate() {
+            if c >= self.ncols {
+                return Err(StructureError::IndexOutOfRange {
+                    row: 0,
+                    col: c,
+                    nrows: self.nrows,
+                    ncols: self.ncols,
+                });
+            }
+            new_index[c] = k;
+        }
+        let mut entries = Vec::new();
+        for i in 0..self.nrows {
+            for &j in self.row(i) {
+                if new_index[j] != usize::MAX {
+                    // a column listed twice keeps its last position; list each column once
+                    entries.push((i, new_index[j]));
+                }
+            }
+        }
+        Ok(Self::from_valid_entries(self.nrows, cols.len(), &entries))
+    }
+
+    /// The pattern of `P A Qᵀ` where row `i` of the result is row `row_perm[i]` of `self` and
+    /// column `j` of the result is column `col_perm[j]` of `self` (both permutations given as
+    /// "new position → old index").
+    ///
+    /// # Errors
+    /// [`StructureError::NotAPermutation`] when either vector is not a permutation of the right
+    /// length.
+    pub fn permute(
+        &self,
+        row_perm: &[usize],
+        col_perm: &[usize],
+    ) -> Result<Pattern, StructureError> {
+        let row_inv = inverse_permutation(row_perm, self.nrows, "row permutation")?;
+        let col_inv = inverse_permutation(col_perm, self.ncols, "column permutation")?;
+        let entries: Vec<(usize, usize)> = self
+            .entries()
+            .map(|(i, j)| (row_inv[i], col_inv[j]))
+            .collect();
+        Ok(Self::from_valid_entries(self.nrows, self.ncols, &entries))
+    }
+
+    /// The rows that have at least one nonzero.
+    pub fn nonempty_rows(&self) -> Vec<bool> {
+        (0..self.nrows).map(|i| !self.row(i).is_empty()).collect()
+    }
+}
+
+/// Inverts a permutation given as "new position → old index".
+///
+/// # Errors
+/// [`StructureError::NotAPermutation`] when `perm` is not a permutation of `0..n`.
+pub fn inverse_permutation(
+    perm: &[usize],
+    n: usize,
+    what: &'static str,
+) -> Result<Vec<usize>, StructureError> {
+    if perm.len() != n {
+        return Err(StructureError::NotAPermutation {
+            what,
+            detail: format!("length {} but {} expected", perm.len(), n),
+        });
+    }
+    let mut inv = vec![usize::MAX; n];
+    for (new, &old) in perm.iter().enumerate() {
+        if old >= n || inv[old] != usize::MAX {
+            return Err(StructureError::NotAPermutation {
+                what,
+                detail: format!("entry {new} = {old} is out of range or repeated"),
+            });
+        }
+        inv[old] = new;
+    }
+    Ok(inv)
+}
+
+fn check_zero_tol(zero_tol: f64) -> Result<(), StructureError> {
+    if zero_tol.is_nan() || zero_tol < 0.0 || zero_tol.is_infinite() {
+        return Err(StructureError::BadZeroTolerance(zero_tol));
+    }
+    Ok(())
+}

@@ -1,0 +1,108 @@
+//! rerun logging (feature `rerun`): pictures for visual debugging. No kernel depends on this
+//! module; it only observes results.
+
+use crate::report::{
+    hoop_column_modal_pattern, table1_k, table5_2_matrix, HOOP_COLUMN_RIGID_MODES,
+};
+use crate::structure::{strongly_connected_components, Pattern};
+use crate::Error;
+
+fn rr(e: impl std::fmt::Display) -> Error {
+    Error::Usage(format!("rerun: {e}"))
+}
+
+/// A palette of distinguishable colours for blocks.
+fn block_color(b: usize) -> rerun::Color {
+    const P: [[u8; 3]; 10] = [
+        [31, 119, 180],
+        [255, 127, 14],
+        [44, 160, 44],
+        [214, 39, 40],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [127, 127, 127],
+        [188, 189, 34],
+        [23, 190, 207],
+    ];
+    let c = P[b % P.len()];
+    rerun::Color::from_rgb(c[0], c[1], c[2])
+}
+
+/// Logs the digraph of a square pattern (edge `j → i` for `a_ij ≠ 0`, self-loops omitted) with
+/// nodes coloured by strongly connected block, plus optional input nodes.
+fn log_digraph(
+    rec: &rerun::RecordingStream,
+    entity: &str,
+    a: &Pattern,
+    b: Option<&Pattern>,
+    positions: &[(f32, f32)],
+) -> Result<(), Error> {
+    let n = a.nrows();
+    let scc = strongly_connected_components(a)?;
+    let mut ids: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
+    let mut labels = ids.clone();
+    let mut colors: Vec<rerun::Color> = (0..n).map(|i| block_color(scc.block_of[i])).collect();
+    let mut edges: Vec<(String, String)> = a
+        .entries()
+        .filter(|(i, j)| i != j)
+        .map(|(i, j)| (format!("x{}", j + 1), format!("x{}", i + 1)))
+        .collect();
+    if let Some(b) = b {
+        for k in 0..b.ncols() {
+            ids.push(format!("u{}", k + 1));
+            labels.push(format!("u{}", k + 1));
+            colors.push(rerun::Color::from_rgb(0, 0, 0));
+        }
+        edges.extend(
+            b.entries()
+                .map(|(i, k)| (format!("u{}", k + 1), format!("x{}", i + 1))),
+        );
+    }
+    rec.log(
+        entity,
+        &rerun::GraphNodes::new(ids.iter().map(String::as_str))
+            .with_labels(labels.iter().map(String::as_str))
+            .with_colors(colors)
+            .with_positions(positions.iter().copied()),
+    )
+    .map_err(rr)?;
+    rec.log(
+        entity,
+        &rerun::GraphEdges::new(edges.iter().map(|(s, t)| (s.as_str(), t.as_str())))
+            .with_directed_edges(),
+    )
+    .map_err(rr)?;
+    Ok(())
+}
+
+/// Writes `path` (.rrd) with the report's digraphs: Fig. 3 (the 16 × 16 K of Table I, nodes
+/// coloured by the seven blocks of Table II, 1-based labels as in the report) and Fig. 5.5 (the
+/// 26-state Hoop/Column pair of eq 5.4 with the 13 actuators of Table 5.1, threshold 1e-5).
+///
+/// # Errors
+/// rerun I/O errors, or the report data failing to load.
+pub fn log_report_digraphs(path: &std::path::Path) -> Result<(), Error> {
+    let rec = rerun::RecordingStreamBuilder::new("flexspace_reproduce")
+        .save(path)
+        .map_err(rr)?;
+    let k = table1_k()?;
+    let trip: Vec<(usize, usize, f64)> = k.triplet_iter().map(|(i, j, &v)| (i, j, v)).collect();
+    let kp = Pattern::from_triplets(16, 16, &trip, 0.0)?;
+    let circle: Vec<(f32, f32)> = (0..16)
+        .map(|i| {
+            let t = i as f32 / 16.0 * std::f32::consts::TAU;
+            (300.0 * t.cos(), 300.0 * t.sin())
+        })
+        .collect();
+    log_digraph(&rec, "fig3_table1_K", &kp, None, &circle)?;
+    let phi = table5_2_matrix()?;
+    let (a, b) = hoop_column_modal_pattern(&phi, HOOP_COLUMN_RIGID_MODES, 1e-5)?;
+    let m = phi.len();
+    let mut pos: Vec<(f32, f32)> = (0..m).map(|i| (i as f32 * 80.0, 0.0)).collect();
+    pos.extend((0..m).map(|i| (i as f32 * 80.0, 200.0)));
+    pos.extend((0..b.ncols()).map(|k| (k as f32 * 80.0, 400.0)));
+    log_digraph(&rec, "fig5_5_hoop_column", &a, Some(&b), &pos)?;
+    rec.flush_blocking().map_err(rr)?;
+    Ok(())
+}
