@@ -1,1 +1,197 @@
+//! Golden tests: the report's published numbers (golden/data/*), reproduced.
+//!
+//! Every data file opens with its provenance. `reproduce_all` compares each golden row with the
+//! computed value and fails on a row nothing computes (coverage); the tests below add the
+//! evidence for the recorded transcription corrections and a coverage check of the golden rows
+//! against the transcript itself.
 
+use flexspace::io::{parse_fortran_lost_d, parse_matrix_market};
+use flexspace::linalg::{eigenvalues_by_blocks, EigOptions};
+use flexspace::report::{reproduce_all, table1_k, table5_2_matrix, Status, Value};
+
+#[test]
+fn every_reproduced_row_is_ok_or_explained() {
+    let records = reproduce_all().expect("reproduce runs");
+    let failed: Vec<_> = records
+        .iter()
+        .filter(|r| r.status == Status::Fail)
+        .collect();
+    assert!(failed.is_empty(), "failing rows: {failed:#?}");
+    assert!(records.len() >= 47, "rows lost: {}", records.len());
+    // 'differs, explained' is only for rows whose golden file records the expected difference
+    for r in records
+        .iter()
+        .filter(|r| r.status == Status::DiffersExplained)
+    {
+        assert!(!r.note.is_empty(), "{} differs without a note", r.id);
+    }
+}
+
+#[test]
+fn table2_submatrix_column_is_reproduced_to_every_printed_digit() {
+    let records = reproduce_all().unwrap();
+    let worst_sub = records
+        .iter()
+        .filter(|r| r.id.ends_with(".sub"))
+        .filter_map(|r| r.rel_diff)
+        .fold(0.0, f64::max);
+    let worst_orig = records
+        .iter()
+        .filter(|r| r.id.ends_with(".orig"))
+        .filter_map(|r| r.rel_diff)
+        .fold(0.0, f64::max);
+    // 10 significant digits printed: rounding alone leaves up to 5e-10 relative.
+    assert!(worst_sub <= 5e-10, "submatrix column worst {worst_sub:e}");
+    // The whole-matrix column is single-precision accurate, no better: if it were reproduced to
+    // 1e-9 the explanation in table2.csv would be wrong.
+    assert!(
+        worst_orig > 1e-8 && worst_orig < 1.2e-7,
+        "original column worst {worst_orig:e}"
+    );
+}
+
+#[test]
+fn table1_correction_evidence() {
+    let k = table1_k().unwrap();
+    // (1) with K(6,6) the matrix is symmetric
+    let t: Vec<(usize, usize, f64)> = k.triplet_iter().map(|(i, j, &v)| (i, j, v)).collect();
+    for &(i, j, v) in &t {
+        assert!(
+            t.iter().any(|&(a, b, w)| a == j && b == i && w == v),
+            "K({},{}) has no mirror",
+            i + 1,
+            j + 1
+        );
+    }
+    // (2) the printed text (K(5,6) = 13.3938, no K(6,6)) does not reproduce S_6 of Table II
+    let printed = flexspace::report::data::TABLE1_K.replace("\n6 6 13.3938\n", "\n5 6 13.3938\n");
+    assert_ne!(printed, flexspace::report::data::TABLE1_K);
+    let kp = parse_matrix_market(&printed, "printed").unwrap().csr;
+    let e = eigenvalues_by_blocks(&kp, &EigOptions::default()).unwrap();
+    let s6 = e
+        .blocks
+        .iter()
+        .position(|b| b == &vec![5, 7, 13, 15])
+        .unwrap();
+    let mut ev: Vec<f64> = e.eigenvalues[s6].iter().map(|z| z.re).collect();
+    ev.sort_by(f64::total_cmp);
+    assert!(
+        (ev[0] - 12.21269086).abs() > 1.0,
+        "printed K(5,6) would reproduce S_6: {ev:?}"
+    );
+    // and the corrected one does
+    let e = eigenvalues_by_blocks(&k, &EigOptions::default()).unwrap();
+    let s6 = e
+        .blocks
+        .iter()
+        .position(|b| b == &vec![5, 7, 13, 15])
+        .unwrap();
+    let mut ev: Vec<f64> = e.eigenvalues[s6].iter().map(|z| z.re).collect();
+    ev.sort_by(f64::total_cmp);
+    assert!((ev[0] - 12.21269086).abs() < 1e-7);
+}
+
+#[test]
+fn table5_2_parses_completely() {
+    let m = table5_2_matrix().unwrap();
+    assert_eq!((m.len(), m[0].len()), (13, 13));
+    // spot values, one per printed form
+    assert_eq!(m[0][0], 0.449003e-12);
+    assert_eq!(m[0][4], 0.635848);
+    assert_eq!(m[3][4], -0.209589e-4);
+    assert_eq!(m[0][6], 0.0);
+    assert_eq!(m[2][6], 1.0);
+    // the eq 5.4 input pattern keeps exactly the entries above the report's threshold
+    let above = m.iter().flatten().filter(|v| v.abs() > 1e-5).count();
+    let (_, b) = flexspace::report::hoop_column_modal_pattern(&m, 6, 1e-5).unwrap();
+    assert_eq!(b.nnz(), above);
+    assert!(b.row(13 + 7).is_empty() || m[7].iter().any(|v| v.abs() > 1e-5));
+    assert!(
+        parse_fortran_lost_d("0.4490O30-12").is_err(),
+        "an OCR 'O' must not parse"
+    );
+}
+
+/// Coverage against the transcript: every number printed in Table II must have a golden row.
+/// The transcript lives in ../shared/seed (beside the clone in CI); FLEXSPACE_SEED overrides.
+#[test]
+fn golden_rows_cover_every_number_printed_in_table_ii() {
+    let path = std::env::var("FLEXSPACE_SEED").unwrap_or_else(|_| {
+        format!(
+            "{}/../shared/seed/NASA-CR-169360.txt",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    });
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("transcript not found at {path}: coverage against the transcript skipped");
+        return;
+    };
+    let start = text
+        .find("Eigenvalues of the K matrix")
+        .expect("Table II in transcript");
+    let end = start
+        + text[start..]
+            .find("The eigenvalues of the system")
+            .expect("end of Table II");
+    let mut printed: Vec<f64> = Vec::new();
+    for tok in text[start..end].split_whitespace() {
+        if tok.starts_with("S_") {
+            continue;
+        }
+        if let Ok(v) = tok.parse::<f64>() {
+            printed.push(v);
+        }
+    }
+    assert_eq!(printed.len(), 32, "16 eigenvalues x 2 columns");
+    let records = reproduce_all().unwrap();
+    let mut golden: Vec<f64> = records
+        .iter()
+        .filter(|r| r.id.ends_with(".sub") || r.id.ends_with(".orig"))
+        .map(|r| match r.published {
+            Value::Num(x) => x,
+            _ => f64::NAN,
+        })
+        .collect();
+    let mut p = printed.clone();
+    p.sort_by(f64::total_cmp);
+    golden.sort_by(f64::total_cmp);
+    assert_eq!(p, golden, "golden Table II rows differ from the transcript");
+}
+
+/// Coverage against the transcript for Table 5.2: the golden file holds exactly the printed tokens.
+#[test]
+fn table5_2_golden_tokens_match_the_transcript() {
+    let path = std::env::var("FLEXSPACE_SEED").unwrap_or_else(|_| {
+        format!(
+            "{}/../shared/seed/NASA-CR-169360.txt",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    });
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        eprintln!("transcript not found at {path}: coverage against the transcript skipped");
+        return;
+    };
+    let start = text.find("128,2\t129,1").expect("Table 5.2 header");
+    let end = start + text[start..].find("Table 5.2").expect("Table 5.2 caption");
+    let tokens: Vec<String> = text[start..end]
+        .lines()
+        .filter(|l| !l.contains(','))
+        .flat_map(|l| {
+            l.split('\t')
+                .map(|t| t.trim().to_string())
+                .collect::<Vec<_>>()
+        })
+        .filter(|t| !t.is_empty())
+        .collect();
+    assert_eq!(tokens.len(), 169);
+    let golden: Vec<String> = flexspace::report::data::TABLE5_2
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("mode"))
+        .flat_map(|l| l.split(',').skip(1).map(str::to_string).collect::<Vec<_>>())
+        .collect();
+    let mut a = tokens.clone();
+    let mut b = golden.clone();
+    a.sort();
+    b.sort();
+    assert_eq!(a, b);
+}

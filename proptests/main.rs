@@ -1,1 +1,13 @@
+//! Property tests against independent oracles (definitions, brute force, other algorithms).
+//!
+//! `PROPTEST_CASES=N cargo test --release --test proptests` raises the number of cases for a
+//! campaign; the default run stays fast.
 
+// Oracles are written as the textbook index loops they mirror.
+#![allow(clippy::needless_range_loop)]
+
+mod cli;
+mod common;
+mod linalg;
+mod model;
+mod structure;

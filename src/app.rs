@@ -7,7 +7,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::io::{read_matrix_market, MtxField, MtxMatrix};
-use crate::linalg::{eigenvalues_by_blocks, BlockEigen, EigOptions};
+use crate::linalg::{eigenvalues_by_blocks, EigOptions};
 use crate::structure::{
     input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components,
     structural_controllability, Pattern,
@@ -159,9 +159,10 @@ pub struct EigSummary {
     pub n: usize,
     /// All eigenvalues as `[re, im]`, block by block.
     pub eigenvalues: Vec<[f64; 2]>,
-    /// The blocks and their eigenvalues.
-    #[serde(flatten)]
-    pub by_block: BlockEigen,
+    /// The strongly connected blocks (0-based states), in block-lower-triangular order.
+    pub blocks: Vec<Vec<usize>>,
+    /// The eigenvalues of each block as `[re, im]`.
+    pub block_eigenvalues: Vec<Vec<[f64; 2]>>,
     /// Milliseconds: reading, and the block eigen-solve.
     pub timings: EigTimings,
 }
@@ -190,14 +191,18 @@ pub fn eig_summary(a_path: &Path, zero_tol: f64) -> Result<EigSummary, Error> {
     }
     let read = ms(t);
     let t = Instant::now();
-    let mut opts = EigOptions::default();
-    opts.zero_tol = zero_tol;
+    let opts = EigOptions { zero_tol };
     let by_block = eigenvalues_by_blocks(&m.csr, &opts)?;
     let eig = ms(t);
     Ok(EigSummary {
         n: m.csr.nrows(),
         eigenvalues: by_block.all().iter().map(|z| [z.re, z.im]).collect(),
-        by_block,
+        block_eigenvalues: by_block
+            .eigenvalues
+            .iter()
+            .map(|b| b.iter().map(|z| [z.re, z.im]).collect())
+            .collect(),
+        blocks: by_block.blocks,
         timings: EigTimings { read, eig },
     })
 }

@@ -37,7 +37,12 @@ enum Command {
         #[arg(long)]
         inputs: Option<PathBuf>,
         /// Entries with |a| <= T count as zero.
-        #[arg(long, default_value_t = 0.0, value_name = "T")]
+        #[arg(
+            long,
+            default_value_t = 0.0,
+            value_name = "T",
+            allow_hyphen_values = true
+        )]
         zero_tol: f64,
         /// JSON output.
         #[arg(long)]
@@ -48,7 +53,12 @@ enum Command {
         /// The matrix (Matrix Market).
         a: PathBuf,
         /// Entries with |a| <= T count as zero when finding the blocks.
-        #[arg(long, default_value_t = 0.0, value_name = "T")]
+        #[arg(
+            long,
+            default_value_t = 0.0,
+            value_name = "T",
+            allow_hyphen_values = true
+        )]
         zero_tol: f64,
         /// JSON output.
         #[arg(long)]
@@ -156,19 +166,15 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             if as_json {
                 println!("{}", json(&s)?);
             } else {
-                println!(
-                    "n = {}, {} blocks (states 0-based)",
-                    s.n,
-                    s.by_block.blocks.len()
-                );
-                for (b, ev) in s.by_block.blocks.iter().zip(&s.by_block.eigenvalues) {
+                println!("n = {}, {} blocks (states 0-based)", s.n, s.blocks.len());
+                for (b, ev) in s.blocks.iter().zip(&s.block_eigenvalues) {
                     let evs: Vec<String> = ev
                         .iter()
-                        .map(|z| {
-                            if z.im == 0.0 {
-                                format!("{:.10e}", z.re)
+                        .map(|&[re, im]| {
+                            if im == 0.0 {
+                                format!("{re:.10e}")
                             } else {
-                                format!("{:.10e}{:+.10e}i", z.re, z.im)
+                                format!("{re:.10e}{im:+.10e}i")
                             }
                         })
                         .collect();

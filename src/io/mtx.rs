@@ -175,16 +175,16 @@ pub fn parse_matrix_market(text: &str, source_name: &str) -> Result<MtxMatrix, I
     }
     // Every entry must be checked against the declared shape before the reader indexes with it;
     // the reader itself is wrapped so that no input can turn into a panic.
-    let coo: CooMatrix<f64> =
-        match std::panic::catch_unwind(|| load_coo_from_matrix_market_str::<f64>(text)) {
-            Ok(Ok(c)) => c,
-            Ok(Err(e)) => return Err(parse_err(clean_reader_message(&e.to_string()))),
-            Err(_) => {
-                return Err(parse_err(
-                    "the Matrix Market reader rejected the input".into(),
-                ))
-            }
-        };
+    let coo: CooMatrix<f64> = if field == MtxField::Pattern {
+        // nalgebra-sparse reads pattern files only into the unit type; values become 1.
+        let p: CooMatrix<()> = guarded_load(text).map_err(parse_err)?;
+        let (r, c, _) = p.disassemble();
+        let ones = vec![1.0; r.len()];
+        CooMatrix::try_from_triplets(nrows as usize, ncols as usize, r, c, ones)
+            .map_err(|e| parse_err(e.to_string()))?
+    } else {
+        guarded_load(text).map_err(parse_err)?
+    };
     for (i, j, &v) in coo.triplet_iter() {
         if !v.is_finite() {
             return Err(IoError::NonFinite {
@@ -217,6 +217,18 @@ pub fn write_matrix_market(path: &std::path::Path, a: &CsrMatrix<f64>) -> Result
         path: path.display().to_string(),
         source: e,
     })
+}
+
+/// nalgebra-sparse's reader, with its message folded to one line and any panic inside it turned
+/// into an error (defence in depth: the pre-checks above exclude the inputs known to panic it).
+fn guarded_load<T: nalgebra_sparse::io::MatrixMarketScalar>(
+    text: &str,
+) -> Result<CooMatrix<T>, String> {
+    match std::panic::catch_unwind(|| load_coo_from_matrix_market_str::<T>(text)) {
+        Ok(Ok(c)) => Ok(c),
+        Ok(Err(e)) => Err(clean_reader_message(&e.to_string())),
+        Err(_) => Err("the Matrix Market reader rejected the input".into()),
+    }
 }
 
 fn truncate(s: &str) -> String {

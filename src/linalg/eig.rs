@@ -4,7 +4,7 @@ use faer::c64;
 use nalgebra_sparse::CsrMatrix;
 use serde::Serialize;
 
-use super::{check_finite, LinalgError};
+use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
 use crate::structure::{strongly_connected_components, Pattern};
 
 /// Options for [`eigenvalues_by_blocks`].
@@ -142,12 +142,10 @@ pub fn eigenvalues_by_blocks(
         let ev = if m == 1 {
             vec![c64::new(block[(0, 0)], 0.0)]
         } else {
-            block
-                .eigenvalues()
-                .map_err(|_| LinalgError::NoConvergence {
-                    what: "eigenvalue iteration",
-                    block: Some(b),
-                })?
+            scaled_eigenvalues(block.as_ref()).map_err(|_| LinalgError::NoConvergence {
+                what: "eigenvalue iteration",
+                block: Some(b),
+            })?
         };
         eigenvalues.push(ev);
     }
@@ -174,8 +172,20 @@ pub fn dense_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, LinalgErr
     if a.nrows() == 0 {
         return Ok(Vec::new());
     }
-    a.eigenvalues().map_err(|_| LinalgError::NoConvergence {
+    scaled_eigenvalues(a).map_err(|_| LinalgError::NoConvergence {
         what: "eigenvalue iteration",
         block: None,
     })
+}
+
+/// faer's eigenvalues of `a` scaled by an exact power of two into `[0.5, 1)` and scaled back
+/// (see `pow2_exponent`: the same equilibration as the SVD).
+fn scaled_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, faer::linalg::evd::EvdError> {
+    let k = pow2_exponent(max_abs(a));
+    let scaled = faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| ldexp(a[(i, j)], k));
+    Ok(scaled
+        .eigenvalues()?
+        .into_iter()
+        .map(|z| c64::new(ldexp(z.re, -k), ldexp(z.im, -k)))
+        .collect())
 }

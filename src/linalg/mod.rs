@@ -56,6 +56,47 @@ pub enum LinalgError {
     Structure(#[from] crate::structure::StructureError),
 }
 
+/// The exponent `k` such that `2^k · max_abs` lies in `[0.5, 1)` (0 for zero or non-finite):
+/// the equilibration applied before every faer SVD and eigenvalue call, by [`ldexp`].
+///
+/// Measured with faer 0.24: for a 6 × 6 matrix of rank 2 scaled by `10^e`, the SVD returns wrong
+/// singular values for `e ≤ −163` (σ₁ off by a factor 1.8, σ₃/σ₁ = 3 · 10⁻¹⁵, so the rank reads 3)
+/// and fails to converge for `e = 250`; after scaling by a power of two (exact: no rounding) it is
+/// right over the whole double range. `proptests/linalg.rs` covers scales 10^±250.
+pub(crate) fn pow2_exponent(max_abs: f64) -> i32 {
+    if max_abs == 0.0 || !max_abs.is_finite() {
+        return 0;
+    }
+    // exponent of max_abs in [0.5, 1) form, computed from the bits (exact, subnormals included)
+    let bits = max_abs.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let e = if biased == 0 {
+        // subnormal: value = mantissa · 2^-1074
+        let mant = bits & ((1u64 << 52) - 1);
+        -1074 + (64 - mant.leading_zeros() as i32)
+    } else {
+        biased - 1022
+    };
+    -e
+}
+
+/// `x · 2^k`, in two steps so that `2^k` itself never overflows or underflows.
+pub(crate) fn ldexp(x: f64, k: i32) -> f64 {
+    let h = k / 2;
+    x * 2f64.powi(h) * 2f64.powi(k - h)
+}
+
+/// Largest absolute entry.
+pub(crate) fn max_abs(a: faer::MatRef<'_, f64>) -> f64 {
+    let mut m: f64 = 0.0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            m = m.max(a[(i, j)].abs());
+        }
+    }
+    m
+}
+
 /// Rejects NaN/±Inf entries of a dense matrix, naming the first one.
 pub(crate) fn check_finite(
     a: faer::MatRef<'_, f64>,

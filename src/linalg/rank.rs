@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::{check_finite, LinalgError};
+use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
 
 /// How the rank threshold on the singular values is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -40,6 +40,10 @@ pub struct RankOutcome {
 /// every singular value below `√ε · σ₁`, this keeps singular values down to `ε · σ₁`
 /// (NASA CR-169360 Chapter III eqs 6–7).
 ///
+/// The matrix is first scaled by an exact power of two so that its largest entry lies in
+/// `[0.5, 1)`: faer's SVD is wrong below about 1e-160 and fails above about 1e200 without it
+/// (measured; see `pow2_exponent`).
+///
 /// # Complexity
 /// O(m n min(m, n)).
 ///
@@ -62,11 +66,18 @@ pub fn numerical_rank(
     let sv: Vec<f64> = if m.min(n) == 0 {
         Vec::new()
     } else {
-        a.singular_values()
+        // Equilibrate by an exact power of two (see `pow2_exponent`), then undo it on σ.
+        let k = pow2_exponent(max_abs(a));
+        let scaled = faer::Mat::<f64>::from_fn(m, n, |i, j| ldexp(a[(i, j)], k));
+        scaled
+            .singular_values()
             .map_err(|_| LinalgError::NoConvergence {
                 what: "singular value decomposition",
                 block: None,
             })?
+            .into_iter()
+            .map(|v| ldexp(v, -k))
+            .collect()
     };
     let s1 = sv.first().copied().unwrap_or(0.0);
     let threshold = match tol {

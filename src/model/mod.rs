@@ -62,10 +62,10 @@ pub struct StatePair {
 /// # Examples
 /// ```
 /// use flexspace::model::second_order_to_state_space;
-/// let m = faer::mat![[2.0]];
+/// let m = faer::mat![[4.0]];
 /// let d = faer::mat![[0.0]];
-/// let k = faer::mat![[8.0]];
-/// let bp = faer::mat![[2.0]];
+/// let k = faer::mat![[16.0]];
+/// let bp = faer::mat![[4.0]];
 /// let s = second_order_to_state_space(m.as_ref(), d.as_ref(), k.as_ref(), bp.as_ref()).unwrap();
 /// assert_eq!(s.a[(1, 0)], -4.0);
 /// assert_eq!(s.a[(0, 1)], 1.0);

@@ -122,12 +122,9 @@ pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputs, StructureErr
     let m = maximum_matching(&aug);
     let deficiency = n - maximum_matching(a).size;
     let mut chosen = vec![false; n];
-    for i in 0..n {
-        match m.row_to_col[i] {
-            None => chosen[i] = true,
-            Some(col) if col >= n => chosen[i] = true,
-            _ => {}
-        }
+    for (c, r) in chosen.iter_mut().zip(&m.row_to_col) {
+        // unmatched, or matched to a source-component column: needs its own input
+        *c = r.is_none_or(|col| col >= n);
     }
     for (k, &b) in sources.iter().enumerate() {
         if m.col_to_row[n + k].is_none() {

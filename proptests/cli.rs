@@ -1,0 +1,216 @@
+//! The `flexspace` binary: every bad input ends in a one-line error and exit code 2, never a
+//! panic; good input gives the documented JSON keys.
+
+use std::io::Write;
+use std::process::Command;
+
+use proptest::prelude::*;
+
+use crate::common::cases;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_flexspace"))
+}
+
+fn tmp(name: &str, text: &[u8]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("flexspace-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::File::create(&p).unwrap().write_all(text).unwrap();
+    p
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn assert_clean_error(args: &[&str], needle: &str) {
+    let (code, stdout, stderr) = run(args);
+    assert_eq!(code, 2, "{args:?}: exit {code}, stderr {stderr}");
+    assert!(stdout.is_empty(), "{args:?}: partial output {stdout}");
+    assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    assert_eq!(
+        stderr.trim().lines().count(),
+        1,
+        "{args:?}: not one line: {stderr}"
+    );
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: '{needle}' not in {stderr}"
+    );
+}
+
+const A3: &str = "%%MatrixMarket matrix coordinate real general\n3 3 3\n2 1 1.5\n3 2 -2\n2 3 4\n";
+
+#[test]
+fn structure_json_has_the_documented_keys() {
+    let a = tmp("a3.mtx", A3.as_bytes());
+    let b = tmp(
+        "b3.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n3 1 1\n1 1 1\n",
+    );
+    let (code, out, err) = run(&[
+        "structure",
+        a.to_str().unwrap(),
+        "--inputs",
+        b.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "n",
+        "term_rank",
+        "blocks",
+        "unreachable_states",
+        "structurally_controllable",
+        "min_inputs",
+        "min_dedicated_inputs",
+        "timings",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {out}");
+    }
+    assert_eq!(v["n"], 3);
+    assert_eq!(v["blocks"], serde_json::json!([[0], [1, 2]]));
+    assert_eq!(v["term_rank"], 2);
+    assert_eq!(v["structurally_controllable"], true);
+    assert_eq!(v["unreachable_states"], serde_json::json!([]));
+    assert_eq!(v["min_inputs"], 1);
+    for stage in ["read", "scc", "term_rank", "reachability"] {
+        assert!(v["timings"][stage].is_number(), "timing {stage}");
+    }
+    let (code, out, _) = run(&["eig", a.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["eigenvalues"].as_array().unwrap().len(), 3);
+    assert_eq!(v["blocks"], serde_json::json!([[0], [1, 2]]));
+}
+
+#[test]
+fn reproduce_json_records_have_the_documented_fields() {
+    let (code, out, err) = run(&["reproduce", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let rows = v.as_array().unwrap();
+    assert!(rows.len() >= 47);
+    for key in [
+        "id",
+        "source",
+        "quantity",
+        "published",
+        "reproduced",
+        "rel_diff",
+        "tolerance",
+        "status",
+        "note",
+    ] {
+        assert!(rows[0].get(key).is_some(), "missing {key}");
+    }
+    assert!(rows.iter().all(|r| r["status"] != "FAIL"));
+}
+
+#[test]
+fn bad_inputs_are_one_line_errors() {
+    let good = tmp("good.mtx", A3.as_bytes());
+    let g = good.to_str().unwrap();
+    let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        ("empty.mtx", b"".to_vec(), "empty input"),
+        (
+            "garbage.mtx",
+            b"hello world\n".to_vec(),
+            "expected '%%MatrixMarket",
+        ),
+        (
+            "complex.mtx",
+            b"%%MatrixMarket matrix coordinate complex general\n1 1 1\n1 1 1 0\n".to_vec(),
+            "complex",
+        ),
+        (
+            "truncated.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n3 3 3\n1 1 1\n".to_vec(),
+            "entries",
+        ),
+        (
+            "oob.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n2 2 1\n3 1 1\n".to_vec(),
+            "good.mtx".replace("good", "oob").leak(),
+        ),
+        (
+            "zero.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n2 2 1\n0 1 1\n".to_vec(),
+            "zero.mtx",
+        ),
+        (
+            "nan.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n2 2 1\n1 2 NaN\n".to_vec(),
+            "(1, 2)",
+        ),
+        (
+            "inf.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n2 2 1\n2 1 -inf\n".to_vec(),
+            "finite",
+        ),
+        (
+            "huge.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n99999999999 99999999999 1\n1 1 1\n"
+                .to_vec(),
+            "exceeds the limit",
+        ),
+        (
+            "hugedigits.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n999999999999999999999999 2 1\n1 1 1\n"
+                .to_vec(),
+            "non-negative integers",
+        ),
+        (
+            "nonsquare.mtx",
+            b"%%MatrixMarket matrix coordinate real general\n2 3 1\n1 1 1\n".to_vec(),
+            "square",
+        ),
+        ("binary.mtx", vec![0xff, 0xfe, 0x00, 0x41], "UTF-8"),
+    ];
+    for (name, text, needle) in &cases {
+        let p = tmp(name, text);
+        assert_clean_error(&["structure", p.to_str().unwrap()], needle);
+    }
+    let missing = std::env::temp_dir().join("flexspace-does-not-exist.mtx");
+    assert_clean_error(&["structure", missing.to_str().unwrap()], "does-not-exist");
+    let b_wrong = tmp(
+        "bwrong.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n2 1 1\n1 1 1\n",
+    );
+    assert_clean_error(
+        &["structure", g, "--inputs", b_wrong.to_str().unwrap()],
+        "B has 2 rows",
+    );
+    assert_clean_error(&["structure", g, "--zero-tol", "-1"], "zero tolerance");
+    let pat = tmp(
+        "pat.mtx",
+        b"%%MatrixMarket matrix coordinate pattern general\n2 2 1\n1 2\n",
+    );
+    assert_clean_error(
+        &["eig", pat.to_str().unwrap()],
+        "pattern file has no values",
+    );
+    let (code, _, _) = run(&["structure", pat.to_str().unwrap()]);
+    assert_eq!(code, 0, "pattern files are fine for structure");
+}
+
+proptest! {
+    #![proptest_config(cases(24))]
+
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..200), header in any::<bool>()) {
+        let mut text = if header { b"%%MatrixMarket matrix coordinate real general\n".to_vec() } else { Vec::new() };
+        text.extend(bytes);
+        let p = tmp("fuzz.mtx", &text);
+        let (code, _, stderr) = run(&["structure", p.to_str().unwrap()]);
+        prop_assert!(code == 0 || code == 2, "exit {}", code);
+        prop_assert!(!stderr.contains("panicked"), "{}", stderr);
+    }
+}

@@ -1,0 +1,206 @@
+//! Eigenvalues by blocks against faer's dense solver; numerical rank against constructions of
+//! known rank.
+
+use faer::c64;
+use flexspace::linalg::*;
+use flexspace::structure::Pattern;
+use nalgebra_sparse::{CooMatrix, CsrMatrix};
+use proptest::prelude::*;
+
+use crate::common::*;
+
+fn to_csr(m: &faer::Mat<f64>) -> CsrMatrix<f64> {
+    let mut coo = CooMatrix::new(m.nrows(), m.ncols());
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            if m[(i, j)] != 0.0 {
+                coo.push(i, j, m[(i, j)]);
+            }
+        }
+    }
+    CsrMatrix::from(&coo)
+}
+
+/// A power of two near 1/x, to keep complex SVDs of tiny or huge matrices in range.
+fn flexspace_pow2(x: f64) -> f64 {
+    if x == 0.0 {
+        1.0
+    } else {
+        2f64.powi(-(x.log2().round() as i32) / 2)
+            * 2f64.powi(-(x.log2().round() as i32) + (x.log2().round() as i32) / 2)
+    }
+}
+
+/// Multiset distance: greedy nearest pairing; returns the largest pairing distance.
+fn multiset_distance(a: &[c64], b: &[c64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let mut used = vec![false; b.len()];
+    let mut worst: f64 = 0.0;
+    for x in a {
+        let (k, d) = b
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !used[*k])
+            .map(|(k, y)| (k, (x - y).norm()))
+            .min_by(|p, q| p.1.total_cmp(&q.1))
+            .unwrap();
+        used[k] = true;
+        worst = worst.max(d);
+    }
+    worst
+}
+
+/// A reducible matrix: random blocks on a random lower block-triangular skeleton, then a random
+/// symmetric permutation, at a random scale.
+fn reducible(max_blocks: usize, max_block: usize) -> impl Strategy<Value = (faer::Mat<f64>, f64)> {
+    (
+        proptest::collection::vec(1..=max_block, 1..=max_blocks),
+        any::<u64>(),
+        prop_oneof![
+            Just(1.0),
+            Just(1e-150),
+            Just(1e150),
+            Just(1e-8),
+            Just(1e-250),
+            Just(1e250)
+        ],
+    )
+        .prop_map(|(sizes, seed, scale)| {
+            let n: usize = sizes.iter().sum();
+            let mut starts = vec![0];
+            for s in &sizes {
+                starts.push(starts.last().unwrap() + s);
+            }
+            let full =
+                Pattern::from_entries(n, n, (0..n).flat_map(|i| (0..n).map(move |j| (i, j))))
+                    .unwrap();
+            let g = fill(&full, seed);
+            let block = |i: usize| starts.iter().rposition(|&s| s <= i).unwrap();
+            let mut m = faer::Mat::<f64>::zeros(n, n);
+            let mut s = seed;
+            for i in 0..n {
+                for j in 0..n {
+                    let (bi, bj) = (block(i), block(j));
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    let keep = bi == bj || (bi > bj && (s >> 60) < 4);
+                    if keep {
+                        m[(i, j)] = g[(i, j)] * scale;
+                    }
+                }
+            }
+            // random symmetric permutation
+            let mut perm: Vec<usize> = (0..n).collect();
+            for i in (1..n).rev() {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
+                perm.swap(i, (s >> 33) as usize % (i + 1));
+            }
+            let pm = faer::Mat::<f64>::from_fn(n, n, |i, j| m[(perm[i], perm[j])]);
+            (pm, scale)
+        })
+}
+
+proptest! {
+    #![proptest_config(cases(128))]
+
+    #[test]
+    fn eigenvalues_by_blocks_equal_dense_eigenvalues((m, _scale) in reducible(6, 5)) {
+        let n = m.nrows();
+        let by_blocks = eigenvalues_by_blocks(&to_csr(&m), &EigOptions::default()).unwrap();
+        let dense = dense_eigenvalues(m.as_ref()).unwrap();
+        let all = by_blocks.all();
+        prop_assert_eq!(all.len(), n);
+        // max-entry norm times n bounds the 2-norm and, unlike a sum of squares, does not
+        // underflow at 1e-250.
+        let norm = n as f64 * (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| m[(i, j)].abs()).fold(0.0, f64::max);
+        // Backward error, independent of conditioning: every block eigenvalue λ is an exact
+        // eigenvalue of A + E with ‖E‖₂ = σ_min(A − λI).
+        let tol = 1e2 * n as f64 * f64::EPSILON * norm.max(f64::MIN_POSITIVE);
+        for z in &all {
+            let shifted = faer::Mat::<c64>::from_fn(n, n, |i, j| c64::new(m[(i, j)], 0.0) - if i == j { *z } else { c64::new(0.0, 0.0) });
+            let k = flexspace_pow2(norm);
+            let scaled = faer::Mat::<c64>::from_fn(n, n, |i, j| shifted[(i, j)] * k);
+            let smin = scaled.singular_values().unwrap().last().copied().unwrap() / k;
+            prop_assert!(smin <= tol, "backward error {:e} > {:e} for {}", smin, tol, z);
+        }
+        // Forward agreement with faer's dense solve, to the accuracy that nearly repeated
+        // random eigenvalues allow (their error grows like sqrt(eps ‖A‖ · gap)).
+        let d = multiset_distance(&all, &dense);
+        prop_assert!(d <= 1e-6 * norm, "distance {:e} > 1e-6 ‖A‖ = {:e}; blocks {:?}, dense {:?}", d, 1e-6 * norm, all, dense);
+        // The blocks are a block-lower-triangular decomposition of the pattern.
+        let p = Pattern::from_faer(m.as_ref(), 0.0).unwrap();
+        let scc = flexspace::structure::strongly_connected_components(&p).unwrap();
+        prop_assert_eq!(scc.blocks, by_blocks.blocks);
+    }
+
+    #[test]
+    fn numerical_rank_of_products_of_known_rank(m in 0usize..9, n in 0usize..9, r in 0usize..9, seed in any::<u64>(), e in -250i32..250) {
+        let r = r.min(m).min(n);
+        let full = |rows: usize, cols: usize, s: u64| fill(&Pattern::from_entries(rows, cols, (0..rows).flat_map(|i| (0..cols).map(move |j| (i, j)))).unwrap(), s);
+        let x = full(m, r, seed);
+        let y = full(r, n, seed ^ 0xabcdef);
+        let scale = 10f64.powi(e);
+        let a = faer::Mat::<f64>::from_fn(m, n, |i, j| (0..r).map(|k| x[(i, k)] * y[(k, j)]).sum::<f64>() * scale);
+        let out = numerical_rank(a.as_ref(), RankTolerance::Default).unwrap();
+        prop_assert_eq!(out.rank, r, "singular values {:?}", out.singular_values);
+        // Scaling never changes the rank decision (kept inside the normal range: subnormals
+        // carry fewer digits, so there the rank may legitimately change).
+        let f = if e > 0 { 1e-100 } else { 1e100 };
+        let b = faer::Mat::<f64>::from_fn(m, n, |i, j| a[(i, j)] * f);
+        let ob = numerical_rank(b.as_ref(), RankTolerance::Default).unwrap();
+        prop_assert_eq!(ob.rank, r, "scaled singular values {:?} thr {:e}", ob.singular_values, ob.threshold);
+    }
+}
+
+#[test]
+fn normal_equations_lose_the_rank_that_the_svd_keeps() {
+    // NASA CR-169360 Chapter III eqs 6-7, with u below sqrt(eps).
+    let u = 1e-9;
+    let a = faer::mat![[1.0, 1.0], [u, 0.0], [0.0, u]];
+    let svd = numerical_rank(a.as_ref(), RankTolerance::Default).unwrap();
+    assert_eq!(svd.rank, 2);
+    let ata = faer::mat![[1.0 + u * u, 1.0], [1.0, 1.0 + u * u]];
+    assert_eq!(ata[(0, 0)], 1.0, "1 + u^2 rounds to 1");
+    let eig = numerical_rank(ata.as_ref(), RankTolerance::Default).unwrap();
+    assert_eq!(eig.rank, 1, "the normal-equations route loses the rank");
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let nan = faer::mat![[1.0, f64::NAN]];
+    assert!(matches!(
+        numerical_rank(nan.as_ref(), RankTolerance::Default),
+        Err(LinalgError::NonFinite { row: 0, col: 1, .. })
+    ));
+    let a = faer::mat![[1.0]];
+    assert!(matches!(
+        numerical_rank(a.as_ref(), RankTolerance::Absolute(-1.0)),
+        Err(LinalgError::BadTolerance { .. })
+    ));
+    let rect = faer::Mat::<f64>::zeros(2, 3);
+    assert!(matches!(
+        dense_eigenvalues(rect.as_ref()),
+        Err(LinalgError::NotSquare { .. })
+    ));
+    let csr = to_csr(&faer::mat![[1.0, 2.0]]);
+    assert!(matches!(
+        eigenvalues_by_blocks(&csr, &EigOptions::default()),
+        Err(LinalgError::NotSquare { .. })
+    ));
+    let mut coo = CooMatrix::new(2, 2);
+    coo.push(1, 0, f64::INFINITY);
+    assert!(matches!(
+        eigenvalues_by_blocks(&CsrMatrix::from(&coo), &EigOptions::default()),
+        Err(LinalgError::NonFinite { row: 1, col: 0, .. })
+    ));
+    assert_eq!(
+        numerical_rank(
+            faer::Mat::<f64>::zeros(0, 3).as_ref(),
+            RankTolerance::Default
+        )
+        .unwrap()
+        .rank,
+        0
+    );
+}

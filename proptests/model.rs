@@ -1,0 +1,92 @@
+//! Second-order and modal models against their defining equations.
+
+use flexspace::model::*;
+use flexspace::structure::Pattern;
+use proptest::prelude::*;
+
+use crate::common::*;
+
+fn full(n: usize, m: usize, seed: u64) -> faer::Mat<f64> {
+    fill(
+        &Pattern::from_entries(n, m, (0..n).flat_map(|i| (0..m).map(move |j| (i, j)))).unwrap(),
+        seed,
+    )
+}
+
+proptest! {
+    #![proptest_config(cases(64))]
+
+    #[test]
+    fn state_space_satisfies_the_second_order_equation(n in 0usize..7, p in 0usize..4, seed in any::<u64>()) {
+        // M = L Lᵀ + n I is symmetric positive definite.
+        let l = full(n, n, seed);
+        let m = faer::Mat::<f64>::from_fn(n, n, |i, j| (0..n).map(|k| l[(i, k)] * l[(j, k)]).sum::<f64>() + if i == j { n as f64 } else { 0.0 });
+        let d = full(n, n, seed ^ 1);
+        let k = full(n, n, seed ^ 2);
+        let bp = full(n, p, seed ^ 3);
+        let s = second_order_to_state_space(m.as_ref(), d.as_ref(), k.as_ref(), bp.as_ref()).unwrap();
+        // M · (lower blocks of Ā, B̄) reproduces −K, −D and B_p.
+        let tol = 1e-10 * (1.0 + n as f64).powi(2);
+        for i in 0..n {
+            prop_assert_eq!(s.a[(i, n + i)], 1.0);
+            for j in 0..n {
+                let mk: f64 = (0..n).map(|r| m[(i, r)] * s.a[(n + r, j)]).sum();
+                let md: f64 = (0..n).map(|r| m[(i, r)] * s.a[(n + r, n + j)]).sum();
+                prop_assert!((mk + k[(i, j)]).abs() <= tol * 10.0);
+                prop_assert!((md + d[(i, j)]).abs() <= tol * 10.0);
+                prop_assert_eq!(s.a[(i, j)], 0.0);
+            }
+            for j in 0..p {
+                let mb: f64 = (0..n).map(|r| m[(i, r)] * s.b[(n + r, j)]).sum();
+                prop_assert!((mb - bp[(i, j)]).abs() <= tol * 10.0);
+                prop_assert_eq!(s.b[(i, j)], 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn singular_or_indefinite_mass_is_an_error() {
+    let z = faer::Mat::<f64>::zeros(2, 2);
+    let b = faer::Mat::<f64>::zeros(2, 1);
+    let singular = faer::mat![[1.0, 1.0], [1.0, 1.0]];
+    assert!(matches!(
+        second_order_to_state_space(singular.as_ref(), z.as_ref(), z.as_ref(), b.as_ref()),
+        Err(ModelError::MassNotPositiveDefinite(_))
+    ));
+    let unsym = faer::mat![[2.0, 1.0], [0.0, 2.0]];
+    assert!(matches!(
+        second_order_to_state_space(unsym.as_ref(), z.as_ref(), z.as_ref(), b.as_ref()),
+        Err(ModelError::MassNotPositiveDefinite(_))
+    ));
+    let i = faer::mat![[1.0, 0.0], [0.0, 1.0]];
+    let b3 = faer::Mat::<f64>::zeros(3, 1);
+    assert!(matches!(
+        second_order_to_state_space(i.as_ref(), z.as_ref(), z.as_ref(), b3.as_ref()),
+        Err(ModelError::Shape { .. })
+    ));
+    let nan = faer::mat![[1.0, 0.0], [0.0, f64::NAN]];
+    assert!(matches!(
+        second_order_to_state_space(i.as_ref(), z.as_ref(), nan.as_ref(), b.as_ref()),
+        Err(ModelError::Linalg(_))
+    ));
+}
+
+#[test]
+fn modal_state_space_matches_eq_5_4() {
+    let phi = faer::mat![[1.0, 0.0], [0.5, 2.0]];
+    let s = modal_state_space(&[2.0, 4.0], &[0.0, 3.0], phi.as_ref()).unwrap();
+    assert_eq!(s.a[(2, 0)], 0.0); // rigid-body mode
+    assert_eq!(s.a[(3, 1)], -9.0);
+    assert_eq!(s.a[(0, 2)], 1.0);
+    assert_eq!(s.b[(2, 0)], 0.5);
+    assert_eq!(s.b[(3, 1)], 0.5);
+    assert!(matches!(
+        modal_state_space(&[0.0, 1.0], &[0.0, 1.0], phi.as_ref()),
+        Err(ModelError::BadMode { mode: 0, .. })
+    ));
+    assert!(matches!(
+        modal_state_space(&[1.0, 1.0], &[0.0, -1.0], phi.as_ref()),
+        Err(ModelError::BadMode { mode: 1, .. })
+    ));
+}

@@ -1,0 +1,288 @@
+//! Structure kernels against definitions, brute force and numerical rank.
+
+use flexspace::linalg::{numerical_rank, RankTolerance};
+use flexspace::structure::*;
+use proptest::prelude::*;
+
+use crate::common::*;
+
+proptest! {
+    #![proptest_config(cases(256))]
+
+    #[test]
+    fn term_rank_bounds_and_equals_generic_numerical_rank(p in pattern(9, 9), seed in any::<u64>()) {
+        let tr = term_rank(&p);
+        prop_assert!(tr <= p.nrows().min(p.ncols()));
+        let generic = fill(&p, seed);
+        let r = numerical_rank(generic.as_ref(), RankTolerance::Default).unwrap().rank;
+        prop_assert_eq!(r, tr, "generic values must attain the term rank");
+    }
+
+    #[test]
+    fn term_rank_bounds_cancelling_values(p in pattern(8, 8), seed in any::<u64>()) {
+        // Rank-one values u_i v_j on the pattern: rows are multiples of each other wherever they
+        // overlap, so the numerical rank collapses while the term rank does not move.
+        let g = fill(&p, seed);
+        let mut m = faer::Mat::<f64>::zeros(p.nrows(), p.ncols());
+        for (i, j) in p.entries() {
+            m[(i, j)] = (1.0 + i as f64) * (2.0 + j as f64) * g[(i, j)].signum();
+        }
+        let all_ones = faer::Mat::<f64>::from_fn(p.nrows(), p.ncols(), |i, j| if p.contains(i, j) { (1.0 + i as f64) * (2.0 + j as f64) } else { 0.0 });
+        for v in [m, all_ones] {
+            let r = numerical_rank(v.as_ref(), RankTolerance::Default).unwrap().rank;
+            prop_assert!(term_rank(&p) >= r);
+        }
+    }
+
+    #[test]
+    fn matching_is_valid_and_maximum(p in pattern(14, 14)) {
+        let m = maximum_matching(&p);
+        prop_assert!(m.is_valid_for(&p));
+        prop_assert_eq!(m.size, kuhn_matching_size(&p));
+        // König: the dilation witness certifies maximality.
+        if let Some(d) = dilation_witness(&p, &m) {
+            prop_assert_eq!(d.rows.len() - d.cols.len(), p.nrows() - m.size);
+            for &r in &d.rows {
+                for &c in p.row(r) {
+                    prop_assert!(d.cols.binary_search(&c).is_ok());
+                }
+            }
+        } else {
+            prop_assert_eq!(m.size, p.nrows());
+        }
+    }
+
+    #[test]
+    fn scc_blocks_are_the_mutual_reachability_classes(a in square_pattern(14)) {
+        let scc = strongly_connected_components(&a).unwrap();
+        prop_assert!(check_block_lower_triangular(&a, &scc).is_ok());
+        let r = closure(&a);
+        let n = a.nrows();
+        for i in 0..n {
+            for j in 0..n {
+                let same = scc.block_of[i] == scc.block_of[j];
+                prop_assert_eq!(same, r[i][j] && r[j][i], "states {} {}", i, j);
+            }
+        }
+        // The permutation makes P A Pᵀ block lower triangular.
+        let perm = scc.permutation();
+        let pa = a.permute(&perm, &perm).unwrap();
+        let mut pos_block = Vec::new();
+        for (b, blk) in scc.blocks.iter().enumerate() {
+            pos_block.extend(std::iter::repeat_n(b, blk.len()));
+        }
+        for (i, j) in pa.entries() {
+            prop_assert!(pos_block[i] >= pos_block[j]);
+        }
+    }
+
+    #[test]
+    fn reachability_equals_boolean_power_definition((a, b) in pair(9, 3)) {
+        let fast = input_reachable_states(&a, &b).unwrap();
+        prop_assert_eq!(fast, reachability_by_boolean_powers(&a, &b));
+    }
+
+    #[test]
+    fn structural_controllability_agrees_with_exact_generic_rank((a, b) in pair(8, 3), seed in any::<u64>()) {
+        // Lin's verdict against the Kalman rank for random values, computed exactly over
+        // GF(2^61 - 1): floating-point PBH/Kalman tests are no oracle here (nilpotent patterns
+        // perturb a zero eigenvalue by eps^(1/k), and Kalman matrices are ill-conditioned).
+        let v = structural_controllability(&a, &b).unwrap();
+        let r = generic_kalman_rank(&a, &b, seed);
+        prop_assert_eq!(v.controllable, r == a.nrows(), "generic Kalman rank {} of {}", r, a.nrows());
+    }
+
+    #[test]
+    fn term_rank_equals_exact_generic_rank(p in pattern(12, 12), seed in any::<u64>()) {
+        prop_assert_eq!(term_rank(&p), rank_mod_p(fill_mod_p(&p, seed)));
+    }
+
+    #[test]
+    fn permuting_states_permutes_every_answer((a, b) in pair(10, 3), seed in any::<u64>()) {
+        let n = a.nrows();
+        let mut perm: Vec<usize> = (0..n).collect();
+        let mut s = seed;
+        for i in (1..n).rev() {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
+            perm.swap(i, (s >> 33) as usize % (i + 1));
+        }
+        let inv = inverse_permutation(&perm, n, "perm").unwrap();
+        let ident: Vec<usize> = (0..b.ncols()).collect();
+        let pa = a.permute(&perm, &perm).unwrap();
+        let pb = b.permute(&perm, &ident).unwrap();
+        prop_assert_eq!(term_rank(&a), term_rank(&pa));
+        let (s1, s2) = (strongly_connected_components(&a).unwrap(), strongly_connected_components(&pa).unwrap());
+        let mut b1: Vec<Vec<usize>> = s1.blocks.clone();
+        let mut b2: Vec<Vec<usize>> = s2.blocks.iter().map(|blk| { let mut v: Vec<usize> = blk.iter().map(|&i| perm[i]).collect(); v.sort(); v }).collect();
+        b1.sort();
+        b2.sort();
+        prop_assert_eq!(b1, b2);
+        let r1 = input_reachable_states(&a, &b).unwrap();
+        let r2 = input_reachable_states(&pa, &pb).unwrap();
+        for i in 0..n {
+            prop_assert_eq!(r1[i], r2[inv[i]]);
+        }
+        let (v1, v2) = (structural_controllability(&a, &b).unwrap(), structural_controllability(&pa, &pb).unwrap());
+        prop_assert_eq!(v1.controllable, v2.controllable);
+        prop_assert_eq!(v1.term_rank_ab, v2.term_rank_ab);
+        prop_assert_eq!(min_dedicated_inputs(&a).unwrap().count, min_dedicated_inputs(&pa).unwrap().count);
+        prop_assert_eq!(min_driver_inputs(&a).unwrap().count, min_driver_inputs(&pa).unwrap().count);
+    }
+
+    #[test]
+    fn min_dedicated_inputs_equals_brute_force(a in square_pattern(7)) {
+        let n = a.nrows();
+        let d = min_dedicated_inputs(&a).unwrap();
+        // the returned set works
+        let bset = Pattern::from_entries(n, d.states.len(), d.states.iter().enumerate().map(|(k, &s)| (s, k))).unwrap();
+        prop_assert!(structural_controllability(&a, &bset).unwrap().controllable);
+        // and no smaller set does
+        let mut best = n;
+        for mask in 0u32..(1 << n) {
+            let states: Vec<usize> = (0..n).filter(|&i| mask >> i & 1 == 1).collect();
+            if states.len() >= best { continue; }
+            let b = Pattern::from_entries(n, states.len(), states.iter().enumerate().map(|(k, &s)| (s, k))).unwrap();
+            if structural_controllability(&a, &b).unwrap().controllable {
+                best = states.len();
+            }
+        }
+        prop_assert_eq!(d.count, best);
+    }
+
+    #[test]
+    fn min_driver_inputs_equals_brute_force(a in square_pattern(3)) {
+        // Smallest p such that SOME n x p input pattern makes (A, B) structurally controllable.
+        let n = a.nrows();
+        let d = min_driver_inputs(&a).unwrap();
+        let mut best = None;
+        'p: for p in 0..=n {
+            for mask in 0u64..(1u64 << (n * p)) {
+                let b = Pattern::from_entries(n, p, (0..n * p).filter(|k| mask >> k & 1 == 1).map(|k| (k / p, k % p))).unwrap();
+                if structural_controllability(&a, &b).unwrap().controllable {
+                    best = Some(p);
+                    break 'p;
+                }
+            }
+        }
+        prop_assert_eq!(Some(d.count), best);
+    }
+
+    #[test]
+    fn minimum_actuator_sets_equal_brute_force((a, b) in pair(6, 7)) {
+        let p = b.ncols();
+        let mut best: Option<usize> = None;
+        let mut sets: Vec<Vec<usize>> = Vec::new();
+        for mask in 0u32..(1 << p) {
+            let cols: Vec<usize> = (0..p).filter(|&c| mask >> c & 1 == 1).collect();
+            let bs = b.select_columns(&cols).unwrap();
+            if structural_controllability(&a, &bs).unwrap().controllable {
+                match best {
+                    Some(k) if cols.len() > k => {}
+                    Some(k) if cols.len() == k => sets.push(cols),
+                    _ => { best = Some(cols.len()); sets = vec![cols]; }
+                }
+            }
+        }
+        sets.sort();
+        match minimum_actuator_sets(&a, &b, &ActuatorSearchOptions::default()) {
+            Ok(found) => {
+                prop_assert_eq!(Some(found.min_count), best);
+                prop_assert_eq!(found.count as usize, sets.len());
+                prop_assert_eq!(found.subsets, sets);
+            }
+            Err(StructureError::NotControllableWithAll { .. }) => prop_assert_eq!(best, None),
+            Err(e) => prop_assert!(false, "unexpected error {}", e),
+        }
+    }
+
+    #[test]
+    fn pattern_construction_merges_duplicates(p in pattern(8, 8), seed in any::<u64>()) {
+        // Every entry given twice, values split so that they sum to the original.
+        let v = fill(&p, seed);
+        let mut trip = Vec::new();
+        for (i, j) in p.entries() {
+            trip.push((i, j, 0.25 * v[(i, j)]));
+            trip.push((i, j, 0.75 * v[(i, j)]));
+        }
+        // plus cancelling pairs that must vanish
+        trip.push((0, 0, 0.0));
+        let q = Pattern::from_triplets(p.nrows().max(1), p.ncols().max(1), &trip, 0.0).unwrap();
+        prop_assert_eq!(q.nnz(), p.nnz());
+        prop_assert_eq!(p.transpose().transpose(), p.clone());
+        let dups: Vec<(usize, usize)> = p.entries().chain(p.entries()).collect();
+        prop_assert_eq!(Pattern::from_entries(p.nrows(), p.ncols(), dups).unwrap(), p);
+    }
+}
+
+#[test]
+fn long_chain_does_not_overflow_the_stack_and_matches_fast() {
+    // x0 → x1 → … → x(n−1): n blocks, term rank n − 1, one driver, reachable from x0.
+    let n = 1_000_000;
+    let a = Pattern::from_entries(n, n, (1..n).map(|i| (i, i - 1))).unwrap();
+    let scc = strongly_connected_components(&a).unwrap();
+    assert_eq!(scc.len(), n);
+    assert_eq!(scc.blocks[0], vec![0]);
+    assert_eq!(term_rank(&a), n - 1);
+    let b = Pattern::from_entries(n, 1, [(0, 0)]).unwrap();
+    assert!(structural_controllability(&a, &b).unwrap().controllable);
+    // one big cycle: a single block
+    let mut e: Vec<(usize, usize)> = (1..n).map(|i| (i, i - 1)).collect();
+    e.push((0, n - 1));
+    let c = Pattern::from_entries(n, n, e).unwrap();
+    assert_eq!(strongly_connected_components(&c).unwrap().len(), 1);
+    assert_eq!(min_dedicated_inputs(&c).unwrap().count, 1);
+}
+
+#[test]
+fn bad_shapes_are_errors() {
+    let a = Pattern::from_entries(2, 3, [(0, 0)]).unwrap();
+    assert!(matches!(
+        strongly_connected_components(&a),
+        Err(StructureError::NotSquare { .. })
+    ));
+    let sq = Pattern::identity(3);
+    let b = Pattern::empty(2, 1);
+    assert!(matches!(
+        structural_controllability(&sq, &b),
+        Err(StructureError::ShapeMismatch { .. })
+    ));
+    assert!(matches!(
+        Pattern::from_entries(2, 2, [(2, 0)]),
+        Err(StructureError::IndexOutOfRange { .. })
+    ));
+    assert!(matches!(
+        Pattern::from_triplets(2, 2, &[(0, 0, f64::NAN)], 0.0),
+        Err(StructureError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        Pattern::from_triplets(2, 2, &[(0, 0, 1.0)], -1.0),
+        Err(StructureError::BadZeroTolerance(_))
+    ));
+    assert!(matches!(
+        Pattern::from_dense(&[vec![1.0, 2.0], vec![1.0]], 0.0),
+        Err(StructureError::Ragged { .. })
+    ));
+    // all candidates insufficient
+    let a = Pattern::empty(2, 2);
+    let b = Pattern::from_entries(2, 1, [(0, 0)]).unwrap();
+    assert!(matches!(
+        minimum_actuator_sets(&a, &b, &ActuatorSearchOptions::default()),
+        Err(StructureError::NotControllableWithAll { .. })
+    ));
+}
+
+#[test]
+fn actuator_search_budget_is_an_error() {
+    let n = 8;
+    let a = Pattern::empty(n, n);
+    let b = Pattern::identity(n);
+    let mut opts = ActuatorSearchOptions::default();
+    opts.max_nodes = 3;
+    assert!(matches!(
+        minimum_actuator_sets(&a, &b, &opts),
+        Err(StructureError::SearchBudget { .. })
+    ));
+    opts.max_nodes = 1_000;
+    let s = minimum_actuator_sets(&a, &b, &opts).unwrap();
+    assert_eq!((s.min_count, s.count), (n, 1));
+}
