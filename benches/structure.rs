@@ -1,1 +1,104 @@
-fn main() {}
+//! Structure kernels and eigenvalues by blocks.
+//!
+//! `cargo bench --bench structure` (all), or e.g. `cargo bench --bench structure -- term_rank`.
+//! Inputs are seeded: random patterns with about 5 nonzeros a row at n = 10⁴, 10⁵, 10⁶ (time
+//! should grow linearly in nnz), an adversarial chain whose greedy start leaves one augmenting
+//! path of length n, and a reducible n = 2000 matrix of 40 blocks against faer's dense
+//! eigenvalues of the whole matrix.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use flexspace::linalg::{dense_eigenvalues, eigenvalues_by_blocks, EigOptions};
+use flexspace::structure::{
+    input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components, Pattern,
+};
+use nalgebra_sparse::{CooMatrix, CsrMatrix};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// n × n, 5 uniformly random columns per row (duplicates merged), seed fixed.
+fn random_pattern(n: usize, seed: u64) -> Pattern {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let entries: Vec<(usize, usize)> =
+        (0..n).flat_map(|i| (0..5).map(move |_| i)).map(|i| (i, rng.random_range(0..n))).collect();
+    Pattern::from_entries(n, n, entries).unwrap()
+}
+
+/// Row i holds columns {i, i+1}; the last row holds column 0: the greedy start matches rows
+/// 0..n−2 diagonally and the last row needs one augmenting path through the whole chain.
+fn adversarial_chain(n: usize) -> Pattern {
+    let mut e: Vec<(usize, usize)> = (0..n - 1).flat_map(|i| [(i, i), (i, i + 1)]).collect();
+    e.push((n - 1, 0));
+    Pattern::from_entries(n, n, e).unwrap()
+}
+
+fn sizes() -> Vec<usize> {
+    match std::env::var("FLEXSPACE_BENCH_MAX_N").ok().and_then(|s| s.parse().ok()) {
+        Some(max) => [10_000, 100_000, 1_000_000].into_iter().filter(|&n| n <= max).collect(),
+        None => vec![10_000, 100_000, 1_000_000],
+    }
+}
+
+fn structure(c: &mut Criterion) {
+    let mut g = c.benchmark_group("structure");
+    g.sample_size(10);
+    for n in sizes() {
+        let a = random_pattern(n, 42);
+        let b = Pattern::from_entries(n, 3, [(0, 0), (n / 2, 1), (n - 1, 2)]).unwrap();
+        g.throughput(Throughput::Elements(a.nnz() as u64));
+        g.bench_with_input(BenchmarkId::new("scc", n), &a, |bch, a| {
+            bch.iter(|| strongly_connected_components(a).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("term_rank", n), &a, |bch, a| bch.iter(|| maximum_matching(a).size));
+        g.bench_with_input(BenchmarkId::new("reachability", n), &(a.clone(), b), |bch, (a, b)| {
+            bch.iter(|| input_reachable_states(a, b).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("min_dedicated_inputs", n), &a, |bch, a| {
+            bch.iter(|| min_dedicated_inputs(a).unwrap().count)
+        });
+        let chain = adversarial_chain(n);
+        g.bench_with_input(BenchmarkId::new("term_rank_chain", n), &chain, |bch, p| {
+            bch.iter(|| maximum_matching(p).size)
+        });
+    }
+    g.finish();
+}
+
+/// Reducible n × n matrix: `blocks` dense diagonal blocks, sparse couplings below them, then a
+/// random symmetric permutation.
+fn reducible(n: usize, blocks: usize, seed: u64) -> (CsrMatrix<f64>, faer::Mat<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let bs = n / blocks;
+    let mut perm: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        perm.swap(i, rng.random_range(0..=i));
+    }
+    let mut coo = CooMatrix::new(n, n);
+    let mut dense = faer::Mat::<f64>::zeros(n, n);
+    for i in 0..n {
+        let bi = i / bs;
+        for j in 0..n {
+            let bj = j / bs;
+            let keep = bi == bj || (bi > bj && rng.random_bool(0.002));
+            if keep {
+                let v: f64 = rng.random_range(-1.0..1.0);
+                coo.push(perm[i], perm[j], v);
+                dense[(perm[i], perm[j])] = v;
+            }
+        }
+    }
+    (CsrMatrix::from(&coo), dense)
+}
+
+fn eig_blocks(c: &mut Criterion) {
+    let mut g = c.benchmark_group("eig_blocks");
+    g.sample_size(10);
+    let (csr, dense) = reducible(2000, 40, 7);
+    g.bench_function("by_blocks_n2000_40_blocks", |b| {
+        b.iter(|| eigenvalues_by_blocks(&csr, &EigOptions::default()).unwrap())
+    });
+    g.bench_function("faer_dense_n2000", |b| b.iter(|| dense_eigenvalues(dense.as_ref()).unwrap()));
+    g.finish();
+}
+
+criterion_group!(benches, structure, eig_blocks);
+criterion_main!(benches);

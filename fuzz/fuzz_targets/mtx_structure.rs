@@ -1,0 +1,34 @@
+//! Bytes → Matrix Market → structure analysis. Any input must give `Ok` or a typed error, never
+//! a panic; on `Ok`, the structural invariants must hold.
+#![no_main]
+
+use flexspace::io::parse_matrix_market;
+use flexspace::structure::{
+    check_block_lower_triangular, input_reachable_states, maximum_matching, min_dedicated_inputs,
+    strongly_connected_components, structural_controllability, Pattern,
+};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else { return };
+    let Ok(m) = parse_matrix_market(text, "fuzz") else { return };
+    let (r, c) = (m.csr.nrows(), m.csr.ncols());
+    if r.max(c) > 100_000 {
+        return; // keep each run fast; sizes are validated by the reader
+    }
+    let Ok(p) = Pattern::from_triplets(r, c, &m.triplets(), 0.0) else { return };
+    let mm = maximum_matching(&p);
+    assert!(mm.is_valid_for(&p));
+    assert!(mm.size <= r.min(c));
+    if p.is_square() {
+        let scc = strongly_connected_components(&p).unwrap();
+        assert!(check_block_lower_triangular(&p, &scc).is_ok());
+        assert_eq!(scc.blocks.iter().map(Vec::len).sum::<usize>(), r);
+        let d = min_dedicated_inputs(&p).unwrap();
+        assert!(d.count >= 1 || r == 0);
+        let b = Pattern::from_entries(r, 1, (0..r.min(1)).map(|i| (i, 0))).unwrap();
+        let reach = input_reachable_states(&p, &b).unwrap();
+        let v = structural_controllability(&p, &b).unwrap();
+        assert_eq!(reach.iter().filter(|x| !**x).count(), v.unreachable_states.len());
+    }
+});
