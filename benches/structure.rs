@@ -9,7 +9,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use flexspace::linalg::{dense_eigenvalues, eigenvalues_by_blocks, EigOptions};
 use flexspace::structure::{
-    input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components, Pattern,
+    input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components,
+    Pattern,
 };
 use nalgebra_sparse::{CooMatrix, CsrMatrix};
 use rand::{Rng, SeedableRng};
@@ -18,8 +19,10 @@ use rand_chacha::ChaCha8Rng;
 /// n × n, 5 uniformly random columns per row (duplicates merged), seed fixed.
 fn random_pattern(n: usize, seed: u64) -> Pattern {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let entries: Vec<(usize, usize)> =
-        (0..n).flat_map(|i| (0..5).map(move |_| i)).map(|i| (i, rng.random_range(0..n))).collect();
+    let entries: Vec<(usize, usize)> = (0..n)
+        .flat_map(|i| (0..5).map(move |_| i))
+        .map(|i| (i, rng.random_range(0..n)))
+        .collect();
     Pattern::from_entries(n, n, entries).unwrap()
 }
 
@@ -32,8 +35,14 @@ fn adversarial_chain(n: usize) -> Pattern {
 }
 
 fn sizes() -> Vec<usize> {
-    match std::env::var("FLEXSPACE_BENCH_MAX_N").ok().and_then(|s| s.parse().ok()) {
-        Some(max) => [10_000, 100_000, 1_000_000].into_iter().filter(|&n| n <= max).collect(),
+    match std::env::var("FLEXSPACE_BENCH_MAX_N")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        Some(max) => [10_000, 100_000, 1_000_000]
+            .into_iter()
+            .filter(|&n| n <= max)
+            .collect(),
         None => vec![10_000, 100_000, 1_000_000],
     }
 }
@@ -48,10 +57,14 @@ fn structure(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("scc", n), &a, |bch, a| {
             bch.iter(|| strongly_connected_components(a).unwrap())
         });
-        g.bench_with_input(BenchmarkId::new("term_rank", n), &a, |bch, a| bch.iter(|| maximum_matching(a).size));
-        g.bench_with_input(BenchmarkId::new("reachability", n), &(a.clone(), b), |bch, (a, b)| {
-            bch.iter(|| input_reachable_states(a, b).unwrap())
+        g.bench_with_input(BenchmarkId::new("term_rank", n), &a, |bch, a| {
+            bch.iter(|| maximum_matching(a).size)
         });
+        g.bench_with_input(
+            BenchmarkId::new("reachability", n),
+            &(a.clone(), b),
+            |bch, (a, b)| bch.iter(|| input_reachable_states(a, b).unwrap()),
+        );
         g.bench_with_input(BenchmarkId::new("min_dedicated_inputs", n), &a, |bch, a| {
             bch.iter(|| min_dedicated_inputs(a).unwrap().count)
         });
@@ -96,7 +109,9 @@ fn eig_blocks(c: &mut Criterion) {
     g.bench_function("by_blocks_n2000_40_blocks", |b| {
         b.iter(|| eigenvalues_by_blocks(&csr, &EigOptions::default()).unwrap())
     });
-    g.bench_function("faer_dense_n2000", |b| b.iter(|| dense_eigenvalues(dense.as_ref()).unwrap()));
+    g.bench_function("faer_dense_n2000", |b| {
+        b.iter(|| dense_eigenvalues(dense.as_ref()).unwrap())
+    });
     g.finish();
 }
 

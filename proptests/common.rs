@@ -90,6 +90,7 @@ pub fn fill(p: &Pattern, seed: u64) -> faer::Mat<f64> {
 pub fn kuhn_matching_size(p: &Pattern) -> usize {
     fn try_row(p: &Pattern, i: usize, seen: &mut [bool], col_match: &mut [Option<usize>]) -> bool {
         for &j in p.row(i) {
+            let j = j as usize;
             if !seen[j] {
                 seen[j] = true;
                 if col_match[j].is_none_or(|r| try_row(p, r, seen, col_match)) {

@@ -39,12 +39,17 @@ proptest! {
         let m = maximum_matching(&p);
         prop_assert!(m.is_valid_for(&p));
         prop_assert_eq!(m.size, kuhn_matching_size(&p));
+        // the pruned searches, the Hopcroft-Karp fallback and plain Hopcroft-Karp agree
+        for other in [maximum_matching_hopcroft_karp(&p), maximum_matching_with_budget(&p, 0)] {
+            prop_assert!(other.is_valid_for(&p));
+            prop_assert_eq!(other.size, m.size);
+        }
         // König: the dilation witness certifies maximality.
         if let Some(d) = dilation_witness(&p, &m) {
             prop_assert_eq!(d.rows.len() - d.cols.len(), p.nrows() - m.size);
             for &r in &d.rows {
                 for &c in p.row(r) {
-                    prop_assert!(d.cols.binary_search(&c).is_ok());
+                    prop_assert!(d.cols.binary_search(&(c as usize)).is_ok());
                 }
             }
         } else {

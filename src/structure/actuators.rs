@@ -238,7 +238,7 @@ pub fn minimum_actuator_sets(
                 .row(c)
                 .iter()
                 .filter_map(|&i| {
-                    let k = source_index[scc.block_of[i]];
+                    let k = source_index[scc.block_of[i as usize]];
                     (k != usize::MAX).then_some(k)
                 })
                 .collect();

@@ -2,7 +2,8 @@
 
 use super::Pattern;
 
-const NONE: usize = usize::MAX;
+/// "No mate" in the `u32` work arrays.
+const NIL: u32 = u32::MAX;
 
 /// A matching between the rows and the columns of a pattern: a set of structurally nonzero
 /// entries no two of which share a row or a column.
@@ -47,19 +48,35 @@ impl Matching {
 /// A maximum matching of the bipartite graph rows × columns of `p` (an edge per nonzero).
 ///
 /// # Algorithm
-/// Greedy initial matching, then Hopcroft–Karp phases: a breadth-first search from the free rows
-/// builds the layered graph of shortest augmenting paths, and a depth-first search (iterative, with
-/// a per-row edge cursor so each edge is scanned once per phase) augments along a maximal set of
-/// vertex-disjoint shortest paths.
+/// 1. A greedy start (each row takes its first free column).
+/// 2. Pothen–Fan phases: a depth-first search for an augmenting path from every free vertex of
+///    one side, each vertex of the other side visited at most once per phase, with a persistent
+///    lookahead pointer (a column once matched is never free again, so lookahead costs O(nnz) in
+///    all) and the scan direction alternating between phases. A search that fails without
+///    meeting the tree of a *successful* search of its phase has explored a closed alternating
+///    region without a free vertex; everything in it is marked dead **for good** and its source
+///    hopeless (augmenting elsewhere never changes such a region: an augmenting path through it
+///    would extend to one from that source).
+/// 3. Phases run from the rows first, then once from the columns (on the transpose), then on
+///    whichever side's last phase cost fewer edge scans. The side matters: the alternating
+///    regions of the two sides are the horizontal and vertical parts of the Dulmage–Mendelsohn
+///    decomposition, and one can be the whole matrix while the other is tiny. Measured on a
+///    random n = 10⁶ pattern with 5 nonzeros a row: from the rows alone, 15 phases and 43 · 10⁶
+///    edge scans; from the columns, 3 phases and 3.3 · 10⁶.
+/// 4. A phase that augments nothing proves the matching maximum. After a work budget of
+///    `8 (nnz + rows + cols)` edge scans, Hopcroft–Karp phases finish from the current matching
+///    (dead columns excluded), which keeps the worst case at Hopcroft–Karp's bound.
 ///
 /// # Complexity
-/// O(nnz · √(nrows + ncols)) worst case, O(nrows + ncols) memory. Chain-like patterns, which made
-/// early versions of SciPy's `structural_rank` exponential, take a handful of phases here (the
-/// greedy start already matches most of a chain; see the `chain` bench).
+/// O(nnz · √(rows + cols)) worst case (Hopcroft–Karp), O(nnz) for steps 1–2 within their
+/// budget. Memory O(rows + cols). Measured (benches/structure.rs, random n = 10⁶, 5 nonzeros a
+/// row): see the README's performance table.
 ///
 /// # References
 /// J. Hopcroft, R. Karp, "An n^{5/2} algorithm for maximum matchings in bipartite graphs",
-/// SIAM J. Comput. 2 (1973).
+/// SIAM J. Comput. 2 (1973); I. Duff, K. Kaya, B. Uçar, "Design, implementation, and analysis of
+/// maximum transversal algorithms", ACM TOMS 38 (2011) (Pothen–Fan with lookahead and
+/// fairness).
 ///
 /// # Examples
 /// ```
@@ -70,107 +87,373 @@ impl Matching {
 /// assert!(m.is_valid_for(&p));
 /// ```
 pub fn maximum_matching(p: &Pattern) -> Matching {
-    let (nr, nc) = (p.nrows(), p.ncols());
-    let row_ptr = p.row_ptr();
-    let adj = p.col_idx();
-    let mut row_match = vec![NONE; nr];
-    let mut col_match = vec![NONE; nc];
-    let mut size = 0usize;
+    maximum_matching_with_budget(p, 8 * (p.nnz() + p.nrows() + p.ncols()))
+}
 
-    // Greedy start.
-    for i in 0..nr {
+/// [`maximum_matching`] with an explicit work budget (edge scans) for the Pothen–Fan phases
+/// before the Hopcroft–Karp fallback takes over; `0` hands everything after the first phase to
+/// Hopcroft–Karp. For tests of both paths.
+#[doc(hidden)]
+pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
+    let (nr, nc) = (p.nrows(), p.ncols());
+    let mut row_match = vec![NIL; nr];
+    let mut col_match = vec![NIL; nc];
+    let mut size = greedy(p.row_ptr(), p.col_idx(), &mut row_match, &mut col_match);
+    let mut rows = Side::new(nr, nc, p.row_ptr());
+    let mut cols: Option<(Pattern, Side)> = None; // the transpose, built when first needed
+    let mut last_cost: [Option<usize>; 2] = [None, None];
+    let mut work = 0usize;
+    let mut phase = 0usize;
+    let mut proven = false;
+    while size < nr.min(nc) && work <= budget {
+        // rows first, then columns once, then whichever side's last phase was cheaper
+        let side = match last_cost {
+            [None, _] => 0,
+            [Some(_), None] => 1,
+            [Some(a), Some(b)] => usize::from(b < a),
+        };
+        let forward = phase % 2 == 0;
+        let (aug, cost) = if side == 0 {
+            rows.phase(
+                p.row_ptr(),
+                p.col_idx(),
+                &mut row_match,
+                &mut col_match,
+                forward,
+            )
+        } else {
+            let (t, st) = cols.get_or_insert_with(|| {
+                let t = p.transpose();
+                let st = Side::new(nc, nr, t.row_ptr());
+                (t, st)
+            });
+            st.phase(
+                t.row_ptr(),
+                t.col_idx(),
+                &mut col_match,
+                &mut row_match,
+                forward,
+            )
+        };
+        phase += 1;
+        work += cost;
+        size += aug;
+        last_cost[side] = Some(cost);
+        if aug == 0 {
+            // A phase that augments nothing proves the matching maximum: every augmenting path
+            // joins a free row to a free column, so it would have been found from either side.
+            proven = true;
+            break;
+        }
+    }
+    if !proven && size < nr.min(nc) {
+        size = hopcroft_karp(
+            p,
+            &mut row_match,
+            &mut col_match,
+            size,
+            &rows.hopeless,
+            &rows.dead,
+        );
+    }
+    finish(row_match, col_match, size)
+}
+
+/// Hopcroft–Karp alone (greedy start, then phases): kept as a second implementation for the
+/// property tests and the benches, so the searches of [`maximum_matching`] are checked against
+/// the textbook algorithm.
+pub fn maximum_matching_hopcroft_karp(p: &Pattern) -> Matching {
+    let (nr, nc) = (p.nrows(), p.ncols());
+    let mut row_match = vec![NIL; nr];
+    let mut col_match = vec![NIL; nc];
+    let size = greedy(p.row_ptr(), p.col_idx(), &mut row_match, &mut col_match);
+    let size = hopcroft_karp(
+        p,
+        &mut row_match,
+        &mut col_match,
+        size,
+        &vec![false; nr],
+        &vec![false; nc],
+    );
+    finish(row_match, col_match, size)
+}
+
+fn finish(row_match: Vec<u32>, col_match: Vec<u32>, size: usize) -> Matching {
+    Matching {
+        row_to_col: row_match
+            .into_iter()
+            .map(|c| (c != NIL).then_some(c as usize))
+            .collect(),
+        col_to_row: col_match
+            .into_iter()
+            .map(|r| (r != NIL).then_some(r as usize))
+            .collect(),
+        size,
+    }
+}
+
+/// Each row takes its first free column. Returns the number matched.
+fn greedy(row_ptr: &[usize], adj: &[u32], row_match: &mut [u32], col_match: &mut [u32]) -> usize {
+    let mut size = 0;
+    for i in 0..row_match.len() {
         for &j in &adj[row_ptr[i]..row_ptr[i + 1]] {
-            if col_match[j] == NONE {
-                col_match[j] = i;
+            if col_match[j as usize] == NIL {
+                col_match[j as usize] = i as u32;
                 row_match[i] = j;
                 size += 1;
                 break;
             }
         }
     }
+    size
+}
 
-    let mut dist = vec![NONE; nr];
-    let mut queue: Vec<usize> = Vec::with_capacity(nr);
-    let mut cursor = vec![0usize; nr];
-    let mut stack: Vec<usize> = Vec::new();
-    loop {
-        // BFS layering from the free rows.
-        queue.clear();
-        for i in 0..nr {
-            if row_match[i] == NONE {
-                dist[i] = 0;
-                queue.push(i);
-            } else {
-                dist[i] = NONE;
+/// The search state of one side (rows, or columns through the transpose) for Pothen–Fan phases.
+/// "Source" vertices are this side's, "targets" the other side's.
+struct Side {
+    /// Next adjacency position of each source to test for a free target. Targets never become
+    /// free again, so each source's lookahead costs O(degree) over the whole run.
+    lookahead: Vec<usize>,
+    /// Search id that last visited each target.
+    stamp: Vec<u32>,
+    /// Whether search id k augmented.
+    succeeded: Vec<bool>,
+    cursor: Vec<usize>,
+    /// The target through which a source was entered.
+    via: Vec<u32>,
+    search: u32,
+    /// Targets in a closed alternating region without a free target: never on an augmenting path.
+    dead: Vec<bool>,
+    /// Free sources with no augmenting path, for good.
+    hopeless: Vec<bool>,
+    stack: Vec<u32>,
+    touched: Vec<u32>,
+}
+
+impl Side {
+    fn new(nsrc: usize, ndst: usize, ptr: &[usize]) -> Self {
+        Side {
+            lookahead: ptr[..nsrc].to_vec(),
+            stamp: vec![0; ndst],
+            succeeded: vec![false],
+            cursor: vec![0; nsrc],
+            via: vec![NIL; nsrc],
+            search: 0,
+            dead: vec![false; ndst],
+            hopeless: vec![false; nsrc],
+            stack: Vec::new(),
+            touched: Vec::new(),
+        }
+    }
+
+    /// One Pothen–Fan phase: a depth-first search from every free, non-hopeless source, each
+    /// target visited at most once per phase, lookahead first. Returns (augmentations, edge scans).
+    fn phase(
+        &mut self,
+        ptr: &[usize],
+        adj: &[u32],
+        src_mate: &mut [u32],
+        dst_mate: &mut [u32],
+        forward: bool,
+    ) -> (usize, usize) {
+        let nsrc = src_mate.len();
+        if self.search as usize + nsrc + 2 >= u32::MAX as usize {
+            self.stamp.fill(0);
+            self.search = 0;
+            self.succeeded.clear();
+            self.succeeded.push(false);
+        }
+        let phase_start = self.search + 1;
+        let (mut aug, mut work) = (0usize, 0usize);
+        let start = |u: usize| if forward { ptr[u] } else { ptr[u + 1] };
+        for r in 0..nsrc {
+            if src_mate[r] != NIL || self.hopeless[r] {
+                continue;
+            }
+            self.search += 1;
+            let search = self.search;
+            self.succeeded.push(false);
+            let mut blocked = false;
+            let mut success = false;
+            self.stack.clear();
+            self.touched.clear();
+            self.stack.push(r as u32);
+            self.cursor[r] = start(r);
+            while let Some(&top) = self.stack.last() {
+                let u = top as usize;
+                let end = ptr[u + 1];
+                let mut free = NIL;
+                while self.lookahead[u] < end {
+                    let c = adj[self.lookahead[u]];
+                    self.lookahead[u] += 1;
+                    work += 1;
+                    if dst_mate[c as usize] == NIL && !self.dead[c as usize] {
+                        free = c;
+                        break;
+                    }
+                }
+                if free != NIL {
+                    // u takes `free`; each source on the stack takes the target through which
+                    // the next one was entered.
+                    let mut c = free;
+                    for &x in self.stack.iter().rev() {
+                        let prev = self.via[x as usize];
+                        src_mate[x as usize] = c;
+                        dst_mate[c as usize] = x;
+                        c = prev;
+                    }
+                    success = true;
+                    break;
+                }
+                let mut next = NIL;
+                loop {
+                    let pos = if forward {
+                        if self.cursor[u] >= end {
+                            break;
+                        }
+                        self.cursor[u] += 1;
+                        self.cursor[u] - 1
+                    } else {
+                        if self.cursor[u] <= ptr[u] {
+                            break;
+                        }
+                        self.cursor[u] -= 1;
+                        self.cursor[u]
+                    };
+                    let c = adj[pos];
+                    work += 1;
+                    if self.dead[c as usize] {
+                        continue;
+                    }
+                    let st = self.stamp[c as usize];
+                    if st >= phase_start {
+                        if st != search && self.succeeded[st as usize] {
+                            blocked = true;
+                        }
+                        continue;
+                    }
+                    self.stamp[c as usize] = search;
+                    self.touched.push(c);
+                    next = c;
+                    break;
+                }
+                if next == NIL {
+                    self.stack.pop();
+                    continue;
+                }
+                let w = dst_mate[next as usize];
+                debug_assert!(w != NIL, "lookahead saw every target of u matched");
+                self.via[w as usize] = next;
+                self.cursor[w as usize] = start(w as usize);
+                self.stack.push(w);
+            }
+            if success {
+                self.succeeded[search as usize] = true;
+                aug += 1;
+            } else if !blocked {
+                // A closed region without a free target: dead for good. (Targets visited by
+                // failed searches are closed too, so only successful trees can block.)
+                for &c in &self.touched {
+                    self.dead[c as usize] = true;
+                }
+                self.hopeless[r] = true;
             }
         }
-        let mut found = false;
-        let mut limit = NONE;
+        (aug, work)
+    }
+}
+
+/// Hopcroft–Karp phases from the given matching, skipping hopeless rows and dead columns.
+/// Returns the new size.
+fn hopcroft_karp(
+    p: &Pattern,
+    row_match: &mut [u32],
+    col_match: &mut [u32],
+    mut size: usize,
+    hopeless: &[bool],
+    dead: &[bool],
+) -> usize {
+    let nr = p.nrows();
+    let (row_ptr, adj) = (p.row_ptr(), p.col_idx());
+    let mut dist = vec![NIL; nr];
+    let mut queue: Vec<u32> = Vec::with_capacity(nr);
+    let mut cursor = vec![0usize; nr];
+    let mut stack: Vec<u32> = Vec::new();
+    loop {
+        queue.clear();
+        for i in 0..nr {
+            if row_match[i] == NIL && !hopeless[i] {
+                dist[i] = 0;
+                queue.push(i as u32);
+            } else {
+                dist[i] = NIL;
+            }
+        }
+        if queue.is_empty() {
+            return size;
+        }
+        let mut limit = NIL;
         let mut head = 0;
         while head < queue.len() {
-            let u = queue[head];
+            let u = queue[head] as usize;
             head += 1;
             if dist[u] >= limit {
                 continue;
             }
             for &v in &adj[row_ptr[u]..row_ptr[u + 1]] {
-                let w = col_match[v];
-                if w == NONE {
-                    if !found {
-                        found = true;
+                if dead[v as usize] {
+                    continue;
+                }
+                let w = col_match[v as usize];
+                if w == NIL {
+                    if limit == NIL {
                         limit = dist[u] + 1;
                     }
-                } else if dist[w] == NONE {
-                    dist[w] = dist[u] + 1;
+                } else if dist[w as usize] == NIL {
+                    dist[w as usize] = dist[u] + 1;
                     queue.push(w);
                 }
             }
         }
-        if !found {
-            break;
+        if limit == NIL {
+            return size;
         }
-        // DFS augmentation along the layers.
         cursor.copy_from_slice(&row_ptr[..nr]);
         for r in 0..nr {
-            if row_match[r] != NONE || dist[r] != 0 {
+            if row_match[r] != NIL || dist[r] != 0 {
                 continue;
             }
             stack.clear();
-            stack.push(r);
-            while let Some(&u) = stack.last() {
+            stack.push(r as u32);
+            while let Some(&top) = stack.last() {
+                let u = top as usize;
                 if cursor[u] < row_ptr[u + 1] {
                     let v = adj[cursor[u]];
                     cursor[u] += 1;
-                    let w = col_match[v];
-                    if w == NONE {
-                        // Augment along the stack: each row takes the column it last scanned.
+                    if dead[v as usize] {
+                        continue;
+                    }
+                    let w = col_match[v as usize];
+                    if w == NIL {
                         for &x in stack.iter() {
-                            let c = adj[cursor[x] - 1];
-                            row_match[x] = c;
-                            col_match[c] = x;
+                            let c = adj[cursor[x as usize] - 1];
+                            row_match[x as usize] = c;
+                            col_match[c as usize] = x;
                         }
                         size += 1;
                         break;
-                    } else if dist[w] != NONE && dist[w] == dist[u] + 1 && dist[w] < limit {
+                    } else if dist[w as usize] != NIL
+                        && dist[w as usize] == dist[u] + 1
+                        && dist[w as usize] < limit
+                    {
                         stack.push(w);
                     }
                 } else {
-                    dist[u] = NONE; // dead end for the rest of this phase
+                    dist[u] = NIL;
                     stack.pop();
                 }
             }
         }
-    }
-    Matching {
-        row_to_col: row_match
-            .into_iter()
-            .map(|c| (c != NONE).then_some(c))
-            .collect(),
-        col_to_row: col_match
-            .into_iter()
-            .map(|r| (r != NONE).then_some(r))
-            .collect(),
-        size,
     }
 }
 
@@ -215,6 +498,7 @@ pub fn dilation_witness(p: &Pattern, m: &Matching) -> Option<Dilation> {
         let u = queue[head];
         head += 1;
         for &v in p.row(u) {
+            let v = v as usize;
             if !col_seen[v] {
                 col_seen[v] = true;
                 if let Some(w) = m.col_to_row[v] {

@@ -21,8 +21,11 @@ pub use actuators::{
     ActuatorSets, DedicatedInputs, DriverInputs,
 };
 pub use controllability::{structural_controllability, StructuralControllability};
-pub use matching::{dilation_witness, maximum_matching, term_rank, Dilation, Matching};
-pub use pattern::{inverse_permutation, Pattern};
+pub use matching::{
+    dilation_witness, maximum_matching, maximum_matching_hopcroft_karp,
+    maximum_matching_with_budget, term_rank, Dilation, Matching,
+};
+pub use pattern::{inverse_permutation, Pattern, MAX_PATTERN_DIM};
 pub use reach::input_reachable_states;
 pub use scc::{check_block_lower_triangular, strongly_connected_components, Scc};
 
@@ -50,6 +53,17 @@ pub enum StructureError {
         col: usize,
         /// The offending value.
         value: f64,
+    },
+    /// A dimension beyond [`MAX_PATTERN_DIM`].
+    #[error(
+        "a {nrows} x {ncols} pattern exceeds the limit of {} rows/columns",
+        MAX_PATTERN_DIM
+    )]
+    TooLarge {
+        /// Rows.
+        nrows: usize,
+        /// Columns.
+        ncols: usize,
     },
     /// A dense matrix with rows of different lengths.
     #[error("row {row} has {len} entries but row 0 has {expected}")]

@@ -23,12 +23,31 @@ pub struct Pattern {
     nrows: usize,
     ncols: usize,
     row_ptr: Vec<usize>,
-    col_idx: Vec<usize>,
+    col_idx: Vec<u32>,
+}
+
+/// Largest number of rows or columns of a [`Pattern`]: column indices are stored as `u32`
+/// (half the memory traffic of `usize` in the graph kernels, which are memory-bound).
+pub const MAX_PATTERN_DIM: usize = u32::MAX as usize - 1;
+
+fn check_dims(nrows: usize, ncols: usize) -> Result<(), StructureError> {
+    if nrows > MAX_PATTERN_DIM || ncols > MAX_PATTERN_DIM {
+        return Err(StructureError::TooLarge { nrows, ncols });
+    }
+    Ok(())
 }
 
 impl Pattern {
     /// The empty (all-zero) pattern of the given shape.
+    ///
+    /// # Panics
+    /// When a dimension exceeds [`MAX_PATTERN_DIM`].
+    #[track_caller]
     pub fn empty(nrows: usize, ncols: usize) -> Self {
+        assert!(
+            nrows <= MAX_PATTERN_DIM && ncols <= MAX_PATTERN_DIM,
+            "pattern dimension too large"
+        );
         Pattern {
             nrows,
             ncols,
@@ -38,12 +57,17 @@ impl Pattern {
     }
 
     /// The identity pattern of order `n`.
+    ///
+    /// # Panics
+    /// When `n` exceeds [`MAX_PATTERN_DIM`].
+    #[track_caller]
     pub fn identity(n: usize) -> Self {
+        assert!(n <= MAX_PATTERN_DIM, "pattern dimension too large");
         Pattern {
             nrows: n,
             ncols: n,
             row_ptr: (0..=n).collect(),
-            col_idx: (0..n).collect(),
+            col_idx: (0..n as u32).collect(),
         }
     }
 
@@ -55,6 +79,7 @@ impl Pattern {
     where
         I: IntoIterator<Item = (usize, usize)>,
     {
+        check_dims(nrows, ncols)?;
         let entries: Vec<(usize, usize)> = entries.into_iter().collect();
         for &(i, j) in &entries {
             if i >= nrows || j >= ncols {
@@ -79,9 +104,9 @@ impl Pattern {
             count[i + 1] += count[i];
         }
         let mut next = count.clone();
-        let mut cols = vec![0usize; entries.len()];
+        let mut cols = vec![0u32; entries.len()];
         for &(i, j) in entries {
-            cols[next[i]] = j;
+            cols[next[i]] = j as u32;
             next[i] += 1;
         }
         // Sort and dedup each row, compacting in place.
@@ -91,7 +116,7 @@ impl Pattern {
             let (s, e) = (count[i], count[i + 1]);
             let row = &mut cols[s..e];
             row.sort_unstable();
-            let mut last = usize::MAX;
+            let mut last = u32::MAX;
             for k in s..e {
                 let j = cols[k];
                 if j != last {
@@ -127,6 +152,7 @@ impl Pattern {
         zero_tol: f64,
     ) -> Result<Self, StructureError> {
         check_zero_tol(zero_tol)?;
+        check_dims(nrows, ncols)?;
         let mut summed: Vec<(usize, usize, f64)> = Vec::with_capacity(triplets.len());
         for &(i, j, v) in triplets {
             if i >= nrows || j >= ncols {
@@ -173,6 +199,7 @@ impl Pattern {
         check_zero_tol(zero_tol)?;
         let nrows = rows.len();
         let ncols = rows.first().map_or(0, |r| r.len());
+        check_dims(nrows, ncols)?;
         let mut entries = Vec::new();
         for (i, r) in rows.iter().enumerate() {
             if r.len() != ncols {
@@ -204,6 +231,7 @@ impl Pattern {
     /// [`StructureError::NonFinite`] for NaN/±Inf.
     pub fn from_faer(a: faer::MatRef<'_, f64>, zero_tol: f64) -> Result<Self, StructureError> {
         check_zero_tol(zero_tol)?;
+        check_dims(a.nrows(), a.ncols())?;
         let mut entries = Vec::new();
         for i in 0..a.nrows() {
             for j in 0..a.ncols() {
@@ -239,9 +267,9 @@ impl Pattern {
     pub fn is_square(&self) -> bool {
         self.nrows == self.ncols
     }
-    /// The sorted column indices of row `i`.
+    /// The sorted column indices of row `i` (as `u32`; see [`MAX_PATTERN_DIM`]).
     #[track_caller]
-    pub fn row(&self, i: usize) -> &[usize] {
+    pub fn row(&self, i: usize) -> &[u32] {
         &self.col_idx[self.row_ptr[i]..self.row_ptr[i + 1]]
     }
     /// CSR row pointers (length `nrows + 1`).
@@ -249,32 +277,33 @@ impl Pattern {
         &self.row_ptr
     }
     /// CSR column indices.
-    pub fn col_idx(&self) -> &[usize] {
+    pub fn col_idx(&self) -> &[u32] {
         &self.col_idx
     }
     /// Whether entry `(i, j)` is structurally nonzero (binary search, O(log row length)).
     pub fn contains(&self, i: usize, j: usize) -> bool {
-        i < self.nrows && self.row(i).binary_search(&j).is_ok()
+        i < self.nrows && j < self.ncols && self.row(i).binary_search(&(j as u32)).is_ok()
     }
     /// All `(row, col)` entries in row-major order.
     pub fn entries(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        (0..self.nrows).flat_map(move |i| self.row(i).iter().map(move |&j| (i, j)))
+        (0..self.nrows).flat_map(move |i| self.row(i).iter().map(move |&j| (i, j as usize)))
     }
 
     /// The transposed pattern, O(nnz + n).
     pub fn transpose(&self) -> Pattern {
         let mut count = vec![0usize; self.ncols + 1];
         for &j in &self.col_idx {
-            count[j + 1] += 1;
+            count[j as usize + 1] += 1;
         }
         for j in 0..self.ncols {
             count[j + 1] += count[j];
         }
         let mut next = count.clone();
-        let mut rows = vec![0usize; self.col_idx.len()];
+        let mut rows = vec![0u32; self.col_idx.len()];
         for i in 0..self.nrows {
             for &j in self.row(i) {
-                rows[next[j]] = i;
+                let j = j as usize;
+                rows[next[j]] = i as u32;
                 next[j] += 1;
             }
         }
@@ -299,12 +328,14 @@ impl Pattern {
                 found: format!("{} rows", other.nrows),
             });
         }
+        check_dims(self.nrows, self.ncols + other.ncols)?;
         let mut row_ptr = Vec::with_capacity(self.nrows + 1);
         let mut col_idx = Vec::with_capacity(self.nnz() + other.nnz());
+        let shift = self.ncols as u32;
         row_ptr.push(0);
         for i in 0..self.nrows {
             col_idx.extend_from_slice(self.row(i));
-            col_idx.extend(other.row(i).iter().map(|&j| j + self.ncols));
+            col_idx.extend(other.row(i).iter().map(|&j| j + shift));
             row_ptr.push(col_idx.len());
         }
         Ok(Pattern {
@@ -335,9 +366,9 @@ impl Pattern {
         let mut entries = Vec::new();
         for i in 0..self.nrows {
             for &j in self.row(i) {
-                if new_index[j] != usize::MAX {
+                if new_index[j as usize] != usize::MAX {
                     // a column listed twice keeps its last position; list each column once
-                    entries.push((i, new_index[j]));
+                    entries.push((i, new_index[j as usize]));
                 }
             }
         }

@@ -41,6 +41,7 @@ pub fn input_reachable_states(a: &Pattern, b: &Pattern) -> Result<Vec<bool>, Str
         let j = queue[head];
         head += 1;
         for &i in at.row(j) {
+            let i = i as usize;
             if !seen[i] {
                 seen[i] = true;
                 queue.push(i);

@@ -43,7 +43,7 @@ impl Scc {
         let mut has_entry = vec![false; self.blocks.len()];
         for i in 0..a.nrows() {
             let bi = self.block_of[i];
-            if a.row(i).iter().any(|&j| self.block_of[j] != bi) {
+            if a.row(i).iter().any(|&j| self.block_of[j as usize] != bi) {
                 has_entry[bi] = true;
             }
         }
@@ -55,21 +55,25 @@ impl Scc {
 /// `a_ij ≠ 0`), listed so that `P A Pᵀ` is block lower triangular.
 ///
 /// # Algorithm
-/// Tarjan's algorithm, written iteratively with an explicit stack (no recursion, so `n = 10⁶`
-/// chains do not overflow the call stack). It runs over the rows of `a`, i.e. on the *reversed*
-/// digraph (`i → j` for `a_ij ≠ 0`); Tarjan emits a component only after every component it
-/// reaches, and on the reversed digraph those are the components upstream of it, so the emission
-/// order is already the topological order of the original digraph — no transpose is needed.
+/// Pearce's space-efficient variant of Tarjan's algorithm (one `u32` rank per vertex instead of
+/// Tarjan's index, low-link and on-stack flag), written iteratively with an explicit stack (no
+/// recursion, so `n = 10⁶` chains do not overflow the call stack). It runs over the rows of
+/// `a`, i.e. on the *reversed* digraph (`i → j` for `a_ij ≠ 0`); Tarjan-type algorithms emit a
+/// component only after every component it reaches, and on the reversed digraph those are the
+/// components upstream of it, so the emission order is already the topological order of the
+/// original digraph — no transpose is needed. The member lists are filled by one counting pass,
+/// so they come out sorted without a sort.
 ///
 /// # Complexity
-/// O(n + nnz) time, O(n) extra memory.
+/// O(n + nnz) time; 4 bytes per vertex plus the explicit stacks.
 ///
 /// # Errors
 /// [`StructureError::NotSquare`] when `a` is not square.
 ///
 /// # References
 /// R. Tarjan, "Depth-first search and linear graph algorithms", SIAM J. Comput. 1 (1972);
-/// NASA CR-169360 Chapter II §III (Fig. 3, Tables I–II).
+/// D. J. Pearce, "A space-efficient algorithm for finding strongly connected components",
+/// Inf. Process. Lett. 116 (2016); NASA CR-169360 Chapter II §III (Fig. 3, Tables I–II).
 ///
 /// # Examples
 /// ```
@@ -88,69 +92,84 @@ pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError>
         });
     }
     let n = a.nrows();
-    const UNVISITED: usize = usize::MAX;
+    if n == 0 {
+        return Ok(Scc {
+            block_of: vec![],
+            blocks: vec![],
+        });
+    }
+    assert!(
+        n < u32::MAX as usize,
+        "pattern too large for 32-bit component ranks"
+    );
     let row_ptr = a.row_ptr();
     let col_idx = a.col_idx();
-    let mut index = vec![UNVISITED; n];
-    let mut low = vec![0usize; n];
-    let mut on_stack = vec![false; n];
-    let mut stack: Vec<usize> = Vec::new();
-    // call stack frames: (vertex, next edge position)
-    let mut call: Vec<(usize, usize)> = Vec::new();
-    let mut next_index = 0usize;
-    let mut block_of = vec![UNVISITED; n];
-    let mut blocks: Vec<Vec<usize>> = Vec::new();
-
-    for root in 0..n {
-        if index[root] != UNVISITED {
+    // rindex[v]: 0 = unvisited; 1.. = visit rank while active; once v's component is done,
+    // the component's number counted down from n − 1 (always above every active rank).
+    let mut rindex = vec![0u32; n];
+    let mut index: u32 = 1;
+    let mut comp: u32 = (n - 1) as u32;
+    let mut waiting: Vec<u32> = Vec::new(); // Pearce's stack of finished non-roots
+                                            // call stack frames: (vertex, next edge position, still a root?)
+    let mut call: Vec<(u32, usize, bool)> = Vec::new();
+    for start in 0..n {
+        if rindex[start] != 0 {
             continue;
         }
-        index[root] = next_index;
-        low[root] = next_index;
-        next_index += 1;
-        stack.push(root);
-        on_stack[root] = true;
-        call.push((root, row_ptr[root]));
+        rindex[start] = index;
+        index += 1;
+        call.push((start as u32, row_ptr[start], true));
         while let Some(frame) = call.last_mut() {
-            let v = frame.0;
+            let v = frame.0 as usize;
             if frame.1 < row_ptr[v + 1] {
-                let w = col_idx[frame.1];
+                let w = col_idx[frame.1] as usize;
                 frame.1 += 1;
-                if index[w] == UNVISITED {
-                    index[w] = next_index;
-                    low[w] = next_index;
-                    next_index += 1;
-                    stack.push(w);
-                    on_stack[w] = true;
-                    call.push((w, row_ptr[w]));
-                } else if on_stack[w] && index[w] < low[v] {
-                    low[v] = index[w];
+                if rindex[w] == 0 {
+                    rindex[w] = index;
+                    index += 1;
+                    call.push((w as u32, row_ptr[w], true));
+                } else if rindex[w] < rindex[v] {
+                    rindex[v] = rindex[w];
+                    frame.2 = false;
                 }
+                continue;
+            }
+            let (_, _, root) = call.pop().expect("frame");
+            if root {
+                index -= 1;
+                while let Some(&top) = waiting.last() {
+                    if rindex[v] > rindex[top as usize] {
+                        break;
+                    }
+                    waiting.pop();
+                    rindex[top as usize] = comp;
+                    index -= 1;
+                }
+                rindex[v] = comp;
+                comp = comp.wrapping_sub(1);
             } else {
-                call.pop();
-                if let Some(parent) = call.last() {
-                    let p = parent.0;
-                    if low[v] < low[p] {
-                        low[p] = low[v];
-                    }
-                }
-                if low[v] == index[v] {
-                    let b = blocks.len();
-                    let mut members = Vec::new();
-                    loop {
-                        let w = stack.pop().expect("Tarjan stack holds the component");
-                        on_stack[w] = false;
-                        block_of[w] = b;
-                        members.push(w);
-                        if w == v {
-                            break;
-                        }
-                    }
-                    members.sort_unstable();
-                    blocks.push(members);
+                waiting.push(v as u32);
+            }
+            if let Some(parent) = call.last_mut() {
+                let u = parent.0 as usize;
+                if rindex[v] < rindex[u] {
+                    rindex[u] = rindex[v];
+                    parent.2 = false;
                 }
             }
         }
+    }
+    // Component k (in emission order) has number n − 1 − k.
+    let last = comp.wrapping_add(1) as usize; // smallest number used
+    let count = n - last;
+    let block_of: Vec<usize> = rindex.iter().map(|&r| n - 1 - r as usize).collect();
+    let mut sizes = vec![0usize; count];
+    for &b in &block_of {
+        sizes[b] += 1;
+    }
+    let mut blocks: Vec<Vec<usize>> = sizes.iter().map(|&s| Vec::with_capacity(s)).collect();
+    for (v, &b) in block_of.iter().enumerate() {
+        blocks[b].push(v);
     }
     Ok(Scc { block_of, blocks })
 }
