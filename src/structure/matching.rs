@@ -112,7 +112,7 @@ pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
             [Some(_), None] => 1,
             [Some(a), Some(b)] => usize::from(b < a),
         };
-        let forward = phase % 2 == 0;
+        let forward = phase.is_multiple_of(2);
         let (aug, cost) = if side == 0 {
             rows.phase(
                 p.row_ptr(),
