@@ -106,6 +106,29 @@ fn eig_blocks(c: &mut Criterion) {
     let mut g = c.benchmark_group("eig_blocks");
     g.sample_size(10);
     let (csr, dense) = reducible(2000, 40, 7);
+    // Same accuracy: pair every block eigenvalue with the nearest dense one.
+    let blocks = eigenvalues_by_blocks(&csr, &EigOptions::default())
+        .unwrap()
+        .all();
+    let mut full = dense_eigenvalues(dense.as_ref()).unwrap();
+    let norm = (0..2000)
+        .map(|i| (0..2000).map(|j| dense[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut worst: f64 = 0.0;
+    for z in &blocks {
+        let (k, d) = full
+            .iter()
+            .enumerate()
+            .map(|(k, y)| (k, (z - y).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        worst = worst.max(d);
+        full.swap_remove(k);
+    }
+    eprintln!(
+        "eig_blocks: max |lambda_blocks - lambda_dense| / ||A||_inf = {:.2e}",
+        worst / norm
+    );
     g.bench_function("by_blocks_n2000_40_blocks", |b| {
         b.iter(|| eigenvalues_by_blocks(&csr, &EigOptions::default()).unwrap())
     });

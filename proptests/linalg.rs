@@ -131,7 +131,7 @@ proptest! {
         // The blocks are a block-lower-triangular decomposition of the pattern.
         let p = Pattern::from_faer(m.as_ref(), 0.0).unwrap();
         let scc = flexspace::structure::strongly_connected_components(&p).unwrap();
-        prop_assert_eq!(scc.blocks, by_blocks.blocks);
+        prop_assert_eq!(scc.to_vecs(), by_blocks.blocks);
     }
 
     #[test]

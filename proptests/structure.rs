@@ -71,9 +71,9 @@ proptest! {
         }
         // The permutation makes P A Pᵀ block lower triangular.
         let perm = scc.permutation();
-        let pa = a.permute(&perm, &perm).unwrap();
+        let pa = a.permute(perm, perm).unwrap();
         let mut pos_block = Vec::new();
-        for (b, blk) in scc.blocks.iter().enumerate() {
+        for (b, blk) in scc.blocks().enumerate() {
             pos_block.extend(std::iter::repeat_n(b, blk.len()));
         }
         for (i, j) in pa.entries() {
@@ -117,8 +117,8 @@ proptest! {
         let pb = b.permute(&perm, &ident).unwrap();
         prop_assert_eq!(term_rank(&a), term_rank(&pa));
         let (s1, s2) = (strongly_connected_components(&a).unwrap(), strongly_connected_components(&pa).unwrap());
-        let mut b1: Vec<Vec<usize>> = s1.blocks.clone();
-        let mut b2: Vec<Vec<usize>> = s2.blocks.iter().map(|blk| { let mut v: Vec<usize> = blk.iter().map(|&i| perm[i]).collect(); v.sort(); v }).collect();
+        let mut b1: Vec<Vec<usize>> = s1.to_vecs();
+        let mut b2: Vec<Vec<usize>> = s2.blocks().map(|blk| { let mut v: Vec<usize> = blk.iter().map(|&i| perm[i]).collect(); v.sort(); v }).collect();
         b1.sort();
         b2.sort();
         prop_assert_eq!(b1, b2);
@@ -226,7 +226,7 @@ fn long_chain_does_not_overflow_the_stack_and_matches_fast() {
     let a = Pattern::from_entries(n, n, (1..n).map(|i| (i, i - 1))).unwrap();
     let scc = strongly_connected_components(&a).unwrap();
     assert_eq!(scc.len(), n);
-    assert_eq!(scc.blocks[0], vec![0]);
+    assert_eq!(scc.block(0), &[0]);
     assert_eq!(term_rank(&a), n - 1);
     let b = Pattern::from_entries(n, 1, [(0, 0)]).unwrap();
     assert!(structural_controllability(&a, &b).unwrap().controllable);

@@ -68,8 +68,7 @@ fn ms(t: Instant) -> f64 {
 /// File and parse errors, NaN/Inf, a bad threshold.
 pub fn read_pattern(path: &Path, zero_tol: f64) -> Result<(MtxMatrix, Pattern), Error> {
     let m = read_matrix_market(path)?;
-    let (r, c) = (m.csr.nrows(), m.csr.ncols());
-    let p = Pattern::from_triplets(r, c, &m.triplets(), zero_tol)
+    let p = Pattern::from_csr(&m.csr, zero_tol)
         .map_err(|e| Error::Usage(format!("{}: {e}", path.display())))?;
     Ok((m, p))
 }
@@ -142,7 +141,7 @@ pub fn structure_summary(
         n,
         nnz: a.nnz(),
         term_rank: tr,
-        blocks: scc.blocks,
+        blocks: scc.to_vecs(),
         unreachable_states,
         structurally_controllable,
         dilation_deficiency,

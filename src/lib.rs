@@ -21,6 +21,7 @@ pub mod app;
 pub mod io;
 pub mod linalg;
 pub mod model;
+mod prefetch;
 pub mod report;
 pub mod structure;
 #[cfg(feature = "rerun")]

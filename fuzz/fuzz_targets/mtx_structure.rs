@@ -23,7 +23,7 @@ fuzz_target!(|data: &[u8]| {
     if p.is_square() {
         let scc = strongly_connected_components(&p).unwrap();
         assert!(check_block_lower_triangular(&p, &scc).is_ok());
-        assert_eq!(scc.blocks.iter().map(Vec::len).sum::<usize>(), r);
+        assert_eq!(scc.blocks().map(<[usize]>::len).sum::<usize>(), r);
         let d = min_dedicated_inputs(&p).unwrap();
         assert!(d.count >= 1 || r == 0);
         let b = Pattern::from_entries(r, 1, (0..r.min(1)).map(|i| (i, 0))).unwrap();

@@ -101,28 +101,20 @@ pub fn eigenvalues_by_blocks(
         });
     }
     let (offsets, cols, vals) = (a.row_offsets(), a.col_indices(), a.values());
-    let mut entries = Vec::with_capacity(vals.len());
-    for i in 0..n {
-        for k in offsets[i]..offsets[i + 1] {
-            let v = vals[k];
-            if !v.is_finite() {
-                return Err(LinalgError::NonFinite {
-                    what: "matrix",
-                    row: i,
-                    col: cols[k],
-                    value: v,
-                });
-            }
-            if v.abs() > opts.zero_tol {
-                entries.push((i, cols[k]));
-            }
-        }
+    // Validate first, so that a NaN is reported as a linear-algebra error naming the entry.
+    if let Some((i, j, &v)) = a.triplet_iter().find(|(_, _, v)| !v.is_finite()) {
+        return Err(LinalgError::NonFinite {
+            what: "matrix",
+            row: i,
+            col: j,
+            value: v,
+        });
     }
-    let pattern = Pattern::from_entries(n, n, entries)?;
+    let pattern = Pattern::from_csr(a, opts.zero_tol)?;
     let scc = strongly_connected_components(&pattern)?;
     let mut local = vec![usize::MAX; n];
-    let mut eigenvalues = Vec::with_capacity(scc.blocks.len());
-    for (b, members) in scc.blocks.iter().enumerate() {
+    let mut eigenvalues = Vec::with_capacity(scc.len());
+    for (b, members) in scc.blocks().enumerate() {
         let m = members.len();
         for (k, &s) in members.iter().enumerate() {
             local[s] = k;
@@ -150,7 +142,7 @@ pub fn eigenvalues_by_blocks(
         eigenvalues.push(ev);
     }
     Ok(BlockEigen {
-        blocks: scc.blocks,
+        blocks: scc.to_vecs(),
         eigenvalues,
     })
 }

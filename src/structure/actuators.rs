@@ -113,7 +113,7 @@ pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputs, StructureErr
     let sources = scc.source_blocks(a);
     let mut extra = Vec::new();
     for (k, &b) in sources.iter().enumerate() {
-        for &s in &scc.blocks[b] {
+        for &s in scc.block(b) {
             extra.push((s, k));
         }
     }
@@ -128,7 +128,7 @@ pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputs, StructureErr
     }
     for (k, &b) in sources.iter().enumerate() {
         if m.col_to_row[n + k].is_none() {
-            chosen[scc.blocks[b][0]] = true;
+            chosen[scc.block(b)[0]] = true;
         }
     }
     let states: Vec<usize> = (0..n).filter(|&i| chosen[i]).collect();

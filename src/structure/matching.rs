@@ -153,7 +153,7 @@ pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
             &mut col_match,
             size,
             &rows.hopeless,
-            &rows.dead,
+            &rows.dead(),
         );
     }
     finish(row_match, col_match, size)
@@ -208,25 +208,34 @@ fn greedy(row_ptr: &[usize], adj: &[u32], row_match: &mut [u32], col_match: &mut
     size
 }
 
+/// Stamp of a dead target (see [`Side::stamp`]).
+const DEAD: u32 = u32::MAX;
+
+/// A depth-first search frame: the source, the target through which it was entered, and the next
+/// adjacency position to scan. Keeping these on the stack (each source is entered at most once per
+/// phase) saves two random-access arrays.
+#[derive(Clone, Copy)]
+struct Frame {
+    v: u32,
+    via: u32,
+    cursor: usize,
+}
+
 /// The search state of one side (rows, or columns through the transpose) for Pothen–Fan phases.
 /// "Source" vertices are this side's, "targets" the other side's.
 struct Side {
     /// Next adjacency position of each source to test for a free target. Targets never become
     /// free again, so each source's lookahead costs O(degree) over the whole run.
     lookahead: Vec<usize>,
-    /// Search id that last visited each target.
+    /// Search id that last visited each target, or [`DEAD`] for a target in a closed alternating
+    /// region without a free target (never on an augmenting path).
     stamp: Vec<u32>,
     /// Whether search id k augmented.
     succeeded: Vec<bool>,
-    cursor: Vec<usize>,
-    /// The target through which a source was entered.
-    via: Vec<u32>,
     search: u32,
-    /// Targets in a closed alternating region without a free target: never on an augmenting path.
-    dead: Vec<bool>,
     /// Free sources with no augmenting path, for good.
     hopeless: Vec<bool>,
-    stack: Vec<u32>,
+    stack: Vec<Frame>,
     touched: Vec<u32>,
 }
 
@@ -236,14 +245,16 @@ impl Side {
             lookahead: ptr[..nsrc].to_vec(),
             stamp: vec![0; ndst],
             succeeded: vec![false],
-            cursor: vec![0; nsrc],
-            via: vec![NIL; nsrc],
             search: 0,
-            dead: vec![false; ndst],
             hopeless: vec![false; nsrc],
             stack: Vec::new(),
             touched: Vec::new(),
         }
+    }
+
+    /// The dead targets.
+    fn dead(&self) -> Vec<bool> {
+        self.stamp.iter().map(|&s| s == DEAD).collect()
     }
 
     /// One Pothen–Fan phase: a depth-first search from every free, non-hopeless source, each
@@ -257,8 +268,12 @@ impl Side {
         forward: bool,
     ) -> (usize, usize) {
         let nsrc = src_mate.len();
-        if self.search as usize + nsrc + 2 >= u32::MAX as usize {
-            self.stamp.fill(0);
+        if self.search as usize + nsrc + 2 >= DEAD as usize {
+            for st in self.stamp.iter_mut() {
+                if *st != DEAD {
+                    *st = 0;
+                }
+            }
             self.search = 0;
             self.succeeded.clear();
             self.succeeded.push(false);
@@ -277,17 +292,20 @@ impl Side {
             let mut success = false;
             self.stack.clear();
             self.touched.clear();
-            self.stack.push(r as u32);
-            self.cursor[r] = start(r);
-            while let Some(&top) = self.stack.last() {
-                let u = top as usize;
+            self.stack.push(Frame {
+                v: r as u32,
+                via: NIL,
+                cursor: start(r),
+            });
+            while let Some(frame) = self.stack.last_mut() {
+                let u = frame.v as usize;
                 let end = ptr[u + 1];
                 let mut free = NIL;
                 while self.lookahead[u] < end {
                     let c = adj[self.lookahead[u]];
                     self.lookahead[u] += 1;
                     work += 1;
-                    if dst_mate[c as usize] == NIL && !self.dead[c as usize] {
+                    if dst_mate[c as usize] == NIL && self.stamp[c as usize] != DEAD {
                         free = c;
                         break;
                     }
@@ -296,11 +314,10 @@ impl Side {
                     // u takes `free`; each source on the stack takes the target through which
                     // the next one was entered.
                     let mut c = free;
-                    for &x in self.stack.iter().rev() {
-                        let prev = self.via[x as usize];
-                        src_mate[x as usize] = c;
-                        dst_mate[c as usize] = x;
-                        c = prev;
+                    for f in self.stack.iter().rev() {
+                        src_mate[f.v as usize] = c;
+                        dst_mate[c as usize] = f.v;
+                        c = f.via;
                     }
                     success = true;
                     break;
@@ -308,26 +325,24 @@ impl Side {
                 let mut next = NIL;
                 loop {
                     let pos = if forward {
-                        if self.cursor[u] >= end {
+                        if frame.cursor >= end {
                             break;
                         }
-                        self.cursor[u] += 1;
-                        self.cursor[u] - 1
+                        frame.cursor += 1;
+                        frame.cursor - 1
                     } else {
-                        if self.cursor[u] <= ptr[u] {
+                        if frame.cursor <= ptr[u] {
                             break;
                         }
-                        self.cursor[u] -= 1;
-                        self.cursor[u]
+                        frame.cursor -= 1;
+                        frame.cursor
                     };
                     let c = adj[pos];
                     work += 1;
-                    if self.dead[c as usize] {
-                        continue;
-                    }
                     let st = self.stamp[c as usize];
                     if st >= phase_start {
-                        if st != search && self.succeeded[st as usize] {
+                        // dead, or visited in this phase
+                        if st != DEAD && st != search && self.succeeded[st as usize] {
                             blocked = true;
                         }
                         continue;
@@ -343,9 +358,18 @@ impl Side {
                 }
                 let w = dst_mate[next as usize];
                 debug_assert!(w != NIL, "lookahead saw every target of u matched");
-                self.via[w as usize] = next;
-                self.cursor[w as usize] = start(w as usize);
-                self.stack.push(w);
+                let (b, e) = (ptr[w as usize], ptr[w as usize + 1]);
+                // w's targets are tested one by one next: ask for their mates and stamps now so
+                // that the cache misses overlap (the kernel is memory-latency bound).
+                for &x in &adj[self.lookahead[w as usize].max(b)..e] {
+                    crate::prefetch::read(dst_mate, x as usize);
+                    crate::prefetch::read(&self.stamp, x as usize);
+                }
+                self.stack.push(Frame {
+                    v: w,
+                    via: next,
+                    cursor: if forward { b } else { e },
+                });
             }
             if success {
                 self.succeeded[search as usize] = true;
@@ -354,7 +378,7 @@ impl Side {
                 // A closed region without a free target: dead for good. (Targets visited by
                 // failed searches are closed too, so only successful trees can block.)
                 for &c in &self.touched {
-                    self.dead[c as usize] = true;
+                    self.stamp[c as usize] = DEAD;
                 }
                 self.hopeless[r] = true;
             }

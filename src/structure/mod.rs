@@ -11,6 +11,7 @@
 
 mod actuators;
 mod controllability;
+mod digraph;
 mod matching;
 mod pattern;
 mod reach;
@@ -21,6 +22,7 @@ pub use actuators::{
     ActuatorSets, DedicatedInputs, DriverInputs,
 };
 pub use controllability::{structural_controllability, StructuralControllability};
+pub use digraph::Digraph;
 pub use matching::{
     dilation_witness, maximum_matching, maximum_matching_hopcroft_karp,
     maximum_matching_with_budget, term_rank, Dilation, Matching,

@@ -189,6 +189,33 @@ impl Pattern {
         Ok(Self::from_valid_entries(nrows, ncols, &entries))
     }
 
+    /// Builds a pattern from a nalgebra-sparse CSR matrix, with `|a| ≤ zero_tol` counting as zero
+    /// (a CSR matrix has no duplicate positions; explicit zeros are dropped).
+    ///
+    /// # Errors
+    /// [`StructureError::NonFinite`] for NaN/±Inf, [`StructureError::BadZeroTolerance`].
+    pub fn from_csr(
+        a: &nalgebra_sparse::CsrMatrix<f64>,
+        zero_tol: f64,
+    ) -> Result<Self, StructureError> {
+        check_zero_tol(zero_tol)?;
+        check_dims(a.nrows(), a.ncols())?;
+        let mut entries = Vec::with_capacity(a.nnz());
+        for (i, j, &v) in a.triplet_iter() {
+            if !v.is_finite() {
+                return Err(StructureError::NonFinite {
+                    row: i,
+                    col: j,
+                    value: v,
+                });
+            }
+            if v.abs() > zero_tol {
+                entries.push((i, j));
+            }
+        }
+        Ok(Self::from_valid_entries(a.nrows(), a.ncols(), &entries))
+    }
+
     /// Builds a pattern from a dense row-major matrix (`rows[i][j]`), with `|a| ≤ zero_tol`
     /// counting as zero.
     ///

@@ -1,6 +1,6 @@
 //! Input–state reachability of a pair (A, B).
 
-use super::{Pattern, StructureError};
+use super::{Digraph, Pattern, StructureError};
 
 /// Input–state reachability of the pair `(A, B)`: which states are reached, along the digraph of
 /// `A` (edge `j → i` when `a_ij ≠ 0`), from at least one input (edge `input k → state i` when
@@ -33,15 +33,14 @@ use super::{Pattern, StructureError};
 pub fn input_reachable_states(a: &Pattern, b: &Pattern) -> Result<Vec<bool>, StructureError> {
     check_pair(a, b)?;
     let n = a.nrows();
-    let at = a.transpose(); // row j of Aᵀ lists the i with a_ij ≠ 0: the out-edges of j
+    let g = Digraph::from_pattern(a)?;
     let mut seen = b.nonempty_rows();
     let mut queue: Vec<usize> = (0..n).filter(|&i| seen[i]).collect();
     let mut head = 0;
     while head < queue.len() {
         let j = queue[head];
         head += 1;
-        for &i in at.row(j) {
-            let i = i as usize;
+        for i in g.successors(j) {
             if !seen[i] {
                 seen[i] = true;
                 queue.push(i);

@@ -16,38 +16,57 @@ use super::{Pattern, StructureError};
 pub struct Scc {
     /// `block_of[v]` is the index of the component holding state `v`.
     pub block_of: Vec<usize>,
-    /// The components, each a sorted list of 0-based states, in block-lower-triangular order.
-    pub blocks: Vec<Vec<usize>>,
+    /// Block `k` is `members[offsets[k]..offsets[k + 1]]` (one allocation for all blocks, so a
+    /// matrix of 10⁶ singleton blocks costs no 10⁶ allocations).
+    offsets: Vec<usize>,
+    /// The states grouped by block in block order, increasing within each block.
+    members: Vec<usize>,
 }
 
 impl Scc {
+    /// The states (0-based, increasing) of block `k`.
+    #[track_caller]
+    pub fn block(&self, k: usize) -> &[usize] {
+        &self.members[self.offsets[k]..self.offsets[k + 1]]
+    }
+
+    /// The blocks in block-lower-triangular order.
+    pub fn blocks(&self) -> impl ExactSizeIterator<Item = &[usize]> + '_ {
+        self.offsets.windows(2).map(|w| &self.members[w[0]..w[1]])
+    }
+
+    /// The blocks as owned lists (for output).
+    pub fn to_vecs(&self) -> Vec<Vec<usize>> {
+        self.blocks().map(<[usize]>::to_vec).collect()
+    }
+
     /// The permutation (new position → old state) listing the blocks in order, each block's
     /// states in increasing order.
-    pub fn permutation(&self) -> Vec<usize> {
-        self.blocks.iter().flatten().copied().collect()
+    pub fn permutation(&self) -> &[usize] {
+        &self.members
     }
 
     /// Number of components.
     pub fn len(&self) -> usize {
-        self.blocks.len()
+        self.offsets.len() - 1
     }
 
     /// Whether there is no component (the 0 × 0 matrix).
     pub fn is_empty(&self) -> bool {
-        self.blocks.is_empty()
+        self.len() == 0
     }
 
     /// Source components: blocks with no edge entering them from another block (no nonzero
     /// `a_ij` with `i` inside and `j` outside). Every state is reachable from a source component.
     pub fn source_blocks(&self, a: &Pattern) -> Vec<usize> {
-        let mut has_entry = vec![false; self.blocks.len()];
+        let mut has_entry = vec![false; self.len()];
         for i in 0..a.nrows() {
             let bi = self.block_of[i];
             if a.row(i).iter().any(|&j| self.block_of[j as usize] != bi) {
                 has_entry[bi] = true;
             }
         }
-        (0..self.blocks.len()).filter(|&b| !has_entry[b]).collect()
+        (0..self.len()).filter(|&b| !has_entry[b]).collect()
     }
 }
 
@@ -81,7 +100,7 @@ impl Scc {
 /// // 0 → 1 → 2 → 1 (a_10, a_21, a_12 nonzero)
 /// let a = Pattern::from_entries(3, 3, [(1, 0), (2, 1), (1, 2)]).unwrap();
 /// let scc = strongly_connected_components(&a).unwrap();
-/// assert_eq!(scc.blocks, vec![vec![0], vec![1, 2]]);
+/// assert_eq!(scc.to_vecs(), vec![vec![0], vec![1, 2]]);
 /// ```
 pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError> {
     if !a.is_square() {
@@ -95,7 +114,8 @@ pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError>
     if n == 0 {
         return Ok(Scc {
             block_of: vec![],
-            blocks: vec![],
+            offsets: vec![0],
+            members: vec![],
         });
     }
     assert!(
@@ -110,32 +130,43 @@ pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError>
     let mut index: u32 = 1;
     let mut comp: u32 = (n - 1) as u32;
     let mut waiting: Vec<u32> = Vec::new(); // Pearce's stack of finished non-roots
-                                            // call stack frames: (vertex, next edge position, still a root?)
-    let mut call: Vec<(u32, usize, bool)> = Vec::new();
+                                            // Call stack frames: (vertex, edges of it consumed | NON_ROOT). 8 bytes a frame: the stack
+                                            // is as deep as the longest path, up to n.
+    const NON_ROOT: u32 = 1 << 31;
+    if (0..n).any(|v| row_ptr[v + 1] - row_ptr[v] >= NON_ROOT as usize) {
+        return Err(StructureError::TooLarge { nrows: n, ncols: n });
+    }
+    let mut call: Vec<(u32, u32)> = Vec::new();
     for start in 0..n {
         if rindex[start] != 0 {
             continue;
         }
         rindex[start] = index;
         index += 1;
-        call.push((start as u32, row_ptr[start], true));
+        call.push((start as u32, 0));
         while let Some(frame) = call.last_mut() {
             let v = frame.0 as usize;
-            if frame.1 < row_ptr[v + 1] {
-                let w = col_idx[frame.1] as usize;
+            let pos = row_ptr[v] + (frame.1 & !NON_ROOT) as usize;
+            if pos < row_ptr[v + 1] {
+                let w = col_idx[pos] as usize;
                 frame.1 += 1;
                 if rindex[w] == 0 {
                     rindex[w] = index;
                     index += 1;
-                    call.push((w as u32, row_ptr[w], true));
+                    // The ranks of w's successors are read one by one next; asking for them all
+                    // now overlaps their cache misses (the kernel is memory-latency bound).
+                    for &x in &col_idx[row_ptr[w]..row_ptr[w + 1]] {
+                        crate::prefetch::read(&rindex, x as usize);
+                    }
+                    call.push((w as u32, 0));
                 } else if rindex[w] < rindex[v] {
                     rindex[v] = rindex[w];
-                    frame.2 = false;
+                    frame.1 |= NON_ROOT;
                 }
                 continue;
             }
-            let (_, _, root) = call.pop().expect("frame");
-            if root {
+            let (_, state) = call.pop().expect("frame");
+            if state & NON_ROOT == 0 {
                 index -= 1;
                 while let Some(&top) = waiting.last() {
                     if rindex[v] > rindex[top as usize] {
@@ -154,7 +185,7 @@ pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError>
                 let u = parent.0 as usize;
                 if rindex[v] < rindex[u] {
                     rindex[u] = rindex[v];
-                    parent.2 = false;
+                    parent.1 |= NON_ROOT;
                 }
             }
         }
@@ -163,15 +194,24 @@ pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError>
     let last = comp.wrapping_add(1) as usize; // smallest number used
     let count = n - last;
     let block_of: Vec<usize> = rindex.iter().map(|&r| n - 1 - r as usize).collect();
-    let mut sizes = vec![0usize; count];
+    let mut offsets = vec![0usize; count + 1];
     for &b in &block_of {
-        sizes[b] += 1;
+        offsets[b + 1] += 1;
     }
-    let mut blocks: Vec<Vec<usize>> = sizes.iter().map(|&s| Vec::with_capacity(s)).collect();
+    for k in 0..count {
+        offsets[k + 1] += offsets[k];
+    }
+    let mut next = offsets.clone();
+    let mut members = vec![0usize; n];
     for (v, &b) in block_of.iter().enumerate() {
-        blocks[b].push(v);
+        members[next[b]] = v;
+        next[b] += 1;
     }
-    Ok(Scc { block_of, blocks })
+    Ok(Scc {
+        block_of,
+        offsets,
+        members,
+    })
 }
 
 /// Checks that `scc` is a valid block-lower-triangular decomposition of `a`: every state in
