@@ -130,43 +130,38 @@ pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError>
     let mut index: u32 = 1;
     let mut comp: u32 = (n - 1) as u32;
     let mut waiting: Vec<u32> = Vec::new(); // Pearce's stack of finished non-roots
-                                            // Call stack frames: (vertex, edges of it consumed | NON_ROOT). 8 bytes a frame: the stack
-                                            // is as deep as the longest path, up to n.
-    const NON_ROOT: u32 = 1 << 31;
-    if (0..n).any(|v| row_ptr[v + 1] - row_ptr[v] >= NON_ROOT as usize) {
-        return Err(StructureError::TooLarge { nrows: n, ncols: n });
-    }
-    let mut call: Vec<(u32, u32)> = Vec::new();
+                                            // Call stack frames: (vertex, next edge position, still a root?).
+    let mut call: Vec<(u32, usize, bool)> = Vec::new();
     for start in 0..n {
         if rindex[start] != 0 {
             continue;
         }
         rindex[start] = index;
         index += 1;
-        call.push((start as u32, 0));
+        call.push((start as u32, row_ptr[start], true));
         while let Some(frame) = call.last_mut() {
             let v = frame.0 as usize;
-            let pos = row_ptr[v] + (frame.1 & !NON_ROOT) as usize;
-            if pos < row_ptr[v + 1] {
-                let w = col_idx[pos] as usize;
+            if frame.1 < row_ptr[v + 1] {
+                let w = col_idx[frame.1] as usize;
                 frame.1 += 1;
                 if rindex[w] == 0 {
                     rindex[w] = index;
                     index += 1;
+                    let (b, e) = (row_ptr[w], row_ptr[w + 1]);
                     // The ranks of w's successors are read one by one next; asking for them all
                     // now overlaps their cache misses (the kernel is memory-latency bound).
-                    for &x in &col_idx[row_ptr[w]..row_ptr[w + 1]] {
+                    for &x in &col_idx[b..e] {
                         crate::prefetch::read(&rindex, x as usize);
                     }
-                    call.push((w as u32, 0));
+                    call.push((w as u32, b, true));
                 } else if rindex[w] < rindex[v] {
                     rindex[v] = rindex[w];
-                    frame.1 |= NON_ROOT;
+                    frame.2 = false;
                 }
                 continue;
             }
-            let (_, state) = call.pop().expect("frame");
-            if state & NON_ROOT == 0 {
+            let (_, _, root) = call.pop().expect("frame");
+            if root {
                 index -= 1;
                 while let Some(&top) = waiting.last() {
                     if rindex[v] > rindex[top as usize] {
@@ -185,7 +180,7 @@ pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError>
                 let u = parent.0 as usize;
                 if rindex[v] < rindex[u] {
                     rindex[u] = rindex[v];
-                    parent.1 |= NON_ROOT;
+                    parent.2 = false;
                 }
             }
         }
