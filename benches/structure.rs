@@ -106,28 +106,44 @@ fn eig_blocks(c: &mut Criterion) {
     let mut g = c.benchmark_group("eig_blocks");
     g.sample_size(10);
     let (csr, dense) = reducible(2000, 40, 7);
-    // Same accuracy: pair every block eigenvalue with the nearest dense one.
-    let blocks = eigenvalues_by_blocks(&csr, &EigOptions::default())
-        .unwrap()
-        .all();
+    // Same accuracy: pair every block eigenvalue with the nearest dense one, and measure both
+    // by their backward error on the diagonal block they belong to, sigma_min(A_kk - lambda I).
+    let be = eigenvalues_by_blocks(&csr, &EigOptions::default()).unwrap();
     let mut full = dense_eigenvalues(dense.as_ref()).unwrap();
     let norm = (0..2000)
         .map(|i| (0..2000).map(|j| dense[(i, j)].abs()).sum::<f64>())
         .fold(0.0, f64::max);
-    let mut worst: f64 = 0.0;
-    for z in &blocks {
-        let (k, d) = full
-            .iter()
-            .enumerate()
-            .map(|(k, y)| (k, (z - y).norm()))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap();
-        worst = worst.max(d);
-        full.swap_remove(k);
+    let (mut worst_pair, mut worst_blocks, mut worst_dense): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for (members, evs) in be.blocks.iter().zip(&be.eigenvalues) {
+        let m = members.len();
+        let backward = |z: faer::c64| {
+            let shifted = faer::Mat::<faer::c64>::from_fn(m, m, |i, j| {
+                faer::c64::new(dense[(members[i], members[j])], 0.0)
+                    - if i == j { z } else { faer::c64::new(0.0, 0.0) }
+            });
+            shifted
+                .singular_values()
+                .unwrap()
+                .last()
+                .copied()
+                .unwrap_or(0.0)
+                / norm
+        };
+        for &z in evs {
+            let (k, d) = full
+                .iter()
+                .enumerate()
+                .map(|(k, y)| (k, (z - y).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            worst_pair = worst_pair.max(d / norm);
+            worst_blocks = worst_blocks.max(backward(z));
+            worst_dense = worst_dense.max(backward(full[k]));
+            full.swap_remove(k);
+        }
     }
     eprintln!(
-        "eig_blocks: max |lambda_blocks - lambda_dense| / ||A||_inf = {:.2e}",
-        worst / norm
+        "eig_blocks n=2000: max |l_blocks - l_dense| / ||A|| = {worst_pair:.2e}; backward error on the blocks / ||A||: by blocks {worst_blocks:.2e}, faer dense {worst_dense:.2e}"
     );
     g.bench_function("by_blocks_n2000_40_blocks", |b| {
         b.iter(|| eigenvalues_by_blocks(&csr, &EigOptions::default()).unwrap())
