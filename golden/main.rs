@@ -112,18 +112,26 @@ fn table5_2_parses_completely() {
     );
 }
 
-/// Coverage against the transcript: every number printed in Table II must have a golden row.
-/// The transcript lives in ../shared/seed (beside the clone in CI); FLEXSPACE_SEED overrides.
-#[test]
-fn golden_rows_cover_every_number_printed_in_table_ii() {
+/// The report's transcript: ../shared/seed beside the clone (as in CI), or `FLEXSPACE_SEED`.
+/// `None` (with a notice) where it is absent, e.g. in a lone checkout.
+fn transcript() -> Option<String> {
     let path = std::env::var("FLEXSPACE_SEED").unwrap_or_else(|_| {
         format!(
             "{}/../shared/seed/NASA-CR-169360.txt",
             env!("CARGO_MANIFEST_DIR")
         )
     });
-    let Ok(text) = std::fs::read_to_string(&path) else {
+    let text = std::fs::read_to_string(&path);
+    if text.is_err() {
         eprintln!("transcript not found at {path}: coverage against the transcript skipped");
+    }
+    text.ok()
+}
+
+/// Coverage against the transcript: every number printed in Table II must have a golden row.
+#[test]
+fn golden_rows_cover_every_number_printed_in_table_ii() {
+    let Some(text) = transcript() else {
         return;
     };
     let start = text
@@ -161,14 +169,7 @@ fn golden_rows_cover_every_number_printed_in_table_ii() {
 /// Coverage against the transcript for Table 5.2: the golden file holds exactly the printed tokens.
 #[test]
 fn table5_2_golden_tokens_match_the_transcript() {
-    let path = std::env::var("FLEXSPACE_SEED").unwrap_or_else(|_| {
-        format!(
-            "{}/../shared/seed/NASA-CR-169360.txt",
-            env!("CARGO_MANIFEST_DIR")
-        )
-    });
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        eprintln!("transcript not found at {path}: coverage against the transcript skipped");
+    let Some(text) = transcript() else {
         return;
     };
     let start = text.find("128,2\t129,1").expect("Table 5.2 header");

@@ -173,20 +173,15 @@ impl Pattern {
             summed.push((i, j, v));
         }
         summed.sort_unstable_by_key(|&(i, j, _)| (i, j));
-        let mut entries = Vec::with_capacity(summed.len());
-        let mut k = 0;
-        while k < summed.len() {
-            let (i, j, mut s) = summed[k];
-            k += 1;
-            while k < summed.len() && summed[k].0 == i && summed[k].1 == j {
-                s += summed[k].2;
-                k += 1;
-            }
-            if s.abs() > zero_tol {
-                entries.push((i, j));
+        let mut merged: Vec<(usize, usize, f64)> = Vec::with_capacity(summed.len());
+        for (i, j, v) in summed {
+            match merged.last_mut() {
+                Some(last) if last.0 == i && last.1 == j => last.2 += v,
+                _ => merged.push((i, j, v)),
             }
         }
-        Ok(Self::from_valid_entries(nrows, ncols, &entries))
+        // (a sum of finite values can overflow to ±Inf: from_values reports it)
+        Self::from_values(nrows, ncols, merged, zero_tol)
     }
 
     /// Builds a pattern from a nalgebra-sparse CSR matrix, with `|a| ≤ zero_tol` counting as zero
@@ -198,10 +193,29 @@ impl Pattern {
         a: &nalgebra_sparse::CsrMatrix<f64>,
         zero_tol: f64,
     ) -> Result<Self, StructureError> {
+        Self::from_values(
+            a.nrows(),
+            a.ncols(),
+            a.triplet_iter().map(|(i, j, &v)| (i, j, v)),
+            zero_tol,
+        )
+    }
+
+    /// The shared tail of the numeric constructors: rejects NaN/±Inf (naming the entry), drops
+    /// `|a| ≤ zero_tol`, and builds the pattern from in-range positions without duplicates.
+    fn from_values<I>(
+        nrows: usize,
+        ncols: usize,
+        values: I,
+        zero_tol: f64,
+    ) -> Result<Self, StructureError>
+    where
+        I: IntoIterator<Item = (usize, usize, f64)>,
+    {
         check_zero_tol(zero_tol)?;
-        check_dims(a.nrows(), a.ncols())?;
-        let mut entries = Vec::with_capacity(a.nnz());
-        for (i, j, &v) in a.triplet_iter() {
+        check_dims(nrows, ncols)?;
+        let mut entries = Vec::new();
+        for (i, j, v) in values {
             if !v.is_finite() {
                 return Err(StructureError::NonFinite {
                     row: i,
@@ -213,7 +227,7 @@ impl Pattern {
                 entries.push((i, j));
             }
         }
-        Ok(Self::from_valid_entries(a.nrows(), a.ncols(), &entries))
+        Ok(Self::from_valid_entries(nrows, ncols, &entries))
     }
 
     /// Builds a pattern from a dense row-major matrix (`rows[i][j]`), with `|a| ≤ zero_tol`
@@ -223,33 +237,20 @@ impl Pattern {
     /// [`StructureError::Ragged`] when rows differ in length, [`StructureError::NonFinite`] for
     /// NaN/±Inf.
     pub fn from_dense(rows: &[Vec<f64>], zero_tol: f64) -> Result<Self, StructureError> {
-        check_zero_tol(zero_tol)?;
         let nrows = rows.len();
         let ncols = rows.first().map_or(0, |r| r.len());
-        check_dims(nrows, ncols)?;
-        let mut entries = Vec::new();
-        for (i, r) in rows.iter().enumerate() {
-            if r.len() != ncols {
-                return Err(StructureError::Ragged {
-                    row: i,
-                    len: r.len(),
-                    expected: ncols,
-                });
-            }
-            for (j, &v) in r.iter().enumerate() {
-                if !v.is_finite() {
-                    return Err(StructureError::NonFinite {
-                        row: i,
-                        col: j,
-                        value: v,
-                    });
-                }
-                if v.abs() > zero_tol {
-                    entries.push((i, j));
-                }
-            }
+        if let Some((i, r)) = rows.iter().enumerate().find(|(_, r)| r.len() != ncols) {
+            return Err(StructureError::Ragged {
+                row: i,
+                len: r.len(),
+                expected: ncols,
+            });
         }
-        Ok(Self::from_valid_entries(nrows, ncols, &entries))
+        let values = rows
+            .iter()
+            .enumerate()
+            .flat_map(|(i, r)| r.iter().enumerate().map(move |(j, &v)| (i, j, v)));
+        Self::from_values(nrows, ncols, values, zero_tol)
     }
 
     /// Builds a pattern from a faer matrix, with `|a| ≤ zero_tol` counting as zero.
@@ -257,25 +258,8 @@ impl Pattern {
     /// # Errors
     /// [`StructureError::NonFinite`] for NaN/±Inf.
     pub fn from_faer(a: faer::MatRef<'_, f64>, zero_tol: f64) -> Result<Self, StructureError> {
-        check_zero_tol(zero_tol)?;
-        check_dims(a.nrows(), a.ncols())?;
-        let mut entries = Vec::new();
-        for i in 0..a.nrows() {
-            for j in 0..a.ncols() {
-                let v = a[(i, j)];
-                if !v.is_finite() {
-                    return Err(StructureError::NonFinite {
-                        row: i,
-                        col: j,
-                        value: v,
-                    });
-                }
-                if v.abs() > zero_tol {
-                    entries.push((i, j));
-                }
-            }
-        }
-        Ok(Self::from_valid_entries(a.nrows(), a.ncols(), &entries))
+        let values = (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| (i, j, a[(i, j)])));
+        Self::from_values(a.nrows(), a.ncols(), values, zero_tol)
     }
 
     /// Number of rows.
