@@ -196,3 +196,54 @@ fn table5_2_golden_tokens_match_the_transcript() {
     b.sort();
     assert_eq!(a, b);
 }
+
+/// Table I's K through the three characteristic-polynomial routes (Chapter II §III: "an
+/// algorithm due to Leverrier"): the report prints no coefficients, so this is a consistency
+/// check — the routes agree, and the polynomial vanishes at the Table II block eigenvalues.
+#[test]
+fn table1_characteristic_polynomial_by_every_method() {
+    use flexspace::linalg::{charpoly, CharpolyMethod};
+    let k = table1_k().unwrap();
+    let mut a = faer::Mat::<f64>::zeros(16, 16);
+    for (i, j, &v) in k.triplet_iter() {
+        a[(i, j)] = v;
+    }
+    let h = charpoly(a.as_ref(), CharpolyMethod::Hessenberg).unwrap();
+    let scale = h.coefficients.iter().map(|c| c.abs()).fold(0.0, f64::max);
+    let eig = charpoly(a.as_ref(), CharpolyMethod::Eig).unwrap();
+    let d = eig
+        .coefficients
+        .iter()
+        .zip(&h.coefficients)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        d <= 1e-12 * scale,
+        "eig route differs from Hessenberg by {d:e} of {scale:e}"
+    );
+    // Leverrier, the report's method, is right only in its leading coefficients here: its
+    // rounding errors grow like eps ||K||^k (||K|| = 1.7e3), so c_13 keeps three digits and
+    // c_14..c_16 (exactly 0: K has three zero rows) come out as -4.6e27, -7.0e30, -1.1e34.
+    // Measured and documented (linalg::leverrier); asserted here: the leading coefficients.
+    let lev = charpoly(a.as_ref(), CharpolyMethod::Leverrier).unwrap();
+    for k in 1..=11 {
+        let (x, y) = (lev.coefficients[k], h.coefficients[k]);
+        assert!(
+            ((x - y) / y).abs() < 1e-5,
+            "c_{k}: leverrier {x:e}, hessenberg {y:e}"
+        );
+    }
+    // three zero rows (states 1, 2, 5): λ³ divides p, so the last three coefficients vanish
+    for c in &h.coefficients[14..] {
+        assert!(c.abs() <= 1e-12 * scale, "{c:e}");
+    }
+    let e = eigenvalues_by_blocks(&k, &EigOptions::default()).unwrap();
+    for z in e.all() {
+        let (v, terms) = h.eval(z);
+        assert!(
+            v.norm() <= 1e-11 * terms,
+            "p({z}) = {:e} of {terms:e}",
+            v.norm()
+        );
+    }
+}

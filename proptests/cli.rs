@@ -84,6 +84,29 @@ fn structure_json_has_the_documented_keys() {
     for stage in ["read", "scc", "term_rank", "reachability"] {
         assert!(v["timings"][stage].is_number(), "timing {stage}");
     }
+    for method in ["leverrier", "hessenberg", "eig"] {
+        let (code, out, err) = run(&[
+            "charpoly",
+            a.to_str().unwrap(),
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        // det(λI − A) for A3 = [[0,0,0],[1.5,0,4],[0,-2,0]]: λ³ + 8λ
+        let c: Vec<f64> = v["coefficients"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let want = [1.0, 0.0, 8.0, 0.0];
+        assert!(
+            c.iter().zip(want).all(|(x, y)| (x - y).abs() < 1e-12),
+            "{method}: {c:?}"
+        );
+    }
     let (code, out, _) = run(&["eig", a.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();

@@ -205,3 +205,66 @@ pub fn eig_summary(a_path: &Path, zero_tol: f64) -> Result<EigSummary, Error> {
         timings: EigTimings { read, eig },
     })
 }
+
+/// Largest order accepted for dense kernels from a file (a 10⁴ × 10⁴ dense matrix is 800 MB).
+pub const MAX_DENSE_ORDER: usize = 10_000;
+
+/// Reads a square real matrix from a Matrix Market file into a dense faer matrix.
+///
+/// # Errors
+/// File errors; a pattern file; not square; larger than [`MAX_DENSE_ORDER`].
+pub fn read_dense_square(path: &Path) -> Result<faer::Mat<f64>, Error> {
+    let m = read_matrix_market(path)?;
+    if m.field == MtxField::Pattern {
+        return Err(Error::Usage(format!(
+            "{}: a pattern file has no values; this needs a real or integer matrix",
+            path.display()
+        )));
+    }
+    let (r, c) = (m.csr.nrows(), m.csr.ncols());
+    if r != c {
+        return Err(Error::Usage(format!(
+            "{}: the matrix must be square, but it is {r} x {c}",
+            path.display()
+        )));
+    }
+    if r > MAX_DENSE_ORDER {
+        return Err(Error::Usage(format!(
+            "{}: order {r} exceeds the dense limit {MAX_DENSE_ORDER}",
+            path.display()
+        )));
+    }
+    let mut a = faer::Mat::<f64>::zeros(r, r);
+    for (i, j, &v) in m.csr.triplet_iter() {
+        a[(i, j)] = v;
+    }
+    Ok(a)
+}
+
+/// The output of `flexspace charpoly`.
+#[derive(Clone, Debug, Serialize)]
+pub struct CharpolySummary {
+    /// Order of the matrix.
+    pub n: usize,
+    /// The method used.
+    pub method: crate::linalg::CharpolyMethod,
+    /// Monic coefficients, highest degree first.
+    pub coefficients: Vec<f64>,
+}
+
+/// `flexspace charpoly A.mtx [--method …]`.
+///
+/// # Errors
+/// As [`read_dense_square`] and [`crate::linalg::charpoly`].
+pub fn charpoly_summary(
+    path: &Path,
+    method: crate::linalg::CharpolyMethod,
+) -> Result<CharpolySummary, Error> {
+    let a = read_dense_square(path)?;
+    let p = crate::linalg::charpoly(a.as_ref(), method)?;
+    Ok(CharpolySummary {
+        n: a.nrows(),
+        method,
+        coefficients: p.coefficients,
+    })
+}

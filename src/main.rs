@@ -4,6 +4,14 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+/// `writeln!` into the output buffer (writing to a `String` cannot fail).
+macro_rules! outln {
+    ($o:expr, $($t:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($o, $($t)*);
+    }};
+}
 use flexspace::report::{format_table, reproduce_all, Status};
 use flexspace::Error;
 
@@ -48,6 +56,17 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Characteristic polynomial det(lambda I - A), monic, highest degree first.
+    Charpoly {
+        /// The matrix (Matrix Market).
+        a: PathBuf,
+        /// leverrier (O(n^4), exact on small integer matrices), hessenberg (O(n^3), stable), eig.
+        #[arg(long, value_enum, default_value_t = MethodArg::Hessenberg)]
+        method: MethodArg,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Eigenvalues of a square matrix by its strongly connected blocks.
     Eig {
         /// The matrix (Matrix Market).
@@ -66,11 +85,28 @@ enum Command {
     },
 }
 
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum MethodArg {
+    Leverrier,
+    Hessenberg,
+    Eig,
+}
+
+impl From<MethodArg> for flexspace::linalg::CharpolyMethod {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Leverrier => Self::Leverrier,
+            MethodArg::Hessenberg => Self::Hessenberg,
+            MethodArg::Eig => Self::Eig,
+        }
+    }
+}
+
 fn json<T: serde::Serialize>(v: &T) -> Result<String, Error> {
     serde_json::to_string_pretty(v).map_err(|e| Error::Usage(format!("JSON output failed: {e}")))
 }
 
-fn run(cli: Cli) -> Result<ExitCode, Error> {
+fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
     match cli.command {
         Command::Reproduce {
             json: as_json,
@@ -81,9 +117,9 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                 log_rerun(&path)?;
             }
             if as_json {
-                println!("{}", json(&records)?);
+                outln!(out, "{}", json(&records)?);
             } else {
-                print!("{}", format_table(&records));
+                out.push_str(&format_table(&records));
             }
             let failed = records.iter().any(|r| r.status == Status::Fail);
             Ok(if failed {
@@ -100,50 +136,56 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         } => {
             let s = flexspace::app::structure_summary(&a, inputs.as_deref(), zero_tol)?;
             if as_json {
-                println!("{}", json(&s)?);
+                outln!(out, "{}", json(&s)?);
             } else {
-                println!("n = {}, nnz = {}", s.n, s.nnz);
-                println!(
+                outln!(out, "n = {}, nnz = {}", s.n, s.nnz);
+                outln!(
+                    out,
                     "term rank = {} (deficiency {})",
                     s.term_rank,
                     s.n - s.term_rank
                 );
                 let largest = s.blocks.iter().map(Vec::len).max().unwrap_or(0);
-                println!(
+                outln!(
+                    out,
                     "strongly connected blocks: {} (largest {largest}); states are 0-based",
                     s.blocks.len()
                 );
                 for (k, b) in s.blocks.iter().enumerate().take(20) {
-                    println!("  block {k}: {b:?}");
+                    outln!(out, "  block {k}: {b:?}");
                 }
                 if s.blocks.len() > 20 {
-                    println!("  ... {} more (see --json)", s.blocks.len() - 20);
+                    outln!(out, "  ... {} more (see --json)", s.blocks.len() - 20);
                 }
                 if let (Some(c), Some(u), Some(d)) = (
                     s.structurally_controllable,
                     &s.unreachable_states,
                     s.dilation_deficiency,
                 ) {
-                    println!(
+                    outln!(
+                        out,
                         "structurally controllable: {}",
                         if c { "yes" } else { "no" }
                     );
                     if !u.is_empty() {
-                        println!("  unreachable states (0-based): {u:?}");
+                        outln!(out, "  unreachable states (0-based): {u:?}");
                     }
                     if d > 0 {
-                        println!("  dilation: term rank [A B] falls {d} short of n");
+                        outln!(out, "  dilation: term rank [A B] falls {d} short of n");
                     }
                 }
-                println!(
+                outln!(
+                    out,
                     "minimum inputs (each may drive any states): {}",
                     s.min_inputs
                 );
-                println!(
+                outln!(
+                    out,
                     "minimum dedicated inputs (one state each): {}",
                     s.min_dedicated_inputs
                 );
-                println!(
+                outln!(
+                    out,
                     "timings (ms): read {:.3}, scc {:.3}, term rank {:.3}{}, min dedicated {:.3}",
                     s.timings.read,
                     s.timings.scc,
@@ -157,6 +199,27 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
             }
             Ok(ExitCode::SUCCESS)
         }
+        Command::Charpoly {
+            a,
+            method,
+            json: as_json,
+        } => {
+            let s = flexspace::app::charpoly_summary(&a, method.into())?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "det(lambda I - A), n = {}, method {:?}, coefficients highest degree first:",
+                    s.n,
+                    s.method
+                );
+                for (k, c) in s.coefficients.iter().enumerate() {
+                    outln!(out, "  lambda^{:<4} {c:+.16e}", s.n - k);
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Eig {
             a,
             zero_tol,
@@ -164,9 +227,14 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
         } => {
             let s = flexspace::app::eig_summary(&a, zero_tol)?;
             if as_json {
-                println!("{}", json(&s)?);
+                outln!(out, "{}", json(&s)?);
             } else {
-                println!("n = {}, {} blocks (states 0-based)", s.n, s.blocks.len());
+                outln!(
+                    out,
+                    "n = {}, {} blocks (states 0-based)",
+                    s.n,
+                    s.blocks.len()
+                );
                 for (b, ev) in s.blocks.iter().zip(&s.block_eigenvalues) {
                     let evs: Vec<String> = ev
                         .iter()
@@ -178,7 +246,7 @@ fn run(cli: Cli) -> Result<ExitCode, Error> {
                             }
                         })
                         .collect();
-                    println!("  {b:?}: {}", evs.join(", "));
+                    outln!(out, "  {b:?}: {}", evs.join(", "));
                 }
             }
             Ok(ExitCode::SUCCESS)
@@ -200,8 +268,24 @@ fn log_rerun(_path: &std::path::Path) -> Result<(), Error> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(cli) {
-        Ok(code) => code,
+    // Output is assembled first and written once: an error leaves stdout empty (no partial
+    // output), and a closed pipe (`| head`) ends the program quietly instead of panicking.
+    let mut out = String::new();
+    match run(cli, &mut out) {
+        Ok(code) => {
+            use std::io::Write;
+            let mut stdout = std::io::stdout().lock();
+            match stdout
+                .write_all(out.as_bytes())
+                .and_then(|()| stdout.flush())
+            {
+                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                    eprintln!("error: writing the output failed: {e}");
+                    ExitCode::from(2)
+                }
+                _ => code,
+            }
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

@@ -4,9 +4,13 @@
 //! NaN), audit trails (singular values and tolerances returned) and the graph-theoretic block
 //! decomposition of NASA CR-169360 Chapter II §III.
 
+mod charpoly;
 mod eig;
 mod rank;
 
+pub use charpoly::{
+    charpoly, eig_charpoly, hessenberg_charpoly, leverrier, Charpoly, CharpolyMethod, Leverrier,
+};
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigen, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
 
@@ -42,6 +46,14 @@ pub enum LinalgError {
         what: &'static str,
         /// The diagonal block, for block-wise computations.
         block: Option<usize>,
+    },
+    /// A result exceeds the double range.
+    #[error("{what} {index} overflows the double range")]
+    Overflow {
+        /// Which quantity.
+        what: &'static str,
+        /// Its index.
+        index: usize,
     },
     /// A user-given tolerance is negative or not finite.
     #[error("{what} = {value} is invalid: it must be finite and >= 0")]
