@@ -47,6 +47,16 @@ pub enum LinalgError {
         /// The diagonal block, for block-wise computations.
         block: Option<usize>,
     },
+    /// Two operands whose shapes do not fit.
+    #[error("{what}: expected {expected}, found {found}")]
+    ShapeMismatch {
+        /// Which operand.
+        what: &'static str,
+        /// Expected shape.
+        expected: String,
+        /// Given shape.
+        found: String,
+    },
     /// A result exceeds the double range.
     #[error("{what} {index} overflows the double range")]
     Overflow {
