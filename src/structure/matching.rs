@@ -96,11 +96,18 @@ pub fn maximum_matching(p: &Pattern) -> Matching {
 #[doc(hidden)]
 pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
     let (nr, nc) = (p.nrows(), p.ncols());
+    if p.nnz() >= u32::MAX as usize {
+        // the Pothen–Fan state keeps adjacency positions in u32
+        return maximum_matching_hopcroft_karp(p);
+    }
     let mut row_match = vec![NIL; nr];
     let mut col_match = vec![NIL; nc];
     let mut size = greedy(p.row_ptr(), p.col_idx(), &mut row_match, &mut col_match);
-    let mut rows = Side::new(nr, nc, p.row_ptr());
-    let mut cols: Option<(Pattern, Side)> = None; // the transpose, built when first needed
+    // u32 copies of the row pointers: half the cache footprint of the searches' hottest array
+    let ptr32 = |q: &Pattern| -> Vec<u32> { q.row_ptr().iter().map(|&x| x as u32).collect() };
+    let p_ptr = ptr32(p);
+    let mut rows = Side::new(nr, nc, &p_ptr);
+    let mut cols: Option<(Pattern, Vec<u32>, Side)> = None; // the transpose, built when needed
     let mut last_cost: [Option<usize>; 2] = [None, None];
     let mut work = 0usize;
     let mut phase = 0usize;
@@ -114,26 +121,15 @@ pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
         };
         let forward = phase.is_multiple_of(2);
         let (aug, cost) = if side == 0 {
-            rows.phase(
-                p.row_ptr(),
-                p.col_idx(),
-                &mut row_match,
-                &mut col_match,
-                forward,
-            )
+            rows.phase(&p_ptr, p.col_idx(), &mut row_match, &mut col_match, forward)
         } else {
-            let (t, st) = cols.get_or_insert_with(|| {
+            let (t, t_ptr, st) = cols.get_or_insert_with(|| {
                 let t = p.transpose();
-                let st = Side::new(nc, nr, t.row_ptr());
-                (t, st)
+                let t_ptr = ptr32(&t);
+                let st = Side::new(nc, nr, &t_ptr);
+                (t, t_ptr, st)
             });
-            st.phase(
-                t.row_ptr(),
-                t.col_idx(),
-                &mut col_match,
-                &mut row_match,
-                forward,
-            )
+            st.phase(t_ptr, t.col_idx(), &mut col_match, &mut row_match, forward)
         };
         phase += 1;
         work += cost;
@@ -218,7 +214,7 @@ const DEAD: u32 = u32::MAX;
 struct Frame {
     v: u32,
     via: u32,
-    cursor: usize,
+    cursor: u32,
 }
 
 /// The search state of one side (rows, or columns through the transpose) for Pothen–Fan phases.
@@ -226,7 +222,7 @@ struct Frame {
 struct Side {
     /// Next adjacency position of each source to test for a free target. Targets never become
     /// free again, so each source's lookahead costs O(degree) over the whole run.
-    lookahead: Vec<usize>,
+    lookahead: Vec<u32>,
     /// Search id that last visited each target, or [`DEAD`] for a target in a closed alternating
     /// region without a free target (never on an augmenting path).
     stamp: Vec<u32>,
@@ -240,7 +236,7 @@ struct Side {
 }
 
 impl Side {
-    fn new(nsrc: usize, ndst: usize, ptr: &[usize]) -> Self {
+    fn new(nsrc: usize, ndst: usize, ptr: &[u32]) -> Self {
         Side {
             lookahead: ptr[..nsrc].to_vec(),
             stamp: vec![0; ndst],
@@ -261,7 +257,7 @@ impl Side {
     /// target visited at most once per phase, lookahead first. Returns (augmentations, edge scans).
     fn phase(
         &mut self,
-        ptr: &[usize],
+        ptr: &[u32],
         adj: &[u32],
         src_mate: &mut [u32],
         dst_mate: &mut [u32],
@@ -281,6 +277,7 @@ impl Side {
         let phase_start = self.search + 1;
         let (mut aug, mut work) = (0usize, 0usize);
         let start = |u: usize| if forward { ptr[u] } else { ptr[u + 1] };
+        let at = |i: u32| adj[i as usize];
         for r in 0..nsrc {
             if src_mate[r] != NIL || self.hopeless[r] {
                 continue;
@@ -302,7 +299,7 @@ impl Side {
                 let end = ptr[u + 1];
                 let mut free = NIL;
                 while self.lookahead[u] < end {
-                    let c = adj[self.lookahead[u]];
+                    let c = at(self.lookahead[u]);
                     self.lookahead[u] += 1;
                     work += 1;
                     if dst_mate[c as usize] == NIL && self.stamp[c as usize] != DEAD {
@@ -337,7 +334,7 @@ impl Side {
                         frame.cursor -= 1;
                         frame.cursor
                     };
-                    let c = adj[pos];
+                    let c = at(pos);
                     work += 1;
                     let st = self.stamp[c as usize];
                     if st >= phase_start {
@@ -359,16 +356,17 @@ impl Side {
                 let w = dst_mate[next as usize];
                 debug_assert!(w != NIL, "lookahead saw every target of u matched");
                 let (b, e) = (ptr[w as usize], ptr[w as usize + 1]);
+                let (b, e) = (b as usize, e as usize);
                 // w's targets are tested one by one next: ask for their mates and stamps now so
                 // that the cache misses overlap (the kernel is memory-latency bound).
-                for &x in &adj[self.lookahead[w as usize].max(b)..e] {
+                for &x in &adj[(self.lookahead[w as usize] as usize).max(b)..e] {
                     crate::prefetch::read(dst_mate, x as usize);
                     crate::prefetch::read(&self.stamp, x as usize);
                 }
                 self.stack.push(Frame {
                     v: w,
                     via: next,
-                    cursor: if forward { b } else { e },
+                    cursor: if forward { b as u32 } else { e as u32 },
                 });
             }
             if success {
