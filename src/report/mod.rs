@@ -6,6 +6,7 @@
 //! reproduced values are computed here by the library's kernels. A golden row that nothing
 //! computes, or a computed value with no golden row, is an error: the coverage check.
 
+mod chapter3;
 mod hoop_column;
 mod table2;
 
@@ -22,6 +23,8 @@ pub mod data {
     pub const TABLE2: &str = include_str!("../../golden/data/table2.csv");
     /// Table 5.2: φᵀB_c as printed (lost-D Fortran tokens).
     pub const TABLE5_2: &str = include_str!("../../golden/data/table5_2_phiTBc.csv");
+    /// Chapter III eqs 6–7: SVD rank against the normal equations.
+    pub const CHAPTER3: &str = include_str!("../../golden/data/chapter3_eq6_7.csv");
     /// §V.3: the published controllability claims.
     pub const SECTION_V3: &str = include_str!("../../golden/data/section_v3.csv");
 }
@@ -303,6 +306,7 @@ fn judge(
 /// [`ReportError`] when a golden file is malformed or a kernel fails on the report's data.
 pub fn reproduce_all() -> Result<Vec<Record>, ReportError> {
     let mut all = table2::reproduce()?;
+    all.extend(chapter3::reproduce()?);
     all.extend(hoop_column::reproduce()?);
     Ok(all)
 }
