@@ -67,28 +67,27 @@ fn table1_correction_evidence() {
     let printed = flexspace::report::data::TABLE1_K.replace("\n6 6 13.3938\n", "\n5 6 13.3938\n");
     assert_ne!(printed, flexspace::report::data::TABLE1_K);
     let kp = parse_matrix_market(&printed, "printed").unwrap().csr;
-    let e = eigenvalues_by_blocks(&kp, &EigOptions::default()).unwrap();
-    let s6 = e
-        .blocks
-        .iter()
-        .position(|b| b == &vec![5, 7, 13, 15])
-        .unwrap();
-    let mut ev: Vec<f64> = e.eigenvalues[s6].iter().map(|z| z.re).collect();
-    ev.sort_by(f64::total_cmp);
+    let ev = s6_eigenvalues(&kp);
     assert!(
         (ev[0] - 12.21269086).abs() > 1.0,
         "printed K(5,6) would reproduce S_6: {ev:?}"
     );
     // and the corrected one does
-    let e = eigenvalues_by_blocks(&k, &EigOptions::default()).unwrap();
+    let ev = s6_eigenvalues(&k);
+    assert!((ev[0] - 12.21269086).abs() < 1e-7);
+}
+
+/// The sorted eigenvalues of the block {6, 8, 14, 16} (S_6, 1-based) of a Table I variant.
+fn s6_eigenvalues(k: &nalgebra_sparse::CsrMatrix<f64>) -> Vec<f64> {
+    let e = eigenvalues_by_blocks(k, &EigOptions::default()).unwrap();
     let s6 = e
         .blocks
         .iter()
         .position(|b| b == &vec![5, 7, 13, 15])
-        .unwrap();
+        .expect("S_6 is a block");
     let mut ev: Vec<f64> = e.eigenvalues[s6].iter().map(|z| z.re).collect();
     ev.sort_by(f64::total_cmp);
-    assert!((ev[0] - 12.21269086).abs() < 1e-7);
+    ev
 }
 
 #[test]
