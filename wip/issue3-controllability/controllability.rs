@@ -8,16 +8,21 @@ use crate::linalg::{
 };
 use crate::linalg::{LinalgError, RankTolerance};
 
+/// The constant c of the default staircase threshold `c · n · (j + 1) · ε · ‖[A B]‖_F`.
+const NOISE_FACTOR: f64 = 10.0;
+
 /// Options for [`controllability`].
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct ControllabilityOptions {
-    /// Absolute threshold on the singular values of the staircase's rank decisions; `None` for
-    /// the default `n² · ε · max(‖A‖_F, ‖B‖_F)`. Why n² and not LAPACK's n: each stair applies
-    /// one more rotation to the whole of A, and the rounding noise in a block that is exactly
-    /// zero grows with the number of stairs. Measured on pairs with a hidden uncontrollable part
-    /// (`proptests/control.rs`): with n = 10 and ten stairs of size 1 the noise reached
-    /// 1.1e-13 ≈ 4.5 n ε ‖A‖_F, above the n ε threshold — SLICOT's failure mode at order 40.
+    /// Absolute threshold on the singular values of the staircase's rank decisions, the same at
+    /// every step; `None` for the default, which grows with the step j:
+    /// `10 · n · (j + 1) · ε · max(‖A‖_F, ‖B‖_F)`. Why not LAPACK's fixed `n ε ‖·‖`: each stair
+    /// applies one more rotation to the whole of A, and the rounding noise in a block that is
+    /// exactly zero grows with the number of stairs. Measured on pairs with a hidden
+    /// uncontrollable part (`proptests/control.rs`): n = 10, ten stairs of size 1: noise 1.1e-13
+    /// ≈ 4.5 n ε ‖A‖_F at step 7; n = 12: 6.6e-13 ≈ 2.4 n (j + 1) ε ‖A‖_F at step 9 — above a
+    /// fixed n ε or n² ε threshold (SLICOT's default is of that kind, and fails at order 40).
     pub tol: Option<f64>,
     /// A rank decision is reported as close when the kept or the dropped singular value lies
     /// within this factor of the threshold (default 100).
@@ -64,7 +69,7 @@ pub struct Controllability {
     /// Eigenvalues of the uncontrollable part `Ã₂₂`, as `[re, im]`.
     #[serde(serialize_with = "ser_c64")]
     pub uncontrollable_eigenvalues: Vec<c64>,
-    /// The threshold used for the staircase's rank decisions.
+    /// The threshold of the last rank decision (the default grows with the step).
     pub tol: f64,
     /// Every rank decision, with its margins.
     pub decisions: Vec<RankDecision>,
@@ -162,14 +167,14 @@ pub struct Pbh {
     /// The smallest of them (∞ for n = 0): an upper bound on the distance to uncontrollability
     /// (the exact distance minimises over all complex λ, not only the eigenvalues).
     pub min_sv: f64,
-    /// The threshold `n · ε · ‖[A B]‖_F`.
+    /// The threshold `10 · n · ε · max(‖A‖_F, ‖B‖_F)`.
     pub tol: f64,
     /// Whether every margin exceeds the threshold.
     pub controllable: bool,
 }
 
 /// The PBH test (eq 3) in complex arithmetic: `rank [A − λI, B] = n` at every eigenvalue, judged
-/// by `σ_min` against `n · ε · ‖[A B]‖_F`.
+/// by `σ_min` against `10 · n · ε · max(‖A‖_F, ‖B‖_F)`.
 ///
 /// # Numerical behaviour
 /// The eigenvalues themselves carry errors: a defective eigenvalue of a Jordan block of size k
@@ -187,7 +192,7 @@ pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, LinalgError> {
     let n = a.nrows();
     let m = b.ncols();
     let norm = frobenius(a).max(frobenius(b)).max(f64::MIN_POSITIVE);
-    let tol = (n.max(1) as f64) * f64::EPSILON * norm;
+    let tol = NOISE_FACTOR * (n.max(1) as f64) * f64::EPSILON * norm;
     let ev = dense_eigenvalues(a)?;
     let mut margins = Vec::with_capacity(n);
     for z in ev {
@@ -263,7 +268,9 @@ pub fn controllability(
     let n = a.nrows();
     let m = b.ncols();
     let norm = frobenius(a).max(frobenius(b));
-    let tol = match opts.tol {
+    // Default threshold at step j: c · n · (j + 1) · ε · max(‖A‖_F, ‖B‖_F), the accumulated
+    // backward error of j + 1 rotations of the whole matrix (see `ControllabilityOptions::tol`).
+    let base = match opts.tol {
         Some(t) if !(t.is_finite() && t >= 0.0) => {
             return Err(LinalgError::BadTolerance {
                 what: "controllability tolerance",
@@ -271,8 +278,16 @@ pub fn controllability(
             })
         }
         Some(t) => t,
-        None => (n * n).max(1) as f64 * f64::EPSILON * norm,
+        None => NOISE_FACTOR * n.max(1) as f64 * f64::EPSILON * norm,
     };
+    let tol_at = |step: usize| {
+        if opts.tol.is_some() {
+            base
+        } else {
+            base * (step + 1) as f64
+        }
+    };
+    let mut tol = base;
     let mut at = a.to_owned();
     let mut bt = b.to_owned();
     let mut t = Mat::<f64>::identity(n, n);
@@ -300,6 +315,7 @@ pub fn controllability(
             block: Some(step),
         })?;
         let s: Vec<f64> = (0..rows.min(z.ncols())).map(|k| svd.S()[k]).collect();
+        tol = tol_at(step);
         let r = s.iter().filter(|&&x| x > tol).count();
         let smallest_kept = r.checked_sub(1).map(|k| s[k]);
         let largest_dropped = s.get(r).copied();

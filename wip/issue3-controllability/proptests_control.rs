@@ -95,6 +95,10 @@ proptest! {
         } else {
             (full(n, n, seed), full(n, m, seed ^ 3))
         };
+        // well-conditioned: eigenvalues at least 0.05 apart (PBH's margins rest on them)
+        let ev = flexspace::linalg::dense_eigenvalues(a.as_ref()).unwrap();
+        let sep = (0..ev.len()).flat_map(|i| (0..i).map(move |j| (i, j))).map(|(i, j)| (ev[i] - ev[j]).norm()).fold(f64::INFINITY, f64::min);
+        prop_assume!(sep >= 0.05);
         let c = controllability(a.as_ref(), b.as_ref(), &ControllabilityOptions::default()).unwrap();
         let k = kalman_rank(a.as_ref(), b.as_ref()).unwrap();
         let p = pbh(a.as_ref(), b.as_ref()).unwrap();
