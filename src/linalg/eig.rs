@@ -56,7 +56,7 @@ fn ser_complex_blocks<S: serde::Serializer>(v: &[Vec<c64>], s: S) -> Result<S::O
 /// the diagonal blocks (NASA CR-169360 Chapter II §III, Fig. 3 and Table II).
 ///
 /// # Algorithm
-/// Pattern (with `zero_tol`), Tarjan's SCC (linear), then per block a dense eigenvalue solve with
+/// Pattern (with `zero_tol`), SCC (Pearce, linear), then per block a dense eigenvalue solve with
 /// faer (Hessenberg QR); 1 × 1 blocks are read off the diagonal.
 ///
 /// # Complexity

@@ -23,7 +23,8 @@ pub struct DriverInputs {
 /// The minimum number of inputs `max(n − |M*|, 1)` when an input may drive any states.
 ///
 /// # Algorithm
-/// One Hopcroft–Karp matching of the pattern of `A` (rows = states receiving an edge).
+/// One maximum matching ([`super::maximum_matching`]) of the pattern of `A` (rows = states
+/// receiving an edge).
 /// O(nnz · √n).
 ///
 /// # Errors
@@ -85,7 +86,7 @@ pub struct DedicatedInputs {
 /// count is `n + β − term_rank([A C])`, computed with a single matching.
 ///
 /// # Algorithm
-/// Tarjan for the source components, Hopcroft–Karp on `[A C]`; the optimal set is the unmatched
+/// SCC for the source components, one maximum matching of `[A C]`; the optimal set is the unmatched
 /// rows, the rows matched to a `C` column, and one state of each source component whose `C`
 /// column stayed unmatched.
 ///

@@ -31,7 +31,8 @@ pub struct StructuralControllability {
 /// … from at least one input and … a term rank of the order of the state vector").
 ///
 /// # Algorithm
-/// A breadth-first search for (i) and a Hopcroft–Karp maximum matching of `[A B]` for (ii); when
+/// A breadth-first search for (i) and a maximum matching of `[A B]` ([`super::maximum_matching`])
+/// for (ii); when
 /// (ii) fails the König–Hall witness is returned.
 ///
 /// # Complexity

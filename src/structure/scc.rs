@@ -84,10 +84,15 @@ impl Scc {
 /// so they come out sorted without a sort.
 ///
 /// # Complexity
-/// O(n + nnz) time; 4 bytes per vertex plus the explicit stacks.
+/// O(n + nnz) time; 4 bytes per vertex plus the explicit stacks (8 bytes a frame when
+/// nnz < 2³¹: the row pointers are then copied to `u32`). The kernel is memory-latency bound on
+/// patterns without locality; the successors' ranks and row pointers are prefetched when a vertex
+/// is entered. Measured (README): 0.38 ms / 6.2 ms / 301 ms at n = 10⁴ / 10⁵ / 10⁶ with 5 random
+/// nonzeros a row, 1.6–2.3× SciPy's `connected_components(connection='strong')` at 10⁶.
 ///
 /// # Errors
-/// [`StructureError::NotSquare`] when `a` is not square.
+/// [`StructureError::NotSquare`] when `a` is not square, [`StructureError::TooLarge`] for
+/// n ≥ 2³¹ (a flag lives in the top bit of the vertex number of a DFS frame).
 ///
 /// # References
 /// R. Tarjan, "Depth-first search and linear graph algorithms", SIAM J. Comput. 1 (1972);
