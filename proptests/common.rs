@@ -15,55 +15,35 @@ pub fn cases(default: u32) -> ProptestConfig {
     }
 }
 
+/// An `r × c` pattern whose entries are each present with probability `d` (at least 1 %).
+fn random_bits(r: usize, c: usize, d: f64) -> impl Strategy<Value = Pattern> {
+    proptest::collection::vec(proptest::bool::weighted(d.max(0.01)), r * c).prop_map(move |bits| {
+        let entries = bits
+            .iter()
+            .enumerate()
+            .filter(|(_, &b)| b)
+            .map(|(k, _)| (k / c.max(1), k % c.max(1)));
+        Pattern::from_entries(r, c, entries).unwrap()
+    })
+}
+
 /// A random pattern of the given shape range and density; dimensions include 0 and 1.
 pub fn pattern(max_rows: usize, max_cols: usize) -> impl Strategy<Value = Pattern> {
-    (0..=max_rows, 0..=max_cols, 0.0f64..0.6).prop_flat_map(|(r, c, d)| {
-        proptest::collection::vec(proptest::bool::weighted(d.max(0.01)), r * c).prop_map(
-            move |bits| {
-                let entries = bits
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, &b)| b)
-                    .map(|(k, _)| (k / c.max(1), k % c.max(1)));
-                Pattern::from_entries(r, c, entries).unwrap()
-            },
-        )
-    })
+    (0..=max_rows, 0..=max_cols, 0.0f64..0.6).prop_flat_map(|(r, c, d)| random_bits(r, c, d))
 }
 
 /// A random square pattern of order `0..=max_n`.
 pub fn square_pattern(max_n: usize) -> impl Strategy<Value = Pattern> {
-    (0..=max_n, 0.0f64..0.5).prop_flat_map(|(n, d)| {
-        proptest::collection::vec(proptest::bool::weighted(d.max(0.01)), n * n).prop_map(
-            move |bits| {
-                let entries = bits
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, &b)| b)
-                    .map(|(k, _)| (k / n, k % n));
-                Pattern::from_entries(n, n, entries).unwrap()
-            },
-        )
-    })
+    (0..=max_n, 0.0f64..0.5).prop_flat_map(|(n, d)| random_bits(n, n, d))
 }
 
 /// A square pattern with an input pattern of `0..=max_p` columns.
 pub fn pair(max_n: usize, max_p: usize) -> impl Strategy<Value = (Pattern, Pattern)> {
     square_pattern(max_n).prop_flat_map(move |a| {
         let n = a.nrows();
-        (0..=max_p, 0.0f64..0.5).prop_flat_map(move |(p, d)| {
-            let a = a.clone();
-            proptest::collection::vec(proptest::bool::weighted(d.max(0.01)), n * p).prop_map(
-                move |bits| {
-                    let entries = bits
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, &b)| b)
-                        .map(|(k, _)| (k / p, k % p));
-                    (a.clone(), Pattern::from_entries(n, p, entries).unwrap())
-                },
-            )
-        })
+        (0..=max_p, 0.0f64..0.5)
+            .prop_flat_map(move |(p, d)| random_bits(n, p, d))
+            .prop_map(move |b| (a.clone(), b))
     })
 }
 

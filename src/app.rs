@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::io::{read_matrix_market, MtxField, MtxMatrix};
 use crate::linalg::{eigenvalues_by_blocks, EigOptions};
 use crate::structure::{
-    input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components,
+    maximum_matching, min_dedicated_inputs, strongly_connected_components,
     structural_controllability, Pattern,
 };
 use crate::Error;
@@ -23,7 +23,7 @@ pub struct Timings {
     pub scc: f64,
     /// Term rank (Hopcroft–Karp on `A`).
     pub term_rank: f64,
-    /// Input reachability and Lin's test (with `--inputs`).
+    /// Input reachability and Lin's test together (with `--inputs`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reachability: Option<f64>,
     /// Minimum dedicated inputs (SCC sources + one more matching).
@@ -123,12 +123,8 @@ pub fn structure_summary(
         (None, None, None);
     if let Some(b) = &b {
         let t = Instant::now();
-        let reach = input_reachable_states(&a, b)?;
+        // Lin's test computes the reachability itself: one call, not two
         let v = structural_controllability(&a, b)?;
-        debug_assert_eq!(
-            reach.iter().filter(|r| !**r).count(),
-            v.unreachable_states.len()
-        );
         timings.reachability = Some(ms(t));
         unreachable_states = Some(v.unreachable_states);
         structurally_controllable = Some(v.controllable);

@@ -5,7 +5,7 @@ use nalgebra_sparse::CsrMatrix;
 use serde::Serialize;
 
 use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
-use crate::structure::{strongly_connected_components, Pattern};
+use crate::structure::{strongly_connected_components, Pattern, StructureError};
 
 /// Options for [`eigenvalues_by_blocks`].
 #[derive(Clone, Debug, Default)]
@@ -101,16 +101,16 @@ pub fn eigenvalues_by_blocks(
         });
     }
     let (offsets, cols, vals) = (a.row_offsets(), a.col_indices(), a.values());
-    // Validate first, so that a NaN is reported as a linear-algebra error naming the entry.
-    if let Some((i, j, &v)) = a.triplet_iter().find(|(_, _, v)| !v.is_finite()) {
-        return Err(LinalgError::NonFinite {
+    // one pass validates and builds the pattern; a NaN stays a linear-algebra error naming the entry
+    let pattern = Pattern::from_csr(a, opts.zero_tol).map_err(|e| match e {
+        StructureError::NonFinite { row, col, value } => LinalgError::NonFinite {
             what: "matrix",
-            row: i,
-            col: j,
-            value: v,
-        });
-    }
-    let pattern = Pattern::from_csr(a, opts.zero_tol)?;
+            row,
+            col,
+            value,
+        },
+        other => other.into(),
+    })?;
     let scc = strongly_connected_components(&pattern)?;
     let mut local = vec![usize::MAX; n];
     let mut eigenvalues = Vec::with_capacity(scc.len());
