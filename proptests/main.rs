@@ -9,6 +9,7 @@
 mod charpoly;
 mod cli;
 mod common;
+mod control;
 mod linalg;
 mod model;
 mod structure;

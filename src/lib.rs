@@ -6,7 +6,10 @@
 //!
 //! * [`structure`] — sparsity patterns, digraphs, strongly connected components, term rank,
 //!   reachability, structural controllability, minimum actuators (Ch. II §III, Ch. III, Ch. V §3).
-//! * [`linalg`] — numerical rank by SVD, eigenvalues by blocks (Ch. II §III, Ch. III).
+//! * [`linalg`] — numerical rank by SVD, eigenvalues by blocks, characteristic polynomials
+//!   (Ch. II §III, Ch. III).
+//! * [`control`] — numerical controllability: staircase (default), PBH with margins and a
+//!   distance-to-uncontrollability estimate, Kalman, second-order structures (Ch. III).
 //! * [`model`] — second-order systems and modal models to state space (Ch. III, Ch. V).
 //! * [`io`] — Matrix Market files (nalgebra-sparse) and the report's Fortran numbers.
 //! * [`report`] — `reproduce`: the report's published numbers, recomputed.
@@ -18,6 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod control;
 pub mod io;
 pub mod linalg;
 pub mod model;

@@ -73,6 +73,12 @@ pub enum LinalgError {
         /// The value.
         value: f64,
     },
+    /// An empty operand where a non-empty one is needed.
+    #[error("{what} is empty (0 x 0): there is nothing to test")]
+    Empty {
+        /// Which operand.
+        what: &'static str,
+    },
     /// A structure-level failure (bad zero threshold, …).
     #[error(transparent)]
     Structure(#[from] crate::structure::StructureError),

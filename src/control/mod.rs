@@ -1,0 +1,66 @@
+//! Numerical controllability of a pair `(A, B)`: the Kalman rank test (eq 2), the PBH test
+//! (eq 3) with margins and a distance-to-uncontrollability estimate, the orthogonal
+//! controllability staircase (the default verdict), and the second-order reduction theorem
+//! (NASA CR-169360 Chapter III §I–II, eqs 1–15).
+//!
+//! Why three tests: the Kalman matrix is exponentially ill-conditioned (its rank is wrong for
+//! random controllable pairs from n ≈ 80 on, measured in `benches/peers`); PBH needs the
+//! eigenvalues, which carry errors of `ε · cond(λ)`; the staircase uses orthogonal
+//! transformations only and is the verdict, with PBH margins at refined eigenvalues settling the
+//! rank decisions the staircase itself cannot tell from rounding noise.
+
+mod pbh;
+mod second_order;
+mod staircase;
+
+pub use pbh::{distance_estimate, kalman_rank, pbh, pbh_margin_at, DistanceEstimate, Pbh};
+pub use second_order::{second_order_controllability, second_order_pair, SecondOrder};
+pub use staircase::{
+    controllability, Arbiter, Controllability, ControllabilityOptions, RankDecision,
+};
+
+use faer::MatRef;
+
+use crate::linalg::{check_finite, max_abs, LinalgError};
+
+/// Validates a pair: A square and non-empty, B with n rows, all entries finite.
+pub(crate) fn check_pair(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<(), LinalgError> {
+    if a.nrows() != a.ncols() {
+        return Err(LinalgError::NotSquare {
+            what: "state matrix A",
+            nrows: a.nrows(),
+            ncols: a.ncols(),
+        });
+    }
+    if a.nrows() == 0 {
+        return Err(LinalgError::Empty {
+            what: "state matrix A",
+        });
+    }
+    if b.nrows() != a.nrows() {
+        return Err(LinalgError::ShapeMismatch {
+            what: "input matrix B",
+            expected: format!("{} rows (the order of A)", a.nrows()),
+            found: format!("{} rows", b.nrows()),
+        });
+    }
+    check_finite(a, "state matrix A")?;
+    check_finite(b, "input matrix B")?;
+    Ok(())
+}
+
+/// Frobenius norm, scaled so that the squares neither overflow nor underflow.
+pub(crate) fn frobenius(a: MatRef<'_, f64>) -> f64 {
+    let m = max_abs(a);
+    if m == 0.0 {
+        return 0.0;
+    }
+    let mut s = 0.0;
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            let x = a[(i, j)] / m;
+            s += x * x;
+        }
+    }
+    m * s.sqrt()
+}

@@ -1,0 +1,378 @@
+//! The Kalman rank test (eq 2), the PBH test (eq 3) and a distance-to-uncontrollability
+//! estimate.
+
+use faer::{c64, Mat, MatRef};
+use serde::Serialize;
+
+use super::{check_pair, frobenius};
+use crate::linalg::{
+    dense_eigenvalues, ldexp, max_abs, numerical_rank, pow2_exponent, LinalgError, RankTolerance,
+};
+
+/// Constant `c` of the PBH threshold `c · n · ε · max(‖A‖_F, ‖B‖_F)`.
+pub(crate) const PBH_FACTOR: f64 = 10.0;
+
+/// Rank of the Kalman matrix `[B, AB, …, Aⁿ⁻¹B]` (eq 2) by the SVD at the default tolerance
+/// (`max(n, nm) · ε · σ₁`, as NumPy's `matrix_rank`).
+///
+/// # Numerical behaviour
+/// Implemented because users expect it; it is the ill-conditioned test: the columns `AᵏB` line
+/// up with the dominant eigenvectors and the condition number of the Kalman matrix grows
+/// exponentially with n, so controllable pairs are reported rank-deficient from modest n on.
+/// Measured: `A = Q diag(1, …, 30) Qᵀ`, `b = Q·1` (controllable: distinct eigenvalues, every
+/// mode excited) gives Kalman rank < 30 while the staircase says 30 (`proptests/control.rs`);
+/// random single-input pairs of order 80 give rank ≈ 70 (`benches/peers`). Use
+/// [`controllability`](super::controllability) for a verdict.
+///
+/// A is scaled by an exact power of two first (the rank is invariant; the powers `Aᵏ` then do
+/// not overflow for large ‖A‖ — they still overflow when the spectral radius is well above 1
+/// after scaling, which the power-of-two scaling bounds by `n`: `‖Aᵏ‖ ≤ nᵏ`, finite for
+/// n ≤ 150; beyond, an [`LinalgError::Overflow`] is returned rather than a rank of garbage).
+///
+/// # Complexity
+/// O(n³ m) to form, O(n³ m²) for the SVD of the n × nm matrix.
+///
+/// # Errors
+/// Shape errors, empty A, NaN/Inf, overflow of the powers, SVD non-convergence.
+pub fn kalman_rank(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<usize, LinalgError> {
+    check_pair(a, b)?;
+    let (n, m) = (a.nrows(), b.ncols());
+    if m == 0 {
+        return Ok(0);
+    }
+    let e = pow2_exponent(max_abs(a));
+    let sa = Mat::<f64>::from_fn(n, n, |i, j| ldexp(a[(i, j)], e));
+    let eb = pow2_exponent(max_abs(b));
+    let mut blk = Mat::<f64>::from_fn(n, m, |i, j| ldexp(b[(i, j)], eb));
+    let mut k = Mat::<f64>::zeros(n, n * m);
+    for step in 0..n {
+        for j in 0..m {
+            for i in 0..n {
+                let v = blk[(i, j)];
+                if !v.is_finite() {
+                    return Err(LinalgError::Overflow {
+                        what: "Kalman matrix block A^k B, k =",
+                        index: step,
+                    });
+                }
+                k[(i, step * m + j)] = v;
+            }
+        }
+        if step + 1 < n {
+            blk = &sa * &blk;
+        }
+    }
+    Ok(numerical_rank(k.as_ref(), RankTolerance::Default)?.rank)
+}
+
+/// `σ_min[A − λI, B]` and its left singular vector `u` (so that `uᴴ[A − λI, B]` is the
+/// smallest-norm combination of rows), for one complex `λ`.
+///
+/// The matrix is scaled by the exact power of two that brings `max(‖A‖_max, |λ|, ‖B‖_max)`
+/// into `[0.5, 1)` before faer's SVD, and the result scaled back.
+///
+/// # Errors
+/// Shape errors, empty A, NaN/Inf (in A, B or λ), SVD non-convergence.
+pub fn pbh_margin_at(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    lambda: c64,
+) -> Result<(f64, Vec<c64>), LinalgError> {
+    check_pair(a, b)?;
+    if !(lambda.re.is_finite() && lambda.im.is_finite()) {
+        return Err(LinalgError::NonFinite {
+            what: "PBH point lambda",
+            row: 0,
+            col: 0,
+            value: if lambda.re.is_finite() {
+                lambda.im
+            } else {
+                lambda.re
+            },
+        });
+    }
+    margin_unchecked(a, b, lambda)
+}
+
+pub(crate) fn margin_unchecked(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    lambda: c64,
+) -> Result<(f64, Vec<c64>), LinalgError> {
+    let (s, u, _) = margin_and_slope(a, b, lambda)?;
+    Ok((s, u))
+}
+
+/// `σ_min[A − λI, B]`, its left singular vector u and `g = uᴴv₁` (v₁: the first n entries of
+/// the right singular vector), so that `dσ = −Re(g · dλ)`.
+pub(crate) fn margin_and_slope(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    lambda: c64,
+) -> Result<(f64, Vec<c64>, c64), LinalgError> {
+    let n = a.nrows();
+    let m = b.ncols();
+    let scale = max_abs(a)
+        .max(max_abs(b))
+        .max(lambda.re.abs().max(lambda.im.abs()));
+    let e = pow2_exponent(scale);
+    let mat = Mat::<c64>::from_fn(n, n + m, |i, j| {
+        if j < n {
+            let mut z = c64::new(ldexp(a[(i, j)], e), 0.0);
+            if i == j {
+                z -= c64::new(ldexp(lambda.re, e), ldexp(lambda.im, e));
+            }
+            z
+        } else {
+            c64::new(ldexp(b[(i, j - n)], e), 0.0)
+        }
+    });
+    let svd = mat.thin_svd().map_err(|_| LinalgError::NoConvergence {
+        what: "PBH singular value decomposition",
+        block: None,
+    })?;
+    // thin SVD of an n × (n + m) matrix: n singular values, non-increasing
+    let smin = svd.S()[n - 1].re;
+    let u: Vec<c64> = (0..n).map(|i| svd.U()[(i, n - 1)]).collect();
+    let mut g = c64::new(0.0, 0.0);
+    for (i, ui) in u.iter().enumerate() {
+        g += ui.conj() * svd.V()[(i, n - 1)];
+    }
+    Ok((ldexp(smin, -e), u, g))
+}
+
+/// The PBH test (eq 3): `σ_min[A − λI, B]` at every eigenvalue λ of A.
+#[derive(Clone, Debug, Serialize)]
+pub struct Pbh {
+    /// `(λ, σ_min[A − λI, B])` for every eigenvalue, repeated ones included, as faer orders them.
+    #[serde(serialize_with = "ser_margins")]
+    pub margins: Vec<(c64, f64)>,
+    /// The smallest margin: an upper bound on the distance to uncontrollability.
+    pub min_sv: f64,
+    /// The threshold `10 · n · ε · max(‖A‖_F, ‖B‖_F)` of the verdict.
+    pub tol: f64,
+    /// Whether every margin exceeds the threshold.
+    pub controllable: bool,
+}
+
+fn ser_margins<S: serde::Serializer>(v: &[(c64, f64)], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(v.len()))?;
+    for (z, m) in v {
+        seq.serialize_element(&[z.re, z.im, *m])?;
+    }
+    seq.end()
+}
+
+/// The PBH test (eq 3) in complex arithmetic: `σ_min[A − λI, B]` at every eigenvalue of A,
+/// judged against `10 · n · ε · max(‖A‖_F, ‖B‖_F)`.
+///
+/// # Numerical behaviour
+/// The eigenvalues carry errors of about `ε · ‖A‖ · cond(λ)` (and `ε^{1/k}` for a defective
+/// eigenvalue of a Jordan block of size k), and `σ_min[A − λI, B]` is 1-Lipschitz in λ, so an
+/// uncontrollable mode's margin is lifted by that error: measured, an uncontrollable eigenvalue
+/// 0.0095 away from another one had margin 3.0e-14 against a threshold of 5.5e-15. The verdict of
+/// this function is therefore one-sided: a margin above the threshold plus the eigenvalue error
+/// proves nothing wrong, a margin at the threshold is a near-uncontrollable mode. For a robust
+/// number use [`distance_estimate`], which minimises over λ near each eigenvalue.
+/// Repeated eigenvalues (a free structure's rigid-body zeros) are tested once per copy; a
+/// conjugate pair is tested once (the margins of λ and λ̄ agree for real A, B).
+///
+/// # Complexity
+/// O(n³) for the eigenvalues plus one complex SVD of n × (n + m), O(n³), per eigenvalue with
+/// `Im λ ≥ 0`: O(n⁴) in all.
+///
+/// # Errors
+/// Shape errors, empty A, NaN/Inf, eigenvalue or SVD non-convergence.
+pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, LinalgError> {
+    check_pair(a, b)?;
+    let n = a.nrows();
+    let norm = frobenius(a).max(frobenius(b));
+    let tol = PBH_FACTOR * n as f64 * f64::EPSILON * norm;
+    let ev = dense_eigenvalues(a)?;
+    let mut margins: Vec<(c64, f64)> = Vec::with_capacity(n);
+    for &z in &ev {
+        // λ̄ of a real pair: reuse the margin of λ when it was computed
+        if z.im < 0.0 {
+            if let Some(&(_, s)) = margins.iter().find(|(w, _)| w.re == z.re && w.im == -z.im) {
+                margins.push((z, s));
+                continue;
+            }
+        }
+        let (s, _) = margin_unchecked(a, b, z)?;
+        margins.push((z, s));
+    }
+    let min_sv = margins.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
+    Ok(Pbh {
+        controllable: margins.iter().all(|m| m.1 > tol),
+        margins,
+        min_sv,
+        tol,
+    })
+}
+
+/// A local minimum of `σ_min[A − λI, B]` over complex λ, started from each eigenvalue.
+#[derive(Clone, Debug, Serialize)]
+pub struct DistanceEstimate {
+    /// The smallest local minimum found: an upper bound on the distance to uncontrollability
+    /// `min_λ σ_min[A − λI, B]` (Eising), attained at `lambda`.
+    pub distance: f64,
+    /// The minimising point, `[re, im]`.
+    #[serde(serialize_with = "ser_one")]
+    pub lambda: c64,
+    /// The PBH margin at the eigenvalue the best minimisation started from (≥ `distance`).
+    pub start_margin: f64,
+    /// SVDs spent by the refinement over all starts.
+    pub iterations: usize,
+}
+
+fn ser_one<S: serde::Serializer>(z: &c64, s: S) -> Result<S::Ok, S::Error> {
+    [z.re, z.im].serialize(s)
+}
+
+/// Steps per start of the local minimisation in [`refine`].
+pub(crate) const REFINE_ITERATIONS: usize = 60;
+
+/// Refines one start λ₀ towards a local minimum of `f(λ) = σ_min[A − λI, B]`, stopping once
+/// below `stop_below`. Returns (σ at the start, best σ, its λ, SVDs spent).
+///
+/// The gradient is exact: `dσ = −Re(g dλ)` with `g = uᴴv₁`, so `∇f = (−Re g, Im g)` in
+/// (Re λ, Im λ). The minimisation is BFGS in the plane with an Armijo backtracking line search,
+/// started with the inverse Hessian `σ I`, whose first step is the fixed point `λ ← uᴴAu`
+/// (`uᴴAu − λ = uᴴ(A − λI)u = σ v₁ᴴu`): near an uncontrollable mode that step alone converges
+/// fast; far from one, BFGS avoids its slow linear convergence (measured: plain fixed point
+/// left σ 4e-6 above a neighbour 1e-3 away after 60 steps). Stops after 60 steps, when the step
+/// falls below `1e-15 (1 + |λ|)`, or when the line search fails (a kink of σ_min where two
+/// singular values cross).
+pub(crate) fn refine(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    start: c64,
+    stop_below: f64,
+) -> Result<(f64, f64, c64, usize), LinalgError> {
+    let (mut f, _, g) = margin_and_slope(a, b, start)?;
+    let first = f;
+    let mut x = start;
+    let mut grad = [-g.re, g.im];
+    let mut h = [
+        [f.max(f64::MIN_POSITIVE), 0.0],
+        [0.0, f.max(f64::MIN_POSITIVE)],
+    ];
+    let mut svds = 1;
+    for _ in 0..REFINE_ITERATIONS {
+        if f <= stop_below {
+            break;
+        }
+        let p = [
+            -(h[0][0] * grad[0] + h[0][1] * grad[1]),
+            -(h[1][0] * grad[0] + h[1][1] * grad[1]),
+        ];
+        let slope = grad[0] * p[0] + grad[1] * p[1];
+        let plen = p[0].hypot(p[1]);
+        if !(slope < 0.0) || !plen.is_finite() || plen <= 1e-15 * (1.0 + x.norm()) {
+            break;
+        }
+        let mut t = 1.0;
+        let mut accepted = None;
+        for _ in 0..40 {
+            let z = x + c64::new(t * p[0], t * p[1]);
+            if z == x {
+                break;
+            }
+            let (fz, _, gz) = margin_and_slope(a, b, z)?;
+            svds += 1;
+            if fz <= f + 1e-4 * t * slope {
+                accepted = Some((z, fz, gz, t));
+                break;
+            }
+            t *= 0.5;
+        }
+        let Some((z, fz, gz, t)) = accepted else {
+            break;
+        };
+        let gnew = [-gz.re, gz.im];
+        let sv = [t * p[0], t * p[1]];
+        let yv = [gnew[0] - grad[0], gnew[1] - grad[1]];
+        let sy = sv[0] * yv[0] + sv[1] * yv[1];
+        if sy > 1e-300 {
+            // BFGS update of the inverse Hessian: H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ
+            let rho = 1.0 / sy;
+            let hy = [
+                h[0][0] * yv[0] + h[0][1] * yv[1],
+                h[1][0] * yv[0] + h[1][1] * yv[1],
+            ];
+            let yhy = yv[0] * hy[0] + yv[1] * hy[1];
+            for i in 0..2 {
+                for j in 0..2 {
+                    h[i][j] += (1.0 + rho * yhy) * rho * sv[i] * sv[j]
+                        - rho * (hy[i] * sv[j] + sv[i] * hy[j]);
+                }
+            }
+        }
+        x = z;
+        f = fz;
+        grad = gnew;
+    }
+    Ok((first, f, x, svds))
+}
+
+/// Starts refined by [`distance_estimate`]: the eigenvalues with the smallest PBH margins.
+pub(crate) const DISTANCE_STARTS: usize = 8;
+
+/// An estimate of the distance to uncontrollability `d(A, B) = min_{λ ∈ ℂ} σ_min[A − λI, B]`
+/// (Eising 1984): the smallest norm of a perturbation `[ΔA, ΔB]` that makes the pair
+/// uncontrollable.
+///
+/// # Method
+/// The PBH margins at all eigenvalues (one of each conjugate pair) are computed, and from the
+/// 8 eigenvalues with the smallest margins `σ_min[A − λI, B]` is minimised locally over
+/// complex λ: BFGS on the exact gradient (`dσ = −Re(uᴴv₁ dλ)`, u, v the singular vectors),
+/// whose first step is the fixed point `λ ← uᴴ A u` (at a stationary point `uᴴv₁ = 0`, and
+/// `σ v₁ = (A − λI)ᴴu` then gives `λ = uᴴAu`). Only decreasing steps are taken, so the result
+/// is never above the PBH margin it starts from (at most 60 steps per start).
+///
+/// # Limits
+/// An upper bound: a local minimum near an eigenvalue, not a certified global minimum (Gu's
+/// method, O(n⁶) or O(n⁴) per bisection step, would bracket it; not implemented). For
+/// uncontrollable modes and well-separated eigenvalues the minimum near the eigenvalue is the
+/// one that matters; for a pair whose distance is attained far from every eigenvalue (a
+/// strongly non-normal A) it can be an overestimate.
+///
+/// # Complexity
+/// O(n³) per SVD: n/2 … n SVDs for the margins (O(n⁴), like [`pbh`]) plus the refinement's,
+/// typically 5–30 per start (the `iterations` field counts them).
+///
+/// # Errors
+/// Shape errors, empty A, NaN/Inf, eigenvalue or SVD non-convergence.
+pub fn distance_estimate(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+) -> Result<DistanceEstimate, LinalgError> {
+    check_pair(a, b)?;
+    let ev = dense_eigenvalues(a)?;
+    let mut out = DistanceEstimate {
+        distance: f64::INFINITY,
+        lambda: c64::new(0.0, 0.0),
+        start_margin: f64::INFINITY,
+        iterations: 0,
+    };
+    let mut starts: Vec<(f64, c64)> = Vec::new();
+    for z in ev {
+        if z.im < 0.0 || starts.iter().any(|s| s.1 == z) {
+            continue;
+        }
+        let (s, _) = margin_unchecked(a, b, z)?;
+        starts.push((s, z));
+    }
+    starts.sort_by(|p, q| p.0.total_cmp(&q.0));
+    for &(_, z) in starts.iter().take(DISTANCE_STARTS) {
+        let (s0, s, lam, it) = refine(a, b, z, 0.0)?;
+        out.iterations += it;
+        if s < out.distance {
+            out.distance = s;
+            out.lambda = lam;
+            out.start_margin = s0;
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,662 @@
+//! The orthogonal controllability staircase with audited rank decisions and a PBH arbiter.
+
+use faer::{c64, Mat, MatRef};
+use serde::Serialize;
+
+use super::pbh::{refine, PBH_FACTOR};
+use super::{check_pair, frobenius};
+use crate::linalg::{dense_eigenvalues, ldexp, max_abs, pow2_exponent, LinalgError};
+
+/// The constant c of the default staircase threshold `c · n · (j + 1) · ε · ‖·‖_F`.
+const NOISE_FACTOR: f64 = 10.0;
+
+/// Cap on the amplification factor of the close band (see [`ControllabilityOptions`]).
+const MAX_AMPLIFICATION: f64 = 1e6;
+
+/// Options for [`controllability`].
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct ControllabilityOptions {
+    /// Relative threshold `t` on the singular values of every rank decision: a singular value of
+    /// step 0 (the rank of B) counts when it exceeds `t · ‖B‖_F`, one of a later step when it
+    /// exceeds `t · ‖A‖_F`. `None` for the default, which grows with the step j:
+    /// `t_j = 10 · n · (j + 1) · ε`. Why not LAPACK's fixed `n ε`: each stair applies one more
+    /// rotation to the whole of A, and the rounding noise in a block that is exactly zero grows
+    /// with the number of stairs (measured, pairs with a hidden uncontrollable part, one input:
+    /// n = 10, noise 1.1e-13 ≈ 4.5 n ε ‖A‖_F at step 7; n = 12, 6.6e-13 ≈ 2.4 n (j + 1) ε ‖A‖_F
+    /// at step 9 — above a fixed `n ε` or even `n² ε` threshold).
+    pub tol: Option<f64>,
+    /// Width of the band of close decisions (default 100): a kept singular value is close when
+    /// it lies below `close_factor · τ_j · a_j` — `a_j = max(1, max_{i<j} N_i / σ_kept,i)` is
+    /// the first-order amplification of rounding noise by the earlier stairs' rotations, which
+    /// are ill-determined when their smallest kept singular value `σ_kept,i` is small against
+    /// the block's norm `N_i` (measured: noise 1.0e-12 right after a stair with σ_kept = 6.9e-4;
+    /// capped at 1e6) — and a dropped one is close when it lies above `τ_j / close_factor`.
+    pub close_factor: f64,
+    /// Settle close decisions by PBH (default true): when every kept singular value of a step
+    /// is close, or nothing is kept and the largest dropped one is close, the hypothesis "the
+    /// staircase stops here" is tested: each eigenvalue λ of the remaining block is refined
+    /// by minimising `σ_min[A − λI, B]` near it (the fixed point of
+    /// [`distance_estimate`](super::distance_estimate)); if every refined margin is at most
+    /// `10 · n · ε · max(‖A‖_F, ‖B‖_F)`, the remaining states are uncontrollable (the pair is
+    /// within rounding of a pair for which they are), otherwise the close singular values are
+    /// kept.
+    pub arbiter: bool,
+    /// Check the staircase's "controllable" part mode by mode (default true): the left
+    /// eigenvectors w of A (faer, O(n³)) give for every eigenvalue λ not in the uncontrollable
+    /// part the certificate `c = ‖wᴴ[A − λI, B]‖ / ‖w‖`, an upper bound on `σ_min[A − λI, B]`
+    /// and so on the distance to uncontrollability (the perturbation `−w wᴴ[A − λI, B] / ‖w‖²`
+    /// of that norm makes λ uncontrollable). A mode with `c ≤ 10 · n · ε · max(‖A‖_F, ‖B‖_F)`
+    /// is uncontrollable to working precision, whatever the staircase said; it is counted out of
+    /// the controllable dimension. Why this is needed: the staircase is backward stable, but a
+    /// pair within rounding of an uncontrollable one can have a staircase with no small
+    /// coupling at all (Paige 1981): measured, a hidden 50-state block of a 150-state single
+    /// input pair gave the coupling 0.52 at step 100 while every hidden mode's PBH margin was
+    /// below 4e-15.
+    pub modal_check: bool,
+}
+
+impl Default for ControllabilityOptions {
+    fn default() -> Self {
+        ControllabilityOptions {
+            tol: None,
+            close_factor: 100.0,
+            arbiter: true,
+            modal_check: true,
+        }
+    }
+}
+
+/// What the PBH arbiter did at a rank decision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Arbiter {
+    /// Not consulted.
+    None,
+    /// PBH confirmed that the remaining states are uncontrollable: the staircase stops here
+    /// (whether the threshold had kept or dropped the close singular values).
+    ConfirmedStop,
+    /// PBH found a remaining mode controllable: the close singular values were kept.
+    RefutedStop,
+}
+
+/// One rank decision of the staircase (singular values in the units of the pair as given).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RankDecision {
+    /// Step (0 = the rank of B).
+    pub step: usize,
+    /// The rank decided (the stair size).
+    pub rank: usize,
+    /// The singular values of the step's block, non-increasing.
+    pub singular_values: Vec<f64>,
+    /// The threshold τ_j of the step.
+    pub threshold: f64,
+    /// Whether a kept or dropped singular value lies in the close band.
+    pub close: bool,
+    /// What the PBH arbiter did.
+    pub arbiter: Arbiter,
+    /// The largest refined PBH margin the arbiter found (when consulted), in the units of the
+    /// pair after the power-of-two scaling of A and B (max entries in [0.5, 1)).
+    pub arbiter_margin: Option<f64>,
+}
+
+/// The outcome of [`controllability`].
+#[derive(Clone, Debug, Serialize)]
+pub struct Controllability {
+    /// Order of A.
+    pub n: usize,
+    /// The verdict: all n states reached.
+    pub controllable: bool,
+    /// `"staircase"`, with `+pbh` when the PBH arbiter settled a close decision and `+modal`
+    /// when the modal check found modes the staircase had counted controllable.
+    pub verdict_from: &'static str,
+    /// Dimension of the controllable subspace: the staircase's, less the modes the modal check
+    /// certified uncontrollable.
+    pub controllable_dim: usize,
+    /// The staircase's own dimension (the size of the reached part of `Tᵀ A T`).
+    pub staircase_dim: usize,
+    /// The smallest modal certificate among the modes counted controllable (scaled units, like
+    /// `pbh_tol`), when the modal check ran: the mode closest to uncontrollable, an upper bound
+    /// on its PBH margin.
+    pub min_modal_certificate: Option<f64>,
+    /// Stair sizes `r₀ ≥ r₁ ≥ …` (sum = `controllable_dim`).
+    pub stairs: Vec<usize>,
+    /// Eigenvalues of the uncontrollable part `Ã₂₂`, then those of the modes the modal check
+    /// certified, as `[re, im]`.
+    #[serde(serialize_with = "ser_c64")]
+    pub uncontrollable_eigenvalues: Vec<c64>,
+    /// Every rank decision, with its margins.
+    pub decisions: Vec<RankDecision>,
+    /// The PBH threshold the arbiter used (scaled units, see [`RankDecision::arbiter_margin`]).
+    pub pbh_tol: f64,
+    /// The orthogonal `T` with `Tᵀ A T`, `Tᵀ B` in staircase form.
+    #[serde(skip)]
+    pub t: Mat<f64>,
+    /// `Tᵀ A T`, in staircase form: the coupling of each stair into the states below the next
+    /// stair, and of the reached states into the uncontrollable ones, is exactly zero.
+    #[serde(skip)]
+    pub a: Mat<f64>,
+    /// `Tᵀ B`: rows below the first stair exactly zero.
+    #[serde(skip)]
+    pub b: Mat<f64>,
+}
+
+impl Controllability {
+    /// Whether any rank decision was close.
+    pub fn any_close(&self) -> bool {
+        self.decisions.iter().any(|d| d.close)
+    }
+}
+
+pub(crate) fn ser_c64<S: serde::Serializer>(v: &[c64], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(v.len()))?;
+    for z in v {
+        seq.serialize_element(&[z.re, z.im])?;
+    }
+    seq.end()
+}
+
+/// Euclidean norm, scaled against underflow and overflow.
+fn norm2(x: &[f64]) -> f64 {
+    let m = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if m == 0.0 {
+        return 0.0;
+    }
+    m * x.iter().map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
+}
+
+/// A Householder reflector `H = I − τ v vᵀ` (v₀ = 1) with `H x = β e₀` (LAPACK `dlarfg`).
+/// Returns `(τ, β, v)`; `τ = 0` when x is already a multiple of e₀.
+fn reflector(x: &[f64]) -> (f64, f64, Vec<f64>) {
+    let alpha = x[0];
+    let xn = norm2(&x[1..]);
+    let mut v = x.to_vec();
+    v[0] = 1.0;
+    if xn == 0.0 {
+        return (0.0, alpha, v);
+    }
+    let beta = -alpha.signum() * norm2(&[alpha, xn]);
+    let tau = (beta - alpha) / beta;
+    let scal = 1.0 / (alpha - beta);
+    for w in &mut v[1..] {
+        *w *= scal;
+    }
+    (tau, beta, v)
+}
+
+/// `M[r0.., cols] ← H M[r0.., cols]`.
+fn apply_left(m: &mut Mat<f64>, r0: usize, cols: std::ops::Range<usize>, v: &[f64], tau: f64) {
+    for j in cols {
+        let col = &mut m.col_as_slice_mut(j)[r0..r0 + v.len()];
+        let w: f64 = col.iter().zip(v).map(|(x, y)| x * y).sum();
+        if w != 0.0 {
+            let w = tau * w;
+            for (x, y) in col.iter_mut().zip(v) {
+                *x -= w * y;
+            }
+        }
+    }
+}
+
+/// `M[:, c0..c0+len(v)] ← M[:, c0..] H`.
+fn apply_right(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
+    w.fill(0.0);
+    for (t, &vt) in v.iter().enumerate() {
+        if vt != 0.0 {
+            for (x, y) in w.iter_mut().zip(m.col_as_slice(c0 + t)) {
+                *x += vt * y;
+            }
+        }
+    }
+    for (t, &vt) in v.iter().enumerate() {
+        let f = tau * vt;
+        if f != 0.0 {
+            for (x, y) in m.col_as_slice_mut(c0 + t).iter_mut().zip(w.iter()) {
+                *x -= f * y;
+            }
+        }
+    }
+}
+
+/// Controllability of `(A, B)` by the orthogonal controllability staircase (SLICOT AB01ND /
+/// MATLAB `ctrbf`), every rank decision audited and the close ones settled by PBH.
+///
+/// # Algorithm
+/// A and B are first scaled by exact powers of two (max entries in [0.5, 1); the verdict does
+/// not depend on the scaling of A or of B). `Z₀ = B`. At step j the block `Zⱼ` (rows: the
+/// states not yet reached; columns: B, or the previous stair's columns of A) is reduced by
+/// Householder reflectors to `[R; 0]`, and `R` by its SVD to `[Σ Vᵀ; 0]`; every transformation
+/// is applied to A from both sides and accumulated in T. The rank `rⱼ` is the number of
+/// singular values above `τⱼ` ([`ControllabilityOptions::tol`]); the dropped ones are set to
+/// zero. The staircase stops when a rank is 0 (the remaining `Ã₂₂` is uncontrollable: its
+/// eigenvalues are returned) or all n states are reached. Close decisions are settled by the
+/// PBH arbiter ([`ControllabilityOptions::arbiter`]) and reported.
+///
+/// # Complexity
+/// O(n³) overall (each reflector costs O(n · rows) on A and T; a full stair of size r costs
+/// O(n · rows · r)), plus O(n r²) per SVD of a stair's `R`. The arbiter, when consulted, costs
+/// one eigenvalue decomposition of the remaining block and a few complex SVDs of n × (n + m).
+///
+/// # Numerical behaviour
+/// Orthogonal transformations only: the computed form is the exact staircase of a pair within
+/// `O(n ε ‖[A B]‖)` of the given one. The only judgements are the thresholds, and all of them are
+/// returned. Measured (`proptests/control.rs`, `benches/peers`): pairs with a hidden
+/// uncontrollable block (coupled into the rest, then a random orthogonal similarity) are found
+/// uncontrollable with the right dimension where SLICOT's AB01ND at its default tolerance calls
+/// some of them controllable; random controllable single-input pairs up to n = 400 are found
+/// controllable where NumPy's Kalman rank fails from n ≈ 80.
+/// Limit: a pair whose distance to uncontrollability is between rounding level and the
+/// thresholds is genuinely ambiguous; the decisions are then flagged `close`.
+///
+/// # Errors
+/// Shape errors, empty A, NaN/Inf, a negative or non-finite `tol` or `close_factor < 1`,
+/// SVD/eigenvalue non-convergence.
+///
+/// # References
+/// P. Van Dooren, "The generalized eigenstructure problem in linear system theory", IEEE TAC 26
+/// (1981); C. C. Paige, "Properties of numerical algorithms related to computing
+/// controllability", IEEE TAC 26 (1981); SLICOT AB01ND; NASA CR-169360 Chapter III eqs 1–5.
+///
+/// # Examples
+/// ```
+/// use flexspace::control::{controllability, ControllabilityOptions};
+/// // two decoupled integrators, only the first driven
+/// let a = faer::mat![[0.0, 0.0], [0.0, 0.0]];
+/// let b = faer::mat![[1.0], [0.0]];
+/// let c = controllability(a.as_ref(), b.as_ref(), &ControllabilityOptions::default()).unwrap();
+/// assert!(!c.controllable);
+/// assert_eq!(c.controllable_dim, 1);
+/// ```
+pub fn controllability(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    opts: &ControllabilityOptions,
+) -> Result<Controllability, LinalgError> {
+    check_pair(a, b)?;
+    if let Some(t) = opts.tol {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(LinalgError::BadTolerance {
+                what: "controllability tolerance",
+                value: t,
+            });
+        }
+    }
+    if !(opts.close_factor.is_finite() && opts.close_factor >= 1.0) {
+        return Err(LinalgError::BadTolerance {
+            what: "controllability close_factor (must be >= 1)",
+            value: opts.close_factor,
+        });
+    }
+    let n = a.nrows();
+    let m = b.ncols();
+    let ea = pow2_exponent(max_abs(a));
+    let eb = pow2_exponent(max_abs(b));
+    let a0 = Mat::<f64>::from_fn(n, n, |i, j| ldexp(a[(i, j)], ea));
+    let b0 = Mat::<f64>::from_fn(n, m, |i, j| ldexp(b[(i, j)], eb));
+    let norm_a = frobenius(a0.as_ref());
+    let norm_b = frobenius(b0.as_ref());
+    let pbh_tol = PBH_FACTOR * n as f64 * f64::EPSILON * norm_a.max(norm_b);
+    let threshold = |step: usize| {
+        let nrm = if step == 0 { norm_b } else { norm_a };
+        match opts.tol {
+            Some(t) => t * nrm,
+            None => NOISE_FACTOR * n as f64 * (step + 1) as f64 * f64::EPSILON * nrm,
+        }
+    };
+
+    let mut at = a0.clone();
+    let mut bt = b0.clone();
+    let mut t = Mat::<f64>::identity(n, n);
+    let mut w = vec![0.0; n];
+    let mut off = 0usize; // states reached so far
+    let mut prev = 0usize; // first column of the previous stair
+    let mut stairs = Vec::new();
+    let mut decisions = Vec::new();
+    let mut amplification = 1.0f64;
+    let mut consulted = false;
+    let mut eig_a: Option<Vec<c64>> = None;
+    let mut step = 0usize;
+    while off < n {
+        let (zc0, zc1) = if step == 0 { (0, m) } else { (prev, off) };
+        let cols = zc1 - zc0;
+        if cols == 0 {
+            break;
+        }
+        let rows = n - off;
+        let k = rows.min(cols);
+        // Householder QR of Z, every reflector applied to the whole pair
+        for c in 0..k {
+            let r0 = off + c;
+            let x: Vec<f64> = if step == 0 {
+                bt.col_as_slice(zc0 + c)[r0..].to_vec()
+            } else {
+                at.col_as_slice(zc0 + c)[r0..].to_vec()
+            };
+            let (tau, beta, v) = reflector(&x);
+            {
+                let host = if step == 0 { &mut bt } else { &mut at };
+                let col = host.col_as_slice_mut(zc0 + c);
+                col[r0] = beta;
+                col[r0 + 1..].fill(0.0);
+            }
+            if tau == 0.0 {
+                continue;
+            }
+            if step == 0 {
+                apply_left(&mut bt, r0, zc0 + c + 1..m, &v, tau);
+                apply_left(&mut at, r0, 0..n, &v, tau);
+            } else {
+                // columns before the previous stair are zero in these rows
+                apply_left(&mut at, r0, zc0 + c + 1..n, &v, tau);
+            }
+            apply_right(&mut at, r0, &v, tau, &mut w);
+            apply_right(&mut t, r0, &v, tau, &mut w);
+        }
+        // singular values of R (k × cols) and, for more than one column, its rotation U
+        let sv: Vec<f64> = if cols == 1 {
+            let host = if step == 0 { &bt } else { &at };
+            vec![host[(off, zc0)].abs()]
+        } else {
+            let host = if step == 0 { &bt } else { &at };
+            let r = Mat::<f64>::from_fn(k, cols, |i, j| host[(off + i, zc0 + j)]);
+            let svd = r.svd().map_err(|_| LinalgError::NoConvergence {
+                what: "staircase singular value decomposition",
+                block: Some(step),
+            })?;
+            let u = svd.U().to_owned();
+            rotate_rows(&mut at, off, u.as_ref(), if step == 0 { 0 } else { zc0 });
+            if step == 0 {
+                rotate_rows(&mut bt, off, u.as_ref(), 0);
+            }
+            rotate_cols(&mut at, off, u.as_ref());
+            rotate_cols(&mut t, off, u.as_ref());
+            (0..k).map(|i| svd.S()[i]).collect()
+        };
+        let tau_j = threshold(step);
+        let mut r = sv.iter().filter(|&&x| x > tau_j).count();
+        let close_hi = opts.close_factor * tau_j * amplification;
+        let close_lo = tau_j / opts.close_factor;
+        let kept_close = r > 0 && sv[r - 1] <= close_hi;
+        let dropped_close = r < sv.len() && sv[r] >= close_lo && sv[r] > 0.0;
+        let mut arbiter = Arbiter::None;
+        let mut arbiter_margin = None;
+        let all_kept_close = r > 0 && sv[0] <= close_hi;
+        if opts.arbiter && (all_kept_close || (r == 0 && dropped_close)) {
+            consulted = true;
+            if eig_a.is_none() {
+                eig_a = Some(dense_eigenvalues(a0.as_ref())?);
+            }
+            let ev_a = eig_a.as_deref().unwrap_or(&[]);
+            let (stop, margin) = remaining_uncontrollable(&a0, &b0, ev_a, &at, off, pbh_tol)?;
+            arbiter_margin = Some(margin);
+            if stop {
+                arbiter = Arbiter::ConfirmedStop;
+                r = 0;
+            } else if r == 0 {
+                arbiter = Arbiter::RefutedStop;
+                r = sv.iter().filter(|&&x| x >= close_lo && x > 0.0).count();
+            } else {
+                arbiter = Arbiter::RefutedStop;
+            }
+        }
+        let unit = if step == 0 { eb } else { ea };
+        decisions.push(RankDecision {
+            step,
+            rank: r,
+            singular_values: sv.iter().map(|&x| ldexp(x, -unit)).collect(),
+            threshold: ldexp(tau_j, -unit),
+            close: kept_close || dropped_close,
+            arbiter,
+            arbiter_margin,
+        });
+        // the entries decided zero: rows off + r .. of the block
+        {
+            let host = if step == 0 { &mut bt } else { &mut at };
+            for j in zc0..zc1 {
+                host.col_as_slice_mut(j)[off + r..].fill(0.0);
+            }
+        }
+        if r == 0 {
+            break;
+        }
+        let nrm = if step == 0 { norm_b } else { norm_a };
+        amplification = amplification.max(nrm / sv[r - 1]).min(MAX_AMPLIFICATION);
+        stairs.push(r);
+        prev = off;
+        off += r;
+        step += 1;
+    }
+    let a22 = Mat::<f64>::from_fn(n - off, n - off, |i, j| at[(off + i, off + j)]);
+    let mut unc = dense_eigenvalues(a22.as_ref())?;
+    let mut verdict = if consulted {
+        "staircase+pbh"
+    } else {
+        "staircase"
+    };
+    let mut min_cert = None;
+    let mut dim = off;
+    if opts.modal_check && off > 0 {
+        let (missed, smallest) = modal_check(&a0, &b0, &unc, pbh_tol)?;
+        min_cert = smallest;
+        if !missed.is_empty() {
+            verdict = if consulted {
+                "staircase+pbh+modal"
+            } else {
+                "staircase+modal"
+            };
+            dim = off.saturating_sub(missed.len());
+            unc.extend(missed);
+        }
+    }
+    let uncontrollable_eigenvalues = unc
+        .into_iter()
+        .map(|z| c64::new(ldexp(z.re, -ea), ldexp(z.im, -ea)))
+        .collect();
+    // back to the units of the pair as given (exact: powers of two)
+    let a_out = Mat::<f64>::from_fn(n, n, |i, j| ldexp(at[(i, j)], -ea));
+    let b_out = Mat::<f64>::from_fn(n, m, |i, j| ldexp(bt[(i, j)], -eb));
+    Ok(Controllability {
+        n,
+        controllable: dim == n,
+        verdict_from: verdict,
+        controllable_dim: dim,
+        staircase_dim: off,
+        min_modal_certificate: min_cert,
+        stairs,
+        uncontrollable_eigenvalues,
+        decisions,
+        pbh_tol,
+        t,
+        a: a_out,
+        b: b_out,
+    })
+}
+
+/// The modal check ([`ControllabilityOptions::modal_check`]). Left eigenvectors of A are the
+/// right eigenvectors x of Aᵀ (`wᴴ = xᵀ`); every mode gets the certificate
+/// `cᵢ = ‖xᵢᵀ[A − λᵢI, B]‖ / ‖xᵢ‖`. Repeated and clustered eigenvalues (within
+/// `1e-6 · max(1, ‖A‖_F)`, single linkage) are judged per cluster, because their individual
+/// eigenvectors are an arbitrary basis of the eigenspace (non-derogatory or not): the number
+/// of uncontrollable directions certified in a cluster is the rank (relative threshold 1e-6) of
+/// the certified eigenvectors — so a defective eigenvalue, whose computed eigenvectors are
+/// nearly parallel, counts once — and the modes missed by the staircase are those beyond the
+/// staircase's own uncontrollable eigenvalues in that cluster (matched to the nearest one).
+/// Returns the missed modes and the smallest certificate above `tol`.
+fn modal_check(
+    a0: &Mat<f64>,
+    b0: &Mat<f64>,
+    staircase_unc: &[c64],
+    tol: f64,
+) -> Result<(Vec<c64>, Option<f64>), LinalgError> {
+    let n = a0.nrows();
+    let m = b0.ncols();
+    let at = a0.transpose().to_owned();
+    let eig = at.eigen().map_err(|_| LinalgError::NoConvergence {
+        what: "eigenvectors for the modal controllability check",
+        block: None,
+    })?;
+    let x = eig.U();
+    let lam: Vec<c64> = (0..n).map(|i| eig.S()[i]).collect();
+    let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a0[(i, j)], 0.0));
+    let bc = Mat::<c64>::from_fn(n, m, |i, j| c64::new(b0[(i, j)], 0.0));
+    let xa = x.transpose() * &ac; // row i: x_iᵀ A
+    let xb = x.transpose() * &bc;
+    let cert: Vec<f64> = (0..n)
+        .map(|i| {
+            let xn = (0..n).map(|k| x[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+            let mut s = 0.0;
+            for k in 0..n {
+                s += (xa[(i, k)] - lam[i] * x[(k, i)]).norm_sqr();
+            }
+            for k in 0..m {
+                s += xb[(i, k)].norm_sqr();
+            }
+            let c = s.sqrt() / xn;
+            if c.is_finite() {
+                c
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    // clusters by single linkage
+    let delta = 1e-6 * frobenius(a0.as_ref()).max(1.0);
+    let mut cluster: Vec<usize> = (0..n).collect();
+    fn root(c: &mut [usize], mut i: usize) -> usize {
+        while c[i] != i {
+            c[i] = c[c[i]];
+            i = c[i];
+        }
+        i
+    }
+    for i in 0..n {
+        for j in 0..i {
+            if (lam[i] - lam[j]).norm() <= delta {
+                let (ri, rj) = (root(&mut cluster, i), root(&mut cluster, j));
+                cluster[ri.max(rj)] = ri.min(rj);
+            }
+        }
+    }
+    let roots: Vec<usize> = (0..n).map(|i| root(&mut cluster, i)).collect();
+    // the staircase's uncontrollable eigenvalues, counted into the nearest mode's cluster
+    let mut claimed = vec![0usize; n];
+    for mu in staircase_unc {
+        if let Some(k) =
+            (0..n).min_by(|&p, &q| (lam[p] - mu).norm().total_cmp(&(lam[q] - mu).norm()))
+        {
+            claimed[roots[k]] += 1;
+        }
+    }
+    let mut missed = Vec::new();
+    for r in (0..n).filter(|&r| roots[r] == r) {
+        let certified: Vec<usize> = (0..n)
+            .filter(|&i| roots[i] == r && cert[i] <= tol)
+            .collect();
+        if certified.len() <= claimed[r] {
+            continue;
+        }
+        let basis = Mat::<c64>::from_fn(n, certified.len(), |k, j| {
+            let i = certified[j];
+            let xn = (0..n).map(|p| x[(p, i)].norm_sqr()).sum::<f64>().sqrt();
+            x[(k, i)] / xn
+        });
+        let sv = basis
+            .singular_values()
+            .map_err(|_| LinalgError::NoConvergence {
+                what: "modal check: rank of certified eigenvectors",
+                block: None,
+            })?;
+        let rank = sv.iter().filter(|&&v| v > 1e-6 * sv[0]).count();
+        let extra = rank.saturating_sub(claimed[r]);
+        missed.extend(certified.iter().take(extra).map(|&i| lam[i]));
+    }
+    let smallest = cert
+        .iter()
+        .copied()
+        .filter(|&c| c > tol && c.is_finite())
+        .reduce(f64::min);
+    Ok((missed, smallest))
+}
+
+/// `M[off..off+k, c0..] ← Uᵀ M[off..off+k, c0..]`.
+fn rotate_rows(m: &mut Mat<f64>, off: usize, u: MatRef<'_, f64>, c0: usize) {
+    let k = u.nrows();
+    let mut tmp = vec![0.0; k];
+    for j in c0..m.ncols() {
+        let col = &mut m.col_as_slice_mut(j)[off..off + k];
+        for (i, x) in tmp.iter_mut().enumerate() {
+            *x = (0..k).map(|p| u[(p, i)] * col[p]).sum();
+        }
+        col.copy_from_slice(&tmp);
+    }
+}
+
+/// `M[:, off..off+k] ← M[:, off..off+k] U`.
+fn rotate_cols(m: &mut Mat<f64>, off: usize, u: MatRef<'_, f64>) {
+    let k = u.nrows();
+    let rows = m.nrows();
+    let old = Mat::<f64>::from_fn(rows, k, |i, j| m[(i, off + j)]);
+    for j in 0..k {
+        let col = m.col_as_slice_mut(off + j);
+        col.fill(0.0);
+        for p in 0..k {
+            let f = u[(p, j)];
+            if f != 0.0 {
+                for (x, y) in col.iter_mut().zip(old.col_as_slice(p)) {
+                    *x += f * y;
+                }
+            }
+        }
+    }
+}
+
+/// The arbiter's hypothesis test: are the states `off..n` of the current form uncontrollable?
+///
+/// The eigenvalues μ of the remaining block are only as accurate as the staircase's split,
+/// which is as sensitive as the invariant subspace it approximates (measured: coupling noise
+/// 1.7e-9 at step 60 of a 60 + 20 hidden pair, where the uncontrollable modes' PBH margins are
+/// 1e-15), so each μ is replaced by the nearest eigenvalue of A itself (accurate to
+/// `ε ‖A‖ cond(λ)`), and that start is refined as a PBH point of the original (scaled) pair.
+/// The answer is yes when every refined margin is at most `pbh_tol`. Returns (answer, the
+/// largest refined margin examined).
+fn remaining_uncontrollable(
+    a0: &Mat<f64>,
+    b0: &Mat<f64>,
+    eig_a: &[c64],
+    at: &Mat<f64>,
+    off: usize,
+    pbh_tol: f64,
+) -> Result<(bool, f64), LinalgError> {
+    let n = at.nrows();
+    let rest = Mat::<f64>::from_fn(n - off, n - off, |i, j| at[(off + i, off + j)]);
+    let ev = dense_eigenvalues(rest.as_ref())?;
+    // greedy multiset matching of the μ to A's eigenvalues, each used once
+    let mut used = vec![false; eig_a.len()];
+    let mut starts: Vec<c64> = Vec::new();
+    for mu in ev {
+        let k = (0..eig_a.len())
+            .filter(|&k| !used[k])
+            .min_by(|&p, &q| (eig_a[p] - mu).norm().total_cmp(&(eig_a[q] - mu).norm()));
+        let z = match k {
+            Some(k) => {
+                used[k] = true;
+                eig_a[k]
+            }
+            None => mu,
+        };
+        let z = if z.im < 0.0 { z.conj() } else { z };
+        if !starts.contains(&z) {
+            starts.push(z);
+        }
+    }
+    let mut worst = 0.0f64;
+    for z in starts {
+        let (_, s, _, _) = refine(a0.as_ref(), b0.as_ref(), z, pbh_tol)?;
+        worst = worst.max(s);
+        if s > pbh_tol {
+            return Ok((false, worst));
+        }
+    }
+    Ok((true, worst))
+}
