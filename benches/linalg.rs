@@ -1,5 +1,8 @@
 //! Characteristic polynomials by the three routes, n = 10 … 200 (Leverrier is O(n⁴), the
-//! others O(n³): the growth shows in the report).
+//! others O(n³): the growth shows in the report), and the controllability tests, n = 50 … 400:
+//! the bare staircase (the figure to set beside SLICOT AB01ND, see
+//! `benches/peers/control_peers.py`), the full verdict (arbiter + modal check), Kalman, and PBH
+//! (O(n⁴), to n = 200).
 //!
 //! `cargo bench --bench linalg`.
 
@@ -27,5 +30,47 @@ fn charpolys(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, charpolys);
+fn gaussian(r: usize, c: usize, seed: u64) -> faer::Mat<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    faer::Mat::<f64>::from_fn(r, c, |_, _| {
+        let u: f64 = rng.random::<f64>().max(1e-300);
+        let v: f64 = rng.random();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    })
+}
+
+fn controllability_tests(c: &mut Criterion) {
+    use flexspace::control::{controllability, kalman_rank, pbh, ControllabilityOptions};
+    let mut g = c.benchmark_group("controllability");
+    g.sample_size(10);
+    let bare = ControllabilityOptions::staircase_only();
+    let full = ControllabilityOptions::default();
+    for n in [50usize, 100, 200, 400] {
+        // the peers' timing family: standard normal A, single input
+        let a = gaussian(n, n, 3000 + n as u64);
+        let b = gaussian(n, 1, 3001 + n as u64);
+        g.bench_with_input(BenchmarkId::new("staircase", n), &n, |bch, _| {
+            bch.iter(|| controllability(a.as_ref(), b.as_ref(), &bare).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("verdict", n), &n, |bch, _| {
+            bch.iter(|| controllability(a.as_ref(), b.as_ref(), &full).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("kalman", n), &n, |bch, _| {
+            bch.iter(|| kalman_rank(a.as_ref(), b.as_ref()).unwrap())
+        });
+        if n <= 200 {
+            g.bench_with_input(BenchmarkId::new("pbh", n), &n, |bch, _| {
+                bch.iter(|| pbh(a.as_ref(), b.as_ref()).unwrap())
+            });
+        }
+        // five inputs
+        let b5 = gaussian(n, 5, 4000 + n as u64);
+        g.bench_with_input(BenchmarkId::new("staircase_m5", n), &n, |bch, _| {
+            bch.iter(|| controllability(a.as_ref(), b5.as_ref(), &bare).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, charpolys, controllability_tests);
 criterion_main!(benches);

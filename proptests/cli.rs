@@ -237,3 +237,100 @@ proptest! {
         prop_assert!(!stderr.contains("panicked"), "{}", stderr);
     }
 }
+
+#[test]
+fn controllability_json_has_the_documented_keys() {
+    // two decoupled states, only the first driven: 1 of 2 reached, eigenvalue -2 uncontrollable
+    let a = tmp(
+        "ca.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n2 2 2\n1 1 -1\n2 2 -2\n",
+    );
+    let b = tmp(
+        "cb.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n2 1 1\n1 1 1\n",
+    );
+    let (code, out, err) = run(&[
+        "controllability",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in [
+        "n",
+        "controllable",
+        "controllable_dim",
+        "kalman_rank",
+        "pbh_min_sv",
+        "distance_estimate",
+        "uncontrollable_eigenvalues",
+    ] {
+        assert!(v.get(k).is_some(), "key {k} missing in {out}");
+    }
+    assert_eq!(v["n"], 2);
+    assert_eq!(v["controllable"], false);
+    assert_eq!(v["controllable_dim"], 1);
+    assert_eq!(v["kalman_rank"], 1);
+    assert!(v["pbh_min_sv"].as_f64().unwrap() < 1e-12);
+    assert!(v["distance_estimate"].as_f64().unwrap() < 1e-12);
+    let ev = v["uncontrollable_eigenvalues"].as_array().unwrap();
+    assert_eq!(ev.len(), 1);
+    assert_eq!(ev[0][0].as_f64().unwrap(), -2.0);
+    assert_eq!(ev[0][1].as_f64().unwrap(), 0.0);
+    // text output and --no-pbh
+    let (code, out, _) = run(&[
+        "controllability",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--no-pbh",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("NOT controllable"), "{out}");
+}
+
+#[test]
+fn controllability_bad_input_is_a_clean_error() {
+    let a = tmp("cga.mtx", A3.as_bytes());
+    let b2 = tmp(
+        "cgb2.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n2 1 1\n1 1 1\n",
+    );
+    let rect = tmp(
+        "cgr.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n3 2 1\n1 1 1\n",
+    );
+    let nan = tmp(
+        "cgn.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n3 1 1\n2 1 NaN\n",
+    );
+    let pat = tmp(
+        "cgp.mtx",
+        b"%%MatrixMarket matrix coordinate pattern general\n3 1 1\n2 1\n",
+    );
+    let a_s = a.to_str().unwrap();
+    assert_clean_error(
+        &["controllability", "--a", a_s, "--b", b2.to_str().unwrap()],
+        "rows",
+    );
+    assert_clean_error(
+        &["controllability", "--a", rect.to_str().unwrap(), "--b", a_s],
+        "square",
+    );
+    assert_clean_error(
+        &["controllability", "--a", a_s, "--b", nan.to_str().unwrap()],
+        "NaN",
+    );
+    assert_clean_error(
+        &["controllability", "--a", a_s, "--b", pat.to_str().unwrap()],
+        "pattern",
+    );
+    assert_clean_error(
+        &["controllability", "--a", a_s, "--b", "/nonexistent/b.mtx"],
+        "b.mtx",
+    );
+}

@@ -44,6 +44,26 @@ fn hidden_pair(n1: usize, n2: usize, m: usize, seed: u64) -> (Mat<f64>, Mat<f64>
     (&q * &a * q.transpose(), &q * &b, a22)
 }
 
+/// As [`hidden_pair`], hidden by a random permutation similarity instead (exact in floating
+/// point: the uncontrollable structure survives to the last bit, so even Kalman's test at
+/// NumPy's tolerance must see it — under a rotation it does not, measured at n = 2).
+fn hidden_pair_permuted(n1: usize, n2: usize, m: usize, seed: u64) -> (Mat<f64>, Mat<f64>) {
+    let n = n1 + n2;
+    let g = gaussian(n, n, seed);
+    let a = Mat::<f64>::from_fn(n, n, |i, j| if i >= n1 && j < n1 { 0.0 } else { g[(i, j)] });
+    let gb = gaussian(n, m, seed ^ 5);
+    let b = Mat::<f64>::from_fn(n, m, |i, j| if i >= n1 { 0.0 } else { gb[(i, j)] });
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 13);
+    let mut p: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        p.swap(i, rng.random_range(0..=i));
+    }
+    (
+        Mat::<f64>::from_fn(n, n, |i, j| a[(p[i], p[j])]),
+        Mat::<f64>::from_fn(n, m, |i, j| b[(p[i], j)]),
+    )
+}
+
 fn max_abs_diff(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
     let mut d: f64 = 0.0;
     for i in 0..x.nrows() {
@@ -126,8 +146,7 @@ proptest! {
     #[test]
     fn kalman_pbh_and_staircase_agree_on_small_well_conditioned_pairs(n in 1usize..7, m in 1usize..3, seed in any::<u64>(), hide in any::<bool>()) {
         let (a, b) = if hide {
-            let (a, b, _) = hidden_pair(n - 1, 1, m, seed);
-            (a, b)
+            hidden_pair_permuted(n - 1, 1, m, seed)
         } else {
             (gaussian(n, n, seed), gaussian(n, m, seed ^ 3))
         };
@@ -190,10 +209,10 @@ proptest! {
         let w2: Vec<f64> = (0..n).map(|i| (1.0 + i as f64) * (1.0 + 0.3 * (i as f64).sin().abs())).collect();
         let k = Mat::<f64>::from_fn(n, n, |i, j| (0..n).map(|p| q[(i, p)] * w2[p] * q[(j, p)]).sum());
         let a = scaled(&k, -1.0);
-        // an actuator orthogonal to mode 0's shape: b = (I − v vᵀ) g
+        // an actuator orthogonal to mode 0's shape: b a combination of the other mode shapes
+        // (not g − (vᵀg)v, whose cancellation leaves b ⟂ v only to ε‖g‖ ≫ ε‖b‖)
         let g = gaussian(n, 1, seed ^ 7);
-        let vg: f64 = (0..n).map(|i| q[(i, 0)] * g[(i, 0)]).sum();
-        let b = Mat::<f64>::from_fn(n, 1, |i, _| g[(i, 0)] - vg * q[(i, 0)]);
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| (1..n).map(|p| q[(i, p)] * g[(p, 0)]).sum());
         let undamped = second_order_controllability(a.as_ref(), None, b.as_ref(), &default()).unwrap();
         prop_assert_eq!(undamped.controllable_dim, 2 * n - 2);
         let rayleigh = Mat::<f64>::from_fn(n, n, |i, j| -(alpha * f64::from(u8::from(i == j)) + beta * k[(i, j)]));
@@ -354,12 +373,9 @@ fn bad_input_is_an_error() {
         .unwrap_err()
         .to_string()
         .contains("empty"));
-    let mut bad = default();
-    bad.tol = Some(-1.0);
-    assert!(controllability(a.as_ref(), b.as_ref(), &bad).is_err());
-    let mut bad = default();
-    bad.close_factor = 0.5;
-    assert!(controllability(a.as_ref(), b.as_ref(), &bad).is_err());
+    assert!(controllability(a.as_ref(), b.as_ref(), &default().with_tol(-1.0)).is_err());
+    assert!(controllability(a.as_ref(), b.as_ref(), &default().with_tol(f64::NAN)).is_err());
+    assert!(controllability(a.as_ref(), b.as_ref(), &default().with_close_factor(0.5)).is_err());
     assert!(pbh_margin_at(a.as_ref(), b.as_ref(), c64::new(f64::NAN, 0.0)).is_err());
     let d = Mat::<f64>::zeros(2, 2);
     assert!(second_order_pair(a.as_ref(), Some(d.as_ref()), b.as_ref()).is_err());

@@ -205,11 +205,11 @@ pub fn eig_summary(a_path: &Path, zero_tol: f64) -> Result<EigSummary, Error> {
 /// Largest order accepted for dense kernels from a file (a 10⁴ × 10⁴ dense matrix is 800 MB).
 pub const MAX_DENSE_ORDER: usize = 10_000;
 
-/// Reads a square real matrix from a Matrix Market file into a dense faer matrix.
+/// Reads a real matrix from a Matrix Market file into a dense faer matrix.
 ///
 /// # Errors
-/// File errors; a pattern file; not square; larger than [`MAX_DENSE_ORDER`].
-pub fn read_dense_square(path: &Path) -> Result<faer::Mat<f64>, Error> {
+/// File errors; a pattern file; more than [`MAX_DENSE_ORDER`] rows or columns.
+pub fn read_dense(path: &Path) -> Result<faer::Mat<f64>, Error> {
     let m = read_matrix_market(path)?;
     if m.field == MtxField::Pattern {
         return Err(Error::Usage(format!(
@@ -218,23 +218,166 @@ pub fn read_dense_square(path: &Path) -> Result<faer::Mat<f64>, Error> {
         )));
     }
     let (r, c) = (m.csr.nrows(), m.csr.ncols());
-    if r != c {
+    if r > MAX_DENSE_ORDER || c > MAX_DENSE_ORDER {
         return Err(Error::Usage(format!(
-            "{}: the matrix must be square, but it is {r} x {c}",
+            "{}: {r} x {c} exceeds the dense limit {MAX_DENSE_ORDER}",
             path.display()
         )));
     }
-    if r > MAX_DENSE_ORDER {
-        return Err(Error::Usage(format!(
-            "{}: order {r} exceeds the dense limit {MAX_DENSE_ORDER}",
-            path.display()
-        )));
-    }
-    let mut a = faer::Mat::<f64>::zeros(r, r);
+    let mut a = faer::Mat::<f64>::zeros(r, c);
     for (i, j, &v) in m.csr.triplet_iter() {
         a[(i, j)] = v;
     }
     Ok(a)
+}
+
+/// Reads a square real matrix from a Matrix Market file into a dense faer matrix.
+///
+/// # Errors
+/// As [`read_dense`]; not square.
+pub fn read_dense_square(path: &Path) -> Result<faer::Mat<f64>, Error> {
+    let a = read_dense(path)?;
+    if a.nrows() != a.ncols() {
+        return Err(Error::Usage(format!(
+            "{}: the matrix must be square, but it is {} x {}",
+            path.display(),
+            a.nrows(),
+            a.ncols()
+        )));
+    }
+    Ok(a)
+}
+
+/// The output of `flexspace controllability`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ControllabilitySummary {
+    /// Order of A.
+    pub n: usize,
+    /// Number of inputs (columns of B).
+    pub m: usize,
+    /// The verdict (staircase, with its PBH arbiter and modal check).
+    pub controllable: bool,
+    /// Dimension of the controllable subspace.
+    pub controllable_dim: usize,
+    /// Which tests decided (see [`crate::control::Controllability::verdict_from`]).
+    pub verdict_from: &'static str,
+    /// Stair sizes.
+    pub stairs: Vec<usize>,
+    /// Rank of the Kalman matrix (the ill-conditioned textbook test, for comparison).
+    pub kalman_rank: usize,
+    /// Smallest `σ_min[A − λI, B]` over the eigenvalues λ of A (null with `--no-pbh`).
+    pub pbh_min_sv: Option<f64>,
+    /// Local minimum of `σ_min[A − λI, B]` over complex λ near the eigenvalues: an upper bound
+    /// on the distance to uncontrollability (null with `--no-pbh`).
+    pub distance_estimate: Option<f64>,
+    /// Where the distance estimate is attained, `[re, im]`.
+    pub distance_lambda: Option<[f64; 2]>,
+    /// Eigenvalues of the uncontrollable part, `[re, im]`.
+    pub uncontrollable_eigenvalues: Vec<[f64; 2]>,
+    /// The rank decisions flagged close (all decisions with `--all-decisions`).
+    pub decisions: Vec<crate::control::RankDecision>,
+    /// Wall-clock times in milliseconds.
+    pub timings_ms: ControllabilityTimings,
+}
+
+/// Timings of `flexspace controllability`, in milliseconds.
+#[derive(Clone, Debug, Serialize)]
+pub struct ControllabilityTimings {
+    /// Reading both files.
+    pub read: f64,
+    /// The staircase alone (no arbiter, no modal check), best of up to 5 runs within 200 ms:
+    /// the figure to compare with SLICOT AB01ND.
+    pub staircase: f64,
+    /// The full verdict (staircase, arbiter, modal check).
+    pub verdict: f64,
+    /// The Kalman rank.
+    pub kalman: f64,
+    /// PBH at every eigenvalue and the distance estimate (null with `--no-pbh`).
+    pub pbh: Option<f64>,
+}
+
+/// `flexspace controllability --a A.mtx --b B.mtx`.
+///
+/// # Errors
+/// File errors, shape errors (B must have n rows), NaN/Inf, non-convergence.
+pub fn controllability_summary(
+    a_path: &Path,
+    b_path: &Path,
+    with_pbh: bool,
+    all_decisions: bool,
+) -> Result<ControllabilitySummary, Error> {
+    use crate::control::{
+        controllability, distance_estimate, kalman_rank, pbh, ControllabilityOptions,
+    };
+    let t0 = Instant::now();
+    let a = read_dense_square(a_path)?;
+    let b = read_dense(b_path)?;
+    if b.nrows() != a.nrows() {
+        return Err(Error::Usage(format!(
+            "{}: B has {} rows, but A ({}) is {} x {}",
+            b_path.display(),
+            b.nrows(),
+            a_path.display(),
+            a.nrows(),
+            a.ncols()
+        )));
+    }
+    let read = ms(t0);
+    let bare = ControllabilityOptions::staircase_only();
+    // best of up to 5 runs within 200 ms: a steady figure on a noisy machine
+    let mut staircase = f64::INFINITY;
+    let budget = Instant::now();
+    for _ in 0..5 {
+        let t1 = Instant::now();
+        controllability(a.as_ref(), b.as_ref(), &bare)?;
+        staircase = staircase.min(ms(t1));
+        if budget.elapsed().as_secs_f64() > 0.2 {
+            break;
+        }
+    }
+    let t2 = Instant::now();
+    let c = controllability(a.as_ref(), b.as_ref(), &ControllabilityOptions::default())?;
+    let verdict = ms(t2);
+    let t3 = Instant::now();
+    let k = kalman_rank(a.as_ref(), b.as_ref())?;
+    let kalman = ms(t3);
+    let (pbh_min_sv, dist, pbh_ms) = if with_pbh {
+        let t4 = Instant::now();
+        let p = pbh(a.as_ref(), b.as_ref())?;
+        let d = distance_estimate(a.as_ref(), b.as_ref())?;
+        (Some(p.min_sv), Some(d), Some(ms(t4)))
+    } else {
+        (None, None, None)
+    };
+    Ok(ControllabilitySummary {
+        n: a.nrows(),
+        m: b.ncols(),
+        controllable: c.controllable,
+        controllable_dim: c.controllable_dim,
+        verdict_from: c.verdict_from,
+        stairs: c.stairs.clone(),
+        kalman_rank: k,
+        pbh_min_sv,
+        distance_estimate: dist.as_ref().map(|d| d.distance),
+        distance_lambda: dist.as_ref().map(|d| [d.lambda.re, d.lambda.im]),
+        uncontrollable_eigenvalues: c
+            .uncontrollable_eigenvalues
+            .iter()
+            .map(|z| [z.re, z.im])
+            .collect(),
+        decisions: c
+            .decisions
+            .into_iter()
+            .filter(|d| all_decisions || d.close)
+            .collect(),
+        timings_ms: ControllabilityTimings {
+            read,
+            staircase,
+            verdict,
+            kalman,
+            pbh: pbh_ms,
+        },
+    })
 }
 
 /// The output of `flexspace charpoly`.

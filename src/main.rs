@@ -67,6 +67,25 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Numerical controllability of (A, B): staircase verdict, Kalman rank, PBH margins and a
+    /// distance-to-uncontrollability estimate.
+    Controllability {
+        /// The state matrix A (Matrix Market, n x n).
+        #[arg(long)]
+        a: PathBuf,
+        /// The input matrix B (Matrix Market, n x m).
+        #[arg(long)]
+        b: PathBuf,
+        /// Skip the O(n^4) PBH margins and distance estimate.
+        #[arg(long)]
+        no_pbh: bool,
+        /// List every rank decision of the staircase, not only the close ones.
+        #[arg(long)]
+        all_decisions: bool,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Eigenvalues of a square matrix by its strongly connected blocks.
     Eig {
         /// The matrix (Matrix Market).
@@ -217,6 +236,77 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                 for (k, c) in s.coefficients.iter().enumerate() {
                     outln!(out, "  lambda^{:<4} {c:+.16e}", s.n - k);
                 }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Controllability {
+            a,
+            b,
+            no_pbh,
+            all_decisions,
+            json: as_json,
+        } => {
+            let s = flexspace::app::controllability_summary(&a, &b, !no_pbh, all_decisions)?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "n = {}, m = {}: {} (controllable subspace {} of {}, from {})",
+                    s.n,
+                    s.m,
+                    if s.controllable {
+                        "controllable"
+                    } else {
+                        "NOT controllable"
+                    },
+                    s.controllable_dim,
+                    s.n,
+                    s.verdict_from
+                );
+                outln!(out, "stairs: {:?}", s.stairs);
+                outln!(
+                    out,
+                    "Kalman rank (ill-conditioned, for comparison): {}",
+                    s.kalman_rank
+                );
+                if let (Some(p), Some(d)) = (s.pbh_min_sv, s.distance_estimate) {
+                    outln!(
+                        out,
+                        "PBH: min over eigenvalues of sigma_min[A - lambda I, B] = {p:.3e}"
+                    );
+                    outln!(out, "distance to uncontrollability <= {d:.3e} (local minimum near an eigenvalue)");
+                }
+                if !s.uncontrollable_eigenvalues.is_empty() {
+                    outln!(out, "uncontrollable eigenvalues:");
+                    for z in &s.uncontrollable_eigenvalues {
+                        outln!(out, "  {:+.10e} {:+.10e}i", z[0], z[1]);
+                    }
+                }
+                for d in &s.decisions {
+                    outln!(
+                        out,
+                        "step {} (0-based): rank {}, threshold {:.3e}, singular values {:?}{}, arbiter {:?}",
+                        d.step,
+                        d.rank,
+                        d.threshold,
+                        d.singular_values,
+                        if d.close { " (close)" } else { "" },
+                        d.arbiter
+                    );
+                }
+                outln!(
+                    out,
+                    "times (ms): read {:.2}, staircase {:.3}, verdict {:.3}, Kalman {:.3}{}",
+                    s.timings_ms.read,
+                    s.timings_ms.staircase,
+                    s.timings_ms.verdict,
+                    s.timings_ms.kalman,
+                    s.timings_ms
+                        .pbh
+                        .map(|t| format!(", PBH + distance {t:.1}"))
+                        .unwrap_or_default()
+                );
             }
             Ok(ExitCode::SUCCESS)
         }

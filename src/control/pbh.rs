@@ -9,8 +9,12 @@ use crate::linalg::{
     dense_eigenvalues, ldexp, max_abs, numerical_rank, pow2_exponent, LinalgError, RankTolerance,
 };
 
-/// Constant `c` of the PBH threshold `c · n · ε · max(‖A‖_F, ‖B‖_F)`.
-pub(crate) const PBH_FACTOR: f64 = 10.0;
+/// Constant `c` of the PBH threshold `c · n · ε · max(‖A‖_F, ‖B‖_F)`, for "uncontrollable to
+/// working precision". Why 100 and not LAPACK's 1: data are themselves computed. Measured: an
+/// actuator placed at a node of a mode, `b = g − (vᵀg) v` with `‖b‖ = 0.018 ‖g‖`, is orthogonal
+/// to v only to `ε ‖g‖ = 55 ε ‖b‖`, and the damped 4-state pair built from it had PBH margin
+/// 3.1e-15 and modal certificate 7.5e-15 against a threshold of 6.8e-15 at c = 10.
+pub(crate) const PBH_FACTOR: f64 = 100.0;
 
 /// Rank of the Kalman matrix `[B, AB, …, Aⁿ⁻¹B]` (eq 2) by the SVD at the default tolerance
 /// (`max(n, nm) · ε · σ₁`, as NumPy's `matrix_rank`).
@@ -21,19 +25,19 @@ pub(crate) const PBH_FACTOR: f64 = 10.0;
 /// exponentially with n, so controllable pairs are reported rank-deficient from modest n on.
 /// Measured: `A = Q diag(1, …, 30) Qᵀ`, `b = Q·1` (controllable: distinct eigenvalues, every
 /// mode excited) gives Kalman rank < 30 while the staircase says 30 (`proptests/control.rs`);
-/// random single-input pairs of order 80 give rank ≈ 70 (`benches/peers`). Use
-/// [`controllability`](super::controllability) for a verdict.
+/// random standard-normal single-input pairs give rank < n from n = 20 on (`benches/peers`).
+/// Use [`controllability`](super::controllability) for a verdict.
 ///
-/// A is scaled by an exact power of two first (the rank is invariant; the powers `Aᵏ` then do
-/// not overflow for large ‖A‖ — they still overflow when the spectral radius is well above 1
-/// after scaling, which the power-of-two scaling bounds by `n`: `‖Aᵏ‖ ≤ nᵏ`, finite for
-/// n ≤ 150; beyond, an [`LinalgError::Overflow`] is returned rather than a rank of garbage).
+/// Each block `AᵏB` is rescaled by an exact power of two (max entry in [0.5, 1)) before the next
+/// product: a column scaling, which leaves the rank unchanged and keeps the powers from
+/// overflowing (NumPy's unscaled `ctrb` overflows at n = 400 for standard-normal A), but cannot
+/// cure the ill-conditioning.
 ///
 /// # Complexity
 /// O(n³ m) to form, O(n³ m²) for the SVD of the n × nm matrix.
 ///
 /// # Errors
-/// Shape errors, empty A, NaN/Inf, overflow of the powers, SVD non-convergence.
+/// Shape errors, empty A, NaN/Inf, SVD non-convergence.
 pub fn kalman_rank(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<usize, LinalgError> {
     check_pair(a, b)?;
     let (n, m) = (a.nrows(), b.ncols());
@@ -42,24 +46,17 @@ pub fn kalman_rank(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<usize, Lina
     }
     let e = pow2_exponent(max_abs(a));
     let sa = Mat::<f64>::from_fn(n, n, |i, j| ldexp(a[(i, j)], e));
-    let eb = pow2_exponent(max_abs(b));
-    let mut blk = Mat::<f64>::from_fn(n, m, |i, j| ldexp(b[(i, j)], eb));
+    let mut blk = b.to_owned();
     let mut k = Mat::<f64>::zeros(n, n * m);
     for step in 0..n {
+        let eb = pow2_exponent(max_abs(blk.as_ref()));
         for j in 0..m {
             for i in 0..n {
-                let v = blk[(i, j)];
-                if !v.is_finite() {
-                    return Err(LinalgError::Overflow {
-                        what: "Kalman matrix block A^k B, k =",
-                        index: step,
-                    });
-                }
-                k[(i, step * m + j)] = v;
+                k[(i, step * m + j)] = ldexp(blk[(i, j)], eb);
             }
         }
         if step + 1 < n {
-            blk = &sa * &blk;
+            blk = &sa * Mat::<f64>::from_fn(n, m, |i, j| k[(i, step * m + j)]);
         }
     }
     Ok(numerical_rank(k.as_ref(), RankTolerance::Default)?.rank)
@@ -149,7 +146,7 @@ pub struct Pbh {
     pub margins: Vec<(c64, f64)>,
     /// The smallest margin: an upper bound on the distance to uncontrollability.
     pub min_sv: f64,
-    /// The threshold `10 · n · ε · max(‖A‖_F, ‖B‖_F)` of the verdict.
+    /// The threshold `100 · n · ε · max(‖A‖_F, ‖B‖_F)` of the verdict.
     pub tol: f64,
     /// Whether every margin exceeds the threshold.
     pub controllable: bool,
@@ -165,7 +162,7 @@ fn ser_margins<S: serde::Serializer>(v: &[(c64, f64)], s: S) -> Result<S::Ok, S:
 }
 
 /// The PBH test (eq 3) in complex arithmetic: `σ_min[A − λI, B]` at every eigenvalue of A,
-/// judged against `10 · n · ε · max(‖A‖_F, ‖B‖_F)`.
+/// judged against `100 · n · ε · max(‖A‖_F, ‖B‖_F)`.
 ///
 /// # Numerical behaviour
 /// The eigenvalues carry errors of about `ε · ‖A‖ · cond(λ)` (and `ε^{1/k}` for a defective
@@ -269,7 +266,10 @@ pub(crate) fn refine(
         ];
         let slope = grad[0] * p[0] + grad[1] * p[1];
         let plen = p[0].hypot(p[1]);
-        if !(slope < 0.0) || !plen.is_finite() || plen <= 1e-15 * (1.0 + x.norm()) {
+        if slope.partial_cmp(&0.0) != Some(std::cmp::Ordering::Less)
+            || !plen.is_finite()
+            || plen <= 1e-15 * (1.0 + x.norm())
+        {
             break;
         }
         let mut t = 1.0;

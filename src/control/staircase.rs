@@ -1,6 +1,7 @@
 //! The orthogonal controllability staircase with audited rank decisions and a PBH arbiter.
 
-use faer::{c64, Mat, MatRef};
+use faer::linalg::matmul::matmul;
+use faer::{c64, Accum, Mat, MatRef, Par};
 use serde::Serialize;
 
 use super::pbh::{refine, PBH_FACTOR};
@@ -38,15 +39,15 @@ pub struct ControllabilityOptions {
     /// staircase stops here" is tested: each eigenvalue λ of the remaining block is refined
     /// by minimising `σ_min[A − λI, B]` near it (the fixed point of
     /// [`distance_estimate`](super::distance_estimate)); if every refined margin is at most
-    /// `10 · n · ε · max(‖A‖_F, ‖B‖_F)`, the remaining states are uncontrollable (the pair is
+    /// `100 · n · ε · max(‖A‖_F, ‖B‖_F)`, the remaining states are uncontrollable (the pair is
     /// within rounding of a pair for which they are), otherwise the close singular values are
     /// kept.
     pub arbiter: bool,
-    /// Check the staircase's "controllable" part mode by mode (default true): the left
-    /// eigenvectors w of A (faer, O(n³)) give for every eigenvalue λ not in the uncontrollable
-    /// part the certificate `c = ‖wᴴ[A − λI, B]‖ / ‖w‖`, an upper bound on `σ_min[A − λI, B]`
-    /// and so on the distance to uncontrollability (the perturbation `−w wᴴ[A − λI, B] / ‖w‖²`
-    /// of that norm makes λ uncontrollable). A mode with `c ≤ 10 · n · ε · max(‖A‖_F, ‖B‖_F)`
+    /// Check the staircase's controllable part `(Ã₁₁, B̃₁)` mode by mode (default true): its
+    /// left eigenvectors w (faer, O(k³)) give for every eigenvalue λ the certificate
+    /// `c = ‖wᴴ[Ã₁₁ − λI, B̃₁]‖ / ‖w‖`, an upper bound on `σ_min[Ã₁₁ − λI, B̃₁]` (the
+    /// perturbation `−w wᴴ[Ã₁₁ − λI, B̃₁] / ‖w‖²` of that norm makes λ uncontrollable, and with
+    /// it the whole pair loses a controllable state). A mode with `c ≤ 100 · n · ε · max(‖A‖_F, ‖B‖_F)`
     /// is uncontrollable to working precision, whatever the staircase said; it is counted out of
     /// the controllable dimension. Why this is needed: the staircase is backward stable, but a
     /// pair within rounding of an uncontrollable one can have a staircase with no small
@@ -54,6 +55,34 @@ pub struct ControllabilityOptions {
     /// input pair gave the coupling 0.52 at step 100 while every hidden mode's PBH margin was
     /// below 4e-15.
     pub modal_check: bool,
+}
+
+impl ControllabilityOptions {
+    /// The bare staircase: no PBH arbiter, no modal check (what SLICOT AB01ND computes; the
+    /// figure to time against it).
+    pub fn staircase_only() -> Self {
+        ControllabilityOptions {
+            arbiter: false,
+            modal_check: false,
+            ..Self::default()
+        }
+    }
+
+    /// The same options with the relative threshold `tol` (see [`Self::tol`]).
+    pub fn with_tol(self, tol: f64) -> Self {
+        ControllabilityOptions {
+            tol: Some(tol),
+            ..self
+        }
+    }
+
+    /// The same options with the close band `close_factor` (see [`Self::close_factor`]).
+    pub fn with_close_factor(self, close_factor: f64) -> Self {
+        ControllabilityOptions {
+            close_factor,
+            ..self
+        }
+    }
 }
 
 impl Default for ControllabilityOptions {
@@ -185,11 +214,90 @@ fn reflector(x: &[f64]) -> (f64, f64, Vec<f64>) {
     (tau, beta, v)
 }
 
+/// The hand loops compiled twice: for the baseline target and, on x86-64, with AVX2 (chosen at
+/// run time by `is_x86_feature_detected!`): the same source and the same IEEE operations
+/// (no FMA contraction: Rust never fuses `a * b + c`), four lanes instead of two.
+fn apply_left_loops(
+    m: &mut Mat<f64>,
+    r0: usize,
+    cols: std::ops::Range<usize>,
+    v: &[f64],
+    tau: f64,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { apply_left_avx2(m, r0, cols, v, tau) };
+    }
+    apply_left_loops_body(m, r0, cols, v, tau)
+}
+
+fn apply_right_loops(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { apply_right_avx2(m, c0, v, tau, w) };
+    }
+    apply_right_loops_body(m, c0, v, tau, w)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn apply_left_avx2(
+    m: &mut Mat<f64>,
+    r0: usize,
+    cols: std::ops::Range<usize>,
+    v: &[f64],
+    tau: f64,
+) {
+    apply_left_loops_body(m, r0, cols, v, tau)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn apply_right_avx2(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
+    apply_right_loops_body(m, c0, v, tau, w)
+}
+
+/// Below this many entries a reflector is applied by the hand loops (faer's product has a
+/// dispatch cost that dominates small updates: measured, the staircase at n = 50 took 0.146 ms
+/// with faer's products alone and 0.105 ms with the loops alone).
+const SMALL_UPDATE: usize = 8192;
+
+/// Dot product with eight independent accumulators: a plain `zip().sum()` is one dependent
+/// chain of additions (IEEE order forbids the compiler to reassociate it), four cycles per
+/// element; this one vectorises (measured: the single-input staircase at n = 100 went from
+/// 1.19 ms to 1.13 ms — the loops are memory-bound beyond n ≈ 100).
+#[inline(always)]
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let xc = x.chunks_exact(8);
+    let yc = y.chunks_exact(8);
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        for k in 0..8 {
+            acc[k] += a[k] * b[k];
+        }
+    }
+    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for (a, b) in xr.iter().zip(yr) {
+        s += a * b;
+    }
+    s
+}
+
 /// `M[r0.., cols] ← H M[r0.., cols]`.
-fn apply_left(m: &mut Mat<f64>, r0: usize, cols: std::ops::Range<usize>, v: &[f64], tau: f64) {
+#[inline(always)]
+fn apply_left_loops_body(
+    m: &mut Mat<f64>,
+    r0: usize,
+    cols: std::ops::Range<usize>,
+    v: &[f64],
+    tau: f64,
+) {
     for j in cols {
         let col = &mut m.col_as_slice_mut(j)[r0..r0 + v.len()];
-        let w: f64 = col.iter().zip(v).map(|(x, y)| x * y).sum();
+        let w = dot(col, v);
         if w != 0.0 {
             let w = tau * w;
             for (x, y) in col.iter_mut().zip(v) {
@@ -199,24 +307,71 @@ fn apply_left(m: &mut Mat<f64>, r0: usize, cols: std::ops::Range<usize>, v: &[f6
     }
 }
 
-/// `M[:, c0..c0+len(v)] ← M[:, c0..] H`.
+/// Rows per block of [`apply_right`]: 64 rows of up to a few hundred columns stay in L2 between
+/// the two passes.
+const ROW_BLOCK: usize = 64;
+
+/// `M[:, c0..c0+len(v)] ← M[:, c0..] H`, by blocks of rows so that the second pass (the
+/// update) finds the block the first pass (`w = M v`) read still in cache.
+#[inline(always)]
+fn apply_right_loops_body(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
+    let nrows = m.nrows();
+    let mut r = 0;
+    while r < nrows {
+        let re = (r + ROW_BLOCK).min(nrows);
+        let wb = &mut w[r..re];
+        wb.fill(0.0);
+        for (t, &vt) in v.iter().enumerate() {
+            if vt != 0.0 {
+                for (x, y) in wb.iter_mut().zip(&m.col_as_slice(c0 + t)[r..re]) {
+                    *x += vt * y;
+                }
+            }
+        }
+        for (t, &vt) in v.iter().enumerate() {
+            let f = tau * vt;
+            if f != 0.0 {
+                for (x, y) in m.col_as_slice_mut(c0 + t)[r..re].iter_mut().zip(wb.iter()) {
+                    *x -= f * y;
+                }
+            }
+        }
+        r = re;
+    }
+}
+
+/// `M[r0.., cols] ← H M[r0.., cols]` (`wᵀ = vᵀM`, `M −= τ v wᵀ`), by faer's matrix products,
+/// which dispatch to the machine's widest SIMD at run time (the hand loops they replace were
+/// 1.3× slower than SLICOT's BLAS-backed AB01ND at n = 50…100, measured).
+fn apply_left(m: &mut Mat<f64>, r0: usize, cols: std::ops::Range<usize>, v: &[f64], tau: f64) {
+    if cols.is_empty() {
+        return;
+    }
+    if v.len() * cols.len() < SMALL_UPDATE {
+        return apply_left_loops(m, r0, cols, v, tau);
+    }
+    let len = v.len();
+    let vr = MatRef::from_row_major_slice(v, 1, len);
+    let vc = MatRef::from_column_major_slice(v, len, 1);
+    let mut sub = m.as_mut().submatrix_mut(r0, cols.start, len, cols.len());
+    let mut w = Mat::<f64>::zeros(1, cols.len());
+    matmul(w.as_mut(), Accum::Replace, vr, sub.as_ref(), 1.0, Par::Seq);
+    matmul(sub.as_mut(), Accum::Add, vc, w.as_ref(), -tau, Par::Seq);
+}
+
+/// `M[:, c0..c0+len(v)] ← M[:, c0..] H` (`w = Mv`, `M −= τ w vᵀ`), by faer's products.
 fn apply_right(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
-    w.fill(0.0);
-    for (t, &vt) in v.iter().enumerate() {
-        if vt != 0.0 {
-            for (x, y) in w.iter_mut().zip(m.col_as_slice(c0 + t)) {
-                *x += vt * y;
-            }
-        }
+    let len = v.len();
+    let nrows = m.nrows();
+    if len * nrows < SMALL_UPDATE {
+        return apply_right_loops(m, c0, v, tau, w);
     }
-    for (t, &vt) in v.iter().enumerate() {
-        let f = tau * vt;
-        if f != 0.0 {
-            for (x, y) in m.col_as_slice_mut(c0 + t).iter_mut().zip(w.iter()) {
-                *x -= f * y;
-            }
-        }
-    }
+    let vr = MatRef::from_row_major_slice(v, 1, len);
+    let vc = MatRef::from_column_major_slice(v, len, 1);
+    let mut sub = m.as_mut().submatrix_mut(0, c0, nrows, len);
+    let mut wm = faer::MatMut::from_column_major_slice_mut(&mut w[..nrows], nrows, 1);
+    matmul(wm.as_mut(), Accum::Replace, sub.as_ref(), vc, 1.0, Par::Seq);
+    matmul(sub.as_mut(), Accum::Add, wm.as_ref(), vr, -tau, Par::Seq);
 }
 
 /// Controllability of `(A, B)` by the orthogonal controllability staircase (SLICOT AB01ND /
@@ -437,7 +592,7 @@ pub fn controllability(
     let mut min_cert = None;
     let mut dim = off;
     if opts.modal_check && off > 0 {
-        let (missed, smallest) = modal_check(&a0, &b0, &unc, pbh_tol)?;
+        let (missed, smallest) = modal_check(&at, &bt, off, pbh_tol)?;
         min_cert = smallest;
         if !missed.is_empty() {
             verdict = if consulted {
@@ -473,109 +628,76 @@ pub fn controllability(
     })
 }
 
-/// The modal check ([`ControllabilityOptions::modal_check`]). Left eigenvectors of A are the
-/// right eigenvectors x of Aᵀ (`wᴴ = xᵀ`); every mode gets the certificate
-/// `cᵢ = ‖xᵢᵀ[A − λᵢI, B]‖ / ‖xᵢ‖`. Repeated and clustered eigenvalues (within
-/// `1e-6 · max(1, ‖A‖_F)`, single linkage) are judged per cluster, because their individual
-/// eigenvectors are an arbitrary basis of the eigenspace (non-derogatory or not): the number
-/// of uncontrollable directions certified in a cluster is the rank (relative threshold 1e-6) of
-/// the certified eigenvectors — so a defective eigenvalue, whose computed eigenvectors are
-/// nearly parallel, counts once — and the modes missed by the staircase are those beyond the
-/// staircase's own uncontrollable eigenvalues in that cluster (matched to the nearest one).
-/// Returns the missed modes and the smallest certificate above `tol`.
+/// The modal check ([`ControllabilityOptions::modal_check`]), on the staircase's controllable
+/// part `(Ã₁₁, B̃₁)` (the first `k` states of the form): its left eigenvectors are the right
+/// eigenvectors x of `Ã₁₁ᵀ` (`wᴴ = xᵀ`), and every mode gets the certificate
+/// `cᵢ = ‖xᵢᵀ[Ã₁₁ − λᵢI, B̃₁]‖ / ‖xᵢ‖`. Why the part and not the whole pair: the controllable
+/// subspace of the pair is that of `(Ã₁₁, B̃₁)` (`Ã₂₁ = 0`, `B̃₂ = 0`), so a perturbation of
+/// norm `cᵢ` (in the orthogonal coordinates T, which preserve norms) that makes λᵢ
+/// uncontrollable for the part lowers the pair's controllable dimension — no matching against
+/// the uncontrollable part's eigenvalues is needed. The number of modes missed is the rank of
+/// the certified eigenvectors (greedy Gram–Schmidt, relative threshold 1e-6, smallest
+/// certificates first): the computed eigenvectors of a defective eigenvalue are nearly
+/// parallel and count once, so a missed Jordan block counts as one state (the dimension is
+/// then overestimated by its size less one; the verdict is right). Returns the missed modes
+/// and the smallest certificate above `tol`.
 fn modal_check(
-    a0: &Mat<f64>,
-    b0: &Mat<f64>,
-    staircase_unc: &[c64],
+    at: &Mat<f64>,
+    bt: &Mat<f64>,
+    k: usize,
     tol: f64,
 ) -> Result<(Vec<c64>, Option<f64>), LinalgError> {
-    let n = a0.nrows();
-    let m = b0.ncols();
-    let at = a0.transpose().to_owned();
-    let eig = at.eigen().map_err(|_| LinalgError::NoConvergence {
+    let m = bt.ncols();
+    let a11t = Mat::<f64>::from_fn(k, k, |i, j| at[(j, i)]);
+    let eig = a11t.eigen().map_err(|_| LinalgError::NoConvergence {
         what: "eigenvectors for the modal controllability check",
         block: None,
     })?;
     let x = eig.U();
-    let lam: Vec<c64> = (0..n).map(|i| eig.S()[i]).collect();
-    let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a0[(i, j)], 0.0));
-    let bc = Mat::<c64>::from_fn(n, m, |i, j| c64::new(b0[(i, j)], 0.0));
-    let xa = x.transpose() * &ac; // row i: x_iᵀ A
+    let lam: Vec<c64> = (0..k).map(|i| eig.S()[i]).collect();
+    let ac = Mat::<c64>::from_fn(k, k, |i, j| c64::new(at[(i, j)], 0.0));
+    let bc = Mat::<c64>::from_fn(k, m, |i, j| c64::new(bt[(i, j)], 0.0));
+    let xa = x.transpose() * &ac; // row i: x_iᵀ Ã₁₁
     let xb = x.transpose() * &bc;
-    let cert: Vec<f64> = (0..n)
+    let mut cert: Vec<(f64, usize)> = (0..k)
         .map(|i| {
-            let xn = (0..n).map(|k| x[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+            let xn = (0..k).map(|p| x[(p, i)].norm_sqr()).sum::<f64>().sqrt();
             let mut s = 0.0;
-            for k in 0..n {
-                s += (xa[(i, k)] - lam[i] * x[(k, i)]).norm_sqr();
+            for p in 0..k {
+                s += (xa[(i, p)] - lam[i] * x[(p, i)]).norm_sqr();
             }
-            for k in 0..m {
-                s += xb[(i, k)].norm_sqr();
+            for p in 0..m {
+                s += xb[(i, p)].norm_sqr();
             }
             let c = s.sqrt() / xn;
-            if c.is_finite() {
-                c
-            } else {
-                f64::INFINITY
-            }
+            (if c.is_finite() { c } else { f64::INFINITY }, i)
         })
         .collect();
-    // clusters by single linkage
-    let delta = 1e-6 * frobenius(a0.as_ref()).max(1.0);
-    let mut cluster: Vec<usize> = (0..n).collect();
-    fn root(c: &mut [usize], mut i: usize) -> usize {
-        while c[i] != i {
-            c[i] = c[c[i]];
-            i = c[i];
-        }
-        i
-    }
-    for i in 0..n {
-        for j in 0..i {
-            if (lam[i] - lam[j]).norm() <= delta {
-                let (ri, rj) = (root(&mut cluster, i), root(&mut cluster, j));
-                cluster[ri.max(rj)] = ri.min(rj);
+    cert.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let mut basis: Vec<Vec<c64>> = Vec::new();
+    let mut missed = Vec::new();
+    for &(c, i) in cert.iter().take_while(|(c, _)| *c <= tol) {
+        let _ = c;
+        let xn = (0..k).map(|p| x[(p, i)].norm_sqr()).sum::<f64>().sqrt();
+        let mut v: Vec<c64> = (0..k).map(|p| x[(p, i)] / xn).collect();
+        for _ in 0..2 {
+            for q in &basis {
+                let h: c64 = q.iter().zip(&v).map(|(a, b)| a.conj() * b).sum();
+                for (vp, qp) in v.iter_mut().zip(q) {
+                    *vp -= h * qp;
+                }
             }
         }
-    }
-    let roots: Vec<usize> = (0..n).map(|i| root(&mut cluster, i)).collect();
-    // the staircase's uncontrollable eigenvalues, counted into the nearest mode's cluster
-    let mut claimed = vec![0usize; n];
-    for mu in staircase_unc {
-        if let Some(k) =
-            (0..n).min_by(|&p, &q| (lam[p] - mu).norm().total_cmp(&(lam[q] - mu).norm()))
-        {
-            claimed[roots[k]] += 1;
+        let r = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if r > 1e-6 {
+            for z in &mut v {
+                *z /= r;
+            }
+            basis.push(v);
+            missed.push(lam[i]);
         }
     }
-    let mut missed = Vec::new();
-    for r in (0..n).filter(|&r| roots[r] == r) {
-        let certified: Vec<usize> = (0..n)
-            .filter(|&i| roots[i] == r && cert[i] <= tol)
-            .collect();
-        if certified.len() <= claimed[r] {
-            continue;
-        }
-        let basis = Mat::<c64>::from_fn(n, certified.len(), |k, j| {
-            let i = certified[j];
-            let xn = (0..n).map(|p| x[(p, i)].norm_sqr()).sum::<f64>().sqrt();
-            x[(k, i)] / xn
-        });
-        let sv = basis
-            .singular_values()
-            .map_err(|_| LinalgError::NoConvergence {
-                what: "modal check: rank of certified eigenvectors",
-                block: None,
-            })?;
-        let rank = sv.iter().filter(|&&v| v > 1e-6 * sv[0]).count();
-        let extra = rank.saturating_sub(claimed[r]);
-        missed.extend(certified.iter().take(extra).map(|&i| lam[i]));
-    }
-    let smallest = cert
-        .iter()
-        .copied()
-        .filter(|&c| c > tol && c.is_finite())
-        .reduce(f64::min);
+    let smallest = cert.iter().map(|c| c.0).find(|&c| c > tol && c.is_finite());
     Ok((missed, smallest))
 }
 

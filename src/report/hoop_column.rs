@@ -80,6 +80,139 @@ pub fn hoop_column_modal_pattern(
     second_order_pattern(&k, &Pattern::empty(m, m), &b).map_err(kerr)
 }
 
+/// The numerical margins of one actuator set of the Hoop/Column modal model (Table 5.2's φᵀB_c,
+/// columns restricted to the set, entries `≤ 10⁻⁵` zero as in §V.3).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SetMargin {
+    /// The actuators (0-based columns of Table 5.2).
+    pub set: Vec<usize>,
+    /// σ₆, the smallest singular value of the rigid-body rows (modes 1–6) restricted to the set
+    /// (0 when the set has fewer than 6 actuators): the PBH margin at the repeated eigenvalue 0
+    /// of the 26-state pair is `min(1, σ₆)`, since the PBH matrix at λ = 0 is
+    /// `[[0, I, 0], [0, 0, Φ_r]]` on the rigid states.
+    pub rigid_sv_min: f64,
+    /// The smallest input gain `‖(φᵀB_c)_{k,S}‖₂` over the flexible modes k: the PBH margin at
+    /// `λ = iω_k` when the flexible frequencies are distinct and well separated, up to the
+    /// eigenvector normalisation `1/√(1 + ω_k²)` (the report prints no frequencies).
+    pub flexible_min_gain: f64,
+    /// The flexible mode with that smallest gain (0-based).
+    pub weakest_mode: usize,
+    /// `min(rigid_sv_min, flexible_min_gain)`: the ranking key.
+    pub margin: f64,
+    /// What the printed table cannot resolve: `‖Δ‖_F` over the set's columns, Δ the sum of the
+    /// printing error (6 significant digits: half a unit of the 6th digit per entry, `0.5e-6 ·
+    /// 10^e` for an entry `0.dddddd · 10^e`) and the entries `≤ 10⁻⁵` set to zero. By Weyl's
+    /// inequality neither σ₆ nor a row norm moves by more than this under data consistent with
+    /// the table.
+    pub resolution: f64,
+    /// Whether `margin > resolution`: the verdict holds for every matrix the table could stand
+    /// for.
+    pub resolved: bool,
+    /// The verdict of the staircase ([`crate::control::controllability`]) on the modal pair
+    /// `(−Ω², Φ_S)` with the stand-in distinct frequencies `ω_k² = k − 5` (k = 7 … 13, 1-based),
+    /// which by the reduction theorem decides the 26-state pair.
+    pub staircase_controllable: bool,
+}
+
+/// The margins of each actuator set, sorted by decreasing margin (ties by the set).
+///
+/// # Errors
+/// [`ReportError::Kernel`] when a set names a column out of range or a kernel fails.
+pub fn actuator_set_margins(
+    phi_t_bc: &[Vec<f64>],
+    rigid: usize,
+    zero_tol: f64,
+    sets: &[Vec<usize>],
+) -> Result<Vec<SetMargin>, ReportError> {
+    let kerr = |message: String| ReportError::Kernel {
+        what: "actuator set margins",
+        message,
+    };
+    let modes = phi_t_bc.len();
+    let cols = phi_t_bc.first().map_or(0, Vec::len);
+    let entry = |i: usize, j: usize| {
+        let v = phi_t_bc[i][j];
+        if v.abs() <= zero_tol {
+            0.0
+        } else {
+            v
+        }
+    };
+    let om2 = faer::Mat::<f64>::from_fn(modes, modes, |i, j| {
+        if i == j && i >= rigid {
+            -((i + 1 - rigid) as f64 + 1.0)
+        } else {
+            0.0
+        }
+    });
+    let mut out = Vec::with_capacity(sets.len());
+    for set in sets {
+        if let Some(&bad) = set.iter().find(|&&c| c >= cols) {
+            return Err(kerr(format!(
+                "actuator {bad} (0-based) out of range ({cols} columns)"
+            )));
+        }
+        let phi_s = faer::Mat::<f64>::from_fn(modes, set.len(), |i, j| entry(i, set[j]));
+        let rig = faer::Mat::<f64>::from_fn(rigid.min(modes), set.len(), |i, j| phi_s[(i, j)]);
+        let sv = crate::linalg::numerical_rank(rig.as_ref(), crate::linalg::RankTolerance::Default)
+            .map_err(|e| kerr(e.to_string()))?
+            .singular_values;
+        let rigid_sv_min = if sv.len() < rig.nrows() {
+            0.0
+        } else {
+            sv.last().copied().unwrap_or(f64::INFINITY)
+        };
+        let mut res2 = 0.0;
+        for row in phi_t_bc {
+            for &c in set {
+                let v = row[c];
+                let printed = if v == 0.0 {
+                    0.0
+                } else {
+                    0.5e-6 * 10f64.powf((v.abs().log10()).floor() + 1.0)
+                };
+                let zeroed = if v.abs() <= zero_tol { v.abs() } else { 0.0 };
+                res2 += (printed + zeroed).powi(2);
+            }
+        }
+        let resolution = res2.sqrt();
+        let (mut flexible_min_gain, mut weakest_mode) = (f64::INFINITY, rigid);
+        for k in rigid..modes {
+            let g = (0..set.len())
+                .map(|j| phi_s[(k, j)].powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if g < flexible_min_gain {
+                flexible_min_gain = g;
+                weakest_mode = k;
+            }
+        }
+        let c = crate::control::controllability(
+            om2.as_ref(),
+            phi_s.as_ref(),
+            &crate::control::ControllabilityOptions::default(),
+        )
+        .map_err(|e| kerr(e.to_string()))?;
+        let margin = rigid_sv_min.min(flexible_min_gain);
+        out.push(SetMargin {
+            set: set.clone(),
+            rigid_sv_min,
+            flexible_min_gain,
+            weakest_mode,
+            margin,
+            resolution,
+            resolved: margin > resolution,
+            staircase_controllable: c.controllable,
+        });
+    }
+    out.sort_by(|p, q| {
+        q.margin
+            .total_cmp(&p.margin)
+            .then_with(|| p.set.cmp(&q.set))
+    });
+    Ok(out)
+}
+
 fn one_based(v: &[usize]) -> String {
     v.iter()
         .map(|s| (s + 1).to_string())
@@ -138,6 +271,68 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
                 Computed::text(one_based(&v.unreachable_states)),
             );
         }
+    }
+    // numerical margins of every minimum set (the structure search lists them all: 749 ≤ 10 000)
+    let margins = actuator_set_margins(&phi, HOOP_COLUMN_RIGID_MODES, V3_ZERO_TOL, &sets.subsets)?;
+    let describe = |m: &SetMargin| {
+        format!(
+            "({}): margin {:.4e} = min(rigid sigma_6 {:.4e}, weakest flexible gain {:.4e} at mode {}); table resolution {:.2e}: {}",
+            one_based(&m.set),
+            m.margin,
+            m.rigid_sv_min,
+            m.flexible_min_gain,
+            m.weakest_mode + 1,
+            m.resolution,
+            if m.resolved { "resolved" } else { "NOT resolved by the 6-digit table" }
+        )
+    };
+    let all_numeric = margins.iter().filter(|m| m.staircase_controllable).count();
+    let resolved = margins.iter().filter(|m| m.resolved).count();
+    if let (Some(best), Some(worst)) = (margins.first(), margins.last()) {
+        computed.insert(
+            "V3.margin.best".to_string(),
+            Computed::text(format!("({})", one_based(&best.set))).with_note(format!(
+                "{}; of the {} structurally sufficient minimum sets {all_numeric} are numerically controllable, {resolved} with a margin above the table's resolution",
+                describe(best),
+                margins.len()
+            )),
+        );
+        computed.insert(
+            "V3.margin.worst".to_string(),
+            Computed::text(format!("({})", one_based(&worst.set))).with_note(describe(worst)),
+        );
+    }
+    let report_set = [0usize, 1, 2, 3, 4, 11];
+    let pos = margins.iter().position(|m| m.set == report_set);
+    let rm = actuator_set_margins(
+        &phi,
+        HOOP_COLUMN_RIGID_MODES,
+        V3_ZERO_TOL,
+        &[report_set.to_vec()],
+    )?;
+    computed.insert(
+        "V3.margin.report_set".to_string(),
+        Computed::num(rm[0].margin).with_note(format!(
+            "{}; rank {} of {} minimum sets by margin (1 = largest)",
+            describe(&rm[0]),
+            pos.map_or("-".to_string(), |p| (p + 1).to_string()),
+            margins.len()
+        )),
+    );
+    for (key, cols) in [
+        ("set_A", vec![0usize, 1, 2, 3, 4, 11]),
+        ("set_B", vec![0, 1, 2, 3, 5, 6]),
+    ] {
+        let m = actuator_set_margins(&phi, HOOP_COLUMN_RIGID_MODES, V3_ZERO_TOL, &[cols])?;
+        computed.insert(
+            format!("V3.{key}.numerical"),
+            Computed::text(if m[0].staircase_controllable {
+                "yes"
+            } else {
+                "no"
+            })
+            .with_note(describe(&m[0])),
+        );
     }
     let rows = golden_rows(FILE, data::SECTION_V3)?;
     compare(FILE, &rows, computed)

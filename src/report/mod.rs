@@ -74,6 +74,10 @@ pub enum Status {
     /// Differs without an explanation: a failure.
     #[serde(rename = "FAIL")]
     Fail,
+    /// A computed result the report does not print (its golden row's published value is `-`):
+    /// shown for the reader, not compared.
+    #[serde(rename = "computed, not in report")]
+    NotPublished,
 }
 
 impl Status {
@@ -83,6 +87,7 @@ impl Status {
             Status::Ok => "ok",
             Status::DiffersExplained => "differs, explained",
             Status::Fail => "FAIL",
+            Status::NotPublished => "not in report",
         }
     }
 }
@@ -225,7 +230,11 @@ pub(crate) fn compare(
         };
         let expected =
             (!row.expected_if_differs.is_empty()).then(|| Value::parse(&row.expected_if_differs));
-        let (rel_diff, status) = judge(&published, &c.value, c.scale, tol, expected.as_ref());
+        let (rel_diff, status) = if row.published == "-" {
+            (None, Status::NotPublished)
+        } else {
+            judge(&published, &c.value, c.scale, tol, expected.as_ref())
+        };
         let mut note = row.note.clone();
         if !c.note.is_empty() {
             if !note.is_empty() {
@@ -353,16 +362,17 @@ pub fn format_table(records: &[Record]) -> String {
             );
         }
     }
-    let (ok, ex, fail) = records
+    let (ok, ex, fail, np) = records
         .iter()
-        .fold((0, 0, 0), |(a, b, c), r| match r.status {
-            Status::Ok => (a + 1, b, c),
-            Status::DiffersExplained => (a, b + 1, c),
-            Status::Fail => (a, b, c + 1),
+        .fold((0, 0, 0, 0), |(a, b, c, d), r| match r.status {
+            Status::Ok => (a + 1, b, c, d),
+            Status::DiffersExplained => (a, b + 1, c, d),
+            Status::Fail => (a, b, c + 1, d),
+            Status::NotPublished => (a, b, c, d + 1),
         });
     let _ = writeln!(
         out,
-        "\n{} rows: {ok} ok, {ex} differs (explained), {fail} FAIL",
+        "\n{} rows: {ok} ok, {ex} differs (explained), {fail} FAIL, {np} computed (not in report)",
         records.len()
     );
     out
