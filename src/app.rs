@@ -285,8 +285,8 @@ pub struct ControllabilitySummary {
 pub struct ControllabilityTimings {
     /// Reading both files.
     pub read: f64,
-    /// The staircase alone (no arbiter, no modal check), best of up to 5 runs within 200 ms:
-    /// the figure to compare with SLICOT AB01ND.
+    /// The staircase alone (no arbiter, no modal check), best of runs totalling at least
+    /// 200 ms (at most 1000): the figure to compare with SLICOT AB01ND.
     pub staircase: f64,
     /// The full verdict (staircase, arbiter, modal check).
     pub verdict: f64,
@@ -324,10 +324,11 @@ pub fn controllability_summary(
     }
     let read = ms(t0);
     let bare = ControllabilityOptions::staircase_only();
-    // best of up to 5 runs within 200 ms: a steady figure on a noisy machine
+    // best of runs totalling at least 200 ms (at most 1000 runs), as the peer harness times
+    // SLICOT: a steady figure on a noisy machine
     let mut staircase = f64::INFINITY;
     let budget = Instant::now();
-    for _ in 0..5 {
+    for _ in 0..1000 {
         let t1 = Instant::now();
         controllability(a.as_ref(), b.as_ref(), &bare)?;
         staircase = staircase.min(ms(t1));

@@ -6,7 +6,9 @@ use serde::Serialize;
 
 use super::pbh::{refine, PBH_FACTOR};
 use super::{check_pair, frobenius};
-use crate::linalg::{dense_eigenvalues, ldexp, max_abs, pow2_exponent, LinalgError};
+use crate::linalg::{
+    dense_eigenvalues, ldexp, max_abs, pow2_exponent, scaled_by_pow2, LinalgError,
+};
 
 /// The constant c of the default staircase threshold `c · n · (j + 1) · ε · ‖·‖_F`.
 const NOISE_FACTOR: f64 = 10.0;
@@ -189,10 +191,28 @@ pub(crate) fn ser_c64<S: serde::Serializer>(v: &[c64], s: S) -> Result<S::Ok, S:
 /// Euclidean norm, scaled against underflow and overflow.
 fn norm2(x: &[f64]) -> f64 {
     let m = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if m == 0.0 {
-        return 0.0;
+    if m == 0.0 || !m.is_finite() {
+        return m;
     }
-    m * x.iter().map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
+    // scale by a power of two near 1/m (exact; no division per entry)
+    let k = pow2_exponent(m);
+    let h = k / 2;
+    let (f1, f2) = (2f64.powi(h), 2f64.powi(k - h));
+    let mut acc = [0.0f64; 4];
+    let chunks = x.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for t in 0..4 {
+            let y = c[t] * f1 * f2;
+            acc[t] += y * y;
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for &v in rest {
+        let y = v * f1 * f2;
+        s += y * y;
+    }
+    ldexp(s.sqrt(), -k)
 }
 
 /// A Householder reflector `H = I − τ v vᵀ` (v₀ = 1) with `H x = β e₀` (LAPACK `dlarfg`).
@@ -214,9 +234,10 @@ fn reflector(x: &[f64]) -> (f64, f64, Vec<f64>) {
     (tau, beta, v)
 }
 
-/// The hand loops compiled twice: for the baseline target and, on x86-64, with AVX2 (chosen at
-/// run time by `is_x86_feature_detected!`): the same source and the same IEEE operations
-/// (no FMA contraction: Rust never fuses `a * b + c`), four lanes instead of two.
+/// The hand loops compiled twice: for the baseline target and, on x86-64, with AVX2 and FMA
+/// (chosen at run time by `is_x86_feature_detected!`): the same source, four lanes instead of
+/// two, and fused multiply–adds (one rounding instead of two: at least as accurate; results can
+/// differ in the last bit between machines with and without FMA, as faer's own kernels do).
 fn apply_left_loops(
     m: &mut Mat<f64>,
     r0: usize,
@@ -225,24 +246,24 @@ fn apply_left_loops(
     tau: f64,
 ) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { apply_left_avx2(m, r0, cols, v, tau) };
     }
-    apply_left_loops_body(m, r0, cols, v, tau)
+    apply_left_loops_body::<false>(m, r0, cols, v, tau)
 }
 
 fn apply_right_loops(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
         return unsafe { apply_right_avx2(m, c0, v, tau, w) };
     }
-    apply_right_loops_body(m, c0, v, tau, w)
+    apply_right_loops_body::<false>(m, c0, v, tau, w)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn apply_left_avx2(
     m: &mut Mat<f64>,
     r0: usize,
@@ -250,45 +271,58 @@ unsafe fn apply_left_avx2(
     v: &[f64],
     tau: f64,
 ) {
-    apply_left_loops_body(m, r0, cols, v, tau)
+    apply_left_loops_body::<true>(m, r0, cols, v, tau)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn apply_right_avx2(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
-    apply_right_loops_body(m, c0, v, tau, w)
+    apply_right_loops_body::<true>(m, c0, v, tau, w)
 }
 
-/// Below this many entries a reflector is applied by the hand loops (faer's product has a
-/// dispatch cost that dominates small updates: measured, the staircase at n = 50 took 0.146 ms
-/// with faer's products alone and 0.105 ms with the loops alone).
-const SMALL_UPDATE: usize = 8192;
+/// Below this many entries a reflector is applied by the hand loops, above by faer's products
+/// (faer's dispatch cost dominates small updates). Measured, single input, ms per staircase
+/// with thresholds 1024 / 4096 / 16384: n = 40: 0.054 / 0.039 / 0.039; n = 80: 0.269 / 0.236 /
+/// 0.230; n = 200: 3.79 / 2.73 / 2.80.
+const SMALL_UPDATE: usize = 4096;
 
 /// Dot product with eight independent accumulators: a plain `zip().sum()` is one dependent
 /// chain of additions (IEEE order forbids the compiler to reassociate it), four cycles per
 /// element; this one vectorises (measured: the single-input staircase at n = 100 went from
 /// 1.19 ms to 1.13 ms — the loops are memory-bound beyond n ≈ 100).
 #[inline(always)]
-fn dot(x: &[f64], y: &[f64]) -> f64 {
+fn dot<const FMA: bool>(x: &[f64], y: &[f64]) -> f64 {
     let mut acc = [0.0f64; 8];
     let xc = x.chunks_exact(8);
     let yc = y.chunks_exact(8);
     let (xr, yr) = (xc.remainder(), yc.remainder());
     for (a, b) in xc.zip(yc) {
         for k in 0..8 {
-            acc[k] += a[k] * b[k];
+            acc[k] = fmadd::<FMA>(a[k], b[k], acc[k]);
         }
     }
     let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
     for (a, b) in xr.iter().zip(yr) {
-        s += a * b;
+        s = fmadd::<FMA>(*a, *b, s);
     }
     s
 }
 
+/// `a · b + c`, fused (one rounding) when `FMA` — only ever instantiated so inside functions
+/// compiled with the `fma` target feature, where `mul_add` is one instruction (elsewhere it is a
+/// slow library call).
+#[inline(always)]
+fn fmadd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
 /// `M[r0.., cols] ← H M[r0.., cols]`.
 #[inline(always)]
-fn apply_left_loops_body(
+fn apply_left_loops_body<const FMA: bool>(
     m: &mut Mat<f64>,
     r0: usize,
     cols: std::ops::Range<usize>,
@@ -297,11 +331,11 @@ fn apply_left_loops_body(
 ) {
     for j in cols {
         let col = &mut m.col_as_slice_mut(j)[r0..r0 + v.len()];
-        let w = dot(col, v);
+        let w = dot::<FMA>(col, v);
         if w != 0.0 {
-            let w = tau * w;
+            let w = -tau * w;
             for (x, y) in col.iter_mut().zip(v) {
-                *x -= w * y;
+                *x = fmadd::<FMA>(w, *y, *x);
             }
         }
     }
@@ -314,7 +348,13 @@ const ROW_BLOCK: usize = 64;
 /// `M[:, c0..c0+len(v)] ← M[:, c0..] H`, by blocks of rows so that the second pass (the
 /// update) finds the block the first pass (`w = M v`) read still in cache.
 #[inline(always)]
-fn apply_right_loops_body(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
+fn apply_right_loops_body<const FMA: bool>(
+    m: &mut Mat<f64>,
+    c0: usize,
+    v: &[f64],
+    tau: f64,
+    w: &mut [f64],
+) {
     let nrows = m.nrows();
     let mut r = 0;
     while r < nrows {
@@ -324,15 +364,15 @@ fn apply_right_loops_body(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &
         for (t, &vt) in v.iter().enumerate() {
             if vt != 0.0 {
                 for (x, y) in wb.iter_mut().zip(&m.col_as_slice(c0 + t)[r..re]) {
-                    *x += vt * y;
+                    *x = fmadd::<FMA>(vt, *y, *x);
                 }
             }
         }
         for (t, &vt) in v.iter().enumerate() {
-            let f = tau * vt;
+            let f = -tau * vt;
             if f != 0.0 {
                 for (x, y) in m.col_as_slice_mut(c0 + t)[r..re].iter_mut().zip(wb.iter()) {
-                    *x -= f * y;
+                    *x = fmadd::<FMA>(f, *y, *x);
                 }
             }
         }
@@ -447,8 +487,8 @@ pub fn controllability(
     let m = b.ncols();
     let ea = pow2_exponent(max_abs(a));
     let eb = pow2_exponent(max_abs(b));
-    let a0 = Mat::<f64>::from_fn(n, n, |i, j| ldexp(a[(i, j)], ea));
-    let b0 = Mat::<f64>::from_fn(n, m, |i, j| ldexp(b[(i, j)], eb));
+    let a0 = scaled_by_pow2(a, ea);
+    let b0 = scaled_by_pow2(b, eb);
     let norm_a = frobenius(a0.as_ref());
     let norm_b = frobenius(b0.as_ref());
     let pbh_tol = PBH_FACTOR * n as f64 * f64::EPSILON * norm_a.max(norm_b);
@@ -462,7 +502,9 @@ pub fn controllability(
 
     let mut at = a0.clone();
     let mut bt = b0.clone();
-    let mut t = Mat::<f64>::identity(n, n);
+    // T = O₁ O₂ ⋯ (reflectors and stair rotations, in order), accumulated backwards at the
+    // end (see `accumulate_t`)
+    let mut ops: Vec<TOp> = Vec::new();
     let mut w = vec![0.0; n];
     let mut off = 0usize; // states reached so far
     let mut prev = 0usize; // first column of the previous stair
@@ -506,7 +548,12 @@ pub fn controllability(
                 apply_left(&mut at, r0, zc0 + c + 1..n, &v, tau);
             }
             apply_right(&mut at, r0, &v, tau, &mut w);
-            apply_right(&mut t, r0, &v, tau, &mut w);
+            ops.push(TOp::Reflector {
+                step_start: off,
+                r0,
+                tau,
+                v,
+            });
         }
         // singular values of R (k × cols) and, for more than one column, its rotation U
         let sv: Vec<f64> = if cols == 1 {
@@ -525,7 +572,7 @@ pub fn controllability(
                 rotate_rows(&mut bt, off, u.as_ref(), 0);
             }
             rotate_cols(&mut at, off, u.as_ref());
-            rotate_cols(&mut t, off, u.as_ref());
+            ops.push(TOp::Rotation { off, u: u.clone() });
             (0..k).map(|i| svd.S()[i]).collect()
         };
         let tau_j = threshold(step);
@@ -608,9 +655,10 @@ pub fn controllability(
         .into_iter()
         .map(|z| c64::new(ldexp(z.re, -ea), ldexp(z.im, -ea)))
         .collect();
+    let t = accumulate_t(n, &ops);
     // back to the units of the pair as given (exact: powers of two)
-    let a_out = Mat::<f64>::from_fn(n, n, |i, j| ldexp(at[(i, j)], -ea));
-    let b_out = Mat::<f64>::from_fn(n, m, |i, j| ldexp(bt[(i, j)], -eb));
+    let a_out = scaled_by_pow2(at.as_ref(), -ea);
+    let b_out = scaled_by_pow2(bt.as_ref(), -eb);
     Ok(Controllability {
         n,
         controllable: dim == n,
@@ -699,6 +747,44 @@ fn modal_check(
     }
     let smallest = cert.iter().map(|c| c.0).find(|&c| c > tol && c.is_finite());
     Ok((missed, smallest))
+}
+
+/// One orthogonal factor of T, acting on a trailing range of coordinates.
+enum TOp {
+    /// `I − τ v vᵀ` on coordinates `r0..r0 + len(v)`; `step_start` is the first coordinate of
+    /// its stair (the factors after it are the identity on coordinates before that).
+    Reflector {
+        step_start: usize,
+        r0: usize,
+        tau: f64,
+        v: Vec<f64>,
+    },
+    /// The stair's SVD rotation U on coordinates `off..off + k`.
+    Rotation { off: usize, u: Mat<f64> },
+}
+
+/// `T = O₁ O₂ ⋯ O_L` accumulated backwards, `X ← O_l X` for l = L … 1 from `X = I` (as LAPACK's
+/// `dorgqr`): when `O_l` is applied, X is the identity outside the coordinates at or after
+/// `O_l`'s stair, so only those columns are touched — 4(n − j)² flops for the reflector of
+/// step j instead of 4n(n − j) for the forward product (counted: the single-input staircase
+/// with T goes from 5.3n³ to 4.7n³ flops).
+fn accumulate_t(n: usize, ops: &[TOp]) -> Mat<f64> {
+    let mut x = Mat::<f64>::identity(n, n);
+    for op in ops.iter().rev() {
+        match op {
+            TOp::Reflector {
+                step_start,
+                r0,
+                tau,
+                v,
+            } => apply_left(&mut x, *r0, *step_start..n, v, *tau),
+            TOp::Rotation { off, u } => {
+                let ut = u.transpose().to_owned();
+                rotate_rows(&mut x, *off, ut.as_ref(), *off);
+            }
+        }
+    }
+    x
 }
 
 /// `M[off..off+k, c0..] ← Uᵀ M[off..off+k, c0..]`.

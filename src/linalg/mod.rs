@@ -114,6 +114,22 @@ pub(crate) fn ldexp(x: f64, k: i32) -> f64 {
     x * 2f64.powi(h) * 2f64.powi(k - h)
 }
 
+/// `a · 2^k`, entry by entry, with the factor computed once (`ldexp` per entry costs two `powi`
+/// calls: measured 6 % of the whole single-input staircase at n = 80).
+pub(crate) fn scaled_by_pow2(a: faer::MatRef<'_, f64>, k: i32) -> faer::Mat<f64> {
+    let h = k / 2;
+    let (f1, f2) = (2f64.powi(h), 2f64.powi(k - h));
+    let mut out = faer::Mat::<f64>::zeros(a.nrows(), a.ncols());
+    for j in 0..a.ncols() {
+        let dst = out.col_as_slice_mut(j);
+        let src = a.col(j);
+        for (i, d) in dst.iter_mut().enumerate() {
+            *d = src[i] * f1 * f2;
+        }
+    }
+    out
+}
+
 /// Largest absolute entry.
 pub(crate) fn max_abs(a: faer::MatRef<'_, f64>) -> f64 {
     let mut m: f64 = 0.0;
