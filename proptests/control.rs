@@ -174,7 +174,9 @@ proptest! {
     /// ⇒ controllable for generic values.
     #[test]
     fn structural_and_numerical_controllability_agree_on_generic_values((ap, bp) in pair(9, 3), seed in any::<u64>()) {
-        prop_assume!(ap.nrows() > 0);
+        if ap.nrows() == 0 {
+            return Ok(()); // an empty A is an error, tested in bad_input_is_an_error
+        }
         let v = structural_controllability(&ap, &bp).unwrap();
         let a = fill(&ap, seed);
         let b = fill(&bp, seed ^ 1);

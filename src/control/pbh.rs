@@ -230,24 +230,43 @@ fn ser_one<S: serde::Serializer>(z: &c64, s: S) -> Result<S::Ok, S::Error> {
 /// Steps per start of the local minimisation in [`refine`].
 pub(crate) const REFINE_ITERATIONS: usize = 60;
 
+/// `uᴴ A u` for a unit vector u.
+fn rayleigh(a: MatRef<'_, f64>, u: &[c64]) -> c64 {
+    let n = a.nrows();
+    let mut q = c64::new(0.0, 0.0);
+    for i in 0..n {
+        let mut s = c64::new(0.0, 0.0);
+        for j in 0..n {
+            s += u[j] * a[(i, j)];
+        }
+        q += u[i].conj() * s;
+    }
+    q
+}
+
 /// Refines one start λ₀ towards a local minimum of `f(λ) = σ_min[A − λI, B]`, stopping once
 /// below `stop_below`. Returns (σ at the start, best σ, its λ, SVDs spent).
 ///
-/// The gradient is exact: `dσ = −Re(g dλ)` with `g = uᴴv₁`, so `∇f = (−Re g, Im g)` in
-/// (Re λ, Im λ). The minimisation is BFGS in the plane with an Armijo backtracking line search,
-/// started with the inverse Hessian `σ I`, whose first step is the fixed point `λ ← uᴴAu`
-/// (`uᴴAu − λ = uᴴ(A − λI)u = σ v₁ᴴu`): near an uncontrollable mode that step alone converges
-/// fast; far from one, BFGS avoids its slow linear convergence (measured: plain fixed point
-/// left σ 4e-6 above a neighbour 1e-3 away after 60 steps). Stops after 60 steps, when the step
-/// falls below `1e-15 (1 + |λ|)`, or when the line search fails (a kink of σ_min where two
-/// singular values cross).
+/// Each step first tries the fixed point `λ ← uᴴAu` (u: the left singular vector of σ_min;
+/// `uᴴAu − λ = uᴴ(A − λI)u = σ v₁ᴴu`, a descent direction): it is exact at an uncontrollable
+/// mode and converges fast near one, where σ_min is a cone `≈ |λ − λ*|` on which curvature
+/// models fail (measured: BFGS alone stalled at 2.9e-9 from the defective eigenvalue 1.7e-8·i
+/// of a pair with an exactly uncontrollable mode at 0). When that step does not halve σ, the
+/// Polyak step `λ − σ ∇σ/|∇σ|²` (exact on a cone with minimum 0, the hypothesis the arbiter
+/// tests; measured: it reaches 3.3e-16 where the fixed point stalled at 2.8e-10 next to a
+/// defective quadruple zero) is tried; when neither halves σ, a BFGS step on the exact gradient (`dσ = −Re(g dλ)`, `g = uᴴv₁`, so
+/// `∇f = (−Re g, Im g)` in (Re λ, Im λ)) with Armijo backtracking is taken instead: far from
+/// an uncontrollable mode the fixed point converges only linearly (measured: it left σ 4e-6
+/// above a neighbour 1e-3 away after 60 steps). Stops after 60 steps, when the step falls below
+/// `1e-15 (1 + |λ|)`, or when the line search fails (a kink of σ_min where two singular values
+/// cross).
 pub(crate) fn refine(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     start: c64,
     stop_below: f64,
 ) -> Result<(f64, f64, c64, usize), LinalgError> {
-    let (mut f, _, g) = margin_and_slope(a, b, start)?;
+    let (mut f, mut u, g) = margin_and_slope(a, b, start)?;
     let first = f;
     let mut x = start;
     let mut grad = [-g.re, g.im];
@@ -260,6 +279,49 @@ pub(crate) fn refine(
         if f <= stop_below {
             break;
         }
+        // 1. the fixed point λ' = uᴴAu: exact at an uncontrollable mode (λ = uᴴAu there), and
+        //    σ_min is a cone |λ − λ*| near it, where BFGS's curvature model fails
+        let q = rayleigh(a, &u);
+        if q.re.is_finite() && q.im.is_finite() && q != x {
+            let (fq, uq, gq) = margin_and_slope(a, b, q)?;
+            svds += 1;
+            if fq < 0.5 * f {
+                x = q;
+                f = fq;
+                u = uq;
+                grad = [-gq.re, gq.im];
+                h = [
+                    [f.max(f64::MIN_POSITIVE), 0.0],
+                    [0.0, f.max(f64::MIN_POSITIVE)],
+                ];
+                continue;
+            }
+        }
+        // 2. the Polyak step for a cone with minimum 0, λ − f ∇f/|∇f|² (complex form
+        //    λ + f·conj(g)/|g|²): the hypothesis an arbiter tests is that σ_min reaches ~0, and
+        //    near a defective uncontrollable eigenvalue u mixes two small singular directions,
+        //    so uᴴAu misses λ* while the gradient still points at it
+        let gc = c64::new(-grad[0], grad[1]); // = g
+        let g2 = gc.norm_sqr();
+        if g2 > 0.0 && g2.is_finite() {
+            let z = x + gc.conj() * (f / g2);
+            if z.re.is_finite() && z.im.is_finite() && z != x {
+                let (fz, uz, gz) = margin_and_slope(a, b, z)?;
+                svds += 1;
+                if fz < 0.5 * f {
+                    x = z;
+                    f = fz;
+                    u = uz;
+                    grad = [-gz.re, gz.im];
+                    h = [
+                        [f.max(f64::MIN_POSITIVE), 0.0],
+                        [0.0, f.max(f64::MIN_POSITIVE)],
+                    ];
+                    continue;
+                }
+            }
+        }
+        // 3. otherwise a BFGS step with Armijo backtracking
         let p = [
             -(h[0][0] * grad[0] + h[0][1] * grad[1]),
             -(h[1][0] * grad[0] + h[1][1] * grad[1]),
@@ -279,15 +341,15 @@ pub(crate) fn refine(
             if z == x {
                 break;
             }
-            let (fz, _, gz) = margin_and_slope(a, b, z)?;
+            let (fz, uz, gz) = margin_and_slope(a, b, z)?;
             svds += 1;
             if fz <= f + 1e-4 * t * slope {
-                accepted = Some((z, fz, gz, t));
+                accepted = Some((z, fz, uz, gz, t));
                 break;
             }
             t *= 0.5;
         }
-        let Some((z, fz, gz, t)) = accepted else {
+        let Some((z, fz, uz, gz, t)) = accepted else {
             break;
         };
         let gnew = [-gz.re, gz.im];
@@ -311,6 +373,7 @@ pub(crate) fn refine(
         }
         x = z;
         f = fz;
+        u = uz;
         grad = gnew;
     }
     Ok((first, f, x, svds))

@@ -439,8 +439,9 @@ fn apply_right(m: &mut Mat<f64>, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) 
 /// returned. Measured (`proptests/control.rs`, `benches/peers`): pairs with a hidden
 /// uncontrollable block (coupled into the rest, then a random orthogonal similarity) are found
 /// uncontrollable with the right dimension where SLICOT's AB01ND at its default tolerance calls
-/// some of them controllable; random controllable single-input pairs up to n = 400 are found
-/// controllable where NumPy's Kalman rank fails from n ≈ 80.
+/// some of them controllable (order 40, 20 + 20: AB01ND 40, here 20); random standard-normal
+/// single-input pairs up to n = 400 are found controllable, where NumPy's Kalman rank is wrong
+/// from n = 20 on.
 /// Limit: a pair whose distance to uncontrollability is between rounding level and the
 /// thresholds is genuinely ambiguous; the decisions are then flagged `close`.
 ///
@@ -683,12 +684,20 @@ pub fn controllability(
 /// subspace of the pair is that of `(Ã₁₁, B̃₁)` (`Ã₂₁ = 0`, `B̃₂ = 0`), so a perturbation of
 /// norm `cᵢ` (in the orthogonal coordinates T, which preserve norms) that makes λᵢ
 /// uncontrollable for the part lowers the pair's controllable dimension — no matching against
-/// the uncontrollable part's eigenvalues is needed. The number of modes missed is the rank of
-/// the certified eigenvectors (greedy Gram–Schmidt, relative threshold 1e-6, smallest
-/// certificates first): the computed eigenvectors of a defective eigenvalue are nearly
-/// parallel and count once, so a missed Jordan block counts as one state (the dimension is
-/// then overestimated by its size less one; the verdict is right). Returns the missed modes
-/// and the smallest certificate above `tol`.
+/// the uncontrollable part's eigenvalues is needed. Repeated and clustered eigenvalues (within
+/// `1e-6 · max(1, ‖Ã₁₁‖_F)`, single linkage) are judged as a subspace, because their computed
+/// eigenvectors are an arbitrary basis of the eigenspace (measured: a double semisimple zero
+/// of which one direction is uncontrollable had no single certified eigenvector): with W an
+/// orthonormal basis of the cluster's eigenvectors (rank-revealing at 1e-6), every singular
+/// value of `Wᵀ[Ã₁₁ − λ_c I, B̃₁]` at most `tol` is one uncontrollable direction. The
+/// computed eigenvectors of a defective eigenvalue are nearly parallel and span fewer
+/// dimensions than its multiplicity, so a missed Jordan block counts as its number of
+/// eigenvectors (the dimension is then overestimated; the verdict is right). Limit: the eigenvectors of a
+/// defective eigenvalue are only accurate to about `√ε`, so their certificates are too, and a
+/// missed uncontrollable Jordan block is not certified here (measured: 1.3e-8 for an exactly
+/// uncontrollable double zero); the PBH arbiter, whose refinement does not depend on
+/// eigenvector accuracy, is what settles those at close decisions. Returns the missed modes and
+/// the smallest certificate above `tol`.
 fn modal_check(
     at: &Mat<f64>,
     bt: &Mat<f64>,
@@ -707,7 +716,7 @@ fn modal_check(
     let bc = Mat::<c64>::from_fn(k, m, |i, j| c64::new(bt[(i, j)], 0.0));
     let xa = x.transpose() * &ac; // row i: x_iᵀ Ã₁₁
     let xb = x.transpose() * &bc;
-    let mut cert: Vec<(f64, usize)> = (0..k)
+    let cert: Vec<(f64, usize)> = (0..k)
         .map(|i| {
             let xn = (0..k).map(|p| x[(p, i)].norm_sqr()).sum::<f64>().sqrt();
             let mut s = 0.0;
@@ -721,31 +730,83 @@ fn modal_check(
             (if c.is_finite() { c } else { f64::INFINITY }, i)
         })
         .collect();
-    cert.sort_by(|p, q| p.0.total_cmp(&q.0));
-    let mut basis: Vec<Vec<c64>> = Vec::new();
-    let mut missed = Vec::new();
-    for &(c, i) in cert.iter().take_while(|(c, _)| *c <= tol) {
-        let _ = c;
-        let xn = (0..k).map(|p| x[(p, i)].norm_sqr()).sum::<f64>().sqrt();
-        let mut v: Vec<c64> = (0..k).map(|p| x[(p, i)] / xn).collect();
-        for _ in 0..2 {
-            for q in &basis {
-                let h: c64 = q.iter().zip(&v).map(|(a, b)| a.conj() * b).sum();
-                for (vp, qp) in v.iter_mut().zip(q) {
-                    *vp -= h * qp;
-                }
-            }
+    // clusters of (nearly) equal eigenvalues, single linkage: a repeated eigenvalue's computed
+    // eigenvectors are an arbitrary basis of its eigenspace, so it is judged as a subspace
+    let delta = 1e-6 * frobenius(a11t.as_ref()).max(1.0);
+    let mut parent: Vec<usize> = (0..k).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
         }
-        let r = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        if r > 1e-6 {
-            for z in &mut v {
-                *z /= r;
+        i
+    }
+    for i in 0..k {
+        for j in 0..i {
+            if (lam[i] - lam[j]).norm() <= delta {
+                let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
+                parent[ri.max(rj)] = ri.min(rj);
             }
-            basis.push(v);
-            missed.push(lam[i]);
         }
     }
-    let smallest = cert.iter().map(|c| c.0).find(|&c| c > tol && c.is_finite());
+    let roots: Vec<usize> = (0..k).map(|i| root(&mut parent, i)).collect();
+    let mut missed = Vec::new();
+    let mut smallest: Option<f64> = None;
+    let note = |c: f64, smallest: &mut Option<f64>| {
+        if c > tol && c.is_finite() {
+            *smallest = Some(smallest.map_or(c, |v: f64| v.min(c)));
+        }
+    };
+    for r in (0..k).filter(|&r| roots[r] == r) {
+        let members: Vec<usize> = (0..k).filter(|&i| roots[i] == r).collect();
+        if members.len() == 1 {
+            let (c, i) = cert[members[0]];
+            note(c, &mut smallest);
+            if c <= tol {
+                missed.push(lam[i]);
+            }
+            continue;
+        }
+        // orthonormal basis W of the cluster's eigenvectors (rank-revealing, 1e-6), then the
+        // singular values of Wᵀ[Ã₁₁ − λ_c I, B̃₁]: each one ≤ tol is an uncontrollable
+        // direction y = W s of the cluster (‖yᵀ[Ã₁₁ − λ_c I, B̃₁]‖ = σ, ‖y‖ = 1)
+        let xc = Mat::<c64>::from_fn(k, members.len(), |p, j| x[(p, members[j])]);
+        let svd = xc.thin_svd().map_err(|_| LinalgError::NoConvergence {
+            what: "modal check: basis of a cluster's eigenvectors",
+            block: None,
+        })?;
+        let s0 = svd.S()[0].re;
+        let rank = (0..members.len())
+            .filter(|&j| svd.S()[j].re > 1e-6 * s0)
+            .count();
+        let lc = members.iter().map(|&i| lam[i]).sum::<c64>() / members.len() as f64;
+        let wm = Mat::<c64>::from_fn(rank, k + m, |i, j| {
+            let mut z = c64::new(0.0, 0.0);
+            for p in 0..k {
+                let w = svd.U()[(p, i)];
+                let mpj = if j < k {
+                    let d = if p == j { lc } else { c64::new(0.0, 0.0) };
+                    c64::new(at[(p, j)], 0.0) - d
+                } else {
+                    c64::new(bt[(p, j - k)], 0.0)
+                };
+                z += w * mpj;
+            }
+            z
+        });
+        let sv = wm
+            .singular_values()
+            .map_err(|_| LinalgError::NoConvergence {
+                what: "modal check: cluster certificate",
+                block: None,
+            })?;
+        for &c in &sv {
+            note(c, &mut smallest);
+            if c <= tol {
+                missed.push(lc);
+            }
+        }
+    }
     Ok((missed, smallest))
 }
 
