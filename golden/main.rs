@@ -246,3 +246,54 @@ fn table1_characteristic_polynomial_by_every_method() {
         );
     }
 }
+
+/// The free-free beam against 120-digit values (golden/data/beam_free_free_mp.csv, written by
+/// golden/tools/beam_modes_mp.py): roots of cos x cosh x = 1 for modes 1–40 to 1 ulp, and
+/// φ, φ′, φ″ of modes up to 40 to 4ε relative to their scale (1, x, x²) times 1 + x (the
+/// rounding of the argument xξ); the textbook
+/// cosh − cos form is measured beside it and must fail where the doc comment says it does.
+#[test]
+fn free_free_beam_against_high_precision_values() {
+    use flexspace::beam::{free_free_root, textbook_shape, FreeFreeMode};
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/golden/data/beam_free_free_mp.csv"
+    ))
+    .unwrap();
+    let mut worst_root: f64 = 0.0;
+    let mut worst = [0.0f64; 3];
+    let mut textbook: std::collections::BTreeMap<usize, f64> = Default::default();
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("kind"))
+    {
+        let f: Vec<&str> = line.split(',').collect();
+        let n: usize = f[1].parse().unwrap();
+        let want: f64 = f[3].parse().unwrap();
+        let x = free_free_root(n).unwrap();
+        if f[0] == "root" {
+            worst_root = worst_root.max((x - want).abs() / (want * f64::EPSILON));
+            continue;
+        }
+        let xi: f64 = f[2].parse().unwrap();
+        let v = FreeFreeMode::elastic(n).unwrap().shape(xi).unwrap();
+        // the argument u = xξ carries a rounding of ε·x, so errors scale with 1 + x
+        let (k, got, scale) = match f[0] {
+            "phi" => (0, v.phi, 1.0 + x),
+            "dphi" => (1, v.slope, x * (1.0 + x)),
+            _ => (2, v.curvature, x * x * (1.0 + x)),
+        };
+        worst[k] = worst[k].max((got - want).abs() / scale);
+        if k == 0 {
+            let e = textbook.entry(n).or_insert(0.0);
+            *e = e.max((textbook_shape(x, xi) - want).abs());
+        }
+    }
+    eprintln!("root error {worst_root:.2} ulp; phi/dphi/ddphi scaled errors {worst:?}");
+    eprintln!("textbook form, worst |error| per mode: {textbook:?}");
+    assert!(worst_root <= 1.0, "roots off by {worst_root} ulp");
+    assert!(worst.iter().all(|&w| w <= 4.0 * f64::EPSILON), "{worst:?}");
+    // the textbook form: fine for the first modes, useless by mode 12 (measured in the doc)
+    assert!(textbook[&1] <= 1e-13);
+    assert!(textbook[&12] >= 1e-6);
+}

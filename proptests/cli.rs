@@ -334,3 +334,16 @@ fn controllability_bad_input_is_a_clean_error() {
         "b.mtx",
     );
 }
+
+#[test]
+fn beam_cli_json_and_bad_input() {
+    let (code, out, err) = run(&["beam", "--mode", "1", "--points", "5", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!((v["beta_l"].as_f64().unwrap() - 4.730040744862704).abs() < 1e-15);
+    assert_eq!(v["symmetry"], "symmetric");
+    assert_eq!(v["samples"].as_array().unwrap().len(), 5);
+    assert_clean_error(&["beam", "--mode", "0"], "mode");
+    assert_clean_error(&["beam", "--mode", "3", "--points", "1"], "points");
+    assert_clean_error(&["beam", "--mode", "99999999999"], "range");
+}

@@ -408,3 +408,57 @@ pub fn charpoly_summary(
         coefficients: p.coefficients,
     })
 }
+
+/// The output of `flexspace beam`.
+#[derive(Clone, Debug, Serialize)]
+pub struct BeamSummary {
+    /// Elastic mode number (1-based, as the report numbers modes).
+    pub mode: usize,
+    /// βL, the root of cos x cosh x = 1.
+    pub beta_l: f64,
+    /// Symmetric or antisymmetric about the centre.
+    pub symmetry: crate::beam::Symmetry,
+    /// The normalisation.
+    pub normalisation: crate::beam::Normalisation,
+    /// φ(0).
+    pub tip_deflection: f64,
+    /// `[ξ, φ, φ′, φ″]` at equally spaced points.
+    pub samples: Vec<[f64; 4]>,
+}
+
+/// Largest number of sample points `flexspace beam` prints.
+pub const MAX_BEAM_POINTS: usize = 1_000_000;
+
+/// `flexspace beam --mode N [--points K] [--unit-tip]`.
+///
+/// # Errors
+/// Mode 0 or beyond [`crate::beam::MAX_MODE`]; fewer than 2 or more than [`MAX_BEAM_POINTS`]
+/// points.
+pub fn beam_summary(mode: usize, points: usize, unit_tip: bool) -> Result<BeamSummary, Error> {
+    use crate::beam::{FreeFreeMode, Mode, Normalisation};
+    if !(2..=MAX_BEAM_POINTS).contains(&points) {
+        return Err(Error::Usage(format!(
+            "--points {points}: needs 2 ..= {MAX_BEAM_POINTS} sample points"
+        )));
+    }
+    let norm = if unit_tip {
+        Normalisation::UnitTipDeflection
+    } else {
+        Normalisation::UnitModalMass
+    };
+    let m = FreeFreeMode::new(Mode::Elastic(mode), norm)?;
+    let mut samples = Vec::with_capacity(points);
+    for k in 0..points {
+        let xi = (k as f64 / (points - 1) as f64).min(1.0);
+        let v = m.shape(xi)?;
+        samples.push([xi, v.phi, v.slope, v.curvature]);
+    }
+    Ok(BeamSummary {
+        mode,
+        beta_l: m.beta_l,
+        symmetry: m.symmetry(),
+        normalisation: norm,
+        tip_deflection: m.tip_deflection(),
+        samples,
+    })
+}

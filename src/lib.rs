@@ -8,6 +8,8 @@
 //!   reachability, structural controllability, minimum actuators (Ch. II §III, Ch. III, Ch. V §3).
 //! * [`linalg`] — numerical rank by SVD, eigenvalues by blocks, characteristic polynomials
 //!   (Ch. II §III, Ch. III).
+//! * [`beam`] — the free-free uniform beam: roots, mode shapes (scaled, accurate for any mode),
+//!   symmetry, rigid-body modes, normalisations (Ch. IV §IV.2).
 //! * [`control`] — numerical controllability: staircase (default), PBH with margins and a
 //!   distance-to-uncontrollability estimate, Kalman, second-order structures (Ch. III).
 //! * [`model`] — second-order systems and modal models to state space (Ch. III, Ch. V).
@@ -21,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod beam;
 pub mod control;
 pub mod io;
 pub mod linalg;
@@ -43,6 +46,9 @@ pub enum Error {
     /// Models.
     #[error(transparent)]
     Model(#[from] model::ModelError),
+    /// Beam kernels.
+    #[error(transparent)]
+    Beam(#[from] beam::BeamError),
     /// Files.
     #[error(transparent)]
     Io(#[from] io::IoError),

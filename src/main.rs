@@ -86,6 +86,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// A free-free uniform beam mode: its root beta L, symmetry and shape samples (Ch. IV).
+    Beam {
+        /// Elastic mode number (1, 2, ...).
+        #[arg(long)]
+        mode: usize,
+        /// Number of equally spaced sample points on [0, 1] (at least 2).
+        #[arg(long, default_value_t = 11)]
+        points: usize,
+        /// Normalise to unit deflection at xi = 0 instead of unit modal mass.
+        #[arg(long)]
+        unit_tip: bool,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Eigenvalues of a square matrix by its strongly connected blocks.
     Eig {
         /// The matrix (Matrix Market).
@@ -307,6 +322,45 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                         .map(|t| format!(", PBH + distance {t:.1}"))
                         .unwrap_or_default()
                 );
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Beam {
+            mode,
+            points,
+            unit_tip,
+            json: as_json,
+        } => {
+            let s = flexspace::app::beam_summary(mode, points, unit_tip)?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "free-free beam, elastic mode {} (1-based): beta L = {:.15}, {:?}, tip deflection {}",
+                    s.mode,
+                    s.beta_l,
+                    s.symmetry,
+                    s.tip_deflection
+                );
+                outln!(
+                    out,
+                    "{:>8} {:>22} {:>22} {:>22}",
+                    "xi",
+                    "phi",
+                    "phi'",
+                    "phi''"
+                );
+                for p in &s.samples {
+                    outln!(
+                        out,
+                        "{:>8.4} {:>22.15e} {:>22.15e} {:>22.15e}",
+                        p[0],
+                        p[1],
+                        p[2],
+                        p[3]
+                    );
+                }
             }
             Ok(ExitCode::SUCCESS)
         }
