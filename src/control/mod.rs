@@ -3,11 +3,13 @@
 //! controllability staircase (the default verdict), and the second-order reduction theorem
 //! (NASA CR-169360 Chapter III §I–II, eqs 1–15).
 //!
-//! Why three tests: the Kalman matrix is exponentially ill-conditioned (its rank is wrong for
-//! random controllable pairs from n ≈ 80 on, measured in `benches/peers`); PBH needs the
-//! eigenvalues, which carry errors of `ε · cond(λ)`; the staircase uses orthogonal
-//! transformations only and is the verdict, with PBH margins at refined eigenvalues settling the
-//! rank decisions the staircase itself cannot tell from rounding noise.
+//! Why three tests: the Kalman matrix is exponentially ill-conditioned (NumPy's rank of it is
+//! wrong for random standard-normal single-input pairs from n = 20 on, measured in
+//! `benches/peers`); PBH needs the eigenvalues, which carry errors of `ε · cond(λ)`; the
+//! staircase uses orthogonal transformations only and is the verdict's backbone, with PBH
+//! margins at refined eigenvalues settling the rank decisions it cannot tell from rounding
+//! noise, and left-eigenvector certificates catching the modes a backward-stable staircase can
+//! still miss (see [`ControllabilityOptions::modal_check`]).
 
 mod pbh;
 mod second_order;
