@@ -2,7 +2,7 @@
 //! others O(n³): the growth shows in the report), and the controllability tests, n = 50 … 400:
 //! the bare staircase (the figure to set beside SLICOT AB01ND, see
 //! `benches/peers/control_peers.py`), the full verdict (arbiter + modal check), Kalman, and PBH
-//! (O(n⁴), to n = 200).
+//! (O(n⁴), to n = 200); Sylvester and Lyapunov equations, n = 10 … 200.
 //!
 //! `cargo bench --bench linalg`.
 
@@ -72,5 +72,27 @@ fn controllability_tests(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, charpolys, controllability_tests);
+fn matrix_equations(c: &mut Criterion) {
+    use flexspace::linalg::{lyapunov, sylvester};
+    let mut g = c.benchmark_group("matrix_equations");
+    g.sample_size(10);
+    for n in [10usize, 50, 100, 200] {
+        // stable A (Lyapunov), A and B shifted apart (Sylvester)
+        let gm = gaussian(n, n, 5000 + n as u64);
+        let nrm = gm.norm_l2();
+        let a = faer::Mat::<f64>::from_fn(n, n, |i, j| gm[(i, j)] - if i == j { nrm } else { 0.0 });
+        let q = faer::Mat::<f64>::identity(n, n);
+        let b = gaussian(n, n, 6000 + n as u64);
+        let cm = gaussian(n, n, 7000 + n as u64);
+        g.bench_with_input(BenchmarkId::new("lyapunov", n), &n, |bch, _| {
+            bch.iter(|| lyapunov(a.as_ref(), q.as_ref()).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("sylvester", n), &n, |bch, _| {
+            bch.iter(|| sylvester(a.as_ref(), b.as_ref(), cm.as_ref()).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, charpolys, controllability_tests, matrix_equations);
 criterion_main!(benches);

@@ -14,3 +14,4 @@ mod control;
 mod linalg;
 mod model;
 mod structure;
+mod sylvester;

@@ -1,4 +1,5 @@
-//! Dense and block-structured linear algebra: numerical rank by SVD and eigenvalues by blocks.
+//! Dense and block-structured linear algebra: numerical rank by SVD, eigenvalues by blocks,
+//! characteristic polynomials, Sylvester and Lyapunov equations.
 //!
 //! Dense decompositions come from faer; this module adds validation (typed errors instead of
 //! NaN), audit trails (singular values and tolerances returned) and the graph-theoretic block
@@ -7,12 +8,14 @@
 mod charpoly;
 mod eig;
 mod rank;
+mod sylvester;
 
 pub use charpoly::{
     charpoly, eig_charpoly, hessenberg_charpoly, leverrier, Charpoly, CharpolyMethod, Leverrier,
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigen, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub use sylvester::{lyapunov, sylvester, MatrixEquation, MatrixEquationSummary};
 
 /// Errors of the linear-algebra kernels.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -72,6 +75,12 @@ pub enum LinalgError {
         what: &'static str,
         /// The value.
         value: f64,
+    },
+    /// A singular problem (no unique solution).
+    #[error("{what}")]
+    Singular {
+        /// What is singular, and why.
+        what: &'static str,
     },
     /// An empty operand where a non-empty one is needed.
     #[error("{what} is empty (0 x 0): there is nothing to test")]

@@ -1,0 +1,325 @@
+//! Sylvester `AX + XB = C` and continuous Lyapunov `AᵀX + XA + Q = 0` equations by
+//! Bartels–Stewart (the linear matrix equations of NASA CR-169360 Chapter II §IV's regulator
+//! design, the building block of the Riccati solvers).
+
+use faer::{Mat, MatRef};
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
+
+/// The solution of a matrix equation and the evidence that it is one.
+#[derive(Clone, Debug)]
+pub struct MatrixEquation {
+    /// The solution X.
+    pub x: Mat<f64>,
+    /// `‖residual‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)`, the residual by the equation's
+    /// definition, computed from the data as given (not from the Schur forms).
+    pub relative_residual: f64,
+    /// The smallest pivot met in the quasi-triangular solve, relative to `‖S‖_F + ‖T‖_F`: an
+    /// (optimistic) indicator of `sep(A, −B)`; near ε the solution is ill-conditioned.
+    pub min_pivot: f64,
+}
+
+/// Summary for JSON output.
+#[derive(Clone, Debug, Serialize)]
+pub struct MatrixEquationSummary {
+    /// Order of X (rows, columns).
+    pub shape: [usize; 2],
+    /// See [`MatrixEquation::relative_residual`].
+    pub relative_residual: f64,
+    /// See [`MatrixEquation::min_pivot`].
+    pub min_pivot: f64,
+}
+
+impl MatrixEquation {
+    /// The JSON summary.
+    pub fn summary(&self) -> MatrixEquationSummary {
+        MatrixEquationSummary {
+            shape: [self.x.nrows(), self.x.ncols()],
+            relative_residual: self.relative_residual,
+            min_pivot: self.min_pivot,
+        }
+    }
+}
+
+fn frob(a: &DMatrix<f64>) -> f64 {
+    a.norm()
+}
+
+/// Real Schur form `A = Q S Qᵀ` (nalgebra's; faer 0.24 keeps its Schur reduction crate-private),
+/// with the subdiagonal entries nalgebra leaves below `ε (|s_ii| + |s_{i+1,i+1}|)` set to zero so
+/// that the 1 × 1 / 2 × 2 block structure is unambiguous.
+fn schur(a: DMatrix<f64>, what: &'static str) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
+    let n = a.nrows();
+    let s = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 100 * n.max(10))
+        .ok_or(LinalgError::NoConvergence { what, block: None })?;
+    let (q, mut t) = s.unpack();
+    for i in 0..n.saturating_sub(1) {
+        if t[(i + 1, i)].abs() <= f64::EPSILON * (t[(i, i)].abs() + t[(i + 1, i + 1)].abs()) {
+            t[(i + 1, i)] = 0.0;
+        }
+    }
+    for j in 0..n {
+        for i in j + 2..n {
+            t[(i, j)] = 0.0;
+        }
+    }
+    Ok((q, t))
+}
+
+/// The diagonal blocks of a quasi-triangular matrix: (start, size ∈ {1, 2}).
+fn blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
+    let n = t.nrows();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if i + 1 < n && t[(i + 1, i)] != 0.0 {
+            out.push((i, 2));
+            i += 2;
+        } else {
+            out.push((i, 1));
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Solves the ≤ 4 × 4 system `M z = r` by Gaussian elimination with complete pivoting;
+/// returns the smallest pivot's magnitude, or `None` when a pivot is exactly zero.
+fn small_solve(m: &mut [[f64; 4]; 4], r: &mut [f64; 4], k: usize) -> Option<f64> {
+    let mut perm: [usize; 4] = [0, 1, 2, 3];
+    let mut min_piv = f64::INFINITY;
+    for c in 0..k {
+        // complete pivoting over the trailing block
+        let (mut pi, mut pj, mut best) = (c, c, -1.0);
+        for i in c..k {
+            for j in c..k {
+                if m[i][j].abs() > best {
+                    best = m[i][j].abs();
+                    pi = i;
+                    pj = j;
+                }
+            }
+        }
+        if best == 0.0 {
+            return None;
+        }
+        m.swap(c, pi);
+        r.swap(c, pi);
+        for row in m.iter_mut() {
+            row.swap(c, pj);
+        }
+        perm.swap(c, pj);
+        min_piv = min_piv.min(best);
+        for i in c + 1..k {
+            let f = m[i][c] / m[c][c];
+            for j in c..k {
+                m[i][j] -= f * m[c][j];
+            }
+            r[i] -= f * r[c];
+        }
+    }
+    let mut z = [0.0; 4];
+    for c in (0..k).rev() {
+        let mut s = r[c];
+        for j in c + 1..k {
+            s -= m[c][j] * z[j];
+        }
+        z[c] = s / m[c][c];
+    }
+    for c in 0..k {
+        r[perm[c]] = z[c];
+    }
+    Some(min_piv)
+}
+
+/// Solves `S Y + Y T = F` for upper quasi-triangular S (m × m) and T (n × n), in place in F.
+/// Returns the smallest pivot, or an error when `S` and `−T` share an eigenvalue exactly.
+fn quasi_triangular_sylvester(
+    s: &DMatrix<f64>,
+    t: &DMatrix<f64>,
+    f: &mut DMatrix<f64>,
+) -> Result<f64, LinalgError> {
+    let (sb, tb) = (blocks(s), blocks(t));
+    let mut min_piv = f64::INFINITY;
+    for &(j0, q) in &tb {
+        // F_J −= Σ_{K<J} Y_K T_{K,J}  (columns before j0 are solved)
+        for jj in j0..j0 + q {
+            for k in 0..j0 {
+                let tkj = t[(k, jj)];
+                if tkj != 0.0 {
+                    for i in 0..s.nrows() {
+                        f[(i, jj)] -= f[(i, k)] * tkj;
+                    }
+                }
+            }
+        }
+        for &(i0, p) in sb.iter().rev() {
+            // rhs = F_IJ − Σ_{L>I} S_IL Y_LJ
+            let mut r = [0.0; 4];
+            for jj in 0..q {
+                for ii in 0..p {
+                    let mut v = f[(i0 + ii, j0 + jj)];
+                    for l in i0 + p..s.ncols() {
+                        v -= s[(i0 + ii, l)] * f[(l, j0 + jj)];
+                    }
+                    r[jj * p + ii] = v;
+                }
+            }
+            // (I_q ⊗ S_II + T_JJᵀ ⊗ I_p) vec(Y_IJ) = vec(rhs), column-major vec
+            let mut m = [[0.0; 4]; 4];
+            for jj in 0..q {
+                for ii in 0..p {
+                    let row = jj * p + ii;
+                    for kk in 0..p {
+                        m[row][jj * p + kk] += s[(i0 + ii, i0 + kk)];
+                    }
+                    for ll in 0..q {
+                        m[row][ll * p + ii] += t[(j0 + ll, j0 + jj)];
+                    }
+                }
+            }
+            let piv = small_solve(&mut m, &mut r, p * q).ok_or(LinalgError::Singular {
+                what: "Sylvester equation: A and -B share an eigenvalue",
+            })?;
+            min_piv = min_piv.min(piv);
+            for jj in 0..q {
+                for ii in 0..p {
+                    f[(i0 + ii, j0 + jj)] = r[jj * p + ii];
+                }
+            }
+        }
+    }
+    Ok(min_piv)
+}
+
+/// Solves the Sylvester equation `AX + XB = C` (A m × m, B n × n, C m × n).
+///
+/// # Algorithm
+/// Bartels–Stewart: real Schur forms `A = U S Uᵀ`, `B = V T Vᵀ` (nalgebra), `F = Uᵀ C V`, then
+/// `S Y + Y T = F` column block by column block of T and row block by row block of S (bottom up),
+/// each 1 × 1 / 2 × 2 block pair a Kronecker system of order ≤ 4 solved by complete pivoting;
+/// `X = U Y Vᵀ`. O(m³ + n³) for the Schur forms, O(m²n + mn²) for the solve. The data are first
+/// scaled by one exact power of two (A, B, C alike: the equation is homogeneous).
+///
+/// # Numerical behaviour
+/// Backward stable in the Schur forms; the forward error is bounded by about
+/// `ε ‖C‖ / sep(A, −B)`, where `sep` can be far below the smallest `|λ_i(A) + μ_j(B)|` for
+/// non-normal data. The relative residual (by the definition, from the data as given) and the
+/// smallest pivot are returned; a pivot that is exactly zero (A and −B share an eigenvalue
+/// exactly, or to the last bit) is an error.
+///
+/// # Errors
+/// Shape errors, empty A or B, NaN/Inf, Schur non-convergence, [`LinalgError::Singular`].
+///
+/// # References
+/// R. H. Bartels and G. W. Stewart, "Solution of the matrix equation AX + XB = C", CACM 15
+/// (1972); LAPACK `dtrsyl`.
+pub fn sylvester(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+) -> Result<MatrixEquation, LinalgError> {
+    for (m, what) in [(a, "Sylvester A"), (b, "Sylvester B")] {
+        if m.nrows() != m.ncols() {
+            return Err(LinalgError::NotSquare {
+                what,
+                nrows: m.nrows(),
+                ncols: m.ncols(),
+            });
+        }
+        if m.nrows() == 0 {
+            return Err(LinalgError::Empty { what });
+        }
+    }
+    if c.nrows() != a.nrows() || c.ncols() != b.nrows() {
+        return Err(LinalgError::ShapeMismatch {
+            what: "Sylvester C",
+            expected: format!("{} x {}", a.nrows(), b.nrows()),
+            found: format!("{} x {}", c.nrows(), c.ncols()),
+        });
+    }
+    check_finite(a, "Sylvester A")?;
+    check_finite(b, "Sylvester B")?;
+    check_finite(c, "Sylvester C")?;
+    let e = pow2_exponent(max_abs(a).max(max_abs(b)));
+    let scale =
+        |m: MatRef<'_, f64>| DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| ldexp(m[(i, j)], e));
+    let (an, bn, cn) = (scale(a), scale(b), scale(c));
+    let (u, s) = schur(an.clone(), "Schur form of the Sylvester A")?;
+    let (v, t) = schur(bn.clone(), "Schur form of the Sylvester B")?;
+    let mut f = u.transpose() * &cn * &v;
+    let piv = quasi_triangular_sylvester(&s, &t, &mut f)?;
+    let xn = &u * f * v.transpose();
+    let res = &an * &xn + &xn * &bn - &cn;
+    let den = frob(&an) * frob(&xn) + frob(&xn) * frob(&bn) + frob(&cn);
+    let relative_residual = if den == 0.0 { 0.0 } else { frob(&res) / den };
+    let x = Mat::<f64>::from_fn(xn.nrows(), xn.ncols(), |i, j| xn[(i, j)]);
+    // X scales like C / A: both were scaled by 2^e, so X is unscaled
+    for j in 0..x.ncols() {
+        if (0..x.nrows()).any(|i| !x[(i, j)].is_finite()) {
+            return Err(LinalgError::Overflow {
+                what: "Sylvester solution, column",
+                index: j,
+            });
+        }
+    }
+    Ok(MatrixEquation {
+        x,
+        relative_residual,
+        min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
+    })
+}
+
+/// Solves the continuous Lyapunov equation `AᵀX + XA + Q = 0` (A n × n, Q n × n symmetric),
+/// the Gramian / cost equation of the regulator problems (`X` is the cost-to-go of `ẋ = Ax`
+/// with running cost `xᵀQx` when A is stable).
+///
+/// # Algorithm
+/// [`sylvester`] with `(Aᵀ, A, −Q)`, then `X ← (X + Xᵀ)/2` (the exact solution is symmetric;
+/// the symmetrisation removes the rounding asymmetry and cannot increase the residual's
+/// symmetric part). Costs two Schur forms where one would do (Aᵀ's is the transpose of A's);
+/// simplicity over a factor < 2.
+///
+/// # Errors
+/// As [`sylvester`]; Q not square, not of A's order, or not symmetric to `n ε ‖Q‖_max`.
+pub fn lyapunov(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<MatrixEquation, LinalgError> {
+    if q.nrows() != a.nrows() || q.ncols() != a.nrows() {
+        return Err(LinalgError::ShapeMismatch {
+            what: "Lyapunov Q",
+            expected: format!("{0} x {0} (the order of A)", a.nrows()),
+            found: format!("{} x {}", q.nrows(), q.ncols()),
+        });
+    }
+    check_finite(q, "Lyapunov Q")?;
+    let n = q.nrows();
+    let tol = n as f64 * f64::EPSILON * max_abs(q);
+    for j in 0..n {
+        for i in 0..j {
+            if (q[(i, j)] - q[(j, i)]).abs() > tol {
+                return Err(LinalgError::ShapeMismatch {
+                    what: "Lyapunov Q",
+                    expected: "a symmetric matrix".into(),
+                    found: format!(
+                        "Q({i}, {j}) = {} but Q({j}, {i}) = {} (0-based)",
+                        q[(i, j)],
+                        q[(j, i)]
+                    ),
+                });
+            }
+        }
+    }
+    let at = a.transpose().to_owned();
+    let mq = Mat::<f64>::from_fn(n, n, |i, j| -q[(i, j)]);
+    let mut out = sylvester(at.as_ref(), a, mq.as_ref())?;
+    let x = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (out.x[(i, j)] + out.x[(j, i)]));
+    // residual of the symmetrised X, by the definition
+    let xa = &x * a;
+    let res = Mat::<f64>::from_fn(n, n, |i, j| xa[(j, i)] + xa[(i, j)] + q[(i, j)]);
+    let fro = |m: &Mat<f64>| m.norm_l2();
+    let den = 2.0 * a.norm_l2() * fro(&x) + q.norm_l2();
+    out.relative_residual = if den == 0.0 { 0.0 } else { fro(&res) / den };
+    out.x = x;
+    Ok(out)
+}
