@@ -87,6 +87,8 @@ fn blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
 
 /// Solves the ≤ 4 × 4 system `M z = r` by Gaussian elimination with complete pivoting;
 /// returns the smallest pivot's magnitude, or `None` when a pivot is exactly zero.
+// index loops: the elimination reads as the textbook algorithm it is
+#[allow(clippy::needless_range_loop)]
 fn small_solve(m: &mut [[f64; 4]; 4], r: &mut [f64; 4], k: usize) -> Option<f64> {
     let mut perm: [usize; 4] = [0, 1, 2, 3];
     let mut min_piv = f64::INFINITY;
