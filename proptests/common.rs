@@ -238,3 +238,49 @@ pub fn generic_kalman_rank(a: &Pattern, b: &Pattern, seed: u64) -> usize {
     }
     rank_mod_p(k)
 }
+
+/// A matrix of standard normal entries (Box–Muller on ChaCha8), from a seed.
+pub fn gaussian(r: usize, c: usize, seed: u64) -> faer::Mat<f64> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    faer::Mat::<f64>::from_fn(r, c, |_, _| {
+        let u: f64 = rng.random::<f64>().max(1e-300);
+        let v: f64 = rng.random();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    })
+}
+
+/// Largest entry of `|x − y|`.
+pub fn max_abs_diff(x: &faer::Mat<f64>, y: &faer::Mat<f64>) -> f64 {
+    let mut d: f64 = 0.0;
+    for i in 0..x.nrows() {
+        for j in 0..x.ncols() {
+            d = d.max((x[(i, j)] - y[(i, j)]).abs());
+        }
+    }
+    d
+}
+
+/// Largest absolute entry.
+pub fn max_abs(x: &faer::Mat<f64>) -> f64 {
+    max_abs_diff(x, &faer::Mat::zeros(x.nrows(), x.ncols()))
+}
+
+/// Multiset distance: greedy nearest pairing; returns the largest pairing distance.
+pub fn multiset_distance(a: &[faer::c64], b: &[faer::c64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let mut used = vec![false; b.len()];
+    let mut worst: f64 = 0.0;
+    for x in a {
+        let (k, d) = b
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !used[*k])
+            .map(|(k, y)| (k, (x - y).norm()))
+            .min_by(|p, q| p.1.total_cmp(&q.1))
+            .unwrap();
+        used[k] = true;
+        worst = worst.max(d);
+    }
+    worst
+}

@@ -13,16 +13,6 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::common::*;
 
-/// Standard normal entries (Box–Muller on ChaCha8).
-fn gaussian(r: usize, c: usize, seed: u64) -> Mat<f64> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    Mat::<f64>::from_fn(r, c, |_, _| {
-        let u: f64 = rng.random::<f64>().max(1e-300);
-        let v: f64 = rng.random();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    })
-}
-
 fn orthogonal(n: usize, seed: u64) -> Mat<f64> {
     gaussian(n, n, seed).qr().compute_Q()
 }
@@ -64,35 +54,6 @@ fn hidden_pair_permuted(n1: usize, n2: usize, m: usize, seed: u64) -> (Mat<f64>,
     )
 }
 
-fn max_abs_diff(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
-    let mut d: f64 = 0.0;
-    for i in 0..x.nrows() {
-        for j in 0..x.ncols() {
-            d = d.max((x[(i, j)] - y[(i, j)]).abs());
-        }
-    }
-    d
-}
-
-fn max_abs(x: &Mat<f64>) -> f64 {
-    max_abs_diff(x, &Mat::zeros(x.nrows(), x.ncols()))
-}
-
-/// Greedy multiset matching distance between two eigenvalue lists.
-fn multiset_match(got: &[c64], want: &[c64]) -> f64 {
-    let mut used = vec![false; want.len()];
-    let mut worst: f64 = 0.0;
-    for z in got {
-        let k = (0..want.len())
-            .filter(|&k| !used[k])
-            .min_by(|&p, &q| (want[p] - z).norm().total_cmp(&(want[q] - z).norm()))
-            .unwrap();
-        used[k] = true;
-        worst = worst.max((want[k] - z).norm() / (1.0 + z.norm()));
-    }
-    worst
-}
-
 fn default() -> ControllabilityOptions {
     ControllabilityOptions::default()
 }
@@ -127,7 +88,7 @@ proptest! {
         let scale = sa * (1.0 + max_abs(&a22));
         let got: Vec<c64> = c.uncontrollable_eigenvalues.iter().map(|z| z / scale).collect();
         let want: Vec<c64> = want.iter().map(|z| z / scale).collect();
-        prop_assert!(multiset_match(&got, &want) <= 1e-6, "{:?} vs {:?}", got, want);
+        prop_assert!(multiset_distance(&got, &want) <= 1e-6, "{:?} vs {:?}", got, want);
         // staircase form, exactly: Tᵀ B zero below the first stair, Ã₂₁ zero
         let r0 = c.stairs.first().copied().unwrap_or(0);
         for i in r0..n {

@@ -31,25 +31,6 @@ fn flexspace_pow2(x: f64) -> f64 {
     }
 }
 
-/// Multiset distance: greedy nearest pairing; returns the largest pairing distance.
-fn multiset_distance(a: &[c64], b: &[c64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let mut used = vec![false; b.len()];
-    let mut worst: f64 = 0.0;
-    for x in a {
-        let (k, d) = b
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| !used[*k])
-            .map(|(k, y)| (k, (x - y).norm()))
-            .min_by(|p, q| p.1.total_cmp(&q.1))
-            .unwrap();
-        used[k] = true;
-        worst = worst.max(d);
-    }
-    worst
-}
-
 /// A reducible matrix: random blocks on a random lower block-triangular skeleton, then a random
 /// symmetric permutation, at a random scale.
 fn reducible(max_blocks: usize, max_block: usize) -> impl Strategy<Value = (faer::Mat<f64>, f64)> {

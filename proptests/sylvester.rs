@@ -6,19 +6,8 @@ use faer::linalg::solvers::Solve;
 use faer::Mat;
 use flexspace::linalg::{lyapunov, sylvester, LinalgError};
 use proptest::prelude::*;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
-use crate::common::cases;
-
-fn gaussian(r: usize, c: usize, seed: u64) -> Mat<f64> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    Mat::<f64>::from_fn(r, c, |_, _| {
-        let u: f64 = rng.random::<f64>().max(1e-300);
-        let v: f64 = rng.random();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    })
-}
+use crate::common::{cases, gaussian, max_abs};
 
 /// vec(X) from (I_n ⊗ A + Bᵀ ⊗ I_m) vec X = vec C, by faer's partial-pivoting LU.
 fn kronecker_solve(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> Mat<f64> {
@@ -38,16 +27,6 @@ fn kronecker_solve(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>) -> Mat<f64> {
     let rhs = Mat::<f64>::from_fn(m * n, 1, |r, _| c[(r % m, r / m)]);
     let z = k.partial_piv_lu().solve(&rhs);
     Mat::<f64>::from_fn(m, n, |i, j| z[(j * m + i, 0)])
-}
-
-fn max_abs(x: &Mat<f64>) -> f64 {
-    let mut v: f64 = 0.0;
-    for j in 0..x.ncols() {
-        for i in 0..x.nrows() {
-            v = v.max(x[(i, j)].abs());
-        }
-    }
-    v
 }
 
 proptest! {
