@@ -307,7 +307,7 @@ pub fn controllability_summary(
     all_decisions: bool,
 ) -> Result<ControllabilitySummary, Error> {
     use crate::control::{
-        controllability, distance_estimate, kalman_rank, pbh, ControllabilityOptions,
+        controllability, distance_estimate_from_pbh, kalman_rank, pbh, ControllabilityOptions,
     };
     let t0 = Instant::now();
     let a = read_dense_square(a_path)?;
@@ -345,7 +345,7 @@ pub fn controllability_summary(
     let (pbh_min_sv, dist, pbh_ms) = if with_pbh {
         let t4 = Instant::now();
         let p = pbh(a.as_ref(), b.as_ref())?;
-        let d = distance_estimate(a.as_ref(), b.as_ref())?;
+        let d = distance_estimate_from_pbh(a.as_ref(), b.as_ref(), &p)?;
         (Some(p.min_sv), Some(d), Some(ms(t4)))
     } else {
         (None, None, None)

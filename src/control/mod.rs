@@ -15,7 +15,10 @@ mod pbh;
 mod second_order;
 mod staircase;
 
-pub use pbh::{distance_estimate, kalman_rank, pbh, pbh_margin_at, DistanceEstimate, Pbh};
+pub use pbh::{
+    distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
+    DistanceEstimate, Pbh,
+};
 pub use second_order::{second_order_controllability, second_order_pair, SecondOrder};
 pub use staircase::{
     controllability, Arbiter, Controllability, ControllabilityOptions, RankDecision,

@@ -172,8 +172,8 @@ fn ser_margins<S: serde::Serializer>(v: &[(c64, f64)], s: S) -> Result<S::Ok, S:
 /// this function is therefore one-sided: a margin above the threshold plus the eigenvalue error
 /// proves nothing wrong, a margin at the threshold is a near-uncontrollable mode. For a robust
 /// number use [`distance_estimate`], which minimises over λ near each eigenvalue.
-/// Repeated eigenvalues (a free structure's rigid-body zeros) are tested once per copy; a
-/// conjugate pair is tested once (the margins of λ and λ̄ agree for real A, B).
+/// Exactly repeated eigenvalues (a free structure's rigid-body zeros) and conjugate pairs are
+/// tested once (the margins of λ and λ̄ agree for real A, B) and listed once per copy.
 ///
 /// # Complexity
 /// O(n³) for the eigenvalues plus one complex SVD of n × (n + m), O(n³), per eigenvalue with
@@ -189,12 +189,10 @@ pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, LinalgError> {
     let ev = dense_eigenvalues(a)?;
     let mut margins: Vec<(c64, f64)> = Vec::with_capacity(n);
     for &z in &ev {
-        // λ̄ of a real pair: reuse the margin of λ when it was computed
-        if z.im < 0.0 {
-            if let Some(&(_, s)) = margins.iter().find(|(w, _)| w.re == z.re && w.im == -z.im) {
-                margins.push((z, s));
-                continue;
-            }
+        // a repeated eigenvalue, or λ̄ of a real pair: reuse the margin already computed
+        if let Some(&(_, s)) = margins.iter().find(|(w, _)| *w == z || *w == z.conj()) {
+            margins.push((z, s));
+            continue;
         }
         let (s, _) = margin_unchecked(a, b, z)?;
         margins.push((z, s));
@@ -229,6 +227,13 @@ fn ser_one<S: serde::Serializer>(z: &c64, s: S) -> Result<S::Ok, S::Error> {
 
 /// Steps per start of the local minimisation in [`refine`].
 pub(crate) const REFINE_ITERATIONS: usize = 60;
+
+/// The inverse Hessian `σ I` BFGS starts (and restarts after a jump) from: its first step is
+/// then the fixed-point step.
+fn initial_inverse_hessian(f: f64) -> [[f64; 2]; 2] {
+    let d = f.max(f64::MIN_POSITIVE);
+    [[d, 0.0], [0.0, d]]
+}
 
 /// `uᴴ A u` for a unit vector u.
 fn rayleigh(a: MatRef<'_, f64>, u: &[c64]) -> c64 {
@@ -270,56 +275,41 @@ pub(crate) fn refine(
     let first = f;
     let mut x = start;
     let mut grad = [-g.re, g.im];
-    let mut h = [
-        [f.max(f64::MIN_POSITIVE), 0.0],
-        [0.0, f.max(f64::MIN_POSITIVE)],
-    ];
+    let mut h = initial_inverse_hessian(f);
     let mut svds = 1;
     for _ in 0..REFINE_ITERATIONS {
         if f <= stop_below {
             break;
         }
+        // Two jumps, the first that halves σ is taken:
         // 1. the fixed point λ' = uᴴAu: exact at an uncontrollable mode (λ = uᴴAu there), and
-        //    σ_min is a cone |λ − λ*| near it, where BFGS's curvature model fails
-        let q = rayleigh(a, &u);
-        if q.re.is_finite() && q.im.is_finite() && q != x {
-            let (fq, uq, gq) = margin_and_slope(a, b, q)?;
-            svds += 1;
-            if fq < 0.5 * f {
-                x = q;
-                f = fq;
-                u = uq;
-                grad = [-gq.re, gq.im];
-                h = [
-                    [f.max(f64::MIN_POSITIVE), 0.0],
-                    [0.0, f.max(f64::MIN_POSITIVE)],
-                ];
-                continue;
-            }
-        }
+        //    σ_min is a cone |λ − λ*| near it, where BFGS's curvature model fails;
         // 2. the Polyak step for a cone with minimum 0, λ − f ∇f/|∇f|² (complex form
         //    λ + f·conj(g)/|g|²): the hypothesis an arbiter tests is that σ_min reaches ~0, and
         //    near a defective uncontrollable eigenvalue u mixes two small singular directions,
-        //    so uᴴAu misses λ* while the gradient still points at it
-        let gc = c64::new(-grad[0], grad[1]); // = g
-        let g2 = gc.norm_sqr();
-        if g2 > 0.0 && g2.is_finite() {
-            let z = x + gc.conj() * (f / g2);
-            if z.re.is_finite() && z.im.is_finite() && z != x {
-                let (fz, uz, gz) = margin_and_slope(a, b, z)?;
-                svds += 1;
-                if fz < 0.5 * f {
-                    x = z;
-                    f = fz;
-                    u = uz;
-                    grad = [-gz.re, gz.im];
-                    h = [
-                        [f.max(f64::MIN_POSITIVE), 0.0],
-                        [0.0, f.max(f64::MIN_POSITIVE)],
-                    ];
-                    continue;
-                }
+        //    so uᴴAu misses λ* while the gradient still points at it.
+        let g = c64::new(-grad[0], grad[1]);
+        let g2 = g.norm_sqr();
+        let polyak = (g2 > 0.0 && g2.is_finite()).then(|| x + g.conj() * (f / g2));
+        let mut jumped = false;
+        for z in [Some(rayleigh(a, &u)), polyak].into_iter().flatten() {
+            if !(z.re.is_finite() && z.im.is_finite()) || z == x {
+                continue;
             }
+            let (fz, uz, gz) = margin_and_slope(a, b, z)?;
+            svds += 1;
+            if fz < 0.5 * f {
+                x = z;
+                f = fz;
+                u = uz;
+                grad = [-gz.re, gz.im];
+                h = initial_inverse_hessian(f);
+                jumped = true;
+                break;
+            }
+        }
+        if jumped {
+            continue;
         }
         // 3. otherwise a BFGS step with Armijo backtracking
         let p = [
@@ -411,8 +401,29 @@ pub fn distance_estimate(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
 ) -> Result<DistanceEstimate, LinalgError> {
+    let p = pbh(a, b)?;
+    distance_estimate_from_pbh(a, b, &p)
+}
+
+/// [`distance_estimate`] started from margins already computed by [`pbh`] for the same pair
+/// (the command line needs both; this saves the eigenvalues and one SVD per eigenvalue).
+///
+/// # Errors
+/// As [`distance_estimate`]; a `Pbh` with one margin per eigenvalue is expected (one from a
+/// pair of another order is a shape error).
+pub fn distance_estimate_from_pbh(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    p: &Pbh,
+) -> Result<DistanceEstimate, LinalgError> {
     check_pair(a, b)?;
-    let ev = dense_eigenvalues(a)?;
+    if p.margins.len() != a.nrows() {
+        return Err(LinalgError::ShapeMismatch {
+            what: "PBH margins for the distance estimate",
+            expected: format!("{} margins (the order of A)", a.nrows()),
+            found: format!("{}", p.margins.len()),
+        });
+    }
     let mut out = DistanceEstimate {
         distance: f64::INFINITY,
         lambda: c64::new(0.0, 0.0),
@@ -420,11 +431,10 @@ pub fn distance_estimate(
         iterations: 0,
     };
     let mut starts: Vec<(f64, c64)> = Vec::new();
-    for z in ev {
-        if z.im < 0.0 || starts.iter().any(|s| s.1 == z) {
+    for &(z, s) in &p.margins {
+        if z.im < 0.0 || starts.iter().any(|t| t.1 == z) {
             continue;
         }
-        let (s, _) = margin_unchecked(a, b, z)?;
         starts.push((s, z));
     }
     starts.sort_by(|p, q| p.0.total_cmp(&q.0));
