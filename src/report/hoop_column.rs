@@ -12,6 +12,12 @@ use crate::structure::{
 /// Modes 1–6 of the Hoop/Column model are rigid-body modes (NASA CR-169360 §V.2).
 pub const HOOP_COLUMN_RIGID_MODES: usize = 6;
 
+/// The report's possible set (1, 2, 3, 4, 5, 12), 0-based.
+const SET_A: [usize; 6] = [0, 1, 2, 3, 4, 11];
+
+/// The set the report says is not enough, (1, 2, 3, 4, 6, 7), 0-based.
+const SET_B: [usize; 6] = [0, 1, 2, 3, 5, 6];
+
 /// The report's zero threshold for φᵀB_c in §V.3 ("less than 10⁻⁵ is treated numerically equal
 /// to zero").
 const V3_ZERO_TOL: f64 = 1e-5;
@@ -252,10 +258,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             listed.join(", ")
         )),
     );
-    for (key, cols) in [
-        ("set_A", [0usize, 1, 2, 3, 4, 11]),
-        ("set_B", [0, 1, 2, 3, 5, 6]),
-    ] {
+    for (key, cols) in [("set_A", SET_A), ("set_B", SET_B)] {
         let bs = b.select_columns(&cols).map_err(kerr)?;
         let v = structural_controllability(&a, &bs).map_err(kerr)?;
         computed.insert(
@@ -302,36 +305,43 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             Computed::text(format!("({})", one_based(&worst.set))).with_note(describe(worst)),
         );
     }
-    let report_set = [0usize, 1, 2, 3, 4, 11];
-    let pos = margins.iter().position(|m| m.set == report_set);
-    let rm = actuator_set_margins(
+    // the two sets the report names, computed once (margins are returned sorted, so looked up)
+    let named = actuator_set_margins(
         &phi,
         HOOP_COLUMN_RIGID_MODES,
         V3_ZERO_TOL,
-        &[report_set.to_vec()],
+        &[SET_A.to_vec(), SET_B.to_vec()],
     )?;
+    let named_margin = |set: [usize; 6]| {
+        named
+            .iter()
+            .find(|m| m.set == set)
+            .ok_or(ReportError::Kernel {
+                what: "section V.3",
+                message: format!("no margin computed for ({})", one_based(&set)),
+            })
+    };
+    let report = named_margin(SET_A)?;
+    let pos = margins.iter().position(|m| m.set == SET_A);
     computed.insert(
         "V3.margin.report_set".to_string(),
-        Computed::num(rm[0].margin).with_note(format!(
+        Computed::num(report.margin).with_note(format!(
             "{}; rank {} of {} minimum sets by margin (1 = largest)",
-            describe(&rm[0]),
+            describe(report),
             pos.map_or("-".to_string(), |p| (p + 1).to_string()),
             margins.len()
         )),
     );
-    for (key, cols) in [
-        ("set_A", vec![0usize, 1, 2, 3, 4, 11]),
-        ("set_B", vec![0, 1, 2, 3, 5, 6]),
-    ] {
-        let m = actuator_set_margins(&phi, HOOP_COLUMN_RIGID_MODES, V3_ZERO_TOL, &[cols])?;
+    for (key, set) in [("set_A", SET_A), ("set_B", SET_B)] {
+        let m = named_margin(set)?;
         computed.insert(
             format!("V3.{key}.numerical"),
-            Computed::text(if m[0].staircase_controllable {
+            Computed::text(if m.staircase_controllable {
                 "yes"
             } else {
                 "no"
             })
-            .with_note(describe(&m[0])),
+            .with_note(describe(m)),
         );
     }
     let rows = golden_rows(FILE, data::SECTION_V3)?;
