@@ -285,9 +285,10 @@ pub struct ControllabilitySummary {
 pub struct ControllabilityTimings {
     /// Reading both files.
     pub read: f64,
-    /// The staircase alone (no arbiter, no modal check), best of runs totalling at least
-    /// 200 ms (at most 1000): the figure to compare with SLICOT AB01ND.
-    pub staircase: f64,
+    /// With `--time-staircase`: the staircase alone (no arbiter, no modal check), best of runs
+    /// totalling at least 200 ms (at most 1000), the figure to compare with SLICOT AB01ND;
+    /// null otherwise (the repeated runs are benchmarking, not part of the answer).
+    pub staircase: Option<f64>,
     /// The full verdict (staircase, arbiter, modal check).
     pub verdict: f64,
     /// The Kalman rank.
@@ -305,6 +306,7 @@ pub fn controllability_summary(
     b_path: &Path,
     with_pbh: bool,
     all_decisions: bool,
+    time_staircase: bool,
 ) -> Result<ControllabilitySummary, Error> {
     use crate::control::{
         controllability, distance_estimate_from_pbh, kalman_rank, pbh, ControllabilityOptions,
@@ -323,19 +325,24 @@ pub fn controllability_summary(
         )));
     }
     let read = ms(t0);
-    let bare = ControllabilityOptions::staircase_only();
     // best of runs totalling at least 200 ms (at most 1000 runs), as the peer harness times
     // SLICOT: a steady figure on a noisy machine
-    let mut staircase = f64::INFINITY;
-    let budget = Instant::now();
-    for _ in 0..1000 {
-        let t1 = Instant::now();
-        controllability(a.as_ref(), b.as_ref(), &bare)?;
-        staircase = staircase.min(ms(t1));
-        if budget.elapsed().as_secs_f64() > 0.2 {
-            break;
+    let staircase = if time_staircase {
+        let bare = ControllabilityOptions::staircase_only();
+        let mut best = f64::INFINITY;
+        let budget = Instant::now();
+        for _ in 0..1000 {
+            let t1 = Instant::now();
+            controllability(a.as_ref(), b.as_ref(), &bare)?;
+            best = best.min(ms(t1));
+            if budget.elapsed().as_secs_f64() > 0.2 {
+                break;
+            }
         }
-    }
+        Some(best)
+    } else {
+        None
+    };
     let t2 = Instant::now();
     let c = controllability(a.as_ref(), b.as_ref(), &ControllabilityOptions::default())?;
     let verdict = ms(t2);

@@ -82,6 +82,10 @@ enum Command {
         /// List every rank decision of the staircase, not only the close ones.
         #[arg(long)]
         all_decisions: bool,
+        /// Also time the bare staircase (best of runs totalling 0.2 s), for side-by-side
+        /// comparisons with SLICOT.
+        #[arg(long)]
+        time_staircase: bool,
         /// JSON output.
         #[arg(long)]
         json: bool,
@@ -259,9 +263,16 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             b,
             no_pbh,
             all_decisions,
+            time_staircase,
             json: as_json,
         } => {
-            let s = flexspace::app::controllability_summary(&a, &b, !no_pbh, all_decisions)?;
+            let s = flexspace::app::controllability_summary(
+                &a,
+                &b,
+                !no_pbh,
+                all_decisions,
+                time_staircase,
+            )?;
             if as_json {
                 outln!(out, "{}", json(&s)?);
             } else {
@@ -312,9 +323,12 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                 }
                 outln!(
                     out,
-                    "times (ms): read {:.2}, staircase {:.3}, verdict {:.3}, Kalman {:.3}{}",
+                    "times (ms): read {:.2}, {}verdict {:.3}, Kalman {:.3}{}",
                     s.timings_ms.read,
-                    s.timings_ms.staircase,
+                    s.timings_ms
+                        .staircase
+                        .map(|t| format!("bare staircase {t:.3}, "))
+                        .unwrap_or_default(),
                     s.timings_ms.verdict,
                     s.timings_ms.kalman,
                     s.timings_ms

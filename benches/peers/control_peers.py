@@ -18,7 +18,7 @@ repeat count scaled so each measurement takes at least --min-time seconds in all
   * numpy:   np.linalg.matrix_rank(control.ctrb(A, B))  (Kalman matrix, SVD rank, default tol);
   * slycot:  slycot.ab01nd(n, m, A, B, jobz='I', tol=0.0)  -> ncont  (SLICOT AB01ND staircase,
              default tolerance);
-  * flexspace (with --flexspace BINARY): `BINARY controllability --a A.mtx --b B.mtx --json`,
+  * flexspace (with --flexspace BINARY): `BINARY controllability --a A.mtx --b B.mtx --json --time-staircase`,
              its controllable_dim, and its own staircase timing (timings_ms.staircase) when the
              JSON carries one, else the wall time of the process.
 It prints a markdown table and, with --json-out FILE, writes the same rows as JSON.
@@ -136,7 +136,8 @@ def run_peer(f, a, b, min_time):
 
 def run_flexspace(binary, case, repeat):
     """Best of `repeat` runs of the CLI; its own staircase timing if reported, else wall time."""
-    cmd = [binary, "controllability", "--a", case["a"], "--b", case["b"], "--json"]
+    cmd = [binary, "controllability", "--a", case["a"], "--b", case["b"], "--json",
+           "--time-staircase"]
     best = None
     for _ in range(repeat):
         t = time.perf_counter()
