@@ -6,7 +6,8 @@ use serde::Serialize;
 
 use super::{check_pair, frobenius};
 use crate::linalg::{
-    dense_eigenvalues, ldexp, max_abs, numerical_rank, pow2_exponent, LinalgError, RankTolerance,
+    dense_eigenvalues, ldexp, max_abs, numerical_rank, pow2_exponent, scaled_by_pow2, LinalgError,
+    RankTolerance,
 };
 
 /// Constant `c` of the PBH threshold `c · n · ε · max(‖A‖_F, ‖B‖_F)`, for "uncontrollable to
@@ -45,18 +46,16 @@ pub fn kalman_rank(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<usize, Lina
         return Ok(0);
     }
     let e = pow2_exponent(max_abs(a));
-    let sa = Mat::<f64>::from_fn(n, n, |i, j| ldexp(a[(i, j)], e));
+    let sa = scaled_by_pow2(a, e);
     let mut blk = b.to_owned();
     let mut k = Mat::<f64>::zeros(n, n * m);
     for step in 0..n {
-        let eb = pow2_exponent(max_abs(blk.as_ref()));
-        for j in 0..m {
-            for i in 0..n {
-                k[(i, step * m + j)] = ldexp(blk[(i, j)], eb);
-            }
-        }
+        let scaled = scaled_by_pow2(blk.as_ref(), pow2_exponent(max_abs(blk.as_ref())));
+        k.as_mut()
+            .submatrix_mut(0, step * m, n, m)
+            .copy_from(scaled.as_ref());
         if step + 1 < n {
-            blk = &sa * Mat::<f64>::from_fn(n, m, |i, j| k[(i, step * m + j)]);
+            blk = &sa * &scaled;
         }
     }
     Ok(numerical_rank(k.as_ref(), RankTolerance::Default)?.rank)

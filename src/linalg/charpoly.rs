@@ -4,7 +4,9 @@
 use faer::{c64, Mat, MatRef};
 use serde::Serialize;
 
-use super::{check_finite, dense_eigenvalues, ldexp, max_abs, pow2_exponent, LinalgError};
+use super::{
+    check_finite, dense_eigenvalues, ldexp, max_abs, pow2_exponent, scaled_by_pow2, LinalgError,
+};
 
 /// How to compute the characteristic polynomial.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Default)]
@@ -99,7 +101,7 @@ pub fn leverrier(a: MatRef<'_, f64>) -> Result<Leverrier, LinalgError> {
     check_finite(a, "matrix")?;
     let n = a.nrows();
     let k = pow2_exponent(max_abs(a));
-    let s = Mat::<f64>::from_fn(n, n, |i, j| ldexp(a[(i, j)], k));
+    let s = scaled_by_pow2(a, k);
     let mut coefficients = vec![1.0];
     let mut sequence = Vec::with_capacity(n);
     let mut m = Mat::<f64>::identity(n, n);
@@ -152,7 +154,7 @@ pub fn hessenberg_charpoly(a: MatRef<'_, f64>) -> Result<Vec<f64>, LinalgError> 
         return Ok(vec![1.0]);
     }
     let k = pow2_exponent(max_abs(a));
-    let mut h = Mat::<f64>::from_fn(n, n, |i, j| ldexp(a[(i, j)], k));
+    let mut h = scaled_by_pow2(a, k);
     if n > 2 {
         use faer::dyn_stack::{MemBuffer, MemStack};
         use faer::linalg::evd::hessenberg::{hessenberg_in_place, hessenberg_in_place_scratch};

@@ -174,7 +174,7 @@ pub fn dense_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, LinalgErr
 /// (see `pow2_exponent`: the same equilibration as the SVD).
 fn scaled_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, faer::linalg::evd::EvdError> {
     let k = pow2_exponent(max_abs(a));
-    let scaled = faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| ldexp(a[(i, j)], k));
+    let scaled = super::scaled_by_pow2(a, k);
     Ok(scaled
         .eigenvalues()?
         .into_iter()

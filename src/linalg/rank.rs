@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
+use super::{check_finite, ldexp, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
 
 /// How the rank threshold on the singular values is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -68,7 +68,7 @@ pub fn numerical_rank(
     } else {
         // Equilibrate by an exact power of two (see `pow2_exponent`), then undo it on σ.
         let k = pow2_exponent(max_abs(a));
-        let scaled = faer::Mat::<f64>::from_fn(m, n, |i, j| ldexp(a[(i, j)], k));
+        let scaled = scaled_by_pow2(a, k);
         scaled
             .singular_values()
             .map_err(|_| LinalgError::NoConvergence {

@@ -6,7 +6,7 @@ use faer::{Mat, MatRef};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
+use super::{check_finite, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
 
 /// The solution of a matrix equation and the evidence that it is one.
 #[derive(Clone, Debug)]
@@ -246,8 +246,10 @@ pub fn sylvester(
     check_finite(b, "Sylvester B")?;
     check_finite(c, "Sylvester C")?;
     let e = pow2_exponent(max_abs(a).max(max_abs(b)));
-    let scale =
-        |m: MatRef<'_, f64>| DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| ldexp(m[(i, j)], e));
+    let scale = |m: MatRef<'_, f64>| {
+        let s = scaled_by_pow2(m, e);
+        DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| s[(i, j)])
+    };
     let (an, bn, cn) = (scale(a), scale(b), scale(c));
     let (u, s) = schur(an.clone(), "Schur form of the Sylvester A")?;
     let (v, t) = schur(bn.clone(), "Schur form of the Sylvester B")?;
