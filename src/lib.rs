@@ -10,6 +10,9 @@
 //!   (Ch. II §III, Ch. III).
 //! * [`beam`] — the free-free uniform beam: roots, mode shapes (scaled, accurate for any mode),
 //!   symmetry, rigid-body modes, normalisations (Ch. IV §IV.2).
+//! * [`solar`] — solar radiation forces and moments on a deflected beam, shadow boundaries,
+//!   the disturbance model and the gravity-gradient comparison (Ch. IV §IV.2–IV.3).
+//! * [`quad`] — adaptive Gauss–Kronrod (G7–K15) quadrature for vector integrands.
 //! * [`control`] — numerical controllability: staircase (default), PBH with margins and a
 //!   distance-to-uncontrollability estimate, Kalman, second-order structures (Ch. III).
 //! * [`model`] — second-order systems and modal models to state space (Ch. III, Ch. V).
@@ -29,7 +32,9 @@ pub mod io;
 pub mod linalg;
 pub mod model;
 mod prefetch;
+pub mod quad;
 pub mod report;
+pub mod solar;
 pub mod structure;
 #[cfg(feature = "rerun")]
 pub mod viz;
@@ -49,6 +54,9 @@ pub enum Error {
     /// Beam kernels.
     #[error(transparent)]
     Beam(#[from] beam::BeamError),
+    /// Solar radiation pressure kernels.
+    #[error(transparent)]
+    Solar(#[from] solar::SolarError),
     /// Files.
     #[error(transparent)]
     Io(#[from] io::IoError),

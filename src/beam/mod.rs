@@ -253,6 +253,42 @@ impl FreeFreeMode {
         })
     }
 
+    /// `∫₀^ξ φ(t) dt`, in the same scaled form as [`FreeFreeMode::shape`] (so it stays accurate
+    /// for any mode): with u = xξ,
+    /// `x·∫₀^ξ φ = sin u + σ(cos u − 1) + (1 − e^{−u}) + c (S′(u) − S′(0))`, using
+    /// `∫ S du = cosh u / (sinh x − sin x) = S′(u)`. `integral(1) = 0` for every elastic mode
+    /// (orthogonality to the rigid translation); measured ≤ 3e-16 for modes 1–40
+    /// (`proptests/beam.rs`).
+    ///
+    /// # Errors
+    /// [`BeamError::BadXi`] for ξ outside [0, 1] or NaN.
+    pub fn integral(&self, xi: f64) -> Result<f64, BeamError> {
+        if !(0.0..=1.0).contains(&xi) {
+            return Err(BeamError::BadXi(xi));
+        }
+        Ok(self.raw_integral(xi) * self.scale)
+    }
+
+    fn raw_integral(&self, xi: f64) -> f64 {
+        match self.mode {
+            Mode::Translation => xi,
+            Mode::Rotation => 12f64.sqrt() * 0.5 * xi * (xi - 1.0),
+            Mode::Elastic(_) => {
+                let x = self.beta_l;
+                let u = x * xi;
+                let sigma = 1.0 - self.one_minus_sigma;
+                let c = x.cos() - x.sin() - (-x).exp();
+                let den = 1.0 - (-2.0 * x).exp() - 2.0 * x.sin() * (-x).exp();
+                let sp = (u - x).exp() * (1.0 + (-2.0 * u).exp()) / den;
+                let sp0 = 2.0 * (-x).exp() / den;
+                let su = u.sin();
+                // cos u − 1 = −2 sin²(u/2) and 1 − e^{−u} = −expm1(−u): no cancellation at small u
+                let h = (0.5 * u).sin();
+                (su - sigma * 2.0 * h * h - (-u).exp_m1() + c * (sp - sp0)) / x
+            }
+        }
+    }
+
     fn raw(&self, xi: f64) -> ShapeValue {
         match self.mode {
             Mode::Translation => ShapeValue {

@@ -7,6 +7,7 @@
 //! computes, or a computed value with no golden row, is an error: the coverage check.
 
 mod chapter3;
+pub mod chapter4;
 mod hoop_column;
 mod table2;
 
@@ -27,6 +28,8 @@ pub mod data {
     pub const CHAPTER3: &str = include_str!("../../golden/data/chapter3_eq6_7.csv");
     /// §V.3: the published controllability claims.
     pub const SECTION_V3: &str = include_str!("../../golden/data/section_v3.csv");
+    /// Chapter IV: solar radiation moments, modal forces, eq 4.24 coefficients.
+    pub const CHAPTER4: &str = include_str!("../../golden/data/chapter4.csv");
 }
 
 pub use hoop_column::{hoop_column_modal_pattern, table5_2_matrix, HOOP_COLUMN_RIGID_MODES};
@@ -52,6 +55,7 @@ impl Value {
     }
     fn display(&self) -> String {
         match self {
+            Value::Num(x) if *x != 0.0 && x.abs() < 1e-4 => format!("{x:.6e}"),
             Value::Num(x) => format!("{x:.10}")
                 .trim_end_matches('0')
                 .trim_end_matches('.')
@@ -317,6 +321,7 @@ pub fn reproduce_all() -> Result<Vec<Record>, ReportError> {
     let mut all = table2::reproduce()?;
     all.extend(chapter3::reproduce()?);
     all.extend(hoop_column::reproduce()?);
+    all.extend(chapter4::reproduce()?);
     Ok(all)
 }
 

@@ -1,0 +1,119 @@
+//! Chapter IV §IV.2–IV.4: solar radiation moments, the disturbance model (eq 4.16), the generic
+//! modal forces (eqs 4.19–4.22) and the coefficients of eq 4.24.
+
+use std::collections::BTreeMap;
+
+use super::{compare, data, golden_rows, Computed, Record, ReportError};
+use crate::beam::Mode;
+use crate::solar::{
+    linear_generalized_force, moment_maximum, radiation_pressure, DeflectedBeam, Surface,
+    H0_REPORT, SOLAR_IRRADIANCE_IAU2015,
+};
+
+/// The report's beam: l = 100 m.
+pub const LENGTH: f64 = 100.0;
+/// Tip deflection 0.01 l.
+pub const TIP: f64 = 0.01 * LENGTH;
+
+/// The report's N_am, N_rm for one mode at δ₀ = 0.01 l: (absorbing, reflecting) maxima over
+/// θ ∈ [0°, 90°], as magnitudes, and the angles where they occur (rad).
+pub fn disturbance_maxima(mode: usize) -> Result<[(f64, f64); 2], crate::solar::SolarError> {
+    let b = DeflectedBeam::single(LENGTH, Mode::Elastic(mode), TIP)?;
+    let a = moment_maximum(&b, Surface::Absorbing, H0_REPORT)?;
+    let r = moment_maximum(&b, Surface::Reflecting, H0_REPORT)?;
+    Ok([(a.0, a.1.abs()), (r.0, r.1.abs())])
+}
+
+pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
+    const FILE: &str = "chapter4.csv";
+    let kerr = |e: crate::solar::SolarError| ReportError::Kernel {
+        what: "Chapter IV solar loads",
+        message: e.to_string(),
+    };
+    let golden = golden_rows(FILE, data::CHAPTER4)?;
+    let published = |id: &str| -> Result<f64, ReportError> {
+        golden
+            .iter()
+            .find(|r| r.id == id)
+            .and_then(|r| r.published.parse::<f64>().ok())
+            .ok_or_else(|| ReportError::Golden {
+                file: FILE,
+                message: format!("row '{id}' missing or not a number"),
+            })
+    };
+    let mut c = BTreeMap::new();
+    c.insert(
+        "C4.h0".to_string(),
+        Computed::num(radiation_pressure(SOLAR_IRRADIANCE_IAU2015)),
+    );
+    let m1 = disturbance_maxima(1).map_err(kerr)?;
+    let m3 = disturbance_maxima(3).map_err(kerr)?;
+    let deg = |t: f64| t.to_degrees();
+    c.insert(
+        "C4.N_am".to_string(),
+        Computed::num(m1[0].1).with_note(format!("at {:.4} deg", deg(m1[0].0))),
+    );
+    c.insert(
+        "C4.N_am_mode3".to_string(),
+        Computed::num(m3[0].1).with_note(format!("at {:.4} deg", deg(m3[0].0))),
+    );
+    c.insert(
+        "C4.N_rm".to_string(),
+        Computed::num(m1[1].1).with_note(format!("at {:.4} deg", deg(m1[1].0))),
+    );
+    c.insert(
+        "C4.N_rm_mode3".to_string(),
+        Computed::num(m3[1].1).with_note(format!("at {:.4} deg", deg(m3[1].0))),
+    );
+    let eps_r = 0.5;
+    let n_m = m1[0].1 + eps_r * (m1[1].1 - m1[0].1);
+    c.insert("C4.N_m".to_string(), Computed::num(n_m));
+    let (n_am_pub, n_rm_pub) = (published("C4.N_am")?, published("C4.N_rm")?);
+    c.insert(
+        "C4.N_m_arith".to_string(),
+        Computed::num(n_am_pub + eps_r * (n_rm_pub - n_am_pub)),
+    );
+    // generic forces
+    let scale = H0_REPORT * LENGTH * TIP;
+    let mut e_lin = [0.0; 4];
+    for n in 1..=4usize {
+        let e = linear_generalized_force(LENGTH, Mode::Elastic(n), TIP, 0.0, eps_r, H0_REPORT)
+            .map_err(kerr)?;
+        e_lin[n - 1] = e;
+        c.insert(format!("C4.E{n}"), Computed::num(e).with_scale(scale));
+        let b = DeflectedBeam::single(LENGTH, Mode::Elastic(n), TIP).map_err(kerr)?;
+        let exact = b
+            .generalized_forces(0.0, eps_r, H0_REPORT, &[Mode::Elastic(n)])
+            .map_err(kerr)?[0];
+        c.insert(format!("C4.E{n}_exact"), Computed::num(exact));
+    }
+    // eq 4.24
+    let (e1_pub, e2_pub) = (published("C4.E1")?, published("C4.E2")?);
+    c.insert(
+        "C4.eq424_ratio_theta_1".to_string(),
+        Computed::num(0.12 * published("C4.N_m")? / e1_pub),
+    );
+    c.insert(
+        "C4.eq424_ratio_1_2".to_string(),
+        Computed::num(e1_pub / e2_pub),
+    );
+    let c1_pub = published("C4.eq424_c1")?;
+    // m ω_c² (per metre of width) implied by the published c_1 and E_1 with M_1 = m
+    let m_wc2 = 100.0 * e1_pub / (LENGTH * c1_pub);
+    // the size a modal coefficient would have with a modal force of the force scale h0 l δ0
+    let c_scale = 100.0 * scale / (LENGTH * m_wc2);
+    c.insert(
+        "C4.eq424_c1".to_string(),
+        Computed::num(100.0 * e_lin[0] / (LENGTH * m_wc2)).with_scale(c_scale),
+    );
+    c.insert(
+        "C4.eq424_c2".to_string(),
+        Computed::num(100.0 * e_lin[1] / (LENGTH * m_wc2)).with_scale(c_scale),
+    );
+    c.insert(
+        "C4.eq424_ctheta".to_string(),
+        Computed::num(12.0 * n_m / (LENGTH * m_wc2))
+            .with_note(format!("m w_c^2 = {m_wc2:.4e} N/m^2")),
+    );
+    compare(FILE, &golden, c)
+}
