@@ -124,3 +124,29 @@ fn bad_input_is_an_error() {
         assert!(v.phi.is_finite() && v.slope.is_finite() && v.curvature.is_finite());
     }
 }
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    /// `integral(ξ)` against Simpson on the shape, and ∫₀¹ φ = 0 for elastic modes.
+    #[test]
+    fn integral_is_the_antiderivative(m in 0usize..42, xi in 0.0f64..=1.0) {
+        let a = mode(m);
+        let want = simpson_on(|x| a.shape(x).unwrap().phi, xi, 20_000);
+        let got = a.integral(xi).unwrap();
+        prop_assert!((got - want).abs() <= 1e-10, "mode {}: {} vs {}", m, got, want);
+        if m >= 2 {
+            prop_assert!(a.integral(1.0).unwrap().abs() <= 1e-15, "mode {}: {:e}", m, a.integral(1.0).unwrap());
+        }
+    }
+}
+
+/// Composite Simpson on [0, b].
+fn simpson_on(f: impl Fn(f64) -> f64, b: f64, panels: usize) -> f64 {
+    let h = b / panels as f64;
+    let mut s = f(0.0) + f(b);
+    for k in 1..panels {
+        s += if k % 2 == 1 { 4.0 } else { 2.0 } * f(k as f64 * h);
+    }
+    s * h / 3.0
+}

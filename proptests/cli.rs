@@ -347,3 +347,134 @@ fn beam_cli_json_and_bad_input() {
     assert_clean_error(&["beam", "--mode", "3", "--points", "1"], "points");
     assert_clean_error(&["beam", "--mode", "99999999999"], "range");
 }
+
+#[test]
+fn solar_cli_json_and_bad_input() {
+    let base = [
+        "solar",
+        "--length",
+        "100",
+        "--mode",
+        "1",
+        "--tip-deflection",
+        "1",
+    ];
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--incidence", "45", "--reflectivity", "0.5", "--json"]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in [
+        "force",
+        "moment",
+        "illuminated_fraction",
+        "quadrature_error",
+    ] {
+        assert!(v.get(k).is_some(), "key {k} missing: {out}");
+    }
+    // the closed form: absorbing M = h0 l δ0 / 2 at 45°, and F = h0 l c0 s
+    let ma = v["absorbing"]["moment"].as_f64().unwrap();
+    assert!((ma - 4.64e-6 * 100.0 * 0.5).abs() < 1e-15, "{ma}");
+    let f = v["force"].as_array().unwrap();
+    assert_eq!(f.len(), 2);
+    assert_eq!(v["illuminated_fraction"].as_f64().unwrap(), 1.0);
+    assert!(v["quadrature_error"]["moment"].as_f64().unwrap() < 1e-15);
+    // a grazing angle shadows part of the beam
+    let (code, out, _) = run(&[
+        "solar",
+        "--length",
+        "100",
+        "--mode",
+        "3",
+        "--tip-deflection",
+        "10",
+        "--incidence",
+        "80",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let lit = v["illuminated_fraction"].as_f64().unwrap();
+    assert!(lit > 0.3 && lit < 0.9, "{lit}");
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        let mut a: Vec<&'static str> = vec!["solar", "--mode", "1", "--tip-deflection", "1"];
+        a.extend_from_slice(extra);
+        a
+    };
+    assert_clean_error(&with(&["--length", "-1", "--incidence", "10"]), "length");
+    assert_clean_error(&with(&["--length", "nan", "--incidence", "10"]), "length");
+    assert_clean_error(
+        &with(&["--length", "100", "--incidence", "NaN"]),
+        "incidence",
+    );
+    assert_clean_error(
+        &with(&[
+            "--length",
+            "100",
+            "--incidence",
+            "10",
+            "--reflectivity",
+            "1.5",
+        ]),
+        "reflectivity",
+    );
+    assert_clean_error(
+        &with(&[
+            "--length",
+            "100",
+            "--incidence",
+            "10",
+            "--reflectivity",
+            "-0.5",
+        ]),
+        "reflectivity",
+    );
+    assert_clean_error(
+        &with(&["--length", "100", "--incidence", "10", "--h0", "0"]),
+        "h0",
+    );
+    assert_clean_error(
+        &[
+            "solar",
+            "--length",
+            "100",
+            "--mode",
+            "0",
+            "--tip-deflection",
+            "1",
+            "--incidence",
+            "0",
+        ],
+        "mode",
+    );
+    assert_clean_error(
+        &[
+            "solar",
+            "--length",
+            "100",
+            "--mode",
+            "1",
+            "--mode",
+            "2",
+            "--tip-deflection",
+            "1",
+            "--incidence",
+            "0",
+        ],
+        "tip deflection per mode",
+    );
+    assert_clean_error(
+        &[
+            "solar",
+            "--length",
+            "100",
+            "--mode",
+            "1",
+            "--tip-deflection",
+            "inf",
+            "--incidence",
+            "0",
+        ],
+        "tip deflection",
+    );
+}

@@ -13,5 +13,6 @@ mod common;
 mod control;
 mod linalg;
 mod model;
+mod solar;
 mod structure;
 mod sylvester;

@@ -469,3 +469,107 @@ pub fn beam_summary(mode: usize, points: usize, unit_tip: bool) -> Result<BeamSu
         samples,
     })
 }
+
+/// The output of `flexspace solar`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SolarSummary {
+    /// Beam length l (m).
+    pub length: f64,
+    /// The deflected shape: elastic modes (1-based, as the report numbers them) and their tip
+    /// deflections at ξ = 0 (m).
+    pub modes: Vec<crate::solar::ModalDeflection>,
+    /// Incidence θ (degrees) from the undeflected beam's normal.
+    pub incidence_deg: f64,
+    /// Reflectivity εᵣ.
+    pub reflectivity: f64,
+    /// h₀ (N/m²).
+    pub h0: f64,
+    /// [F_x, F_z] (N per metre of width) in the undeflected beam axes, for εᵣ.
+    pub force: [f64; 2],
+    /// M_y about the centre of mass (N·m per metre of width), for εᵣ.
+    pub moment: f64,
+    /// The completely absorbing surface (closed form).
+    pub absorbing: crate::solar::Load,
+    /// The completely reflecting surface (quadrature).
+    pub reflecting: crate::solar::Load,
+    /// Lit length / l of the sun-facing face.
+    pub illuminated_fraction: f64,
+    /// Lit intervals of ξ.
+    pub lit_intervals: Vec<[f64; 2]>,
+    /// Estimated absolute quadrature error of `force` (N/m) and `moment` (N·m/m): εᵣ times the
+    /// reflecting loads' estimate (the absorbing part is a closed form).
+    pub quadrature_error: QuadratureError,
+    /// Generalised forces Eₙ = ∫ψₙ f_z dx (N per metre of width) for each mode of the shape
+    /// (ψₙ at unit tip deflection), eq 4.19 without linearisation.
+    pub generalized_forces: Vec<f64>,
+}
+
+/// Absolute error estimates of a load.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct QuadratureError {
+    /// On each force component (N/m).
+    pub force: f64,
+    /// On the moment (N·m/m).
+    pub moment: f64,
+}
+
+/// `flexspace solar --length L --mode N --tip-deflection D --incidence DEG --reflectivity E`;
+/// `modes` and `tips` pair up by position (one tip deflection per mode).
+///
+/// # Errors
+/// Unequal numbers of modes and tip deflections, and every [`crate::solar::SolarError`]
+/// (bad length, mode 0, non-finite values, reflectivity outside [0, 1], h₀ ≤ 0).
+pub fn solar_summary(
+    length: f64,
+    modes: &[usize],
+    tips: &[f64],
+    incidence_deg: f64,
+    reflectivity: f64,
+    h0: f64,
+) -> Result<SolarSummary, Error> {
+    use crate::beam::Mode;
+    use crate::solar::{DeflectedBeam, ModalDeflection};
+    if modes.len() != tips.len() {
+        return Err(Error::Usage(format!(
+            "{} --mode values but {} --tip-deflection values: give one tip deflection per mode",
+            modes.len(),
+            tips.len()
+        )));
+    }
+    let terms: Vec<ModalDeflection> = modes
+        .iter()
+        .zip(tips)
+        .map(|(&n, &t)| ModalDeflection {
+            mode: Mode::Elastic(n),
+            tip_deflection: t,
+        })
+        .collect();
+    let beam = DeflectedBeam::new(length, &terms)?;
+    if !incidence_deg.is_finite() {
+        return Err(Error::Usage(format!(
+            "--incidence {incidence_deg}: the incidence angle must be a finite number of degrees"
+        )));
+    }
+    let theta = incidence_deg.to_radians();
+    let ld = beam.load(theta, reflectivity, h0)?;
+    let ms: Vec<Mode> = modes.iter().map(|&n| Mode::Elastic(n)).collect();
+    let e = beam.generalized_forces(theta, reflectivity, h0, &ms)?;
+    Ok(SolarSummary {
+        length,
+        modes: terms,
+        incidence_deg,
+        reflectivity,
+        h0,
+        force: ld.combined.force,
+        moment: ld.combined.moment,
+        absorbing: ld.absorbing,
+        reflecting: ld.reflecting,
+        illuminated_fraction: ld.illuminated_fraction,
+        lit_intervals: ld.lit_intervals,
+        quadrature_error: QuadratureError {
+            force: reflectivity * ld.quadrature_error[0],
+            moment: reflectivity * ld.quadrature_error[1],
+        },
+        generalized_forces: e,
+    })
+}

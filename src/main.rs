@@ -105,6 +105,30 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Solar radiation force and moment on a deflected free-free beam (Ch. IV, eqs 4.2-4.15).
+    Solar {
+        /// Beam length l (m).
+        #[arg(long, allow_hyphen_values = true)]
+        length: f64,
+        /// Elastic mode of the deflected shape (1, 2, ...); repeat for a sum of modes.
+        #[arg(long, required = true)]
+        mode: Vec<usize>,
+        /// Deflection at xi = 0 (m) of the corresponding --mode; repeat once per mode.
+        #[arg(long, required = true, allow_hyphen_values = true)]
+        tip_deflection: Vec<f64>,
+        /// Incidence angle (degrees) between the undeflected beam's normal and the sunlight.
+        #[arg(long, allow_hyphen_values = true)]
+        incidence: f64,
+        /// Reflectivity in [0, 1] (0 absorbing, 1 specular reflecting).
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        reflectivity: f64,
+        /// Radiation pressure h0 (N/m^2); the report's 4.64e-6 by default.
+        #[arg(long, default_value_t = flexspace::solar::H0_REPORT)]
+        h0: f64,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Eigenvalues of a square matrix by its strongly connected blocks.
     Eig {
         /// The matrix (Matrix Market).
@@ -373,6 +397,69 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                         p[1],
                         p[2],
                         p[3]
+                    );
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Solar {
+            length,
+            mode,
+            tip_deflection,
+            incidence,
+            reflectivity,
+            h0,
+            json: as_json,
+        } => {
+            let s = flexspace::app::solar_summary(
+                length,
+                &mode,
+                &tip_deflection,
+                incidence,
+                reflectivity,
+                h0,
+            )?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                let shape: Vec<String> = s
+                    .modes
+                    .iter()
+                    .map(|m| format!("{:?} {} m", m.mode, m.tip_deflection))
+                    .collect();
+                outln!(
+                    out,
+                    "beam l = {} m deflected in [{}], incidence {} deg, reflectivity {}, h0 = {:e} N/m^2",
+                    s.length,
+                    shape.join(", "),
+                    s.incidence_deg,
+                    s.reflectivity,
+                    s.h0
+                );
+                outln!(
+                    out,
+                    "force  F_x = {:.6e}  F_z = {:.6e} N/m   (absorbing {:.6e} {:.6e}; reflecting {:.6e} {:.6e})",
+                    s.force[0], s.force[1], s.absorbing.force[0], s.absorbing.force[1], s.reflecting.force[0], s.reflecting.force[1]
+                );
+                outln!(
+                    out,
+                    "moment M_y = {:.6e} N m/m about the centre of mass   (absorbing {:.6e}; reflecting {:.6e})",
+                    s.moment, s.absorbing.moment, s.reflecting.moment
+                );
+                outln!(
+                    out,
+                    "illuminated fraction {:.6} in {} interval(s) of xi; quadrature error <= {:.1e} N/m, {:.1e} N m/m",
+                    s.illuminated_fraction,
+                    s.lit_intervals.len(),
+                    s.quadrature_error.force,
+                    s.quadrature_error.moment
+                );
+                for (m, e) in s.modes.iter().zip(&s.generalized_forces) {
+                    outln!(
+                        out,
+                        "generalised force on {:?} (unit tip): {:.6e} N/m",
+                        m.mode,
+                        e
                     );
                 }
             }

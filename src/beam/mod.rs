@@ -257,7 +257,7 @@ impl FreeFreeMode {
     /// for any mode): with u = xξ,
     /// `x·∫₀^ξ φ = sin u + σ(cos u − 1) + (1 − e^{−u}) + c (S′(u) − S′(0))`, using
     /// `∫ S du = cosh u / (sinh x − sin x) = S′(u)`. `integral(1) = 0` for every elastic mode
-    /// (orthogonality to the rigid translation); measured ≤ 3e-16 for modes 1–40
+    /// (orthogonality to the rigid translation); measured ≤ 2.0e-16 for modes 1–40 and 1.4e-16 at modes 100, 1000 and 10⁵
     /// (`proptests/beam.rs`).
     ///
     /// # Errors
