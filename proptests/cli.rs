@@ -478,3 +478,25 @@ fn solar_cli_json_and_bad_input() {
         "tip deflection",
     );
 }
+
+#[test]
+fn reproduce_plots_writes_one_svg_per_figure() {
+    let dir = std::env::temp_dir().join(format!("flexspace_plots_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, _, err) = run(&["reproduce", "--plots", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for id in [
+        "fig4_2", "fig4_3", "fig4_4", "fig4_5", "fig4_6", "fig4_7", "fig4_8",
+    ] {
+        let svg = std::fs::read_to_string(dir.join(format!("{id}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg"), "{id}");
+        let fig = id.replace("fig4_", "Fig. 4.");
+        assert!(svg.contains(&fig), "{id}: caption missing");
+        assert!(
+            svg.contains("mode 1") || svg.contains("gravity gradient"),
+            "{id}: legend missing"
+        );
+        assert!(svg.contains("<polyline"), "{id}: no curves");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -17,6 +17,7 @@
 //!   distance-to-uncontrollability estimate, Kalman, second-order structures (Ch. III).
 //! * [`model`] — second-order systems and modal models to state space (Ch. III, Ch. V).
 //! * [`io`] — Matrix Market files (nalgebra-sparse) and the report's Fortran numbers.
+//! * [`plot`] — SVG pictures of the report's figures (plotters).
 //! * [`report`] — `reproduce`: the report's published numbers, recomputed.
 //! * [`app`] — the summaries the command line prints (no numerics of its own).
 //!
@@ -31,6 +32,7 @@ pub mod control;
 pub mod io;
 pub mod linalg;
 pub mod model;
+pub mod plot;
 mod prefetch;
 pub mod quad;
 pub mod report;

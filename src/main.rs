@@ -33,9 +33,13 @@ enum Command {
         /// Print the records as a JSON array.
         #[arg(long)]
         json: bool,
-        /// Log the report's digraphs to a rerun recording (needs the `rerun` feature).
+        /// Log the report's digraphs and Chapter IV curves to a rerun recording (needs the
+        /// `rerun` feature).
         #[arg(long, value_name = "FILE.rrd")]
         rerun: Option<PathBuf>,
+        /// Write the curves of Figs 4.2-4.8 as SVG files (one per figure) into DIR.
+        #[arg(long, value_name = "DIR")]
+        plots: Option<PathBuf>,
     },
     /// Structural analysis of a system matrix: blocks, term rank, reachability, minimum inputs.
     Structure {
@@ -173,10 +177,20 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
         Command::Reproduce {
             json: as_json,
             rerun,
+            plots,
         } => {
             let records = reproduce_all()?;
-            if let Some(path) = rerun {
-                log_rerun(&path)?;
+            if plots.is_some() || rerun.is_some() {
+                let figures = flexspace::report::figures::chapter4_figures()?;
+                if let Some(dir) = plots {
+                    let written = flexspace::plot::write_svgs(&figures, &dir)?;
+                    for p in written {
+                        eprintln!("wrote {}", p.display());
+                    }
+                }
+                if let Some(path) = rerun {
+                    log_rerun(&path, &figures)?;
+                }
             }
             if as_json {
                 outln!(out, "{}", json(&records)?);
@@ -500,12 +514,18 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
 }
 
 #[cfg(feature = "rerun")]
-fn log_rerun(path: &std::path::Path) -> Result<(), Error> {
-    flexspace::viz::log_report_digraphs(path)
+fn log_rerun(
+    path: &std::path::Path,
+    figures: &[flexspace::report::figures::Figure],
+) -> Result<(), Error> {
+    flexspace::viz::log_report_digraphs(path, figures)
 }
 
 #[cfg(not(feature = "rerun"))]
-fn log_rerun(_path: &std::path::Path) -> Result<(), Error> {
+fn log_rerun(
+    _path: &std::path::Path,
+    _figures: &[flexspace::report::figures::Figure],
+) -> Result<(), Error> {
     Err(Error::Usage(
         "--rerun needs the `rerun` feature: cargo run --release --features rerun -- reproduce --rerun FILE.rrd".into(),
     ))

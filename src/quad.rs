@@ -18,6 +18,9 @@
 //! spent (then `converged = false` and the estimate says how far off it is). Cost: 15
 //! evaluations per interval, O(m log m) bookkeeping for m intervals.
 
+// Component loops index several parallel arrays at once.
+#![allow(clippy::needless_range_loop)]
+
 /// Kronrod nodes on [−1, 1] (the non-negative half; `XGK[7] = 0`); odd indices are the Gauss nodes.
 pub const XGK: [f64; 8] = [
     0.991_455_371_120_812_6,
@@ -44,7 +47,7 @@ pub const WGK: [f64; 8] = [
 pub const WG: [f64; 4] = [
     0.129_484_966_168_869_7,
     0.279_705_391_489_276_7,
-    0.381_830_050_505_118_94,
+    0.381_830_050_505_118_9,
     0.417_959_183_673_469_4,
 ];
 

@@ -76,13 +76,16 @@ fn log_digraph(
     Ok(())
 }
 
-/// Writes `path` (.rrd) with the report's digraphs: Fig. 3 (the 16 × 16 K of Table I, nodes
+/// Writes `path` (.rrd) with the report's digraphs and `figures` ([`log_figures`]): Fig. 3 (the 16 × 16 K of Table I, nodes
 /// coloured by the seven blocks of Table II, 1-based labels as in the report) and Fig. 5.5 (the
 /// 26-state Hoop/Column pair of eq 5.4 with the 13 actuators of Table 5.1, threshold 1e-5).
 ///
 /// # Errors
 /// rerun I/O errors, or the report data failing to load.
-pub fn log_report_digraphs(path: &std::path::Path) -> Result<(), Error> {
+pub fn log_report_digraphs(
+    path: &std::path::Path,
+    figures: &[crate::report::figures::Figure],
+) -> Result<(), Error> {
     let rec = rerun::RecordingStreamBuilder::new("flexspace_reproduce")
         .save(path)
         .map_err(rr)?;
@@ -103,6 +106,40 @@ pub fn log_report_digraphs(path: &std::path::Path) -> Result<(), Error> {
     pos.extend((0..m).map(|i| (i as f32 * 80.0, 200.0)));
     pos.extend((0..b.ncols()).map(|k| (k as f32 * 80.0, 400.0)));
     log_digraph(&rec, "fig5_5_hoop_column", &a, Some(&b), &pos)?;
+    log_figures(&rec, figures)?;
     rec.flush_blocking().map_err(rr)?;
+    Ok(())
+}
+
+/// Logs the report's figures (as computed by [`crate::report::figures::chapter4_figures`]) to
+/// `rec`: each series as a scalar time series `fig_id/panel_k/series_label` on a sequence
+/// timeline `<fig_id>_x` whose steps are the series' points in order (the x values, e.g. the
+/// incidence angle in degrees, are logged beside as `…/x`).
+///
+/// # Errors
+/// rerun I/O errors.
+pub fn log_figures(
+    rec: &rerun::RecordingStream,
+    figures: &[crate::report::figures::Figure],
+) -> Result<(), Error> {
+    for f in figures {
+        for (k, p) in f.panels.iter().enumerate() {
+            for s in &p.series {
+                let label: String = s
+                    .label
+                    .chars()
+                    .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+                    .collect();
+                let entity = format!("{}/panel_{k}/{label}", f.id);
+                for (i, &(x, y)) in s.points.iter().enumerate() {
+                    rec.set_time_sequence(format!("{}_x", f.id), i as i64);
+                    rec.log(entity.as_str(), &rerun::Scalars::single(y))
+                        .map_err(rr)?;
+                    rec.log(format!("{entity}/x"), &rerun::Scalars::single(x))
+                        .map_err(rr)?;
+                }
+            }
+        }
+    }
     Ok(())
 }

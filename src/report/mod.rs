@@ -8,6 +8,7 @@
 
 mod chapter3;
 pub mod chapter4;
+pub mod figures;
 mod hoop_column;
 mod table2;
 

@@ -42,6 +42,9 @@
 //! for elastic modes ∫φ = 0 and the magnitudes agree. The reflecting loads have no closed form
 //! (the 1/(1 + w′²) factor) and are integrated by [`crate::quad`].
 
+// Component loops index several parallel arrays at once.
+#![allow(clippy::needless_range_loop)]
+
 use crate::beam::{BeamError, FreeFreeMode, Mode, Normalisation};
 use crate::quad;
 use serde::Serialize;
@@ -514,7 +517,7 @@ impl DeflectedBeam {
                 hi = x;
             }
             let mut next = x - gx / dg;
-            if !(next > lo && next < hi) || !next.is_finite() {
+            if !(next > lo && next < hi && next.is_finite()) {
                 next = 0.5 * (lo + hi);
             }
             if (next - x).abs() <= 2.0 * f64::EPSILON * x.abs().max(f64::MIN_POSITIVE)

@@ -1,0 +1,212 @@
+//! SVG pictures of the report's figures (plotters, SVG backend only: no font or bitmap
+//! dependencies). Each [`Figure`] becomes one file with its panels stacked, axes with units,
+//! and a legend.
+
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+
+use crate::report::figures::{Figure, Panel};
+use crate::Error;
+
+const WIDTH: u32 = 900;
+const PANEL_HEIGHT: u32 = 480;
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+fn perr(e: impl std::fmt::Display) -> Error {
+    Error::Usage(format!("plot: {e}"))
+}
+
+/// Writes every figure to `dir/<id>.svg` (creating `dir`); returns the paths written.
+///
+/// # Errors
+/// The directory cannot be created or a file cannot be written.
+pub fn write_svgs(figures: &[Figure], dir: &Path) -> Result<Vec<PathBuf>, Error> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::Usage(format!("--plots {}: {e}", dir.display())))?;
+    let mut out = Vec::new();
+    for f in figures {
+        let path = dir.join(format!("{}.svg", f.id));
+        let svg = render_svg(f)?;
+        std::fs::write(&path, svg)
+            .map_err(|e| Error::Usage(format!("writing {}: {e}", path.display())))?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+/// The SVG text of one figure.
+///
+/// # Errors
+/// plotters failing to lay out the chart (reported as a usage error).
+pub fn render_svg(f: &Figure) -> Result<String, Error> {
+    let mut buf = String::new();
+    let notes = wrap(&f.note, 150);
+    let header = 40 + 15 * notes.len() as u32;
+    let h = header + PANEL_HEIGHT * f.panels.len() as u32;
+    {
+        let root = SVGBackend::with_string(&mut buf, (WIDTH, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(perr)?;
+        let (title, body) = root.split_vertically(header);
+        title
+            .draw_text(
+                &f.title,
+                &("sans-serif", 16).into_text_style(&title),
+                (10, 10),
+            )
+            .map_err(perr)?;
+        for (k, line) in notes.iter().enumerate() {
+            title
+                .draw_text(
+                    line,
+                    &("sans-serif", 11).into_text_style(&title),
+                    (10, 34 + 15 * k as i32),
+                )
+                .map_err(perr)?;
+        }
+        let areas = body.split_evenly((f.panels.len(), 1));
+        for (p, area) in f.panels.iter().zip(areas.iter()) {
+            draw_panel(p, area)?;
+        }
+        root.present().map_err(perr)?;
+    }
+    Ok(buf)
+}
+
+fn wrap(s: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for w in s.split_whitespace() {
+        let last = lines.last_mut().unwrap_or_else(|| unreachable!());
+        if !last.is_empty() && last.len() + w.len() + 1 > width {
+            lines.push(w.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(w);
+        }
+    }
+    lines
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    p: &Panel,
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), Error>
+where
+    DB::ErrorType: 'static,
+{
+    let pts = p.series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for &(x, y) in pts {
+        let y = if p.log_y { y.abs() } else { y };
+        if p.log_y && y <= 0.0 {
+            continue;
+        }
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(x0.is_finite() && y0.is_finite()) {
+        return Ok(());
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    let mut b = ChartBuilder::on(area);
+    b.caption(&p.title, ("sans-serif", 14))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(90);
+    if p.log_y {
+        let (lo, hi) = (y0 / 2.0, y1 * 2.0);
+        let mut chart = b
+            .build_cartesian_2d(x0..x1, (lo..hi).log_scale())
+            .map_err(perr)?;
+        chart
+            .configure_mesh()
+            .x_desc(p.x_label.as_str())
+            .y_desc(p.y_label.as_str())
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()
+            .map_err(perr)?;
+        for (k, s) in p.series.iter().enumerate() {
+            let c = PALETTE[k % PALETTE.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    s.points
+                        .iter()
+                        .filter(|q| q.1 != 0.0)
+                        .map(|&(x, y)| (x, y.abs())),
+                    c.stroke_width(2),
+                ))
+                .map_err(perr)?
+                .label(s.label.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+        }
+        legend(&mut chart)?;
+    } else {
+        let pad = 0.05 * (y1 - y0).max(y1.abs().max(y0.abs()) * 1e-3).max(1e-300);
+        let mut chart = b
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .map_err(perr)?;
+        chart
+            .configure_mesh()
+            .x_desc(p.x_label.as_str())
+            .y_desc(p.y_label.as_str())
+            .y_label_formatter(&|v| format!("{v:.2e}"))
+            .draw()
+            .map_err(perr)?;
+        for (k, s) in p.series.iter().enumerate() {
+            let c = PALETTE[k % PALETTE.len()];
+            chart
+                .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
+                .map_err(perr)?
+                .label(s.label.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+        }
+        legend(&mut chart)?;
+    }
+    Ok(())
+}
+
+fn legend<
+    'a,
+    DB: DrawingBackend + 'a,
+    X: plotters::coord::ranged1d::Ranged,
+    Y: plotters::coord::ranged1d::Ranged,
+>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+) -> Result<(), Error>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 11))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(perr)
+}

@@ -1,0 +1,252 @@
+//! The curves of Chapter IV's Figs 4.2–4.8, computed by the solar kernels, as data that
+//! [`crate::plot`] writes to SVG and [`crate::viz`] (feature `rerun`) logs.
+//!
+//! The report's beam: l = 100 m, tip deflections 0.01 l and 0.1 l, h₀ = 4.64e-6 N/m², elastic
+//! modes 1–4 (1-based, as the report numbers them). Assumptions the text does not state are in
+//! each figure's `note`.
+
+use serde::Serialize;
+
+use crate::beam::Mode;
+use crate::solar::{gravity_gradient_moment, orbit_rate, DeflectedBeam, SolarError, H0_REPORT};
+
+/// One curve.
+#[derive(Clone, Debug, Serialize)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// (x, y) points.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One panel: axes and curves.
+#[derive(Clone, Debug, Serialize)]
+pub struct Panel {
+    /// Panel title (the report's "(i) Horizontal Component", …).
+    pub title: String,
+    /// x-axis label with units.
+    pub x_label: String,
+    /// y-axis label with units.
+    pub y_label: String,
+    /// Logarithmic y axis (|y| plotted).
+    pub log_y: bool,
+    /// The curves.
+    pub series: Vec<Series>,
+}
+
+/// One figure: one SVG file.
+#[derive(Clone, Debug, Serialize)]
+pub struct Figure {
+    /// File stem, e.g. `fig4_2`.
+    pub id: String,
+    /// The report's caption, and what is plotted.
+    pub title: String,
+    /// Assumptions and readings.
+    pub note: String,
+    /// Panels, stacked vertically.
+    pub panels: Vec<Panel>,
+}
+
+const L: f64 = 100.0;
+const TIPS: [(f64, &str); 2] = [(0.01, "0.01 l"), (0.1, "0.1 l")];
+/// Incidence angles 0, 1, …, 90 degrees.
+const ANGLES: usize = 91;
+
+/// Mass per unit area of the beam for Fig. 4.5 (kg/m²): the report gives none; this is the value
+/// its eq 4.24 coefficients imply at synchronous altitude (the altitude of Figs 4.11–4.13), see
+/// golden row C4.eq424_ctheta.
+pub const FIG4_5_AREAL_DENSITY: f64 = 10.0;
+/// "Low orbit" altitude for Fig. 4.5 (m): not stated in the report; 500 km chosen.
+pub const FIG4_5_LOW_ALTITUDE: f64 = 500e3;
+/// Geosynchronous altitude (m).
+pub const GEO_ALTITUDE: f64 = 35_786e3;
+
+fn beams(tip: f64) -> Result<Vec<DeflectedBeam>, SolarError> {
+    (1..=4)
+        .map(|n| DeflectedBeam::single(L, Mode::Elastic(n), tip * L))
+        .collect()
+}
+
+/// What to plot of a load at one angle.
+#[derive(Clone, Copy)]
+enum Quantity {
+    AbsorbingFx,
+    AbsorbingFz,
+    AbsorbingM,
+    ReflectingFx,
+    ReflectingFz,
+    ReflectingM,
+}
+
+fn curves(q: Quantity, modes: &[usize], tips: &[(f64, &str)]) -> Result<Vec<Series>, SolarError> {
+    let mut out = Vec::new();
+    for &(tip, tip_label) in tips {
+        let bs = beams(tip)?;
+        for &n in modes {
+            let b = &bs[n - 1];
+            let mut pts = Vec::with_capacity(ANGLES);
+            for i in 0..ANGLES {
+                let deg = i as f64;
+                let ld = b.load(deg.to_radians(), 0.0, H0_REPORT)?;
+                let y = match q {
+                    Quantity::AbsorbingFx => ld.absorbing.force[0],
+                    Quantity::AbsorbingFz => ld.absorbing.force[1],
+                    Quantity::AbsorbingM => ld.absorbing.moment,
+                    Quantity::ReflectingFx => ld.reflecting.force[0],
+                    Quantity::ReflectingFz => ld.reflecting.force[1],
+                    Quantity::ReflectingM => ld.reflecting.moment,
+                };
+                pts.push((deg, y));
+            }
+            out.push(Series {
+                label: format!("mode {n}, tip {tip_label}"),
+                points: pts,
+            });
+        }
+    }
+    Ok(out)
+}
+
+fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: "incidence angle theta (deg)".into(),
+        y_label: y_label.into(),
+        log_y: false,
+        series,
+    }
+}
+
+/// Figs 4.2–4.8, computed.
+///
+/// # Errors
+/// A solar kernel failing (cannot happen for these fixed, valid inputs; reported, not hidden).
+pub fn chapter4_figures() -> Result<Vec<Figure>, SolarError> {
+    use Quantity::*;
+    let all = [1, 2, 3, 4];
+    let sym = [1, 3];
+    let f_unit = "force per metre of width (N/m)";
+    let m_unit = "moment about the centre of mass (N m/m)";
+    let mut figs = vec![
+        Figure {
+            id: "fig4_2".into(),
+            title: "Fig. 4.2 Solar force components vs incidence angle, totally absorbing surface, free-free beam l = 100 m".into(),
+            note: "Closed form; the absorbing force depends on the mode only through the end deflections (antisymmetric modes: F = h0 l (c0 + 2 a0 delta0/l) s).".into(),
+            panels: vec![
+                panel("(i) Horizontal component F_x", f_unit, curves(AbsorbingFx, &all, &TIPS)?),
+                panel("(ii) Normal component F_z", f_unit, curves(AbsorbingFz, &all, &TIPS)?),
+            ],
+        },
+        Figure {
+            id: "fig4_4".into(),
+            title: "Fig. 4.4 Pitch moment due to solar radiation pressure, completely absorbing surface".into(),
+            note: "Symmetric modes 1 and 3; antisymmetric modes give zero moment (property-tested). Fully lit, M = h0 l delta0 sin(theta) cos(theta) for every symmetric mode; the curves part only where shadow sets in (0.1 l, high angles).".into(),
+            panels: vec![panel("moment", m_unit, curves(AbsorbingM, &sym, &TIPS)?)],
+        },
+        Figure {
+            id: "fig4_6".into(),
+            title: "Fig. 4.6 Solar force components vs incidence angle, totally reflecting surface, tip deflection 0.01 l".into(),
+            note: "The report's Figs 4.6 and 4.7 have the same caption; here 4.6 is drawn at 0.01 l and 4.7 at 0.1 l, where the mode dependence the text describes shows.".into(),
+            panels: vec![
+                panel("(i) Horizontal component F_x", f_unit, curves(ReflectingFx, &all, &TIPS[..1])?),
+                panel("(ii) Normal component F_z", f_unit, curves(ReflectingFz, &all, &TIPS[..1])?),
+            ],
+        },
+        Figure {
+            id: "fig4_7".into(),
+            title: "Fig. 4.7 Solar force components vs incidence angle, totally reflecting surface, tip deflection 0.1 l".into(),
+            note: "See Fig. 4.6's note.".into(),
+            panels: vec![
+                panel("(i) Horizontal component F_x", f_unit, curves(ReflectingFx, &all, &TIPS[1..])?),
+                panel("(ii) Normal component F_z", f_unit, curves(ReflectingFz, &all, &TIPS[1..])?),
+            ],
+        },
+        Figure {
+            id: "fig4_8".into(),
+            title: "Fig. 4.8 Pitch moment due to solar radiation pressure, completely reflecting surface".into(),
+            note: "Symmetric modes 1 and 3 (antisymmetric modes: zero). First order, M_r = 4 h0 l delta0 sin(theta) cos(theta); at 0.1 l the higher mode's moment drops, as the report says.".into(),
+            panels: vec![panel("moment", m_unit, curves(ReflectingM, &sym, &TIPS)?)],
+        },
+    ];
+    figs.insert(1, fig4_3()?);
+    figs.insert(3, fig4_5()?);
+    Ok(figs)
+}
+
+/// Fig. 4.3: force per unit length and width along the beam at 45°, modes 1 and 2, absorbing
+/// (along the sunlight, so one magnitude: `h₀ (c₀ − a₀ w′)`).
+fn fig4_3() -> Result<Figure, SolarError> {
+    let theta = 45f64.to_radians();
+    let mut series = Vec::new();
+    for (tip, tip_label) in TIPS {
+        for n in [1usize, 2] {
+            let b = DeflectedBeam::single(L, Mode::Elastic(n), tip * L)?;
+            let mut pts = Vec::new();
+            for i in 0..=200 {
+                let xi = i as f64 / 200.0;
+                let f = b.force_density(theta, 0.0, H0_REPORT, xi)?;
+                pts.push((xi, f[0].hypot(f[1])));
+            }
+            series.push(Series {
+                label: format!("mode {n}, tip {tip_label}"),
+                points: pts,
+            });
+        }
+    }
+    Ok(Figure {
+        id: "fig4_3".into(),
+        title: "Fig. 4.3 Solar radiation force distribution on the first two modes, theta = 45 deg, completely absorbing surface".into(),
+        note: "The absorbing force per unit length acts along the sunlight with magnitude h0 (c0 - a0 w'). Asymmetric about the centre for mode 1 (a moment), symmetric for mode 2 (none). The report does not say which tip deflection it drew; both are shown.".into(),
+        panels: vec![Panel {
+            title: "force per unit length along the sunlight".into(),
+            x_label: "xi = x / l".into(),
+            y_label: "force per unit length and width (N/m^2)".into(),
+            log_y: false,
+            series,
+        }],
+    })
+}
+
+/// Fig. 4.5: gravity-gradient moment vs pitch for a 100 m rigid beam, low orbit and
+/// geosynchronous, beside the largest solar (absorbing) moments at 0.01 l and 0.1 l.
+fn fig4_5() -> Result<Figure, SolarError> {
+    let mut series = Vec::new();
+    for (alt, name) in [
+        (FIG4_5_LOW_ALTITUDE, "low orbit (500 km)"),
+        (GEO_ALTITUDE, "geosynchronous"),
+    ] {
+        let w = orbit_rate(alt)?;
+        let mut pts = Vec::new();
+        for i in 1..=100 {
+            let deg = i as f64 * 0.1;
+            let m = gravity_gradient_moment(L, FIG4_5_AREAL_DENSITY, w, deg.to_radians())?;
+            pts.push((deg, m.abs()));
+        }
+        series.push(Series {
+            label: format!("gravity gradient, {name}"),
+            points: pts,
+        });
+    }
+    for (tip, label) in TIPS {
+        let b = DeflectedBeam::single(L, Mode::Elastic(1), tip * L)?;
+        let (_, m) = crate::solar::moment_maximum(&b, crate::solar::Surface::Absorbing, H0_REPORT)?;
+        series.push(Series {
+            label: format!("largest solar moment, absorbing, mode 1, tip {label}"),
+            points: vec![(0.1, m.abs()), (10.0, m.abs())],
+        });
+    }
+    Ok(Figure {
+        id: "fig4_5".into(),
+        title: "Fig. 4.5 Moment due to gravity-gradient force as a function of pitch angle (100 m rigid beam)".into(),
+        note: format!(
+            "|M_gg| = 3 w_c^2 (rho_A l^3 / 12) sin(theta) cos(theta) per metre of width, rho_A = {FIG4_5_AREAL_DENSITY} kg/m^2 (the report gives no mass; this is what its eq 4.24 coefficients imply at synchronous altitude), low orbit taken as 500 km. Where the solar line lies above a gravity-gradient curve the solar moment dominates."
+        ),
+        panels: vec![Panel {
+            title: "moment magnitude".into(),
+            x_label: "pitch angle (deg)".into(),
+            y_label: "moment per metre of width (N m/m)".into(),
+            log_y: true,
+            series,
+        }],
+    })
+}
