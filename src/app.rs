@@ -502,6 +502,24 @@ pub struct SolarSummary {
     /// Generalised forces Eₙ = ∫ψₙ f_z dx (N per metre of width) for each mode of the shape
     /// (ψₙ at unit tip deflection), eq 4.19 without linearisation.
     pub generalized_forces: Vec<f64>,
+    /// The disturbance model of eq 4.16 for this shape and reflectivity (N_am, N_rm, N_m: largest
+    /// moments over 0–90°, N·m/m; angles in degrees).
+    pub disturbance: DisturbanceSummary,
+}
+
+/// Eq 4.16 for the command line (angles in degrees).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct DisturbanceSummary {
+    /// Largest absorbing moment magnitude (N·m/m).
+    pub n_am: f64,
+    /// Where (deg).
+    pub theta_am_deg: f64,
+    /// Largest reflecting moment magnitude (N·m/m).
+    pub n_rm: f64,
+    /// Where (deg).
+    pub theta_rm_deg: f64,
+    /// N_am + εᵣ (N_rm − N_am).
+    pub n_m: f64,
 }
 
 /// Absolute error estimates of a load.
@@ -554,6 +572,7 @@ pub fn solar_summary(
     let ld = beam.load(theta, reflectivity, h0)?;
     let ms: Vec<Mode> = modes.iter().map(|&n| Mode::Elastic(n)).collect();
     let e = beam.generalized_forces(theta, reflectivity, h0, &ms)?;
+    let d = crate::solar::DisturbanceModel::new(&beam, reflectivity, h0)?;
     Ok(SolarSummary {
         length,
         modes: terms,
@@ -571,5 +590,12 @@ pub fn solar_summary(
             moment: reflectivity * ld.quadrature_error[1],
         },
         generalized_forces: e,
+        disturbance: DisturbanceSummary {
+            n_am: d.n_am,
+            theta_am_deg: d.theta_am.to_degrees(),
+            n_rm: d.n_rm,
+            theta_rm_deg: d.theta_rm.to_degrees(),
+            n_m: d.n_m,
+        },
     })
 }

@@ -123,6 +123,7 @@ pub fn log_figures(
     figures: &[crate::report::figures::Figure],
 ) -> Result<(), Error> {
     for f in figures {
+        let timeline = rerun::TimelineName::try_new(format!("{}_x", f.id)).map_err(rr)?;
         for (k, p) in f.panels.iter().enumerate() {
             for s in &p.series {
                 let label: String = s
@@ -132,7 +133,7 @@ pub fn log_figures(
                     .collect();
                 let entity = format!("{}/panel_{k}/{label}", f.id);
                 for (i, &(x, y)) in s.points.iter().enumerate() {
-                    rec.set_time_sequence(format!("{}_x", f.id), i as i64);
+                    rec.set_time_sequence(timeline.clone(), i as i64);
                     rec.log(entity.as_str(), &rerun::Scalars::single(y))
                         .map_err(rr)?;
                     rec.log(format!("{entity}/x"), &rerun::Scalars::single(x))

@@ -157,6 +157,12 @@ pub struct FreeFreeMode {
     one_minus_sigma: f64,
     /// Scale factor of the normalisation (1 for unit modal mass).
     scale: f64,
+    /// `c = cos x − sin x − e^{−x}` and `den = 1 − e^{−2x} − 2 sin x e^{−x}` of the scaled form,
+    /// computed once (they depend on the root only).
+    #[serde(skip)]
+    c: f64,
+    #[serde(skip)]
+    den: f64,
 }
 
 /// `φ`, `dφ/dξ`, `d²φ/dξ²` at one point.
@@ -183,12 +189,23 @@ impl FreeFreeMode {
             }
             _ => (0.0, 0.0),
         };
+        let (c, den) = if beta_l > 0.0 {
+            let x = beta_l;
+            (
+                x.cos() - x.sin() - (-x).exp(),
+                1.0 - (-2.0 * x).exp() - 2.0 * x.sin() * (-x).exp(),
+            )
+        } else {
+            (0.0, 1.0)
+        };
         let mut m = FreeFreeMode {
             mode,
             beta_l,
             normalisation,
             one_minus_sigma,
             scale: 1.0,
+            c,
+            den,
         };
         if normalisation == Normalisation::UnitTipDeflection {
             m.scale = 1.0 / m.raw(0.0).phi;
@@ -277,9 +294,9 @@ impl FreeFreeMode {
                 let x = self.beta_l;
                 let u = x * xi;
                 let sigma = 1.0 - self.one_minus_sigma;
-                let c = x.cos() - x.sin() - (-x).exp();
-                let den = 1.0 - (-2.0 * x).exp() - 2.0 * x.sin() * (-x).exp();
-                let sp = (u - x).exp() * (1.0 + (-2.0 * u).exp()) / den;
+                let (c, den) = (self.c, self.den);
+                let emu = (-u).exp();
+                let sp = (u - x).exp() * (1.0 + emu * emu) / den;
                 let sp0 = 2.0 * (-x).exp() / den;
                 let su = u.sin();
                 // cos u − 1 = −2 sin²(u/2) and 1 − e^{−u} = −expm1(−u): no cancellation at small u
@@ -309,12 +326,12 @@ impl FreeFreeMode {
                 let x = self.beta_l;
                 let u = x * xi;
                 let sigma = 1.0 - self.one_minus_sigma;
-                let c = x.cos() - x.sin() - (-x).exp();
-                let den = 1.0 - (-2.0 * x).exp() - 2.0 * x.sin() * (-x).exp();
+                let (c, den) = (self.c, self.den);
                 let e = (u - x).exp();
-                let s = e * (1.0 - (-2.0 * u).exp()) / den;
-                let sp = e * (1.0 + (-2.0 * u).exp()) / den;
                 let emu = (-u).exp();
+                let e2 = emu * emu;
+                let s = e * (1.0 - e2) / den;
+                let sp = e * (1.0 + e2) / den;
                 let (su, cu) = u.sin_cos();
                 ShapeValue {
                     phi: cu - sigma * su + emu + c * s,

@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 use super::{compare, data, golden_rows, Computed, Record, ReportError};
 use crate::beam::Mode;
 use crate::solar::{
-    linear_generalized_force, moment_maximum, radiation_pressure, DeflectedBeam, Surface,
-    H0_REPORT, SOLAR_IRRADIANCE_IAU2015,
+    linear_generalized_force, radiation_pressure, DeflectedBeam, DisturbanceModel, H0_REPORT,
+    SOLAR_IRRADIANCE_IAU2015,
 };
 
 /// The report's beam: l = 100 m.
@@ -19,9 +19,8 @@ pub const TIP: f64 = 0.01 * LENGTH;
 /// θ ∈ [0°, 90°], as magnitudes, and the angles where they occur (rad).
 pub fn disturbance_maxima(mode: usize) -> Result<[(f64, f64); 2], crate::solar::SolarError> {
     let b = DeflectedBeam::single(LENGTH, Mode::Elastic(mode), TIP)?;
-    let a = moment_maximum(&b, Surface::Absorbing, H0_REPORT)?;
-    let r = moment_maximum(&b, Surface::Reflecting, H0_REPORT)?;
-    Ok([(a.0, a.1.abs()), (r.0, r.1.abs())])
+    let d = DisturbanceModel::new(&b, 0.5, H0_REPORT)?;
+    Ok([(d.theta_am, d.n_am), (d.theta_rm, d.n_rm)])
 }
 
 pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {

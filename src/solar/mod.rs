@@ -70,14 +70,18 @@ pub enum SolarError {
     /// Length not positive and finite.
     #[error("beam length must be positive and finite (got {0} m)")]
     BadLength(f64),
-    /// A tip deflection that is not finite.
-    #[error("tip deflection of mode entry {index} must be finite (got {value} m)")]
+    /// A tip deflection that is not finite, or larger than the beam length (outside the
+    /// small-deflection model of eqs 4.9–4.15, which neglects longitudinal shortening).
+    #[error("tip deflection of mode entry {index} must be finite and at most the beam length in magnitude (got {value} m)")]
     BadDeflection {
         /// 0-based entry.
         index: usize,
         /// The value.
         value: f64,
     },
+    /// A mode beyond [`MAX_SOLAR_MODE`].
+    #[error("mode {0} is beyond the solar kernels' range 1..={MAX_SOLAR_MODE} (the shadow-boundary grid grows with the mode number)")]
+    ModeTooLarge(usize),
     /// No mode given.
     #[error("a deflected beam needs at least one mode (an undeflected beam: one mode with zero tip deflection)")]
     NoModes,
@@ -113,6 +117,14 @@ pub enum SolarError {
         /// Intervals used.
         intervals: usize,
     },
+    /// A result overflowed (h₀ l² beyond the range of doubles).
+    #[error("the solar load overflows: h0 = {h0:e} N/m^2 on a beam of length {length:e} m gives loads beyond the range of doubles")]
+    Overflow {
+        /// h₀.
+        h0: f64,
+        /// l.
+        length: f64,
+    },
     /// The integrand was not finite (cannot happen for validated input; reported, not hidden).
     #[error(transparent)]
     NonFinite(#[from] quad::NonFinite),
@@ -126,6 +138,11 @@ pub struct ModalDeflection {
     /// Deflection at ξ = 0 (m).
     pub tip_deflection: f64,
 }
+
+/// Highest elastic mode a [`DeflectedBeam`] accepts: preparing it costs O(n) shape evaluations
+/// of O(terms) each (32 grid cells and a few cached pieces per half-wavelength), about 0.1 s at
+/// this limit.
+pub const MAX_SOLAR_MODE: usize = 10_000;
 
 /// Relative tolerance of the reflecting quadrature, on integrands of size ≤ 1 (the loads divided
 /// by 2h₀l and 2h₀l²).
@@ -270,13 +287,16 @@ impl DeflectedBeam {
         let mut t = Vec::with_capacity(terms.len());
         let mut n_max = 0usize;
         for (index, d) in terms.iter().enumerate() {
-            if !d.tip_deflection.is_finite() {
+            if !(d.tip_deflection.is_finite() && d.tip_deflection.abs() <= length) {
                 return Err(SolarError::BadDeflection {
                     index,
                     value: d.tip_deflection,
                 });
             }
             if let Mode::Elastic(n) = d.mode {
+                if n > MAX_SOLAR_MODE {
+                    return Err(SolarError::ModeTooLarge(n));
+                }
                 n_max = n_max.max(n);
             }
             t.push((
@@ -505,7 +525,12 @@ impl DeflectedBeam {
         };
         let (mut lo, mut hi) = (p.a, p.b);
         let pos_at_lo = ga > 0.0;
-        let mut x = 0.5 * (lo + hi);
+        // start where g, linear between the piece's ends, vanishes
+        let gb = c0 - a0 * sign * p.slope_b;
+        let mut x = lo + ga / (ga - gb) * (hi - lo);
+        if !(x > lo && x < hi) {
+            x = 0.5 * (lo + hi);
+        }
         for _ in 0..100 {
             let (gx, dg) = g(x, evals);
             if gx == 0.0 {
@@ -640,6 +665,15 @@ impl DeflectedBeam {
                 ld.force[1] = -ld.force[1];
                 ld.moment = -ld.moment;
             }
+        }
+        let all = [out.absorbing, out.reflecting, out.combined];
+        if !all
+            .iter()
+            .flat_map(|ld| [ld.force[0], ld.force[1], ld.moment])
+            .chain(out.quadrature_error)
+            .all(f64::is_finite)
+        {
+            return Err(SolarError::Overflow { h0, length: l });
         }
         Ok(out)
     }
@@ -947,4 +981,49 @@ pub fn gravity_gradient_moment(
     }
     let j = areal_density * length.powi(3) / 12.0;
     Ok(-3.0 * orbit_rate * orbit_rate * j * pitch.sin() * pitch.cos())
+}
+
+/// The disturbance model of eq 4.16 for one deflected beam and reflectivity: the largest moment
+/// magnitudes over θ ∈ [0°, 90°] for the completely absorbing (N_am) and completely reflecting
+/// (N_rm) surface, and `N_m = N_am + εᵣ (N_rm − N_am)`.
+///
+/// The report calls N_am, N_rm "maximum moment per unit deflection" and evaluates them at a tip
+/// deflection of 1 m; here they are the maxima at the beam's own deflection (divide by δ₀ for the
+/// per-metre figure; to first order they are linear in δ₀: N_am = h₀lδ₀/2, N_rm ≈ 2h₀lδ₀). Note
+/// that eq 4.16's torque model N = N_m sin θ cos θ, with N_m the maximum, peaks at N_m/2.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct DisturbanceModel {
+    /// max |M_a| (N·m/m).
+    pub n_am: f64,
+    /// Where (rad).
+    pub theta_am: f64,
+    /// max |M_r| (N·m/m).
+    pub n_rm: f64,
+    /// Where (rad).
+    pub theta_rm: f64,
+    /// εᵣ.
+    pub reflectivity: f64,
+    /// N_m = N_am + εᵣ (N_rm − N_am) (N·m/m).
+    pub n_m: f64,
+}
+
+impl DisturbanceModel {
+    /// The model for `beam` with reflectivity εᵣ.
+    ///
+    /// # Errors
+    /// As [`DeflectedBeam::load`].
+    pub fn new(beam: &DeflectedBeam, reflectivity: f64, h0: f64) -> Result<Self, SolarError> {
+        check_inputs(0.0, reflectivity, h0)?;
+        let (theta_am, a) = moment_maximum(beam, Surface::Absorbing, h0)?;
+        let (theta_rm, r) = moment_maximum(beam, Surface::Reflecting, h0)?;
+        let (n_am, n_rm) = (a.abs(), r.abs());
+        Ok(DisturbanceModel {
+            n_am,
+            theta_am,
+            n_rm,
+            theta_rm,
+            reflectivity,
+            n_m: n_am + reflectivity * (n_rm - n_am),
+        })
+    }
 }
