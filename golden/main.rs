@@ -5,6 +5,8 @@
 //! evidence for the recorded transcription corrections and a coverage check of the golden rows
 //! against the transcript itself.
 
+mod carex;
+
 use flexspace::io::{parse_fortran_lost_d, parse_matrix_market};
 use flexspace::linalg::{eigenvalues_by_blocks, EigOptions};
 use flexspace::report::{reproduce_all, table1_k, table5_2_matrix, Status, Value};

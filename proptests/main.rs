@@ -13,6 +13,7 @@ mod common;
 mod control;
 mod linalg;
 mod model;
+mod riccati;
 mod solar;
 mod structure;
 mod sylvester;

@@ -26,6 +26,12 @@ pub use staircase::{
 
 use faer::MatRef;
 
+/// The PBH threshold factor (margins ≤ factor · n · ε · ‖[A, B]‖ count as zero), for kernels
+/// outside this module that make the same judgement (the Riccati solvers' stabilizability test).
+pub(crate) fn pbh_factor() -> f64 {
+    pbh::PBH_FACTOR
+}
+
 use crate::linalg::{check_finite, max_abs, LinalgError};
 
 /// Validates a pair: A square and non-empty, B with n rows, all entries finite.

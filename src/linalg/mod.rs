@@ -8,6 +8,7 @@
 mod charpoly;
 mod eig;
 mod rank;
+mod riccati;
 mod sylvester;
 
 pub use charpoly::{
@@ -15,6 +16,9 @@ pub use charpoly::{
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigen, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub use riccati::{
+    care, CareMethod, CareOptions, CareSolution, CareSummary, NewtonStep, RiccatiError,
+};
 pub use sylvester::{lyapunov, sylvester, MatrixEquation, MatrixEquationSummary};
 
 /// Errors of the linear-algebra kernels.

@@ -52,9 +52,11 @@ fn frob(a: &DMatrix<f64>) -> f64 {
 /// that the 1 × 1 / 2 × 2 block structure is unambiguous.
 fn schur(a: DMatrix<f64>, what: &'static str) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
     let n = a.nrows();
-    let s = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 100 * n.max(10))
-        .ok_or(LinalgError::NoConvergence { what, block: None })?;
-    let (q, mut t) = s.unpack();
+    let (q, mut t) =
+        match nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 100 * n.max(10)) {
+            Some(s) => s.unpack(),
+            None => schur_fallback(a).ok_or(LinalgError::NoConvergence { what, block: None })?,
+        };
     for i in 0..n.saturating_sub(1) {
         if t[(i + 1, i)].abs() <= f64::EPSILON * (t[(i, i)].abs() + t[(i + 1, i + 1)].abs()) {
             t[(i + 1, i)] = 0.0;
@@ -66,6 +68,32 @@ fn schur(a: DMatrix<f64>, what: &'static str) -> Result<(DMatrix<f64>, DMatrix<f
         }
     }
     Ok((q, t))
+}
+
+/// When nalgebra's Francis iteration stalls (seen on symmetric matrices with clustered
+/// eigenvalues, e.g. the closed loops of the circulant CAREX example): a symmetric matrix gets
+/// its eigendecomposition (a real Schur form with T diagonal), any other matrix one retry after
+/// an orthogonal similarity by a fixed Householder reflector, which breaks the exact structure
+/// the shifts stalled on.
+fn schur_fallback(a: DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = a.nrows();
+    let scale = a.amax();
+    let symmetric = (0..n)
+        .all(|j| (0..j).all(|i| (a[(i, j)] - a[(j, i)]).abs() <= 100.0 * f64::EPSILON * scale));
+    if symmetric {
+        let s = (&a + a.transpose()) * 0.5;
+        let e = nalgebra::linalg::SymmetricEigen::try_new(s, f64::EPSILON, 100 * n.max(10))?;
+        let t = DMatrix::from_diagonal(&e.eigenvalues);
+        return Some((e.eigenvectors, t));
+    }
+    // H = I − 2vvᵀ/vᵀv with a fixed, generic v
+    let v = DMatrix::from_fn(n, 1, |i, _| {
+        1.0 + 0.618_033_988_749_895 * (i as f64 + 1.0).sqrt()
+    });
+    let h = DMatrix::identity(n, n) - (&v * v.transpose()) * (2.0 / v.norm_squared());
+    let b = &h * &a * &h;
+    let (q, t) = nalgebra::linalg::Schur::try_new(b, f64::EPSILON, 1000 * n.max(10))?.unpack();
+    Some((h * q, t))
 }
 
 /// The diagonal blocks of a quasi-triangular matrix: (start, size ∈ {1, 2}).

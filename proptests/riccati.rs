@@ -1,0 +1,267 @@
+//! The Riccati solvers against independent oracles: the scalar closed form; the definition of
+//! the residual; the closed-loop Lyapunov identity (A − BK)ᵀX + X(A − BK) + Q + KᵀRK = 0 solved
+//! by Bartels–Stewart; the two methods against each other; the cross term against the
+//! equivalent problem without it; scaling X(αQ, αR) = αX; and every documented failure.
+
+use faer::Mat;
+use flexspace::linalg::{care, lyapunov, CareOptions, RiccatiError};
+use proptest::prelude::*;
+
+use crate::common::{cases, gaussian};
+
+fn spd(n: usize, seed: u64, shift: f64) -> Mat<f64> {
+    let g = gaussian(n, n, seed);
+    let mut s = g.transpose() * &g;
+    for i in 0..n {
+        s[(i, i)] += shift;
+    }
+    s
+}
+
+fn rel(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
+    (x - y).norm_l2() / y.norm_l2().max(f64::MIN_POSITIVE)
+}
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    /// Scalar CARE 2ax − gx² + q = 0: the stabilizing root x = (a + √(a² + gq))/g.
+    #[test]
+    fn scalar_closed_form(a in -1e3f64..1e3, b in 1e-3f64..1e2, q in 1e-6f64..1e3, r in 1e-3f64..1e3) {
+        let g = b * b / r;
+        let want = if a >= 0.0 { (a + (a * a + g * q).sqrt()) / g } else { q / ((a * a + g * q).sqrt() - a) };
+        for opts in [CareOptions::default(), CareOptions::newton_kleinman(None)] {
+            let s = care(Mat::from_fn(1, 1, |_, _| a).as_ref(), Mat::from_fn(1, 1, |_, _| b).as_ref(),
+                Mat::from_fn(1, 1, |_, _| q).as_ref(), Mat::from_fn(1, 1, |_, _| r).as_ref(), None, &opts).unwrap();
+            prop_assert!((s.x[(0, 0)] - want).abs() <= 1e-12 * want.abs(), "{} vs {}", s.x[(0, 0)], want);
+        }
+    }
+
+    /// Random stabilizable pairs with Q ≻ 0: residual at working precision, X symmetric positive
+    /// definite, the closed-loop Lyapunov identity, and the two methods agree.
+    #[test]
+    fn random_problems_satisfy_the_definition(n in 1usize..12, m in 1usize..4, seed in any::<u64>(), scale in -3i32..4) {
+        let s = 10f64.powi(scale);
+        let a = Mat::from_fn(n, n, |i, j| s * gaussian(n, n, seed)[(i, j)]);
+        let b = gaussian(n, m, seed ^ 1);
+        let q = spd(n, seed ^ 2, 0.1);
+        let r = spd(m, seed ^ 3, 0.5);
+        let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::default()).unwrap();
+        // attainable: n·ε times the Lyapunov operator's amplification, estimated by ‖X‖/‖Q‖
+        // (1 for well-conditioned problems; 10⁷ for a 7-state single-input pair with A ~ 10⁻³,
+        // whose closed-loop poles sit near 10⁻³)
+        let kappa = (sol.x.norm_l2() / q.norm_l2()).max(1.0);
+        let bound = 100.0 * n as f64 * f64::EPSILON * kappa;
+        prop_assert!(sol.relative_residual <= bound, "residual {:e} above {:e}", sol.relative_residual, bound);
+        prop_assert!(sol.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+        prop_assert!(sol.x.llt(faer::Side::Lower).is_ok(), "X not positive definite");
+        // closed-loop identity: X solves (A − BK)ᵀX + X(A − BK) + Q + KᵀRK = 0
+        let acl = &a - &b * &sol.k;
+        let cost = &q + sol.k.transpose() * &r * &sol.k;
+        let costs = Mat::from_fn(n, n, |i, j| 0.5 * (cost[(i, j)] + cost[(j, i)]));
+        let xl = lyapunov(acl.as_ref(), costs.as_ref()).unwrap().x;
+        // forward differences: the same amplification, once more
+        let fwd = (1e4 * n as f64 * f64::EPSILON * kappa).max(1e-11);
+        prop_assert!(rel(&sol.x, &xl) <= fwd, "Lyapunov identity off by {:e} (bound {:e})", rel(&sol.x, &xl), fwd);
+        let nk = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::newton_kleinman(None)).unwrap();
+        prop_assert!(rel(&sol.x, &nk.x) <= fwd, "methods differ by {:e} (bound {:e})", rel(&sol.x, &nk.x), fwd);
+    }
+
+    /// The cross term N equals the reduced problem without it: (A − BR⁻¹Nᵀ, B, Q − NR⁻¹Nᵀ, R)
+    /// has the same X, and K differs by R⁻¹Nᵀ.
+    #[test]
+    fn cross_term_equals_its_reduction(n in 1usize..8, m in 1usize..3, seed in any::<u64>()) {
+        let a = gaussian(n, n, seed);
+        let b = gaussian(n, m, seed ^ 1);
+        let r = spd(m, seed ^ 3, 1.0);
+        let nn = Mat::from_fn(n, m, |i, j| 0.3 * gaussian(n, m, seed ^ 4)[(i, j)]);
+        // Q ≥ N R⁻¹ Nᵀ + 0.1 I so that the reduced cost stays positive definite
+        let rinv_nt = r.llt(faer::Side::Lower).unwrap();
+        use faer::linalg::solvers::Solve;
+        let rn = rinv_nt.solve(nn.transpose().to_owned());
+        let mut q = &nn * &rn + spd(n, seed ^ 2, 0.1);
+        q = Mat::from_fn(n, n, |i, j| 0.5 * (q[(i, j)] + q[(j, i)]));
+        let with = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), Some(nn.as_ref()), &CareOptions::default()).unwrap();
+        let a2 = &a - &b * &rn;
+        let q2 = &q - &nn * &rn;
+        let q2 = Mat::from_fn(n, n, |i, j| 0.5 * (q2[(i, j)] + q2[(j, i)]));
+        let without = care(a2.as_ref(), b.as_ref(), q2.as_ref(), r.as_ref(), None, &CareOptions::default()).unwrap();
+        prop_assert!(rel(&with.x, &without.x) <= 1e-9, "{:e}", rel(&with.x, &without.x));
+        let k2 = &without.k + &rn;
+        prop_assert!(rel(&with.k, &k2) <= 1e-9);
+        prop_assert!(with.relative_residual <= 1e-12);
+    }
+
+    /// X(αQ, αR) = αX (K unchanged).
+    #[test]
+    fn scaling_q_and_r(n in 1usize..8, seed in any::<u64>(), e in -100i32..100) {
+        let alpha = 2f64.powi(e);
+        let a = gaussian(n, n, seed);
+        let b = gaussian(n, 2, seed ^ 1);
+        let q = spd(n, seed ^ 2, 0.1);
+        let r = spd(2, seed ^ 3, 1.0);
+        let s1 = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::default()).unwrap();
+        let qa = Mat::from_fn(n, n, |i, j| alpha * q[(i, j)]);
+        let ra = Mat::from_fn(2, 2, |i, j| alpha * r[(i, j)]);
+        let s2 = care(a.as_ref(), b.as_ref(), qa.as_ref(), ra.as_ref(), None, &CareOptions::default()).unwrap();
+        let xs = Mat::from_fn(n, n, |i, j| alpha * s1.x[(i, j)]);
+        prop_assert!(rel(&s2.x, &xs) <= 1e-10, "{:e}", rel(&s2.x, &xs));
+        prop_assert!(rel(&s2.k, &s1.k) <= 1e-10);
+    }
+
+    /// Newton–Kleinman from a poor stabilizing gain (a large multiple of a stabilizing one)
+    /// converges, with the line search taking short steps at first.
+    #[test]
+    fn newton_kleinman_from_poor_gains(n in 2usize..8, seed in any::<u64>(), big in 10f64..1e4) {
+        let a = gaussian(n, n, seed);
+        let b = Mat::<f64>::identity(n, n);
+        let q = spd(n, seed ^ 2, 0.1);
+        let r = Mat::<f64>::identity(n, n);
+        // K0 = (‖A‖ + big) I makes A − BK0 stable
+        let k0 = Mat::from_fn(n, n, |i, j| if i == j { a.norm_l2() + big } else { 0.0 });
+        let s = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::newton_kleinman(Some(k0))).unwrap();
+        prop_assert!(s.relative_residual <= 1e-12);
+        prop_assert!(s.newton_steps.len() <= 40, "{} steps", s.newton_steps.len());
+        let sign = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::default()).unwrap();
+        prop_assert!(rel(&s.x, &sign.x) <= 1e-9);
+    }
+}
+
+#[test]
+fn documented_failures_are_typed_errors() {
+    let i2 = Mat::<f64>::identity(2, 2);
+    let a_unstable = Mat::from_fn(2, 2, |i, j| if i == j { [1.0, -1.0][i] } else { 0.0 });
+    // not stabilizable: B does not reach the unstable state
+    let b = Mat::from_fn(2, 1, |i, _| if i == 1 { 1.0 } else { 0.0 });
+    let one = Mat::from_fn(1, 1, |_, _| 1.0);
+    let e = care(
+        a_unstable.as_ref(),
+        b.as_ref(),
+        i2.as_ref(),
+        one.as_ref(),
+        None,
+        &CareOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, RiccatiError::NotStabilizable { .. }), "{e}");
+    // not detectable: Q does not see a marginal (zero) eigenvalue
+    let b_all = Mat::from_fn(2, 1, |_, _| 1.0);
+    let q_blind = Mat::from_fn(2, 2, |i, j| if i == 1 && j == 1 { 1.0 } else { 0.0 });
+    let a_marginal = Mat::from_fn(2, 2, |i, j| if i == j { [0.0, -1.0][i] } else { 0.0 });
+    let e = care(
+        a_marginal.as_ref(),
+        b_all.as_ref(),
+        q_blind.as_ref(),
+        one.as_ref(),
+        None,
+        &CareOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, RiccatiError::NotDetectable { .. }), "{e}");
+    // an unstable mode Q does not see is reflected, not an error: λ = 1 ↦ −1
+    let s = care(
+        a_unstable.as_ref(),
+        b_all.as_ref(),
+        q_blind.as_ref(),
+        one.as_ref(),
+        None,
+        &CareOptions::default(),
+    )
+    .unwrap();
+    assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+    // undamped oscillator with no cost: Hamiltonian eigenvalues ±i on the axis
+    let osc = Mat::from_fn(2, 2, |i, j| [[0.0, 1.0], [-1.0, 0.0]][i][j]);
+    let zero = Mat::<f64>::zeros(2, 2);
+    let e = care(
+        osc.as_ref(),
+        b_all.as_ref(),
+        zero.as_ref(),
+        one.as_ref(),
+        None,
+        &CareOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            RiccatiError::ImaginaryAxis { .. } | RiccatiError::NotDetectable { .. }
+        ),
+        "{e}"
+    );
+    // R not positive definite
+    let mone = Mat::from_fn(1, 1, |_, _| -1.0);
+    let e = care(
+        osc.as_ref(),
+        b_all.as_ref(),
+        i2.as_ref(),
+        mone.as_ref(),
+        None,
+        &CareOptions::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, RiccatiError::RNotPositiveDefinite(_)), "{e}");
+    // Q not symmetric, NaN, shapes, empty
+    // upper triangle and diagonal 1, lower 0
+    let qns = Mat::from_fn(2, 2, |i, j| if i <= j { 1.0 } else { 0.0 });
+    assert!(matches!(
+        care(
+            osc.as_ref(),
+            b_all.as_ref(),
+            qns.as_ref(),
+            one.as_ref(),
+            None,
+            &CareOptions::default()
+        ),
+        Err(RiccatiError::NotSymmetric { .. })
+    ));
+    let nan = Mat::from_fn(2, 2, |i, j| if i == 0 && j == 0 { f64::NAN } else { 0.0 });
+    assert!(matches!(
+        care(
+            nan.as_ref(),
+            b_all.as_ref(),
+            i2.as_ref(),
+            one.as_ref(),
+            None,
+            &CareOptions::default()
+        ),
+        Err(RiccatiError::Linalg(_))
+    ));
+    assert!(matches!(
+        care(
+            osc.as_ref(),
+            i2.as_ref(),
+            i2.as_ref(),
+            one.as_ref(),
+            None,
+            &CareOptions::default()
+        ),
+        Err(RiccatiError::Linalg(_))
+    ));
+    let empty = Mat::<f64>::zeros(0, 0);
+    assert!(matches!(
+        care(
+            empty.as_ref(),
+            Mat::<f64>::zeros(0, 1).as_ref(),
+            empty.as_ref(),
+            one.as_ref(),
+            None,
+            &CareOptions::default()
+        ),
+        Err(RiccatiError::Linalg(_))
+    ));
+    // a gain that does not stabilize
+    let k_bad = Mat::from_fn(1, 2, |_, _| 0.0);
+    let e = care(
+        a_unstable.as_ref(),
+        b_all.as_ref(),
+        i2.as_ref(),
+        one.as_ref(),
+        None,
+        &CareOptions::newton_kleinman(Some(k_bad)),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, RiccatiError::InitialGainNotStabilizing { .. }),
+        "{e}"
+    );
+}

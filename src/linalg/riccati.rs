@@ -1,0 +1,944 @@
+//! The continuous algebraic Riccati equation (CARE) of the linear regulator, NASA CR-169360
+//! Chapter II §IV eq 7 (ORACLS's Newton–Raphson solver), with a cross term:
+//!
+//! `AᵀX + XA − (XB + N) R⁻¹ (BᵀX + Nᵀ) + Q = 0`,  gain `K = R⁻¹(BᵀX + Nᵀ)`, closed loop `A − BK`.
+//!
+//! # Reduction
+//! With `Ã = A − BR⁻¹Nᵀ`, `G = BR⁻¹Bᵀ`, `Q̃ = Q − NR⁻¹Nᵀ` the equation is
+//! `ÃᵀX + XÃ − XGX + Q̃ = 0` (R⁻¹ through its Cholesky factor; R not symmetric positive definite
+//! is [`RiccatiError::RNotPositiveDefinite`]). Its stabilizing solution is the one for which
+//! `Ã − GX = A − BK` is stable; it exists and is unique when (A, B) is stabilizable and the
+//! Hamiltonian `H = [[Ã, −G], [−Q̃, −Ãᵀ]]` has no eigenvalue on the imaginary axis (for
+//! `Q̃ ⪰ 0` this holds when no eigenvalue of Ã on the axis is hidden from Q̃). Each failure is
+//! named: an uncontrollable eigenvalue with Re λ ≥ 0 ([`RiccatiError::NotStabilizable`]), an
+//! eigenvalue on the axis that Q̃ does not see ([`RiccatiError::NotDetectable`]), any other
+//! Hamiltonian eigenvalue on the axis ([`RiccatiError::ImaginaryAxis`],
+//! [`RiccatiError::SignStalled`]). Unstable modes that Q̃ does not see are not an error: the
+//! stabilizing solution reflects them (X ⪰ 0, not ≻ 0) and is the optimum over stabilizing
+//! controls — the case of a prescribed degree of stability with Q = 0.
+//!
+//! # Methods
+//! * [`CareMethod::Sign`] (default): the matrix sign function of H by Newton's iteration
+//!   `Z ← (Z/c + cZ⁻¹)/2` with determinant scaling `c = |det Z|^{1/2n}` (Byers 1987), needing no
+//!   starting gain; X from the stable invariant subspace, `[S₁₂; S₂₂ + I] X = −[S₁₁ + I; S₂₁]` in
+//!   least squares (QR), then symmetrised and refined by Newton steps. O(n³) per iteration,
+//!   typically 6–12 iterations.
+//! * [`CareMethod::NewtonKleinman`]: ORACLS's method. From a stabilizing gain K₀ (given, or
+//!   Bass's `K₀ = BᵀZ⁻¹` with `(A + βI)Z + Z(A + βI)ᵀ = 2BBᵀ`, β = ‖A‖_F + 1, when (A, B) is
+//!   controllable and Newton converges from it within the iteration cap — else the sign
+//!   method's solution: measured, from Bass's gain random single-input pairs of order 8 can need
+//!   more than 100 steps, its Gramian being that ill-conditioned), each step solves the
+//!   Lyapunov equation
+//!   `(Ã − GXₖ)ᵀ Nₖ + Nₖ(Ã − GXₖ) = −R(Xₖ)` for the Newton direction and takes
+//!   `Xₖ₊₁ = Xₖ + tNₖ` with Benner–Byers exact line search (t ∈ [0, 2] minimising
+//!   `‖R(Xₖ + tNₖ)‖_F`, a quartic, since `R(X + tN) = (1 − t)R(X) − t²NGN`), which keeps the
+//!   iteration from the large first steps that plain Newton–Kleinman takes from a poor start;
+//!   a minimiser below ½ is replaced by the full step t = 1 (the model is then spoilt by an
+//!   inaccurate direction, and the full step is stabilizing by Kleinman's theorem). Steps stop
+//!   at the tolerance, after 5 steps without a 10 % gain in ‖R(X)‖_F, or at the cap; the best
+//!   iterate is kept, and one whose relative residual exceeds √ε is an error.
+//!
+//! # Evidence returned
+//! X (symmetric), K, the closed-loop eigenvalues, the iterations, and the relative residual
+//! `‖AᵀX + XA − (XB + N)K + Q‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖XB + N‖_F‖K‖_F)` (the sizes of the
+//! terms as computed)
+//! computed from the data as given. A solution whose closed loop is not stable is never
+//! returned: [`RiccatiError::NotStabilizing`].
+
+use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
+use faer::{c64, Mat, MatRef, Side};
+use serde::Serialize;
+
+use super::{check_finite, dense_eigenvalues, lyapunov, LinalgError};
+
+/// Errors of the Riccati solvers, each naming its cause.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RiccatiError {
+    /// Shapes, NaN/Inf, emptiness.
+    #[error(transparent)]
+    Linalg(#[from] LinalgError),
+    /// R is not symmetric positive definite.
+    #[error("R must be symmetric positive definite: {0}")]
+    RNotPositiveDefinite(String),
+    /// Q (or Q − NR⁻¹Nᵀ) is not symmetric.
+    #[error(
+        "{what} must be symmetric: entry ({row}, {col}) is {a} but ({col}, {row}) is {b} (0-based)"
+    )]
+    NotSymmetric {
+        /// Which matrix.
+        what: &'static str,
+        /// Row.
+        row: usize,
+        /// Column.
+        col: usize,
+        /// (row, col).
+        a: f64,
+        /// (col, row).
+        b: f64,
+    },
+    /// An eigenvalue of A with Re λ ≥ 0 is not controllable: no gain stabilizes the closed loop.
+    #[error("(A, B) is not stabilizable: the eigenvalue {re} {im:+}i of A has PBH margin {margin:e} (<= {tol:e}), so no feedback moves it")]
+    NotStabilizable {
+        /// Re λ.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// σ_min[A − λI, B].
+        margin: f64,
+        /// The threshold.
+        tol: f64,
+    },
+    /// An eigenvalue of Ã on the imaginary axis is unobservable through Q̃ (Q̃ ⪰ 0): it stays
+    /// an eigenvalue of the Hamiltonian on the axis.
+    #[error("(Q, A) is not detectable: the eigenvalue {re} {im:+}i of A - B R^-1 N^T lies on the imaginary axis and has margin {margin:e} (<= {tol:e}) against Q - N R^-1 N^T: the cost does not see it, so no stabilizing solution exists (add cost on it, or use a prescribed degree of stability)")]
+    NotDetectable {
+        /// Re λ.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// σ_min[Ãᵀ − λ̄I, Q̃].
+        margin: f64,
+        /// The threshold.
+        tol: f64,
+    },
+    /// The Hamiltonian has an eigenvalue on (or numerically on) the imaginary axis.
+    #[error("the Hamiltonian matrix has the eigenvalue {re:e} {im:+e}i on the imaginary axis (|Re| <= {tol:e}): no stabilizing solution (undamped modes with no cost on them? use a prescribed degree of stability)")]
+    ImaginaryAxis {
+        /// Re λ.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// The threshold.
+        tol: f64,
+    },
+    /// The sign iteration stalled: the Hamiltonian has an eigenvalue numerically on the axis
+    /// (typically a defective one, which the eigenvalue solver places √ε off the axis).
+    #[error("the matrix sign iteration stalled after {iterations} iterations: the Hamiltonian eigenvalue {re:e} {im:+e}i is numerically on the imaginary axis, so there is no (computable) stabilizing solution")]
+    SignStalled {
+        /// Re λ of the Hamiltonian eigenvalue closest to the axis.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// Iterations made.
+        iterations: usize,
+    },
+    /// The given initial gain does not stabilize A − BK₀.
+    #[error("the initial gain does not stabilize A - B K0: an eigenvalue has real part {max_re}")]
+    InitialGainNotStabilizing {
+        /// The largest real part.
+        max_re: f64,
+    },
+    /// An iteration did not converge.
+    #[error("{what} did not converge in {iterations} iterations (last relative change or residual {last:e})")]
+    NoConvergence {
+        /// Which iteration.
+        what: &'static str,
+        /// Iterations made.
+        iterations: usize,
+        /// The last measure.
+        last: f64,
+    },
+    /// The computed X does not stabilize the closed loop (ill-conditioning at the limit of
+    /// double precision): refused rather than returned.
+    #[error("the computed solution does not stabilize A - B K (an eigenvalue has real part {max_re:e}): the problem is too ill-conditioned for double precision")]
+    NotStabilizing {
+        /// The largest closed-loop real part.
+        max_re: f64,
+    },
+}
+
+/// How to solve.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum CareMethod {
+    /// Matrix sign function of the Hamiltonian, then Newton refinement (no starting gain).
+    #[default]
+    Sign,
+    /// Newton–Kleinman with exact line search from a stabilizing gain (computed when `None`).
+    NewtonKleinman {
+        /// K₀ (m × n) with A − BK₀ stable.
+        initial_gain: Option<Mat<f64>>,
+    },
+}
+
+/// Options.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct CareOptions {
+    /// The method.
+    pub method: CareMethod,
+    /// Newton steps stop at this relative residual (default 10·n·ε).
+    pub tol: Option<f64>,
+    /// Iteration cap for the sign function and for Newton (default 100).
+    pub max_iter: usize,
+    /// Newton refinement steps after the sign method (default 2; 0 for none).
+    pub refine_steps: usize,
+}
+
+impl Default for CareOptions {
+    fn default() -> Self {
+        CareOptions {
+            method: CareMethod::Sign,
+            tol: None,
+            max_iter: 100,
+            refine_steps: 2,
+        }
+    }
+}
+
+impl CareOptions {
+    /// Newton–Kleinman from `initial_gain` (or a computed one).
+    pub fn newton_kleinman(initial_gain: Option<Mat<f64>>) -> Self {
+        CareOptions {
+            method: CareMethod::NewtonKleinman { initial_gain },
+            ..Default::default()
+        }
+    }
+}
+
+/// One Newton step's record.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct NewtonStep {
+    /// Relative residual after the step.
+    pub relative_residual: f64,
+    /// Step length t (1 = plain Newton).
+    pub step_length: f64,
+}
+
+/// The stabilizing solution and its evidence.
+#[derive(Clone, Debug)]
+pub struct CareSolution {
+    /// X, symmetric.
+    pub x: Mat<f64>,
+    /// K = R⁻¹(BᵀX + Nᵀ) (m × n).
+    pub k: Mat<f64>,
+    /// Eigenvalues of A − BK (all with Re < 0).
+    pub closed_loop_eigenvalues: Vec<c64>,
+    /// Sign-function iterations (0 for Newton–Kleinman).
+    pub sign_iterations: usize,
+    /// Newton steps taken, with their residuals and step lengths.
+    pub newton_steps: Vec<NewtonStep>,
+    /// The relative residual by the definition (module doc).
+    pub relative_residual: f64,
+}
+
+/// Summary for JSON output.
+#[derive(Clone, Debug, Serialize)]
+pub struct CareSummary {
+    /// X, row-major.
+    pub x: Vec<Vec<f64>>,
+    /// K, row-major.
+    pub k: Vec<Vec<f64>>,
+    /// `[re, im]` pairs.
+    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// Sign iterations.
+    pub sign_iterations: usize,
+    /// Newton steps.
+    pub newton_steps: Vec<NewtonStep>,
+    /// Relative residual.
+    pub relative_residual: f64,
+}
+
+fn rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+impl CareSolution {
+    /// The JSON summary.
+    pub fn summary(&self) -> CareSummary {
+        CareSummary {
+            x: rows(&self.x),
+            k: rows(&self.k),
+            closed_loop_eigenvalues: self
+                .closed_loop_eigenvalues
+                .iter()
+                .map(|z| [z.re, z.im])
+                .collect(),
+            sign_iterations: self.sign_iterations,
+            newton_steps: self.newton_steps.clone(),
+            relative_residual: self.relative_residual,
+        }
+    }
+}
+
+fn frob(a: MatRef<'_, f64>) -> f64 {
+    a.norm_l2()
+}
+
+fn sym(x: &Mat<f64>) -> Mat<f64> {
+    Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]))
+}
+
+fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), RiccatiError> {
+    let n = m.nrows();
+    let scale = super::max_abs(m);
+    for j in 0..n {
+        for i in 0..j {
+            let (a, b) = (m[(i, j)], m[(j, i)]);
+            if (a - b).abs() > 100.0 * f64::EPSILON * scale {
+                return Err(RiccatiError::NotSymmetric {
+                    what,
+                    row: i,
+                    col: j,
+                    a,
+                    b,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn shape(what: &'static str, m: MatRef<'_, f64>, r: usize, c: usize) -> Result<(), RiccatiError> {
+    if m.nrows() != r || m.ncols() != c {
+        return Err(LinalgError::ShapeMismatch {
+            what,
+            expected: format!("{r} x {c}"),
+            found: format!("{} x {}", m.nrows(), m.ncols()),
+        }
+        .into());
+    }
+    check_finite(m, what)?;
+    Ok(())
+}
+
+/// The data of a CARE after the reduction (module doc).
+struct Reduced {
+    n: usize,
+    a_t: Mat<f64>,
+    g: Mat<f64>,
+    q_t: Mat<f64>,
+    /// R⁻¹Bᵀ (m × n) and R⁻¹Nᵀ (m × n, zero without N)
+    rinv_bt: Mat<f64>,
+    rinv_nt: Mat<f64>,
+    /// R itself (for the cost of a given gain)
+    r: Mat<f64>,
+    /// B (for GX = B(R⁻¹BᵀX), which keeps the cancellation inside the small factor)
+    b: Mat<f64>,
+}
+
+/// Solves the CARE `AᵀX + XA − (XB + N)R⁻¹(BᵀX + Nᵀ) + Q = 0` for its stabilizing solution.
+///
+/// # Errors
+/// Shapes and non-finite entries ([`RiccatiError::Linalg`]), [`RiccatiError::NotSymmetric`],
+/// [`RiccatiError::RNotPositiveDefinite`], [`RiccatiError::NotStabilizable`],
+/// [`RiccatiError::NotDetectable`], [`RiccatiError::ImaginaryAxis`],
+/// [`RiccatiError::InitialGainNotStabilizing`], [`RiccatiError::NoConvergence`],
+/// [`RiccatiError::NotStabilizing`].
+pub fn care(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    opts: &CareOptions,
+) -> Result<CareSolution, RiccatiError> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(LinalgError::NotSquare {
+            what: "CARE A",
+            nrows: n,
+            ncols: a.ncols(),
+        }
+        .into());
+    }
+    if n == 0 {
+        return Err(LinalgError::Empty { what: "CARE A" }.into());
+    }
+    check_finite(a, "CARE A")?;
+    let m = b.ncols();
+    if m == 0 {
+        return Err(LinalgError::Empty { what: "CARE B" }.into());
+    }
+    shape("CARE B", b, n, m)?;
+    shape("CARE Q", q, n, n)?;
+    shape("CARE R", r, m, m)?;
+    if let Some(nn) = cross {
+        shape("CARE N", nn, n, m)?;
+    }
+    check_symmetric(q, "Q")?;
+    check_symmetric(r, "R")?;
+    let red = reduce(a, b, q, r, cross)?;
+    check_stabilizable(a, b)?;
+    check_detectable(&red)?;
+    let tol = opts
+        .tol
+        .unwrap_or(10.0 * n as f64 * f64::EPSILON)
+        .max(f64::EPSILON);
+    let (x0, sign_iterations, newton_limit) = match &opts.method {
+        CareMethod::Sign => {
+            let (x, it, closest) = sign_solution(&red, opts.max_iter)?;
+            // a sign solution that refinement cannot bring to the residual tolerance: the
+            // Hamiltonian eigenvalue nearest the axis is (numerically) on it
+            return finish(a, b, q, cross, &red, x, it, opts.refine_steps, tol, false).map_err(
+                |e| match e {
+                    RiccatiError::NoConvergence { .. } => RiccatiError::SignStalled {
+                        re: closest.re,
+                        im: closest.im,
+                        iterations: it,
+                    },
+                    e => e,
+                },
+            );
+        }
+        CareMethod::NewtonKleinman { initial_gain } => {
+            let k0 = match initial_gain {
+                Some(k) => {
+                    shape("CARE initial gain", k.as_ref(), m, n)?;
+                    k.clone()
+                }
+                None => {
+                    // Bass's gain when it gives a usable start; else (not controllable, or
+                    // its Gramian too ill-conditioned: the closed loop's eigenvalues all sit at
+                    // −β, which makes the first Lyapunov solve ill-conditioned) the sign
+                    // method's solution
+                    let start = bass_gain(a, b)
+                        .and_then(|k| initial_x(&red, a, b, &k).ok())
+                        .filter(|x0| stabilizing(&red, x0).unwrap_or(false));
+                    let from_bass = start
+                        .map(|x0| finish(a, b, q, cross, &red, x0, 0, opts.max_iter, tol, true));
+                    match from_bass {
+                        Some(Ok(sol)) => return Ok(sol),
+                        // Bass's gain can be so poor (its Gramian's condition grows
+                        // exponentially with n for few inputs) that Newton needs more than
+                        // max_iter halvings: restart from the sign method's gain
+                        Some(Err(RiccatiError::NoConvergence { .. })) | None => {
+                            let (x, _, _) = sign_solution(&red, opts.max_iter)?;
+                            gain(&red, &x)
+                        }
+                        Some(Err(e)) => return Err(e),
+                    }
+                }
+            };
+            (initial_x(&red, a, b, &k0)?, 0, opts.max_iter)
+        }
+    };
+    let newton = matches!(opts.method, CareMethod::NewtonKleinman { .. });
+    finish(
+        a,
+        b,
+        q,
+        cross,
+        &red,
+        x0,
+        sign_iterations,
+        newton_limit,
+        tol,
+        newton,
+    )
+}
+
+/// Newton steps from `x0` (at most `limit`, to `tol`), then the gain, the closed loop and the
+/// evidence. `newton`: the method is Newton–Kleinman (whose non-convergence is an error; the
+/// sign method's refinement simply stops when it no longer helps).
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    red: &Reduced,
+    x0: Mat<f64>,
+    sign_iterations: usize,
+    newton_limit: usize,
+    tol: f64,
+    newton: bool,
+) -> Result<CareSolution, RiccatiError> {
+    let mut x = x0;
+    let mut steps = Vec::new();
+    let mut res = relative_residual(a, b, q, cross, red, &x);
+    let mut best = (x.clone(), res);
+    let mut since_best = 0usize;
+    // progress is judged on the absolute residual ‖R(X)‖_F, which the exact line search makes
+    // non-increasing (the relative residual need not fall while a poor start's large X halves
+    // towards the solution, ~1 step per factor 2–4); the sign method's refinement stops at the
+    // first step that does not help, Newton–Kleinman after 5 steps without a 10 % gain
+    let mut best_abs = frob(reduced_residual(red, &x).as_ref());
+    let patience = if newton { 5 } else { 1 };
+    let mut k = 0;
+    while res > tol && k < newton_limit {
+        if !stabilizing(red, &x)? {
+            // Newton from a non-stabilizing X may converge to another solution
+            break;
+        }
+        let (xn, t) = newton_step(red, &x)?;
+        let rn = relative_residual(a, b, q, cross, red, &xn);
+        k += 1;
+        if rn.is_nan() {
+            break;
+        }
+        steps.push(NewtonStep {
+            relative_residual: rn,
+            step_length: t,
+        });
+        x = xn;
+        res = rn;
+        let abs = frob(reduced_residual(red, &x).as_ref());
+        if abs < 0.9 * best_abs || rn < 0.9 * best.1 {
+            since_best = 0;
+        } else {
+            since_best += 1;
+        }
+        best_abs = best_abs.min(abs);
+        if rn < best.1 {
+            best = (x.clone(), rn);
+        }
+        if since_best >= patience {
+            break;
+        }
+    }
+    let (x, res) = best;
+    // the attainable residual grows with the conditioning (n·ε·κ); beyond √ε the iterate is
+    // not a solution in any useful sense
+    if res > f64::EPSILON.sqrt() {
+        return Err(RiccatiError::NoConvergence {
+            what: if newton {
+                "Newton-Kleinman"
+            } else {
+                "sign method with Newton refinement"
+            },
+            iterations: k,
+            last: res,
+        });
+    }
+    let kk = gain(red, &x);
+    let acl = a - b * &kk;
+    let ev = dense_eigenvalues(acl.as_ref())?;
+    let worst = ev
+        .iter()
+        .copied()
+        .fold(c64::new(f64::NEG_INFINITY, 0.0), |w, z| {
+            if z.re > w.re {
+                z
+            } else {
+                w
+            }
+        });
+    if worst.re >= 0.0 {
+        return Err(RiccatiError::NotStabilizing { max_re: worst.re });
+    }
+    // a closed loop within rounding of the axis: the Hamiltonian's eigenvalue is on it
+    let tol_axis = axis_tol(frob(acl.as_ref()), red.n);
+    if worst.re >= -tol_axis {
+        return Err(RiccatiError::ImaginaryAxis {
+            re: worst.re,
+            im: worst.im,
+            tol: tol_axis,
+        });
+    }
+    Ok(CareSolution {
+        x,
+        k: kk,
+        closed_loop_eigenvalues: ev,
+        sign_iterations,
+        newton_steps: steps,
+        relative_residual: res,
+    })
+}
+
+fn reduce(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+) -> Result<Reduced, RiccatiError> {
+    let n = a.nrows();
+    let m = b.ncols();
+    let llt = r
+        .llt(Side::Lower)
+        .map_err(|e| RiccatiError::RNotPositiveDefinite(format!("Cholesky failed ({e:?})")))?;
+    // condition: reject an R whose Cholesky factor has a pivot below √ε of the largest
+    let l = llt.L();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for i in 0..m {
+        lo = lo.min(l[(i, i)].abs());
+        hi = hi.max(l[(i, i)].abs());
+    }
+    if lo <= f64::EPSILON.sqrt() * 1e-4 * hi {
+        return Err(RiccatiError::RNotPositiveDefinite(format!(
+            "numerically singular (Cholesky pivots from {lo:e} to {hi:e})"
+        )));
+    }
+    let rinv_bt = llt.solve(b.transpose().to_owned());
+    let rinv_nt = match cross {
+        Some(nn) => llt.solve(nn.transpose().to_owned()),
+        None => Mat::zeros(m, n),
+    };
+    let g = sym(&(b * &rinv_bt));
+    let (a_t, q_t) = match cross {
+        Some(nn) => (a - b * &rinv_nt, sym(&(q - nn * &rinv_nt))),
+        None => (a.to_owned(), q.to_owned()),
+    };
+    Ok(Reduced {
+        n,
+        a_t,
+        g,
+        q_t,
+        rinv_bt,
+        rinv_nt,
+        r: r.to_owned(),
+        b: b.to_owned(),
+    })
+}
+
+/// K = R⁻¹(BᵀX + Nᵀ).
+fn gain(red: &Reduced, x: &Mat<f64>) -> Mat<f64> {
+    &red.rinv_bt * x + &red.rinv_nt
+}
+
+/// `GX = B (R⁻¹BᵀX)`: formed through the n × m factors, whose entries are small where X is
+/// large in directions B does not reach — `(XG)X` would round at ε‖X‖²‖G‖ instead (measured:
+/// a 3-state single-input problem with ‖X‖ = 5e3 had its Newton refinement stall at a residual
+/// of 1e-12 on that rounding).
+fn g_times(red: &Reduced, x: &Mat<f64>) -> Mat<f64> {
+    &red.b * (&red.rinv_bt * x)
+}
+
+/// The residual of the reduced equation, `ÃᵀX + XÃ − XGX + Q̃`.
+fn reduced_residual(red: &Reduced, x: &Mat<f64>) -> Mat<f64> {
+    let ax = red.a_t.transpose() * x;
+    let xb = x * &red.b;
+    let xgx = &xb * (&red.rinv_bt * x);
+    sym(&(&ax + ax.transpose() - &xgx + &red.q_t))
+}
+
+fn relative_residual(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    red: &Reduced,
+    x: &Mat<f64>,
+) -> f64 {
+    // from the data as given: AᵀX + XA − (XB + N) K + Q, K = R⁻¹(BᵀX + Nᵀ)
+    let k = gain(red, x);
+    let xb_n = match cross {
+        Some(nn) => x * b + nn,
+        None => x * b,
+    };
+    let ax = a.transpose() * x;
+    let res = &ax + ax.transpose() - &xb_n * &k + q;
+    let den = frob(q) + 2.0 * frob(a) * frob(x.as_ref()) + frob(xb_n.as_ref()) * frob(k.as_ref());
+    if den == 0.0 {
+        return frob(res.as_ref());
+    }
+    frob(res.as_ref()) / den
+}
+
+fn check_stabilizable(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<(), RiccatiError> {
+    let n = a.nrows();
+    let norm = frob(a).max(frob(b));
+    let tol = crate::control::pbh_factor() * n as f64 * f64::EPSILON * norm;
+    let ev = dense_eigenvalues(a)?;
+    for z in ev {
+        if z.re >= -tol {
+            let (margin, _) = crate::control::pbh_margin_at(a, b, z)?;
+            if margin <= tol {
+                return Err(RiccatiError::NotStabilizable {
+                    re: z.re,
+                    im: z.im,
+                    margin,
+                    tol,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `|Re λ|` at or below this counts as on the imaginary axis (eigenvalues of a matrix of norm
+/// `norm` are computed to about ε·norm, and defective ones to √ε·norm: 10³ n ε is the margin).
+fn axis_tol(norm: f64, n: usize) -> f64 {
+    1e3 * n as f64 * f64::EPSILON * norm
+}
+
+/// Detectability where it decides existence: an eigenvalue of Ã on the imaginary axis that Q̃
+/// (⪰ 0) does not see is an eigenvalue of the Hamiltonian on the axis, so no stabilizing
+/// solution exists. (An undetectable eigenvalue off the axis does not prevent one: the
+/// stabilizing solution then reflects it, X is only semidefinite, and it is the optimum over
+/// stabilizing controls — what a prescribed degree of stability with Q = 0 relies on.)
+fn check_detectable(red: &Reduced) -> Result<(), RiccatiError> {
+    let n = red.n;
+    let qev = dense_eigenvalues(red.q_t.as_ref())?;
+    let qmax = qev.iter().map(|z| z.re.abs()).fold(0.0, f64::max);
+    if qev
+        .iter()
+        .any(|z| z.re < -100.0 * n as f64 * f64::EPSILON * qmax.max(f64::MIN_POSITIVE))
+    {
+        // indefinite cost: detectability is not the criterion; the Hamiltonian check decides
+        return Ok(());
+    }
+    let at = red.a_t.transpose().to_owned();
+    // detectability does not depend on the size of Q: judge it on Q̃ scaled to the size of Ã
+    let qn = frob(red.q_t.as_ref());
+    let an = frob(at.as_ref());
+    let qs = if qn > 0.0 {
+        Mat::from_fn(n, n, |i, j| {
+            red.q_t[(i, j)] * (an.max(f64::MIN_POSITIVE) / qn)
+        })
+    } else {
+        red.q_t.clone()
+    };
+    let norm = an.max(frob(qs.as_ref()));
+    let tol = crate::control::pbh_factor() * n as f64 * f64::EPSILON * norm;
+    for z in dense_eigenvalues(at.as_ref())? {
+        if z.re.abs() <= axis_tol(norm, n) {
+            let (margin, _) = crate::control::pbh_margin_at(at.as_ref(), qs.as_ref(), z)?;
+            if margin <= tol {
+                return Err(RiccatiError::NotDetectable {
+                    re: z.re,
+                    im: z.im,
+                    margin,
+                    tol,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn hamiltonian(red: &Reduced) -> Mat<f64> {
+    let n = red.n;
+    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => red.a_t[(i, j)],
+        (true, false) => -red.g[(i, j - n)],
+        (false, true) => -red.q_t[(i - n, j)],
+        (false, false) => -red.a_t[(j - n, i - n)],
+    })
+}
+
+/// The sign-function solution: (X, iterations).
+fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize, c64), RiccatiError> {
+    let n = red.n;
+    // symplectic scaling X = cY, G' = cG, Q' = Q/c with c a power of two near √(‖Q̃‖/‖G‖):
+    // both off-diagonal blocks of H become √(‖Q̃‖‖G‖) in size (exact: no rounding)
+    let (gn, qn) = (frob(red.g.as_ref()), frob(red.q_t.as_ref()));
+    let c = if gn > 0.0 && qn > 0.0 {
+        2f64.powi(((qn / gn).log2() / 2.0).round().clamp(-1000.0, 1000.0) as i32)
+    } else {
+        1.0
+    };
+    let scaled = Reduced {
+        n,
+        a_t: red.a_t.clone(),
+        g: Mat::from_fn(n, n, |i, j| red.g[(i, j)] * c),
+        q_t: Mat::from_fn(n, n, |i, j| red.q_t[(i, j)] / c),
+        rinv_bt: red.rinv_bt.clone(),
+        rinv_nt: red.rinv_nt.clone(),
+        r: red.r.clone(),
+        b: Mat::from_fn(n, red.b.ncols(), |i, j| red.b[(i, j)] * c),
+    };
+    let (y, it, closest) = sign_solution_scaled(&scaled, max_iter)?;
+    Ok((Mat::from_fn(n, n, |i, j| c * y[(i, j)]), it, closest))
+}
+
+/// (X, iterations, the Hamiltonian eigenvalue closest to the imaginary axis).
+fn sign_solution_scaled(
+    red: &Reduced,
+    max_iter: usize,
+) -> Result<(Mat<f64>, usize, c64), RiccatiError> {
+    let n = red.n;
+    let h = hamiltonian(red);
+    let hn = frob(h.as_ref());
+    // eigenvalues on the imaginary axis: no stabilizing solution
+    let tol_axis = axis_tol(hn, 2 * n);
+    let hev = dense_eigenvalues(h.as_ref())?;
+    let mut closest = c64::new(f64::INFINITY, 0.0);
+    for &z in &hev {
+        if z.re.abs() <= tol_axis {
+            return Err(RiccatiError::ImaginaryAxis {
+                re: z.re,
+                im: z.im,
+                tol: tol_axis,
+            });
+        }
+        if z.re.abs() < closest.re.abs() {
+            closest = z;
+        }
+    }
+    let stalled = |iterations: usize| RiccatiError::SignStalled {
+        re: closest.re,
+        im: closest.im,
+        iterations,
+    };
+    let mut z = h;
+    let mut it = 0;
+    let mut scaling = true;
+    let mut last = f64::INFINITY;
+    loop {
+        if it >= max_iter {
+            return Err(stalled(it));
+        }
+        it += 1;
+        let lu = z.partial_piv_lu();
+        let u = lu.U();
+        let mut logdet = 0.0;
+        for i in 0..2 * n {
+            let d = u[(i, i)].abs();
+            if d == 0.0 || !d.is_finite() {
+                return Err(stalled(it));
+            }
+            logdet += d.ln();
+        }
+        let zinv = lu.inverse();
+        let c = if scaling {
+            (logdet / (2 * n) as f64).exp()
+        } else {
+            1.0
+        };
+        let znew = Mat::from_fn(2 * n, 2 * n, |i, j| {
+            0.5 * (z[(i, j)] / c + c * zinv[(i, j)])
+        });
+        let diff = frob((&znew - &z).as_ref()) / frob(znew.as_ref());
+        if !diff.is_finite() {
+            return Err(stalled(it));
+        }
+        z = znew;
+        if diff < 1e-2 {
+            // near convergence scaling only slows the quadratic phase
+            scaling = false;
+        }
+        // converged, or (unscaled, so the iteration should converge quadratically) no longer
+        // gaining: the attainable accuracy κ·ε is reached, and Newton refinement takes over
+        if diff <= 10.0 * (2 * n) as f64 * f64::EPSILON
+            || (!scaling && diff < 1e-4 && diff > 0.5 * last)
+        {
+            break;
+        }
+        last = diff;
+    }
+    // [S12; S22 + I] X = −[S11 + I; S21]
+    let lhs = Mat::from_fn(2 * n, n, |i, j| {
+        let v = z[(i, n + j)];
+        if i == n + j {
+            v + 1.0
+        } else {
+            v
+        }
+    });
+    let rhs = Mat::from_fn(2 * n, n, |i, j| {
+        let v = z[(i, j)];
+        -(if i == j { v + 1.0 } else { v })
+    });
+    let x = lhs.qr().solve_lstsq(rhs);
+    let x = Mat::from_fn(n, n, |i, j| x[(i, j)]);
+    check_finite(x.as_ref(), "CARE solution")?;
+    Ok((sym(&x), it, closest))
+}
+
+/// Whether Ã − GX is stable.
+fn stabilizing(red: &Reduced, x: &Mat<f64>) -> Result<bool, RiccatiError> {
+    let ak = &red.a_t - g_times(red, x);
+    Ok(dense_eigenvalues(ak.as_ref())?.iter().all(|z| z.re < 0.0))
+}
+
+/// One Newton step from X with exact line search: (X + tN, t).
+fn newton_step(red: &Reduced, x: &Mat<f64>) -> Result<(Mat<f64>, f64), RiccatiError> {
+    let rx = reduced_residual(red, x);
+    let ak = &red.a_t - g_times(red, x);
+    // (Ã − GX)ᵀ N + N (Ã − GX) + R(X) = 0
+    let nstep = lyapunov(ak.as_ref(), rx.as_ref())?.x;
+    let v = sym(&(&nstep * &red.g * &nstep));
+    // f(t) = ‖(1 − t)R − t²V‖²: α(1 − t)² − 2β t²(1 − t) + γ t⁴
+    let dot = |p: &Mat<f64>, q: &Mat<f64>| -> f64 {
+        let mut s = 0.0;
+        for j in 0..p.ncols() {
+            for i in 0..p.nrows() {
+                s += p[(i, j)] * q[(i, j)];
+            }
+        }
+        s
+    };
+    let (al, be, ga) = (dot(&rx, &rx), dot(&rx, &v), dot(&v, &v));
+    let f = |t: f64| al * (1.0 - t).powi(2) - 2.0 * be * t * t * (1.0 - t) + ga * t.powi(4);
+    // the exact line search (Benner–Byers) tames the first steps from a poor start; when it
+    // asks for a short step (t < ½) the quartic model has been spoilt by an inaccurate
+    // direction (seen: t → 0.006 with the residual stuck at 6e-5, from a Bass start), and the
+    // full Kleinman step t = 1 is taken instead — stabilizing by Kleinman's theorem, since X + N
+    // is the cost of the stabilizing gain K(X)
+    let t = match line_search(&f) {
+        t if t < 0.5 => 1.0,
+        t => t,
+    };
+    let xn = Mat::from_fn(red.n, red.n, |i, j| x[(i, j)] + t * nstep[(i, j)]);
+    check_finite(xn.as_ref(), "Newton iterate")?;
+    Ok((sym(&xn), t))
+}
+
+/// The minimiser of the quartic f on [0, 2] (Benner–Byers): grid bracket, then golden section.
+fn line_search(f: &dyn Fn(f64) -> f64) -> f64 {
+    let grid = 200;
+    let mut best = (1.0, f(1.0));
+    for i in 0..=grid {
+        let t = 2.0 * i as f64 / grid as f64;
+        let v = f(t);
+        if v < best.1 {
+            best = (t, v);
+        }
+    }
+    let h = 2.0 / grid as f64;
+    let (mut lo, mut hi) = ((best.0 - h).max(0.0), (best.0 + h).min(2.0));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let x1 = hi - g * (hi - lo);
+        let x2 = lo + g * (hi - lo);
+        if f(x1) < f(x2) {
+            hi = x2;
+        } else {
+            lo = x1;
+        }
+    }
+    let t = 0.5 * (lo + hi);
+    if f(t) <= best.1 {
+        t
+    } else {
+        best.0
+    }
+}
+
+/// Bass's stabilizing gain for the reduced problem is built on (A, B): K₀ = BᵀZ⁻¹ with
+/// (A + βI)Z + Z(A + βI)ᵀ = 2BBᵀ. None when Z is not positive definite (not controllable).
+fn bass_gain(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Option<Mat<f64>> {
+    let n = a.nrows();
+    let beta = frob(a) + 1.0;
+    // lyapunov solves FᵀZ + ZF + Q = 0: with F = −(A + βI)ᵀ, Q = 2BBᵀ that is
+    // −(A + βI)Z − Z(A + βI)ᵀ + 2BBᵀ = 0
+    let f = Mat::from_fn(n, n, |i, j| -(a[(j, i)] + if i == j { beta } else { 0.0 }));
+    let bbt = b * b.transpose();
+    let qq = Mat::from_fn(n, n, |i, j| 2.0 * bbt[(i, j)]);
+    let z = lyapunov(f.as_ref(), qq.as_ref()).ok()?.x;
+    let llt = z.llt(Side::Lower).ok()?;
+    let l = llt.L();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for i in 0..n {
+        lo = lo.min(l[(i, i)].abs());
+        hi = hi.max(l[(i, i)].abs());
+    }
+    if lo <= 1e-6 * hi {
+        return None;
+    }
+    // K₀ = Bᵀ Z⁻¹ = (Z⁻¹ B)ᵀ
+    let zb = llt.solve(b.to_owned());
+    Some(zb.transpose().to_owned())
+}
+
+/// X₀ from the gain K₀: (A − BK₀)ᵀX + X(A − BK₀) + Q̃ + K̃ᵀRK̃ = 0, K̃ = K₀ − R⁻¹Nᵀ, written with
+/// the reduced data as (Ã − BK̃)ᵀX + X(Ã − BK̃) + Q̃ + K̃ᵀRK̃.
+fn initial_x(
+    red: &Reduced,
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    k0: &Mat<f64>,
+) -> Result<Mat<f64>, RiccatiError> {
+    let acl = a - b * k0;
+    let ev = dense_eigenvalues(acl.as_ref())?;
+    let max_re = ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    if max_re >= 0.0 {
+        return Err(RiccatiError::InitialGainNotStabilizing { max_re });
+    }
+    let kt = k0 - &red.rinv_nt;
+    let cost = sym(&(&red.q_t + kt.transpose() * &red.r * &kt));
+    Ok(lyapunov(acl.as_ref(), cost.as_ref())?.x)
+}
