@@ -438,8 +438,31 @@ pub fn distance_estimate_from_pbh(
     }
     starts.sort_by(|p, q| p.0.total_cmp(&q.0));
     for &(_, z) in starts.iter().take(DISTANCE_STARTS) {
-        let (s0, s, lam, it) = refine(a, b, z, 0.0)?;
+        let (s0, mut s, mut lam, it) = refine(a, b, z, 0.0)?;
         out.iterations += it;
+        // a real start stays real (for real A, B the gradient's imaginary part vanishes on the
+        // real axis), and a real stationary point can be a saddle: probe off the axis at the
+        // scales σ_min's Lipschitz constant 1 allows, and refine again from a lower point
+        // (found by the stationarity property test: a 4-state pair whose estimate sat at a
+        // real saddle 5e-5 above a neighbour 0.01 away)
+        if lam.im == 0.0 && s > 0.0 {
+            let mut probe = (s, lam);
+            for h in [s, s / 4.0, s / 16.0, s / 256.0] {
+                let z2 = c64::new(lam.re, h);
+                let (m2, _) = pbh_margin_at(a, b, z2)?;
+                if m2 < probe.0 {
+                    probe = (m2, z2);
+                }
+            }
+            if probe.0 < s {
+                let (_, s2, lam2, it2) = refine(a, b, probe.1, 0.0)?;
+                out.iterations += it2;
+                if s2 < s {
+                    s = s2;
+                    lam = lam2;
+                }
+            }
+        }
         if s < out.distance {
             out.distance = s;
             out.lambda = lam;
