@@ -94,5 +94,54 @@ fn matrix_equations(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, charpolys, controllability_tests, matrix_equations);
+/// CARE by the sign function (with Newton refinement) and by Newton–Kleinman from a computed
+/// gain, as the CLI runs them. Random A (about half its eigenvalues unstable), m = n/4 inputs,
+/// Q = I, R = I.
+fn riccati(c: &mut Criterion) {
+    use flexspace::linalg::{care, CareOptions};
+    let mut g = c.benchmark_group("care");
+    g.sample_size(10);
+    for n in [10usize, 50, 100, 200] {
+        let a = gaussian(n, n, 8000 + n as u64);
+        let m = (n / 4).max(1);
+        let b = gaussian(n, m, 9000 + n as u64);
+        let q = faer::Mat::<f64>::identity(n, n);
+        let r = faer::Mat::<f64>::identity(m, m);
+        g.bench_with_input(BenchmarkId::new("sign", n), &n, |bch, _| {
+            bch.iter(|| {
+                care(
+                    a.as_ref(),
+                    b.as_ref(),
+                    q.as_ref(),
+                    r.as_ref(),
+                    None,
+                    &CareOptions::default(),
+                )
+                .unwrap()
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("newton_kleinman", n), &n, |bch, _| {
+            bch.iter(|| {
+                care(
+                    a.as_ref(),
+                    b.as_ref(),
+                    q.as_ref(),
+                    r.as_ref(),
+                    None,
+                    &CareOptions::newton_kleinman(None),
+                )
+                .unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    charpolys,
+    controllability_tests,
+    matrix_equations,
+    riccati
+);
 criterion_main!(benches);

@@ -500,3 +500,144 @@ fn reproduce_plots_writes_one_svg_per_figure() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn lqr_cli_json_and_bad_input() {
+    // CAREX 1.1: X = [[2, 1], [1, 2]], K = [1, 2]
+    let a = tmp(
+        "lqr_a.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n0\n1\n0\n",
+    );
+    let b = tmp(
+        "lqr_b.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n0\n1\n",
+    );
+    let q = tmp(
+        "lqr_q.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n1\n0\n0\n2\n",
+    );
+    let (code, out, err) = run(&[
+        "lqr",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--q",
+        q.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in [
+        "n",
+        "m",
+        "alpha",
+        "method",
+        "x",
+        "k",
+        "closed_loop_eigenvalues",
+        "relative_residual",
+        "sign_iterations",
+        "newton_steps",
+        "max_real_part",
+        "timings_ms",
+    ] {
+        assert!(v.get(k).is_some(), "key {k} missing");
+    }
+    let x = &v["x"];
+    for (i, j, want) in [(0, 0, 2.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 2.0)] {
+        assert!((x[i][j].as_f64().unwrap() - want).abs() < 1e-13, "{x}");
+    }
+    // Newton–Kleinman gives the same
+    let (code, out, _) = run(&[
+        "lqr",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--q",
+        q.to_str().unwrap(),
+        "--newton",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v2: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!((v2["k"][0][1].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    // degree of stability: every closed-loop real part below −α
+    let (code, out, _) = run(&[
+        "lqr",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--alpha",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v3: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v3["max_real_part"].as_f64().unwrap() < -0.5);
+    // errors: undamped with no cost, R not positive definite, bad shapes, negative α
+    let osc = tmp(
+        "lqr_osc.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n-1\n1\n0\n",
+    );
+    let zero = tmp(
+        "lqr_zero.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n0\n0\n0\n",
+    );
+    let rneg = tmp(
+        "lqr_rneg.mtx",
+        b"%%MatrixMarket matrix array real general\n1 1\n-1\n",
+    );
+    let b3 = tmp(
+        "lqr_b3.mtx",
+        b"%%MatrixMarket matrix array real general\n3 1\n0\n1\n1\n",
+    );
+    assert_clean_error(
+        &[
+            "lqr",
+            "--a",
+            osc.to_str().unwrap(),
+            "--b",
+            b.to_str().unwrap(),
+            "--q",
+            zero.to_str().unwrap(),
+        ],
+        "detectable",
+    );
+    assert_clean_error(
+        &[
+            "lqr",
+            "--a",
+            a.to_str().unwrap(),
+            "--b",
+            b.to_str().unwrap(),
+            "--r",
+            rneg.to_str().unwrap(),
+        ],
+        "positive definite",
+    );
+    assert_clean_error(
+        &[
+            "lqr",
+            "--a",
+            a.to_str().unwrap(),
+            "--b",
+            b3.to_str().unwrap(),
+        ],
+        "rows",
+    );
+    assert_clean_error(
+        &[
+            "lqr",
+            "--a",
+            a.to_str().unwrap(),
+            "--b",
+            b.to_str().unwrap(),
+            "--alpha",
+            "-1",
+        ],
+        "alpha",
+    );
+}

@@ -265,3 +265,47 @@ fn documented_failures_are_typed_errors() {
         "{e}"
     );
 }
+
+proptest! {
+    #![proptest_config(cases(48))]
+
+    /// Pole clustering on an undamped structure with Q = 0: every closed-loop eigenvalue lands
+    /// on Re λ = −2α at the open-loop frequency (the report's Chapter II §IV description).
+    #[test]
+    fn prescribed_stability_on_an_undamped_structure(modes in 1usize..5, m in 1usize..3, seed in any::<u64>(), alpha in 0.01f64..2.0) {
+        use flexspace::control::prescribed_stability;
+        let n = 2 * modes;
+        // distinct frequencies 0.5, 1.3, 2.1, … (every mode controllable for generic B)
+        let w: Vec<f64> = (0..modes).map(|k| 0.5 + 0.8 * k as f64).collect();
+        let a = Mat::from_fn(n, n, |i, j| {
+            if i < modes && j == i + modes { 1.0 } else if i >= modes && j == i - modes { -w[i - modes].powi(2) } else { 0.0 }
+        });
+        // every mode well excited (|b| ≥ 0.5): weakly controllable modes need huge gains, whose
+        // closed-loop eigenvalues no double-precision computation places to 1e-6
+        let bp = Mat::from_fn(modes, m, |i, j| {
+            let g = gaussian(modes, m, seed)[(i, j)];
+            g.signum() * (0.5 + g.abs())
+        });
+        let b = Mat::from_fn(n, m, |i, j| if i >= modes { bp[(i - modes, j)] } else { 0.0 });
+        let q = Mat::<f64>::zeros(n, n);
+        let r = Mat::<f64>::identity(m, m);
+        let s = prescribed_stability(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), alpha, &CareOptions::default()).unwrap();
+        // eigenvalues of a single-input closed loop are ill-conditioned (κ(V) grows with the
+        // modes): 1e-6 of the spectrum's size, far below any wrong line (α ≥ 0.01 away)
+        let tol = 1e-6 * (1.0 + alpha + w[modes - 1]);
+        for z in &s.closed_loop_eigenvalues {
+            prop_assert!((z.re + 2.0 * alpha).abs() <= tol, "Re {} vs {}", z.re, -2.0 * alpha);
+            prop_assert!(w.iter().any(|&wk| (z.im.abs() - wk).abs() <= tol), "Im {} not a frequency", z.im);
+        }
+        // the reflection rule in general: λ ↦ −2α − λ̄, here with light damping (ζω < α)
+        let damp = Mat::from_fn(n, n, |i, j| a[(i, j)] - if i >= modes && i == j { 0.2 * alpha } else { 0.0 });
+        let s2 = prescribed_stability(damp.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), alpha, &CareOptions::default()).unwrap();
+        let open = flexspace::linalg::dense_eigenvalues(damp.as_ref()).unwrap();
+        let want: Vec<faer::c64> = open.iter().map(|l| faer::c64::new(-2.0 * alpha - l.re, l.im)).collect();
+        let d = crate::common::multiset_distance(&s2.closed_loop_eigenvalues, &want);
+        prop_assert!(d <= tol, "reflection off by {:e}", d);
+        // and every closed-loop eigenvalue is left of −α with Q ≠ 0 as well
+        let s3 = prescribed_stability(a.as_ref(), b.as_ref(), Mat::<f64>::identity(n, n).as_ref(), r.as_ref(), alpha, &CareOptions::default()).unwrap();
+        prop_assert!(s3.closed_loop_eigenvalues.iter().all(|z| z.re < -alpha));
+    }
+}

@@ -599,3 +599,122 @@ pub fn solar_summary(
         },
     })
 }
+
+/// The output of `flexspace lqr`.
+#[derive(Clone, Debug, Serialize)]
+pub struct LqrSummary {
+    /// States.
+    pub n: usize,
+    /// Inputs.
+    pub m: usize,
+    /// The prescribed degree of stability α (0: plain LQR).
+    pub alpha: f64,
+    /// `sign` or `newton`.
+    pub method: &'static str,
+    /// X, K, closed-loop eigenvalues, iterations, residual.
+    #[serde(flatten)]
+    pub solution: crate::linalg::CareSummary,
+    /// Largest closed-loop real part (< −α).
+    pub max_real_part: f64,
+    /// Milliseconds: reading the files, solving.
+    pub timings_ms: LqrTimings,
+}
+
+/// Timings of `flexspace lqr`.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct LqrTimings {
+    /// Reading and validating the files.
+    pub read: f64,
+    /// The Riccati solve (and eigenvalues of the closed loop).
+    pub solve: f64,
+}
+
+/// `flexspace lqr --a A --b B [--q Q] [--r R] [--n N] [--alpha α] [--method sign|newton]`;
+/// Q and R default to identities.
+///
+/// # Errors
+/// Unreadable files, shapes, and every [`crate::linalg::RiccatiError`] (R not positive
+/// definite, not stabilizable, Hamiltonian eigenvalues on the imaginary axis, …); a cross term
+/// together with α > 0 is a usage error (the shifted design has no cross term).
+#[allow(clippy::too_many_arguments)]
+pub fn lqr_summary(
+    a: &Path,
+    b: &Path,
+    q: Option<&Path>,
+    r: Option<&Path>,
+    n_cross: Option<&Path>,
+    alpha: f64,
+    newton: bool,
+) -> Result<LqrSummary, Error> {
+    use crate::linalg::CareOptions;
+    let t0 = Instant::now();
+    let am = read_dense_square(a)?;
+    let bm = read_dense(b)?;
+    let n = am.nrows();
+    if bm.nrows() != n {
+        return Err(Error::Usage(format!(
+            "{}: B has {} rows but A is {n} x {n}",
+            b.display(),
+            bm.nrows()
+        )));
+    }
+    let m = bm.ncols();
+    let qm = match q {
+        Some(p) => read_dense_square(p)?,
+        None => faer::Mat::<f64>::identity(n, n),
+    };
+    let rm = match r {
+        Some(p) => read_dense_square(p)?,
+        None => faer::Mat::<f64>::identity(m, m),
+    };
+    let nm = match n_cross {
+        Some(p) => Some(read_dense(p)?),
+        None => None,
+    };
+    let read = t0.elapsed().as_secs_f64() * 1e3;
+    let opts = if newton {
+        CareOptions::newton_kleinman(None)
+    } else {
+        CareOptions::default()
+    };
+    let t1 = Instant::now();
+    let sol = if alpha != 0.0 || !alpha.is_finite() {
+        if nm.is_some() {
+            return Err(Error::Usage(
+                "--n (cross term) and --alpha together are not supported: give one".into(),
+            ));
+        }
+        crate::control::prescribed_stability(
+            am.as_ref(),
+            bm.as_ref(),
+            qm.as_ref(),
+            rm.as_ref(),
+            alpha,
+            &opts,
+        )?
+    } else {
+        crate::control::lqr(
+            am.as_ref(),
+            bm.as_ref(),
+            qm.as_ref(),
+            rm.as_ref(),
+            nm.as_ref().map(|x| x.as_ref()),
+            &opts,
+        )?
+    };
+    let solve = t1.elapsed().as_secs_f64() * 1e3;
+    let max_real_part = sol
+        .closed_loop_eigenvalues
+        .iter()
+        .map(|z| z.re)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok(LqrSummary {
+        n,
+        m,
+        alpha,
+        method: if newton { "newton" } else { "sign" },
+        solution: sol.summary(),
+        max_real_part,
+        timings_ms: LqrTimings { read, solve },
+    })
+}

@@ -56,6 +56,9 @@ pub enum Error {
     /// Beam kernels.
     #[error(transparent)]
     Beam(#[from] beam::BeamError),
+    /// Riccati equations.
+    #[error(transparent)]
+    Riccati(#[from] linalg::RiccatiError),
     /// Solar radiation pressure kernels.
     #[error(transparent)]
     Solar(#[from] solar::SolarError),

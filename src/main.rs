@@ -109,6 +109,34 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// LQR gain from the continuous Riccati equation, or gains with a prescribed degree of
+    /// stability (Ch. II section IV eq 7, ORACLS pole clustering).
+    Lqr {
+        /// The state matrix A (Matrix Market, n x n).
+        #[arg(long)]
+        a: PathBuf,
+        /// The input matrix B (Matrix Market, n x m).
+        #[arg(long)]
+        b: PathBuf,
+        /// State weight Q (n x n, symmetric); the identity by default.
+        #[arg(long)]
+        q: Option<PathBuf>,
+        /// Input weight R (m x m, symmetric positive definite); the identity by default.
+        #[arg(long)]
+        r: Option<PathBuf>,
+        /// Cross weight N (n x m) of 2 x'N u.
+        #[arg(long)]
+        n: Option<PathBuf>,
+        /// Prescribed degree of stability: every closed-loop eigenvalue left of -alpha.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        alpha: f64,
+        /// Newton-Kleinman with line search (ORACLS's method) instead of the sign function.
+        #[arg(long)]
+        newton: bool,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Solar radiation force and moment on a deflected free-free beam (Ch. IV, eqs 4.2-4.15).
     Solar {
         /// Beam length l (m).
@@ -412,6 +440,49 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                         p[2],
                         p[3]
                     );
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Lqr {
+            a,
+            b,
+            q,
+            r,
+            n,
+            alpha,
+            newton,
+            json: as_json,
+        } => {
+            let s = flexspace::app::lqr_summary(
+                &a,
+                &b,
+                q.as_deref(),
+                r.as_deref(),
+                n.as_deref(),
+                alpha,
+                newton,
+            )?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "n = {}, m = {}, method {}, alpha = {}: relative residual {:.2e}, {} sign iterations, {} Newton steps",
+                    s.n, s.m, s.method, s.alpha, s.solution.relative_residual, s.solution.sign_iterations, s.solution.newton_steps.len()
+                );
+                outln!(
+                    out,
+                    "closed-loop eigenvalues (max real part {:.6e}):",
+                    s.max_real_part
+                );
+                for z in &s.solution.closed_loop_eigenvalues {
+                    outln!(out, "  {:.10e} {:+.10e}i", z[0], z[1]);
+                }
+                outln!(out, "K (row per input, 0-based):");
+                for row in &s.solution.k {
+                    let r: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
+                    outln!(out, "  {}", r.join(" "));
                 }
             }
             Ok(ExitCode::SUCCESS)

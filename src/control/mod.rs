@@ -11,10 +11,12 @@
 //! noise, and left-eigenvector certificates catching the modes a backward-stable staircase can
 //! still miss (see [`ControllabilityOptions::modal_check`]).
 
+mod lqr;
 mod pbh;
 mod second_order;
 mod staircase;
 
+pub use lqr::{lqr, prescribed_stability};
 pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
     DistanceEstimate, Pbh,

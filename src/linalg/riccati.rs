@@ -360,22 +360,84 @@ pub fn care(
     check_symmetric(q, "Q")?;
     check_symmetric(r, "R")?;
     let red = reduce(a, b, q, r, cross)?;
-    check_stabilizable(a, b)?;
-    check_detectable(&red)?;
+    // stabilizability, detectability and the Hamiltonian's spectrum are not tested up front
+    // (O(n⁴) PBH and a 2n eigenvalue problem, 3× the whole solve at n = 200): a stabilizing
+    // solution found and verified (residual, stable closed loop off the axis) proves them; on
+    // failure they are examined to name the cause
+    solve(a, b, q, cross, &red, opts).map_err(|e| diagnose(a, b, &red, e))
+}
+
+/// Names the cause of a failed solve: an uncontrollable eigenvalue with Re λ ≥ 0, an
+/// undetectable one on the axis, a Hamiltonian eigenvalue on the axis; else the original error
+/// (a stalled sign iteration gets the Hamiltonian eigenvalue closest to the axis).
+fn diagnose(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    red: &Reduced,
+    e: RiccatiError,
+) -> RiccatiError {
+    if let Err(cause) = check_stabilizable(a, b) {
+        return cause;
+    }
+    if let Err(cause) = check_detectable(red) {
+        return cause;
+    }
+    let h = hamiltonian(red);
+    let tol = axis_tol(frob(h.as_ref()), 2 * red.n);
+    let Ok(ev) = dense_eigenvalues(h.as_ref()) else {
+        return e;
+    };
+    let closest = ev
+        .iter()
+        .copied()
+        .fold(c64::new(f64::INFINITY, 0.0), |w, z| {
+            if z.re.abs() < w.re.abs() {
+                z
+            } else {
+                w
+            }
+        });
+    if closest.re.abs() <= tol {
+        return RiccatiError::ImaginaryAxis {
+            re: closest.re,
+            im: closest.im,
+            tol,
+        };
+    }
+    match e {
+        RiccatiError::SignStalled { iterations, .. } => RiccatiError::SignStalled {
+            re: closest.re,
+            im: closest.im,
+            iterations,
+        },
+        e => e,
+    }
+}
+
+fn solve(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    red: &Reduced,
+    opts: &CareOptions,
+) -> Result<CareSolution, RiccatiError> {
+    let n = red.n;
+    let m = b.ncols();
     let tol = opts
         .tol
         .unwrap_or(10.0 * n as f64 * f64::EPSILON)
         .max(f64::EPSILON);
     let (x0, sign_iterations, newton_limit) = match &opts.method {
         CareMethod::Sign => {
-            let (x, it, closest) = sign_solution(&red, opts.max_iter)?;
+            let (x, it) = sign_solution(red, opts.max_iter)?;
             // a sign solution that refinement cannot bring to the residual tolerance: the
             // Hamiltonian eigenvalue nearest the axis is (numerically) on it
-            return finish(a, b, q, cross, &red, x, it, opts.refine_steps, tol, false).map_err(
+            return finish(a, b, q, cross, red, x, it, opts.refine_steps, tol, false).map_err(
                 |e| match e {
                     RiccatiError::NoConvergence { .. } => RiccatiError::SignStalled {
-                        re: closest.re,
-                        im: closest.im,
+                        re: f64::NAN,
+                        im: f64::NAN,
                         iterations: it,
                     },
                     e => e,
@@ -394,24 +456,24 @@ pub fn care(
                     // −β, which makes the first Lyapunov solve ill-conditioned) the sign
                     // method's solution
                     let start = bass_gain(a, b)
-                        .and_then(|k| initial_x(&red, a, b, &k).ok())
-                        .filter(|x0| stabilizing(&red, x0).unwrap_or(false));
+                        .and_then(|k| initial_x(red, a, b, &k).ok())
+                        .filter(|x0| stabilizing(red, x0).unwrap_or(false));
                     let from_bass = start
-                        .map(|x0| finish(a, b, q, cross, &red, x0, 0, opts.max_iter, tol, true));
+                        .map(|x0| finish(a, b, q, cross, red, x0, 0, opts.max_iter, tol, true));
                     match from_bass {
                         Some(Ok(sol)) => return Ok(sol),
                         // Bass's gain can be so poor (its Gramian's condition grows
                         // exponentially with n for few inputs) that Newton needs more than
                         // max_iter halvings: restart from the sign method's gain
                         Some(Err(RiccatiError::NoConvergence { .. })) | None => {
-                            let (x, _, _) = sign_solution(&red, opts.max_iter)?;
-                            gain(&red, &x)
+                            let (x, _) = sign_solution(red, opts.max_iter)?;
+                            gain(red, &x)
                         }
                         Some(Err(e)) => return Err(e),
                     }
                 }
             };
-            (initial_x(&red, a, b, &k0)?, 0, opts.max_iter)
+            (initial_x(red, a, b, &k0)?, 0, opts.max_iter)
         }
     };
     let newton = matches!(opts.method, CareMethod::NewtonKleinman { .. });
@@ -420,7 +482,7 @@ pub fn care(
         b,
         q,
         cross,
-        &red,
+        red,
         x0,
         sign_iterations,
         newton_limit,
@@ -457,11 +519,10 @@ fn finish(
     let mut best_abs = frob(reduced_residual(red, &x).as_ref());
     let patience = if newton { 5 } else { 1 };
     let mut k = 0;
-    while res > tol && k < newton_limit {
-        if !stabilizing(red, &x)? {
-            // Newton from a non-stabilizing X may converge to another solution
-            break;
-        }
+    // Newton from a non-stabilizing X may converge to another solution; from a stabilizing one
+    // every step (t ∈ [½, 2], Benner–Byers; t = 1, Kleinman) stays stabilizing, so once suffices
+    let may_refine = res > tol && newton_limit > 0 && stabilizing(red, &x)?;
+    while may_refine && res > tol && k < newton_limit {
         let (xn, t) = newton_step(red, &x)?;
         let rn = relative_residual(a, b, q, cross, red, &xn);
         k += 1;
@@ -710,7 +771,7 @@ fn hamiltonian(red: &Reduced) -> Mat<f64> {
 }
 
 /// The sign-function solution: (X, iterations).
-fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize, c64), RiccatiError> {
+fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), RiccatiError> {
     let n = red.n;
     // symplectic scaling X = cY, G' = cG, Q' = Q/c with c a power of two near √(‖Q̃‖/‖G‖):
     // both off-diagonal blocks of H become √(‖Q̃‖‖G‖) in size (exact: no rounding)
@@ -730,37 +791,18 @@ fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize, c64
         r: red.r.clone(),
         b: Mat::from_fn(n, red.b.ncols(), |i, j| red.b[(i, j)] * c),
     };
-    let (y, it, closest) = sign_solution_scaled(&scaled, max_iter)?;
-    Ok((Mat::from_fn(n, n, |i, j| c * y[(i, j)]), it, closest))
+    let (y, it) = sign_solution_scaled(&scaled, max_iter)?;
+    Ok((Mat::from_fn(n, n, |i, j| c * y[(i, j)]), it))
 }
 
-/// (X, iterations, the Hamiltonian eigenvalue closest to the imaginary axis).
-fn sign_solution_scaled(
-    red: &Reduced,
-    max_iter: usize,
-) -> Result<(Mat<f64>, usize, c64), RiccatiError> {
+/// (X, iterations).
+fn sign_solution_scaled(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), RiccatiError> {
     let n = red.n;
     let h = hamiltonian(red);
-    let hn = frob(h.as_ref());
-    // eigenvalues on the imaginary axis: no stabilizing solution
-    let tol_axis = axis_tol(hn, 2 * n);
-    let hev = dense_eigenvalues(h.as_ref())?;
-    let mut closest = c64::new(f64::INFINITY, 0.0);
-    for &z in &hev {
-        if z.re.abs() <= tol_axis {
-            return Err(RiccatiError::ImaginaryAxis {
-                re: z.re,
-                im: z.im,
-                tol: tol_axis,
-            });
-        }
-        if z.re.abs() < closest.re.abs() {
-            closest = z;
-        }
-    }
+    // the Hamiltonian eigenvalue nearest the axis is filled in by `diagnose`
     let stalled = |iterations: usize| RiccatiError::SignStalled {
-        re: closest.re,
-        im: closest.im,
+        re: f64::NAN,
+        im: f64::NAN,
         iterations,
     };
     let mut z = h;
@@ -825,7 +867,7 @@ fn sign_solution_scaled(
     let x = lhs.qr().solve_lstsq(rhs);
     let x = Mat::from_fn(n, n, |i, j| x[(i, j)]);
     check_finite(x.as_ref(), "CARE solution")?;
-    Ok((sym(&x), it, closest))
+    Ok((sym(&x), it))
 }
 
 /// Whether Ã − GX is stable.

@@ -1,0 +1,71 @@
+"""CARE side by side: flexspace `lqr` (sign function + Newton refinement; Newton-Kleinman)
+beside SciPy's solve_continuous_are and SLICOT's SB02MD (slycot.sb02md, Schur method), on
+identical seeded problems written as Matrix Market files. Prints sizes, medians (ms) of the
+solve alone (flexspace's own timing of the kernel, file reading excluded; the peers timed in
+Python around the call), ratios, and the relative residual of each answer by one definition
+computed here in NumPy. Peers are yardsticks, never runtime dependencies."""
+import argparse, json, os, subprocess, time
+import numpy as np
+import scipy.io, scipy.linalg
+
+def residual(a, b, q, r, x):
+    k = np.linalg.solve(r, b.T @ x)
+    res = a.T @ x + x @ a - x @ b @ k + q
+    den = np.linalg.norm(q) + 2 * np.linalg.norm(a) * np.linalg.norm(x) + np.linalg.norm(x @ b) * np.linalg.norm(k)
+    return np.linalg.norm(res) / den
+
+def best_of(f, min_time):
+    ts = []
+    t_end = time.perf_counter() + min_time
+    while True:
+        t0 = time.perf_counter(); out = f(); ts.append(time.perf_counter() - t0)
+        if time.perf_counter() > t_end and len(ts) >= 3:
+            return out, 1e3 * float(np.median(ts))
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--flexspace", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--sizes", type=int, nargs="+", default=[10, 50, 100, 200])
+    p.add_argument("--min-time", type=float, default=0.3)
+    args = p.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    try:
+        import slycot
+    except ImportError:
+        slycot = None
+    rows = []
+    for n in args.sizes:
+        rng = np.random.default_rng(1000 + n)
+        m = max(n // 4, 1)
+        a = rng.standard_normal((n, n)); b = rng.standard_normal((n, m))
+        q = np.eye(n); r = np.eye(m)
+        fa, fb = f"{args.out}/a{n}.mtx", f"{args.out}/b{n}.mtx"
+        scipy.io.mmwrite(fa, a); scipy.io.mmwrite(fb, b)
+        row = {"n": n, "m": m}
+        for method, extra in [("sign", []), ("newton", ["--newton"])]:
+            ts, x = [], None
+            for _ in range(5 if n <= 100 else 3):
+                out = subprocess.run([args.flexspace, "lqr", "--a", fa, "--b", fb, "--json"] + extra,
+                                     check=True, capture_output=True, text=True).stdout
+                v = json.loads(out); ts.append(v["timings_ms"]["solve"]); x = np.array(v["x"])
+            row[f"flexspace_{method}_ms"] = float(np.median(ts))
+            row[f"flexspace_{method}_res"] = residual(a, b, q, r, x)
+        x, t = best_of(lambda: scipy.linalg.solve_continuous_are(a, b, q, r), args.min_time)
+        row["scipy_ms"] = t; row["scipy_res"] = residual(a, b, q, r, x)
+        if slycot is not None:
+            g = b @ np.linalg.solve(r, b.T)
+            def sb02md():
+                return slycot.sb02md(n, a.copy(), g.copy(), q.copy(), 'C')[0]
+            x, t = best_of(sb02md, args.min_time)
+            row["slicot_ms"] = t; row["slicot_res"] = residual(a, b, q, r, x)
+        rows.append(row)
+        print(json.dumps(row))
+    print("\n   n  flexspace sign (ms)  NK (ms)   SciPy (ms)  SB02MD (ms)  sign/SciPy  residuals sign / NK / SciPy / SB02MD")
+    for w in rows:
+        print(f"{w['n']:4d}  {w['flexspace_sign_ms']:12.3f}  {w['flexspace_newton_ms']:10.3f}  {w['scipy_ms']:10.3f}  "
+              f"{w.get('slicot_ms', float('nan')):10.3f}  {w['flexspace_sign_ms'] / w['scipy_ms']:9.2f}   "
+              f"{w['flexspace_sign_res']:.1e} / {w['flexspace_newton_res']:.1e} / {w['scipy_res']:.1e} / {w.get('slicot_res', float('nan')):.1e}")
+
+if __name__ == "__main__":
+    main()
