@@ -95,15 +95,16 @@ fn matrix_equations(c: &mut Criterion) {
 }
 
 /// CARE by the sign function (with Newton refinement) and by Newton–Kleinman from a computed
-/// gain, as the CLI runs them. Random A (about half its eigenvalues unstable), m = n/4 inputs,
-/// Q = I, R = I.
+/// gain, as the CLI runs them: random A (about half its eigenvalues unstable), m = n/10 inputs,
+/// Q = I, R = I, n = 50 … 400 (Newton–Kleinman to 200: seconds a solve beyond); and the
+/// CAREX 4.3 spring–mass–dashpot chain with l = 30 masses (n = 60, 2 inputs).
 fn riccati(c: &mut Criterion) {
     use flexspace::linalg::{care, CareOptions};
     let mut g = c.benchmark_group("care");
     g.sample_size(10);
-    for n in [10usize, 50, 100, 200] {
+    for n in [50usize, 100, 200, 400] {
         let a = gaussian(n, n, 8000 + n as u64);
-        let m = (n / 4).max(1);
+        let m = (n / 10).max(1);
         let b = gaussian(n, m, 9000 + n as u64);
         let q = faer::Mat::<f64>::identity(n, n);
         let r = faer::Mat::<f64>::identity(m, m);
@@ -120,20 +121,54 @@ fn riccati(c: &mut Criterion) {
                 .unwrap()
             })
         });
-        g.bench_with_input(BenchmarkId::new("newton_kleinman", n), &n, |bch, _| {
-            bch.iter(|| {
-                care(
-                    a.as_ref(),
-                    b.as_ref(),
-                    q.as_ref(),
-                    r.as_ref(),
-                    None,
-                    &CareOptions::newton_kleinman(None),
-                )
-                .unwrap()
-            })
-        });
+        if n <= 200 {
+            g.bench_with_input(BenchmarkId::new("newton_kleinman", n), &n, |bch, _| {
+                bch.iter(|| {
+                    care(
+                        a.as_ref(),
+                        b.as_ref(),
+                        q.as_ref(),
+                        r.as_ref(),
+                        None,
+                        &CareOptions::newton_kleinman(None),
+                    )
+                    .unwrap()
+                })
+            });
+        }
     }
+    // CAREX 4.3: mu = 4, kappa = 1, delta = 4
+    let (l, mu, kappa, delta) = (30usize, 4.0, 1.0, 4.0);
+    let n = 2 * l;
+    let mut a = faer::Mat::<f64>::zeros(n, n);
+    for i in 0..l {
+        a[(i, l + i)] = 1.0;
+        let d = if i == 0 || i == l - 1 { 1.0 } else { 2.0 };
+        a[(l + i, i)] = -kappa * d / mu;
+        if i + 1 < l {
+            a[(l + i, i + 1)] = kappa / mu;
+            a[(l + i + 1, i)] = kappa / mu;
+        }
+        a[(l + i, l + i)] = -delta / mu;
+    }
+    let mut b = faer::Mat::<f64>::zeros(n, 2);
+    b[(l, 0)] = 1.0 / mu;
+    b[(n - 1, 1)] = -1.0 / mu;
+    let q = faer::Mat::<f64>::identity(n, n);
+    let r = faer::Mat::<f64>::identity(2, 2);
+    g.bench_function("sign_carex_4_3_l30", |bch| {
+        bch.iter(|| {
+            care(
+                a.as_ref(),
+                b.as_ref(),
+                q.as_ref(),
+                r.as_ref(),
+                None,
+                &CareOptions::default(),
+            )
+            .unwrap()
+        })
+    });
     g.finish();
 }
 

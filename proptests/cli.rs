@@ -641,3 +641,110 @@ fn lqr_cli_json_and_bad_input() {
         "alpha",
     );
 }
+
+#[test]
+fn care_cli_json_out_file_and_errors() {
+    let a = tmp(
+        "care_a.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n0\n1\n0\n",
+    );
+    let b = tmp(
+        "care_b.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n0\n1\n",
+    );
+    let q = tmp(
+        "care_q.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n1\n0\n0\n2\n",
+    );
+    let (code, out, err) = run(&[
+        "care",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--q",
+        q.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in [
+        "method",
+        "iterations",
+        "residual_rel",
+        "closed_loop_eigenvalues",
+        "x",
+    ] {
+        assert!(v.get(k).is_some(), "key {k} missing");
+    }
+    assert!((v["x"][0][1].as_f64().unwrap() - 1.0).abs() < 1e-13);
+    // --out writes X and leaves it out of the JSON
+    let dir = std::env::temp_dir().join(format!("flexspace-care-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let xf = dir.join("x.mtx");
+    let (code, out, _) = run(&[
+        "care",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--q",
+        q.to_str().unwrap(),
+        "--method",
+        "newton",
+        "--out",
+        xf.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v.get("x").is_none());
+    let x = flexspace::io::read_matrix_market(&xf).unwrap();
+    let t = x.triplets();
+    assert!(
+        t.iter()
+            .any(|&(i, j, v)| i == 1 && j == 1 && (v - 2.0).abs() < 1e-12),
+        "{t:?}"
+    );
+    // no stabilizing solution: error, and no output file
+    let osc = tmp(
+        "care_osc.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n-1\n1\n0\n",
+    );
+    let zero = tmp(
+        "care_zero.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n0\n0\n0\n",
+    );
+    let xf2 = dir.join("x2.mtx");
+    assert_clean_error(
+        &[
+            "care",
+            "--a",
+            osc.to_str().unwrap(),
+            "--b",
+            b.to_str().unwrap(),
+            "--q",
+            zero.to_str().unwrap(),
+            "--out",
+            xf2.to_str().unwrap(),
+        ],
+        "no stabilizing solution",
+    );
+    assert!(!xf2.exists() && !dir.join("x2.mtx.partial").exists());
+    // an ordered-Schur method is not offered (faer 0.24 keeps its Schur reduction private): clap
+    // says which methods exist
+    let (code, out, err) = run(&[
+        "care",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--method",
+        "schur",
+    ]);
+    assert!(
+        code == 2 && out.is_empty() && err.contains("possible values: sign, newton"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

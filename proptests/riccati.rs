@@ -309,3 +309,29 @@ proptest! {
         prop_assert!(s3.closed_loop_eigenvalues.iter().all(|z| z.re < -alpha));
     }
 }
+
+/// Regression (fuzz target `care`): A ~ 1e82 with subnormal Q returned Ok with a NaN residual
+/// (products overflowed); now a typed error or a finite, accepted solution.
+#[test]
+fn overflowing_data_is_refused_not_returned_with_nan() {
+    let a = Mat::from_fn(1, 1, |_, _| f64::from_bits(5835628281902137345));
+    let bits = [12638841834658222302u64, 10925502100385711, 1];
+    let b = Mat::from_fn(1, 3, |_, j| f64::from_bits(bits[j]));
+    let q = Mat::from_fn(1, 1, |_, _| 2.0 * f64::from_bits(1));
+    let r = Mat::from_fn(3, 3, |i, j| {
+        2.0 * f64::from_bits(1) + if i == j { 1.0 } else { 0.0 }
+    });
+    match care(
+        a.as_ref(),
+        b.as_ref(),
+        q.as_ref(),
+        r.as_ref(),
+        None,
+        &CareOptions::default(),
+    ) {
+        Ok(s) => {
+            assert!(s.relative_residual.is_finite() && s.relative_residual <= f64::EPSILON.sqrt())
+        }
+        Err(e) => assert!(!e.to_string().is_empty()),
+    }
+}

@@ -718,3 +718,80 @@ pub fn lqr_summary(
         timings_ms: LqrTimings { read, solve },
     })
 }
+
+/// The output of `flexspace care`.
+#[derive(Clone, Debug, Serialize)]
+pub struct CareCliSummary {
+    /// `sign` or `newton`.
+    pub method: &'static str,
+    /// Sign iterations plus Newton steps.
+    pub iterations: usize,
+    /// Sign-function iterations.
+    pub sign_iterations: usize,
+    /// Newton steps (residual and step length of each).
+    pub newton_steps: Vec<crate::linalg::NewtonStep>,
+    /// The relative residual by the definition.
+    pub residual_rel: f64,
+    /// Eigenvalues of A − BK, `[re, im]`.
+    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// X row-major (absent with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x: Option<Vec<Vec<f64>>>,
+    /// Where X was written (with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x_file: Option<String>,
+    /// K = R⁻¹(BᵀX + Nᵀ), row per input.
+    pub k: Vec<Vec<f64>>,
+}
+
+/// `flexspace care --a A --b B [--q Q] [--r R] [--n N] [--method sign|newton] [--out X.mtx]`.
+/// X goes to `out` (Matrix Market, written to a temporary file and renamed, so a failure leaves
+/// no partial file) or into the JSON.
+///
+/// # Errors
+/// As [`lqr_summary`]; the output file cannot be written.
+pub fn care_summary(
+    a: &Path,
+    b: &Path,
+    q: Option<&Path>,
+    r: Option<&Path>,
+    n_cross: Option<&Path>,
+    newton: bool,
+    out: Option<&Path>,
+) -> Result<CareCliSummary, Error> {
+    let s = lqr_summary(a, b, q, r, n_cross, 0.0, newton)?;
+    let sol = s.solution;
+    let x_file = match out {
+        Some(p) => {
+            let n = sol.x.len();
+            let mut coo = nalgebra_sparse::CooMatrix::<f64>::new(n, n);
+            for (i, row) in sol.x.iter().enumerate() {
+                for (j, &v) in row.iter().enumerate() {
+                    if v != 0.0 {
+                        coo.push(i, j, v);
+                    }
+                }
+            }
+            let csr = nalgebra_sparse::CsrMatrix::from(&coo);
+            let tmp = p.with_extension("mtx.partial");
+            crate::io::write_matrix_market(&tmp, &csr)?;
+            std::fs::rename(&tmp, p).map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                Error::Usage(format!("{}: {e}", p.display()))
+            })?;
+            Some(p.display().to_string())
+        }
+        None => None,
+    };
+    Ok(CareCliSummary {
+        method: s.method,
+        iterations: sol.sign_iterations + sol.newton_steps.len(),
+        sign_iterations: sol.sign_iterations,
+        newton_steps: sol.newton_steps,
+        residual_rel: sol.relative_residual,
+        closed_loop_eigenvalues: sol.closed_loop_eigenvalues,
+        x: if x_file.is_some() { None } else { Some(sol.x) },
+        x_file,
+        k: sol.k,
+    })
+}

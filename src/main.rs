@@ -109,6 +109,33 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The stabilizing solution X of the continuous algebraic Riccati equation (Ch. II section IV).
+    Care {
+        /// The state matrix A (Matrix Market, n x n).
+        #[arg(long)]
+        a: PathBuf,
+        /// The input matrix B (Matrix Market, n x m).
+        #[arg(long)]
+        b: PathBuf,
+        /// State weight Q (n x n, symmetric); the identity by default.
+        #[arg(long)]
+        q: Option<PathBuf>,
+        /// Input weight R (m x m, symmetric positive definite); the identity by default.
+        #[arg(long)]
+        r: Option<PathBuf>,
+        /// Cross weight N (n x m).
+        #[arg(long)]
+        n: Option<PathBuf>,
+        /// sign (matrix sign function + Newton refinement) or newton (Newton-Kleinman).
+        #[arg(long, value_enum, default_value_t = CareMethodArg::Sign)]
+        method: CareMethodArg,
+        /// Write X to this Matrix Market file instead of printing it.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// LQR gain from the continuous Riccati equation, or gains with a prescribed degree of
     /// stability (Ch. II section IV eq 7, ORACLS pole clustering).
     Lqr {
@@ -177,6 +204,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
+enum CareMethodArg {
+    Sign,
+    Newton,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -440,6 +473,55 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                         p[2],
                         p[3]
                     );
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Care {
+            a,
+            b,
+            q,
+            r,
+            n,
+            method,
+            out: out_file,
+            json: as_json,
+        } => {
+            let s = flexspace::app::care_summary(
+                &a,
+                &b,
+                q.as_deref(),
+                r.as_deref(),
+                n.as_deref(),
+                method == CareMethodArg::Newton,
+                out_file.as_deref(),
+            )?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "CARE by {}: relative residual {:.2e}, {} iterations ({} sign, {} Newton)",
+                    s.method,
+                    s.residual_rel,
+                    s.iterations,
+                    s.sign_iterations,
+                    s.newton_steps.len()
+                );
+                match (&s.x, &s.x_file) {
+                    (Some(x), _) => {
+                        outln!(out, "X:");
+                        for row in x {
+                            let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
+                            outln!(out, "  {}", r.join(" "));
+                        }
+                    }
+                    (None, Some(f)) => outln!(out, "X written to {f}"),
+                    _ => {}
+                }
+                outln!(out, "closed-loop eigenvalues:");
+                for z in &s.closed_loop_eigenvalues {
+                    outln!(out, "  {:.10e} {:+.10e}i", z[0], z[1]);
                 }
             }
             Ok(ExitCode::SUCCESS)

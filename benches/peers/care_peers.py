@@ -26,7 +26,8 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--flexspace", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--sizes", type=int, nargs="+", default=[10, 50, 100, 200])
+    p.add_argument("--sizes", type=int, nargs="+", default=[50, 100, 200, 400])
+    p.add_argument("--newton-max-n", type=int, default=200, help="skip Newton-Kleinman above this n (seconds a solve)")
     p.add_argument("--min-time", type=float, default=0.3)
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
@@ -37,13 +38,16 @@ def main():
     rows = []
     for n in args.sizes:
         rng = np.random.default_rng(1000 + n)
-        m = max(n // 4, 1)
+        m = max(n // 10, 1)
         a = rng.standard_normal((n, n)); b = rng.standard_normal((n, m))
         q = np.eye(n); r = np.eye(m)
         fa, fb = f"{args.out}/a{n}.mtx", f"{args.out}/b{n}.mtx"
         scipy.io.mmwrite(fa, a); scipy.io.mmwrite(fb, b)
         row = {"n": n, "m": m}
         for method, extra in [("sign", []), ("newton", ["--newton"])]:
+            if method == "newton" and n > args.newton_max_n:
+                row["flexspace_newton_ms"] = float("nan"); row["flexspace_newton_res"] = float("nan")
+                continue
             ts, x = [], None
             for _ in range(5 if n <= 100 else 3):
                 out = subprocess.run([args.flexspace, "lqr", "--a", fa, "--b", fb, "--json"] + extra,

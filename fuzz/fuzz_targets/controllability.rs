@@ -5,7 +5,9 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use flexspace::control::{controllability, distance_estimate, kalman_rank, pbh, ControllabilityOptions};
+use flexspace::control::{
+    controllability, distance_estimate, kalman_rank, pbh, ControllabilityOptions,
+};
 use libfuzzer_sys::fuzz_target;
 
 #[derive(Arbitrary, Debug)]
@@ -50,7 +52,10 @@ fuzz_target!(|inp: Input| {
     if let Ok(k) = kalman_rank(a.as_ref(), b.as_ref()) {
         assert!(k <= n);
     }
-    if let (Ok(p), Ok(d)) = (pbh(a.as_ref(), b.as_ref()), distance_estimate(a.as_ref(), b.as_ref())) {
+    if let (Ok(p), Ok(d)) = (
+        pbh(a.as_ref(), b.as_ref()),
+        distance_estimate(a.as_ref(), b.as_ref()),
+    ) {
         assert!(!p.min_sv.is_nan() && !d.distance.is_nan());
         assert!(d.distance <= p.min_sv * (1.0 + 1e-12) || p.min_sv.is_infinite());
     }

@@ -10,13 +10,19 @@ use flexspace::structure::{
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else { return };
-    let Ok(m) = parse_matrix_market(text, "fuzz") else { return };
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(m) = parse_matrix_market(text, "fuzz") else {
+        return;
+    };
     let (r, c) = (m.csr.nrows(), m.csr.ncols());
     if r.max(c) > 100_000 {
         return; // keep each run fast; sizes are validated by the reader
     }
-    let Ok(p) = Pattern::from_triplets(r, c, &m.triplets(), 0.0) else { return };
+    let Ok(p) = Pattern::from_triplets(r, c, &m.triplets(), 0.0) else {
+        return;
+    };
     let mm = maximum_matching(&p);
     assert!(mm.is_valid_for(&p));
     assert!(mm.size <= r.min(c));
@@ -29,6 +35,9 @@ fuzz_target!(|data: &[u8]| {
         let b = Pattern::from_entries(r, 1, (0..r.min(1)).map(|i| (i, 0))).unwrap();
         let reach = input_reachable_states(&p, &b).unwrap();
         let v = structural_controllability(&p, &b).unwrap();
-        assert_eq!(reach.iter().filter(|x| !**x).count(), v.unreachable_states.len());
+        assert_eq!(
+            reach.iter().filter(|x| !**x).count(),
+            v.unreachable_states.len()
+        );
     }
 });

@@ -5,8 +5,8 @@
 use arbitrary::Arbitrary;
 use flexspace::structure::{
     check_block_lower_triangular, dilation_witness, input_reachable_states, maximum_matching,
-    min_dedicated_inputs, min_driver_inputs, strongly_connected_components, structural_controllability,
-    Pattern,
+    min_dedicated_inputs, min_driver_inputs, strongly_connected_components,
+    structural_controllability, Pattern,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -21,7 +21,9 @@ struct Input {
 fuzz_target!(|inp: Input| {
     let (r, c) = (inp.nrows as usize % 64, inp.ncols as usize % 64);
     let e = inp.entries.iter().map(|&(i, j)| (i as usize, j as usize));
-    let Ok(p) = Pattern::from_entries(r, c, e) else { return };
+    let Ok(p) = Pattern::from_entries(r, c, e) else {
+        return;
+    };
     let m = maximum_matching(&p);
     assert!(m.is_valid_for(&p));
     assert!(m.size <= r.min(c));
@@ -34,16 +36,27 @@ fuzz_target!(|inp: Input| {
     if r == c {
         let scc = strongly_connected_components(&p).unwrap();
         assert!(check_block_lower_triangular(&p, &scc).is_ok());
-        let b_entries = inp.inputs.iter().map(|&(i, k)| (i as usize % r.max(1), k as usize % 4));
+        let b_entries = inp
+            .inputs
+            .iter()
+            .map(|&(i, k)| (i as usize % r.max(1), k as usize % 4));
         if let Ok(b) = Pattern::from_entries(r, 4, b_entries) {
             let reach = input_reachable_states(&p, &b).unwrap();
             let v = structural_controllability(&p, &b).unwrap();
-            assert_eq!(v.controllable, reach.iter().all(|&x| x) && v.term_rank_ab == r);
+            assert_eq!(
+                v.controllable,
+                reach.iter().all(|&x| x) && v.term_rank_ab == r
+            );
         }
         let ded = min_dedicated_inputs(&p).unwrap();
         let drv = min_driver_inputs(&p).unwrap();
         assert!(drv.count <= ded.count);
-        let bset = Pattern::from_entries(r, ded.states.len(), ded.states.iter().enumerate().map(|(k, &s)| (s, k))).unwrap();
+        let bset = Pattern::from_entries(
+            r,
+            ded.states.len(),
+            ded.states.iter().enumerate().map(|(k, &s)| (s, k)),
+        )
+        .unwrap();
         assert!(structural_controllability(&p, &bset).unwrap().controllable || r == 0);
     }
 });

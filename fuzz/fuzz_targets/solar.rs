@@ -36,7 +36,10 @@ fuzz_target!(|inp: Input| {
             tip_deflection: f(t, ((t % 2001) as f64 / 1000.0 - 1.0) * 0.3 * length),
         })
         .collect();
-    let theta = f(inp.theta, (inp.theta % 7200) as f64 / 7200.0 * 2.0 * std::f64::consts::PI - std::f64::consts::PI);
+    let theta = f(
+        inp.theta,
+        (inp.theta % 7200) as f64 / 7200.0 * 2.0 * std::f64::consts::PI - std::f64::consts::PI,
+    );
     let eps = f(inp.reflectivity, (inp.reflectivity % 101) as f64 / 100.0);
     let h0 = f(inp.h0, 4.64e-6);
     let Ok(beam) = DeflectedBeam::new(length, &terms) else {
@@ -51,18 +54,31 @@ fuzz_target!(|inp: Input| {
     for x in nums.chain(ld.quadrature_error) {
         assert!(x.is_finite(), "{ld:?}");
     }
-    assert!((0.0..=1.0 + 1e-12).contains(&ld.illuminated_fraction), "{ld:?}");
+    assert!(
+        (0.0..=1.0 + 1e-12).contains(&ld.illuminated_fraction),
+        "{ld:?}"
+    );
     let mut last = 0.0;
     for iv in &ld.lit_intervals {
-        assert!(iv[0] >= last && iv[0] < iv[1] && iv[1] <= 1.0, "{:?}", ld.lit_intervals);
+        assert!(
+            iv[0] >= last && iv[0] < iv[1] && iv[1] <= 1.0,
+            "{:?}",
+            ld.lit_intervals
+        );
         last = iv[1];
     }
     let between = |a: f64, r: f64, c: f64| {
         let (lo, hi) = if a < r { (a, r) } else { (r, a) };
         c >= lo - 1e-12 * hi.abs().max(lo.abs()) && c <= hi + 1e-12 * hi.abs().max(lo.abs())
     };
-    assert!(between(ld.absorbing.moment, ld.reflecting.moment, ld.combined.moment));
-    let antisym = terms.iter().all(|t| matches!(t.mode, Mode::Elastic(n) if n % 2 == 0) || t.tip_deflection == 0.0);
+    assert!(between(
+        ld.absorbing.moment,
+        ld.reflecting.moment,
+        ld.combined.moment
+    ));
+    let antisym = terms
+        .iter()
+        .all(|t| matches!(t.mode, Mode::Elastic(n) if n % 2 == 0) || t.tip_deflection == 0.0);
     if antisym {
         let scale = h0 * length * length;
         assert!(ld.combined.moment.abs() <= 1e-10 * scale, "{ld:?}");

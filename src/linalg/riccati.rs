@@ -550,6 +550,15 @@ fn finish(
         }
     }
     let (x, res) = best;
+    // products of the data overflowed (entries near the double range): refused, never a NaN
+    // residual beside an X (found by the `care` fuzz target: a 1 × 1 problem with A ~ 1e82)
+    if !res.is_finite() || x.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+        return Err(LinalgError::Overflow {
+            what: "CARE solution or residual (rescale the data)",
+            index: 0,
+        }
+        .into());
+    }
     // the attainable residual grows with the conditioning (n·ε·κ); beyond √ε the iterate is
     // not a solution in any useful sense
     if res > f64::EPSILON.sqrt() {
