@@ -154,6 +154,15 @@ pub(crate) fn max_abs(a: faer::MatRef<'_, f64>) -> f64 {
     m
 }
 
+/// The first (i, j), i < j (column by column), with `|m_ij − m_ji| > tol`: where a matrix that
+/// must be symmetric is not.
+pub(crate) fn first_asymmetry(m: faer::MatRef<'_, f64>, tol: f64) -> Option<(usize, usize)> {
+    let n = m.nrows();
+    (0..n)
+        .flat_map(|j| (0..j).map(move |i| (i, j)))
+        .find(|&(i, j)| (m[(i, j)] - m[(j, i)]).abs() > tol)
+}
+
 /// Rejects NaN/±Inf entries of a dense matrix, naming the first one.
 pub(crate) fn check_finite(
     a: faer::MatRef<'_, f64>,

@@ -271,23 +271,16 @@ fn sym(x: &Mat<f64>) -> Mat<f64> {
 }
 
 fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), RiccatiError> {
-    let n = m.nrows();
-    let scale = super::max_abs(m);
-    for j in 0..n {
-        for i in 0..j {
-            let (a, b) = (m[(i, j)], m[(j, i)]);
-            if (a - b).abs() > 100.0 * f64::EPSILON * scale {
-                return Err(RiccatiError::NotSymmetric {
-                    what,
-                    row: i,
-                    col: j,
-                    a,
-                    b,
-                });
-            }
-        }
+    match super::first_asymmetry(m, 100.0 * f64::EPSILON * super::max_abs(m)) {
+        Some((row, col)) => Err(RiccatiError::NotSymmetric {
+            what,
+            row,
+            col,
+            a: m[(row, col)],
+            b: m[(col, row)],
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 fn shape(what: &'static str, m: MatRef<'_, f64>, r: usize, c: usize) -> Result<(), RiccatiError> {
@@ -382,7 +375,7 @@ fn diagnose(
     if let Err(cause) = check_detectable(red) {
         return cause;
     }
-    let h = hamiltonian(red);
+    let h = hamiltonian(red, 1.0);
     let tol = axis_tol(frob(h.as_ref()), 2 * red.n);
     let Ok(ev) = dense_eigenvalues(h.as_ref()) else {
         return e;
@@ -516,14 +509,15 @@ fn finish(
     // non-increasing (the relative residual need not fall while a poor start's large X halves
     // towards the solution, ~1 step per factor 2–4); the sign method's refinement stops at the
     // first step that does not help, Newton–Kleinman after 5 steps without a 10 % gain
-    let mut best_abs = frob(reduced_residual(red, &x).as_ref());
+    let mut rx = reduced_residual(red, &x);
+    let mut best_abs = frob(rx.as_ref());
     let patience = if newton { 5 } else { 1 };
     let mut k = 0;
     // Newton from a non-stabilizing X may converge to another solution; from a stabilizing one
     // every step (t ∈ [½, 2], Benner–Byers; t = 1, Kleinman) stays stabilizing, so once suffices
     let may_refine = res > tol && newton_limit > 0 && stabilizing(red, &x)?;
     while may_refine && res > tol && k < newton_limit {
-        let (xn, t) = newton_step(red, &x)?;
+        let (xn, t) = newton_step(red, &x, &rx)?;
         let rn = relative_residual(a, b, q, cross, red, &xn);
         k += 1;
         if rn.is_nan() {
@@ -535,7 +529,8 @@ fn finish(
         });
         x = xn;
         res = rn;
-        let abs = frob(reduced_residual(red, &x).as_ref());
+        rx = reduced_residual(red, &x);
+        let abs = frob(rx.as_ref());
         if abs < 0.9 * best_abs || rn < 0.9 * best.1 {
             since_best = 0;
         } else {
@@ -697,25 +692,43 @@ fn relative_residual(
     frob(res.as_ref()) / den
 }
 
-fn check_stabilizable(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<(), RiccatiError> {
-    let n = a.nrows();
+/// The first eigenvalue z of `a` with `select(z, ‖[a, b]‖)` whose PBH margin σ_min[a − zI, b]
+/// is at most the PBH threshold `tol = pbh_factor·n·ε·‖[a, b]‖` (the staircase's judgement):
+/// `(z, margin, tol)`.
+fn unreached_eigenvalue(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    select: impl Fn(c64, f64) -> bool,
+) -> Result<Option<(c64, f64, f64)>, RiccatiError> {
     let norm = frob(a).max(frob(b));
-    let tol = crate::control::pbh_factor() * n as f64 * f64::EPSILON * norm;
-    let ev = dense_eigenvalues(a)?;
-    for z in ev {
-        if z.re >= -tol {
+    let tol = pbh_tol(norm, a.nrows());
+    for z in dense_eigenvalues(a)? {
+        if select(z, norm) {
             let (margin, _) = crate::control::pbh_margin_at(a, b, z)?;
             if margin <= tol {
-                return Err(RiccatiError::NotStabilizable {
-                    re: z.re,
-                    im: z.im,
-                    margin,
-                    tol,
-                });
+                return Ok(Some((z, margin, tol)));
             }
         }
     }
-    Ok(())
+    Ok(None)
+}
+
+fn check_stabilizable(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<(), RiccatiError> {
+    let n = a.nrows();
+    match unreached_eigenvalue(a, b, |z, norm| z.re >= -pbh_tol(norm, n))? {
+        Some((z, margin, tol)) => Err(RiccatiError::NotStabilizable {
+            re: z.re,
+            im: z.im,
+            margin,
+            tol,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The PBH threshold for a pair of norm `norm` and order n (the staircase's).
+fn pbh_tol(norm: f64, n: usize) -> f64 {
+    crate::control::pbh_factor() * n as f64 * f64::EPSILON * norm
 }
 
 /// `|Re λ|` at or below this counts as on the imaginary axis (eigenvalues of a matrix of norm
@@ -751,30 +764,27 @@ fn check_detectable(red: &Reduced) -> Result<(), RiccatiError> {
     } else {
         red.q_t.clone()
     };
-    let norm = an.max(frob(qs.as_ref()));
-    let tol = crate::control::pbh_factor() * n as f64 * f64::EPSILON * norm;
-    for z in dense_eigenvalues(at.as_ref())? {
-        if z.re.abs() <= axis_tol(norm, n) {
-            let (margin, _) = crate::control::pbh_margin_at(at.as_ref(), qs.as_ref(), z)?;
-            if margin <= tol {
-                return Err(RiccatiError::NotDetectable {
-                    re: z.re,
-                    im: z.im,
-                    margin,
-                    tol,
-                });
-            }
-        }
+    match unreached_eigenvalue(at.as_ref(), qs.as_ref(), |z, norm| {
+        z.re.abs() <= axis_tol(norm, n)
+    })? {
+        Some((z, margin, tol)) => Err(RiccatiError::NotDetectable {
+            re: z.re,
+            im: z.im,
+            margin,
+            tol,
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
-fn hamiltonian(red: &Reduced) -> Mat<f64> {
+/// `H = [[Ã, −cG], [−Q̃/c, −Ãᵀ]]`: the Hamiltonian of the equation for `Y = X/c` (c = 1: the
+/// equation itself).
+fn hamiltonian(red: &Reduced, c: f64) -> Mat<f64> {
     let n = red.n;
     Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
         (true, true) => red.a_t[(i, j)],
-        (true, false) => -red.g[(i, j - n)],
-        (false, true) => -red.q_t[(i - n, j)],
+        (true, false) => -red.g[(i, j - n)] * c,
+        (false, true) => -red.q_t[(i - n, j)] / c,
         (false, false) => -red.a_t[(j - n, i - n)],
     })
 }
@@ -790,24 +800,17 @@ fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), Ri
     } else {
         1.0
     };
-    let scaled = Reduced {
-        n,
-        a_t: red.a_t.clone(),
-        g: Mat::from_fn(n, n, |i, j| red.g[(i, j)] * c),
-        q_t: Mat::from_fn(n, n, |i, j| red.q_t[(i, j)] / c),
-        rinv_bt: red.rinv_bt.clone(),
-        rinv_nt: red.rinv_nt.clone(),
-        r: red.r.clone(),
-        b: Mat::from_fn(n, red.b.ncols(), |i, j| red.b[(i, j)] * c),
-    };
-    let (y, it) = sign_solution_scaled(&scaled, max_iter)?;
+    let (y, it) = stable_subspace_solution(hamiltonian(red, c), n, max_iter)?;
     Ok((Mat::from_fn(n, n, |i, j| c * y[(i, j)]), it))
 }
 
-/// (X, iterations).
-fn sign_solution_scaled(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), RiccatiError> {
-    let n = red.n;
-    let h = hamiltonian(red);
+/// The Y with `[I; Y]` spanning the stable invariant subspace of the 2n × 2n Hamiltonian `h`,
+/// by the sign iteration: (Y, iterations).
+fn stable_subspace_solution(
+    h: Mat<f64>,
+    n: usize,
+    max_iter: usize,
+) -> Result<(Mat<f64>, usize), RiccatiError> {
     // the Hamiltonian eigenvalue nearest the axis is filled in by `diagnose`
     let stalled = |iterations: usize| RiccatiError::SignStalled {
         re: f64::NAN,
@@ -886,8 +889,12 @@ fn stabilizing(red: &Reduced, x: &Mat<f64>) -> Result<bool, RiccatiError> {
 }
 
 /// One Newton step from X with exact line search: (X + tN, t).
-fn newton_step(red: &Reduced, x: &Mat<f64>) -> Result<(Mat<f64>, f64), RiccatiError> {
-    let rx = reduced_residual(red, x);
+/// `rx` is `reduced_residual(red, x)`, which the caller has already formed.
+fn newton_step(
+    red: &Reduced,
+    x: &Mat<f64>,
+    rx: &Mat<f64>,
+) -> Result<(Mat<f64>, f64), RiccatiError> {
     let ak = &red.a_t - g_times(red, x);
     // (Ã − GX)ᵀ N + N (Ã − GX) + R(X) = 0
     let nstep = lyapunov(ak.as_ref(), rx.as_ref())?.x;
@@ -902,7 +909,7 @@ fn newton_step(red: &Reduced, x: &Mat<f64>) -> Result<(Mat<f64>, f64), RiccatiEr
         }
         s
     };
-    let (al, be, ga) = (dot(&rx, &rx), dot(&rx, &v), dot(&v, &v));
+    let (al, be, ga) = (dot(rx, rx), dot(rx, &v), dot(&v, &v));
     let f = |t: f64| al * (1.0 - t).powi(2) - 2.0 * be * t * t * (1.0 - t) + ga * t.powi(4);
     // the exact line search (Benner–Byers) tames the first steps from a poor start; when it
     // asks for a short step (t < ½) the quartic model has been spoilt by an inaccurate

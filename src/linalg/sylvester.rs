@@ -6,7 +6,7 @@ use faer::{Mat, MatRef};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::{check_finite, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
+use super::{check_finite, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
 
 /// The solution of a matrix equation and the evidence that it is one.
 #[derive(Clone, Debug)]
@@ -326,21 +326,16 @@ pub fn lyapunov(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<MatrixEquation
     }
     check_finite(q, "Lyapunov Q")?;
     let n = q.nrows();
-    let tol = n as f64 * f64::EPSILON * max_abs(q);
-    for j in 0..n {
-        for i in 0..j {
-            if (q[(i, j)] - q[(j, i)]).abs() > tol {
-                return Err(LinalgError::ShapeMismatch {
-                    what: "Lyapunov Q",
-                    expected: "a symmetric matrix".into(),
-                    found: format!(
-                        "Q({i}, {j}) = {} but Q({j}, {i}) = {} (0-based)",
-                        q[(i, j)],
-                        q[(j, i)]
-                    ),
-                });
-            }
-        }
+    if let Some((i, j)) = first_asymmetry(q, n as f64 * f64::EPSILON * max_abs(q)) {
+        return Err(LinalgError::ShapeMismatch {
+            what: "Lyapunov Q",
+            expected: "a symmetric matrix".into(),
+            found: format!(
+                "Q({i}, {j}) = {} but Q({j}, {i}) = {} (0-based)",
+                q[(i, j)],
+                q[(j, i)]
+            ),
+        });
     }
     let at = a.transpose().to_owned();
     let mq = Mat::<f64>::from_fn(n, n, |i, j| -q[(i, j)]);
