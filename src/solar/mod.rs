@@ -237,6 +237,14 @@ pub struct Load {
 }
 
 impl Load {
+    /// The load of the problem mirrored in z (z ↦ −z): F_z and M_y change sign.
+    fn mirrored(self) -> Load {
+        Load {
+            force: [self.force[0], -self.force[1]],
+            moment: -self.moment,
+        }
+    }
+
     fn lerp(a: Load, r: Load, e: f64) -> Load {
         Load {
             force: [
@@ -566,10 +574,7 @@ impl DeflectedBeam {
     /// [`SolarError::NotConverged`].
     pub fn load(&self, theta: f64, reflectivity: f64, h0: f64) -> Result<SolarLoad, SolarError> {
         check_inputs(theta, reflectivity, h0)?;
-        let (a0, c0_raw) = theta.sin_cos();
-        // mirror when the other face faces the sun
-        let sign = if c0_raw < 0.0 { -1.0 } else { 1.0 };
-        let c0 = c0_raw.abs();
+        let (a0, c0, sign) = light(theta);
         let mut evals = 0usize;
         let lit = self.lit_intervals(a0, c0, sign, &mut evals);
         let l = self.length;
@@ -662,8 +667,7 @@ impl DeflectedBeam {
         };
         if sign < 0.0 {
             for ld in [&mut out.absorbing, &mut out.reflecting, &mut out.combined] {
-                ld.force[1] = -ld.force[1];
-                ld.moment = -ld.moment;
+                *ld = ld.mirrored();
             }
         }
         let all = [out.absorbing, out.reflecting, out.combined];
@@ -689,9 +693,7 @@ impl DeflectedBeam {
         h0: f64,
     ) -> Result<(Load, [f64; 2]), SolarError> {
         check_inputs(theta, 0.0, h0)?;
-        let (a0, c0_raw) = theta.sin_cos();
-        let sign = if c0_raw < 0.0 { -1.0 } else { 1.0 };
-        let c0 = c0_raw.abs();
+        let (a0, c0, sign) = light(theta);
         let mut evals = 0;
         let lit = self.lit_intervals(a0, c0, sign, &mut evals);
         let (mut v, mut e) = ([0.0; 3], [0.0; 3]);
@@ -719,8 +721,7 @@ impl DeflectedBeam {
             moment: h0 * l * l * (v[1] + v[2]),
         };
         if sign < 0.0 {
-            ld.force[1] = -ld.force[1];
-            ld.moment = -ld.moment;
+            ld = ld.mirrored();
         }
         Ok((ld, [h0 * l * e[0], h0 * l * l * (e[1] + e[2])]))
     }
@@ -741,9 +742,7 @@ impl DeflectedBeam {
         if !(0.0..=1.0).contains(&xi) {
             return Err(BeamError::BadXi(xi).into());
         }
-        let (a0, c0_raw) = theta.sin_cos();
-        let sign = if c0_raw < 0.0 { -1.0 } else { 1.0 };
-        let c0 = c0_raw.abs();
+        let (a0, c0, sign) = light(theta);
         let s = sign * self.shape(xi)[1];
         let g = c0 - a0 * s;
         if g <= 0.0 {
@@ -777,9 +776,7 @@ impl DeflectedBeam {
             .iter()
             .map(|&m| FreeFreeMode::new(m, Normalisation::UnitTipDeflection))
             .collect::<Result<_, _>>()?;
-        let (a0, c0_raw) = theta.sin_cos();
-        let sign = if c0_raw < 0.0 { -1.0 } else { 1.0 };
-        let c0 = c0_raw.abs();
+        let (a0, c0, sign) = light(theta);
         let mut evals = 0;
         let lit = self.lit_intervals(a0, c0, sign, &mut evals);
         let mut out = vec![0.0; modes.len()];
@@ -816,6 +813,14 @@ fn merge_intervals(lit: &[(usize, f64, f64, bool)]) -> Vec<[f64; 2]> {
         }
     }
     out
+}
+
+/// Light along (a₀, c₀) = (sin θ, cos θ), as seen by the face that faces the sun: `(a₀, |c₀|,
+/// sign)` with sign = −1 when that is the other face (cos θ < 0), whose problem is this one
+/// mirrored in z.
+fn light(theta: f64) -> (f64, f64, f64) {
+    let (a0, c0) = theta.sin_cos();
+    (a0, c0.abs(), if c0 < 0.0 { -1.0 } else { 1.0 })
 }
 
 fn check_inputs(theta: f64, reflectivity: f64, h0: f64) -> Result<(), SolarError> {
