@@ -1,7 +1,7 @@
 //! What the `flexspace` subcommands compute, as plain functions returning serialisable
 //! summaries: the binary only parses arguments and formats these.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use serde::Serialize;
@@ -629,26 +629,43 @@ pub struct LqrTimings {
     pub solve: f64,
 }
 
-/// `flexspace lqr --a A --b B [--q Q] [--r R] [--n N] [--alpha α] [--method sign|newton]`;
+/// The data files of `flexspace care` and `flexspace lqr` (one set of options for both).
+#[derive(Clone, Debug, clap::Args)]
+pub struct RiccatiFiles {
+    /// The state matrix A (Matrix Market, n x n).
+    #[arg(long)]
+    pub a: PathBuf,
+    /// The input matrix B (Matrix Market, n x m).
+    #[arg(long)]
+    pub b: PathBuf,
+    /// State weight Q (n x n, symmetric); the identity by default.
+    #[arg(long)]
+    pub q: Option<PathBuf>,
+    /// Input weight R (m x m, symmetric positive definite); the identity by default.
+    #[arg(long)]
+    pub r: Option<PathBuf>,
+    /// Cross weight N (n x m) of 2 x'N u.
+    #[arg(long)]
+    pub n: Option<PathBuf>,
+}
+
+/// `flexspace lqr --a A --b B [--q Q] [--r R] [--n N] [--alpha α] [--newton]`;
 /// Q and R default to identities.
 ///
 /// # Errors
 /// Unreadable files, shapes, and every [`crate::linalg::RiccatiError`] (R not positive
 /// definite, not stabilizable, Hamiltonian eigenvalues on the imaginary axis, …); a cross term
 /// together with α > 0 is a usage error (the shifted design has no cross term).
-#[allow(clippy::too_many_arguments)]
-pub fn lqr_summary(
-    a: &Path,
-    b: &Path,
-    q: Option<&Path>,
-    r: Option<&Path>,
-    n_cross: Option<&Path>,
-    alpha: f64,
-    newton: bool,
-) -> Result<LqrSummary, Error> {
+pub fn lqr_summary(files: &RiccatiFiles, alpha: f64, newton: bool) -> Result<LqrSummary, Error> {
     use crate::linalg::CareOptions;
+    let (b, q, r, n_cross) = (
+        files.b.as_path(),
+        files.q.as_deref(),
+        files.r.as_deref(),
+        files.n.as_deref(),
+    );
     let t0 = Instant::now();
-    let am = read_dense_square(a)?;
+    let am = read_dense_square(&files.a)?;
     let bm = read_dense(b)?;
     let n = am.nrows();
     if bm.nrows() != n {
@@ -751,15 +768,11 @@ pub struct CareCliSummary {
 /// # Errors
 /// As [`lqr_summary`]; the output file cannot be written.
 pub fn care_summary(
-    a: &Path,
-    b: &Path,
-    q: Option<&Path>,
-    r: Option<&Path>,
-    n_cross: Option<&Path>,
+    files: &RiccatiFiles,
     newton: bool,
     out: Option<&Path>,
 ) -> Result<CareCliSummary, Error> {
-    let s = lqr_summary(a, b, q, r, n_cross, 0.0, newton)?;
+    let s = lqr_summary(files, 0.0, newton)?;
     let sol = s.solution;
     let x_file = match out {
         Some(p) => {

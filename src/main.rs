@@ -111,21 +111,8 @@ enum Command {
     },
     /// The stabilizing solution X of the continuous algebraic Riccati equation (Ch. II section IV).
     Care {
-        /// The state matrix A (Matrix Market, n x n).
-        #[arg(long)]
-        a: PathBuf,
-        /// The input matrix B (Matrix Market, n x m).
-        #[arg(long)]
-        b: PathBuf,
-        /// State weight Q (n x n, symmetric); the identity by default.
-        #[arg(long)]
-        q: Option<PathBuf>,
-        /// Input weight R (m x m, symmetric positive definite); the identity by default.
-        #[arg(long)]
-        r: Option<PathBuf>,
-        /// Cross weight N (n x m).
-        #[arg(long)]
-        n: Option<PathBuf>,
+        #[command(flatten)]
+        files: flexspace::app::RiccatiFiles,
         /// sign (matrix sign function + Newton refinement) or newton (Newton-Kleinman).
         #[arg(long, value_enum, default_value_t = CareMethodArg::Sign)]
         method: CareMethodArg,
@@ -139,21 +126,8 @@ enum Command {
     /// LQR gain from the continuous Riccati equation, or gains with a prescribed degree of
     /// stability (Ch. II section IV eq 7, ORACLS pole clustering).
     Lqr {
-        /// The state matrix A (Matrix Market, n x n).
-        #[arg(long)]
-        a: PathBuf,
-        /// The input matrix B (Matrix Market, n x m).
-        #[arg(long)]
-        b: PathBuf,
-        /// State weight Q (n x n, symmetric); the identity by default.
-        #[arg(long)]
-        q: Option<PathBuf>,
-        /// Input weight R (m x m, symmetric positive definite); the identity by default.
-        #[arg(long)]
-        r: Option<PathBuf>,
-        /// Cross weight N (n x m) of 2 x'N u.
-        #[arg(long)]
-        n: Option<PathBuf>,
+        #[command(flatten)]
+        files: flexspace::app::RiccatiFiles,
         /// Prescribed degree of stability: every closed-loop eigenvalue left of -alpha.
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         alpha: f64,
@@ -478,21 +452,13 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Care {
-            a,
-            b,
-            q,
-            r,
-            n,
+            files,
             method,
             out: out_file,
             json: as_json,
         } => {
             let s = flexspace::app::care_summary(
-                &a,
-                &b,
-                q.as_deref(),
-                r.as_deref(),
-                n.as_deref(),
+                &files,
                 method == CareMethodArg::Newton,
                 out_file.as_deref(),
             )?;
@@ -527,24 +493,12 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Lqr {
-            a,
-            b,
-            q,
-            r,
-            n,
+            files,
             alpha,
             newton,
             json: as_json,
         } => {
-            let s = flexspace::app::lqr_summary(
-                &a,
-                &b,
-                q.as_deref(),
-                r.as_deref(),
-                n.as_deref(),
-                alpha,
-                newton,
-            )?;
+            let s = flexspace::app::lqr_summary(&files, alpha, newton)?;
             if as_json {
                 outln!(out, "{}", json(&s)?);
             } else {
