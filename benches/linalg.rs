@@ -138,22 +138,8 @@ fn riccati(c: &mut Criterion) {
         }
     }
     // CAREX 4.3: mu = 4, kappa = 1, delta = 4
-    let (l, mu, kappa, delta) = (30usize, 4.0, 1.0, 4.0);
-    let n = 2 * l;
-    let mut a = faer::Mat::<f64>::zeros(n, n);
-    for i in 0..l {
-        a[(i, l + i)] = 1.0;
-        let d = if i == 0 || i == l - 1 { 1.0 } else { 2.0 };
-        a[(l + i, i)] = -kappa * d / mu;
-        if i + 1 < l {
-            a[(l + i, i + 1)] = kappa / mu;
-            a[(l + i + 1, i)] = kappa / mu;
-        }
-        a[(l + i, l + i)] = -delta / mu;
-    }
-    let mut b = faer::Mat::<f64>::zeros(n, 2);
-    b[(l, 0)] = 1.0 / mu;
-    b[(n - 1, 1)] = -1.0 / mu;
+    let (a, b) = flexspace::linalg::carex::spring_mass_dashpot_chain(30, 4.0, 1.0, 4.0).unwrap();
+    let n = a.nrows();
     let q = faer::Mat::<f64>::identity(n, n);
     let r = faer::Mat::<f64>::identity(2, 2);
     g.bench_function("sign_carex_4_3_l30", |bch| {

@@ -11,7 +11,8 @@
 //! --nocapture`).
 
 use faer::Mat;
-use flexspace::linalg::{care, CareOptions};
+use flexspace::linalg::carex::spring_mass_dashpot_chain;
+use flexspace::linalg::{care, CareOptions, CareSolution};
 
 fn m(r: usize, c: usize, v: &[f64]) -> Mat<f64> {
     Mat::from_fn(r, c, |i, j| v[i * c + j])
@@ -19,6 +20,21 @@ fn m(r: usize, c: usize, v: &[f64]) -> Mat<f64> {
 
 fn rel_err(x: &Mat<f64>, want: &Mat<f64>) -> f64 {
     (x - want).norm_l2() / want.norm_l2()
+}
+
+/// The sign method's and Newton–Kleinman's solutions (both must succeed).
+fn both_methods(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+) -> (CareSolution, CareSolution) {
+    let solve =
+        |o: &CareOptions| care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, o).unwrap();
+    (
+        solve(&CareOptions::default()),
+        solve(&CareOptions::newton_kleinman(None)),
+    )
 }
 
 /// Solves with both methods; returns the worse relative error and the worse residual.
@@ -29,24 +45,7 @@ fn solve_both(
     r: &Mat<f64>,
     want: &Mat<f64>,
 ) -> (f64, f64) {
-    let s = care(
-        a.as_ref(),
-        b.as_ref(),
-        q.as_ref(),
-        r.as_ref(),
-        None,
-        &CareOptions::default(),
-    )
-    .unwrap();
-    let nk = care(
-        a.as_ref(),
-        b.as_ref(),
-        q.as_ref(),
-        r.as_ref(),
-        None,
-        &CareOptions::newton_kleinman(None),
-    )
-    .unwrap();
+    let (s, nk) = both_methods(a, b, q, r);
     (
         rel_err(&s.x, want).max(rel_err(&nk.x, want)),
         s.relative_residual.max(nk.relative_residual),
@@ -282,40 +281,10 @@ fn carex_4_3_spring_mass_dashpot_chain() {
         (30, 1.0, 100.0, 0.01),
     ] {
         let n = 2 * l;
-        let mut a = Mat::<f64>::zeros(n, n);
-        for i in 0..l {
-            a[(i, l + i)] = 1.0;
-            let diag = if i == 0 || i == l - 1 { 1.0 } else { 2.0 };
-            a[(l + i, i)] = -kappa * diag / mu;
-            if i + 1 < l {
-                a[(l + i, i + 1)] = kappa / mu;
-                a[(l + i + 1, i)] = kappa / mu;
-            }
-            a[(l + i, l + i)] = -delta / mu;
-        }
-        let mut b = Mat::<f64>::zeros(n, 2);
-        b[(l, 0)] = 1.0 / mu;
-        b[(n - 1, 1)] = -1.0 / mu;
+        let (a, b) = spring_mass_dashpot_chain(l, mu, kappa, delta).unwrap();
         let q = Mat::<f64>::identity(n, n);
         let r = Mat::<f64>::identity(2, 2);
-        let s = care(
-            a.as_ref(),
-            b.as_ref(),
-            q.as_ref(),
-            r.as_ref(),
-            None,
-            &CareOptions::default(),
-        )
-        .unwrap();
-        let nk = care(
-            a.as_ref(),
-            b.as_ref(),
-            q.as_ref(),
-            r.as_ref(),
-            None,
-            &CareOptions::newton_kleinman(None),
-        )
-        .unwrap();
+        let (s, nk) = both_methods(&a, &b, &q, &r);
         let agree = rel_err(&s.x, &nk.x);
         println!(
             "CAREX 4.3 l = {l} (mu {mu}, kappa {kappa}, delta {delta}): residual sign {:.1e} NK {:.1e}, agreement {agree:.1e}, sign iterations {}, NK steps {}",

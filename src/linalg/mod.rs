@@ -5,6 +5,7 @@
 //! NaN), audit trails (singular values and tolerances returned) and the graph-theoretic block
 //! decomposition of NASA CR-169360 Chapter II §III.
 
+pub mod carex;
 mod charpoly;
 mod eig;
 mod rank;
