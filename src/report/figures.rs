@@ -61,10 +61,59 @@ pub const FIG4_5_LOW_ALTITUDE: f64 = 500e3;
 /// Geosynchronous altitude (m).
 pub const GEO_ALTITUDE: f64 = 35_786e3;
 
-fn beams(tip: f64) -> Result<Vec<DeflectedBeam>, SolarError> {
-    (1..=4)
-        .map(|n| DeflectedBeam::single(L, Mode::Elastic(n), tip * L))
-        .collect()
+/// The loads of modes 1–4 at θ = 0°, 1°, …, 90° for each tip deflection of [`TIPS`], computed
+/// once: every curve of Figs 4.2, 4.4, 4.6–4.8 is a column of this table (one `load` gives the
+/// absorbing and the reflecting surface together).
+struct LoadTable {
+    /// `loads[tip][mode − 1][angle]`
+    loads: Vec<Vec<Vec<crate::solar::SolarLoad>>>,
+}
+
+impl LoadTable {
+    fn new() -> Result<Self, SolarError> {
+        let mut loads = Vec::with_capacity(TIPS.len());
+        for (tip, _) in TIPS {
+            let mut per_mode = Vec::with_capacity(4);
+            for n in 1..=4 {
+                let b = DeflectedBeam::single(L, Mode::Elastic(n), tip * L)?;
+                let curve = (0..ANGLES)
+                    .map(|i| b.load((i as f64).to_radians(), 0.0, H0_REPORT))
+                    .collect::<Result<Vec<_>, _>>()?;
+                per_mode.push(curve);
+            }
+            loads.push(per_mode);
+        }
+        Ok(LoadTable { loads })
+    }
+
+    /// One series per (tip of `tips`, mode of `modes`), each point `(θ in degrees, q(load))`.
+    fn curves(&self, q: Quantity, modes: &[usize], tips: &[usize]) -> Vec<Series> {
+        let mut out = Vec::new();
+        for &t in tips {
+            for &n in modes {
+                let points = self.loads[t][n - 1]
+                    .iter()
+                    .enumerate()
+                    .map(|(i, ld)| {
+                        let y = match q {
+                            Quantity::AbsorbingFx => ld.absorbing.force[0],
+                            Quantity::AbsorbingFz => ld.absorbing.force[1],
+                            Quantity::AbsorbingM => ld.absorbing.moment,
+                            Quantity::ReflectingFx => ld.reflecting.force[0],
+                            Quantity::ReflectingFz => ld.reflecting.force[1],
+                            Quantity::ReflectingM => ld.reflecting.moment,
+                        };
+                        (i as f64, y)
+                    })
+                    .collect();
+                out.push(Series {
+                    label: format!("mode {n}, tip {}", TIPS[t].1),
+                    points,
+                });
+            }
+        }
+        out
+    }
 }
 
 /// What to plot of a load at one angle.
@@ -76,35 +125,6 @@ enum Quantity {
     ReflectingFx,
     ReflectingFz,
     ReflectingM,
-}
-
-fn curves(q: Quantity, modes: &[usize], tips: &[(f64, &str)]) -> Result<Vec<Series>, SolarError> {
-    let mut out = Vec::new();
-    for &(tip, tip_label) in tips {
-        let bs = beams(tip)?;
-        for &n in modes {
-            let b = &bs[n - 1];
-            let mut pts = Vec::with_capacity(ANGLES);
-            for i in 0..ANGLES {
-                let deg = i as f64;
-                let ld = b.load(deg.to_radians(), 0.0, H0_REPORT)?;
-                let y = match q {
-                    Quantity::AbsorbingFx => ld.absorbing.force[0],
-                    Quantity::AbsorbingFz => ld.absorbing.force[1],
-                    Quantity::AbsorbingM => ld.absorbing.moment,
-                    Quantity::ReflectingFx => ld.reflecting.force[0],
-                    Quantity::ReflectingFz => ld.reflecting.force[1],
-                    Quantity::ReflectingM => ld.reflecting.moment,
-                };
-                pts.push((deg, y));
-            }
-            out.push(Series {
-                label: format!("mode {n}, tip {tip_label}"),
-                points: pts,
-            });
-        }
-    }
-    Ok(out)
 }
 
 fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
@@ -125,6 +145,9 @@ pub fn chapter4_figures() -> Result<Vec<Figure>, SolarError> {
     use Quantity::*;
     let all = [1, 2, 3, 4];
     let sym = [1, 3];
+    let table = LoadTable::new()?;
+    let curves = |q, modes: &[usize], tips: &[usize]| table.curves(q, modes, tips);
+    let (both, small, large) = ([0, 1], [0], [1]);
     let f_unit = "force per metre of width (N/m)";
     let m_unit = "moment about the centre of mass (N m/m)";
     let mut figs = vec![
@@ -133,23 +156,23 @@ pub fn chapter4_figures() -> Result<Vec<Figure>, SolarError> {
             title: "Fig. 4.2 Solar force components vs incidence angle, totally absorbing surface, free-free beam l = 100 m".into(),
             note: "Closed form; the absorbing force depends on the mode only through the end deflections (antisymmetric modes: F = h0 l (c0 + 2 a0 delta0/l) s).".into(),
             panels: vec![
-                panel("(i) Horizontal component F_x", f_unit, curves(AbsorbingFx, &all, &TIPS)?),
-                panel("(ii) Normal component F_z", f_unit, curves(AbsorbingFz, &all, &TIPS)?),
+                panel("(i) Horizontal component F_x", f_unit, curves(AbsorbingFx, &all, &both)),
+                panel("(ii) Normal component F_z", f_unit, curves(AbsorbingFz, &all, &both)),
             ],
         },
         Figure {
             id: "fig4_4".into(),
             title: "Fig. 4.4 Pitch moment due to solar radiation pressure, completely absorbing surface".into(),
             note: "Symmetric modes 1 and 3; antisymmetric modes give zero moment (property-tested). Fully lit, M = h0 l delta0 sin(theta) cos(theta) for every symmetric mode; the curves part only where shadow sets in (0.1 l, high angles).".into(),
-            panels: vec![panel("moment", m_unit, curves(AbsorbingM, &sym, &TIPS)?)],
+            panels: vec![panel("moment", m_unit, curves(AbsorbingM, &sym, &both))],
         },
         Figure {
             id: "fig4_6".into(),
             title: "Fig. 4.6 Solar force components vs incidence angle, totally reflecting surface, tip deflection 0.01 l".into(),
             note: "The report's Figs 4.6 and 4.7 have the same caption; here 4.6 is drawn at 0.01 l and 4.7 at 0.1 l, where the mode dependence the text describes shows.".into(),
             panels: vec![
-                panel("(i) Horizontal component F_x", f_unit, curves(ReflectingFx, &all, &TIPS[..1])?),
-                panel("(ii) Normal component F_z", f_unit, curves(ReflectingFz, &all, &TIPS[..1])?),
+                panel("(i) Horizontal component F_x", f_unit, curves(ReflectingFx, &all, &small)),
+                panel("(ii) Normal component F_z", f_unit, curves(ReflectingFz, &all, &small)),
             ],
         },
         Figure {
@@ -157,15 +180,15 @@ pub fn chapter4_figures() -> Result<Vec<Figure>, SolarError> {
             title: "Fig. 4.7 Solar force components vs incidence angle, totally reflecting surface, tip deflection 0.1 l".into(),
             note: "See Fig. 4.6's note.".into(),
             panels: vec![
-                panel("(i) Horizontal component F_x", f_unit, curves(ReflectingFx, &all, &TIPS[1..])?),
-                panel("(ii) Normal component F_z", f_unit, curves(ReflectingFz, &all, &TIPS[1..])?),
+                panel("(i) Horizontal component F_x", f_unit, curves(ReflectingFx, &all, &large)),
+                panel("(ii) Normal component F_z", f_unit, curves(ReflectingFz, &all, &large)),
             ],
         },
         Figure {
             id: "fig4_8".into(),
             title: "Fig. 4.8 Pitch moment due to solar radiation pressure, completely reflecting surface".into(),
             note: "Symmetric modes 1 and 3 (antisymmetric modes: zero). First order, M_r = 4 h0 l delta0 sin(theta) cos(theta); at 0.1 l the higher mode's moment drops, as the report says.".into(),
-            panels: vec![panel("moment", m_unit, curves(ReflectingM, &sym, &TIPS)?)],
+            panels: vec![panel("moment", m_unit, curves(ReflectingM, &sym, &both))],
         },
     ];
     figs.insert(1, fig4_3()?);
