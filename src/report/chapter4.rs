@@ -15,12 +15,13 @@ pub const LENGTH: f64 = 100.0;
 /// Tip deflection 0.01 l.
 pub const TIP: f64 = 0.01 * LENGTH;
 
-/// The report's N_am, N_rm for one mode at δ₀ = 0.01 l: (absorbing, reflecting) maxima over
-/// θ ∈ [0°, 90°], as magnitudes, and the angles where they occur (rad).
-pub fn disturbance_maxima(mode: usize) -> Result<[(f64, f64); 2], crate::solar::SolarError> {
+/// The report's reflectivity for N_m and the generic forces (εᵣ = 0.5, below eq 4.22).
+pub const REFLECTIVITY: f64 = 0.5;
+
+/// The report's disturbance model (eq 4.16) for one mode at δ₀ = 0.01 l and εᵣ = 0.5.
+pub fn report_disturbance(mode: usize) -> Result<DisturbanceModel, crate::solar::SolarError> {
     let b = DeflectedBeam::single(LENGTH, Mode::Elastic(mode), TIP)?;
-    let d = DisturbanceModel::new(&b, 0.5, H0_REPORT)?;
-    Ok([(d.theta_am, d.n_am), (d.theta_rm, d.n_rm)])
+    DisturbanceModel::new(&b, REFLECTIVITY, H0_REPORT)
 }
 
 pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
@@ -45,27 +46,14 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         "C4.h0".to_string(),
         Computed::num(radiation_pressure(SOLAR_IRRADIANCE_IAU2015)),
     );
-    let m1 = disturbance_maxima(1).map_err(kerr)?;
-    let m3 = disturbance_maxima(3).map_err(kerr)?;
-    let deg = |t: f64| t.to_degrees();
-    c.insert(
-        "C4.N_am".to_string(),
-        Computed::num(m1[0].1).with_note(format!("at {:.4} deg", deg(m1[0].0))),
-    );
-    c.insert(
-        "C4.N_am_mode3".to_string(),
-        Computed::num(m3[0].1).with_note(format!("at {:.4} deg", deg(m3[0].0))),
-    );
-    c.insert(
-        "C4.N_rm".to_string(),
-        Computed::num(m1[1].1).with_note(format!("at {:.4} deg", deg(m1[1].0))),
-    );
-    c.insert(
-        "C4.N_rm_mode3".to_string(),
-        Computed::num(m3[1].1).with_note(format!("at {:.4} deg", deg(m3[1].0))),
-    );
-    let eps_r = 0.5;
-    let n_m = m1[0].1 + eps_r * (m1[1].1 - m1[0].1);
+    let m1 = report_disturbance(1).map_err(kerr)?;
+    let m3 = report_disturbance(3).map_err(kerr)?;
+    let at = |x: f64, t: f64| Computed::num(x).with_note(format!("at {:.4} deg", t.to_degrees()));
+    c.insert("C4.N_am".to_string(), at(m1.n_am, m1.theta_am));
+    c.insert("C4.N_am_mode3".to_string(), at(m3.n_am, m3.theta_am));
+    c.insert("C4.N_rm".to_string(), at(m1.n_rm, m1.theta_rm));
+    c.insert("C4.N_rm_mode3".to_string(), at(m3.n_rm, m3.theta_rm));
+    let (eps_r, n_m) = (REFLECTIVITY, m1.n_m);
     c.insert("C4.N_m".to_string(), Computed::num(n_m));
     let (n_am_pub, n_rm_pub) = (published("C4.N_am")?, published("C4.N_rm")?);
     c.insert(
