@@ -139,68 +139,55 @@ where
         let mut chart = b
             .build_cartesian_2d(x0..x1, (lo..hi).log_scale())
             .map_err(perr)?;
-        chart
-            .configure_mesh()
-            .x_desc(p.x_label.as_str())
-            .y_desc(p.y_label.as_str())
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .draw()
-            .map_err(perr)?;
-        for (k, s) in p.series.iter().enumerate() {
-            let c = PALETTE[k % PALETTE.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    s.points
-                        .iter()
-                        .filter(|q| q.1 != 0.0)
-                        .map(|&(x, y)| (x, y.abs())),
-                    c.stroke_width(2),
-                ))
-                .map_err(perr)?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
-        }
-        legend(&mut chart)?;
+        draw_curves(
+            &mut chart,
+            p,
+            |v| format!("{v:.0e}"),
+            |y| (y != 0.0).then(|| y.abs()),
+        )
     } else {
         let pad = 0.05 * (y1 - y0).max(y1.abs().max(y0.abs()) * 1e-3).max(1e-300);
         let mut chart = b
             .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
             .map_err(perr)?;
-        chart
-            .configure_mesh()
-            .x_desc(p.x_label.as_str())
-            .y_desc(p.y_label.as_str())
-            .y_label_formatter(&|v| format!("{v:.2e}"))
-            .draw()
-            .map_err(perr)?;
-        for (k, s) in p.series.iter().enumerate() {
-            let c = PALETTE[k % PALETTE.len()];
-            chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
-                .map_err(perr)?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
-        }
-        legend(&mut chart)?;
+        draw_curves(&mut chart, p, |v| format!("{v:.2e}"), Some)
     }
-    Ok(())
 }
 
-fn legend<
-    'a,
-    DB: DrawingBackend + 'a,
-    X: plotters::coord::ranged1d::Ranged,
-    Y: plotters::coord::ranged1d::Ranged,
->(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+/// Mesh with the panel's axis labels, one coloured line per series (points mapped by `y_of`,
+/// `None` dropped: zeros on a log axis) and the legend — the same for linear and log axes.
+fn draw_curves<'a, DB, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    p: &Panel,
+    y_format: fn(&f64) -> String,
+    y_of: fn(f64) -> Option<f64>,
 ) -> Result<(), Error>
 where
+    DB: DrawingBackend + 'a,
     DB::ErrorType: 'static,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>
+        + plotters::coord::ranged1d::ValueFormatter<f64>,
 {
+    chart
+        .configure_mesh()
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .y_label_formatter(&y_format)
+        .draw()
+        .map_err(perr)?;
+    for (k, s) in p.series.iter().enumerate() {
+        let c = PALETTE[k % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(
+                s.points
+                    .iter()
+                    .filter_map(|&(x, y)| y_of(y).map(|y| (x, y))),
+                c.stroke_width(2),
+            ))
+            .map_err(perr)?
+            .label(s.label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
