@@ -2,21 +2,21 @@
 //!
 //! Written by hand, once, for one reason: the solar-pressure kernels integrate three or more
 //! components (two force components, a moment, modal forces) that share one expensive
-//! evaluation of the beam's shape, and reuse the shape at fixed nodes across all incidence
-//! angles of a curve ([`rule_on_samples`]). The crates looked at integrate a scalar (`quad_gk`,
+//! evaluation of the beam's shape, and apply the rule to values computed once and reused across
+//! all incidence angles of a curve ([`rule_on_samples`]). The crates looked at integrate a scalar (`quad_gk`,
 //! which also pulls in rayon) or return a heap-allocated `ndarray::Array1` per evaluation
 //! (`quad-rs`); either would triple the shape evaluations or allocate in the inner loop of a
 //! kernel whose goal is 91 angles × 4 modes in under 1 ms.
 //!
 //! # Algorithm
 //! The 15-point Kronrod extension of the 7-point Gauss rule (nodes and weights from QUADPACK,
-//! Piessens et al. 1983, `dqk15`): K15 is exact for polynomials of degree 22, G7 for degree 13,
-//! and `|K15 − G7|` (per component, the maximum over components) is the error estimate of the
-//! interval, which for smooth integrands is the error of G7 and so a pessimistic bound on the
-//! error of the returned K15 value. Global adaptive bisection: the interval with the largest
-//! estimate is halved until the sum of estimates is within tolerance or the interval budget is
-//! spent (then `converged = false` and the estimate says how far off it is). Cost: 15
-//! evaluations per interval, O(m log m) bookkeeping for m intervals.
+//! Piessens et al. 1983, `dqk15`): K15 is exact for polynomials of degree 22, G7 for degree 13;
+//! each interval's error estimate is QUADPACK's scaling of `|K15 − G7|` (see
+//! [`rule_on_samples`]). Global adaptive bisection: the interval with the largest estimate (the
+//! maximum over components) is halved until the summed estimates are within tolerance or the
+//! interval budget is spent (then `converged = false` and the estimate says how far off it is).
+//! Cost: 15 evaluations per interval; finding the worst interval is a linear scan, O(m²)
+//! bookkeeping for m intervals (m ≤ a few hundred here).
 
 // Component loops index several parallel arrays at once.
 #![allow(clippy::needless_range_loop)]
@@ -105,26 +105,13 @@ pub fn rule_on_samples<const K: usize>(
     (k, err)
 }
 
-/// One application of the rule on [a, b]: (K15 value, per-component error estimate).
-pub fn gk15<const K: usize, F: FnMut(f64) -> [f64; K]>(
-    f: &mut F,
-    a: f64,
-    b: f64,
-) -> ([f64; K], [f64; K]) {
-    let x = nodes(a, b);
-    let mut v = [[0.0; K]; 15];
-    for (vi, &xi) in v.iter_mut().zip(x.iter()) {
-        *vi = f(xi);
-    }
-    rule_on_samples(&v, 0.5 * (b - a))
-}
-
 /// The result of [`integrate`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quadrature<const K: usize> {
     /// The integral, per component.
     pub value: [f64; K],
-    /// Estimated absolute error, per component (sum over intervals of |K15 − G7|).
+    /// Estimated absolute error, per component (sum over intervals of [`rule_on_samples`]'s
+    /// estimate).
     pub error: [f64; K],
     /// Integrand evaluations.
     pub evaluations: usize,
