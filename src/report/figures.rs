@@ -1,5 +1,5 @@
 //! The curves of Chapter IV's Figs 4.2–4.8, computed by the solar kernels, as data that
-//! [`crate::plot`] writes to SVG and [`crate::viz`] (feature `rerun`) logs.
+//! [`crate::plot`] writes to SVG and `viz` (feature `rerun`) logs.
 //!
 //! The report's beam: l = 100 m, tip deflections 0.01 l and 0.1 l, h₀ = 4.64e-6 N/m², elastic
 //! modes 1–4 (1-based, as the report numbers them). Assumptions the text does not state are in
