@@ -808,3 +808,110 @@ pub fn care_summary(
         k: sol.k,
     })
 }
+
+/// Reads a poles file: one pole a line, `re im` (or `re` alone for a real pole), separated by
+/// white space or a comma; blank lines and `#` comments are skipped.
+///
+/// # Errors
+/// An unreadable file, or a line that is not one or two finite numbers (named by its 1-based
+/// line number).
+pub fn read_poles(path: &Path) -> Result<Vec<faer::c64>, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Usage(format!("{}: {e}", path.display())))?;
+    parse_poles(&text).map_err(|e| Error::Usage(format!("{}: {e}", path.display())))
+}
+
+/// The parser of [`read_poles`], on text (the fuzz target's entry point).
+///
+/// # Errors
+/// A message naming the 1-based line.
+pub fn parse_poles(text: &str) -> Result<Vec<faer::c64>, String> {
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let body = line.split('#').next().unwrap_or("").trim();
+        if body.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = body
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|f| !f.is_empty())
+            .collect();
+        if fields.is_empty() || fields.len() > 2 {
+            return Err(format!(
+                "line {} (1-based): expected `re im` or `re`, found {:?}",
+                i + 1,
+                body
+            ));
+        }
+        let mut v = [0.0; 2];
+        for (k, f) in fields.iter().enumerate() {
+            v[k] = f.parse::<f64>().map_err(|_| {
+                format!("line {} (1-based): {:?} is not a number", i + 1, f)
+            })?;
+            if !v[k].is_finite() {
+                return Err(format!("line {} (1-based): {:?} is not finite", i + 1, f));
+            }
+        }
+        out.push(faer::c64::new(v[0], v[1]));
+    }
+    if out.is_empty() {
+        return Err("no poles found".into());
+    }
+    Ok(out)
+}
+
+/// The output of `flexspace place`.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlaceCliSummary {
+    /// States.
+    pub n: usize,
+    /// Inputs.
+    pub m: usize,
+    /// Gain, poles and evidence.
+    #[serde(flatten)]
+    pub placement: crate::control::PlacementSummary,
+    /// Largest pole error.
+    pub max_error: f64,
+    /// Milliseconds: reading the files, placing.
+    pub timings_ms: LqrTimings,
+}
+
+/// `flexspace place --a A --b B --poles FILE [--method knv|ackermann]`.
+///
+/// # Errors
+/// Unreadable files, shapes, and every [`crate::control::PlaceError`].
+pub fn place_summary(
+    a: &Path,
+    b: &Path,
+    poles: &Path,
+    ackermann: bool,
+) -> Result<PlaceCliSummary, Error> {
+    let t0 = Instant::now();
+    let am = read_dense_square(a)?;
+    let bm = read_dense(b)?;
+    let n = am.nrows();
+    if bm.nrows() != n {
+        return Err(Error::Usage(format!(
+            "{}: B has {} rows but A is {n} x {n}",
+            b.display(),
+            bm.nrows()
+        )));
+    }
+    let p = read_poles(poles)?;
+    let read = t0.elapsed().as_secs_f64() * 1e3;
+    let t1 = Instant::now();
+    let opts = crate::control::PlaceOptions::default();
+    let pl = if ackermann {
+        crate::control::ackermann(am.as_ref(), bm.as_ref(), &p, &opts)?
+    } else {
+        crate::control::place(am.as_ref(), bm.as_ref(), &p, &opts)?
+    };
+    let solve = t1.elapsed().as_secs_f64() * 1e3;
+    Ok(PlaceCliSummary {
+        n,
+        m: bm.ncols(),
+        max_error: pl.errors.iter().cloned().fold(0.0, f64::max),
+        placement: pl.summary(),
+        timings_ms: LqrTimings { read, solve },
+    })
+}

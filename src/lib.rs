@@ -59,6 +59,12 @@ pub enum Error {
     /// Riccati equations.
     #[error(transparent)]
     Riccati(#[from] linalg::RiccatiError),
+    /// Pole placement.
+    #[error(transparent)]
+    Place(#[from] control::PlaceError),
+    /// Control design (decoupling, spillover).
+    #[error(transparent)]
+    Control(#[from] control::ControlError),
     /// Solar radiation pressure kernels.
     #[error(transparent)]
     Solar(#[from] solar::SolarError),

@@ -138,6 +138,25 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// State feedback K placing the eigenvalues of A - BK (robust KNV method, or Ackermann's
+    /// formula for one input).
+    Place {
+        /// The state matrix A (Matrix Market, n x n).
+        #[arg(long)]
+        a: PathBuf,
+        /// The input matrix B (Matrix Market, n x m).
+        #[arg(long)]
+        b: PathBuf,
+        /// The poles: one `re im` pair a line (`re` alone for a real pole; `#` comments).
+        #[arg(long)]
+        poles: PathBuf,
+        /// knv (robust, any number of inputs) or ackermann (one input, small problems).
+        #[arg(long, value_enum, default_value_t = PlaceMethodArg::Knv)]
+        method: PlaceMethodArg,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Solar radiation force and moment on a deflected free-free beam (Ch. IV, eqs 4.2-4.15).
     Solar {
         /// Beam length l (m).
@@ -178,6 +197,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
+enum PlaceMethodArg {
+    Knv,
+    Ackermann,
 }
 
 #[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
@@ -517,6 +542,49 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                 }
                 outln!(out, "K (row per input, 0-based):");
                 for row in &s.solution.k {
+                    let r: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
+                    outln!(out, "  {}", r.join(" "));
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Place {
+            a,
+            b,
+            poles,
+            method,
+            json: as_json,
+        } => {
+            let s = flexspace::app::place_summary(
+                &a,
+                &b,
+                &poles,
+                method == PlaceMethodArg::Ackermann,
+            )?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "n = {}, m = {}, method {}: {} sweeps, eigenvector condition {:.3e}, max pole error {:.2e} (tolerance {:.2e})",
+                    s.n, s.m, s.placement.method, s.placement.sweeps, s.placement.eigenvector_condition, s.max_error, s.placement.tolerance
+                );
+                outln!(out, "requested -> achieved (sensitivity), 0-based:");
+                for (i, (p, q)) in s
+                    .placement
+                    .requested
+                    .iter()
+                    .zip(&s.placement.achieved)
+                    .enumerate()
+                {
+                    outln!(
+                        out,
+                        "  {i:>3}: {:.10e} {:+.10e}i -> {:.10e} {:+.10e}i ({:.2e})",
+                        p[0], p[1], q[0], q[1], s.placement.sensitivities[i]
+                    );
+                }
+                outln!(out, "K (row per input, 0-based):");
+                for row in &s.placement.k {
                     let r: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
                     outln!(out, "  {}", r.join(" "));
                 }

@@ -12,7 +12,9 @@
 //! still miss (see [`ControllabilityOptions::modal_check`]).
 
 mod lqr;
+mod modal;
 mod pbh;
+mod place;
 mod second_order;
 mod staircase;
 
@@ -21,6 +23,11 @@ pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
     DistanceEstimate, Pbh,
 };
+pub use modal::{
+    damping_ratio, modal_decoupling, spillover, state_feedback_decoupling, ControlError,
+    CoordinateDecoupling, ModalDecoupling, ModalModel, ModeTarget, Spillover, SpilloverPole,
+};
+pub use place::{ackermann, place, PlaceError, PlaceOptions, Placement, PlacementSummary};
 pub use second_order::{second_order_controllability, second_order_pair, SecondOrder};
 pub use staircase::{
     controllability, Arbiter, Controllability, ControllabilityOptions, RankDecision,

@@ -1,0 +1,798 @@
+//! Decoupling control laws and control spillover (NASA CR-169360 Chapter II §IV eqs 1–5): the
+//! state-feedback decoupling of eqs 1–2, the independent modal space control of eqs 3–5 mapped
+//! back to actuator commands, and the closed loop of a truncated-model controller applied to the
+//! full modal model.
+
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat, MatRef, Side};
+use serde::Serialize;
+
+use crate::linalg::{check_finite, dense_eigenvalues, first_asymmetry, max_abs, LinalgError};
+
+/// Errors of the decoupling and spillover kernels.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// Invalid matrices, or a decomposition that failed.
+    #[error(transparent)]
+    Linalg(#[from] LinalgError),
+    /// A mass matrix that is not symmetric positive definite.
+    #[error("mass matrix M is not symmetric positive definite ({0})")]
+    MassNotPositiveDefinite(String),
+    /// A matrix that must be symmetric is not.
+    #[error("{what} is not symmetric: entries ({row}, {col}) and ({col}, {row}) (0-based) differ")]
+    NotSymmetric {
+        /// Which matrix.
+        what: &'static str,
+        /// 0-based row.
+        row: usize,
+        /// 0-based column.
+        col: usize,
+    },
+    /// More targets than modes, or none.
+    #[error("{found} targets were given for {available} modes/coordinates: give between 1 and {available}")]
+    TargetCount {
+        /// Modes or coordinates available.
+        available: usize,
+        /// Targets given.
+        found: usize,
+    },
+    /// A damping ratio or frequency out of range.
+    #[error("target {index} (0-based): {what} = {value} is invalid ({why})")]
+    BadTarget {
+        /// 0-based target.
+        index: usize,
+        /// Which field.
+        what: &'static str,
+        /// The value.
+        value: f64,
+        /// The rule.
+        why: &'static str,
+    },
+    /// A rigid (zero-frequency) mode, or a coordinate, without a target frequency.
+    #[error("target {index} (0-based): a closed-loop frequency is needed (the open-loop frequency is {open_loop}: a rigid mode has none to keep)")]
+    FrequencyNeeded {
+        /// 0-based target.
+        index: usize,
+        /// The open-loop frequency (rad/s).
+        open_loop: f64,
+    },
+    /// A retained mode no actuator moves: no modal force can be commanded.
+    #[error("mode {mode} (0-based) is not actuated: its row of the modal input matrix is zero to working precision (norm {norm:e})")]
+    ModeNotActuated {
+        /// 0-based mode.
+        mode: usize,
+        /// Norm of its row of φᵀE.
+        norm: f64,
+    },
+    /// The sensors cannot tell the retained modes apart.
+    #[error("the sensors see the {retained} retained modes with rank {rank} only: at least {retained} independent sensor readings of those modes are needed")]
+    SensorsRankDeficient {
+        /// Retained modes.
+        retained: usize,
+        /// Rank of the sensor readings of the retained modes.
+        rank: usize,
+    },
+    /// Inconsistent shapes.
+    #[error("{what}: expected {expected}, found {found}")]
+    Shape {
+        /// Which operand.
+        what: &'static str,
+        /// Expected.
+        expected: String,
+        /// Found.
+        found: String,
+    },
+}
+
+/// The closed-loop behaviour requested of one mode (or coordinate):
+/// `q̈ + 2ζω q̇ + ω² q = 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ModeTarget {
+    /// Damping ratio ζ ≥ 0 (0.2 = 20 % of critical damping).
+    pub damping_ratio: f64,
+    /// Closed-loop natural frequency ω > 0 (rad/s); `None` keeps the open-loop frequency
+    /// (needed for rigid modes, whose open-loop frequency is zero, and for coordinates).
+    pub frequency: Option<f64>,
+}
+
+impl ModeTarget {
+    /// ζ with the open-loop frequency kept.
+    pub fn damping(damping_ratio: f64) -> Self {
+        ModeTarget {
+            damping_ratio,
+            frequency: None,
+        }
+    }
+    /// ζ and ω.
+    pub fn new(damping_ratio: f64, frequency: f64) -> Self {
+        ModeTarget {
+            damping_ratio,
+            frequency: Some(frequency),
+        }
+    }
+}
+
+/// Damping ratio of an eigenvalue, `−Re λ / |λ|` (1 for λ = 0, which has no oscillation).
+pub fn damping_ratio(z: c64) -> f64 {
+    let r = z.norm();
+    if r == 0.0 {
+        1.0
+    } else {
+        -z.re / r
+    }
+}
+
+/// The eigenvalues of `s² + 2ζω s + ω²`, the upper-half-plane (or larger) one first.
+fn target_roots(zeta: f64, omega: f64) -> [c64; 2] {
+    if zeta < 1.0 {
+        let d = omega * (1.0 - zeta * zeta).sqrt();
+        [c64::new(-zeta * omega, d), c64::new(-zeta * omega, -d)]
+    } else {
+        let d = omega * (zeta * zeta - 1.0).sqrt();
+        [c64::new(-zeta * omega + d, 0.0), c64::new(-zeta * omega - d, 0.0)]
+    }
+}
+
+fn check_target(i: usize, t: &ModeTarget) -> Result<(), ControlError> {
+    if !(t.damping_ratio.is_finite() && t.damping_ratio >= 0.0) {
+        return Err(ControlError::BadTarget {
+            index: i,
+            what: "damping_ratio",
+            value: t.damping_ratio,
+            why: "it must be finite and >= 0",
+        });
+    }
+    if let Some(w) = t.frequency {
+        if !(w.is_finite() && w > 0.0) {
+            return Err(ControlError::BadTarget {
+                index: i,
+                what: "frequency",
+                value: w,
+                why: "it must be finite and > 0",
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Moore–Penrose pseudo-inverse by the SVD (faer), singular values below
+/// `max(r, c) · ε · σ₁` dropped; with the rank.
+fn pinv(a: MatRef<'_, f64>) -> Result<(Mat<f64>, usize), LinalgError> {
+    let (r, c) = (a.nrows(), a.ncols());
+    if r == 0 || c == 0 {
+        return Ok((Mat::zeros(c, r), 0));
+    }
+    let svd = a.thin_svd().map_err(|_| LinalgError::NoConvergence {
+        what: "pseudo-inverse singular value decomposition",
+        block: None,
+    })?;
+    let (u, s, v) = (svd.U(), svd.S(), svd.V());
+    let k = r.min(c);
+    let tol = r.max(c) as f64 * f64::EPSILON * s[0];
+    let rank = (0..k).filter(|&t| s[t] > tol).count();
+    Ok((
+        Mat::from_fn(c, r, |p, q| {
+            (0..rank).map(|t| v[(p, t)] * u[(q, t)] / s[t]).sum::<f64>()
+        }),
+        rank,
+    ))
+}
+
+/// Mass-normalised modes of `M q̈ + K q = 0`: `Kφ = ω²Mφ`, `φᵀMφ = I`, ascending ω²
+/// (signed: a negative value is an unstable, statically divergent mode). Cholesky `M = LLᵀ`,
+/// the symmetric eigenproblem of `L⁻¹KL⁻ᵀ` (faer), `φ = L⁻ᵀV`: O(n³).
+fn modes(m: MatRef<'_, f64>, k: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), ControlError> {
+    let n = m.nrows();
+    let scale = max_abs(m).max(f64::MIN_POSITIVE);
+    if let Some((row, col)) = first_asymmetry(m, n as f64 * f64::EPSILON * scale) {
+        return Err(ControlError::NotSymmetric {
+            what: "mass matrix M",
+            row,
+            col,
+        });
+    }
+    let ks = max_abs(k).max(f64::MIN_POSITIVE);
+    if let Some((row, col)) = first_asymmetry(k, n as f64 * f64::EPSILON * ks) {
+        return Err(ControlError::NotSymmetric {
+            what: "stiffness matrix K",
+            row,
+            col,
+        });
+    }
+    let llt = m
+        .llt(Side::Lower)
+        .map_err(|e| ControlError::MassNotPositiveDefinite(format!("{e:?}")))?;
+    let l = llt.L().to_owned();
+    // C = L⁻¹ K L⁻ᵀ by two triangular solves
+    let linv_k = solve_lower(&l, k.to_owned());
+    let c = solve_lower(&l, linv_k.transpose().to_owned());
+    let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    let eig = c
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| LinalgError::NoConvergence {
+            what: "symmetric eigenvalue iteration",
+            block: None,
+        })?;
+    let lam: Vec<f64> = (0..n).map(|i| eig.S()[i]).collect();
+    let v = eig.U().to_owned();
+    // φ = L⁻ᵀ V: solve Lᵀ φ = V
+    let phi = l.transpose().to_owned().partial_piv_lu().solve(v);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&p, &q| lam[p].total_cmp(&lam[q]));
+    let lam_sorted = order.iter().map(|&p| lam[p]).collect();
+    let phi_sorted = Mat::from_fn(n, n, |i, j| phi[(i, order[j])]);
+    Ok((lam_sorted, phi_sorted))
+}
+
+fn solve_lower(l: &Mat<f64>, mut rhs: Mat<f64>) -> Mat<f64> {
+    let n = l.nrows();
+    for c in 0..rhs.ncols() {
+        for i in 0..n {
+            let mut s = rhs[(i, c)];
+            for p in 0..i {
+                s -= l[(i, p)] * rhs[(p, c)];
+            }
+            rhs[(i, c)] = s / l[(i, i)];
+        }
+    }
+    rhs
+}
+
+/// The independent modal space controller of eqs 3–5 and its evidence.
+#[derive(Clone, Debug, Serialize)]
+pub struct ModalDecoupling {
+    /// Open-loop ω² of the retained modes (ascending; ≈ 0 for rigid modes).
+    pub open_loop_omega_squared: Vec<f64>,
+    /// Closed-loop natural frequencies used (rad/s).
+    pub target_frequencies: Vec<f64>,
+    /// Requested damping ratios.
+    pub target_damping: Vec<f64>,
+    /// Modal position gains gᵢ = ωᵢ,c² − ωᵢ² (modal force −gᵢqᵢ).
+    pub modal_position_gains: Vec<f64>,
+    /// Modal rate gains hᵢ = 2ζᵢωᵢ,c (modal force −hᵢq̇ᵢ).
+    pub modal_rate_gains: Vec<f64>,
+    /// u = −G_p Z − G_v Ż: G_p (m × n), row-major.
+    pub position_gain: Vec<Vec<f64>>,
+    /// G_v (m × n), row-major.
+    pub rate_gain: Vec<Vec<f64>>,
+    /// Whether the actuators realise the modal forces exactly (φᵀE of full row rank r).
+    pub exact: bool,
+    /// Rank of the modal input matrix φᵣᵀE.
+    pub modal_input_rank: usize,
+    /// Eigenvalues of the whole closed loop `M Z̈ + K Z = −E(G_p Z + G_v Ż)` (2n), `[re, im]`.
+    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// Per retained mode, the closed-loop eigenvalue nearest its target (upper half plane).
+    pub achieved: Vec<[f64; 2]>,
+    /// Damping ratio of `achieved`.
+    pub achieved_damping: Vec<f64>,
+    /// |achieved − target| per retained mode.
+    pub target_errors: Vec<f64>,
+}
+
+/// Modal decoupling (NASA CR-169360 Chapter II §IV eqs 3–5): for `M Z̈ + K Z = E u`, transform
+/// to mass-normalised modal coordinates `Z = φq` (`q̈ᵢ + ωᵢ² qᵢ = (φᵀE u)ᵢ`), choose for each of
+/// the first r modes the modal force `F′ᵢ = −gᵢqᵢ − hᵢq̇ᵢ` with `gᵢ = ωc² − ωᵢ²`, `hᵢ = 2ζωc` so
+/// that mode i closes at damping ratio ζ and frequency ωc (targets[i]), and command the
+/// actuators with `u = (φᵣᵀE)⁺ F′` — the report's `U = B⁻¹(φᵀ)⁻¹F′` when `φᵣᵀE` is square and
+/// invertible. The modal states are read from the physical ones by the modal filter
+/// `q = φᵣᵀ M Z`, so `u = −G_p Z − G_v Ż` with `G_p = (φᵣᵀE)⁺ diag(g) φᵣᵀM` and likewise G_v.
+///
+/// # When the modes decouple exactly
+/// With `φᵣᵀE` of full row rank r (at least as many independent actuators as retained modes —
+/// m = r is the report's case), `φᵣᵀE (φᵣᵀE)⁺ = I`: every retained mode closes at exactly its
+/// target, whatever the actuator placement. With fewer (m < r), `u` is the least-squares
+/// (minimum-norm) fit of the modal forces, the modes stay coupled, and the achieved eigenvalues
+/// (returned, `exact = false`) differ from the targets. The unretained modes are driven by
+/// `u` (control spillover) but not fed back (the modal filter sees only the retained ones), so
+/// the closed loop is block triangular and they keep their open-loop eigenvalues.
+///
+/// Targets are given for modes 0..r in ascending order of frequency, rigid modes first;
+/// `frequency: None` keeps the open-loop frequency (an error for a rigid mode, which has none).
+///
+/// # Complexity
+/// O(n³): one Cholesky, one symmetric eigenproblem, and the 2n eigenvalues of the closed loop.
+///
+/// # Errors
+/// [`ControlError`]: shapes, NaN/Inf, M not SPD, M or K not symmetric, a target count outside
+/// 1..=n, a bad target, a rigid mode without a frequency, a retained mode no actuator reaches.
+///
+/// # References
+/// NASA CR-169360 Chapter II §IV eqs 3–5; L. Meirovitch, H. Baruh, "Control of self-adjoint
+/// distributed-parameter systems", J. Guidance 5 (1982) 60–66 (independent modal space control).
+pub fn modal_decoupling(
+    m: MatRef<'_, f64>,
+    k: MatRef<'_, f64>,
+    e: MatRef<'_, f64>,
+    targets: &[ModeTarget],
+) -> Result<ModalDecoupling, ControlError> {
+    let n = m.nrows();
+    square(m, "mass matrix M")?;
+    same_shape(k, n, n, "stiffness matrix K")?;
+    if e.nrows() != n {
+        return Err(ControlError::Shape {
+            what: "actuator matrix E",
+            expected: format!("{n} rows"),
+            found: format!("{} rows", e.nrows()),
+        });
+    }
+    check_finite(m, "mass matrix M")?;
+    check_finite(k, "stiffness matrix K")?;
+    check_finite(e, "actuator matrix E")?;
+    let r = targets.len();
+    if r == 0 || r > n {
+        return Err(ControlError::TargetCount {
+            available: n,
+            found: r,
+        });
+    }
+    for (i, t) in targets.iter().enumerate() {
+        check_target(i, t)?;
+    }
+    let (lam, phi) = modes(m, k)?;
+    let lam_scale = lam.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let rigid_tol = 1e3 * n as f64 * f64::EPSILON * lam_scale;
+    let mut wc = Vec::with_capacity(r);
+    for (i, t) in targets.iter().enumerate() {
+        let w = match t.frequency {
+            Some(w) => w,
+            None if lam[i] > rigid_tol => lam[i].sqrt(),
+            None => {
+                return Err(ControlError::FrequencyNeeded {
+                    index: i,
+                    open_loop: lam[i].max(0.0).sqrt(),
+                })
+            }
+        };
+        wc.push(w);
+    }
+    let g: Vec<f64> = (0..r).map(|i| wc[i] * wc[i] - lam[i]).collect();
+    let h: Vec<f64> = (0..r).map(|i| 2.0 * targets[i].damping_ratio * wc[i]).collect();
+    let phir = phi.as_ref().subcols(0, r);
+    let bm = phir.transpose() * e; // r × m
+    let bscale = crate::control::frobenius(bm.as_ref());
+    for i in 0..r {
+        let nrm = (0..e.ncols()).map(|j| bm[(i, j)].powi(2)).sum::<f64>().sqrt();
+        if !(nrm > 1e3 * n as f64 * f64::EPSILON * bscale) {
+            return Err(ControlError::ModeNotActuated { mode: i, norm: nrm });
+        }
+    }
+    let (bmp, rank) = pinv(bm.as_ref())?; // m × r
+    let filter = phir.transpose() * m; // r × n
+    let gp = &bmp * Mat::from_fn(r, n, |i, j| g[i] * filter[(i, j)]);
+    let gv = &bmp * Mat::from_fn(r, n, |i, j| h[i] * filter[(i, j)]);
+    // the whole closed loop, first order: [Z; Ż]' = [0 I; −M⁻¹(K + E G_p), −M⁻¹E G_v]
+    let llt = m
+        .llt(Side::Lower)
+        .map_err(|e| ControlError::MassNotPositiveDefinite(format!("{e:?}")))?;
+    let kp = k + e * &gp;
+    let kv = e * &gv;
+    let mk = llt.solve(kp);
+    let mv = llt.solve(kv);
+    let acl = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(j - n == i)),
+        (false, true) => -mk[(i - n, j)],
+        (false, false) => -mv[(i - n, j - n)],
+    });
+    let ev = dense_eigenvalues(acl.as_ref())?;
+    let mut used = vec![false; ev.len()];
+    let mut achieved = Vec::with_capacity(r);
+    let mut errors = Vec::with_capacity(r);
+    for i in 0..r {
+        let t = target_roots(targets[i].damping_ratio, wc[i])[0];
+        let (j, d) = ev
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| !used[*j])
+            .map(|(j, z)| (j, (*z - t).norm()))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .unwrap_or((0, f64::NAN));
+        used[j] = true;
+        achieved.push(ev[j]);
+        errors.push(d);
+    }
+    Ok(ModalDecoupling {
+        open_loop_omega_squared: lam[..r].to_vec(),
+        target_frequencies: wc,
+        target_damping: targets.iter().map(|t| t.damping_ratio).collect(),
+        modal_position_gains: g,
+        modal_rate_gains: h,
+        position_gain: rows(&gp),
+        rate_gain: rows(&gv),
+        exact: rank == r,
+        modal_input_rank: rank,
+        closed_loop_eigenvalues: ev.iter().map(|z| [z.re, z.im]).collect(),
+        achieved_damping: achieved.iter().map(|z| damping_ratio(*z)).collect(),
+        achieved: achieved.iter().map(|z| [z.re, z.im]).collect(),
+        target_errors: errors,
+    })
+}
+
+fn rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+fn square(a: MatRef<'_, f64>, what: &'static str) -> Result<(), ControlError> {
+    if a.nrows() != a.ncols() {
+        return Err(LinalgError::NotSquare {
+            what,
+            nrows: a.nrows(),
+            ncols: a.ncols(),
+        }
+        .into());
+    }
+    if a.nrows() == 0 {
+        return Err(LinalgError::Empty { what }.into());
+    }
+    Ok(())
+}
+
+fn same_shape(a: MatRef<'_, f64>, r: usize, c: usize, what: &'static str) -> Result<(), ControlError> {
+    if a.nrows() != r || a.ncols() != c {
+        return Err(ControlError::Shape {
+            what,
+            expected: format!("{r} x {c}"),
+            found: format!("{} x {}", a.nrows(), a.ncols()),
+        });
+    }
+    Ok(())
+}
+
+/// The coordinate decoupling of eqs 1–2 and its evidence.
+#[derive(Clone, Debug, Serialize)]
+pub struct CoordinateDecoupling {
+    /// K_r (m × c) of `U = K_r Ż + K_p Z`, row-major.
+    pub rate_gain: Vec<Vec<f64>>,
+    /// K_p (m × c), row-major.
+    pub position_gain: Vec<Vec<f64>>,
+    /// Whether `B` realises the decoupled closed loop exactly (rank B = c).
+    pub exact: bool,
+    /// Rank of B.
+    pub input_rank: usize,
+    /// Eigenvalues of the closed loop (2c), `[re, im]`.
+    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// `‖(D + BK_r) + 2ZΩ‖_F + ‖(E + BK_p) + Ω²‖_F`: zero when the closed loop is the
+    /// requested diagonal one.
+    pub decoupling_residual: f64,
+}
+
+/// State-feedback decoupling (NASA CR-169360 Chapter II §IV eqs 1–2): for
+/// `Z̈ = D Ż + E Z + B U` with c coordinates (the report's r rigid plus n elastic ones), the
+/// feedback `U = K_r Ż + K_p Z` with `K_r = B⁺(−2ZΩ − D)`, `K_p = B⁺(−Ω² − E)` makes
+/// `D + BK_r = −2ZΩ` and `E + BK_p = −Ω²` diagonal: coordinate i closes as
+/// `z̈ᵢ + 2ζᵢωᵢżᵢ + ωᵢ²zᵢ = 0`. Every target needs its frequency.
+///
+/// # Exactness
+/// As the report says, the number of actuators must equal the number of coordinates (B square
+/// and invertible) to avoid pseudo-inverses. With rank B = c (more actuators allowed) the
+/// decoupling is exact; with fewer, `B⁺` gives the least-squares gains, `exact = false`, and the
+/// residual and eigenvalues returned show how far the closed loop is from the request.
+///
+/// # Complexity
+/// O(c³ + c² m).
+///
+/// # Errors
+/// Shapes, NaN/Inf, a target count other than c, a bad target or a missing frequency.
+pub fn state_feedback_decoupling(
+    d: MatRef<'_, f64>,
+    e: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    targets: &[ModeTarget],
+) -> Result<CoordinateDecoupling, ControlError> {
+    let c = d.nrows();
+    square(d, "damping-like matrix D")?;
+    same_shape(e, c, c, "stiffness-like matrix E")?;
+    if b.nrows() != c {
+        return Err(ControlError::Shape {
+            what: "input matrix B",
+            expected: format!("{c} rows"),
+            found: format!("{} rows", b.nrows()),
+        });
+    }
+    check_finite(d, "damping-like matrix D")?;
+    check_finite(e, "stiffness-like matrix E")?;
+    check_finite(b, "input matrix B")?;
+    if targets.len() != c {
+        return Err(ControlError::TargetCount {
+            available: c,
+            found: targets.len(),
+        });
+    }
+    let mut w = Vec::with_capacity(c);
+    for (i, t) in targets.iter().enumerate() {
+        check_target(i, t)?;
+        w.push(t.frequency.ok_or(ControlError::FrequencyNeeded {
+            index: i,
+            open_loop: f64::NAN,
+        })?);
+    }
+    let (bp, rank) = pinv(b)?;
+    let rd = Mat::from_fn(c, c, |i, j| {
+        -d[(i, j)] - if i == j { 2.0 * targets[i].damping_ratio * w[i] } else { 0.0 }
+    });
+    let re = Mat::from_fn(c, c, |i, j| -e[(i, j)] - if i == j { w[i] * w[i] } else { 0.0 });
+    let kr = &bp * &rd;
+    let kp = &bp * &re;
+    let dc = d + b * &kr;
+    let ec = e + b * &kp;
+    let res_d = crate::control::frobenius(
+        Mat::from_fn(c, c, |i, j| dc[(i, j)] + if i == j { 2.0 * targets[i].damping_ratio * w[i] } else { 0.0 })
+            .as_ref(),
+    );
+    let res_e = crate::control::frobenius(
+        Mat::from_fn(c, c, |i, j| ec[(i, j)] + if i == j { w[i] * w[i] } else { 0.0 }).as_ref(),
+    );
+    let acl = Mat::from_fn(2 * c, 2 * c, |i, j| match (i < c, j < c) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(j - c == i)),
+        (false, true) => ec[(i - c, j)],
+        (false, false) => dc[(i - c, j - c)],
+    });
+    let ev = dense_eigenvalues(acl.as_ref())?;
+    Ok(CoordinateDecoupling {
+        rate_gain: rows(&kr),
+        position_gain: rows(&kp),
+        exact: rank == c,
+        input_rank: rank,
+        closed_loop_eigenvalues: ev.iter().map(|z| [z.re, z.im]).collect(),
+        decoupling_residual: res_d + res_e,
+    })
+}
+
+/// A modal model for spillover analysis: `q̈ᵢ + 2ζᵢωᵢq̇ᵢ + ωᵢ²qᵢ = (Φᵀ E u)ᵢ`, sensors
+/// `y = C Φ q` (displacements; the rates ẏ are read at the same points).
+#[derive(Clone, Copy, Debug)]
+pub struct ModalModel<'a> {
+    /// Modal frequencies ωᵢ ≥ 0 (rad/s), N modes, the controller's modes first.
+    pub frequencies: &'a [f64],
+    /// Open-loop modal damping ratios ζᵢ ≥ 0 (structures: 0 to a few per cent).
+    pub damping: &'a [f64],
+    /// Modal input matrix Φᵀ E (N × m).
+    pub modal_input: MatRef<'a, f64>,
+    /// Modal output matrix C Φ (p × N): sensor readings of each mode.
+    pub modal_output: MatRef<'a, f64>,
+}
+
+/// One closed-loop eigenvalue of a spillover analysis.
+#[derive(Clone, Debug, Serialize)]
+pub struct SpilloverPole {
+    /// `[re, im]`.
+    pub eigenvalue: [f64; 2],
+    /// The mode (0-based) with the largest share of the eigenvector's modal displacements.
+    pub mode: usize,
+    /// That share, `|qₘₒ𝒹ₑ| / ‖q‖` (1: a pure mode).
+    pub participation: f64,
+    /// Whether that mode is a residual (unmodelled) one.
+    pub residual: bool,
+    /// The mode's open-loop eigenvalue (upper half plane), `[re, im]`.
+    pub open_loop: [f64; 2],
+    /// `"stable"`, `"marginal"` (|Re λ| ≤ tolerance) or `"unstable"`.
+    pub stability: &'static str,
+}
+
+/// The outcome of [`spillover`].
+#[derive(Clone, Debug, Serialize)]
+pub struct Spillover {
+    /// Modes the controller was designed on.
+    pub retained: usize,
+    /// Modes in the full model.
+    pub modes: usize,
+    /// Eigenvalues of the design model's closed loop (the first r modes only), `[re, im]`.
+    pub design_eigenvalues: Vec<[f64; 2]>,
+    /// Every eigenvalue of the full closed loop, labelled by mode.
+    pub closed_loop: Vec<SpilloverPole>,
+    /// Largest real part of the full closed loop.
+    pub max_real_part: f64,
+    /// Largest real part among eigenvalues labelled residual.
+    pub residual_max_real_part: f64,
+    /// Indices into `closed_loop` of the unstable eigenvalues.
+    pub unstable: Vec<usize>,
+    /// The stability tolerance on Re λ: `100 · 2N · ε · ‖A_cl‖_F`.
+    pub tolerance: f64,
+}
+
+/// Control and observation spillover (NASA CR-169360 Chapter II §IV): a controller designed on
+/// the first r modes — full modal-state feedback `u = −K[q̂; q̂̇]` (K is m × 2r, e.g. from
+/// [`lqr`](super::lqr) or [`place`](super::place) on the truncated model) with the modal states
+/// estimated from the sensors by the least-squares modal filter `q̂ = (CΦᵣ)⁺ y` — is applied to
+/// the full N-mode model. The residual modes are driven through `Φ_resᵀE` (control spillover)
+/// and leak into the estimate through `(CΦᵣ)⁺CΦ_res` (observation spillover); with both present
+/// they can be destabilised. Every eigenvalue of the 2N closed loop is returned with the mode
+/// that dominates its eigenvector, and the unstable ones are flagged.
+///
+/// # Algorithm
+/// `A_cl = [[0, I], [−Ω², −2ZΩ]] − [0; ΦᵀE] K [[F, 0], [0, F]]`, `F = (CΦᵣ)⁺CΦ` (r × N); its
+/// eigenvalues and eigenvectors (faer, O(N³)); eigenvalue λ is labelled with the mode i that
+/// maximises `|vᵢ|` over the displacement part of its eigenvector (the rate part is λ times it).
+///
+/// # Numerical behaviour
+/// The labels are a heuristic: when a controller mixes modes strongly an eigenvalue has no
+/// single dominant mode (its `participation` says how dominant the label is). An undamped
+/// residual mode that nothing couples to stays on the imaginary axis up to rounding: within
+/// `tolerance` it is `"marginal"`, not unstable. With no observation spillover (CΦ_res = 0) or no
+/// control spillover (Φ_resᵀE = 0) the closed loop is block triangular and the residual modes
+/// keep their open-loop eigenvalues (property-tested).
+///
+/// # Errors
+/// Shapes, NaN/Inf, negative frequencies or damping, r outside 1..=N, and
+/// [`ControlError::SensorsRankDeficient`] when the sensors cannot separate the retained modes.
+///
+/// # References
+/// M. J. Balas, "Active control of flexible systems", J. Optim. Theory Appl. 25 (1978) 415–436;
+/// NASA CR-169360 Chapter II §IV.
+pub fn spillover(
+    model: &ModalModel<'_>,
+    retained: usize,
+    gain: MatRef<'_, f64>,
+) -> Result<Spillover, ControlError> {
+    let nm = model.frequencies.len();
+    if model.damping.len() != nm {
+        return Err(ControlError::Shape {
+            what: "modal damping ratios",
+            expected: format!("{nm} (one per frequency)"),
+            found: format!("{}", model.damping.len()),
+        });
+    }
+    if nm == 0 {
+        return Err(LinalgError::Empty {
+            what: "modal model",
+        }
+        .into());
+    }
+    for (i, (&w, &z)) in model.frequencies.iter().zip(model.damping).enumerate() {
+        for (what, v) in [("frequency", w), ("damping ratio", z)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(ControlError::BadTarget {
+                    index: i,
+                    what,
+                    value: v,
+                    why: "modal frequencies and damping ratios must be finite and >= 0",
+                });
+            }
+        }
+    }
+    let bm = model.modal_input;
+    let cm = model.modal_output;
+    if bm.nrows() != nm {
+        return Err(ControlError::Shape {
+            what: "modal input matrix",
+            expected: format!("{nm} rows (one per mode)"),
+            found: format!("{} rows", bm.nrows()),
+        });
+    }
+    if cm.ncols() != nm {
+        return Err(ControlError::Shape {
+            what: "modal output matrix",
+            expected: format!("{nm} columns (one per mode)"),
+            found: format!("{} columns", cm.ncols()),
+        });
+    }
+    if retained == 0 || retained > nm {
+        return Err(ControlError::TargetCount {
+            available: nm,
+            found: retained,
+        });
+    }
+    let r = retained;
+    let m = bm.ncols();
+    same_shape(gain, m, 2 * r, "gain K (inputs x 2 retained modes)")?;
+    check_finite(bm, "modal input matrix")?;
+    check_finite(cm, "modal output matrix")?;
+    check_finite(gain, "gain K")?;
+    let (cr_pinv, rank) = pinv(cm.subcols(0, r))?;
+    if rank < r {
+        return Err(ControlError::SensorsRankDeficient { retained: r, rank });
+    }
+    let f = &cr_pinv * cm; // r × N
+    let w = model.frequencies;
+    let z = model.damping;
+    let open = |i: usize, dim: usize| -> Mat<f64> {
+        Mat::from_fn(2 * dim, 2 * dim, |p, q| match (p < dim, q < dim) {
+            (true, true) => 0.0,
+            (true, false) => f64::from(u8::from(q - dim == p)),
+            (false, true) => {
+                if p - dim == q {
+                    -w[i + q] * w[i + q]
+                } else {
+                    0.0
+                }
+            }
+            (false, false) => {
+                if p - dim == q - dim {
+                    -2.0 * z[i + q - dim] * w[i + q - dim]
+                } else {
+                    0.0
+                }
+            }
+        })
+    };
+    // design: A_r − [0; B_r] K
+    let mut ar = open(0, r);
+    let bk_r = bm.subrows(0, r) * gain; // r × 2r
+    for p in 0..r {
+        for q in 0..2 * r {
+            ar[(r + p, q)] -= bk_r[(p, q)];
+        }
+    }
+    let design = dense_eigenvalues(ar.as_ref())?;
+    // full: A − [0; ΦᵀE] K blockdiag(F, F)
+    let mut acl = open(0, nm);
+    let kf = Mat::from_fn(m, 2 * nm, |p, q| {
+        if q < nm {
+            (0..r).map(|t| gain[(p, t)] * f[(t, q)]).sum::<f64>()
+        } else {
+            (0..r).map(|t| gain[(p, r + t)] * f[(t, q - nm)]).sum::<f64>()
+        }
+    });
+    let bkf = bm * &kf; // N × 2N
+    for p in 0..nm {
+        for q in 0..2 * nm {
+            acl[(nm + p, q)] -= bkf[(p, q)];
+        }
+    }
+    let eig = acl.eigen().map_err(|_| LinalgError::NoConvergence {
+        what: "closed-loop eigenvalue iteration",
+        block: None,
+    })?;
+    let tolerance = 100.0 * (2 * nm) as f64 * f64::EPSILON * crate::control::frobenius(acl.as_ref());
+    let u = eig.U();
+    let mut poles = Vec::with_capacity(2 * nm);
+    for j in 0..2 * nm {
+        let lam = eig.S()[j];
+        let norms: Vec<f64> = (0..nm).map(|i| u[(i, j)].norm()).collect();
+        let total = norms.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let (mode, big) = norms
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, v)| (i, *v))
+            .unwrap_or((0, 0.0));
+        let ol = target_roots(z[mode], w[mode])[0];
+        poles.push(SpilloverPole {
+            eigenvalue: [lam.re, lam.im],
+            mode,
+            participation: if total > 0.0 { big / total } else { 0.0 },
+            residual: mode >= r,
+            open_loop: [ol.re, ol.im],
+            stability: if lam.re > tolerance {
+                "unstable"
+            } else if lam.re >= -tolerance {
+                "marginal"
+            } else {
+                "stable"
+            },
+        });
+    }
+    poles.sort_by(|a, b| {
+        a.mode
+            .cmp(&b.mode)
+            .then(b.eigenvalue[1].total_cmp(&a.eigenvalue[1]))
+    });
+    let max_real_part = poles
+        .iter()
+        .map(|p| p.eigenvalue[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let residual_max_real_part = poles
+        .iter()
+        .filter(|p| p.residual)
+        .map(|p| p.eigenvalue[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let unstable = poles
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.stability == "unstable")
+        .map(|(i, _)| i)
+        .collect();
+    Ok(Spillover {
+        retained: r,
+        modes: nm,
+        design_eigenvalues: design.iter().map(|z| [z.re, z.im]).collect(),
+        closed_loop: poles,
+        max_real_part,
+        residual_max_real_part,
+        unstable,
+        tolerance,
+    })
+}
