@@ -2,7 +2,8 @@
 //! others O(n³): the growth shows in the report), and the controllability tests, n = 50 … 400:
 //! the bare staircase (the figure to set beside SLICOT AB01ND, see
 //! `benches/peers/control_peers.py`), the full verdict (arbiter + modal check), Kalman, and PBH
-//! (O(n⁴), to n = 200); Sylvester and Lyapunov equations, n = 10 … 200.
+//! (O(n⁴), to n = 200); Sylvester and Lyapunov equations, n = 10 … 200; CARE; pole placement,
+//! modal decoupling and spillover.
 //!
 //! `cargo bench --bench linalg`.
 
@@ -158,11 +159,82 @@ fn riccati(c: &mut Criterion) {
     g.finish();
 }
 
+/// Pole placement, n = 10 … 200 with m = max(n/10, 2) (the inputs of
+/// `benches/peers/place_peers.py`: A's spectrum mirrored into the left half plane): KNV
+/// (O(n³ r) subspaces + O(n³) sweeps), and Ackermann for one input to n = 20 (O(n³); beyond,
+/// its answers fail the acceptance test); modal decoupling and spillover on a 50-mode model.
+fn placement(c: &mut Criterion) {
+    use faer::c64;
+    use flexspace::control::{ackermann, place, PlaceOptions};
+    let mut g = c.benchmark_group("place");
+    g.sample_size(10);
+    let mirrored = |a: &faer::Mat<f64>| -> Vec<c64> {
+        flexspace::linalg::dense_eigenvalues(a.as_ref())
+            .unwrap()
+            .into_iter()
+            .map(|z| c64::new(-z.re.abs() - 0.5, z.im))
+            .collect()
+    };
+    for n in [10usize, 20, 50, 100, 200] {
+        let a = gaussian(n, n, 3000 + n as u64);
+        let m = (n / 10).max(2);
+        let b = gaussian(n, m, 4000 + n as u64);
+        let poles = mirrored(&a);
+        g.bench_with_input(BenchmarkId::new("knv", n), &n, |bch, _| {
+            bch.iter(|| place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()).unwrap())
+        });
+        if n <= 20 {
+            let b1 = gaussian(n, 1, 5000 + n as u64);
+            g.bench_with_input(BenchmarkId::new("knv_single_input", n), &n, |bch, _| {
+                bch.iter(|| place(a.as_ref(), b1.as_ref(), &poles, &PlaceOptions::default()))
+            });
+            g.bench_with_input(BenchmarkId::new("ackermann", n), &n, |bch, _| {
+                bch.iter(|| ackermann(a.as_ref(), b1.as_ref(), &poles, &PlaceOptions::default()))
+            });
+        }
+    }
+    g.finish();
+    let mut g = c.benchmark_group("modal_control");
+    g.sample_size(10);
+    {
+        use flexspace::control::{modal_decoupling, spillover, ModalModel, ModeTarget};
+        let n = 50;
+        let h = gaussian(n, n, 1);
+        let mut mm = h.transpose() * &h;
+        let kk0 = gaussian(n, n, 2);
+        let kk = kk0.transpose() * &kk0;
+        for i in 0..n {
+            mm[(i, i)] += n as f64;
+        }
+        let e = gaussian(n, 10, 3);
+        let targets = vec![ModeTarget::damping(0.1); 10];
+        g.bench_function("modal_decoupling_n50_r10", |bch| {
+            bch.iter(|| modal_decoupling(mm.as_ref(), kk.as_ref(), e.as_ref(), &targets).unwrap())
+        });
+        let w: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let z = vec![0.005; n];
+        let bm = gaussian(n, 5, 4);
+        let cm = gaussian(8, n, 5);
+        let k = gaussian(5, 20, 6);
+        let model = ModalModel {
+            frequencies: &w,
+            damping: &z,
+            modal_input: bm.as_ref(),
+            modal_output: cm.as_ref(),
+        };
+        g.bench_function("spillover_50_modes_r10", |bch| {
+            bch.iter(|| spillover(&model, 10, k.as_ref()).unwrap())
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     charpolys,
     controllability_tests,
     matrix_equations,
-    riccati
+    riccati,
+    placement
 );
 criterion_main!(benches);

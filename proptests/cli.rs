@@ -748,3 +748,113 @@ fn care_cli_json_out_file_and_errors() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn place_cli_json_and_bad_input() {
+    // double integrator, poles -1 ± i: K = [2, 2]
+    let a = tmp(
+        "place_a.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n0\n1\n0\n",
+    );
+    let b = tmp(
+        "place_b.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n0\n1\n",
+    );
+    let p = tmp("place_p.txt", b"# poles\n-1 1\n-1, -1\n");
+    for method in ["knv", "ackermann"] {
+        let (code, out, err) = run(&[
+            "place",
+            "--a",
+            a.to_str().unwrap(),
+            "--b",
+            b.to_str().unwrap(),
+            "--poles",
+            p.to_str().unwrap(),
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        for key in [
+            "n",
+            "m",
+            "method",
+            "k",
+            "requested",
+            "achieved",
+            "errors",
+            "sensitivities",
+            "eigenvector_condition",
+            "sweeps",
+            "tolerance",
+            "max_error",
+            "timings_ms",
+        ] {
+            assert!(v.get(key).is_some(), "key {key} missing");
+        }
+        assert_eq!(v["method"], method);
+        for j in 0..2 {
+            assert!(
+                (v["k"][0][j].as_f64().unwrap() - 2.0).abs() < 1e-12,
+                "{}",
+                v["k"]
+            );
+        }
+        assert!(v["max_error"].as_f64().unwrap() < 1e-12);
+    }
+    let (code, out, _) = run(&[
+        "place",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--poles",
+        p.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("K (row per input, 0-based)"));
+    let args = |poles: &std::path::Path| {
+        vec![
+            "place".to_string(),
+            "--a".into(),
+            a.to_str().unwrap().into(),
+            "--b".into(),
+            b.to_str().unwrap().into(),
+            "--poles".into(),
+            poles.to_str().unwrap().into(),
+        ]
+    };
+    for (name, text, needle) in [
+        ("pp_bad.txt", &b"-1 x\n-2 0\n"[..], "line 1 (1-based)"),
+        ("pp_three.txt", b"-1 0 0\n-2\n", "expected `re im`"),
+        ("pp_empty.txt", b"# nothing\n", "no poles"),
+        ("pp_count.txt", b"-1\n", "1 poles were given"),
+        ("pp_unpaired.txt", b"-1 1\n-2 0\n", "no conjugate"),
+        ("pp_repeat.txt", b"-1\n-1\n", "rank(B) = 1"),
+        ("pp_inf.txt", b"-1\ninf\n", "not finite"),
+    ] {
+        let f = tmp(name, text);
+        let v = args(&f);
+        let refs: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+        assert_clean_error(&refs, needle);
+    }
+    // an uncontrollable pair says so
+    let b0 = tmp(
+        "place_b0.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n1\n0\n",
+    );
+    let pr = tmp("place_pr.txt", b"-1\n-2\n");
+    assert_clean_error(
+        &[
+            "place",
+            "--a",
+            a.to_str().unwrap(),
+            "--b",
+            b0.to_str().unwrap(),
+            "--poles",
+            pr.to_str().unwrap(),
+        ],
+        "not controllable",
+    );
+}

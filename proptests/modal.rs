@@ -27,11 +27,19 @@ fn structure(n: usize, rigid: usize, seed: u64) -> (Mat<f64>, Mat<f64>, Vec<f64>
     let lt = l.transpose().to_owned();
     let phi = lt.partial_piv_lu().solve(q);
     let w: Vec<f64> = (0..n)
-        .map(|i| if i < rigid { 0.0 } else { 1.0 + 1.5 * (i - rigid) as f64 })
+        .map(|i| {
+            if i < rigid {
+                0.0
+            } else {
+                1.0 + 1.5 * (i - rigid) as f64
+            }
+        })
         .collect();
     let mphi = &m * &phi;
     let k = Mat::from_fn(n, n, |i, j| {
-        (0..n).map(|t| mphi[(i, t)] * w[t] * w[t] * mphi[(j, t)]).sum::<f64>()
+        (0..n)
+            .map(|t| mphi[(i, t)] * w[t] * w[t] * mphi[(j, t)])
+            .sum::<f64>()
     });
     let k = Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
     (m, k, w)
@@ -105,9 +113,9 @@ proptest! {
         let cm = Mat::from_fn(r + 1, nm, |i, j| if j < r { c_ret[(i, j)] } else { 0.0 });
         // an LQR design on the truncated model
         let ar = Mat::from_fn(2 * r, 2 * r, |i, j| match (i < r, j < r) {
-            (true, false) => f64::from(u8::from(j - r == i)),
-            (false, true) => if i - r == j { -w[j] * w[j] } else { 0.0 },
-            (false, false) => if i == j { -2.0 * z[j - r] * w[j - r] } else { 0.0 },
+            (true, false) if j - r == i => 1.0,
+            (false, true) if i - r == j => -w[j] * w[j],
+            (false, false) if i == j => -2.0 * z[j - r] * w[j - r],
             _ => 0.0,
         });
         let br = Mat::from_fn(2 * r, 2, |i, j| if i < r { 0.0 } else { bm[(i - r, j)] });
@@ -219,7 +227,11 @@ fn plate_like_damping_ratios() {
     assert!(d.exact);
     let want = [0.2, 0.2, 0.2, 0.2, 0.1, 0.1];
     for i in 0..6 {
-        assert!((d.achieved_damping[i] - want[i]).abs() < 1e-10, "{:?}", d.achieved_damping);
+        assert!(
+            (d.achieved_damping[i] - want[i]).abs() < 1e-10,
+            "{:?}",
+            d.achieved_damping
+        );
     }
     // all 12 closed-loop eigenvalues have one of the two ratios
     for z in &d.closed_loop_eigenvalues {
@@ -235,11 +247,21 @@ fn decoupling_errors_are_typed() {
     let e = gaussian(4, 4, 6);
     // a rigid mode needs a frequency
     assert!(matches!(
-        modal_decoupling(m.as_ref(), k.as_ref(), e.as_ref(), &[ModeTarget::damping(0.2)]),
+        modal_decoupling(
+            m.as_ref(),
+            k.as_ref(),
+            e.as_ref(),
+            &[ModeTarget::damping(0.2)]
+        ),
         Err(ControlError::FrequencyNeeded { index: 0, .. })
     ));
     assert!(matches!(
-        modal_decoupling(m.as_ref(), k.as_ref(), e.as_ref(), &[ModeTarget::new(-0.1, 1.0)]),
+        modal_decoupling(
+            m.as_ref(),
+            k.as_ref(),
+            e.as_ref(),
+            &[ModeTarget::new(-0.1, 1.0)]
+        ),
         Err(ControlError::BadTarget { index: 0, .. })
     ));
     assert!(matches!(
@@ -249,29 +271,54 @@ fn decoupling_errors_are_typed() {
     let mut indefinite = m.clone();
     indefinite[(0, 0)] = -1.0;
     assert!(matches!(
-        modal_decoupling(indefinite.as_ref(), k.as_ref(), e.as_ref(), &[ModeTarget::new(0.2, 1.0)]),
+        modal_decoupling(
+            indefinite.as_ref(),
+            k.as_ref(),
+            e.as_ref(),
+            &[ModeTarget::new(0.2, 1.0)]
+        ),
         Err(ControlError::MassNotPositiveDefinite(_))
     ));
     let mut asym = k.clone();
     asym[(0, 1)] += 1.0;
     assert!(matches!(
-        modal_decoupling(m.as_ref(), asym.as_ref(), e.as_ref(), &[ModeTarget::new(0.2, 1.0)]),
+        modal_decoupling(
+            m.as_ref(),
+            asym.as_ref(),
+            e.as_ref(),
+            &[ModeTarget::new(0.2, 1.0)]
+        ),
         Err(ControlError::NotSymmetric { .. })
     ));
     let zero = Mat::<f64>::zeros(4, 1);
     assert!(matches!(
-        modal_decoupling(m.as_ref(), k.as_ref(), zero.as_ref(), &[ModeTarget::new(0.2, 1.0)]),
+        modal_decoupling(
+            m.as_ref(),
+            k.as_ref(),
+            zero.as_ref(),
+            &[ModeTarget::new(0.2, 1.0)]
+        ),
         Err(ControlError::ModeNotActuated { mode: 0, .. })
     ));
     let mut nan = e.clone();
     nan[(2, 1)] = f64::NAN;
     assert!(matches!(
-        modal_decoupling(m.as_ref(), k.as_ref(), nan.as_ref(), &[ModeTarget::new(0.2, 1.0)]),
+        modal_decoupling(
+            m.as_ref(),
+            k.as_ref(),
+            nan.as_ref(),
+            &[ModeTarget::new(0.2, 1.0)]
+        ),
         Err(ControlError::Linalg(_))
     ));
     // coordinate decoupling needs frequencies
     assert!(matches!(
-        state_feedback_decoupling(m.as_ref(), k.as_ref(), e.as_ref(), &[ModeTarget::damping(0.1); 4]),
+        state_feedback_decoupling(
+            m.as_ref(),
+            k.as_ref(),
+            e.as_ref(),
+            &[ModeTarget::damping(0.1); 4]
+        ),
         Err(ControlError::FrequencyNeeded { index: 0, .. })
     ));
     // spillover: sensors blind to a retained mode
@@ -287,7 +334,10 @@ fn decoupling_errors_are_typed() {
     };
     assert!(matches!(
         spillover(&model, 1, faer::mat![[1.0, 1.0]].as_ref()),
-        Err(ControlError::SensorsRankDeficient { retained: 1, rank: 0 })
+        Err(ControlError::SensorsRankDeficient {
+            retained: 1,
+            rank: 0
+        })
     ));
     assert!(matches!(
         spillover(&model, 1, faer::mat![[1.0, 1.0, 1.0]].as_ref()),

@@ -76,7 +76,12 @@ fn check_evidence(p: &Placement) {
     let n = p.requested.len();
     assert_eq!(p.achieved.len(), n);
     for i in 0..n {
-        assert!(p.errors[i] <= p.tolerance, "pole {i}: {} > {}", p.errors[i], p.tolerance);
+        assert!(
+            p.errors[i] <= p.tolerance,
+            "pole {i}: {} > {}",
+            p.errors[i],
+            p.tolerance
+        );
         assert!(
             (p.achieved[i] - p.requested[i]).norm() == p.errors[i],
             "error is the distance"
@@ -217,7 +222,11 @@ fn full_rank_input_gives_orthogonal_eigenvectors() {
     let poles: Vec<c64> = (0..n).map(|i| c64::new(-1.0 - i as f64, 0.0)).collect();
     let p = place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()).unwrap();
     check_evidence(&p);
-    assert!(p.eigenvector_condition < 1.0 + 1e-6, "{}", p.eigenvector_condition);
+    assert!(
+        p.eigenvector_condition < 1.0 + 1e-6,
+        "{}",
+        p.eigenvector_condition
+    );
 }
 
 #[test]
@@ -228,11 +237,18 @@ fn documented_failures_are_typed_errors() {
     let re = |v: &[f64]| v.iter().map(|&x| c64::new(x, 0.0)).collect::<Vec<_>>();
     assert!(matches!(
         place(a.as_ref(), b.as_ref(), &re(&[-1.0, -2.0]), &o),
-        Err(PlaceError::PoleCount { expected: 3, found: 2 })
+        Err(PlaceError::PoleCount {
+            expected: 3,
+            found: 2
+        })
     ));
     assert!(matches!(
         place(a.as_ref(), b.as_ref(), &re(&[-1.0, -1.0, -2.0]), &o),
-        Err(PlaceError::Multiplicity { multiplicity: 2, rank_b: 1, .. })
+        Err(PlaceError::Multiplicity {
+            multiplicity: 2,
+            rank_b: 1,
+            ..
+        })
     ));
     assert!(matches!(
         ackermann(a.as_ref(), b.as_ref(), &re(&[-1.0, -1.0, -2.0]), &o),
@@ -242,7 +258,11 @@ fn documented_failures_are_typed_errors() {
         place(
             a.as_ref(),
             b.as_ref(),
-            &[c64::new(-1.0, 1.0), c64::new(-1.0, 2.0), c64::new(-3.0, 0.0)],
+            &[
+                c64::new(-1.0, 1.0),
+                c64::new(-1.0, 2.0),
+                c64::new(-3.0, 0.0)
+            ],
             &o
         ),
         Err(PlaceError::UnpairedComplex { index: 0, .. })
@@ -251,7 +271,11 @@ fn documented_failures_are_typed_errors() {
         place(
             a.as_ref(),
             b.as_ref(),
-            &[c64::new(f64::NAN, 0.0), c64::new(-1.0, 0.0), c64::new(-3.0, 0.0)],
+            &[
+                c64::new(f64::NAN, 0.0),
+                c64::new(-1.0, 0.0),
+                c64::new(-3.0, 0.0)
+            ],
             &o
         ),
         Err(PlaceError::NonFinitePole { index: 0 })
@@ -274,10 +298,18 @@ fn documented_failures_are_typed_errors() {
     let b3 = Mat::<f64>::zeros(3, 2);
     assert!(matches!(
         place(a.as_ref(), b3.as_ref(), &re(&[-1.0, -2.0, -3.0]), &o),
-        Err(PlaceError::NotControllable { controllable_dim: 0, .. })
+        Err(PlaceError::NotControllable {
+            controllable_dim: 0,
+            ..
+        })
     ));
     assert!(matches!(
-        ackermann(a.as_ref(), gaussian(3, 2, 1).as_ref(), &re(&[-1.0, -2.0, -3.0]), &o),
+        ackermann(
+            a.as_ref(),
+            gaussian(3, 2, 1).as_ref(),
+            &re(&[-1.0, -2.0, -3.0]),
+            &o
+        ),
         Err(PlaceError::SingleInputOnly { inputs: 2 })
     ));
     let mut bad = a.clone();
@@ -291,9 +323,13 @@ fn documented_failures_are_typed_errors() {
     let n = 12;
     let a4 = gaussian(n, n, 3);
     let b4 = gaussian(n, 1, 4);
-    let far: Vec<c64> = (0..n).map(|i| c64::new(-100.0 - 10.0 * i as f64, 0.0)).collect();
+    let far: Vec<c64> = (0..n)
+        .map(|i| c64::new(-100.0 - 10.0 * i as f64, 0.0))
+        .collect();
     match ackermann(a4.as_ref(), b4.as_ref(), &far, &o) {
-        Err(PlaceError::Inaccurate { error, tolerance, .. }) => assert!(error > tolerance),
+        Err(PlaceError::Inaccurate {
+            error, tolerance, ..
+        }) => assert!(error > tolerance),
         Ok(p) => check_evidence(&p),
         Err(e) => panic!("{e}"),
     }
@@ -306,7 +342,9 @@ fn dependent_input_columns() {
     let a = gaussian(n, n, 11);
     let g = gaussian(n, 2, 12);
     let b = Mat::from_fn(n, 3, |i, j| if j < 2 { g[(i, j)] } else { g[(i, 0)] });
-    let poles: Vec<c64> = (0..n).map(|i| c64::new(-1.0 - 0.5 * i as f64, 0.0)).collect();
+    let poles: Vec<c64> = (0..n)
+        .map(|i| c64::new(-1.0 - 0.5 * i as f64, 0.0))
+        .collect();
     let p = place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()).unwrap();
     check_evidence(&p);
     assert!(charpoly_error(&a, &b, &p) < 1e-10);

@@ -845,9 +845,9 @@ pub fn parse_poles(text: &str) -> Result<Vec<faer::c64>, String> {
         }
         let mut v = [0.0; 2];
         for (k, f) in fields.iter().enumerate() {
-            v[k] = f.parse::<f64>().map_err(|_| {
-                format!("line {} (1-based): {:?} is not a number", i + 1, f)
-            })?;
+            v[k] = f
+                .parse::<f64>()
+                .map_err(|_| format!("line {} (1-based): {:?} is not a number", i + 1, f))?;
             if !v[k].is_finite() {
                 return Err(format!("line {} (1-based): {:?} is not finite", i + 1, f));
             }

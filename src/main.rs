@@ -33,7 +33,7 @@ enum Command {
         /// Print the records as a JSON array.
         #[arg(long)]
         json: bool,
-        /// Log the report's digraphs and Chapter IV curves to a rerun recording (needs the
+        /// Log the report's digraphs, Chapter IV curves and Chapter II pole maps to a rerun recording (needs the
         /// `rerun` feature).
         #[arg(long, value_name = "FILE.rrd")]
         rerun: Option<PathBuf>,
@@ -555,12 +555,8 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             method,
             json: as_json,
         } => {
-            let s = flexspace::app::place_summary(
-                &a,
-                &b,
-                &poles,
-                method == PlaceMethodArg::Ackermann,
-            )?;
+            let s =
+                flexspace::app::place_summary(&a, &b, &poles, method == PlaceMethodArg::Ackermann)?;
             if as_json {
                 outln!(out, "{}", json(&s)?);
             } else {
@@ -580,7 +576,11 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                     outln!(
                         out,
                         "  {i:>3}: {:.10e} {:+.10e}i -> {:.10e} {:+.10e}i ({:.2e})",
-                        p[0], p[1], q[0], q[1], s.placement.sensitivities[i]
+                        p[0],
+                        p[1],
+                        q[0],
+                        q[1],
+                        s.placement.sensitivities[i]
                     );
                 }
                 outln!(out, "K (row per input, 0-based):");

@@ -107,6 +107,7 @@ pub fn log_report_digraphs(
     pos.extend((0..b.ncols()).map(|k| (k as f32 * 80.0, 400.0)));
     log_digraph(&rec, "fig5_5_hoop_column", &a, Some(&b), &pos)?;
     log_figures(&rec, figures)?;
+    log_pole_maps(&rec, &crate::report::control::pole_maps()?)?;
     rec.flush_blocking().map_err(rr)?;
     Ok(())
 }
@@ -141,6 +142,43 @@ pub fn log_figures(
                 }
             }
         }
+    }
+    Ok(())
+}
+
+/// Logs pole maps (open vs closed loop) as 2-D points (x = Re λ, y = Im λ) under
+/// `poles/<id>/open_loop` (grey crosses' stand-in: small grey points) and
+/// `poles/<id>/closed_loop` (larger coloured points), with the title as a text log.
+///
+/// # Errors
+/// rerun I/O errors.
+pub fn log_pole_maps(
+    rec: &rerun::RecordingStream,
+    maps: &[crate::report::control::PoleMap],
+) -> Result<(), Error> {
+    for (k, m) in maps.iter().enumerate() {
+        let pts = |v: &[faer::c64]| -> Vec<(f32, f32)> {
+            v.iter().map(|z| (z.re as f32, z.im as f32)).collect()
+        };
+        rec.log(
+            format!("poles/{}/open_loop", m.id),
+            &rerun::Points2D::new(pts(&m.open_loop))
+                .with_radii([0.02f32])
+                .with_colors([rerun::Color::from_rgb(127, 127, 127)]),
+        )
+        .map_err(rr)?;
+        rec.log(
+            format!("poles/{}/closed_loop", m.id),
+            &rerun::Points2D::new(pts(&m.closed_loop))
+                .with_radii([0.04f32])
+                .with_colors([block_color(k)]),
+        )
+        .map_err(rr)?;
+        rec.log(
+            format!("poles/{}/title", m.id),
+            &rerun::TextDocument::new(m.title.clone()),
+        )
+        .map_err(rr)?;
     }
     Ok(())
 }

@@ -19,13 +19,13 @@ mod second_order;
 mod staircase;
 
 pub use lqr::{lqr, prescribed_stability};
-pub use pbh::{
-    distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
-    DistanceEstimate, Pbh,
-};
 pub use modal::{
     damping_ratio, modal_decoupling, spillover, state_feedback_decoupling, ControlError,
     CoordinateDecoupling, ModalDecoupling, ModalModel, ModeTarget, Spillover, SpilloverPole,
+};
+pub use pbh::{
+    distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
+    DistanceEstimate, Pbh,
 };
 pub use place::{ackermann, place, PlaceError, PlaceOptions, Placement, PlacementSummary};
 pub use second_order::{second_order_controllability, second_order_pair, SecondOrder};

@@ -3,6 +3,9 @@
 //! back to actuator commands, and the closed loop of a truncated-model controller applied to the
 //! full modal model.
 
+// `!(x > t)` is deliberate throughout: it is true for NaN, which must fail the test.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, MatRef, Side};
 use serde::Serialize;
@@ -129,7 +132,10 @@ fn target_roots(zeta: f64, omega: f64) -> [c64; 2] {
         [c64::new(-zeta * omega, d), c64::new(-zeta * omega, -d)]
     } else {
         let d = omega * (zeta * zeta - 1.0).sqrt();
-        [c64::new(-zeta * omega + d, 0.0), c64::new(-zeta * omega - d, 0.0)]
+        [
+            c64::new(-zeta * omega + d, 0.0),
+            c64::new(-zeta * omega - d, 0.0),
+        ]
     }
 }
 
@@ -346,12 +352,17 @@ pub fn modal_decoupling(
         wc.push(w);
     }
     let g: Vec<f64> = (0..r).map(|i| wc[i] * wc[i] - lam[i]).collect();
-    let h: Vec<f64> = (0..r).map(|i| 2.0 * targets[i].damping_ratio * wc[i]).collect();
+    let h: Vec<f64> = (0..r)
+        .map(|i| 2.0 * targets[i].damping_ratio * wc[i])
+        .collect();
     let phir = phi.as_ref().subcols(0, r);
     let bm = phir.transpose() * e; // r × m
     let bscale = crate::control::frobenius(bm.as_ref());
     for i in 0..r {
-        let nrm = (0..e.ncols()).map(|j| bm[(i, j)].powi(2)).sum::<f64>().sqrt();
+        let nrm = (0..e.ncols())
+            .map(|j| bm[(i, j)].powi(2))
+            .sum::<f64>()
+            .sqrt();
         if !(nrm > 1e3 * n as f64 * f64::EPSILON * bscale) {
             return Err(ControlError::ModeNotActuated { mode: i, norm: nrm });
         }
@@ -429,7 +440,12 @@ fn square(a: MatRef<'_, f64>, what: &'static str) -> Result<(), ControlError> {
     Ok(())
 }
 
-fn same_shape(a: MatRef<'_, f64>, r: usize, c: usize, what: &'static str) -> Result<(), ControlError> {
+fn same_shape(
+    a: MatRef<'_, f64>,
+    r: usize,
+    c: usize,
+    what: &'static str,
+) -> Result<(), ControlError> {
     if a.nrows() != r || a.ncols() != c {
         return Err(ControlError::Shape {
             what,
@@ -510,19 +526,36 @@ pub fn state_feedback_decoupling(
     }
     let (bp, rank) = pinv(b)?;
     let rd = Mat::from_fn(c, c, |i, j| {
-        -d[(i, j)] - if i == j { 2.0 * targets[i].damping_ratio * w[i] } else { 0.0 }
+        -d[(i, j)]
+            - if i == j {
+                2.0 * targets[i].damping_ratio * w[i]
+            } else {
+                0.0
+            }
     });
-    let re = Mat::from_fn(c, c, |i, j| -e[(i, j)] - if i == j { w[i] * w[i] } else { 0.0 });
+    let re = Mat::from_fn(c, c, |i, j| {
+        -e[(i, j)] - if i == j { w[i] * w[i] } else { 0.0 }
+    });
     let kr = &bp * &rd;
     let kp = &bp * &re;
     let dc = d + b * &kr;
     let ec = e + b * &kp;
     let res_d = crate::control::frobenius(
-        Mat::from_fn(c, c, |i, j| dc[(i, j)] + if i == j { 2.0 * targets[i].damping_ratio * w[i] } else { 0.0 })
-            .as_ref(),
+        Mat::from_fn(c, c, |i, j| {
+            dc[(i, j)]
+                + if i == j {
+                    2.0 * targets[i].damping_ratio * w[i]
+                } else {
+                    0.0
+                }
+        })
+        .as_ref(),
     );
     let res_e = crate::control::frobenius(
-        Mat::from_fn(c, c, |i, j| ec[(i, j)] + if i == j { w[i] * w[i] } else { 0.0 }).as_ref(),
+        Mat::from_fn(c, c, |i, j| {
+            ec[(i, j)] + if i == j { w[i] * w[i] } else { 0.0 }
+        })
+        .as_ref(),
     );
     let acl = Mat::from_fn(2 * c, 2 * c, |i, j| match (i < c, j < c) {
         (true, true) => 0.0,
@@ -723,7 +756,9 @@ pub fn spillover(
         if q < nm {
             (0..r).map(|t| gain[(p, t)] * f[(t, q)]).sum::<f64>()
         } else {
-            (0..r).map(|t| gain[(p, r + t)] * f[(t, q - nm)]).sum::<f64>()
+            (0..r)
+                .map(|t| gain[(p, r + t)] * f[(t, q - nm)])
+                .sum::<f64>()
         }
     });
     let bkf = bm * &kf; // N × 2N
@@ -736,7 +771,8 @@ pub fn spillover(
         what: "closed-loop eigenvalue iteration",
         block: None,
     })?;
-    let tolerance = 100.0 * (2 * nm) as f64 * f64::EPSILON * crate::control::frobenius(acl.as_ref());
+    let tolerance =
+        100.0 * (2 * nm) as f64 * f64::EPSILON * crate::control::frobenius(acl.as_ref());
     let u = eig.U();
     let mut poles = Vec::with_capacity(2 * nm);
     for j in 0..2 * nm {

@@ -6,8 +6,12 @@
 //! Hand-written because no Rust crate places poles (checked on crates.io, December 2026: the
 //! control crates offer LQR at most).
 
+// `!(x > t)` is deliberate throughout: it is true for NaN, which must fail the test.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::{DenseSolveCore, Solve};
-use faer::{c64, Mat, MatRef};
+use faer::{c64, Accum, Mat, MatRef, Par};
 use serde::Serialize;
 
 use super::staircase::{controllability, ControllabilityOptions};
@@ -486,27 +490,38 @@ fn frob_c(m: MatRef<'_, c64>) -> f64 {
     s.sqrt()
 }
 
-/// Replaces column j of X by `x` and updates `X⁻¹` by Sherman–Morrison (O(n²)); false (and
-/// nothing changed) when the update would make X singular.
+/// Replaces column j of X by `new` and updates `X⁻¹` by Sherman–Morrison (O(n²), faer's
+/// products); false (and nothing changed) when the update would make X singular.
 fn replace_column(x: &mut Mat<c64>, xinv: &mut Mat<c64>, j: usize, new: &[c64]) -> bool {
     let n = x.nrows();
-    let u: Vec<c64> = (0..n)
-        .map(|i| (0..n).map(|k| xinv[(i, k)] * new[k]).sum())
-        .collect();
-    let denom = u[j];
+    let col = Mat::<c64>::from_fn(n, 1, |i, _| new[i]);
+    let mut u = Mat::<c64>::zeros(n, 1);
+    matmul(
+        u.as_mut(),
+        Accum::Replace,
+        xinv.as_ref(),
+        col.as_ref(),
+        c64::new(1.0, 0.0),
+        Par::Seq,
+    );
+    let denom = u[(j, 0)];
     if denom.norm() <= 1e-8 {
         return false;
     }
-    let row: Vec<c64> = (0..n).map(|k| xinv[(j, k)]).collect();
+    let row = Mat::<c64>::from_fn(1, n, |_, k| xinv[(j, k)]);
+    u[(j, 0)] -= c64::new(1.0, 0.0);
+    let inv_d = c64::new(1.0, 0.0) / denom;
     for i in 0..n {
-        let w = if i == j { u[i] - 1.0 } else { u[i] } / denom;
-        if w == c64::new(0.0, 0.0) {
-            continue;
-        }
-        for k in 0..n {
-            xinv[(i, k)] -= w * row[k];
-        }
+        u[(i, 0)] *= inv_d;
     }
+    matmul(
+        xinv.as_mut(),
+        Accum::Add,
+        u.as_ref(),
+        row.as_ref(),
+        c64::new(-1.0, 0.0),
+        Par::Seq,
+    );
     for (i, v) in new.iter().enumerate() {
         x[(i, j)] = *v;
     }
@@ -716,10 +731,12 @@ pub fn place(
         })
         .collect();
     let cond2 = {
-        let sv = x.singular_values().map_err(|_| LinalgError::NoConvergence {
-            what: "eigenvector matrix singular values",
-            block: None,
-        })?;
+        let sv = x
+            .singular_values()
+            .map_err(|_| LinalgError::NoConvergence {
+                what: "eigenvector matrix singular values",
+                block: None,
+            })?;
         sv[0] / sv[n - 1]
     };
     // sensitivity of each requested pole: its slot's column
@@ -749,21 +766,40 @@ fn dual(xinv: &Mat<c64>, j: usize) -> Vec<c64> {
 /// (it maximises |det X| over column j, the others fixed). None when S is (numerically)
 /// orthogonal to y.
 fn best_single_vector(sp: &Mat<c64>, xinv: &Mat<c64>, j: usize) -> Option<Vec<c64>> {
-    let (n, r) = (sp.nrows(), sp.ncols());
     let y = dual(xinv, j);
-    let c: Vec<c64> = (0..r)
-        .map(|t| (0..n).map(|i| sp[(i, t)].conj() * y[i]).sum())
-        .collect();
-    let nc = c.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    let (mut v, nc) = project(sp, &y);
     let ny = y.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
     if !(nc > 1e3 * f64::EPSILON * ny) {
         return None;
     }
-    let mut v: Vec<c64> = (0..n)
-        .map(|i| (0..r).map(|t| sp[(i, t)] * c[t]).sum())
-        .collect();
     normalize(&mut v, false);
     Some(v)
+}
+
+/// `(S Sᴴ y, ‖Sᴴ y‖)` by faer's products.
+fn project(sp: &Mat<c64>, y: &[c64]) -> (Vec<c64>, f64) {
+    let (n, r) = (sp.nrows(), sp.ncols());
+    let ym = Mat::<c64>::from_fn(n, 1, |i, _| y[i]);
+    let mut c = Mat::<c64>::zeros(r, 1);
+    matmul(
+        c.as_mut(),
+        Accum::Replace,
+        sp.adjoint(),
+        ym.as_ref(),
+        c64::new(1.0, 0.0),
+        Par::Seq,
+    );
+    let nc = (0..r).map(|t| c[(t, 0)].norm_sqr()).sum::<f64>().sqrt();
+    let mut v = Mat::<c64>::zeros(n, 1);
+    matmul(
+        v.as_mut(),
+        Accum::Replace,
+        sp.as_ref(),
+        c.as_ref(),
+        c64::new(1.0, 0.0),
+        Par::Seq,
+    );
+    ((0..n).map(|i| v[(i, 0)]).collect(), nc)
 }
 
 /// Orthonormal real basis (Gram–Schmidt, twice) of the span of two real vectors; None when
@@ -805,10 +841,7 @@ fn best_pair_vector(
     let im: Vec<f64> = y.iter().map(|z| z.im).collect();
     let Some((q1, q2)) = orthonormal_pair(&re, &im) else {
         // y is (numerically) real: the KNV0 projection, kept complex
-        let c: Vec<c64> = (0..r)
-            .map(|t| (0..n).map(|i| sp[(i, t)].conj() * y[i]).sum())
-            .collect();
-        let mut v: Vec<c64> = (0..n).map(|i| (0..r).map(|t| sp[(i, t)] * c[t]).sum()).collect();
+        let (mut v, _) = project(sp, &y);
         if !(v.iter().map(|z| z.norm_sqr()).sum::<f64>() > 0.0) {
             return Ok(None);
         }
@@ -848,6 +881,9 @@ fn best_pair_vector(
     Ok(Some(v))
 }
 
+/// Two eigenvector columns.
+type VectorPair = (Vec<c64>, Vec<c64>);
+
 /// The optimal pair of eigenvectors of two real poles (columns i, j), the others fixed (Tits &
 /// Yang §6.1): with Q an orthonormal basis of the complement of the other columns,
 /// `Mᵢ = QᵀSᵢ`, `Mⱼ = QᵀSⱼ`, the pair's share of |det X| is `|aᵀ MᵢᵀJMⱼ b|`, maximised over
@@ -858,7 +894,7 @@ fn best_real_pair(
     xinv: &Mat<c64>,
     i: usize,
     j: usize,
-) -> Result<Option<(Vec<c64>, Vec<c64>)>, PlaceError> {
+) -> Result<Option<VectorPair>, PlaceError> {
     let (n, r) = (si.nrows(), si.ncols());
     let yi: Vec<f64> = dual(xinv, i).iter().map(|z| z.re).collect();
     let yj: Vec<f64> = dual(xinv, j).iter().map(|z| z.re).collect();
@@ -894,15 +930,18 @@ fn best_real_pair(
 
 /// Replaces the given columns (all or none) when X stays safely nonsingular.
 fn try_replace(x: &mut Mat<c64>, xinv: &mut Mat<c64>, cols: &[(usize, Vec<c64>)]) {
-    let mut tx = x.clone();
-    let mut ti = xinv.clone();
+    let mut done: Vec<(usize, Vec<c64>)> = Vec::new();
     for (j, v) in cols {
-        if !replace_column(&mut tx, &mut ti, *j, v) {
+        let old: Vec<c64> = (0..x.nrows()).map(|i| x[(i, *j)]).collect();
+        if !replace_column(x, xinv, *j, v) {
+            // undo in reverse order (each undo restores a matrix that was nonsingular)
+            for (k, w) in done.iter().rev() {
+                replace_column(x, xinv, *k, w);
+            }
             return;
         }
+        done.push((*j, old));
     }
-    *x = tx;
-    *xinv = ti;
 }
 
 fn normalize(v: &mut [c64], pair: bool) {
@@ -944,7 +983,11 @@ fn check_multiplicity(slots: &[Slot], rank_b: usize) -> Result<(), PlaceError> {
 }
 
 /// `K = B̃₁⁺ (Ã − XΛX⁻¹)₁ Tᵀ` with X, Λ in real block form.
-fn gain_from_eigenvectors(st: &Stairs, slots: &[Slot], x: &Mat<c64>) -> Result<Mat<f64>, PlaceError> {
+fn gain_from_eigenvectors(
+    st: &Stairs,
+    slots: &[Slot],
+    x: &Mat<c64>,
+) -> Result<Mat<f64>, PlaceError> {
     let n = x.nrows();
     let mut xr = Mat::<f64>::zeros(n, n);
     let mut g = Mat::<f64>::zeros(n, n);
@@ -1119,7 +1162,9 @@ pub fn ackermann(
         for i in 0..n {
             ctrb[(i, j)] = v[i];
         }
-        v = (0..n).map(|i| (0..n).map(|k| a[(i, k)] * v[k]).sum()).collect();
+        v = (0..n)
+            .map(|i| (0..n).map(|k| a[(i, k)] * v[k]).sum())
+            .collect();
     }
     let lu = ctrb.transpose().to_owned().partial_piv_lu();
     let u = lu.U();
@@ -1130,7 +1175,9 @@ pub fn ackermann(
     }
     if !(hi > 0.0 && lo / hi > f64::EPSILON) {
         return Err(PlaceError::NotControllable {
-            controllable_dim: (0..n).filter(|&i| u[(i, i)].abs() > f64::EPSILON * hi).count(),
+            controllable_dim: (0..n)
+                .filter(|&i| u[(i, i)].abs() > f64::EPSILON * hi)
+                .count(),
             n,
             uncontrollable: Vec::new(),
         });
@@ -1147,7 +1194,9 @@ pub fn ackermann(
             k[(0, j)] += c * row[j];
         }
         if p < n {
-            row = (0..n).map(|j| (0..n).map(|i| row[i] * a[(i, j)]).sum()).collect();
+            row = (0..n)
+                .map(|j| (0..n).map(|i| row[i] * a[(i, j)]).sum())
+                .collect();
         }
     }
     let mut out = verify(a, b, k, poles, opts, "ackermann", 0, f64::NAN)?;

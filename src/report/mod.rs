@@ -8,6 +8,7 @@
 
 mod chapter3;
 pub mod chapter4;
+pub mod control;
 pub mod figures;
 mod hoop_column;
 mod table2;
@@ -31,6 +32,8 @@ pub mod data {
     pub const SECTION_V3: &str = include_str!("../../golden/data/section_v3.csv");
     /// Chapter IV: solar radiation moments, modal forces, eq 4.24 coefficients.
     pub const CHAPTER4: &str = include_str!("../../golden/data/chapter4.csv");
+    /// Chapter II §IV: the control-law statements.
+    pub const CHAPTER2_CONTROL: &str = include_str!("../../golden/data/chapter2_control.csv");
 }
 
 pub use hoop_column::{hoop_column_modal_pattern, table5_2_matrix, HOOP_COLUMN_RIGID_MODES};
@@ -323,6 +326,7 @@ pub fn reproduce_all() -> Result<Vec<Record>, ReportError> {
     all.extend(chapter3::reproduce()?);
     all.extend(hoop_column::reproduce()?);
     all.extend(chapter4::reproduce()?);
+    all.extend(control::reproduce()?);
     Ok(all)
 }
 
