@@ -214,7 +214,7 @@ fn placement(c: &mut Criterion) {
         let w: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
         let z = vec![0.005; n];
         let bm = gaussian(n, 5, 4);
-        let cm = gaussian(8, n, 5);
+        let cm = gaussian(12, n, 5);
         let k = gaussian(5, 20, 6);
         let model = ModalModel {
             frequencies: &w,

@@ -14,6 +14,7 @@ mod control;
 mod linalg;
 mod modal;
 mod model;
+mod orbit;
 mod place;
 mod riccati;
 mod solar;

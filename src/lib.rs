@@ -32,6 +32,7 @@ pub mod control;
 pub mod io;
 pub mod linalg;
 pub mod model;
+pub mod orbit;
 pub mod plot;
 mod prefetch;
 pub mod quad;
@@ -65,6 +66,9 @@ pub enum Error {
     /// Control design (decoupling, spillover).
     #[error(transparent)]
     Control(#[from] control::ControlError),
+    /// Orbit dynamics.
+    #[error(transparent)]
+    Orbit(#[from] orbit::OrbitError),
     /// Solar radiation pressure kernels.
     #[error(transparent)]
     Solar(#[from] solar::SolarError),

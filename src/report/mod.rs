@@ -8,6 +8,7 @@
 
 mod chapter3;
 pub mod chapter4;
+pub mod chapter4_orbit;
 pub mod control;
 pub mod figures;
 mod hoop_column;
@@ -32,6 +33,8 @@ pub mod data {
     pub const SECTION_V3: &str = include_str!("../../golden/data/section_v3.csv");
     /// Chapter IV: solar radiation moments, modal forces, eq 4.24 coefficients.
     pub const CHAPTER4: &str = include_str!("../../golden/data/chapter4.csv");
+    /// Chapter IV §IV.4: the closed form of eqs 4.26–4.27.
+    pub const CHAPTER4_ORBIT: &str = include_str!("../../golden/data/chapter4_orbit.csv");
     /// Chapter II §IV: the control-law statements.
     pub const CHAPTER2_CONTROL: &str = include_str!("../../golden/data/chapter2_control.csv");
 }
@@ -326,6 +329,7 @@ pub fn reproduce_all() -> Result<Vec<Record>, ReportError> {
     all.extend(chapter3::reproduce()?);
     all.extend(hoop_column::reproduce()?);
     all.extend(chapter4::reproduce()?);
+    all.extend(chapter4_orbit::reproduce()?);
     all.extend(control::reproduce()?);
     Ok(all)
 }

@@ -1,0 +1,30 @@
+//! Orbital pitch dynamics of flexible beams (NASA CR-169360 Chapter IV §IV.4–IV.5): the closed
+//! forms the report derives, to check its printed coefficients and to serve as the oracle of
+//! the numerical integrations.
+
+mod harmonic;
+
+pub use harmonic::{eq_4_26_forcing, ForcedOscillator, Sinusoid};
+
+/// Errors of the orbit kernels.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OrbitError {
+    /// A parameter out of its range.
+    #[error("{what} = {value} is invalid: {why}")]
+    BadParameter {
+        /// Which parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// The rule.
+        why: &'static str,
+    },
+}
+
+pub(crate) fn check(what: &'static str, value: f64, ok: bool, why: &'static str) -> Result<(), OrbitError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(OrbitError::BadParameter { what, value, why })
+    }
+}
