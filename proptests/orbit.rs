@@ -57,3 +57,191 @@ fn bad_parameters_are_typed_errors() {
     assert!(s.max_abs(-1.0).is_err());
     assert!(s.max_abs(1e12).is_err());
 }
+
+mod integrators {
+    use flexspace::orbit::{
+        integrate, FnSystem, ForcedOscillator, Method, OdeError, OdeOptions, Sinusoid,
+    };
+    use proptest::prelude::*;
+
+    use crate::common::cases;
+
+    fn oscillator() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
+        FnSystem {
+            dim: 2,
+            f: |_t: f64, y: &[f64], dy: &mut [f64]| {
+                dy[0] = y[1];
+                dy[1] = -y[0];
+            },
+        }
+    }
+
+    /// Error at t = 2 of the fixed-step method on y'' = −y from (1, 0).
+    fn fixed_step_error(m: Method, h: f64) -> f64 {
+        let mut s = oscillator();
+        let out = integrate(
+            &mut s,
+            m,
+            0.0,
+            &[1.0, 0.0],
+            2.0,
+            &[2.0],
+            &OdeOptions::fixed_step(h),
+        )
+        .unwrap();
+        (out.y[0] - 2f64.cos()).hypot(out.y[1] + 2f64.sin())
+    }
+
+    /// Observed order log₂(e(h)/e(h/2)) matches the method's order (4, 5, 8).
+    #[test]
+    fn observed_order_of_convergence() {
+        for (m, p, h) in [
+            (Method::Rk4, 4.0, 0.1),
+            (Method::Dopri5, 5.0, 0.2),
+            (Method::Dop853, 8.0, 0.5),
+        ] {
+            let (e1, e2) = (fixed_step_error(m, h), fixed_step_error(m, h / 2.0));
+            let order = (e1 / e2).log2();
+            assert!(
+                (order - p).abs() < 0.35,
+                "{m:?}: observed order {order} (errors {e1:e}, {e2:e})"
+            );
+        }
+    }
+
+    proptest! {
+        #![proptest_config(cases(32))]
+
+        /// Quadrature of a polynomial of degree < order is exact (to rounding), with any step.
+        #[test]
+        fn low_degree_polynomials_exactly(c in proptest::collection::vec(-3.0f64..3.0, 1..5), h in 0.05f64..0.7) {
+            for (m, order) in [(Method::Rk4, 4usize), (Method::Dopri5, 5), (Method::Dop853, 8)] {
+                let deg = (c.len() - 1).min(order - 1);
+                let cc: Vec<f64> = c[..=deg].to_vec();
+                let cf = cc.clone();
+                let mut s = FnSystem { dim: 1, f: move |t: f64, _y: &[f64], dy: &mut [f64]| {
+                    dy[0] = cf.iter().rev().fold(0.0, |a, x| a * t + x);
+                } };
+                let out = integrate(&mut s, m, 0.0, &[0.0], 3.0, &[3.0], &OdeOptions::fixed_step(h)).unwrap();
+                let exact: f64 = cc.iter().enumerate().map(|(k, x)| x * 3f64.powi(k as i32 + 1) / (k + 1) as f64).sum();
+                let scale = 1.0 + cc.iter().enumerate().map(|(k, x)| (x * 3f64.powi(k as i32 + 1)).abs()).sum::<f64>();
+                prop_assert!((out.y[0] - exact).abs() < 1e-12 * scale, "{m:?}: {} vs {exact}", out.y[0]);
+            }
+        }
+
+        /// Dense output agrees with integrating to each output point (both within tolerance of
+        /// the truth; compared against the forced oscillator's closed form too).
+        #[test]
+        fn dense_output_agrees_with_stepping(w2 in 0.5f64..10.0, a in -1.0f64..1.0, om in 0.3f64..6.0, dop in any::<bool>()) {
+            let m = if dop { Method::Dop853 } else { Method::Dopri5 };
+            let exact = ForcedOscillator::new(w2, &[Sinusoid { amplitude: a, frequency: om }], 0.1, 0.0).unwrap();
+            let mk = || FnSystem { dim: 2, f: move |t: f64, y: &[f64], dy: &mut [f64]| {
+                dy[0] = y[1];
+                dy[1] = -w2 * y[0] + a * (om * t).sin();
+            } };
+            let ts: Vec<f64> = (1..=15).map(|k| 0.61 * k as f64).collect();
+            let opts = OdeOptions::tolerances(1e-10, 1e-12);
+            let mut s = mk();
+            let dense = integrate(&mut s, m, 0.0, &[0.1, 0.0], 10.0, &ts, &opts).unwrap();
+            prop_assert_eq!(dense.t.len(), ts.len());
+            for (i, &te) in ts.iter().enumerate() {
+                let mut s2 = mk();
+                let direct = integrate(&mut s2, m, 0.0, &[0.1, 0.0], te, &[te], &opts).unwrap();
+                let d = (dense.state(i)[0] - direct.y[0]).abs();
+                prop_assert!(d < 1e-8, "t = {te}: dense {} vs direct {}", dense.state(i)[0], direct.y[0]);
+                let e = (dense.state(i)[0] - exact.theta(te)).abs();
+                prop_assert!(e < 1e-8, "t = {te}: dense {} vs exact {}", dense.state(i)[0], exact.theta(te));
+            }
+        }
+    }
+
+    /// y'' = −y over 1000 periods: the energy stays within the tolerance's reach.
+    #[test]
+    fn harmonic_oscillator_energy_over_1000_periods() {
+        for (m, rtol, bound) in [(Method::Dop853, 1e-12, 1e-8), (Method::Dopri5, 1e-11, 1e-6)] {
+            let mut s = oscillator();
+            let t_end = 1000.0 * std::f64::consts::TAU;
+            let ts: Vec<f64> = (1..=1000)
+                .map(|k| k as f64 * std::f64::consts::TAU)
+                .collect();
+            let out = integrate(
+                &mut s,
+                m,
+                0.0,
+                &[1.0, 0.0],
+                t_end,
+                &ts,
+                &OdeOptions::tolerances(rtol, rtol * 1e-2),
+            )
+            .unwrap();
+            let worst = (0..ts.len())
+                .map(|i| {
+                    let y = out.state(i);
+                    (0.5 * (y[0] * y[0] + y[1] * y[1]) - 0.5).abs() / 0.5
+                })
+                .fold(0.0, f64::max);
+            assert!(worst < bound, "{m:?}: energy drift {worst:e}");
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_typed_errors() {
+        let opts = OdeOptions::default();
+        let mut s = oscillator();
+        assert!(matches!(
+            integrate(&mut s, Method::Dop853, 0.0, &[1.0], 1.0, &[], &opts),
+            Err(OdeError::Dimension { .. })
+        ));
+        assert!(matches!(
+            integrate(&mut s, Method::Dop853, 0.0, &[1.0, 0.0], -1.0, &[], &opts),
+            Err(OdeError::BadParameter { .. })
+        ));
+        assert!(matches!(
+            integrate(&mut s, Method::Rk4, 0.0, &[1.0, 0.0], 1.0, &[], &opts),
+            Err(OdeError::BadParameter { what: "step", .. })
+        ));
+        assert!(matches!(
+            integrate(
+                &mut s,
+                Method::Dop853,
+                0.0,
+                &[1.0, 0.0],
+                1.0,
+                &[0.5, 0.2],
+                &opts
+            ),
+            Err(OdeError::BadOutputTime { index: 1, .. })
+        ));
+        assert!(matches!(
+            integrate(
+                &mut s,
+                Method::Dop853,
+                0.0,
+                &[f64::NAN, 0.0],
+                1.0,
+                &[],
+                &opts
+            ),
+            Err(OdeError::NonFinite { .. })
+        ));
+        // blow-up: y' = y², y(0) = 1, singular at t = 1
+        let mut blow = FnSystem {
+            dim: 1,
+            f: |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = y[0] * y[0],
+        };
+        let r = integrate(&mut blow, Method::Dop853, 0.0, &[1.0], 2.0, &[], &opts);
+        assert!(
+            matches!(
+                r,
+                Err(OdeError::StepTooSmall { .. }) | Err(OdeError::NonFinite { .. })
+            ),
+            "{r:?}"
+        );
+        let mut o = OdeOptions::default();
+        o.max_steps = 3;
+        assert!(matches!(
+            integrate(&mut s, Method::Dop853, 0.0, &[1.0, 0.0], 100.0, &[], &o),
+            Err(OdeError::TooManySteps { .. })
+        ));
+    }
+}

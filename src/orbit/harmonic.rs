@@ -63,7 +63,12 @@ impl ForcedOscillator {
         theta0: f64,
         dtheta0: f64,
     ) -> Result<Self, OrbitError> {
-        check("omega0^2", omega0_sq, omega0_sq > 0.0, "the stiffness must be positive")?;
+        check(
+            "omega0^2",
+            omega0_sq,
+            omega0_sq > 0.0,
+            "the stiffness must be positive",
+        )?;
         check("theta(0)", theta0, true, "must be finite")?;
         check("theta'(0)", dtheta0, true, "must be finite")?;
         let w0 = omega0_sq.sqrt();
@@ -136,7 +141,12 @@ impl ForcedOscillator {
     /// # Errors
     /// [`OrbitError::BadParameter`] for a negative or non-finite end, or more than 10⁸ samples.
     pub fn max_abs(&self, tau_end: f64) -> Result<(f64, f64), OrbitError> {
-        check("tau_end", tau_end, tau_end >= 0.0, "must be finite and >= 0")?;
+        check(
+            "tau_end",
+            tau_end,
+            tau_end >= 0.0,
+            "must be finite and >= 0",
+        )?;
         let fastest = self
             .terms
             .iter()
@@ -144,7 +154,12 @@ impl ForcedOscillator {
             .fold(self.omega0, f64::max);
         let h = std::f64::consts::TAU / fastest / 32.0;
         let steps = (tau_end / h).ceil();
-        check("samples of tau_end", steps, steps <= 1e8, "the interval needs more than 1e8 samples")?;
+        check(
+            "samples of tau_end",
+            steps,
+            steps <= 1e8,
+            "the interval needs more than 1e8 samples",
+        )?;
         let steps = steps as usize;
         let f = |t: f64| self.theta(t).abs();
         let at = |k: usize| (k as f64 * h).min(tau_end);

@@ -1,10 +1,15 @@
 //! Orbital pitch dynamics of flexible beams (NASA CR-169360 Chapter IV §IV.4–IV.5): the closed
 //! forms the report derives, to check its printed coefficients and to serve as the oracle of
-//! the numerical integrations.
+//! the numerical integrations, and the explicit Runge–Kutta integrators.
 
 mod harmonic;
+mod ode;
+mod tableaus;
+mod vertical;
 
 pub use harmonic::{eq_4_26_forcing, ForcedOscillator, Sinusoid};
+pub use ode::{integrate, FnSystem, Method, OdeError, OdeOptions, OdeSystem, Stats, Trajectory};
+pub use vertical::{Eq426, LocalVerticalBeam};
 
 /// Errors of the orbit kernels.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -21,7 +26,12 @@ pub enum OrbitError {
     },
 }
 
-pub(crate) fn check(what: &'static str, value: f64, ok: bool, why: &'static str) -> Result<(), OrbitError> {
+pub(crate) fn check(
+    what: &'static str,
+    value: f64,
+    ok: bool,
+    why: &'static str,
+) -> Result<(), OrbitError> {
     if value.is_finite() && ok {
         Ok(())
     } else {

@@ -1,0 +1,676 @@
+//! Explicit Runge–Kutta integration with error control and dense output: Dormand–Prince 5(4)
+//! and 8(5,3) (Hairer's DOP853), and classic fixed-step RK4 as the reference.
+//!
+//! Hand-written rather than taken from a crate: `ode_solvers` (the most used, nalgebra-based)
+//! offers DOP853 and Dopri5 but dense output only on a fixed output grid, no event location,
+//! and pins its own nalgebra; `differential-equations` and `russell_ode` bring large trees.
+//! The methods here follow Hairer–Nørsett–Wanner and SciPy's `solve_ivp` step by step (the
+//! same error norms, step-size controller and initial step), so that evaluation counts can be
+//! compared with SciPy's like for like.
+
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use serde::Serialize;
+
+use super::tableaus::*;
+
+/// The right-hand side `y′ = f(t, y)`.
+pub trait OdeSystem {
+    /// Dimension of y.
+    fn dim(&self) -> usize;
+    /// Writes f(t, y) into `dy`.
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+/// A closure as an [`OdeSystem`].
+pub struct FnSystem<F: FnMut(f64, &[f64], &mut [f64])> {
+    /// Dimension.
+    pub dim: usize,
+    /// f(t, y, dy).
+    pub f: F,
+}
+
+impl<F: FnMut(f64, &[f64], &mut [f64])> OdeSystem for FnSystem<F> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        (self.f)(t, y, dy)
+    }
+}
+
+/// The integration method.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Dormand–Prince 5(4), 6 evaluations a step (FSAL), 4th-order dense output (no extra
+    /// evaluations).
+    Dopri5,
+    /// Hairer's DOP853: order 8, error estimated by the 5th- and 3rd-order embedded formulas, 12
+    /// evaluations a step, 7th-order dense output (3 extra evaluations in each step that holds an
+    /// output point).
+    Dop853,
+    /// Classic 4th-order Runge–Kutta with a fixed step (the reference); 4 evaluations a step,
+    /// cubic Hermite output between steps.
+    Rk4,
+}
+
+/// Options of [`integrate`].
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct OdeOptions {
+    /// Relative tolerance (default 1e-10).
+    pub rtol: f64,
+    /// Absolute tolerance (default 1e-12).
+    pub atol: f64,
+    /// The step: required for RK4; for the adaptive methods, `Some(h)` fixes the step (no error
+    /// control: for convergence studies), `None` lets the controller choose.
+    pub step: Option<f64>,
+    /// Largest step (default ∞).
+    pub max_step: f64,
+    /// Give up after this many steps (default 10⁷).
+    pub max_steps: usize,
+}
+
+impl Default for OdeOptions {
+    fn default() -> Self {
+        OdeOptions {
+            rtol: 1e-10,
+            atol: 1e-12,
+            step: None,
+            max_step: f64::INFINITY,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+impl OdeOptions {
+    /// With these tolerances.
+    pub fn tolerances(rtol: f64, atol: f64) -> Self {
+        OdeOptions {
+            rtol,
+            atol,
+            ..Default::default()
+        }
+    }
+    /// With a fixed step.
+    pub fn fixed_step(h: f64) -> Self {
+        OdeOptions {
+            step: Some(h),
+            ..Default::default()
+        }
+    }
+}
+
+/// Errors of [`integrate`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OdeError {
+    /// A bad option or interval.
+    #[error("{what} = {value} is invalid: {why}")]
+    BadParameter {
+        /// Which.
+        what: &'static str,
+        /// Value.
+        value: f64,
+        /// The rule.
+        why: &'static str,
+    },
+    /// y0 has the wrong length.
+    #[error("initial state has {found} components, the system {expected}")]
+    Dimension {
+        /// The system's dimension.
+        expected: usize,
+        /// Given.
+        found: usize,
+    },
+    /// An output time outside the interval or out of order.
+    #[error("output time {index} (0-based) = {t} is outside [t0, t_end] or not increasing")]
+    BadOutputTime {
+        /// 0-based index.
+        index: usize,
+        /// The time.
+        t: f64,
+    },
+    /// The solution or the right-hand side became NaN or infinite.
+    #[error("the solution is not finite at t = {t} (component {index}, 0-based): the problem blew up or the right-hand side returned NaN")]
+    NonFinite {
+        /// Time.
+        t: f64,
+        /// Component.
+        index: usize,
+    },
+    /// The controller needed a step below the floating-point resolution of t.
+    #[error("step size {h:e} at t = {t} is below the resolution of t: the problem is too stiff or singular there for an explicit method")]
+    StepTooSmall {
+        /// Time.
+        t: f64,
+        /// Step.
+        h: f64,
+    },
+    /// More steps than `max_steps`.
+    #[error("{steps} steps taken by t = {t} without reaching the end")]
+    TooManySteps {
+        /// Time reached.
+        t: f64,
+        /// Steps.
+        steps: usize,
+    },
+}
+
+/// Counters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Stats {
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+}
+
+/// The states at the output times.
+#[derive(Clone, Debug, Serialize)]
+pub struct Trajectory {
+    /// Dimension.
+    pub dim: usize,
+    /// Output times.
+    pub t: Vec<f64>,
+    /// States, row-major (`y[i * dim + k]` is component k at `t[i]`).
+    pub y: Vec<f64>,
+    /// Counters.
+    pub stats: Stats,
+}
+
+impl Trajectory {
+    /// The state at output i.
+    pub fn state(&self, i: usize) -> &[f64] {
+        &self.y[i * self.dim..(i + 1) * self.dim]
+    }
+    /// Component k over all outputs.
+    pub fn component(&self, k: usize) -> Vec<f64> {
+        (0..self.t.len())
+            .map(|i| self.y[i * self.dim + k])
+            .collect()
+    }
+}
+
+const SAFETY: f64 = 0.9;
+const MIN_FACTOR: f64 = 0.2;
+const MAX_FACTOR: f64 = 10.0;
+
+/// RMS norm.
+fn rms(v: impl Iterator<Item = f64>, n: usize) -> f64 {
+    (v.map(|x| x * x).sum::<f64>() / n.max(1) as f64).sqrt()
+}
+
+struct Counter<'a, S: OdeSystem> {
+    sys: &'a mut S,
+    n: usize,
+}
+
+impl<S: OdeSystem> Counter<'_, S> {
+    fn f(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.n += 1;
+        self.sys.rhs(t, y, dy);
+    }
+}
+
+fn first_nonfinite(v: &[f64]) -> Option<usize> {
+    v.iter().position(|x| !x.is_finite())
+}
+
+/// Integrates `y′ = f(t, y)`, `y(t0) = y0` over `[t0, t_end]` (t_end > t0) and returns the
+/// states at `t_eval` (increasing, inside the interval), or at every step end when `t_eval` is
+/// empty (t0 included).
+///
+/// # Algorithm
+/// Adaptive methods: SciPy's controller — error norm `‖err / (atol + rtol · max(|y|, |y_new|))‖`
+/// (RMS; DOP853 combines its two estimators as Hairer does, `‖e₅‖² / √(‖e₅‖² + 0.01‖e₃‖²)`),
+/// step factor `0.9 · err^(−1/(q+1))` clipped to [0.2, 10] (no growth right after a rejection),
+/// q the estimator's order (4 and 7), and Hairer's initial-step heuristic (one extra
+/// evaluation). Output points inside a step are interpolated by the method's dense output.
+///
+/// # Complexity
+/// Per step: s evaluations and O(s · dim) work (s = 6, 12, 4).
+///
+/// # Errors
+/// [`OdeError`]: a bad interval, tolerance, step or output time; a wrong dimension; a
+/// non-finite state; a step below the resolution of t; more than `max_steps` steps.
+///
+/// # References
+/// E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.
+/// (Springer 1993), §II.4–II.6 and §II.10; SciPy `scipy.integrate.solve_ivp` (RK45, DOP853).
+///
+/// # Examples
+/// ```
+/// use flexspace::orbit::{integrate, FnSystem, Method, OdeOptions};
+/// // y' = -y: y(1) = e^-1
+/// let mut sys = FnSystem { dim: 1, f: |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -y[0] };
+/// let out = integrate(&mut sys, Method::Dop853, 0.0, &[1.0], 1.0, &[1.0], &OdeOptions::default()).unwrap();
+/// assert!((out.y[0] - (-1.0f64).exp()).abs() < 1e-11);
+/// ```
+pub fn integrate<S: OdeSystem>(
+    sys: &mut S,
+    method: Method,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    t_eval: &[f64],
+    opts: &OdeOptions,
+) -> Result<Trajectory, OdeError> {
+    let n = sys.dim();
+    if y0.len() != n {
+        return Err(OdeError::Dimension {
+            expected: n,
+            found: y0.len(),
+        });
+    }
+    let bad = |what, value, why| Err(OdeError::BadParameter { what, value, why });
+    if !t0.is_finite() {
+        return bad("t0", t0, "must be finite");
+    }
+    if !(t_end.is_finite() && t_end > t0) {
+        return bad("t_end", t_end, "must be finite and greater than t0");
+    }
+    if !(opts.rtol.is_finite() && opts.rtol >= 0.0) {
+        return bad("rtol", opts.rtol, "must be finite and >= 0");
+    }
+    if !(opts.atol.is_finite() && opts.atol >= 0.0) || (opts.rtol == 0.0 && opts.atol == 0.0) {
+        return bad(
+            "atol",
+            opts.atol,
+            "must be finite and >= 0, and rtol and atol not both 0",
+        );
+    }
+    if !(opts.max_step > 0.0) {
+        return bad("max_step", opts.max_step, "must be > 0");
+    }
+    if let Some(h) = opts.step {
+        if !(h.is_finite() && h > 0.0) {
+            return bad("step", h, "must be finite and > 0");
+        }
+    } else if method == Method::Rk4 {
+        return bad("step", f64::NAN, "RK4 needs a fixed step");
+    }
+    if let Some(i) = first_nonfinite(y0) {
+        return Err(OdeError::NonFinite { t: t0, index: i });
+    }
+    let mut last = t0;
+    for (i, &t) in t_eval.iter().enumerate() {
+        if !(t >= last && t <= t_end) {
+            return Err(OdeError::BadOutputTime { index: i, t });
+        }
+        last = t;
+    }
+    let mut out = Trajectory {
+        dim: n,
+        t: Vec::new(),
+        y: Vec::new(),
+        stats: Stats::default(),
+    };
+    let mut next_out = 0;
+    // outputs at t0
+    if t_eval.is_empty() {
+        out.t.push(t0);
+        out.y.extend_from_slice(y0);
+    } else {
+        while next_out < t_eval.len() && t_eval[next_out] == t0 {
+            out.t.push(t0);
+            out.y.extend_from_slice(y0);
+            next_out += 1;
+        }
+    }
+    let mut cnt = Counter { sys, n: 0 };
+    let (stages, q) = match method {
+        Method::Dopri5 => (6, 4),
+        Method::Dop853 => (DOP853_STAGES, 7),
+        Method::Rk4 => (4, 3),
+    };
+    let ext = if method == Method::Dop853 {
+        DOP853_STAGES_EXTENDED
+    } else {
+        stages + 1
+    };
+    let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; ext];
+    let mut y = y0.to_vec();
+    let mut t = t0;
+    let mut f = vec![0.0; n];
+    cnt.f(t, &y, &mut f);
+    if let Some(i) = first_nonfinite(&f) {
+        return Err(OdeError::NonFinite { t, index: i });
+    }
+    let mut h_abs = match opts.step {
+        Some(h) => h,
+        None => initial_step(&mut cnt, t, &y, &f, t_end - t0, opts, q),
+    }
+    .min(opts.max_step);
+    let mut y_new = vec![0.0; n];
+    let mut f_new = vec![0.0; n];
+    let mut tmp = vec![0.0; n];
+    let exponent = -1.0 / (q as f64 + 1.0);
+    let mut steps = 0usize;
+    while t < t_end {
+        if steps >= opts.max_steps {
+            return Err(OdeError::TooManySteps { t, steps });
+        }
+        let min_step = 10.0 * ulp(t);
+        let mut rejected = false;
+        let (h, t_new) = loop {
+            if h_abs < min_step {
+                return Err(OdeError::StepTooSmall { t, h: h_abs });
+            }
+            let t_new = if t + h_abs >= t_end { t_end } else { t + h_abs };
+            let h = t_new - t;
+            // stages
+            k[0].copy_from_slice(&f);
+            for s in 1..stages {
+                for i in 0..n {
+                    let mut acc = 0.0;
+                    for (j, kj) in k.iter().enumerate().take(s) {
+                        let a = coef_a(method, s, j);
+                        if a != 0.0 {
+                            acc += a * kj[i];
+                        }
+                    }
+                    tmp[i] = y[i] + h * acc;
+                }
+                let ts = t + coef_c(method, s) * h;
+                cnt.f(ts, &tmp, &mut k[s]);
+            }
+            for i in 0..n {
+                let mut acc = 0.0;
+                for (j, kj) in k.iter().enumerate().take(stages) {
+                    acc += coef_b(method, j) * kj[i];
+                }
+                y_new[i] = y[i] + h * acc;
+            }
+            if let Some(i) = first_nonfinite(&y_new) {
+                return Err(OdeError::NonFinite { t: t_new, index: i });
+            }
+            cnt.f(t_new, &y_new, &mut f_new);
+            if let Some(i) = first_nonfinite(&f_new) {
+                return Err(OdeError::NonFinite { t: t_new, index: i });
+            }
+            k[stages].copy_from_slice(&f_new);
+            if opts.step.is_some() {
+                break (h, t_new);
+            }
+            let scale: Vec<f64> = (0..n)
+                .map(|i| opts.atol + opts.rtol * y[i].abs().max(y_new[i].abs()))
+                .collect();
+            let err = error_norm(method, &k, h, &scale);
+            if !err.is_finite() {
+                return Err(OdeError::NonFinite { t: t_new, index: 0 });
+            }
+            if err < 1.0 {
+                let mut factor = if err == 0.0 {
+                    MAX_FACTOR
+                } else {
+                    MAX_FACTOR.min(SAFETY * err.powf(exponent))
+                };
+                if rejected {
+                    factor = factor.min(1.0);
+                }
+                h_abs = (h_abs * factor).min(opts.max_step);
+                break (h, t_new);
+            }
+            h_abs *= MIN_FACTOR.max(SAFETY * err.powf(exponent));
+            rejected = true;
+            out.stats.rejected += 1;
+        };
+        steps += 1;
+        // outputs in (t, t_new]
+        if t_eval.is_empty() {
+            out.t.push(t_new);
+            out.y.extend_from_slice(&y_new);
+        } else if next_out < t_eval.len() && t_eval[next_out] <= t_new {
+            let dense = Dense::new(method, &mut cnt, &mut k, t, h, &y, &y_new, &f, &f_new);
+            while next_out < t_eval.len() && t_eval[next_out] <= t_new {
+                let te = t_eval[next_out];
+                out.t.push(te);
+                if te == t_new {
+                    out.y.extend_from_slice(&y_new);
+                } else {
+                    let theta = (te - t) / h;
+                    out.y.extend(dense.eval(theta));
+                }
+                next_out += 1;
+            }
+        }
+        t = t_new;
+        std::mem::swap(&mut y, &mut y_new);
+        std::mem::swap(&mut f, &mut f_new);
+    }
+    out.stats.steps = steps;
+    out.stats.rhs_evaluations = cnt.n;
+    Ok(out)
+}
+
+/// The spacing of doubles at |t|.
+fn ulp(t: f64) -> f64 {
+    let a = t.abs();
+    f64::from_bits(a.to_bits() + 1) - a
+}
+
+fn coef_a(m: Method, i: usize, j: usize) -> f64 {
+    match m {
+        Method::Dopri5 => DP5_A[i][j],
+        Method::Dop853 => DOP853_A[i][j],
+        Method::Rk4 => {
+            if j + 1 == i {
+                [0.0, 0.5, 0.5, 1.0][i]
+            } else {
+                0.0
+            }
+        }
+    }
+}
+
+fn coef_c(m: Method, i: usize) -> f64 {
+    match m {
+        Method::Dopri5 => DP5_C[i],
+        Method::Dop853 => DOP853_C[i],
+        Method::Rk4 => [0.0, 0.5, 0.5, 1.0][i],
+    }
+}
+
+fn coef_b(m: Method, j: usize) -> f64 {
+    match m {
+        Method::Dopri5 => DP5_B[j],
+        Method::Dop853 => DOP853_B[j],
+        Method::Rk4 => [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0][j],
+    }
+}
+
+fn error_norm(m: Method, k: &[Vec<f64>], h: f64, scale: &[f64]) -> f64 {
+    let n = scale.len();
+    match m {
+        Method::Dopri5 => rms(
+            (0..n).map(|i| h * (0..7).map(|j| DP5_E[j] * k[j][i]).sum::<f64>() / scale[i]),
+            n,
+        ),
+        Method::Dop853 => {
+            let (mut e5, mut e3) = (0.0, 0.0);
+            for i in 0..n {
+                let (mut a5, mut a3) = (0.0, 0.0);
+                for j in 0..13 {
+                    a5 += DOP853_E5[j] * k[j][i];
+                    a3 += DOP853_E3[j] * k[j][i];
+                }
+                e5 += (a5 / scale[i]).powi(2);
+                e3 += (a3 / scale[i]).powi(2);
+            }
+            if e5 == 0.0 && e3 == 0.0 {
+                0.0
+            } else {
+                h.abs() * e5 / ((e5 + 0.01 * e3) * n as f64).sqrt()
+            }
+        }
+        Method::Rk4 => 0.0,
+    }
+}
+
+/// Hairer's initial step (SciPy's `select_initial_step`), one evaluation.
+fn initial_step<S: OdeSystem>(
+    cnt: &mut Counter<'_, S>,
+    t0: f64,
+    y0: &[f64],
+    f0: &[f64],
+    span: f64,
+    opts: &OdeOptions,
+    order: usize,
+) -> f64 {
+    let n = y0.len();
+    let scale: Vec<f64> = y0.iter().map(|y| opts.atol + y.abs() * opts.rtol).collect();
+    let d0 = rms((0..n).map(|i| y0[i] / scale[i]), n);
+    let d1 = rms((0..n).map(|i| f0[i] / scale[i]), n);
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    let h0 = h0.min(span);
+    let y1: Vec<f64> = (0..n).map(|i| y0[i] + h0 * f0[i]).collect();
+    let mut f1 = vec![0.0; n];
+    cnt.f(t0 + h0, &y1, &mut f1);
+    let d2 = rms((0..n).map(|i| (f1[i] - f0[i]) / scale[i]), n) / h0;
+    let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(1.0 / (order as f64 + 1.0))
+    };
+    let h = (100.0 * h0).min(h1).min(span);
+    if h.is_finite() && h > 0.0 {
+        h
+    } else {
+        1e-6f64.min(span)
+    }
+}
+
+/// The dense output of one step.
+enum Dense {
+    /// y + h Σ qⱼ θʲ⁺¹ (DP5, Shampine).
+    Poly {
+        y: Vec<f64>,
+        h: f64,
+        q: Vec<[f64; 4]>,
+    },
+    /// DOP853's F rows, evaluated as SciPy's `Dop853DenseOutput`.
+    Dop { y: Vec<f64>, fr: Vec<Vec<f64>> },
+    /// Cubic Hermite (RK4).
+    Hermite {
+        y0: Vec<f64>,
+        y1: Vec<f64>,
+        f0: Vec<f64>,
+        f1: Vec<f64>,
+        h: f64,
+    },
+}
+
+impl Dense {
+    #[allow(clippy::too_many_arguments)]
+    fn new<S: OdeSystem>(
+        m: Method,
+        cnt: &mut Counter<'_, S>,
+        k: &mut [Vec<f64>],
+        t: f64,
+        h: f64,
+        y: &[f64],
+        y_new: &[f64],
+        f: &[f64],
+        f_new: &[f64],
+    ) -> Dense {
+        let n = y.len();
+        match m {
+            Method::Dopri5 => Dense::Poly {
+                y: y.to_vec(),
+                h,
+                q: (0..n)
+                    .map(|i| {
+                        let mut r = [0.0; 4];
+                        for (j, kj) in k.iter().enumerate().take(7) {
+                            for (p, rp) in r.iter_mut().enumerate() {
+                                *rp += kj[i] * DP5_P[j][p];
+                            }
+                        }
+                        r
+                    })
+                    .collect(),
+            },
+            Method::Dop853 => {
+                let mut tmp = vec![0.0; n];
+                for s in DOP853_STAGES + 1..DOP853_STAGES_EXTENDED {
+                    for i in 0..n {
+                        let mut acc = 0.0;
+                        for (j, kj) in k.iter().enumerate().take(s) {
+                            acc += DOP853_A[s][j] * kj[i];
+                        }
+                        tmp[i] = y[i] + h * acc;
+                    }
+                    cnt.f(t + DOP853_C[s] * h, &tmp, &mut k[s]);
+                }
+                let mut fr = vec![vec![0.0; n]; 7];
+                for i in 0..n {
+                    let dy = y_new[i] - y[i];
+                    fr[0][i] = dy;
+                    fr[1][i] = h * f[i] - dy;
+                    fr[2][i] = 2.0 * dy - h * (f_new[i] + f[i]);
+                    for (r, drow) in DOP853_D.iter().enumerate() {
+                        let mut acc = 0.0;
+                        for (j, kj) in k.iter().enumerate() {
+                            acc += drow[j] * kj[i];
+                        }
+                        fr[3 + r][i] = h * acc;
+                    }
+                }
+                Dense::Dop { y: y.to_vec(), fr }
+            }
+            Method::Rk4 => Dense::Hermite {
+                y0: y.to_vec(),
+                y1: y_new.to_vec(),
+                f0: f.to_vec(),
+                f1: f_new.to_vec(),
+                h,
+            },
+        }
+    }
+
+    fn eval(&self, x: f64) -> Vec<f64> {
+        match self {
+            Dense::Poly { y, h, q } => y
+                .iter()
+                .zip(q)
+                .map(|(yi, r)| {
+                    let mut p = x;
+                    let mut s = 0.0;
+                    for c in r {
+                        s += c * p;
+                        p *= x;
+                    }
+                    yi + h * s
+                })
+                .collect(),
+            Dense::Dop { y, fr } => (0..y.len())
+                .map(|i| {
+                    let mut v = 0.0;
+                    for (idx, row) in fr.iter().rev().enumerate() {
+                        v += row[i];
+                        v *= if idx % 2 == 0 { x } else { 1.0 - x };
+                    }
+                    v + y[i]
+                })
+                .collect(),
+            Dense::Hermite { y0, y1, f0, f1, h } => {
+                let (h00, h10, h01, h11) = (
+                    (1.0 + 2.0 * x) * (1.0 - x) * (1.0 - x),
+                    x * (1.0 - x) * (1.0 - x),
+                    x * x * (3.0 - 2.0 * x),
+                    x * x * (x - 1.0),
+                );
+                (0..y0.len())
+                    .map(|i| h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i])
+                    .collect()
+            }
+        }
+    }
+}
