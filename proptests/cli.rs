@@ -858,3 +858,47 @@ fn place_cli_json_and_bad_input() {
         "not controllable",
     );
 }
+
+#[test]
+fn simulate_cli_json_csv_and_bad_input() {
+    let sc = format!("{}/scenarios/eq4_26.toml", env!("CARGO_MANIFEST_DIR"));
+    let (code, out, err) = run(&["simulate", &sc, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "name",
+        "model",
+        "columns",
+        "outputs",
+        "stats",
+        "wall_ms",
+        "omega_c",
+        "orbit_period_s",
+        "max_abs",
+        "max_pitch_deg",
+        "series",
+    ] {
+        assert!(v.get(key).is_some(), "key {key} missing");
+    }
+    assert_eq!(v["stats"]["rhs_evaluations"], 46022);
+    assert_eq!(v["series"]["tau"].as_array().unwrap().len(), 2001);
+    let csv = std::env::temp_dir().join(format!("flexspace-sim-{}.csv", std::process::id()));
+    let (code, out, err) = run(&["simulate", &sc, "--csv", csv.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v.get("series").is_none());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("tau,t_s,theta,dtheta\n"));
+    assert_eq!(text.lines().count(), 2002);
+    let bad = tmp(
+        "bad_scenario.toml",
+        b"[model]\nkind = \"eq_4_26\"\neps0 = 0.1\nomega1 = 10\nfoo = 2\n[run]\norbits = 1\n",
+    );
+    assert_clean_error(&["simulate", bad.to_str().unwrap()], "unknown field `foo`");
+    let bad2 = tmp(
+        "bad_scenario2.toml",
+        b"[model]\nkind = \"eq_4_26\"\neps0 = 5\nomega1 = 10\n[run]\norbits = 1\n",
+    );
+    assert_clean_error(&["simulate", bad2.to_str().unwrap()], "model.eps0");
+    assert_clean_error(&["simulate", "/nonexistent/x.toml"], "x.toml");
+}

@@ -245,3 +245,192 @@ mod integrators {
         ));
     }
 }
+
+mod scenarios {
+    use flexspace::orbit::scenario::{Scenario, ScenarioError};
+    use flexspace::orbit::{eq_4_26_forcing, ForcedOscillator};
+
+    fn read(name: &str) -> String {
+        std::fs::read_to_string(format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    }
+
+    /// The shipped eq 4.26 scenario against the closed form at every output.
+    #[test]
+    fn eq_4_26_scenario_matches_the_closed_form() {
+        let sc = Scenario::from_toml(&read("eq4_26.toml")).unwrap();
+        let sim = sc.run(&mut |_, _| {}).unwrap();
+        let exact = ForcedOscillator::new(3.0, &eq_4_26_forcing(1.8, 0.1, 10.0), 0.0, 0.0).unwrap();
+        let th = sim.column(0);
+        let err = sim
+            .tau
+            .iter()
+            .zip(&th)
+            .map(|(t, y)| (y - exact.theta(*t)).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 5e-12, "{err:e}");
+        assert_eq!(sim.tau.len(), 2001);
+        assert!((sim.omega_c.unwrap() - 7.2921e-5).abs() < 1e-8);
+    }
+
+    #[test]
+    fn every_shipped_scenario_runs() {
+        let dir = format!("{}/scenarios", env!("CARGO_MANIFEST_DIR"));
+        let mut n = 0;
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                let sc = Scenario::from_toml(&std::fs::read_to_string(&p).unwrap())
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                let sim = sc.run(&mut |_, _| {}).unwrap();
+                assert!(sim.states.iter().all(|v| v.is_finite()));
+                n += 1;
+            }
+        }
+        assert!(n >= 2);
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let base = "[model]\nkind = \"local_vertical\"\nomega1 = 10.0\n[run]\norbits = 1\n";
+        let cases = [
+            (format!("{base}[extra]\nx = 1\n"), "unknown field `extra`"),
+            (
+                base.replace("omega1 = 10.0", "omega1 = 10.0\nomega3 = 1.0"),
+                "unknown field `omega3`",
+            ),
+            (base.replace("orbits = 1", "orbits = -1"), "run.orbits"),
+            (
+                base.replace("orbits = 1", "orbits = 1\nrtol = 0.0"),
+                "run.rtol",
+            ),
+            (
+                format!("{base}[initial]\neps = [2.0, 0.0]\n"),
+                "initial.eps[0]",
+            ),
+            (
+                base.replace("omega1 = 10.0", "omega1 = 0.0"),
+                "model.omega1",
+            ),
+            (
+                base.replace("local_vertical", "dumbell"),
+                "unknown variant `dumbell`",
+            ),
+            (
+                base.replace("orbits = 1", "orbits = 1\nmethod = \"rk4\""),
+                "run.step",
+            ),
+            (
+                base.replace("[run]\norbits = 1\n", ""),
+                "missing field `run`",
+            ),
+            (
+                format!("{base}[orbit]\naltitude_km = -5.0\n"),
+                "orbit.altitude_km",
+            ),
+        ];
+        for (text, needle) in cases {
+            match Scenario::from_toml(&text) {
+                Err(e @ (ScenarioError::Parse(_) | ScenarioError::Range { .. })) => {
+                    let m = e.to_string();
+                    assert!(m.contains(needle), "'{needle}' not in '{m}'");
+                    assert!(!m.contains('\n'), "not one line: {m}");
+                }
+                other => panic!("{needle}: {other:?}"),
+            }
+        }
+    }
+}
+
+mod dumbbell {
+    use faer::c64;
+    use faer::linalg::solvers::Solve;
+    use faer::Mat;
+    use flexspace::orbit::{free_free_hinge_slopes, integrate, DumbbellBeam, Method, OdeOptions};
+    use proptest::prelude::*;
+
+    use crate::common::cases;
+
+    fn model(k: f64, c: f64, c1: f64, w1: f64) -> DumbbellBeam {
+        DumbbellBeam {
+            hinge_stiffness: k,
+            hinge_damping: c,
+            inertia_ratio: c1,
+            beam_inertia: 1.0 / 12.0,
+            slopes: free_free_hinge_slopes().unwrap(),
+            omega: [w1, 2.757 * w1],
+            pitch_coefficient: 0.0,
+            modal_coefficients: [0.0, 0.0],
+        }
+    }
+
+    proptest! {
+        #![proptest_config(cases(24))]
+        /// Unforced, the model is linear and time-invariant: the integrated free response
+        /// equals the matrix exponential by eigen-decomposition (faer), an independent route.
+        #[test]
+        fn free_response_equals_the_matrix_exponential(k in 6.5f64..20.0, c in 0.0f64..2.0, c1 in 0.1f64..0.5, w1 in 5.0f64..20.0, seed in any::<u64>()) {
+            let m = model(k, c, c1, w1);
+            let a = m.unforced_matrix();
+            let am = Mat::<f64>::from_fn(8, 8, |i, j| a[i][j]);
+            let eig = am.eigen().unwrap();
+            let v = eig.U().to_owned();
+            let lam: Vec<c64> = (0..8).map(|i| eig.S()[i]).collect();
+            let g = crate::common::gaussian(8, 1, seed);
+            let x0: Vec<f64> = (0..8).map(|i| 1e-3 * g[(i, 0)]).collect();
+            let x0c = Mat::<c64>::from_fn(8, 1, |i, _| c64::new(x0[i], 0.0));
+            let coef = v.partial_piv_lu().solve(x0c);
+            let t = 7.5;
+            let mut sys = m;
+            let out = integrate(&mut sys, Method::Dop853, 0.0, &x0, t, &[t], &OdeOptions::tolerances(1e-12, 1e-16)).unwrap();
+            let scale = x0.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for i in 0..8 {
+                let mut z = c64::new(0.0, 0.0);
+                for p in 0..8 {
+                    z += v[(i, p)] * (lam[p] * t).exp() * coef[(p, 0)];
+                }
+                prop_assert!((out.y[i] - z.re).abs() < 1e-8 * scale * (1.0 + w1 * w1), "component {i}: {} vs {}", out.y[i], z.re);
+            }
+        }
+    }
+
+    /// The second mode is reached only through the hinge: with C₂ = 0 it stays at rest, with the
+    /// free-free slope it moves.
+    #[test]
+    fn second_mode_is_excited_through_the_dumbbell() {
+        let mut m = model(10.0, 1.0, 0.5, 10.0);
+        m.pitch_coefficient = 3.6;
+        m.modal_coefficients = [3.001e-2, 1.563e-4];
+        let y0 = [0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, 0.0];
+        let t = 20.0 * std::f64::consts::TAU;
+        let mut coupled = m;
+        let a = integrate(
+            &mut coupled,
+            Method::Dop853,
+            0.0,
+            &y0,
+            t,
+            &[],
+            &OdeOptions::default(),
+        )
+        .unwrap();
+        let mut cut = m;
+        cut.slopes[1] = 0.0;
+        let b = integrate(
+            &mut cut,
+            Method::Dop853,
+            0.0,
+            &y0,
+            t,
+            &[],
+            &OdeOptions::default(),
+        )
+        .unwrap();
+        let max_e2 = |tr: &flexspace::orbit::Trajectory| {
+            tr.component(6).iter().fold(0.0f64, |s, v| s.max(v.abs()))
+        };
+        assert!(max_e2(&a) > 1e-7, "{}", max_e2(&a));
+        assert_eq!(max_e2(&b), 0.0);
+        // mode 1 is symmetric: no slope at the centre
+        assert!(free_free_hinge_slopes().unwrap()[0].abs() < 1e-12);
+    }
+}

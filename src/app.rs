@@ -915,3 +915,153 @@ pub fn place_summary(
         timings_ms: LqrTimings { read, solve },
     })
 }
+
+/// The output of `flexspace simulate`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SimulateSummary {
+    /// The scenario's name.
+    pub name: String,
+    /// Model kind.
+    pub model: String,
+    /// State columns (after `tau`).
+    pub columns: Vec<&'static str>,
+    /// Output points.
+    pub outputs: usize,
+    /// Integrator counters.
+    pub stats: crate::orbit::Stats,
+    /// Integration wall time, ms.
+    pub wall_ms: f64,
+    /// Orbit rate ω_c (rad/s) and period (s) when the scenario gives an altitude.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega_c: Option<f64>,
+    /// Orbit period, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orbit_period_s: Option<f64>,
+    /// max |column| over the run, in the column's units (radians, A/l).
+    pub max_abs: std::collections::BTreeMap<&'static str, f64>,
+    /// max |θ| in degrees.
+    pub max_pitch_deg: f64,
+    /// Where the series went (with `--csv`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub csv: Option<String>,
+    /// The series, `{"tau": [...], "<column>": [...]}` (without `--csv`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub series: Option<std::collections::BTreeMap<String, Vec<f64>>>,
+}
+
+/// `flexspace simulate FILE [--csv OUT]`: parses and runs a scenario, with a progress bar on a
+/// terminal for runs of more than 10 orbits; returns the summary and the simulation (for rerun).
+///
+/// # Errors
+/// Unreadable file, every [`crate::orbit::scenario::ScenarioError`], an unwritable CSV.
+pub fn simulate_summary(
+    path: &Path,
+    csv_out: Option<&Path>,
+) -> Result<(SimulateSummary, crate::orbit::scenario::Simulation), Error> {
+    use crate::orbit::scenario::{ModelSpec, Scenario};
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Usage(format!("{}: {e}", path.display())))?;
+    let sc =
+        Scenario::from_toml(&text).map_err(|e| Error::Usage(format!("{}: {e}", path.display())))?;
+    let bar = if sc.run.orbits > 10.0 {
+        let b = indicatif::ProgressBar::new(1000);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {percent:>3}% orbit {msg} ({elapsed})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let mut last = 0u64;
+    let mut progress = |t: f64, t_end: f64| {
+        if let Some(b) = &bar {
+            let p = (1000.0 * t / t_end) as u64;
+            if p > last {
+                last = p;
+                b.set_position(p);
+                b.set_message(format!("{:.1}", t / std::f64::consts::TAU));
+            }
+        }
+    };
+    let sim = sc.run(&mut progress)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let d = sim.columns.len();
+    let mut max_abs = std::collections::BTreeMap::new();
+    for (k, c) in sim.columns.iter().enumerate() {
+        max_abs.insert(*c, sim.max_abs(k));
+    }
+    let period = sim.omega_c.map(|w| std::f64::consts::TAU / w);
+    let csv = match csv_out {
+        Some(p) => {
+            let tmp = p.with_extension("csv.partial");
+            let write = || -> Result<(), Box<dyn std::error::Error>> {
+                let mut w = csv::Writer::from_path(&tmp)?;
+                let mut header = vec!["tau".to_string()];
+                if sim.omega_c.is_some() {
+                    header.push("t_s".into());
+                }
+                header.extend(sim.columns.iter().map(|c| c.to_string()));
+                w.write_record(&header)?;
+                for (i, &t) in sim.tau.iter().enumerate() {
+                    let mut row = vec![format!("{t:.17e}")];
+                    if let Some(wc) = sim.omega_c {
+                        row.push(format!("{:.17e}", t / wc));
+                    }
+                    row.extend(
+                        sim.states[i * d..(i + 1) * d]
+                            .iter()
+                            .map(|v| format!("{v:.17e}")),
+                    );
+                    w.write_record(&row)?;
+                }
+                w.flush()?;
+                Ok(())
+            };
+            write()
+                .and_then(|()| std::fs::rename(&tmp, p).map_err(|e| e.into()))
+                .map_err(|e| {
+                    let _ = std::fs::remove_file(&tmp);
+                    Error::Usage(format!("{}: {e}", p.display()))
+                })?;
+            Some(p.display().to_string())
+        }
+        None => None,
+    };
+    let series = if csv.is_none() {
+        let mut m = std::collections::BTreeMap::new();
+        m.insert("tau".to_string(), sim.tau.clone());
+        for (k, c) in sim.columns.iter().enumerate() {
+            m.insert(c.to_string(), sim.column(k));
+        }
+        Some(m)
+    } else {
+        None
+    };
+    let model = match sc.model {
+        ModelSpec::LocalVertical { .. } => "local_vertical",
+        ModelSpec::Dumbbell { .. } => "dumbbell",
+        ModelSpec::Eq426 { .. } => "eq_4_26",
+    };
+    Ok((
+        SimulateSummary {
+            name: sc.name.clone(),
+            model: model.into(),
+            columns: sim.columns.clone(),
+            outputs: sim.tau.len(),
+            stats: sim.stats,
+            wall_ms: sim.wall_ms,
+            omega_c: sim.omega_c,
+            orbit_period_s: period,
+            max_pitch_deg: sim.max_abs(0).to_degrees(),
+            max_abs,
+            csv,
+            series,
+        },
+        sim,
+    ))
+}

@@ -69,6 +69,9 @@ pub enum Error {
     /// Orbit dynamics.
     #[error(transparent)]
     Orbit(#[from] orbit::OrbitError),
+    /// Simulation scenarios.
+    #[error(transparent)]
+    Scenario(#[from] orbit::scenario::ScenarioError),
     /// Solar radiation pressure kernels.
     #[error(transparent)]
     Solar(#[from] solar::SolarError),

@@ -157,6 +157,20 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run an orbital pitch simulation described by a TOML scenario (Ch. IV sections IV.4-IV.5).
+    Simulate {
+        /// The scenario file (see scenarios/*.toml).
+        file: PathBuf,
+        /// Write the time series to this CSV file (tau, [t_s,] state columns).
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Log the time series to a rerun recording (needs the `rerun` feature).
+        #[arg(long, value_name = "FILE.rrd")]
+        rerun: Option<PathBuf>,
+        /// JSON output (the series included unless --csv is given).
+        #[arg(long)]
+        json: bool,
+    },
     /// Solar radiation force and moment on a deflected free-free beam (Ch. IV, eqs 4.2-4.15).
     Solar {
         /// Beam length l (m).
@@ -591,6 +605,47 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             }
             Ok(ExitCode::SUCCESS)
         }
+        Command::Simulate {
+            file,
+            csv,
+            rerun,
+            json: as_json,
+        } => {
+            let (s, sim) = flexspace::app::simulate_summary(&file, csv.as_deref())?;
+            if let Some(path) = rerun {
+                log_simulation(&path, &s.name, &sim)?;
+            }
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "{} ({}): {} outputs, {} evaluations, {} steps ({} rejected), {:.1} ms",
+                    if s.name.is_empty() {
+                        "scenario"
+                    } else {
+                        &s.name
+                    },
+                    s.model,
+                    s.outputs,
+                    s.stats.rhs_evaluations,
+                    s.stats.steps,
+                    s.stats.rejected,
+                    s.wall_ms
+                );
+                if let Some(p) = s.orbit_period_s {
+                    outln!(out, "orbit period {:.1} s", p);
+                }
+                outln!(out, "max |theta| = {:.6} deg", s.max_pitch_deg);
+                for (c, v) in &s.max_abs {
+                    outln!(out, "max |{c}| = {v:.6e}");
+                }
+                if let Some(f) = &s.csv {
+                    outln!(out, "series written to {f}");
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Solar {
             length,
             mode,
@@ -694,6 +749,26 @@ fn log_rerun(
     figures: &[flexspace::report::figures::Figure],
 ) -> Result<(), Error> {
     flexspace::viz::log_report_digraphs(path, figures)
+}
+
+#[cfg(feature = "rerun")]
+fn log_simulation(
+    path: &std::path::Path,
+    name: &str,
+    sim: &flexspace::orbit::scenario::Simulation,
+) -> Result<(), Error> {
+    flexspace::viz::log_simulation(path, name, sim)
+}
+
+#[cfg(not(feature = "rerun"))]
+fn log_simulation(
+    _path: &std::path::Path,
+    _name: &str,
+    _sim: &flexspace::orbit::scenario::Simulation,
+) -> Result<(), Error> {
+    Err(Error::Usage(
+        "--rerun needs the `rerun` feature: cargo run --release --features rerun -- simulate FILE --rerun OUT.rrd".into(),
+    ))
 }
 
 #[cfg(not(feature = "rerun"))]

@@ -182,3 +182,36 @@ pub fn log_pole_maps(
     }
     Ok(())
 }
+
+/// Logs a simulation's time series to a new recording at `path`: each state column as a scalar
+/// series `simulation/<name>/<column>` on the sequence timeline `tau_step` (output index), with
+/// τ itself logged as `simulation/<name>/tau`.
+///
+/// # Errors
+/// rerun I/O errors.
+pub fn log_simulation(
+    path: &std::path::Path,
+    name: &str,
+    sim: &crate::orbit::scenario::Simulation,
+) -> Result<(), Error> {
+    let rec = rerun::RecordingStreamBuilder::new("flexspace_simulate")
+        .save(path)
+        .map_err(rr)?;
+    let timeline = rerun::TimelineName::try_new("tau_step").map_err(rr)?;
+    let base = if name.is_empty() { "scenario" } else { name };
+    let d = sim.columns.len();
+    for (i, &t) in sim.tau.iter().enumerate() {
+        rec.set_time_sequence(timeline.clone(), i as i64);
+        rec.log(format!("simulation/{base}/tau"), &rerun::Scalars::single(t))
+            .map_err(rr)?;
+        for (k, c) in sim.columns.iter().enumerate() {
+            rec.log(
+                format!("simulation/{base}/{c}"),
+                &rerun::Scalars::single(sim.states[i * d + k]),
+            )
+            .map_err(rr)?;
+        }
+    }
+    rec.flush_blocking().map_err(rr)?;
+    Ok(())
+}

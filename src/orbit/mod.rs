@@ -2,13 +2,19 @@
 //! forms the report derives, to check its printed coefficients and to serve as the oracle of
 //! the numerical integrations, and the explicit Runge–Kutta integrators.
 
+mod dumbbell;
 mod harmonic;
 mod ode;
+pub mod scenario;
 mod tableaus;
 mod vertical;
 
+pub use dumbbell::{free_free_hinge_slopes, DumbbellBeam};
 pub use harmonic::{eq_4_26_forcing, ForcedOscillator, Sinusoid};
-pub use ode::{integrate, FnSystem, Method, OdeError, OdeOptions, OdeSystem, Stats, Trajectory};
+pub use ode::{
+    integrate, integrate_observed, FnSystem, Method, OdeError, OdeOptions, OdeSystem, Stats,
+    Trajectory,
+};
 pub use vertical::{Eq426, LocalVerticalBeam};
 
 /// Errors of the orbit kernels.

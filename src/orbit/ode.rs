@@ -258,6 +258,24 @@ pub fn integrate<S: OdeSystem>(
     t_eval: &[f64],
     opts: &OdeOptions,
 ) -> Result<Trajectory, OdeError> {
+    integrate_observed(sys, method, t0, y0, t_end, t_eval, opts, &mut |_| {})
+}
+
+/// [`integrate`], calling `observer(t)` after every accepted step (progress reporting).
+///
+/// # Errors
+/// As [`integrate`].
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_observed<S: OdeSystem>(
+    sys: &mut S,
+    method: Method,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    t_eval: &[f64],
+    opts: &OdeOptions,
+    observer: &mut dyn FnMut(f64),
+) -> Result<Trajectory, OdeError> {
     let n = sys.dim();
     if y0.len() != n {
         return Err(OdeError::Dimension {
@@ -438,6 +456,7 @@ pub fn integrate<S: OdeSystem>(
             }
         }
         t = t_new;
+        observer(t);
         std::mem::swap(&mut y, &mut y_new);
         std::mem::swap(&mut f, &mut f_new);
     }

@@ -4,8 +4,40 @@ use std::collections::BTreeMap;
 
 use super::{compare, data, golden_rows, Computed, Record, ReportError};
 use crate::orbit::{
-    eq_4_26_forcing, integrate, Eq426, ForcedOscillator, LocalVerticalBeam, Method, OdeOptions,
+    eq_4_26_forcing, free_free_hinge_slopes, integrate, DumbbellBeam, Eq426, ForcedOscillator,
+    LocalVerticalBeam, Method, OdeOptions,
 };
+
+/// The hinge and dumbbell parameters of eqs 4.28–4.30 are in the report's Ref. 2 (Bainum &
+/// Kumar 1980), not in the report: these are assumptions, chosen for a statically stable
+/// configuration (the 2 × 2 rigid stiffness [[k̄ − 3, −k̄], [−k̄, k̄ + 3/c₁]] is positive definite
+/// for k̄ > 3/(1 − c₁) = 6) with moderate hinge damping. Rows built on them are qualitative.
+pub const ASSUMED_HINGE_STIFFNESS: f64 = 10.0;
+/// c̄ (assumption).
+pub const ASSUMED_HINGE_DAMPING: f64 = 1.0;
+/// c₁ = J_y/I_d (assumption).
+pub const ASSUMED_INERTIA_RATIO: f64 = 0.5;
+/// ε₁(0) for "initial tip deflections of 0.01 l in the first mode": the report's §IV.4 pairs
+/// the same words (its N_m and Eₙ at δ₀ = 0.01 l) with ε₁(0) = 0.1 in eq 4.27, so 0.1 is taken
+/// here too (the normalisation of its shapes is not stated).
+pub const DUMBBELL_EPS1: f64 = 0.1;
+
+/// The dumbbell model with the assumed parameters and the report's forcing coefficients.
+///
+/// # Errors
+/// The beam kernel's, never for modes 1 and 2.
+pub fn assumed_dumbbell(omega1: f64) -> Result<DumbbellBeam, crate::beam::BeamError> {
+    Ok(DumbbellBeam {
+        hinge_stiffness: ASSUMED_HINGE_STIFFNESS,
+        hinge_damping: ASSUMED_HINGE_DAMPING,
+        inertia_ratio: ASSUMED_INERTIA_RATIO,
+        beam_inertia: 1.0 / 12.0,
+        slopes: free_free_hinge_slopes()?,
+        omega: LocalVerticalBeam::report(omega1).omega,
+        pitch_coefficient: 3.6,
+        modal_coefficients: [3.001e-2, 1.563e-4],
+    })
+}
 
 /// The report's eq 4.24 pitch coefficient (3.6 ε₁ sin θ₁ cos θ₁ = 1.8 ε₁ sin 2θ₁).
 pub const PITCH_COEFFICIENT: f64 = 1.8;
@@ -131,6 +163,55 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     c.insert(
         "C4.fig411.vs_eq427_20_orbits".to_string(),
         Computed::num(diff(grid.len())),
+    );
+    // Figs 4.12–4.13: the dumbbell-stabilised beam, assumed hinge parameters (qualitative)
+    let berr = |e: crate::beam::BeamError| ReportError::Kernel {
+        what: "Chapter IV dumbbell model",
+        message: e.to_string(),
+    };
+    let y0 = [0.0, 0.0, 0.0, 0.0, DUMBBELL_EPS1, 0.0, 0.0, 0.0];
+    let mut peaks = Vec::new();
+    for w1 in [10.0, 20.0] {
+        let mut m = assumed_dumbbell(w1).map_err(berr)?;
+        let tr = integrate(&mut m, Method::Dop853, 0.0, &y0, t_end, &grid, &opts).map_err(oerr)?;
+        let th = tr.component(0).iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let e2 = tr.component(6).iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        peaks.push((th, e2));
+    }
+    let mut cut = assumed_dumbbell(10.0).map_err(berr)?;
+    cut.slopes[1] = 0.0;
+    let tr = integrate(&mut cut, Method::Dop853, 0.0, &y0, t_end, &grid, &opts).map_err(oerr)?;
+    let e2_cut = tr.component(6).iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let assumed = format!(
+        "assumed k = {ASSUMED_HINGE_STIFFNESS}, c = {ASSUMED_HINGE_DAMPING}, c1 = {ASSUMED_INERTIA_RATIO}, eps1(0) = {DUMBBELL_EPS1}"
+    );
+    c.insert(
+        "C4.fig412.max_pitch_deg".to_string(),
+        Computed::num(peaks[0].0.to_degrees()).with_note(assumed.clone()),
+    );
+    c.insert(
+        "C4.fig413.max_pitch_deg".to_string(),
+        Computed::num(peaks[1].0.to_degrees()).with_note(assumed.clone()),
+    );
+    c.insert(
+        "C4.fig412.max_eps2".to_string(),
+        Computed::num(peaks[0].1).with_note(assumed.clone()),
+    );
+    c.insert(
+        "C4.fig413.pitch_ratio".to_string(),
+        Computed::num(peaks[0].0 / peaks[1].0),
+    );
+    c.insert(
+        "C4.fig412.eps2_via_dumbbell".to_string(),
+        Computed::text(if e2_cut == 0.0 && peaks[0].1 > 0.0 {
+            "yes"
+        } else {
+            "no"
+        })
+        .with_note(format!(
+            "max |eps2| {:.2e} coupled, {e2_cut:.1e} with C2 = 0",
+            peaks[0].1
+        )),
     );
     compare(FILE, &golden, c)
 }
