@@ -37,6 +37,9 @@ pub struct DumbbellBeam {
     pub pitch_coefficient: f64,
     /// cₙ of the modal forces (the report: 3.001e-2, 1.563e-4).
     pub modal_coefficients: [f64; 2],
+    /// Sun incidence θ₁ = `sun.0` · τ + `sun.1` (the report: (1, 0); see
+    /// [`super::LocalVerticalBeam::sun`]).
+    pub sun: (f64, f64),
 }
 
 /// The slopes dφₙ/dξ at ξ = ½ of the first two free-free elastic modes, unit modal mass
@@ -89,7 +92,7 @@ impl OdeSystem for DumbbellBeam {
         let h: f64 = (0..2)
             .map(|n| (c * de[n] + k * e[n]) * self.slopes[n])
             .sum();
-        let (s, co) = tau.sin_cos();
+        let (s, co) = (self.sun.0 * tau + self.sun.1).sin_cos();
         dy[0] = dth;
         dy[1] = -c * dth - (k - 3.0) * th + c * dal + k * al - h
             + self.pitch_coefficient * e[0] * s * co;

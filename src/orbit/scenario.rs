@@ -47,10 +47,29 @@ pub struct Scenario {
     pub initial: Initial,
     /// Duration, outputs, integrator.
     pub run: RunSpec,
-    /// The circular orbit (to give physical time beside τ).
+    /// The circular orbit (to give physical time beside τ, and for the options below).
     #[serde(default)]
     pub orbit: Option<OrbitSpec>,
+    /// The sun's incidence.
+    #[serde(default)]
+    pub sun: SunSpec,
 }
+
+/// The sun's incidence θ₁ in the orbit frame.
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SunSpec {
+    /// Include the Earth's motion about the Sun (about 1°/day; Fig. 4.14):
+    /// θ₁ = (1 − ω_sun/ω_c) τ + θ₁(0), ω_sun = 2π per sidereal year. Needs `[orbit]`.
+    #[serde(default)]
+    pub annual_drift: bool,
+    /// θ₁(0) in degrees (default 0).
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// The Earth's mean motion about the Sun, rad/s (2π per sidereal year, 365.256363 days).
+pub const OMEGA_SUN: f64 = std::f64::consts::TAU / (365.256_363 * 86_400.0);
 
 /// The model, by `kind`.
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -200,6 +219,14 @@ fn default_atol() -> f64 {
 pub struct OrbitSpec {
     /// Altitude above the equatorial radius (km).
     pub altitude_km: f64,
+    /// The altitude at which the model's solar forcing coefficients hold (default:
+    /// `altitude_km`, no rescaling). With r = ω_c(reference)/ω_c(altitude) the solar terms
+    /// N/(Jω_c²) and Eₙ/(Mₙlω_c²) — c_θ and cₙ — scale by r²: the same solar pressure against a
+    /// stronger or weaker gravity gradient (Fig. 4.16). The structure's nondimensional
+    /// parameters (ωₙ, k̄, c̄, c₁) are taken as given for the actual orbit: rescaling them too
+    /// would describe a different structure's frequencies relative to the orbit rate.
+    #[serde(default)]
+    pub reference_altitude_km: Option<f64>,
 }
 
 /// Largest number of output points (memory guard: 8 columns × 10⁷ doubles).
@@ -456,6 +483,32 @@ impl Scenario {
         let mut opts = OdeOptions::tolerances(self.run.rtol, self.run.atol);
         opts.step = self.run.step;
         let i = &self.initial;
+        let rate = |h_km: f64, field: &str| {
+            crate::solar::orbit_rate(h_km * 1e3).map_err(|_| ScenarioError::Range {
+                field: field.to_string(),
+                value: h_km,
+                why: "must be a finite altitude >= 0",
+            })
+        };
+        let omega_c = match &self.orbit {
+            Some(o) => Some(rate(o.altitude_km, "orbit.altitude_km")?),
+            None => None,
+        };
+        // r = ω_c(reference) / ω_c
+        let r = match (&self.orbit, omega_c) {
+            (Some(o), Some(wc)) => match o.reference_altitude_km {
+                Some(h) => rate(h, "orbit.reference_altitude_km")? / wc,
+                None => 1.0,
+            },
+            _ => 1.0,
+        };
+        let sun = (
+            match omega_c {
+                Some(wc) if self.sun.annual_drift => 1.0 - OMEGA_SUN / wc,
+                _ => 1.0,
+            },
+            self.sun.phase_deg.to_radians(),
+        );
         let mut obs = |t: f64| progress(t, tau_end);
         let t0 = std::time::Instant::now();
         let traj = match self.model {
@@ -466,11 +519,13 @@ impl Scenario {
                 modal_coefficients,
             } => {
                 let mut sys = LocalVerticalBeam::report(omega1);
-                sys.pitch_coefficient = pitch_coefficient;
+                sys.pitch_coefficient = pitch_coefficient * r * r;
                 if let Some(w) = omega2 {
                     sys.omega[1] = w;
                 }
-                sys.modal_coefficients = modal_coefficients;
+                sys.modal_coefficients =
+                    [modal_coefficients[0] * r * r, modal_coefficients[1] * r * r];
+                sys.sun = sun;
                 let y0 = [i.theta, i.dtheta, i.eps[0], i.deps[0], i.eps[1], i.deps[1]];
                 run_system(&mut sys, method, &y0, tau_end, &t_eval, &opts, &mut obs)?
             }
@@ -501,8 +556,12 @@ impl Scenario {
                     beam_inertia,
                     slopes,
                     omega: [omega1, w2],
-                    pitch_coefficient,
-                    modal_coefficients,
+                    pitch_coefficient: pitch_coefficient * r * r,
+                    modal_coefficients: [
+                        modal_coefficients[0] * r * r,
+                        modal_coefficients[1] * r * r,
+                    ],
+                    sun,
                 };
                 let y0 = [
                     i.theta, i.dtheta, i.alpha, i.dalpha, i.eps[0], i.deps[0], i.eps[1], i.deps[1],
@@ -515,7 +574,7 @@ impl Scenario {
                 omega1,
             } => {
                 let mut sys = Eq426 {
-                    amplitude: coefficient * eps0,
+                    amplitude: coefficient * eps0 * r * r,
                     omega1,
                 };
                 run_system(
@@ -530,16 +589,6 @@ impl Scenario {
             }
         };
         let wall_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let omega_c = match &self.orbit {
-            Some(o) => Some(crate::solar::orbit_rate(o.altitude_km * 1e3).map_err(|_| {
-                ScenarioError::Range {
-                    field: "orbit.altitude_km".into(),
-                    value: o.altitude_km,
-                    why: "must be a finite altitude >= 0",
-                }
-            })?),
-            None => None,
-        };
         Ok(Simulation {
             columns: self.columns(),
             tau: traj.t.clone(),

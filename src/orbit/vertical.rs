@@ -4,7 +4,8 @@
 use super::ode::OdeSystem;
 
 /// Eq 4.24 with the report's coefficients as parameters: pitch θ and the first two modal
-/// amplitudes εₙ = Aₙ/l, the sun's incidence θ₁ = τ (eq 4.18 with θ small):
+/// amplitudes εₙ = Aₙ/l, the sun's incidence θ₁ = s·τ + θ₁(0) (eq 4.18 with θ small: s = 1;
+/// the Earth's motion about the Sun, about 1°/day, makes s = 1 − ω_sun/ω_c, Fig. 4.14):
 ///
 /// `θ″ + 3θ = c_θ ε₁ sin θ₁ cos θ₁`, `εₙ″ + ωₙ²εₙ = cₙ εₙ cos²θ₁` (n = 1, 2).
 ///
@@ -17,6 +18,8 @@ pub struct LocalVerticalBeam {
     pub omega: [f64; 2],
     /// c₁, c₂ (the report: 3.001e-2, 1.563e-4).
     pub modal_coefficients: [f64; 2],
+    /// Sun incidence θ₁ = `sun.0` · τ + `sun.1` (rate, phase; the report: (1, 0)).
+    pub sun: (f64, f64),
 }
 
 impl LocalVerticalBeam {
@@ -27,6 +30,7 @@ impl LocalVerticalBeam {
             pitch_coefficient: 3.6,
             omega: [omega1, omega1 * r],
             modal_coefficients: [3.001e-2, 1.563e-4],
+            sun: (1.0, 0.0),
         }
     }
 }
@@ -36,7 +40,7 @@ impl OdeSystem for LocalVerticalBeam {
         6
     }
     fn rhs(&mut self, tau: f64, y: &[f64], dy: &mut [f64]) {
-        let (s, c) = tau.sin_cos();
+        let (s, c) = (self.sun.0 * tau + self.sun.1).sin_cos();
         dy[0] = y[1];
         dy[1] = -3.0 * y[0] + self.pitch_coefficient * y[2] * s * c;
         for n in 0..2 {

@@ -22,6 +22,11 @@ pub const ASSUMED_INERTIA_RATIO: f64 = 0.5;
 /// here too (the normalisation of its shapes is not stated).
 pub const DUMBBELL_EPS1: f64 = 0.1;
 
+/// Geosynchronous altitude (km): the report's synchronous orbit.
+pub const GEO_ALTITUDE_KM: f64 = 35_786.0;
+/// 250 nautical miles (Fig. 4.16), km.
+pub const LOW_ORBIT_KM: f64 = 250.0 * 1.852;
+
 /// The dumbbell model with the assumed parameters and the report's forcing coefficients.
 ///
 /// # Errors
@@ -36,6 +41,7 @@ pub fn assumed_dumbbell(omega1: f64) -> Result<DumbbellBeam, crate::beam::BeamEr
         omega: LocalVerticalBeam::report(omega1).omega,
         pitch_coefficient: 3.6,
         modal_coefficients: [3.001e-2, 1.563e-4],
+        sun: (1.0, 0.0),
     })
 }
 
@@ -200,6 +206,64 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     c.insert(
         "C4.fig413.pitch_ratio".to_string(),
         Computed::num(peaks[0].0 / peaks[1].0),
+    );
+    // Fig. 4.14: 30 orbits with and without the annual drift of the incidence (GEO)
+    let serr = |e: crate::solar::SolarError| ReportError::Kernel {
+        what: "Chapter IV orbit rates",
+        message: e.to_string(),
+    };
+    let wc_geo = crate::solar::orbit_rate(GEO_ALTITUDE_KM * 1e3).map_err(serr)?;
+    let t30 = 30.0 * std::f64::consts::TAU;
+    let grid30: Vec<f64> = (0..=6000).map(|i| t30 * i as f64 / 6000.0).collect();
+    let run30 = |drift: bool| -> Result<Vec<f64>, ReportError> {
+        let mut m = assumed_dumbbell(10.0).map_err(berr)?;
+        if drift {
+            m.sun.0 = 1.0 - crate::orbit::scenario::OMEGA_SUN / wc_geo;
+        }
+        Ok(
+            integrate(&mut m, Method::Dop853, 0.0, &y0, t30, &grid30, &opts)
+                .map_err(oerr)?
+                .component(0),
+        )
+    };
+    let (fixed, drifting) = (run30(false)?, run30(true)?);
+    let amax = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let dmax = fixed
+        .iter()
+        .zip(&drifting)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    c.insert(
+        "C4.fig414.max_difference".to_string(),
+        Computed::num(dmax / amax(&fixed)).with_note(format!(
+            "sun rate 1 - omega_sun/omega_c = {:.6} ({:.4} deg/day at GEO)",
+            1.0 - crate::orbit::scenario::OMEGA_SUN / wc_geo,
+            crate::orbit::scenario::OMEGA_SUN.to_degrees() * 86_400.0
+        )),
+    );
+    c.insert(
+        "C4.fig414.amplitude_change".to_string(),
+        Computed::num((amax(&drifting) - amax(&fixed)) / amax(&fixed)),
+    );
+    // Fig. 4.16: 250 n.mi. (463 km): the solar forcing scaled by (omega_GEO/omega_LEO)^2
+    let wc_leo = crate::solar::orbit_rate(LOW_ORBIT_KM * 1e3).map_err(serr)?;
+    let r2 = (wc_geo / wc_leo).powi(2);
+    let mut leo = assumed_dumbbell(10.0).map_err(berr)?;
+    leo.pitch_coefficient *= r2;
+    leo.modal_coefficients = [
+        leo.modal_coefficients[0] * r2,
+        leo.modal_coefficients[1] * r2,
+    ];
+    let tr = integrate(&mut leo, Method::Dop853, 0.0, &y0, t_end, &grid, &opts).map_err(oerr)?;
+    let leo_max = tr.component(0).iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    c.insert(
+        "C4.fig416.max_pitch_deg".to_string(),
+        Computed::num(leo_max.to_degrees()).with_note(format!(
+            "{assumed}; forcing scaled by (omega_GEO/omega_c)^2 = {r2:.4e}"
+        )),
+    );
+    c.insert(
+        "C4.fig416.ratio_to_geo".to_string(),
+        Computed::num(leo_max / peaks[0].0),
     );
     c.insert(
         "C4.fig412.eps2_via_dumbbell".to_string(),
