@@ -486,14 +486,18 @@ fn reproduce_plots_writes_one_svg_per_figure() {
     let (code, _, err) = run(&["reproduce", "--plots", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     for id in [
-        "fig4_2", "fig4_3", "fig4_4", "fig4_5", "fig4_6", "fig4_7", "fig4_8",
+        "fig4_2", "fig4_3", "fig4_4", "fig4_5", "fig4_6", "fig4_7", "fig4_8", "fig4_11", "fig4_12",
+        "fig4_13", "fig4_14", "fig4_16",
     ] {
         let svg = std::fs::read_to_string(dir.join(format!("{id}.svg"))).unwrap();
         assert!(svg.starts_with("<svg"), "{id}");
         let fig = id.replace("fig4_", "Fig. 4.");
         assert!(svg.contains(&fig), "{id}: caption missing");
         assert!(
-            svg.contains("mode 1") || svg.contains("gravity gradient"),
+            svg.contains("mode 1")
+                || svg.contains("gravity gradient")
+                || svg.contains("theta")
+                || svg.contains("drift"),
             "{id}: legend missing"
         );
         assert!(svg.contains("<polyline"), "{id}: no curves");

@@ -295,8 +295,13 @@ mod scenarios {
     fn altitude_rescaling_and_annual_drift() {
         let geo = Scenario::from_toml(&read("fig4_12_dumbbell.toml")).unwrap();
         let leo = Scenario::from_toml(&read("fig4_16_dumbbell.toml")).unwrap();
-        let (g, l) = (geo.run(&mut |_, _| {}).unwrap(), leo.run(&mut |_, _| {}).unwrap());
-        let r2 = (flexspace::solar::orbit_rate(35_786e3).unwrap() / flexspace::solar::orbit_rate(463e3).unwrap()).powi(2);
+        let (g, l) = (
+            geo.run(&mut |_, _| {}).unwrap(),
+            leo.run(&mut |_, _| {}).unwrap(),
+        );
+        let r2 = (flexspace::solar::orbit_rate(35_786e3).unwrap()
+            / flexspace::solar::orbit_rate(463e3).unwrap())
+        .powi(2);
         let ratio = l.max_abs(0) / g.max_abs(0);
         assert!((ratio / r2 - 1.0).abs() < 0.02, "ratio {ratio} vs r^2 {r2}");
         let drift = Scenario::from_toml(&read("fig4_14_dumbbell.toml")).unwrap();
@@ -304,7 +309,9 @@ mod scenarios {
         let d = drift.run(&mut |_, _| {}).unwrap();
         // same first orbit to within the drift's 1 deg of incidence
         let n = 200;
-        let diff = (0..n).map(|i| (d.column(0)[i] - g.column(0)[i]).abs()).fold(0.0, f64::max);
+        let diff = (0..n)
+            .map(|i| (d.column(0)[i] - g.column(0)[i]).abs())
+            .fold(0.0, f64::max);
         assert!(diff < 0.05 * g.max_abs(0), "{diff}");
     }
 

@@ -37,7 +37,8 @@ enum Command {
         /// `rerun` feature).
         #[arg(long, value_name = "FILE.rrd")]
         rerun: Option<PathBuf>,
-        /// Write the curves of Figs 4.2-4.8 as SVG files (one per figure) into DIR.
+        /// Write the curves of Figs 4.2-4.8 and the time responses of Figs 4.11-4.14, 4.16 as SVG
+        /// files (one per figure) into DIR.
         #[arg(long, value_name = "DIR")]
         plots: Option<PathBuf>,
     },
@@ -255,7 +256,8 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
         } => {
             let records = reproduce_all()?;
             if plots.is_some() || rerun.is_some() {
-                let figures = flexspace::report::figures::chapter4_figures()?;
+                let mut figures = flexspace::report::figures::chapter4_figures()?;
+                figures.extend(flexspace::report::figures::chapter4_time_figures()?);
                 if let Some(dir) = plots {
                     let written = flexspace::plot::write_svgs(&figures, &dir)?;
                     for p in written {

@@ -150,7 +150,20 @@ where
         let mut chart = b
             .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
             .map_err(perr)?;
-        draw_curves(&mut chart, p, |v| format!("{v:.2e}"), Some)
+        // a tick at zero computed as a sum of steps comes out as ±1e-17 of the range: print 0
+        let tiny = 1e-9 * (y1 - y0).abs().max(y1.abs().max(y0.abs()));
+        draw_curves(
+            &mut chart,
+            p,
+            move |v: &f64| {
+                if v.abs() <= tiny {
+                    "0".to_string()
+                } else {
+                    format!("{v:.2e}")
+                }
+            },
+            Some,
+        )
     }
 }
 
@@ -159,7 +172,7 @@ where
 fn draw_curves<'a, DB, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
     p: &Panel,
-    y_format: fn(&f64) -> String,
+    y_format: impl Fn(&f64) -> String,
     y_of: fn(f64) -> Option<f64>,
 ) -> Result<(), Error>
 where

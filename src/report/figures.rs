@@ -273,3 +273,127 @@ fn fig4_5() -> Result<Figure, SolarError> {
         }],
     })
 }
+
+/// The shipped scenarios behind Figs 4.11–4.16 (`scenarios/`, the single source of their
+/// parameters for the pictures).
+pub mod scenarios {
+    /// Fig. 4.11.
+    pub const FIG4_11: &str = include_str!("../../scenarios/fig4_11_local_vertical.toml");
+    /// Fig. 4.12.
+    pub const FIG4_12: &str = include_str!("../../scenarios/fig4_12_dumbbell.toml");
+    /// Fig. 4.13.
+    pub const FIG4_13: &str = include_str!("../../scenarios/fig4_13_dumbbell.toml");
+    /// Fig. 4.14.
+    pub const FIG4_14: &str = include_str!("../../scenarios/fig4_14_dumbbell.toml");
+    /// Fig. 4.16.
+    pub const FIG4_16: &str = include_str!("../../scenarios/fig4_16_dumbbell.toml");
+}
+
+/// Figs 4.11–4.14 and 4.16, the time responses, from the shipped scenarios: θ in degrees and
+/// the other states against orbits (τ/2π). Fig. 4.15 (the nonlinear large-amplitude equations of
+/// Ref. 2, not printed in the report) is not drawn.
+///
+/// # Errors
+/// A scenario failing to parse or run (reported, not hidden).
+pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
+    use crate::orbit::scenario::Scenario;
+    let run = |text: &str| -> Result<crate::orbit::scenario::Simulation, crate::Error> {
+        Ok(Scenario::from_toml(text)?.run(&mut |_, _| {})?)
+    };
+    let series = |sim: &crate::orbit::scenario::Simulation, k: usize, label: &str, deg: bool| {
+        let col = sim.column(k);
+        Series {
+            label: label.into(),
+            points: sim
+                .tau
+                .iter()
+                .zip(col)
+                .map(|(t, y)| {
+                    (
+                        t / std::f64::consts::TAU,
+                        if deg { y.to_degrees() } else { y },
+                    )
+                })
+                .collect(),
+        }
+    };
+    let tpanel = |title: &str, y: &str, s: Vec<Series>| Panel {
+        title: title.into(),
+        x_label: "orbits (tau / 2 pi)".into(),
+        y_label: y.into(),
+        log_y: false,
+        series: s,
+    };
+    // the solar pitch torque N/(J w_c^2) = c_theta eps1 sin(theta1) cos(theta1), theta1 = tau
+    let torque = |sim: &crate::orbit::scenario::Simulation, k_eps1: usize| {
+        let e = sim.column(k_eps1);
+        Series {
+            label: "N / (J w_c^2)".into(),
+            points: sim
+                .tau
+                .iter()
+                .zip(e)
+                .map(|(t, e1)| (t / std::f64::consts::TAU, 3.6 * e1 * t.sin() * t.cos()))
+                .collect(),
+        }
+    };
+    let assumed = "Dumbbell, hinge k = 10, c = 1, c1 = 0.5: ASSUMED (the report does not print them; qualitative reproduction).";
+    let mut figs = Vec::new();
+    let s11 = run(scenarios::FIG4_11)?;
+    figs.push(Figure {
+        id: "fig4_11".into(),
+        title: "Fig. 4.11 Beam along the local vertical under solar pressure, eq 4.24, w1 = 10, eps1(0) = 0.1".into(),
+        note: "DOP853, rtol 1e-10; the report's coefficients 3.6, 3.001e-2, 1.563e-4 (scenarios/fig4_11_local_vertical.toml).".into(),
+        panels: vec![
+            tpanel("(i) Pitch", "theta (deg)", vec![series(&s11, 0, "theta", true)]),
+            tpanel("(ii) First mode", "eps1 = A1 / l", vec![series(&s11, 2, "eps1", false)]),
+            tpanel("(iii) Solar pitch torque (c_theta = 3.6)", "N / (J w_c^2)", vec![torque(&s11, 2)]),
+        ],
+    });
+    for (id, text, w) in [
+        ("fig4_12", scenarios::FIG4_12, 10),
+        ("fig4_13", scenarios::FIG4_13, 20),
+    ] {
+        let s = run(text)?;
+        figs.push(Figure {
+            id: id.into(),
+            title: format!(
+                "Fig. 4.{} Dumbbell-stabilised beam along the local horizontal, eqs 4.28-4.30, w1 = {w}",
+                &id[5..]
+            ),
+            note: assumed.into(),
+            panels: vec![
+                tpanel("(i) Pitch", "theta (deg)", vec![series(&s, 0, "theta", true)]),
+                tpanel("(ii) Dumbbell", "alpha (deg)", vec![series(&s, 2, "alpha", true)]),
+                tpanel("(iii) First mode", "eps1", vec![series(&s, 4, "eps1", false)]),
+                tpanel("(iv) Second mode", "eps2", vec![series(&s, 6, "eps2", false)]),
+                tpanel("(v) Solar pitch torque (c_theta = 3.6)", "N / (J w_c^2)", vec![torque(&s, 4)]),
+            ],
+        });
+    }
+    let drift_sc = Scenario::from_toml(scenarios::FIG4_14)?;
+    let mut fixed_sc = drift_sc.clone();
+    fixed_sc.sun.annual_drift = false;
+    let (d, f) = (drift_sc.run(&mut |_, _| {})?, fixed_sc.run(&mut |_, _| {})?);
+    figs.push(Figure {
+        id: "fig4_14".into(),
+        title: "Fig. 4.14 Dumbbell-stabilised beam over 30 orbits, with and without the annual change of the solar incidence (about 1 deg/day)".into(),
+        note: assumed.into(),
+        panels: vec![tpanel(
+            "Pitch",
+            "theta (deg)",
+            vec![
+                series(&f, 0, "incidence theta1 = tau", true),
+                series(&d, 0, "with the annual drift", true),
+            ],
+        )],
+    });
+    let s16 = run(scenarios::FIG4_16)?;
+    figs.push(Figure {
+        id: "fig4_16".into(),
+        title: "Fig. 4.16 Dumbbell-stabilised beam at 250 n.mi. (463 km): solar forcing against the low orbit's gravity gradient".into(),
+        note: format!("{assumed} Solar terms scaled by (w_GEO/w_c)^2."),
+        panels: vec![tpanel("Pitch", "theta (deg)", vec![series(&s16, 0, "theta", true)])],
+    });
+    Ok(figs)
+}
