@@ -1,6 +1,7 @@
 //! The orbit integrators on the report's problems: eq 4.26 over 20 orbits (the SciPy
 //! side-by-side of `benches/peers/orbit_peers.py`: DOP853, rtol 1e-10, atol 1e-12, outputs at
-//! every step and on 2001 points; Dopri5 and RK4 beside), and eq 4.24 over 30 orbits.
+//! every step and on 2001 points; Dopri5 and RK4 beside), eq 4.24 and the dumbbell model
+//! (eqs 4.28–4.30, assumed hinge) over 30 orbits.
 //! Before the timings, one line per case gives evaluations, steps and the maximum error
 //! against the closed form.
 //!
@@ -98,6 +99,14 @@ fn orbit(c: &mut Criterion) {
                 &tight,
             )
             .unwrap()
+        })
+    });
+    let db = flexspace::report::chapter4_orbit::assumed_dumbbell(10.0).unwrap();
+    let y8 = [0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0];
+    g.bench_function("eq4_28_30_dumbbell_30_orbits_dop853", |b| {
+        b.iter(|| {
+            let mut s = db;
+            integrate(&mut s, Method::Dop853, 0.0, &y8, 60.0 * std::f64::consts::PI, &[], &tight).unwrap()
         })
     });
     g.finish();
