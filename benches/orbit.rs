@@ -106,7 +106,16 @@ fn orbit(c: &mut Criterion) {
     g.bench_function("eq4_28_30_dumbbell_30_orbits_dop853", |b| {
         b.iter(|| {
             let mut s = db;
-            integrate(&mut s, Method::Dop853, 0.0, &y8, 60.0 * std::f64::consts::PI, &[], &tight).unwrap()
+            integrate(
+                &mut s,
+                Method::Dop853,
+                0.0,
+                &y8,
+                60.0 * std::f64::consts::PI,
+                &[],
+                &tight,
+            )
+            .unwrap()
         })
     });
     g.finish();

@@ -11,6 +11,7 @@ mod charpoly;
 mod cli;
 mod common;
 mod control;
+mod coupling;
 mod linalg;
 mod modal;
 mod model;

@@ -29,6 +29,7 @@
 pub mod app;
 pub mod beam;
 pub mod control;
+pub mod coupling;
 pub mod io;
 pub mod linalg;
 pub mod model;

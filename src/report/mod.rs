@@ -9,6 +9,7 @@
 mod chapter3;
 pub mod chapter4;
 pub mod chapter4_orbit;
+mod chapter6;
 pub mod control;
 pub mod figures;
 mod hoop_column;
@@ -33,6 +34,10 @@ pub mod data {
     pub const SECTION_V3: &str = include_str!("../../golden/data/section_v3.csv");
     /// Chapter IV: solar radiation moments, modal forces, eq 4.24 coefficients.
     pub const CHAPTER4: &str = include_str!("../../golden/data/chapter4.csv");
+    /// Chapter VI: the Table 6.1 sums and the text's statements about them.
+    pub const CHAPTER6: &str = include_str!("../../golden/data/chapter6.csv");
+    /// Chapter VI Table 6.1: the Hoop/Column mass distribution (lb).
+    pub const TABLE6_1: &str = include_str!("../../golden/data/table6_1.csv");
     /// Chapter IV §IV.4: the closed form of eqs 4.26–4.27.
     pub const CHAPTER4_ORBIT: &str = include_str!("../../golden/data/chapter4_orbit.csv");
     /// Chapter II §IV: the control-law statements.
@@ -331,6 +336,7 @@ pub fn reproduce_all() -> Result<Vec<Record>, ReportError> {
     all.extend(chapter4::reproduce()?);
     all.extend(chapter4_orbit::reproduce()?);
     all.extend(control::reproduce()?);
+    all.extend(chapter6::reproduce()?);
     Ok(all)
 }
 
