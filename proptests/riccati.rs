@@ -46,7 +46,20 @@ proptest! {
         let b = gaussian(n, m, seed ^ 1);
         let q = spd(n, seed ^ 2, 0.1);
         let r = spd(m, seed ^ 3, 0.5);
-        let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::default()).unwrap();
+        let sol = match care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::default()) {
+            Ok(s) => s,
+            // refused only when the pair is within 1e-3 of losing a mode (the solution's norm
+            // explodes: seed 8327394951473333806, n = 10, single input, has an unstable mode with
+            // PBH certificate 4e-5 and ‖X‖ ≈ 1e15, where SciPy's residual is 9e-3 and SLICOT's
+            // 4.5e-2 — there is no accurate X to return)
+            Err(e @ (RiccatiError::SignStalled { .. } | RiccatiError::NoConvergence { .. })) => {
+                let c = flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default()).unwrap();
+                let cert = c.min_modal_certificate.unwrap_or(0.0);
+                prop_assert!(cert < 1e-3, "{e} on a pair whose weakest mode has certificate {cert:e}");
+                return Ok(());
+            }
+            Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
+        };
         // attainable: n·ε times the Lyapunov operator's amplification, estimated by ‖X‖/‖Q‖
         // (1 for well-conditioned problems; 10⁷ for a 7-state single-input pair with A ~ 10⁻³,
         // whose closed-loop poles sit near 10⁻³)
