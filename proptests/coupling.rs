@@ -212,3 +212,102 @@ fn rings_and_bad_input() {
     ));
     assert!(first_moment_coefficients(&p, &ok).is_ok());
 }
+
+mod terms {
+    use flexspace::coupling::terms::*;
+    use flexspace::coupling::{
+        first_moment_coefficients, modal_coupling_coefficients, rigid_body_modes, MassPoints,
+        ModeShapes,
+    };
+    use proptest::prelude::*;
+
+    use crate::common::{cases, gaussian};
+
+    fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    }
+    fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+    fn add(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
+        [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
+    }
+    fn mv(m: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+        [dot(m[0], v), dot(m[1], v), dot(m[2], v)]
+    }
+    fn v3(g: &faer::Mat<f64>, r: usize) -> [f64; 3] {
+        [g[(r, 0)], g[(r + 1, 0)], g[(r + 2, 0)]]
+    }
+
+    proptest! {
+        #![proptest_config(cases(48))]
+
+        /// Each component form (eqs 6.6–6.11, corrected where the module doc says) equals the
+        /// vector integral of eqs 6.3/6.5 summed point by point.
+        #[test]
+        fn component_forms_equal_the_vector_integrals(k in 3usize..25, seed in any::<u64>()) {
+            let g = gaussian(k, 4, seed);
+            let pts: Vec<[f64; 3]> = (0..k).map(|i| [2.0 * g[(i, 0)], g[(i, 1)], 0.7 * g[(i, 2)]]).collect();
+            let ms: Vec<f64> = (0..k).map(|i| 0.2 + g[(i, 3)].abs()).collect();
+            // principal axes through the centre of mass (eqs 6.6 and 6.8 assume them)
+            let p0 = MassPoints::new(pts, ms.clone()).unwrap();
+            let rm = rigid_body_modes(&p0).unwrap();
+            let c = p0.center();
+            let coords: Vec<[f64; 3]> = p0.coords.iter().map(|x| {
+                let r = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
+                [0, 1, 2].map(|j| (0..3).map(|a| rm.axes[a][j] * r[a]).sum::<f64>())
+            }).collect();
+            let p = MassPoints::new(coords.clone(), ms.clone()).unwrap();
+            let phi = gaussian(3 * k, 2, seed ^ 3);
+            let modes = ModeShapes::new(phi.clone(), k).unwrap();
+            let h = first_moment_coefficients(&p, &modes).unwrap();
+            let l = modal_coupling_coefficients(&p, &modes).unwrap();
+            let r = gaussian(14, 1, seed ^ 5);
+            let w = [r[(0, 0)], r[(1, 0)], r[(2, 0)]];
+            let dw = [r[(3, 0)], r[(4, 0)], r[(5, 0)]];
+            let (a, da, dda) = (r[(6, 0)], r[(7, 0)], r[(8, 0)]);
+            let m0 = gaussian(3, 3, seed ^ 9);
+            let mut mm = [[0.0; 3]; 3];
+            for i in 0..3 { for j in 0..3 { mm[i][j] = m0[(i, j)] + m0[(j, i)]; } }
+            let scale = 1.0 + ms.iter().sum::<f64>() * 20.0;
+            let tol = 1e-11 * scale;
+            // direct sums
+            let (mut q, mut gv, mut rr, mut gr) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+            let (mut pn, mut pmn, mut gn, mut gmn) = (0.0, 0.0, 0.0, 0.0);
+            for i in 0..k {
+                let (xi, mi) = (coords[i], ms[i]);
+                let f0 = v3(&phi.as_ref().col(0).to_owned().as_mat().to_owned(), 3 * i);
+                let f1 = v3(&phi.as_ref().col(1).to_owned().as_mat().to_owned(), 3 * i);
+                let t = add(add(add(
+                    [0.0; 3], cross(xi, f0), dda),
+                    cross(xi, cross(w, f0)), 2.0 * da),
+                    add(add(cross(xi, cross(dw, f0)), cross(f0, cross(dw, xi)), 1.0),
+                        add(cross(xi, cross(w, cross(w, f0))), cross(f0, cross(w, cross(w, xi))), 1.0), 1.0), a);
+                q = add(q, t, mi);
+                gv = add(gv, add(cross(xi, mv(&mm, f0)), cross(f0, mv(&mm, xi)), 1.0), a * mi);
+                rr = add(rr, add(cross(xi, cross(dw, xi)), cross(xi, cross(w, cross(w, xi))), 1.0), mi);
+                gr = add(gr, cross(xi, mv(&mm, xi)), mi);
+                pn += mi * (dot(f0, cross(dw, xi)) + dot(f0, cross(w, cross(w, xi))));
+                // mode m = 1 into the equation of mode n = 0
+                pmn += mi * (2.0 * da * dot(f0, cross(w, f1)) + a * dot(f0, cross(dw, f1)) + a * dot(f0, cross(w, cross(w, f1))));
+                gn += mi * dot(f0, mv(&mm, xi));
+                gmn += mi * a * dot(f0, mv(&mm, f1));
+            }
+            let j = rm.moments;
+            let close3 = |x: [f64; 3], y: [f64; 3]| (0..3).all(|i| (x[i] - y[i]).abs() <= tol);
+            prop_assert!(close3(q_vector(&h[0], a, da, dda, w, dw), q), "Q: {:?} vs {:?}", q_vector(&h[0], a, da, dda, w, dw), q);
+            prop_assert!(close3(g_vector(&h[0], a, &mm), gv));
+            prop_assert!(close3(r_vector(j, w, dw), rr), "R: {:?} vs {:?}", r_vector(j, w, dw), rr);
+            prop_assert!(close3(g_r(j, &mm), gr), "G_R: {:?} vs {:?}", g_r(j, &mm), gr);
+            prop_assert!((phi_n(&h[0], w, dw) - pn).abs() <= tol);
+            // L^(mn) with m = 1, n = 0: L_αβ = Σ φ_m,α φ_n,β m
+            prop_assert!((phi_mn(&l.pair(1, 0), a, da, w, dw) - pmn).abs() <= tol, "{} vs {pmn}", phi_mn(&l.pair(1, 0), a, da, w, dw));
+            prop_assert!((g_n(&h[0], &mm) - gn).abs() <= tol);
+            prop_assert!((g_mn(&l.pair(1, 0), a, &mm) - gmn).abs() <= tol);
+        }
+    }
+}

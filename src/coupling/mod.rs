@@ -15,6 +15,7 @@ use faer::{Accum, Mat, Par};
 use serde::Serialize;
 
 pub mod table6_1;
+pub mod terms;
 
 /// Errors of the coupling kernels.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
