@@ -906,3 +906,89 @@ fn simulate_cli_json_csv_and_bad_input() {
     assert_clean_error(&["simulate", bad2.to_str().unwrap()], "model.eps0");
     assert_clean_error(&["simulate", "/nonexistent/x.toml"], "x.toml");
 }
+
+#[test]
+fn coupling_cli_json_and_bad_input() {
+    let masses = tmp(
+        "cpl_masses.csv",
+        b"grid,x,y,z,mass\n1,1,0,0,1\n2,-1,0,0,1\n3,0,1,0,1\n4,0,-1,0,1\n",
+    );
+    // mode 0: translation along z; mode 1: rotation about z, phi = (-y, x, 0)
+    let mut text = String::from("%%MatrixMarket matrix array real general\n12 2\n");
+    let pts = [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)];
+    for _ in &pts {
+        text.push_str("0\n0\n1\n");
+    }
+    for (x, y) in &pts {
+        text.push_str(&format!("{}\n{}\n0\n", -y, x));
+    }
+    let modes = tmp("cpl_modes.mtx", text.as_bytes());
+    let (code, out, err) = run(&[
+        "coupling",
+        modes.to_str().unwrap(),
+        "--masses",
+        masses.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "points",
+        "modes",
+        "total_mass",
+        "center",
+        "inertia",
+        "h",
+        "l_trace",
+        "largest_intermodal",
+    ] {
+        assert!(v.get(key).is_some(), "key {key} missing");
+    }
+    let h = &v["h"];
+    // translation about the centre of mass: zero first moment
+    for a in 0..3 {
+        assert_eq!(h[0][a][2].as_f64().unwrap(), 0.0);
+    }
+    // rotation about z: H_xy = sum x^2 m = 2, H_yx = -sum y^2 m = -2
+    assert_eq!(h[1][0][1].as_f64().unwrap(), 2.0);
+    assert_eq!(h[1][1][0].as_f64().unwrap(), -2.0);
+    // trace L = modal masses: 4 and 4
+    assert_eq!(v["l_trace"][0][0].as_f64().unwrap(), 4.0);
+    assert_eq!(v["l_trace"][1][1].as_f64().unwrap(), 4.0);
+    let bad = tmp("cpl_bad.csv", b"grid,x,y,z,mass\n1,1,0,0,1\n2,oops,0,0,1\n");
+    assert_clean_error(
+        &[
+            "coupling",
+            modes.to_str().unwrap(),
+            "--masses",
+            bad.to_str().unwrap(),
+        ],
+        "record 2",
+    );
+    let neg = tmp(
+        "cpl_neg.csv",
+        b"grid,x,y,z,mass\n1,1,0,0,1\n2,-1,0,0,-1\n3,0,1,0,1\n4,0,-1,0,1\n",
+    );
+    assert_clean_error(
+        &[
+            "coupling",
+            modes.to_str().unwrap(),
+            "--masses",
+            neg.to_str().unwrap(),
+        ],
+        "mass 1 (0-based)",
+    );
+    let three = tmp(
+        "cpl_three.csv",
+        b"grid,x,y,z,mass\n1,1,0,0,1\n2,-1,0,0,1\n3,0,1,0,1\n",
+    );
+    assert_clean_error(
+        &[
+            "coupling",
+            modes.to_str().unwrap(),
+            "--masses",
+            three.to_str().unwrap(),
+        ],
+        "3 or 6 rows each",
+    );
+}

@@ -1065,3 +1065,140 @@ pub fn simulate_summary(
         sim,
     ))
 }
+
+/// One entry of the coupling ranking.
+#[derive(Clone, Debug, Serialize)]
+pub struct CouplingEntry {
+    /// Mode m (0-based).
+    pub m: usize,
+    /// Mode n (0-based).
+    pub n: usize,
+    /// α (0 = x, 1 = y, 2 = z).
+    pub alpha: usize,
+    /// β.
+    pub beta: usize,
+    /// L_αβ⁽ᵐⁿ⁾.
+    pub value: f64,
+}
+
+/// The output of `flexspace coupling`.
+#[derive(Clone, Debug, Serialize)]
+pub struct CouplingSummary {
+    /// Grid points.
+    pub points: usize,
+    /// Modes.
+    pub modes: usize,
+    /// Total mass (units of the masses file).
+    pub total_mass: f64,
+    /// Centre of mass.
+    pub center: [f64; 3],
+    /// Inertia tensor about the centre of mass.
+    pub inertia: [[f64; 3]; 3],
+    /// H⁽ⁿ⁾ per mode, `h[n][α][β]` (eq 6.12), coordinates as given.
+    pub h: Vec<[[f64; 3]; 3]>,
+    /// trace L⁽ᵐⁿ⁾ = Σ mᵢ φ⁽ᵐ⁾·φ⁽ⁿ⁾ (the modal mass matrix of the translational part), row-major.
+    pub l_trace: Vec<Vec<f64>>,
+    /// The largest |L_αβ⁽ᵐⁿ⁾| with m ≠ n (up to 10): the strongest intra-modal couplings.
+    pub largest_intermodal: Vec<CouplingEntry>,
+}
+
+/// `flexspace coupling MODES --masses POINTS.csv`: H and L (eqs 6.12–6.13) for the mode shapes
+/// in MODES (Matrix Market, 3 or 6 rows per point in the masses file's order — NASTRAN's
+/// T1 T2 T3 [R1 R2 R3]; the rotations carry no lumped mass and are ignored), with the points
+/// and masses from a CSV file `grid,x,y,z,mass` (header required).
+///
+/// # Errors
+/// Unreadable or malformed files (the line is named), shapes, every
+/// [`crate::coupling::CouplingError`].
+pub fn coupling_summary(modes: &Path, masses: &Path) -> Result<CouplingSummary, Error> {
+    use crate::coupling::{
+        first_moment_coefficients, modal_coupling_coefficients, MassPoints, ModeShapes,
+    };
+    let text = std::fs::read_to_string(masses)
+        .map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    #[derive(serde::Deserialize)]
+    struct Row {
+        #[allow(dead_code)]
+        grid: String,
+        x: f64,
+        y: f64,
+        z: f64,
+        mass: f64,
+    }
+    let (mut coords, mut ms) = (Vec::new(), Vec::new());
+    for (i, r) in rdr.deserialize::<Row>().enumerate() {
+        let r = r.map_err(|e| {
+            Error::Usage(format!(
+                "{}: record {} (1-based, after the header): {e}",
+                masses.display(),
+                i + 1
+            ))
+        })?;
+        coords.push([r.x, r.y, r.z]);
+        ms.push(r.mass);
+    }
+    let pts = MassPoints::new(coords, ms)?;
+    let phi = read_dense(modes)?;
+    let k = pts.coords.len();
+    let per = if phi.nrows() == 3 * k {
+        3
+    } else if phi.nrows() == 6 * k {
+        6
+    } else {
+        return Err(Error::Usage(format!(
+            "{}: {} rows, but {} points need 3 or 6 rows each ({} or {})",
+            modes.display(),
+            phi.nrows(),
+            k,
+            3 * k,
+            6 * k
+        )));
+    };
+    let t = faer::Mat::<f64>::from_fn(3 * k, phi.ncols(), |r, n| phi[(per * (r / 3) + r % 3, n)]);
+    let shapes = ModeShapes::new(t, k)?;
+    let h = first_moment_coefficients(&pts, &shapes)?;
+    let l = modal_coupling_coefficients(&pts, &shapes)?;
+    let nm = shapes.count();
+    let l_trace = (0..nm)
+        .map(|m| {
+            (0..nm)
+                .map(|n| (0..3).map(|a| l.l[a][a][(m, n)]).sum())
+                .collect()
+        })
+        .collect();
+    let mut entries = Vec::new();
+    for m in 0..nm {
+        for n in 0..nm {
+            if m == n {
+                continue;
+            }
+            for a in 0..3 {
+                for b in 0..3 {
+                    entries.push(CouplingEntry {
+                        m,
+                        n,
+                        alpha: a,
+                        beta: b,
+                        value: l.l[a][b][(m, n)],
+                    });
+                }
+            }
+        }
+    }
+    entries.sort_by(|x, y| y.value.abs().total_cmp(&x.value.abs()));
+    entries.truncate(10);
+    Ok(CouplingSummary {
+        points: k,
+        modes: nm,
+        total_mass: pts.total(),
+        center: pts.center(),
+        inertia: pts.inertia(),
+        h,
+        l_trace,
+        largest_intermodal: entries,
+    })
+}

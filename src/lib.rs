@@ -67,6 +67,9 @@ pub enum Error {
     /// Control design (decoupling, spillover).
     #[error(transparent)]
     Control(#[from] control::ControlError),
+    /// Coupling coefficients.
+    #[error(transparent)]
+    Coupling(#[from] coupling::CouplingError),
     /// Orbit dynamics.
     #[error(transparent)]
     Orbit(#[from] orbit::OrbitError),

@@ -158,6 +158,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Rigid/flexible coupling coefficients H and L of a lumped-mass modal model (Ch. VI, eqs
+    /// 6.12-6.13).
+    Coupling {
+        /// Mode shapes (Matrix Market): 3 or 6 rows per point (T1 T2 T3 [R1 R2 R3]), one column
+        /// per mode, points in the order of the masses file.
+        modes: PathBuf,
+        /// Points and masses: CSV with the header `grid,x,y,z,mass`.
+        #[arg(long)]
+        masses: PathBuf,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run an orbital pitch simulation described by a TOML scenario (Ch. IV sections IV.4-IV.5).
     Simulate {
         /// The scenario file (see scenarios/*.toml).
@@ -603,6 +616,49 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                 for row in &s.placement.k {
                     let r: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
                     outln!(out, "  {}", r.join(" "));
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Coupling {
+            modes,
+            masses,
+            json: as_json,
+        } => {
+            let s = flexspace::app::coupling_summary(&modes, &masses)?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "{} points, {} modes, total mass {}, centre of mass [{:.6e}, {:.6e}, {:.6e}]",
+                    s.points,
+                    s.modes,
+                    s.total_mass,
+                    s.center[0],
+                    s.center[1],
+                    s.center[2]
+                );
+                for (n, h) in s.h.iter().enumerate() {
+                    outln!(out, "H for mode {n} (0-based), rows x y z:");
+                    for row in h {
+                        outln!(out, "  {:.6e} {:.6e} {:.6e}", row[0], row[1], row[2]);
+                    }
+                }
+                outln!(
+                    out,
+                    "largest intermodal L_ab(m n) (0-based; a, b: 0 = x, 1 = y, 2 = z):"
+                );
+                for e in &s.largest_intermodal {
+                    outln!(
+                        out,
+                        "  m {} n {} a {} b {}: {:.6e}",
+                        e.m,
+                        e.n,
+                        e.alpha,
+                        e.beta,
+                        e.value
+                    );
                 }
             }
             Ok(ExitCode::SUCCESS)
