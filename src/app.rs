@@ -1102,24 +1102,12 @@ pub struct CouplingSummary {
     pub largest_intermodal: Vec<CouplingEntry>,
 }
 
-/// `flexspace coupling MODES --masses POINTS.csv`: H and L (eqs 6.12–6.13) for the mode shapes
-/// in MODES (Matrix Market, 3 or 6 rows per point in the masses file's order — NASTRAN's
-/// T1 T2 T3 [R1 R2 R3]; the rotations carry no lumped mass and are ignored), with the points
-/// and masses from a CSV file `grid,x,y,z,mass` (header required).
+/// Parses a points/masses CSV (`grid,x,y,z,mass`, header required, `#` comments) into validated
+/// [`crate::coupling::MassPoints`] (the fuzz target's entry point).
 ///
 /// # Errors
-/// Unreadable or malformed files (the line is named), shapes, every
-/// [`crate::coupling::CouplingError`].
-pub fn coupling_summary(modes: &Path, masses: &Path) -> Result<CouplingSummary, Error> {
-    use crate::coupling::{
-        first_moment_coefficients, modal_coupling_coefficients, MassPoints, ModeShapes,
-    };
-    let text = std::fs::read_to_string(masses)
-        .map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+/// A message naming the record (1-based, after the header) or the invalid point.
+pub fn parse_mass_points(text: &str) -> Result<crate::coupling::MassPoints, String> {
     #[derive(serde::Deserialize)]
     struct Row {
         #[allow(dead_code)]
@@ -1129,19 +1117,40 @@ pub fn coupling_summary(modes: &Path, masses: &Path) -> Result<CouplingSummary, 
         z: f64,
         mass: f64,
     }
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
     let (mut coords, mut ms) = (Vec::new(), Vec::new());
     for (i, r) in rdr.deserialize::<Row>().enumerate() {
         let r = r.map_err(|e| {
-            Error::Usage(format!(
-                "{}: record {} (1-based, after the header): {e}",
-                masses.display(),
-                i + 1
-            ))
+            let msg = e
+                .to_string()
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ");
+            format!("record {} (1-based, after the header): {msg}", i + 1)
         })?;
         coords.push([r.x, r.y, r.z]);
         ms.push(r.mass);
     }
-    let pts = MassPoints::new(coords, ms)?;
+    crate::coupling::MassPoints::new(coords, ms).map_err(|e| e.to_string())
+}
+
+/// `flexspace coupling MODES --masses POINTS.csv`: H and L (eqs 6.12–6.13) for the mode shapes
+/// in MODES (Matrix Market, 3 or 6 rows per point in the masses file's order — NASTRAN's
+/// T1 T2 T3 [R1 R2 R3]; the rotations carry no lumped mass and are ignored), with the points
+/// and masses from a CSV file `grid,x,y,z,mass` (header required).
+///
+/// # Errors
+/// Unreadable or malformed files (the line is named), shapes, every
+/// [`crate::coupling::CouplingError`].
+pub fn coupling_summary(modes: &Path, masses: &Path) -> Result<CouplingSummary, Error> {
+    use crate::coupling::{first_moment_coefficients, modal_coupling_coefficients, ModeShapes};
+    let text = std::fs::read_to_string(masses)
+        .map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
+    let pts =
+        parse_mass_points(&text).map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
     let phi = read_dense(modes)?;
     let k = pts.coords.len();
     let per = if phi.nrows() == 3 * k {

@@ -60,13 +60,24 @@ fuzz_target!(|inp: Input| {
     let Ok(p) = res else { return };
     assert_eq!((p.k.nrows(), p.k.ncols()), (m, n));
     assert!(p.k.col_iter().all(|c| c.iter().all(|v| v.is_finite())));
-    assert!(p.errors.iter().all(|e| *e <= p.tolerance), "{:?} > {}", p.errors, p.tolerance);
+    assert!(
+        p.errors.iter().all(|e| *e <= p.tolerance),
+        "{:?} > {}",
+        p.errors,
+        p.tolerance
+    );
     // recompute the closed loop's eigenvalues: each requested pole has one within 10x the
     // tolerance (faer's eigenvalues of the same matrix; the factor covers matching order)
     let acl = &a - &b * &p.k;
     let ev = flexspace::linalg::dense_eigenvalues(acl.as_ref()).unwrap();
     for z in &poles {
-        let d = ev.iter().map(|e| (*e - *z).norm()).fold(f64::INFINITY, f64::min);
-        assert!(d <= 10.0 * p.tolerance + 1e-300, "pole {z}: nearest eigenvalue at {d}");
+        let d = ev
+            .iter()
+            .map(|e| (*e - *z).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d <= 10.0 * p.tolerance + 1e-300,
+            "pole {z}: nearest eigenvalue at {d}"
+        );
     }
 });
