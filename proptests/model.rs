@@ -90,3 +90,88 @@ fn modal_state_space_matches_eq_5_4() {
         Err(ModelError::BadMode { mode: 1, .. })
     ));
 }
+
+mod fe_modal_data {
+    use faer::Mat;
+    use flexspace::model::fe::ModalData;
+    use flexspace::model::{modal_state_space, ModelError};
+    use proptest::prelude::*;
+
+    use crate::common::{cases, gaussian};
+
+    fn data(k: usize, nm: usize, seed: u64) -> ModalData {
+        let grids: Vec<u32> = (0..k as u32).map(|i| 1101 + 6 * i).collect();
+        let phi = gaussian(6 * k, nm, seed);
+        let w: Vec<f64> = (0..nm)
+            .map(|i| if i < 2 { 0.0 } else { i as f64 })
+            .collect();
+        let m: Vec<f64> = (0..nm).map(|i| 1.0 + i as f64).collect();
+        ModalData::new(grids, phi, w, m).unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(cases(48))]
+
+        /// φᵀB_c by (grid, dof) addressing equals the product with the explicit influence
+        /// matrix, and the state pair equals eqs 5.3–5.4 built from it.
+        #[test]
+        fn addressing_equals_the_product(k in 1usize..12, nm in 1usize..8, seed in any::<u64>(), picks in proptest::collection::vec((0usize..64, 1u8..=6), 1..6)) {
+            let d = data(k, nm, seed);
+            let acts: Vec<(u32, u8)> = picks.iter().map(|&(p, dof)| (d.grids()[p % k], dof)).collect();
+            let bc = d.influence(&acts).unwrap();
+            let direct = d.modal_input(&acts).unwrap();
+            let product = d.modal_input_general(bc.as_ref()).unwrap();
+            prop_assert_eq!((direct.nrows(), direct.ncols()), (nm, acts.len()));
+            for n in 0..nm {
+                for j in 0..acts.len() {
+                    prop_assert_eq!(direct[(n, j)], product[(n, j)]);
+                    prop_assert_eq!(direct[(n, j)], d.phi(n, acts[j].0, acts[j].1).unwrap());
+                }
+            }
+            let sp = d.state_pair(&acts).unwrap();
+            let want = modal_state_space(&d.modal_masses, &d.frequencies, direct.as_ref()).unwrap();
+            prop_assert!(sp.a == want.a && sp.b == want.b);
+        }
+    }
+
+    #[test]
+    fn bad_addresses_and_data_are_typed_errors() {
+        let d = data(3, 2, 1);
+        assert!(matches!(d.row(9999, 1), Err(ModelError::Shape { .. })));
+        assert!(d
+            .row(9999, 1)
+            .unwrap_err()
+            .to_string()
+            .contains("grid 9999"));
+        assert!(d
+            .row(1101, 7)
+            .unwrap_err()
+            .to_string()
+            .contains("7 at grid 1101"));
+        assert!(matches!(d.row(1101, 0), Err(ModelError::Shape { .. })));
+        assert!(matches!(d.phi(5, 1101, 1), Err(ModelError::BadMode { .. })));
+        assert_eq!(d.row(1107, 2).unwrap(), 7);
+        assert!(matches!(
+            ModalData::new(vec![1, 1], Mat::zeros(12, 1), vec![0.0], vec![1.0]),
+            Err(ModelError::Shape { .. })
+        ));
+        assert!(matches!(
+            ModalData::new(vec![1], Mat::zeros(5, 1), vec![0.0], vec![1.0]),
+            Err(ModelError::Shape { .. })
+        ));
+        assert!(matches!(
+            ModalData::new(vec![1], Mat::zeros(6, 1), vec![0.0], vec![0.0]),
+            Err(ModelError::BadMode { .. })
+        ));
+        let mut nan = Mat::<f64>::zeros(6, 1);
+        nan[(3, 0)] = f64::NAN;
+        assert!(matches!(
+            ModalData::new(vec![1], nan, vec![0.0], vec![1.0]),
+            Err(ModelError::Linalg(_))
+        ));
+        assert!(matches!(
+            d.modal_input_general(Mat::zeros(5, 1).as_ref()),
+            Err(ModelError::Shape { .. })
+        ));
+    }
+}

@@ -1,6 +1,8 @@
 //! System models: second-order structural equations to first-order state space, and the modal
 //! form of finite-element models (NASA CR-169360 Chapter III eqs 8–11, Chapter V eqs 5.1–5.4).
 
+pub mod fe;
+
 use faer::{Mat, MatRef, Side};
 
 use crate::linalg::check_finite;

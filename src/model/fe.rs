@@ -1,0 +1,186 @@
+//! Finite-element modal data addressed as the report addresses it — by (grid id, degree of
+//! freedom), `B_c(128, 2, 1)` — never by raw row numbers in user code (NASA CR-169360 Chapter V
+//! eqs 5.1–5.4, Table 5.1).
+
+use std::collections::HashMap;
+
+use faer::{Mat, MatRef};
+
+use super::{modal_state_space, ModelError, StatePair};
+use crate::linalg::check_finite;
+
+/// Degrees of freedom per grid point: T1 T2 T3 R1 R2 R3 (NASTRAN's order), numbered 1–6.
+pub const DOF_PER_POINT: usize = 6;
+
+/// Mode shapes at grid points with their frequencies and modal masses.
+#[derive(Clone, Debug)]
+pub struct ModalData {
+    grids: Vec<u32>,
+    index: HashMap<u32, usize>,
+    /// Frequencies ωᵢ (rad/s; 0 for rigid-body modes).
+    pub frequencies: Vec<f64>,
+    /// Modal masses mᵢ > 0.
+    pub modal_masses: Vec<f64>,
+    /// φ: 6 rows per grid point (dof 1–6 in order), one column per mode.
+    pub shapes: Mat<f64>,
+}
+
+impl ModalData {
+    /// Validated modal data: distinct grid ids, 6 rows per grid, one frequency and modal mass
+    /// per mode, finite entries.
+    ///
+    /// # Errors
+    /// [`ModelError::Shape`] (inconsistent sizes, repeated grid id), [`ModelError::Linalg`]
+    /// (NaN/Inf, naming the entry), [`ModelError::BadMode`] (mass ≤ 0, negative frequency).
+    pub fn new(
+        grids: Vec<u32>,
+        shapes: Mat<f64>,
+        frequencies: Vec<f64>,
+        modal_masses: Vec<f64>,
+    ) -> Result<Self, ModelError> {
+        if shapes.nrows() != DOF_PER_POINT * grids.len() {
+            return Err(ModelError::Shape {
+                what: "mode shapes",
+                expected: format!("{} rows (6 per grid point)", DOF_PER_POINT * grids.len()),
+                found: format!("{} rows", shapes.nrows()),
+            });
+        }
+        let nm = shapes.ncols();
+        if frequencies.len() != nm || modal_masses.len() != nm {
+            return Err(ModelError::Shape {
+                what: "modal data",
+                expected: format!("{nm} frequencies and modal masses (one per mode)"),
+                found: format!("{} and {}", frequencies.len(), modal_masses.len()),
+            });
+        }
+        check_finite(shapes.as_ref(), "mode shapes")?;
+        for (i, (&m, &w)) in modal_masses.iter().zip(&frequencies).enumerate() {
+            if !(m.is_finite() && m > 0.0) {
+                return Err(ModelError::BadMode {
+                    mode: i,
+                    what: format!("modal mass {m} must be finite and > 0"),
+                });
+            }
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(ModelError::BadMode {
+                    mode: i,
+                    what: format!("frequency {w} must be finite and >= 0"),
+                });
+            }
+        }
+        let mut index = HashMap::with_capacity(grids.len());
+        for (i, &g) in grids.iter().enumerate() {
+            if index.insert(g, i).is_some() {
+                return Err(ModelError::Shape {
+                    what: "grid ids",
+                    expected: "distinct ids".into(),
+                    found: format!("grid {g} twice"),
+                });
+            }
+        }
+        Ok(ModalData {
+            grids,
+            index,
+            frequencies,
+            modal_masses,
+            shapes,
+        })
+    }
+
+    /// Grid ids in row order.
+    pub fn grids(&self) -> &[u32] {
+        &self.grids
+    }
+
+    /// Modes.
+    pub fn modes(&self) -> usize {
+        self.shapes.ncols()
+    }
+
+    /// The row of (grid, dof), dof 1–6.
+    ///
+    /// # Errors
+    /// [`ModelError::Shape`] naming an unknown grid or a dof outside 1–6.
+    pub fn row(&self, grid: u32, dof: u8) -> Result<usize, ModelError> {
+        let p = *self.index.get(&grid).ok_or_else(|| ModelError::Shape {
+            what: "actuator or sensor grid id",
+            expected: "a grid of the model".into(),
+            found: format!("grid {grid}"),
+        })?;
+        if !(1..=DOF_PER_POINT as u8).contains(&dof) {
+            return Err(ModelError::Shape {
+                what: "degree of freedom",
+                expected: "1-6 (T1 T2 T3 R1 R2 R3)".into(),
+                found: format!("{dof} at grid {grid}"),
+            });
+        }
+        Ok(DOF_PER_POINT * p + (dof as usize - 1))
+    }
+
+    /// φ⁽ᵐᵒᵈᵉ⁾ at (grid, dof); mode 0-based.
+    ///
+    /// # Errors
+    /// As [`ModalData::row`], and a mode out of range.
+    pub fn phi(&self, mode: usize, grid: u32, dof: u8) -> Result<f64, ModelError> {
+        let r = self.row(grid, dof)?;
+        if mode >= self.modes() {
+            return Err(ModelError::BadMode {
+                mode,
+                what: format!("the model has {} modes", self.modes()),
+            });
+        }
+        Ok(self.shapes[(r, mode)])
+    }
+
+    /// The influence matrix B_c (6·points × p): actuator j is a unit force (or torque, dof 4–6)
+    /// at (grid, dof) — `B_c(grid, dof, j) = 1` in the report's notation.
+    ///
+    /// # Errors
+    /// As [`ModalData::row`].
+    pub fn influence(&self, actuators: &[(u32, u8)]) -> Result<Mat<f64>, ModelError> {
+        let mut b = Mat::<f64>::zeros(self.shapes.nrows(), actuators.len());
+        for (j, &(g, d)) in actuators.iter().enumerate() {
+            b[(self.row(g, d)?, j)] = 1.0;
+        }
+        Ok(b)
+    }
+
+    /// φᵀB_c (modes × p): for unit actuators, row (grid, dof) of φ for each actuator — O(N p),
+    /// without forming B_c.
+    ///
+    /// # Errors
+    /// As [`ModalData::row`].
+    pub fn modal_input(&self, actuators: &[(u32, u8)]) -> Result<Mat<f64>, ModelError> {
+        let rows: Vec<usize> = actuators
+            .iter()
+            .map(|&(g, d)| self.row(g, d))
+            .collect::<Result<_, _>>()?;
+        Ok(Mat::from_fn(self.modes(), rows.len(), |n, j| {
+            self.shapes[(rows[j], n)]
+        }))
+    }
+
+    /// The modal state pair of eqs 5.3–5.4 for these actuators.
+    ///
+    /// # Errors
+    /// As [`ModalData::row`] and [`modal_state_space`].
+    pub fn state_pair(&self, actuators: &[(u32, u8)]) -> Result<StatePair, ModelError> {
+        let pb = self.modal_input(actuators)?;
+        modal_state_space(&self.modal_masses, &self.frequencies, pb.as_ref())
+    }
+
+    /// φᵀB for a general influence matrix `b` (6·points × p), by one product.
+    ///
+    /// # Errors
+    /// [`ModelError::Shape`] when `b` has the wrong row count.
+    pub fn modal_input_general(&self, b: MatRef<'_, f64>) -> Result<Mat<f64>, ModelError> {
+        if b.nrows() != self.shapes.nrows() {
+            return Err(ModelError::Shape {
+                what: "influence matrix",
+                expected: format!("{} rows", self.shapes.nrows()),
+                found: format!("{} rows", b.nrows()),
+            });
+        }
+        Ok(self.shapes.transpose() * b)
+    }
+}
