@@ -37,7 +37,8 @@ fn both_methods(
     )
 }
 
-/// Solves with both methods; returns the worse relative error and the worse residual.
+/// Solves with the sign, Newton–Kleinman and Schur methods; returns the worst relative error
+/// and the worse residual of the first two (the Schur residual is checked inside).
 fn solve_both(
     a: &Mat<f64>,
     b: &Mat<f64>,
@@ -46,8 +47,22 @@ fn solve_both(
     want: &Mat<f64>,
 ) -> (f64, f64) {
     let (s, nk) = both_methods(a, b, q, r);
+    // Laub's ordered-Schur method too: its X within the same error, its residual within its own
+    // refinement tolerance 10 n eps (checked here, not folded into the bounds of the callers)
+    let mut so = CareOptions::default();
+    so.method = flexspace::linalg::CareMethod::Schur;
+    let sc = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &so).unwrap();
+    let n = a.nrows() as f64;
+    let best = s.relative_residual.max(nk.relative_residual);
+    assert!(
+        sc.relative_residual <= (10.0 * n * f64::EPSILON).max(best),
+        "Schur residual {:e}",
+        sc.relative_residual
+    );
     (
-        rel_err(&s.x, want).max(rel_err(&nk.x, want)),
+        rel_err(&s.x, want)
+            .max(rel_err(&nk.x, want))
+            .max(rel_err(&sc.x, want)),
         s.relative_residual.max(nk.relative_residual),
     )
 }

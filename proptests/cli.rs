@@ -682,6 +682,31 @@ fn care_cli_json_out_file_and_errors() {
         assert!(v.get(k).is_some(), "key {k} missing");
     }
     assert!((v["x"][0][1].as_f64().unwrap() - 1.0).abs() < 1e-13);
+    // every method gives CAREX 1.1's X = [[2, 1], [1, 2]]
+    for method in ["sign", "newton", "schur"] {
+        let (code, out, err) = run(&[
+            "care",
+            "--a",
+            a.to_str().unwrap(),
+            "--b",
+            b.to_str().unwrap(),
+            "--q",
+            q.to_str().unwrap(),
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{method}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["method"], method);
+        for (i, j, want) in [(0, 0, 2.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 2.0)] {
+            assert!(
+                (v["x"][i][j].as_f64().unwrap() - want).abs() < 1e-13,
+                "{method}: {}",
+                v["x"]
+            );
+        }
+    }
     // --out writes X and leaves it out of the JSON
     let dir = std::env::temp_dir().join(format!("flexspace-care-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -744,10 +769,10 @@ fn care_cli_json_out_file_and_errors() {
         "--b",
         b.to_str().unwrap(),
         "--method",
-        "schur",
+        "laub",
     ]);
     assert!(
-        code == 2 && out.is_empty() && err.contains("possible values: sign, newton"),
+        code == 2 && out.is_empty() && err.contains("possible values: sign, newton, schur"),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -78,6 +78,12 @@ proptest! {
         prop_assert!(rel(&sol.x, &xl) <= fwd, "Lyapunov identity off by {:e} (bound {:e})", rel(&sol.x, &xl), fwd);
         let nk = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::newton_kleinman(None)).unwrap();
         prop_assert!(rel(&sol.x, &nk.x) <= fwd, "methods differ by {:e} (bound {:e})", rel(&sol.x, &nk.x), fwd);
+        // Laub's ordered-Schur method: the same X
+        let mut so = CareOptions::default();
+        so.method = flexspace::linalg::CareMethod::Schur;
+        let sc = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &so).unwrap();
+        prop_assert!(sc.relative_residual <= bound, "Schur residual {:e} above {:e}", sc.relative_residual, bound);
+        prop_assert!(rel(&sol.x, &sc.x) <= fwd, "sign and Schur differ by {:e} (bound {:e})", rel(&sol.x, &sc.x), fwd);
     }
 
     /// The cross term N equals the reduced problem without it: (A − BR⁻¹Nᵀ, B, Q − NR⁻¹Nᵀ, R)

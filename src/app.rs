@@ -649,6 +649,27 @@ pub struct RiccatiFiles {
     pub n: Option<PathBuf>,
 }
 
+/// The CARE method of `flexspace care`/`lqr`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RiccatiMethod {
+    /// Matrix sign function + Newton refinement.
+    Sign,
+    /// Newton–Kleinman with exact line search.
+    Newton,
+    /// Laub's ordered Schur form + Newton refinement.
+    Schur,
+}
+
+impl RiccatiMethod {
+    fn name(self) -> &'static str {
+        match self {
+            RiccatiMethod::Sign => "sign",
+            RiccatiMethod::Newton => "newton",
+            RiccatiMethod::Schur => "schur",
+        }
+    }
+}
+
 /// `flexspace lqr --a A --b B [--q Q] [--r R] [--n N] [--alpha α] [--newton]`;
 /// Q and R default to identities.
 ///
@@ -656,7 +677,11 @@ pub struct RiccatiFiles {
 /// Unreadable files, shapes, and every [`crate::linalg::RiccatiError`] (R not positive
 /// definite, not stabilizable, Hamiltonian eigenvalues on the imaginary axis, …); a cross term
 /// together with α > 0 is a usage error (the shifted design has no cross term).
-pub fn lqr_summary(files: &RiccatiFiles, alpha: f64, newton: bool) -> Result<LqrSummary, Error> {
+pub fn lqr_summary(
+    files: &RiccatiFiles,
+    alpha: f64,
+    method: RiccatiMethod,
+) -> Result<LqrSummary, Error> {
     use crate::linalg::CareOptions;
     let (b, q, r, n_cross) = (
         files.b.as_path(),
@@ -689,10 +714,13 @@ pub fn lqr_summary(files: &RiccatiFiles, alpha: f64, newton: bool) -> Result<Lqr
         None => None,
     };
     let read = t0.elapsed().as_secs_f64() * 1e3;
-    let opts = if newton {
-        CareOptions::newton_kleinman(None)
-    } else {
-        CareOptions::default()
+    let opts = match method {
+        RiccatiMethod::Newton => CareOptions::newton_kleinman(None),
+        RiccatiMethod::Sign => CareOptions::default(),
+        RiccatiMethod::Schur => CareOptions {
+            method: crate::linalg::CareMethod::Schur,
+            ..Default::default()
+        },
     };
     let t1 = Instant::now();
     let sol = if alpha != 0.0 || !alpha.is_finite() {
@@ -729,7 +757,7 @@ pub fn lqr_summary(files: &RiccatiFiles, alpha: f64, newton: bool) -> Result<Lqr
         n,
         m,
         alpha,
-        method: if newton { "newton" } else { "sign" },
+        method: method.name(),
         solution: sol.summary(),
         max_real_part,
         timings_ms: LqrTimings { read, solve },
@@ -761,7 +789,7 @@ pub struct CareCliSummary {
     pub k: Vec<Vec<f64>>,
 }
 
-/// `flexspace care --a A --b B [--q Q] [--r R] [--n N] [--method sign|newton] [--out X.mtx]`.
+/// `flexspace care --a A --b B [--q Q] [--r R] [--n N] [--method sign|newton|schur] [--out X.mtx]`.
 /// X goes to `out` (Matrix Market, written to a temporary file and renamed, so a failure leaves
 /// no partial file) or into the JSON.
 ///
@@ -769,10 +797,10 @@ pub struct CareCliSummary {
 /// As [`lqr_summary`]; the output file cannot be written.
 pub fn care_summary(
     files: &RiccatiFiles,
-    newton: bool,
+    method: RiccatiMethod,
     out: Option<&Path>,
 ) -> Result<CareCliSummary, Error> {
-    let s = lqr_summary(files, 0.0, newton)?;
+    let s = lqr_summary(files, 0.0, method)?;
     let sol = s.solution;
     let x_file = match out {
         Some(p) => {

@@ -114,7 +114,8 @@ enum Command {
     Care {
         #[command(flatten)]
         files: flexspace::app::RiccatiFiles,
-        /// sign (matrix sign function + Newton refinement) or newton (Newton-Kleinman).
+        /// sign (matrix sign function + Newton refinement), newton (Newton-Kleinman) or schur
+        /// (Laub's ordered Schur form + Newton refinement).
         #[arg(long, value_enum, default_value_t = CareMethodArg::Sign)]
         method: CareMethodArg,
         /// Write X to this Matrix Market file instead of printing it.
@@ -237,6 +238,7 @@ enum PlaceMethodArg {
 enum CareMethodArg {
     Sign,
     Newton,
+    Schur,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -513,7 +515,11 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
         } => {
             let s = flexspace::app::care_summary(
                 &files,
-                method == CareMethodArg::Newton,
+                match method {
+                    CareMethodArg::Sign => flexspace::app::RiccatiMethod::Sign,
+                    CareMethodArg::Newton => flexspace::app::RiccatiMethod::Newton,
+                    CareMethodArg::Schur => flexspace::app::RiccatiMethod::Schur,
+                },
                 out_file.as_deref(),
             )?;
             if as_json {
@@ -552,7 +558,15 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             newton,
             json: as_json,
         } => {
-            let s = flexspace::app::lqr_summary(&files, alpha, newton)?;
+            let s = flexspace::app::lqr_summary(
+                &files,
+                alpha,
+                if newton {
+                    flexspace::app::RiccatiMethod::Newton
+                } else {
+                    flexspace::app::RiccatiMethod::Sign
+                },
+            )?;
             if as_json {
                 outln!(out, "{}", json(&s)?);
             } else {

@@ -42,6 +42,11 @@ fuzz_target!(|inp: Input| {
     });
     let opts = if inp.newton {
         CareOptions::newton_kleinman(None)
+    } else if inp.alpha % 2 == 1 {
+        // Laub's ordered-Schur method on every other input
+        let mut o = CareOptions::default();
+        o.method = flexspace::linalg::CareMethod::Schur;
+        o
     } else {
         CareOptions::default()
     };

@@ -23,6 +23,12 @@
 //!   starting gain; X from the stable invariant subspace, `[S₁₂; S₂₂ + I] X = −[S₁₁ + I; S₂₁]` in
 //!   least squares (QR), then symmetrised and refined by Newton steps. O(n³) per iteration,
 //!   typically 6–12 iterations.
+//! * [`CareMethod::Schur`]: Laub's method. The real Schur form of the (symplectically scaled)
+//!   Hamiltonian (nalgebra's: faer 0.24 keeps its own private, and neither reorders), its 2 × 2
+//!   blocks split by complex Givens rotations into a complex triangular form, reordered so the n
+//!   stable eigenvalues come first by adjacent swaps (the rotation of LAPACK's ZTREXC), then
+//!   `X = U₂₁U₁₁⁻¹` from the first n Schur vectors, symmetrised and refined by Newton steps like
+//!   the sign method. O(n³) (the Schur form dominates; up to n² swaps of O(n) each).
 //! * [`CareMethod::NewtonKleinman`]: ORACLS's method. From a stabilizing gain K₀ (given, or
 //!   Bass's `K₀ = BᵀZ⁻¹` with `(A + βI)Z + Z(A + βI)ᵀ = 2BBᵀ`, β = ‖A‖_F + 1, when (A, B) is
 //!   controllable and Newton converges from it within the iteration cap — else the sign
@@ -153,6 +159,10 @@ pub enum CareMethod {
     /// Matrix sign function of the Hamiltonian, then Newton refinement (no starting gain).
     #[default]
     Sign,
+    /// Laub's method: the stable invariant subspace of the Hamiltonian from its ordered Schur
+    /// form (nalgebra's real Schur form, made complex triangular and reordered by Givens swaps
+    /// of adjacent eigenvalues as LAPACK's ZTREXC does), then Newton refinement.
+    Schur,
     /// Newton–Kleinman with exact line search from a stabilizing gain (computed when `None`).
     NewtonKleinman {
         /// K₀ (m × n) with A − BK₀ stable.
@@ -436,6 +446,19 @@ fn solve(
                     e => e,
                 },
             );
+        }
+        CareMethod::Schur => {
+            let x = schur_solution(red)?;
+            return finish(a, b, q, cross, red, x, 0, opts.refine_steps, tol, false).map_err(|e| {
+                match e {
+                    RiccatiError::NoConvergence { .. } => RiccatiError::SignStalled {
+                        re: f64::NAN,
+                        im: f64::NAN,
+                        iterations: 0,
+                    },
+                    e => e,
+                }
+            });
         }
         CareMethod::NewtonKleinman { initial_gain } => {
             let k0 = match initial_gain {
@@ -787,6 +810,171 @@ fn hamiltonian(red: &Reduced, c: f64) -> Mat<f64> {
         (false, true) => -red.q_t[(i - n, j)] / c,
         (false, false) => -red.a_t[(j - n, i - n)],
     })
+}
+
+/// `(cs, sn)` with `[cs sn; −conj(sn) cs] [f; g] = [r; 0]` (LAPACK's ZLARTG).
+fn lartg(f: c64, g: c64) -> (f64, c64) {
+    let (fa, ga) = (f.norm(), g.norm());
+    if ga == 0.0 {
+        return (1.0, c64::new(0.0, 0.0));
+    }
+    if fa == 0.0 {
+        return (0.0, g.conj() / ga);
+    }
+    let norm = fa.hypot(ga);
+    (fa / norm, (f / fa) * g.conj() / norm)
+}
+
+/// Laub's method ([`CareMethod::Schur`]): X from the ordered complex Schur form of the
+/// Hamiltonian.
+fn schur_solution(red: &Reduced) -> Result<Mat<f64>, RiccatiError> {
+    let n = red.n;
+    let nn = 2 * n;
+    let (gn, qn) = (frob(red.g.as_ref()), frob(red.q_t.as_ref()));
+    let c = if gn > 0.0 && qn > 0.0 {
+        2f64.powi(((qn / gn).log2() / 2.0).round().clamp(-1000.0, 1000.0) as i32)
+    } else {
+        1.0
+    };
+    let h = hamiltonian(red, c);
+    // nalgebra's Schur iteration judges convergence by an absolute threshold: scale H by an
+    // exact power of two into [0.5, 1) first (measured: CAREX 2.5 did not converge unscaled)
+    let e = super::pow2_exponent(super::max_abs(h.as_ref()));
+    let hd = nalgebra::DMatrix::from_fn(nn, nn, |i, j| super::ldexp(h[(i, j)], e));
+    let (q, t) = match super::sylvester::schur(hd, "Hamiltonian real Schur form") {
+        Ok(qt) => qt,
+        // nalgebra's Francis iteration can stall (measured: CAREX 2.5 at eps = 1e-6, a 4 × 4
+        // Hamiltonian with eigenvalues ±eps near the axis): the stable eigenvectors (faer)
+        // span the same subspace when H is diagonalizable
+        Err(_) => return eigenvector_solution(&h, n, c),
+    };
+    let t = t.map(|v| super::ldexp(v, -e));
+    let mut tc: Vec<Vec<c64>> = (0..nn)
+        .map(|i| (0..nn).map(|j| c64::new(t[(i, j)], 0.0)).collect())
+        .collect();
+    let mut z: Vec<Vec<c64>> = (0..nn)
+        .map(|i| (0..nn).map(|j| c64::new(q[(i, j)], 0.0)).collect())
+        .collect();
+    // T ← Gᴴ T G and Z ← Z G for the unitary G acting on (k, k+1) with columns (g0, g1)
+    let rotate = |tc: &mut Vec<Vec<c64>>, z: &mut Vec<Vec<c64>>, k: usize, g: [[c64; 2]; 2]| {
+        let (top, bottom) = tc.split_at_mut(k + 1);
+        for (p, q) in top[k].iter_mut().zip(bottom[0].iter_mut()) {
+            let (x, y) = (*p, *q);
+            *p = g[0][0].conj() * x + g[1][0].conj() * y;
+            *q = g[0][1].conj() * x + g[1][1].conj() * y;
+        }
+        for row in tc.iter_mut().chain(z.iter_mut()) {
+            let (x, y) = (row[k], row[k + 1]);
+            row[k] = x * g[0][0] + y * g[1][0];
+            row[k + 1] = x * g[0][1] + y * g[1][1];
+        }
+    };
+    // split the 2 × 2 blocks: G's first column an eigenvector of the block
+    let mut k = 0;
+    while k + 1 < nn {
+        if tc[k + 1][k].norm() == 0.0 {
+            k += 1;
+            continue;
+        }
+        let (a11, a12, a21, a22) = (tc[k][k], tc[k][k + 1], tc[k + 1][k], tc[k + 1][k + 1]);
+        let half = (a11 + a22) * 0.5;
+        let disc = ((a11 - a22) * 0.5) * ((a11 - a22) * 0.5) + a12 * a21;
+        let lam = half + disc.sqrt();
+        let (mut v0, mut v1) = (a12, lam - a11);
+        if v0.norm() + v1.norm() == 0.0 {
+            v0 = lam - a22;
+            v1 = a21;
+        }
+        let nv = (v0.norm_sqr() + v1.norm_sqr()).sqrt();
+        let (v0, v1) = (v0 / nv, v1 / nv);
+        rotate(&mut tc, &mut z, k, [[v0, -v1.conj()], [v1, v0.conj()]]);
+        tc[k + 1][k] = c64::new(0.0, 0.0);
+        k += 2;
+    }
+    // reorder: the stable eigenvalues first (adjacent swaps, ZTREXC's rotation)
+    let scale = (0..nn)
+        .map(|i| tc[i][i].norm())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let axis_tol = 100.0 * nn as f64 * f64::EPSILON * scale;
+    if let Some(i) = (0..nn).find(|&i| tc[i][i].re.abs() <= axis_tol) {
+        return Err(RiccatiError::ImaginaryAxis {
+            re: tc[i][i].re,
+            im: tc[i][i].im,
+            tol: axis_tol,
+        });
+    }
+    let stable = |v: c64| v.re < 0.0;
+    let mut swapped = true;
+    while swapped {
+        swapped = false;
+        for k in 0..nn - 1 {
+            if !stable(tc[k][k]) && stable(tc[k + 1][k + 1]) {
+                let (t11, t22) = (tc[k][k], tc[k + 1][k + 1]);
+                let (cs, sn) = lartg(tc[k][k + 1], t22 - t11);
+                let (top, bottom) = tc.split_at_mut(k + 1);
+                for (p, q) in top[k][k + 2..]
+                    .iter_mut()
+                    .zip(bottom[0][k + 2..].iter_mut())
+                {
+                    let (x, y) = (*p, *q);
+                    *p = x * cs + sn * y;
+                    *q = y * cs - sn.conj() * x;
+                }
+                for row in tc.iter_mut().take(k).chain(z.iter_mut()) {
+                    let (x, y) = (row[k], row[k + 1]);
+                    row[k] = x * cs + sn.conj() * y;
+                    row[k + 1] = y * cs - sn * x;
+                }
+                tc[k][k] = t22;
+                tc[k + 1][k + 1] = t11;
+                swapped = true;
+            }
+        }
+    }
+    if (0..n).any(|i| !stable(tc[i][i])) || (n..nn).any(|i| stable(tc[i][i])) {
+        return Err(RiccatiError::SignStalled {
+            re: f64::NAN,
+            im: f64::NAN,
+            iterations: 0,
+        });
+    }
+    // Y U₁₁ = U₂₁: U₁₁ᵀ Yᵀ = U₂₁ᵀ
+    let u11t = Mat::<c64>::from_fn(n, n, |i, j| z[j][i]);
+    let u21t = Mat::<c64>::from_fn(n, n, |i, j| z[n + j][i]);
+    let yt = u11t.partial_piv_lu().solve(u21t);
+    let x = Mat::<f64>::from_fn(n, n, |i, j| c * yt[(j, i)].re);
+    check_finite(x.as_ref(), "CARE solution (Schur)")?;
+    Ok(sym(&x))
+}
+
+/// The stable invariant subspace from the eigenvectors of H (faer) — the fallback of
+/// [`schur_solution`]; X = c · V₂₁V₁₁⁻¹ over the n eigenvectors with Re λ < 0.
+fn eigenvector_solution(h: &Mat<f64>, n: usize, c: f64) -> Result<Mat<f64>, RiccatiError> {
+    let eig = h.eigen().map_err(|_| LinalgError::NoConvergence {
+        what: "Hamiltonian eigenvectors",
+        block: None,
+    })?;
+    let lam: Vec<c64> = (0..2 * n).map(|i| eig.S()[i]).collect();
+    let stable: Vec<usize> = (0..2 * n).filter(|&i| lam[i].re < 0.0).collect();
+    if stable.len() != n {
+        let i = (0..2 * n)
+            .min_by(|&p, &q| lam[p].re.abs().total_cmp(&lam[q].re.abs()))
+            .unwrap_or(0);
+        return Err(RiccatiError::SignStalled {
+            re: lam[i].re,
+            im: lam[i].im,
+            iterations: 0,
+        });
+    }
+    let u = eig.U();
+    // V₁₁ᵀ Yᵀ = V₂₁ᵀ, columns of V the stable eigenvectors
+    let v11t = Mat::<c64>::from_fn(n, n, |i, j| u[(j, stable[i])]);
+    let v21t = Mat::<c64>::from_fn(n, n, |i, j| u[(n + j, stable[i])]);
+    let yt = v11t.partial_piv_lu().solve(v21t);
+    let x = Mat::<f64>::from_fn(n, n, |i, j| c * yt[(j, i)].re);
+    check_finite(x.as_ref(), "CARE solution (eigenvectors)")?;
+    Ok(sym(&x))
 }
 
 /// The sign-function solution: (X, iterations).

@@ -50,7 +50,10 @@ fn frob(a: &DMatrix<f64>) -> f64 {
 /// Real Schur form `A = Q S Qᵀ` (nalgebra's; faer 0.24 keeps its Schur reduction crate-private),
 /// with the subdiagonal entries nalgebra leaves below `ε (|s_ii| + |s_{i+1,i+1}|)` set to zero so
 /// that the 1 × 1 / 2 × 2 block structure is unambiguous.
-fn schur(a: DMatrix<f64>, what: &'static str) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
+pub(crate) fn schur(
+    a: DMatrix<f64>,
+    what: &'static str,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
     let n = a.nrows();
     let (q, mut t) =
         match nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 100 * n.max(10)) {
