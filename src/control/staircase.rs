@@ -770,6 +770,15 @@ fn modal_check(
         // orthonormal basis W of the cluster's eigenvectors (rank-revealing, 1e-6), then the
         // singular values of Wᵀ[Ã₁₁ − λ_c I, B̃₁]: each one ≤ tol is an uncontrollable
         // direction y = W s of the cluster (‖yᵀ[Ã₁₁ − λ_c I, B̃₁]‖ = σ, ‖y‖ = 1)
+        // eigenvectors faer could not compute (non-finite: a defective eigenvalue) certify
+        // nothing, as a single one's infinite certificate above does
+        let members: Vec<usize> = members
+            .into_iter()
+            .filter(|&i| (0..k).all(|p| x[(p, i)].re.is_finite() && x[(p, i)].im.is_finite()))
+            .collect();
+        if members.is_empty() {
+            continue;
+        }
         let xc = Mat::<c64>::from_fn(k, members.len(), |p, j| x[(p, members[j])]);
         let svd = xc.thin_svd().map_err(|_| LinalgError::NoConvergence {
             what: "modal check: basis of a cluster's eigenvectors",
