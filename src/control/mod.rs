@@ -84,3 +84,32 @@ pub(crate) fn frobenius(a: MatRef<'_, f64>) -> f64 {
     }
     m * s.sqrt()
 }
+
+/// Moore–Penrose pseudo-inverse by the thin SVD (faer): `V₁Σ₁⁻¹U₁ᵀ` over the first `rank`
+/// singular values when the caller knows the rank, else over those above `max(r, c) · ε · σ₁`;
+/// with the rank used.
+pub(crate) fn pseudo_inverse(
+    a: MatRef<'_, f64>,
+    rank: Option<usize>,
+) -> Result<(faer::Mat<f64>, usize), LinalgError> {
+    let (r, c) = (a.nrows(), a.ncols());
+    if r == 0 || c == 0 {
+        return Ok((faer::Mat::zeros(c, r), 0));
+    }
+    let svd = a.thin_svd().map_err(|_| LinalgError::NoConvergence {
+        what: "pseudo-inverse singular value decomposition",
+        block: None,
+    })?;
+    let (u, s, v) = (svd.U(), svd.S(), svd.V());
+    let k = r.min(c);
+    let rank = rank.map(|q| q.min(k)).unwrap_or_else(|| {
+        let tol = r.max(c) as f64 * f64::EPSILON * s[0];
+        (0..k).filter(|&t| s[t] > tol).count()
+    });
+    Ok((
+        faer::Mat::from_fn(c, r, |p, q| {
+            (0..rank).map(|t| v[(p, t)] * u[(q, t)] / s[t]).sum::<f64>()
+        }),
+        rank,
+    ))
+}

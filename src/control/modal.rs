@@ -6,11 +6,11 @@
 // `!(x > t)` is deliberate throughout: it is true for NaN, which must fail the test.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, MatRef, Side};
 use serde::Serialize;
 
-use crate::linalg::{check_finite, dense_eigenvalues, first_asymmetry, max_abs, LinalgError};
+use super::pseudo_inverse;
+use crate::linalg::{check_finite, dense_eigenvalues, first_asymmetry, max_abs, rows, LinalgError};
 
 /// Errors of the decoupling and spillover kernels.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -161,33 +161,14 @@ fn check_target(i: usize, t: &ModeTarget) -> Result<(), ControlError> {
     Ok(())
 }
 
-/// Moore–Penrose pseudo-inverse by the SVD (faer), singular values below
-/// `max(r, c) · ε · σ₁` dropped; with the rank.
-fn pinv(a: MatRef<'_, f64>) -> Result<(Mat<f64>, usize), LinalgError> {
-    let (r, c) = (a.nrows(), a.ncols());
-    if r == 0 || c == 0 {
-        return Ok((Mat::zeros(c, r), 0));
-    }
-    let svd = a.thin_svd().map_err(|_| LinalgError::NoConvergence {
-        what: "pseudo-inverse singular value decomposition",
-        block: None,
-    })?;
-    let (u, s, v) = (svd.U(), svd.S(), svd.V());
-    let k = r.min(c);
-    let tol = r.max(c) as f64 * f64::EPSILON * s[0];
-    let rank = (0..k).filter(|&t| s[t] > tol).count();
-    Ok((
-        Mat::from_fn(c, r, |p, q| {
-            (0..rank).map(|t| v[(p, t)] * u[(q, t)] / s[t]).sum::<f64>()
-        }),
-        rank,
-    ))
-}
+/// ω² (ascending), φ (columns), and the Cholesky factor L of M.
+type Modes = (Vec<f64>, Mat<f64>, Mat<f64>);
 
 /// Mass-normalised modes of `M q̈ + K q = 0`: `Kφ = ω²Mφ`, `φᵀMφ = I`, ascending ω²
 /// (signed: a negative value is an unstable, statically divergent mode). Cholesky `M = LLᵀ`,
-/// the symmetric eigenproblem of `L⁻¹KL⁻ᵀ` (faer), `φ = L⁻ᵀV`: O(n³).
-fn modes(m: MatRef<'_, f64>, k: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), ControlError> {
+/// the symmetric eigenproblem of `L⁻¹KL⁻ᵀ` (faer), `φ = L⁻ᵀV`: O(n³). Returns L too (for
+/// later solves with M).
+fn modes(m: MatRef<'_, f64>, k: MatRef<'_, f64>) -> Result<Modes, ControlError> {
     let n = m.nrows();
     let scale = max_abs(m).max(f64::MIN_POSITIVE);
     if let Some((row, col)) = first_asymmetry(m, n as f64 * f64::EPSILON * scale) {
@@ -222,25 +203,31 @@ fn modes(m: MatRef<'_, f64>, k: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>),
     let lam: Vec<f64> = (0..n).map(|i| eig.S()[i]).collect();
     let v = eig.U().to_owned();
     // φ = L⁻ᵀ V: solve Lᵀ φ = V
-    let phi = l.transpose().to_owned().partial_piv_lu().solve(v);
+    let phi = solve_upper_t(&l, v);
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&p, &q| lam[p].total_cmp(&lam[q]));
     let lam_sorted = order.iter().map(|&p| lam[p]).collect();
     let phi_sorted = Mat::from_fn(n, n, |i, j| phi[(i, order[j])]);
-    Ok((lam_sorted, phi_sorted))
+    Ok((lam_sorted, phi_sorted, l))
 }
 
+/// `L⁻ᵀ rhs` by faer's triangular solve.
+fn solve_upper_t(l: &Mat<f64>, mut rhs: Mat<f64>) -> Mat<f64> {
+    faer::linalg::triangular_solve::solve_upper_triangular_in_place(
+        l.as_ref().transpose(),
+        rhs.as_mut(),
+        faer::Par::Seq,
+    );
+    rhs
+}
+
+/// `L⁻¹ rhs` by faer's triangular solve.
 fn solve_lower(l: &Mat<f64>, mut rhs: Mat<f64>) -> Mat<f64> {
-    let n = l.nrows();
-    for c in 0..rhs.ncols() {
-        for i in 0..n {
-            let mut s = rhs[(i, c)];
-            for p in 0..i {
-                s -= l[(i, p)] * rhs[(p, c)];
-            }
-            rhs[(i, c)] = s / l[(i, i)];
-        }
-    }
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+        l.as_ref(),
+        rhs.as_mut(),
+        faer::Par::Seq,
+    );
     rhs
 }
 
@@ -334,7 +321,7 @@ pub fn modal_decoupling(
     for (i, t) in targets.iter().enumerate() {
         check_target(i, t)?;
     }
-    let (lam, phi) = modes(m, k)?;
+    let (lam, phi, l) = modes(m, k)?;
     let lam_scale = lam.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     let rigid_tol = 1e3 * n as f64 * f64::EPSILON * lam_scale;
     let mut wc = Vec::with_capacity(r);
@@ -367,18 +354,16 @@ pub fn modal_decoupling(
             return Err(ControlError::ModeNotActuated { mode: i, norm: nrm });
         }
     }
-    let (bmp, rank) = pinv(bm.as_ref())?; // m × r
+    let (bmp, rank) = pseudo_inverse(bm.as_ref(), None)?; // m × r
     let filter = phir.transpose() * m; // r × n
     let gp = &bmp * Mat::from_fn(r, n, |i, j| g[i] * filter[(i, j)]);
     let gv = &bmp * Mat::from_fn(r, n, |i, j| h[i] * filter[(i, j)]);
     // the whole closed loop, first order: [Z; Ż]' = [0 I; −M⁻¹(K + E G_p), −M⁻¹E G_v]
-    let llt = m
-        .llt(Side::Lower)
-        .map_err(|e| ControlError::MassNotPositiveDefinite(format!("{e:?}")))?;
+    // M⁻¹ = L⁻ᵀL⁻¹ with the factor modes() computed
     let kp = k + e * &gp;
     let kv = e * &gv;
-    let mk = llt.solve(kp);
-    let mv = llt.solve(kv);
+    let mk = solve_upper_t(&l, solve_lower(&l, kp));
+    let mv = solve_upper_t(&l, solve_lower(&l, kv));
     let acl = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
         (true, true) => 0.0,
         (true, false) => f64::from(u8::from(j - n == i)),
@@ -417,12 +402,6 @@ pub fn modal_decoupling(
         achieved: achieved.iter().map(|z| [z.re, z.im]).collect(),
         target_errors: errors,
     })
-}
-
-fn rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
 }
 
 fn square(a: MatRef<'_, f64>, what: &'static str) -> Result<(), ControlError> {
@@ -524,7 +503,7 @@ pub fn state_feedback_decoupling(
             open_loop: f64::NAN,
         })?);
     }
-    let (bp, rank) = pinv(b)?;
+    let (bp, rank) = pseudo_inverse(b, None)?;
     let rd = Mat::from_fn(c, c, |i, j| {
         -d[(i, j)]
             - if i == j {
@@ -714,7 +693,7 @@ pub fn spillover(
     check_finite(bm, "modal input matrix")?;
     check_finite(cm, "modal output matrix")?;
     check_finite(gain, "gain K")?;
-    let (cr_pinv, rank) = pinv(cm.subcols(0, r))?;
+    let (cr_pinv, rank) = pseudo_inverse(cm.subcols(0, r), None)?;
     if rank < r {
         return Err(ControlError::SensorsRankDeficient { retained: r, rank });
     }

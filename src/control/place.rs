@@ -200,9 +200,7 @@ impl Placement {
         let pairs = |v: &[c64]| v.iter().map(|z| [z.re, z.im]).collect();
         PlacementSummary {
             method: self.method,
-            k: (0..self.k.nrows())
-                .map(|i| (0..self.k.ncols()).map(|j| self.k[(i, j)]).collect())
-                .collect(),
+            k: crate::linalg::rows(&self.k),
             requested: pairs(&self.requested),
             achieved: pairs(&self.achieved),
             errors: self.errors.clone(),
@@ -1017,16 +1015,8 @@ fn gain_from_eigenvectors(
     }
     let r = st.rank_b();
     let d = Mat::from_fn(r, n, |i, j| st.a[(i, j)] - mt[(j, i)]);
-    // B̃₁⁺ by its SVD (r × m, rank r)
-    let svd = st.b1.thin_svd().map_err(|_| LinalgError::NoConvergence {
-        what: "input matrix singular value decomposition",
-        block: None,
-    })?;
-    let (u, s, v) = (svd.U(), svd.S(), svd.V());
-    let m = st.b1.ncols();
-    let b1p = Mat::from_fn(m, r, |p, q| {
-        (0..r).map(|t| v[(p, t)] * u[(q, t)] / s[t]).sum::<f64>()
-    });
+    // B̃₁⁺ (r × m, rank r by the staircase's decision)
+    let (b1p, _) = super::pseudo_inverse(st.b1.as_ref(), Some(r))?;
     let kt = &b1p * &d;
     Ok(&kt * st.t.transpose())
 }

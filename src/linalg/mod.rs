@@ -17,6 +17,7 @@ pub use charpoly::{
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigen, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub(crate) use riccati::rows;
 pub use riccati::{
     care, CareMethod, CareOptions, CareSolution, CareSummary, NewtonStep, RiccatiError,
 };

@@ -248,7 +248,8 @@ pub struct CareSummary {
     pub relative_residual: f64,
 }
 
-fn rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
+/// A matrix as row-major nested vectors (the JSON summaries).
+pub(crate) fn rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
         .collect()
@@ -432,10 +433,14 @@ fn solve(
         .unwrap_or(10.0 * n as f64 * f64::EPSILON)
         .max(f64::EPSILON);
     let (x0, sign_iterations, newton_limit) = match &opts.method {
-        CareMethod::Sign => {
-            let (x, it) = sign_solution(red, opts.max_iter)?;
-            // a sign solution that refinement cannot bring to the residual tolerance: the
-            // Hamiltonian eigenvalue nearest the axis is (numerically) on it
+        CareMethod::Sign | CareMethod::Schur => {
+            let (x, it) = if opts.method == CareMethod::Sign {
+                sign_solution(red, opts.max_iter)?
+            } else {
+                (schur_solution(red)?, 0)
+            };
+            // a stable-subspace solution that refinement cannot bring to the residual
+            // tolerance: the Hamiltonian eigenvalue nearest the axis is (numerically) on it
             return finish(a, b, q, cross, red, x, it, opts.refine_steps, tol, false).map_err(
                 |e| match e {
                     RiccatiError::NoConvergence { .. } => RiccatiError::SignStalled {
@@ -446,19 +451,6 @@ fn solve(
                     e => e,
                 },
             );
-        }
-        CareMethod::Schur => {
-            let x = schur_solution(red)?;
-            return finish(a, b, q, cross, red, x, 0, opts.refine_steps, tol, false).map_err(|e| {
-                match e {
-                    RiccatiError::NoConvergence { .. } => RiccatiError::SignStalled {
-                        re: f64::NAN,
-                        im: f64::NAN,
-                        iterations: 0,
-                    },
-                    e => e,
-                }
-            });
         }
         CareMethod::NewtonKleinman { initial_gain } => {
             let k0 = match initial_gain {
@@ -812,6 +804,17 @@ fn hamiltonian(red: &Reduced, c: f64) -> Mat<f64> {
     })
 }
 
+/// The symplectic scaling X = cY, G' = cG, Q' = Q/c with c a power of two near √(‖Q̃‖/‖G‖):
+/// both off-diagonal blocks of H become √(‖Q̃‖‖G‖) in size (exact: no rounding).
+fn symplectic_scale(red: &Reduced) -> f64 {
+    let (gn, qn) = (frob(red.g.as_ref()), frob(red.q_t.as_ref()));
+    if gn > 0.0 && qn > 0.0 {
+        2f64.powi(((qn / gn).log2() / 2.0).round().clamp(-1000.0, 1000.0) as i32)
+    } else {
+        1.0
+    }
+}
+
 /// `(cs, sn)` with `[cs sn; −conj(sn) cs] [f; g] = [r; 0]` (LAPACK's ZLARTG).
 fn lartg(f: c64, g: c64) -> (f64, c64) {
     let (fa, ga) = (f.norm(), g.norm());
@@ -830,12 +833,7 @@ fn lartg(f: c64, g: c64) -> (f64, c64) {
 fn schur_solution(red: &Reduced) -> Result<Mat<f64>, RiccatiError> {
     let n = red.n;
     let nn = 2 * n;
-    let (gn, qn) = (frob(red.g.as_ref()), frob(red.q_t.as_ref()));
-    let c = if gn > 0.0 && qn > 0.0 {
-        2f64.powi(((qn / gn).log2() / 2.0).round().clamp(-1000.0, 1000.0) as i32)
-    } else {
-        1.0
-    };
+    let c = symplectic_scale(red);
     let h = hamiltonian(red, c);
     // nalgebra's Schur iteration judges convergence by an absolute threshold: scale H by an
     // exact power of two into [0.5, 1) first (measured: CAREX 2.5 did not converge unscaled)
@@ -980,14 +978,7 @@ fn eigenvector_solution(h: &Mat<f64>, n: usize, c: f64) -> Result<Mat<f64>, Ricc
 /// The sign-function solution: (X, iterations).
 fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), RiccatiError> {
     let n = red.n;
-    // symplectic scaling X = cY, G' = cG, Q' = Q/c with c a power of two near √(‖Q̃‖/‖G‖):
-    // both off-diagonal blocks of H become √(‖Q̃‖‖G‖) in size (exact: no rounding)
-    let (gn, qn) = (frob(red.g.as_ref()), frob(red.q_t.as_ref()));
-    let c = if gn > 0.0 && qn > 0.0 {
-        2f64.powi(((qn / gn).log2() / 2.0).round().clamp(-1000.0, 1000.0) as i32)
-    } else {
-        1.0
-    };
+    let c = symplectic_scale(red);
     let (y, it) = stable_subspace_solution(hamiltonian(red, c), n, max_iter)?;
     Ok((Mat::from_fn(n, n, |i, j| c * y[(i, j)]), it))
 }

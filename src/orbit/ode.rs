@@ -192,6 +192,10 @@ impl Trajectory {
             .map(|i| self.y[i * self.dim + k])
             .collect()
     }
+    /// max |component k| over all outputs.
+    pub fn max_abs(&self, k: usize) -> f64 {
+        (0..self.t.len()).fold(0.0, |m, i| m.max(self.y[i * self.dim + k].abs()))
+    }
 }
 
 const SAFETY: f64 = 0.9;

@@ -244,6 +244,28 @@ fn range(field: &str, value: f64, ok: bool, why: &'static str) -> Result<(), Sce
     }
 }
 
+/// `model.omega1` > 0 and, when given, `model.omega2` > 0.
+fn check_frequencies(omega1: f64, omega2: Option<f64>) -> Result<(), ScenarioError> {
+    range("model.omega1", omega1, omega1 > 0.0, "must be > 0")?;
+    if let Some(w) = omega2 {
+        range("model.omega2", w, w > 0.0, "must be > 0")?;
+    }
+    Ok(())
+}
+
+/// Every `model.modal_coefficients[i]` finite.
+fn check_modal_coefficients(c: &[f64; 2]) -> Result<(), ScenarioError> {
+    for (i, v) in c.iter().enumerate() {
+        range(
+            &format!("model.modal_coefficients[{i}]"),
+            *v,
+            true,
+            "must be finite",
+        )?;
+    }
+    Ok(())
+}
+
 impl Scenario {
     /// Parses and validates a scenario.
     ///
@@ -280,18 +302,8 @@ impl Scenario {
                     true,
                     "must be finite",
                 )?;
-                range("model.omega1", *omega1, *omega1 > 0.0, "must be > 0")?;
-                if let Some(w) = omega2 {
-                    range("model.omega2", *w, *w > 0.0, "must be > 0")?;
-                }
-                for (i, c) in modal_coefficients.iter().enumerate() {
-                    range(
-                        &format!("model.modal_coefficients[{i}]"),
-                        *c,
-                        true,
-                        "must be finite",
-                    )?;
-                }
+                check_frequencies(*omega1, *omega2)?;
+                check_modal_coefficients(modal_coefficients)?;
             }
             ModelSpec::Dumbbell {
                 omega1,
@@ -304,10 +316,7 @@ impl Scenario {
                 pitch_coefficient,
                 modal_coefficients,
             } => {
-                range("model.omega1", *omega1, *omega1 > 0.0, "must be > 0")?;
-                if let Some(w) = omega2 {
-                    range("model.omega2", *w, *w > 0.0, "must be > 0")?;
-                }
+                check_frequencies(*omega1, *omega2)?;
                 range(
                     "model.hinge_stiffness",
                     *hinge_stiffness,
@@ -343,14 +352,7 @@ impl Scenario {
                     true,
                     "must be finite",
                 )?;
-                for (i, c) in modal_coefficients.iter().enumerate() {
-                    range(
-                        &format!("model.modal_coefficients[{i}]"),
-                        *c,
-                        true,
-                        "must be finite",
-                    )?;
-                }
+                check_modal_coefficients(modal_coefficients)?;
             }
             ModelSpec::Eq426 {
                 coefficient,
@@ -364,7 +366,7 @@ impl Scenario {
                     eps0.abs() <= 1.0,
                     "must be in [-1, 1] (A/l)",
                 )?;
-                range("model.omega1", *omega1, *omega1 > 0.0, "must be > 0")?;
+                check_frequencies(*omega1, None)?;
             }
         }
         let i = &self.initial;

@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use super::figures::scenarios;
 use super::{compare, data, golden_rows, Computed, Record, ReportError};
 use crate::orbit::{
     eq_4_26_forcing, free_free_hinge_slopes, integrate, DumbbellBeam, Eq426, ForcedOscillator,
@@ -150,7 +151,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     )
     .map_err(oerr)?;
     let theta = full.component(0);
-    let max_full = theta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let max_full = full.max_abs(0);
     let one_orbit = grid.len() / ORBITS as usize;
     let diff = |upto: usize| {
         (0..upto)
@@ -175,19 +176,29 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         what: "Chapter IV dumbbell model",
         message: e.to_string(),
     };
+    // the shipped scenarios behind Figs 4.12–4.16 are the single source of these runs' parameters
+    let scenario = |text: &str| -> Result<crate::orbit::scenario::Scenario, ReportError> {
+        crate::orbit::scenario::Scenario::from_toml(text).map_err(|e| ReportError::Kernel {
+            what: "Chapter IV dumbbell scenarios",
+            message: e.to_string(),
+        })
+    };
+    let simulate = |sc: &crate::orbit::scenario::Scenario| {
+        sc.run(&mut |_, _| {}).map_err(|e| ReportError::Kernel {
+            what: "Chapter IV dumbbell scenarios",
+            message: e.to_string(),
+        })
+    };
     let y0 = [0.0, 0.0, 0.0, 0.0, DUMBBELL_EPS1, 0.0, 0.0, 0.0];
     let mut peaks = Vec::new();
-    for w1 in [10.0, 20.0] {
-        let mut m = assumed_dumbbell(w1).map_err(berr)?;
-        let tr = integrate(&mut m, Method::Dop853, 0.0, &y0, t_end, &grid, &opts).map_err(oerr)?;
-        let th = tr.component(0).iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        let e2 = tr.component(6).iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        peaks.push((th, e2));
+    for text in [scenarios::FIG4_12, scenarios::FIG4_13] {
+        let sim = simulate(&scenario(text)?)?;
+        peaks.push((sim.max_abs(0), sim.max_abs(6)));
     }
     let mut cut = assumed_dumbbell(10.0).map_err(berr)?;
     cut.slopes[1] = 0.0;
     let tr = integrate(&mut cut, Method::Dop853, 0.0, &y0, t_end, &grid, &opts).map_err(oerr)?;
-    let e2_cut = tr.component(6).iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let e2_cut = tr.max_abs(6);
     let assumed = format!(
         "assumed k = {ASSUMED_HINGE_STIFFNESS}, c = {ASSUMED_HINGE_DAMPING}, c1 = {ASSUMED_INERTIA_RATIO}, eps1(0) = {DUMBBELL_EPS1}"
     );
@@ -213,20 +224,13 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         message: e.to_string(),
     };
     let wc_geo = crate::solar::orbit_rate(GEO_ALTITUDE_KM * 1e3).map_err(serr)?;
-    let t30 = 30.0 * std::f64::consts::TAU;
-    let grid30: Vec<f64> = (0..=6000).map(|i| t30 * i as f64 / 6000.0).collect();
-    let run30 = |drift: bool| -> Result<Vec<f64>, ReportError> {
-        let mut m = assumed_dumbbell(10.0).map_err(berr)?;
-        if drift {
-            m.sun.0 = 1.0 - crate::orbit::scenario::OMEGA_SUN / wc_geo;
-        }
-        Ok(
-            integrate(&mut m, Method::Dop853, 0.0, &y0, t30, &grid30, &opts)
-                .map_err(oerr)?
-                .component(0),
-        )
-    };
-    let (fixed, drifting) = (run30(false)?, run30(true)?);
+    let drift_sc = scenario(scenarios::FIG4_14)?;
+    let mut fixed_sc = drift_sc.clone();
+    fixed_sc.sun.annual_drift = false;
+    let (fixed, drifting) = (
+        simulate(&fixed_sc)?.column(0),
+        simulate(&drift_sc)?.column(0),
+    );
     let amax = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let dmax = fixed
         .iter()
@@ -247,14 +251,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     // Fig. 4.16: 250 n.mi. (463 km): the solar forcing scaled by (omega_GEO/omega_LEO)^2
     let wc_leo = crate::solar::orbit_rate(LOW_ORBIT_KM * 1e3).map_err(serr)?;
     let r2 = (wc_geo / wc_leo).powi(2);
-    let mut leo = assumed_dumbbell(10.0).map_err(berr)?;
-    leo.pitch_coefficient *= r2;
-    leo.modal_coefficients = [
-        leo.modal_coefficients[0] * r2,
-        leo.modal_coefficients[1] * r2,
-    ];
-    let tr = integrate(&mut leo, Method::Dop853, 0.0, &y0, t_end, &grid, &opts).map_err(oerr)?;
-    let leo_max = tr.component(0).iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let leo_max = simulate(&scenario(scenarios::FIG4_16)?)?.max_abs(0);
     c.insert(
         "C4.fig416.max_pitch_deg".to_string(),
         Computed::num(leo_max.to_degrees()).with_note(format!(
