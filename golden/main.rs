@@ -299,3 +299,88 @@ fn free_free_beam_against_high_precision_values() {
     assert!(textbook[&1] <= 1e-13);
     assert!(textbook[&12] >= 1e-6);
 }
+
+/// Table 5.1 as read from Table 5.2's column names equals the transcript's Table 5.1.
+#[test]
+fn table5_1_actuators_match_the_transcript() {
+    let acts = flexspace::report::table5_1_actuators().unwrap();
+    assert_eq!(acts.len(), 13);
+    assert_eq!(acts[0], (128, 2));
+    assert_eq!(acts[7], (98, 6));
+    let Some(text) = transcript() else {
+        return;
+    };
+    let end = text
+        .find("Table 5.1 Location of Actuators.")
+        .expect("Table 5.1 caption");
+    let start = text[..end]
+        .rfind("Actuator Number")
+        .expect("Table 5.1 header");
+    let printed: Vec<(u32, u8)> = text[start..end]
+        .lines()
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            match f.as_slice() {
+                [k, node, dof] if k.parse::<u32>().is_ok() => {
+                    Some((node.parse().ok()?, dof.parse().ok()?))
+                }
+                _ => None,
+            }
+        })
+        .collect();
+    assert_eq!(printed, acts);
+}
+
+/// The §V.3 verdicts through the user's path: a modal model whose mode shapes hold Table 5.2's
+/// rows at the Table 5.1 (grid, dof) locations (every other dof zero), written as a NASTRAN
+/// punch file, read back, and addressed by (grid, dof) — φᵀB_c equals Table 5.2 to the punch
+/// format's 7 digits (the table has 6), and the structural verdicts of both named sets are the
+/// report's.
+#[test]
+fn section_v3_through_a_punch_file() {
+    use flexspace::model::fe::ModalData;
+    use flexspace::model::modal_io::{parse_modal_punch, ModalReadOptions};
+    let phi = table5_2_matrix().unwrap();
+    let acts = flexspace::report::table5_1_actuators().unwrap();
+    let mut grids: Vec<u32> = acts.iter().map(|a| a.0).collect();
+    grids.sort_unstable();
+    grids.dedup();
+    // one extra grid without actuators, as a real model has
+    grids.push(1524);
+    let nm = phi.len();
+    let mut shapes = faer::Mat::<f64>::zeros(6 * grids.len(), nm);
+    for (j, &(g, d)) in acts.iter().enumerate() {
+        let p = grids.iter().position(|&x| x == g).unwrap();
+        for (n, row) in phi.iter().enumerate() {
+            shapes[(6 * p + d as usize - 1, n)] = row[j];
+        }
+    }
+    // rigid modes 1-6 at zero frequency; stand-in distinct flexible frequencies
+    let w: Vec<f64> = (0..nm)
+        .map(|i| if i < 6 { 0.0 } else { (i as f64 - 4.0).sqrt() })
+        .collect();
+    let data = ModalData::new(grids, shapes, w, vec![1.0; nm]).unwrap();
+    let text = flexspace::io::write_punch(&data.to_punch("HOOP/COLUMN TABLE 5.2")).unwrap();
+    let back = parse_modal_punch(&text, "table5_2.pch", &ModalReadOptions::default()).unwrap();
+    let pb = back.data.modal_input(&acts).unwrap();
+    for (n, row) in phi.iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            assert!(
+                (pb[(n, j)] - v).abs() <= 5e-7 * v.abs(),
+                "mode {n} actuator {j}: {} vs {v}",
+                pb[(n, j)]
+            );
+        }
+    }
+    for (set, controllable) in [
+        ([0usize, 1, 2, 3, 4, 11], true),
+        ([0, 1, 2, 3, 5, 6], false),
+    ] {
+        let rows: Vec<Vec<f64>> = (0..nm)
+            .map(|n| set.iter().map(|&j| pb[(n, j)]).collect())
+            .collect();
+        let (a, b) = flexspace::report::hoop_column_modal_pattern(&rows, 6, 1e-5).unwrap();
+        let v = flexspace::structure::structural_controllability(&a, &b).unwrap();
+        assert_eq!(v.controllable, controllable, "set {set:?}");
+    }
+}

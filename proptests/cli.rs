@@ -1017,3 +1017,171 @@ fn coupling_cli_json_and_bad_input() {
         "3 or 6 rows each",
     );
 }
+
+/// The Hoop/Column modal model of Table 5.2 as a punch file (Table 5.2's rows at the Table 5.1
+/// locations, zeros elsewhere, six rigid modes and stand-in flexible frequencies).
+fn table5_2_punch() -> std::path::PathBuf {
+    use flexspace::model::fe::ModalData;
+    let phi = flexspace::report::table5_2_matrix().unwrap();
+    let acts = flexspace::report::table5_1_actuators().unwrap();
+    let mut grids: Vec<u32> = acts.iter().map(|a| a.0).collect();
+    grids.sort_unstable();
+    grids.dedup();
+    let nm = phi.len();
+    let mut shapes = faer::Mat::<f64>::zeros(6 * grids.len(), nm);
+    for (j, &(g, d)) in acts.iter().enumerate() {
+        let p = grids.iter().position(|&x| x == g).unwrap();
+        for (n, row) in phi.iter().enumerate() {
+            shapes[(6 * p + d as usize - 1, n)] = row[j];
+        }
+    }
+    let w: Vec<f64> = (0..nm)
+        .map(|i| if i < 6 { 0.0 } else { (i as f64 - 4.0).sqrt() })
+        .collect();
+    let data = ModalData::new(grids, shapes, w, vec![1.0; nm]).unwrap();
+    let text = flexspace::io::write_punch(&data.to_punch("HOOP/COLUMN")).unwrap();
+    tmp("hoop_column.pch", text.as_bytes())
+}
+
+#[test]
+fn actuators_cli_reproduces_section_v3_from_a_punch_file() {
+    let pch = table5_2_punch();
+    let p = pch.to_str().unwrap();
+    let run_set = |set: &[&str]| {
+        let mut args = vec!["actuators", p, "--json"];
+        for a in set {
+            args.push("--actuator");
+            args.push(a);
+        }
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    // (1 2 3 4 5 12): structurally controllable, numerically too (margin 2.8e-7, above the
+    // default rank tolerance)
+    let a = run_set(&["128:2", "129:1", "130:2", "131:1", "118:1", "99:1"]);
+    assert_eq!(a["structural"]["controllable"], true);
+    assert_eq!(a["numerical"]["controllable"], true);
+    assert_eq!(a["numerical"]["staircase_controllable"], true);
+    assert_eq!(a["numerical"]["margin_exceeds_zero_tol"], false);
+    let margin = a["numerical"]["margin"].as_f64().unwrap();
+    assert!((margin - 2.769e-7).abs() < 1e-9, "{margin}");
+    assert_eq!(a["phi_t_bc"].as_array().unwrap().len(), 13);
+    // (1 2 3 4 6 7): not enough; states 1 2 8 13 14 15 21 26 (1-based) unreachable
+    let b = run_set(&["128:2", "129:1", "130:2", "131:T1", "118:2", "1101:2"]);
+    assert_eq!(b["structural"]["controllable"], false);
+    let un: Vec<u64> = b["structural"]["unreachable_states"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(un, vec![0, 1, 7, 12, 13, 14, 20, 25]);
+    assert_eq!(b["numerical"]["controllable"], false);
+    assert_eq!(b["numerical"]["staircase_controllable"], false);
+    // text output
+    let (code, out, _) = run(&["actuators", p, "--actuator", "128:2"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("NOT controllable"), "{out}");
+    // bad input: unknown grid, bad dof, bad spec, no frequencies
+    assert_clean_error(&["actuators", p, "--actuator", "5:1"], "grid 5");
+    assert_clean_error(&["actuators", p, "--actuator", "128:7"], "dof");
+    assert_clean_error(&["actuators", p, "--actuator", "128"], "GRID:DOF");
+    let csv = tmp(
+        "act_nofreq.csv",
+        b"grid,dof,m1\n1,1,1\n1,2,0\n1,3,0\n1,4,0\n1,5,0\n1,6,0\n",
+    );
+    assert_clean_error(
+        &["actuators", csv.to_str().unwrap(), "--actuator", "1:1"],
+        "no frequencies",
+    );
+    let broken = tmp(
+        "act_broken.pch",
+        std::fs::read_to_string(&pch)
+            .unwrap()
+            .replacen("-CONT-", "-CONX-", 1)
+            .as_bytes(),
+    );
+    assert_clean_error(
+        &["actuators", broken.to_str().unwrap(), "--actuator", "128:2"],
+        "line 8",
+    );
+}
+
+#[test]
+fn coupling_cli_reads_punch_and_cylindrical_points() {
+    // the 4-point model of `coupling_cli_json_and_bad_input`, as a punch file with the grids in
+    // another order and one massless grid, and the points in cylindrical coordinates
+    use flexspace::model::fe::ModalData;
+    let pts = [
+        (1u32, 1.0, 0.0),
+        (2, -1.0, 0.0),
+        (3, 0.0, 1.0),
+        (4, 0.0, -1.0),
+    ];
+    let order = [3u32, 9, 1, 4, 2];
+    let mut shapes = faer::Mat::<f64>::zeros(6 * order.len(), 2);
+    for (p, g) in order.iter().enumerate() {
+        if let Some(&(_, x, y)) = pts.iter().find(|q| q.0 == *g) {
+            shapes[(6 * p + 2, 0)] = 1.0;
+            shapes[(6 * p, 1)] = -y;
+            shapes[(6 * p + 1, 1)] = x;
+        } else {
+            shapes[(6 * p + 2, 0)] = 7.0; // a massless grid: must not enter H or L
+        }
+    }
+    let data = ModalData::new(order.to_vec(), shapes, vec![0.0, 0.0], vec![1.0, 1.0]).unwrap();
+    let pch = tmp(
+        "cpl.pch",
+        flexspace::io::write_punch(&data.to_punch("FOUR POINTS"))
+            .unwrap()
+            .as_bytes(),
+    );
+    let masses = tmp(
+        "cpl_cyl.csv",
+        b"grid,r,theta,z,mass\n1,1,0,0,1\n2,1,180,0,1\n3,1,90,0,1\n4,1,270,0,1\n",
+    );
+    let (code, out, err) = run(&[
+        "coupling",
+        pch.to_str().unwrap(),
+        "--masses",
+        masses.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["matched_by"], "grid id");
+    assert_eq!(v["model_grids"], 5);
+    assert_eq!(v["massless_grids"], 1);
+    let h = &v["h"];
+    for a in 0..3 {
+        assert!(h[0][a][2].as_f64().unwrap().abs() < 1e-15);
+    }
+    assert!((h[1][0][1].as_f64().unwrap() - 2.0).abs() < 1e-15);
+    assert!((h[1][1][0].as_f64().unwrap() + 2.0).abs() < 1e-15);
+    assert!((v["l_trace"][0][0].as_f64().unwrap() - 4.0).abs() < 1e-15);
+    // a mass point the model does not have
+    let extra = tmp(
+        "cpl_extra.csv",
+        b"grid,x,y,z,mass\n1,1,0,0,1\n2,-1,0,0,1\n3,0,1,0,1\n5,0,-1,0,1\n",
+    );
+    assert_clean_error(
+        &[
+            "coupling",
+            pch.to_str().unwrap(),
+            "--masses",
+            extra.to_str().unwrap(),
+        ],
+        "grid 5",
+    );
+    let both = tmp("cpl_both.csv", b"grid,x,y,z,r,theta,mass\n1,1,0,0,1,0,1\n");
+    assert_clean_error(
+        &[
+            "coupling",
+            pch.to_str().unwrap(),
+            "--masses",
+            both.to_str().unwrap(),
+        ],
+        "not both",
+    );
+}

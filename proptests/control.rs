@@ -348,3 +348,85 @@ fn bad_input_is_an_error() {
     assert_eq!(c.controllable_dim, 0);
     assert_eq!(kalman_rank(a.as_ref(), b_none.as_ref()).unwrap(), 0);
 }
+
+/// A modal model with repeated frequencies (drawn from {0, 1, 2, 3}) and an input matrix whose
+/// rows on one cluster may be made dependent (rank-deficient) or zero, over six decades of row
+/// scale (the modal masses).
+fn modal_case(m: usize, p: usize, seed: u64, defect: u8) -> (Vec<f64>, Mat<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let w: Vec<f64> = (0..m)
+        .map(|_| f64::from(rng.random_range(0u8..4)))
+        .collect();
+    let mut b = gaussian(m, p, seed ^ 9);
+    for i in 0..m {
+        let s = 10f64.powi(rng.random_range(-3..=3));
+        for j in 0..p {
+            b[(i, j)] *= s;
+        }
+    }
+    let target = w[0];
+    let members: Vec<usize> = (0..m).filter(|&i| w[i] == target).collect();
+    match defect {
+        // a cluster row made a combination of the others in the cluster
+        1 if members.len() >= 2 => {
+            let (a, c) = (members[0], members[1]);
+            for j in 0..p {
+                b[(c, j)] = -2.5 * b[(a, j)];
+            }
+        }
+        // a mode no actuator moves
+        2 => {
+            for j in 0..p {
+                b[(members[0], j)] = 0.0;
+            }
+        }
+        _ => {}
+    }
+    (w, b)
+}
+
+proptest! {
+    #![proptest_config(crate::common::cases(200))]
+
+    /// The cluster test against the staircase on the second-order pair (the independent
+    /// oracle): the same verdict on every random modal model, controllable or not.
+    #[test]
+    fn modal_cluster_test_agrees_with_the_staircase(
+        m in 1usize..9, p in 1usize..5, seed in any::<u64>(), defect in 0u8..3
+    ) {
+        let (w, b) = modal_case(m, p, seed, defect);
+        let v = modal_controllability(&w, b.as_ref(), &ModalControllabilityOptions::default()).unwrap();
+        let a = Mat::<f64>::from_fn(m, m, |i, j| if i == j { -w[i] * w[i] } else { 0.0 });
+        let s = second_order_controllability(a.as_ref(), None, b.as_ref(), &default()).unwrap();
+        prop_assert_eq!(v.controllable, s.controllable, "clusters {:?}", v.clusters);
+        // and the clusters partition the modes, each of one frequency
+        let mut all: Vec<usize> = v.clusters.iter().flat_map(|c| c.modes.clone()).collect();
+        all.sort_unstable();
+        prop_assert_eq!(all, (0..m).collect::<Vec<_>>());
+        for c in &v.clusters {
+            prop_assert!(c.modes.iter().all(|&i| w[i] == w[c.modes[0]]));
+            // a cluster larger than the number of inputs is never controlled
+            if c.modes.len() > p {
+                prop_assert!(!c.controlled);
+            }
+        }
+        if defect == 2 {
+            prop_assert!(!v.controllable);
+        }
+    }
+}
+
+#[test]
+fn modal_controllability_rejects_bad_input() {
+    let b = Mat::<f64>::from_fn(2, 1, |_, _| 1.0);
+    let o = ModalControllabilityOptions::default();
+    assert!(modal_controllability(&[1.0], b.as_ref(), &o).is_err());
+    assert!(modal_controllability(&[1.0, -1.0], b.as_ref(), &o).is_err());
+    assert!(modal_controllability(&[1.0, f64::NAN], b.as_ref(), &o).is_err());
+    let mut bn = b.clone();
+    bn[(1, 0)] = f64::INFINITY;
+    assert!(modal_controllability(&[1.0, 2.0], bn.as_ref(), &o).is_err());
+    // two modes at one frequency and one actuator: never controllable
+    let v = modal_controllability(&[2.0, 2.0], b.as_ref(), &o).unwrap();
+    assert!(!v.controllable && v.margin == 0.0);
+}

@@ -1112,7 +1112,13 @@ pub struct CouplingEntry {
 /// The output of `flexspace coupling`.
 #[derive(Clone, Debug, Serialize)]
 pub struct CouplingSummary {
-    /// Grid points.
+    /// How the mode rows were matched to the mass points: `"grid id"` or `"order"`.
+    pub matched_by: &'static str,
+    /// Grid points of the modal model.
+    pub model_grids: usize,
+    /// Grid points of the model without a lumped mass (left out of H and L).
+    pub massless_grids: usize,
+    /// Mass points.
     pub points: usize,
     /// Modes.
     pub modes: usize,
@@ -1130,73 +1136,221 @@ pub struct CouplingSummary {
     pub largest_intermodal: Vec<CouplingEntry>,
 }
 
-/// Parses a points/masses CSV (`grid,x,y,z,mass`, header required, `#` comments) into validated
-/// [`crate::coupling::MassPoints`] (the fuzz target's entry point).
+/// Lumped masses at grid points, as read from a points file.
+#[derive(Clone, Debug)]
+pub struct GridMasses {
+    /// The `grid` column of each point, as written.
+    pub grids: Vec<String>,
+    /// Coordinates (Cartesian) and masses.
+    pub points: crate::coupling::MassPoints,
+    /// Whether the file gave cylindrical coordinates (`r,theta,z`, θ in degrees), converted
+    /// with [`crate::model::geometry::cylindrical_to_cartesian`] (the report's DCS).
+    pub cylindrical: bool,
+}
+
+impl GridMasses {
+    /// The grid ids, when every `grid` entry is a non-negative integer.
+    pub fn ids(&self) -> Option<Vec<u32>> {
+        self.grids.iter().map(|g| g.parse().ok()).collect()
+    }
+}
+
+/// Parses a points/masses CSV into validated [`crate::coupling::MassPoints`] (the fuzz
+/// target's entry point): a header naming the columns `grid`, `mass` and either `x,y,z` or
+/// `r,theta,z` (cylindrical, θ in degrees, as Reference 2 lists the Hoop/Column nodes), in any
+/// order; `#` comments.
 ///
 /// # Errors
 /// A message naming the record (1-based, after the header) or the invalid point.
 pub fn parse_mass_points(text: &str) -> Result<crate::coupling::MassPoints, String> {
-    #[derive(serde::Deserialize)]
-    struct Row {
-        #[allow(dead_code)]
-        grid: String,
-        x: f64,
-        y: f64,
-        z: f64,
-        mass: f64,
-    }
+    parse_grid_masses(text).map(|g| g.points)
+}
+
+/// As [`parse_mass_points`], keeping the grid column.
+///
+/// # Errors
+/// As [`parse_mass_points`].
+pub fn parse_grid_masses(text: &str) -> Result<GridMasses, String> {
     let mut rdr = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
-    let (mut coords, mut ms) = (Vec::new(), Vec::new());
-    for (i, r) in rdr.deserialize::<Row>().enumerate() {
+    let header = rdr.headers().map_err(|e| format!("header: {e}"))?.clone();
+    let col = |name: &str| header.iter().position(|h| h.eq_ignore_ascii_case(name));
+    let (grid, mass) = match (col("grid"), col("mass")) {
+        (Some(g), Some(m)) => (g, m),
+        _ => {
+            return Err(format!(
+                "the header must name the columns grid, mass and x,y,z or r,theta,z; found '{}'",
+                crate::io::excerpt(&header.iter().collect::<Vec<_>>().join(","))
+            ))
+        }
+    };
+    let (coords_cols, cylindrical) = match (col("x"), col("y"), col("z"), col("r"), col("theta")) {
+        (Some(x), Some(y), Some(z), None, None) => ([x, y, z], false),
+        (None, None, Some(z), Some(r), Some(t)) => ([r, t, z], true),
+        _ => {
+            return Err(format!(
+                "the header must name either x,y,z or r,theta,z (not both); found '{}'",
+                crate::io::excerpt(&header.iter().collect::<Vec<_>>().join(","))
+            ))
+        }
+    };
+    let (mut grids, mut coords, mut ms) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, r) in rdr.records().enumerate() {
+        let rec = i + 1;
         let r = r.map_err(|e| {
             let msg = e
                 .to_string()
                 .split_whitespace()
                 .collect::<Vec<_>>()
                 .join(" ");
-            format!("record {} (1-based, after the header): {msg}", i + 1)
+            format!("record {rec} (1-based, after the header): {msg}")
         })?;
-        coords.push([r.x, r.y, r.z]);
-        ms.push(r.mass);
+        let num = |c: usize| -> Result<f64, String> {
+            let s = r.get(c).unwrap_or("");
+            s.parse::<f64>().map_err(|_| {
+                format!(
+                    "record {rec} (1-based, after the header): {} = '{}' is not a number",
+                    crate::io::excerpt(&header[c]),
+                    crate::io::excerpt(s)
+                )
+            })
+        };
+        let (a, b, c) = (
+            num(coords_cols[0])?,
+            num(coords_cols[1])?,
+            num(coords_cols[2])?,
+        );
+        coords.push(if cylindrical {
+            crate::model::geometry::cylindrical_to_cartesian(a, b, c)
+        } else {
+            [a, b, c]
+        });
+        ms.push(num(mass)?);
+        grids.push(r.get(grid).unwrap_or("").to_string());
     }
-    crate::coupling::MassPoints::new(coords, ms).map_err(|e| e.to_string())
+    let points = crate::coupling::MassPoints::new(coords, ms).map_err(|e| e.to_string())?;
+    Ok(GridMasses {
+        grids,
+        points,
+        cylindrical,
+    })
 }
 
-/// `flexspace coupling MODES --masses POINTS.csv`: H and L (eqs 6.12–6.13) for the mode shapes
-/// in MODES (Matrix Market, 3 or 6 rows per point in the masses file's order — NASTRAN's
-/// T1 T2 T3 [R1 R2 R3]; the rotations carry no lumped mass and are ignored), with the points
-/// and masses from a CSV file `grid,x,y,z,mass` (header required).
+/// The mass points and matched translational mode shapes of `flexspace coupling` (and its
+/// rerun pictures).
+#[derive(Clone, Debug)]
+pub struct CouplingInputs {
+    /// The points file.
+    pub masses: GridMasses,
+    /// T1 T2 T3 of every mode at the mass points, in the points file's order.
+    pub shapes: crate::coupling::ModeShapes,
+    /// `"grid id"` or `"order"`.
+    pub matched_by: &'static str,
+    /// Grid points of the modal model.
+    pub model_grids: usize,
+}
+
+/// The inputs of `flexspace coupling MODES --masses POINTS.csv`: the translational mode shapes
+/// in MODES matched to the points and masses of a CSV file (see [`parse_mass_points`]).
+///
+/// MODES is a NASTRAN punch file, a modal CSV or a Matrix Market file (see
+/// [`crate::model::modal_io`]). When it names its grids (punch, CSV, Matrix Market with
+/// `% grids:` lines) the points are matched to them by grid id — the model's other grids carry
+/// no lumped mass and are left out; otherwise (a Matrix Market file without ids, 3 or 6 rows per
+/// point) the rows are taken in the order of the masses file. Rotations (R1 R2 R3) carry no
+/// lumped mass and are not used.
 ///
 /// # Errors
-/// Unreadable or malformed files (the line is named), shapes, every
-/// [`crate::coupling::CouplingError`].
-pub fn coupling_summary(modes: &Path, masses: &Path) -> Result<CouplingSummary, Error> {
-    use crate::coupling::{first_moment_coefficients, modal_coupling_coefficients, ModeShapes};
+/// Unreadable or malformed files (the line is named), a masses grid the model lacks, shapes,
+/// every [`crate::coupling::CouplingError`].
+pub fn coupling_inputs(
+    modes: &Path,
+    masses: &Path,
+    opts: &crate::model::modal_io::ModalReadOptions,
+) -> Result<CouplingInputs, Error> {
     let text = std::fs::read_to_string(masses)
         .map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
-    let pts =
-        parse_mass_points(&text).map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
-    let phi = read_dense(modes)?;
-    let k = pts.coords.len();
-    let per = if phi.nrows() == 3 * k {
-        3
-    } else if phi.nrows() == 6 * k {
-        6
-    } else {
-        return Err(Error::Usage(format!(
-            "{}: {} rows, but {} points need 3 or 6 rows each ({} or {})",
-            modes.display(),
-            phi.nrows(),
-            k,
-            3 * k,
-            6 * k
-        )));
+    let gm =
+        parse_grid_masses(&text).map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
+    let k = gm.points.coords.len();
+    let is_mtx = modes
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mtx"));
+    let by_order = |phi: faer::Mat<f64>| -> Result<faer::Mat<f64>, Error> {
+        let per = if phi.nrows() == 3 * k {
+            3
+        } else if phi.nrows() == 6 * k {
+            6
+        } else {
+            return Err(Error::Usage(format!(
+                "{}: {} rows, but {} points need 3 or 6 rows each ({} or {})",
+                modes.display(),
+                phi.nrows(),
+                k,
+                3 * k,
+                6 * k
+            )));
+        };
+        Ok(faer::Mat::<f64>::from_fn(3 * k, phi.ncols(), |r, n| {
+            phi[(per * (r / 3) + r % 3, n)]
+        }))
     };
-    let t = faer::Mat::<f64>::from_fn(3 * k, phi.ncols(), |r, n| phi[(per * (r / 3) + r % 3, n)]);
-    let shapes = ModeShapes::new(t, k)?;
+    let three_rows = if is_mtx {
+        Some(read_dense(modes)?).filter(|d| d.nrows() == 3 * k)
+    } else {
+        None
+    };
+    let (t, matched_by, model_grids) = if let Some(d) = three_rows {
+        (by_order(d)?, "order", k)
+    } else {
+        let f = crate::model::modal_io::read_modal_data(modes, opts)?;
+        if f.grid_ids_given {
+            let ids = gm.ids().ok_or_else(|| {
+                Error::Usage(format!(
+                    "{}: the grid column must hold integer grid ids to match the grids of {}",
+                    masses.display(),
+                    modes.display()
+                ))
+            })?;
+            (
+                f.data.translations_at(&ids)?,
+                "grid id",
+                f.data.grids().len(),
+            )
+        } else {
+            (by_order(f.data.shapes.clone())?, "order", k)
+        }
+    };
+    let shapes = crate::coupling::ModeShapes::new(t, k)?;
+    Ok(CouplingInputs {
+        masses: gm,
+        shapes,
+        matched_by,
+        model_grids,
+    })
+}
+
+/// `flexspace coupling MODES --masses POINTS.csv`: H and L (eqs 6.12–6.13); see
+/// [`coupling_inputs`] for how the files are read and matched.
+///
+/// # Errors
+/// As [`coupling_inputs`]; every [`crate::coupling::CouplingError`].
+pub fn coupling_summary(
+    modes: &Path,
+    masses: &Path,
+    opts: &crate::model::modal_io::ModalReadOptions,
+) -> Result<CouplingSummary, Error> {
+    use crate::coupling::{first_moment_coefficients, modal_coupling_coefficients};
+    let CouplingInputs {
+        masses: gm,
+        shapes,
+        matched_by,
+        model_grids,
+    } = coupling_inputs(modes, masses, opts)?;
+    let pts = gm.points;
+    let k = pts.coords.len();
     let h = first_moment_coefficients(&pts, &shapes)?;
     let l = modal_coupling_coefficients(&pts, &shapes)?;
     let nm = shapes.count();
@@ -1229,6 +1383,9 @@ pub fn coupling_summary(modes: &Path, masses: &Path) -> Result<CouplingSummary, 
     entries.sort_by(|x, y| y.value.abs().total_cmp(&x.value.abs()));
     entries.truncate(10);
     Ok(CouplingSummary {
+        matched_by,
+        model_grids,
+        massless_grids: model_grids - k,
         points: k,
         modes: nm,
         total_mass: pts.total(),
@@ -1237,5 +1394,213 @@ pub fn coupling_summary(modes: &Path, masses: &Path) -> Result<CouplingSummary, 
         h,
         l_trace,
         largest_intermodal: entries,
+    })
+}
+
+/// Parses an actuator `GRID:DOF` (or `GRID,DOF`), DOF 1–6 or T1 T2 T3 R1 R2 R3, as Table 5.1
+/// lists them (`128:2`).
+///
+/// # Errors
+/// A message naming the text.
+pub fn parse_actuator(text: &str) -> Result<(u32, u8), String> {
+    let shown = crate::io::excerpt(text);
+    let (g, d) = text
+        .split_once([':', ','])
+        .ok_or_else(|| format!("actuator '{shown}': expected GRID:DOF, e.g. 128:2"))?;
+    let grid = g
+        .trim()
+        .parse::<u32>()
+        .map_err(|_| format!("actuator '{shown}': the grid is not a grid id"))?;
+    let dof = match d.trim().to_ascii_uppercase().as_str() {
+        "T1" => 1,
+        "T2" => 2,
+        "T3" => 3,
+        "R1" => 4,
+        "R2" => 5,
+        "R3" => 6,
+        other => other
+            .parse::<u8>()
+            .ok()
+            .filter(|x| (1..=6).contains(x))
+            .ok_or_else(|| format!("actuator '{shown}': the dof is not 1-6 or T1..R3"))?,
+    };
+    Ok((grid, dof))
+}
+
+/// The structural verdict of `flexspace actuators`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ActuatorsStructural {
+    /// Entries of φᵀB_c with |value| ≤ this count as zero (the report's 10⁻⁵ by default, §V.3).
+    pub zero_tol: f64,
+    /// Lin's verdict on the 2m-state pattern of eq 5.4.
+    pub controllable: bool,
+    /// States (0-based; 0..m the modal amplitudes, m..2m their rates) no actuator reaches.
+    pub unreachable_states: Vec<usize>,
+    /// Term rank of `[A B]` (2m when there is no dilation).
+    pub term_rank_ab: usize,
+}
+
+/// The numerical verdict of `flexspace actuators`, on `B̃ = diag(1/mᵢ)φᵀB_c` with the entries
+/// `|φᵀB_c| ≤ zero_tol` set to zero (as the report treats them, §V.3).
+#[derive(Clone, Debug, Serialize)]
+pub struct ActuatorsNumerical {
+    /// Whether the frequency-cluster test finds every cluster controlled
+    /// ([`crate::control::modal_controllability`]).
+    pub controllable: bool,
+    /// The margin: the smallest σ_min over the clusters of `B̃ = diag(1/mᵢ)φᵀB_c`.
+    pub margin: f64,
+    /// The modes (0-based) of the weakest cluster.
+    pub weakest_modes: Vec<usize>,
+    /// The rank tolerance used (the SVD's backward error, `max(m, p) · ε · ‖B̃‖₂`).
+    pub tolerance: f64,
+    /// Whether the margin exceeds the zero threshold too: when it does not, the verdict rests on
+    /// entries no larger than those the data says are zero (the report's set (1 2 3 4 5 12):
+    /// margin 2.8 · 10⁻⁷ against 10⁻⁵), so a model within the data's precision may not be
+    /// controllable.
+    pub margin_exceeds_zero_tol: bool,
+    /// Every cluster.
+    pub clusters: Vec<crate::control::ModalCluster>,
+    /// The staircase on the m-state pair (−Ω², B̃), the independent check (reduction theorem,
+    /// Ch. III): its verdict and the controllable dimension of the 2m-state pair.
+    pub staircase_controllable: bool,
+    /// Controllable dimension (of 2m) by the staircase.
+    pub staircase_dim: usize,
+}
+
+/// The output of `flexspace actuators`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ActuatorsSummary {
+    /// The modal data's format.
+    pub format: crate::model::modal_io::ModalFormat,
+    /// Grid points of the model.
+    pub grids: usize,
+    /// Modes.
+    pub modes: usize,
+    /// The actuators as given, `"grid:dof"`.
+    pub actuators: Vec<String>,
+    /// Frequencies (rad/s).
+    pub frequencies: Vec<f64>,
+    /// Whether the modal masses came from the file or the options (else 1: NASTRAN's
+    /// mass-normalised shapes).
+    pub modal_masses_given: bool,
+    /// Modes whose small negative eigenvalue was read as a rigid-body mode, with the eigenvalue.
+    pub rigid_clamped: Vec<(usize, f64)>,
+    /// φᵀB_c, modes × actuators (row-major).
+    pub phi_t_bc: Vec<Vec<f64>>,
+    /// The structural verdict.
+    pub structural: ActuatorsStructural,
+    /// The numerical verdict.
+    pub numerical: ActuatorsNumerical,
+    /// What the reader skipped.
+    pub notes: Vec<String>,
+}
+
+/// `flexspace actuators MODES --actuator G:D …`: φᵀB_c for unit actuators at (grid, dof)
+/// (Table 5.1's form), the structural verdict of the eq 5.4 pattern (§V.3) and the numerical
+/// verdict with its margin (frequency clusters, checked by the staircase).
+///
+/// # Errors
+/// File errors, an actuator at a grid or dof the model lacks, no actuators, a modal file
+/// without frequencies (a CSV without an `omega` row, a Matrix Market file without `% omega:`),
+/// kernel errors.
+pub fn actuators_summary(
+    modes: &Path,
+    actuators: &[(u32, u8)],
+    zero_tol: f64,
+    opts: &crate::model::modal_io::ModalReadOptions,
+) -> Result<ActuatorsSummary, Error> {
+    use crate::control::{
+        modal_controllability, second_order_controllability, ControllabilityOptions,
+        ModalControllabilityOptions,
+    };
+    if actuators.is_empty() {
+        return Err(Error::Usage("give at least one --actuator GRID:DOF".into()));
+    }
+    if !(zero_tol.is_finite() && zero_tol >= 0.0) {
+        return Err(Error::Usage(format!(
+            "--zero-tol {zero_tol}: must be finite and >= 0"
+        )));
+    }
+    let f = crate::model::modal_io::read_modal_data(modes, opts)?;
+    if !f.frequencies_given {
+        return Err(Error::Usage(format!(
+            "{}: the file gives no frequencies (a CSV needs an 'omega' row, a Matrix Market file '% omega:' lines); the controllability of eq 5.4 depends on them",
+            modes.display()
+        )));
+    }
+    let d = &f.data;
+    let nm = d.modes();
+    let pb = d.modal_input(actuators)?;
+    let p = actuators.len();
+    let rows_pb: Vec<Vec<f64>> = (0..nm)
+        .map(|i| (0..p).map(|j| pb[(i, j)]).collect())
+        .collect();
+    // structural: -Omega^2 on the diagonal where omega > 0, B pattern of phi^T B_c
+    let k = Pattern::from_entries(
+        nm,
+        nm,
+        (0..nm).filter(|&i| d.frequencies[i] > 0.0).map(|i| (i, i)),
+    )?;
+    let b = Pattern::from_dense(&rows_pb, zero_tol)?;
+    let (pa, pbb) = crate::structure::second_order_pattern(&k, &Pattern::empty(nm, nm), &b)?;
+    let sv = structural_controllability(&pa, &pbb)?;
+    // numerical: B~ = diag(1/m) phi^T B_c, with the entries the structural test counts as zero
+    // set to zero (the report's modelling decision, section V.3, applied to both tests)
+    let bt = faer::Mat::<f64>::from_fn(nm, p, |i, j| {
+        let v = pb[(i, j)];
+        if v.abs() <= zero_tol {
+            0.0
+        } else {
+            v / d.modal_masses[i]
+        }
+    });
+    let mc = modal_controllability(
+        &d.frequencies,
+        bt.as_ref(),
+        &ModalControllabilityOptions::default(),
+    )?;
+    let a = faer::Mat::<f64>::from_fn(nm, nm, |i, j| {
+        if i == j {
+            -d.frequencies[i] * d.frequencies[i]
+        } else {
+            0.0
+        }
+    });
+    let st = second_order_controllability(
+        a.as_ref(),
+        None,
+        bt.as_ref(),
+        &ControllabilityOptions::default(),
+    )?;
+    Ok(ActuatorsSummary {
+        format: f.format,
+        grids: d.grids().len(),
+        modes: nm,
+        actuators: actuators.iter().map(|(g, d)| format!("{g}:{d}")).collect(),
+        frequencies: d.frequencies.clone(),
+        modal_masses_given: f.modal_masses_given,
+        rigid_clamped: f.rigid_clamped.clone(),
+        phi_t_bc: rows_pb,
+        structural: ActuatorsStructural {
+            zero_tol,
+            controllable: sv.controllable,
+            unreachable_states: sv.unreachable_states,
+            term_rank_ab: sv.term_rank_ab,
+        },
+        numerical: ActuatorsNumerical {
+            controllable: mc.controllable,
+            margin: mc.margin,
+            weakest_modes: mc
+                .clusters
+                .get(mc.weakest)
+                .map(|c| c.modes.clone())
+                .unwrap_or_default(),
+            tolerance: mc.tolerance,
+            margin_exceeds_zero_tol: mc.margin > zero_tol,
+            clusters: mc.clusters,
+            staircase_controllable: st.controllable,
+            staircase_dim: st.controllable_dim,
+        },
+        notes: f.notes,
     })
 }

@@ -162,12 +162,41 @@ enum Command {
     /// Rigid/flexible coupling coefficients H and L of a lumped-mass modal model (Ch. VI, eqs
     /// 6.12-6.13).
     Coupling {
-        /// Mode shapes (Matrix Market): 3 or 6 rows per point (T1 T2 T3 [R1 R2 R3]), one column
-        /// per mode, points in the order of the masses file.
+        /// Mode shapes: NASTRAN punch (.pch), modal CSV (grid,dof,<modes>) or Matrix Market
+        /// (.mtx: 6 rows per grid, ids on '% grids:' lines; without ids, 3 or 6 rows per point
+        /// in the order of the masses file).
         modes: PathBuf,
-        /// Points and masses: CSV with the header `grid,x,y,z,mass`.
+        /// Points and masses: CSV with the columns grid, mass and x,y,z or r,theta,z
+        /// (cylindrical, theta in degrees).
         #[arg(long)]
         masses: PathBuf,
+        /// Punch files: read only this subcase.
+        #[arg(long)]
+        subcase: Option<u32>,
+        /// Log the grid points (coloured by mass) and each mode shape to a rerun recording
+        /// (needs the `rerun` feature).
+        #[arg(long, value_name = "FILE.rrd")]
+        rerun: Option<PathBuf>,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// phi^T B_c of actuators at (grid, dof) and the structural and numerical controllability of
+    /// the modal model (Ch. V eqs 5.3-5.4, section V.3).
+    Actuators {
+        /// Modal data: NASTRAN punch (.pch), modal CSV with an 'omega' row, or Matrix Market
+        /// with '% grids:' and '% omega:' lines.
+        modes: PathBuf,
+        /// An actuator GRID:DOF (DOF 1-6 or T1..R3), e.g. --actuator 128:2; repeat for more.
+        #[arg(long = "actuator", value_name = "GRID:DOF", required = true)]
+        actuators: Vec<String>,
+        /// Entries of phi^T B_c with |value| <= T count as zero in the structural test (the
+        /// report's threshold, section V.3).
+        #[arg(long, default_value_t = 1e-5, value_name = "T")]
+        zero_tol: f64,
+        /// Punch files: read only this subcase.
+        #[arg(long)]
+        subcase: Option<u32>,
         /// JSON output.
         #[arg(long)]
         json: bool,
@@ -637,16 +666,26 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
         Command::Coupling {
             modes,
             masses,
+            subcase,
+            rerun,
             json: as_json,
         } => {
-            let s = flexspace::app::coupling_summary(&modes, &masses)?;
+            let mut opts = flexspace::model::modal_io::ModalReadOptions::default();
+            opts.subcase = subcase;
+            let s = flexspace::app::coupling_summary(&modes, &masses, &opts)?;
+            if let Some(path) = rerun {
+                log_modal_model(&path, &modes, &masses, &opts)?;
+            }
             if as_json {
                 outln!(out, "{}", json(&s)?);
             } else {
                 outln!(
                     out,
-                    "{} points, {} modes, total mass {}, centre of mass [{:.6e}, {:.6e}, {:.6e}]",
+                    "{} mass points matched by {} ({} grids in the model, {} without mass), {} modes, total mass {}, centre of mass [{:.6e}, {:.6e}, {:.6e}]",
                     s.points,
+                    s.matched_by,
+                    s.model_grids,
+                    s.massless_grids,
                     s.modes,
                     s.total_mass,
                     s.center[0],
@@ -674,6 +713,78 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                         e.value
                     );
                 }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Actuators {
+            modes,
+            actuators,
+            zero_tol,
+            subcase,
+            json: as_json,
+        } => {
+            let acts = actuators
+                .iter()
+                .map(|a| flexspace::app::parse_actuator(a))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(Error::Usage)?;
+            let mut opts = flexspace::model::modal_io::ModalReadOptions::default();
+            opts.subcase = subcase;
+            let s = flexspace::app::actuators_summary(&modes, &acts, zero_tol, &opts)?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "{} grids, {} modes, {} actuators ({}); modal masses {}",
+                    s.grids,
+                    s.modes,
+                    s.actuators.len(),
+                    s.actuators.join(" "),
+                    if s.modal_masses_given {
+                        "from the file"
+                    } else {
+                        "1 (mass-normalised shapes)"
+                    }
+                );
+                for note in &s.notes {
+                    outln!(out, "note: {note}");
+                }
+                for (i, l) in &s.rigid_clamped {
+                    outln!(
+                        out,
+                        "note: mode {i} (0-based) eigenvalue {l:e} read as a rigid-body mode"
+                    );
+                }
+                outln!(
+                    out,
+                    "phi^T B_c (rows: modes, 0-based, with omega in rad/s; columns: actuators):"
+                );
+                for (i, row) in s.phi_t_bc.iter().enumerate() {
+                    let r: Vec<String> = row.iter().map(|v| format!("{v:>13.6e}")).collect();
+                    outln!(out, "  {i:>3} {:>11.5e} {}", s.frequencies[i], r.join(" "));
+                }
+                outln!(
+                    out,
+                    "structural (|entry| <= {:e} is zero): {}; unreachable states (0-based, {} modal amplitudes then rates): {:?}; term rank [A B] = {}",
+                    s.structural.zero_tol,
+                    if s.structural.controllable { "controllable" } else { "NOT controllable" },
+                    s.modes,
+                    s.structural.unreachable_states,
+                    s.structural.term_rank_ab
+                );
+                outln!(
+                    out,
+                    "numerical: {}; margin {:.4e}{} (weakest modes {:?}, tolerance {:.2e}); staircase: {} (dimension {} of {})",
+                    if s.numerical.controllable { "controllable" } else { "NOT controllable" },
+                    s.numerical.margin,
+                    if s.numerical.margin_exceeds_zero_tol { "" } else { ", NOT above the zero threshold: the data cannot resolve it" },
+                    s.numerical.weakest_modes,
+                    s.numerical.tolerance,
+                    if s.numerical.staircase_controllable { "controllable" } else { "NOT controllable" },
+                    s.numerical.staircase_dim,
+                    2 * s.modes
+                );
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -840,6 +951,28 @@ fn log_simulation(
 ) -> Result<(), Error> {
     Err(Error::Usage(
         "--rerun needs the `rerun` feature: cargo run --release --features rerun -- simulate FILE --rerun OUT.rrd".into(),
+    ))
+}
+
+#[cfg(feature = "rerun")]
+fn log_modal_model(
+    path: &std::path::Path,
+    modes: &std::path::Path,
+    masses: &std::path::Path,
+    opts: &flexspace::model::modal_io::ModalReadOptions,
+) -> Result<(), Error> {
+    flexspace::viz::log_modal_model(path, modes, masses, opts)
+}
+
+#[cfg(not(feature = "rerun"))]
+fn log_modal_model(
+    _path: &std::path::Path,
+    _modes: &std::path::Path,
+    _masses: &std::path::Path,
+    _opts: &flexspace::model::modal_io::ModalReadOptions,
+) -> Result<(), Error> {
+    Err(Error::Usage(
+        "--rerun needs the `rerun` feature: cargo run --release --features rerun -- coupling MODES --masses POINTS.csv --rerun OUT.rrd".into(),
     ))
 }
 

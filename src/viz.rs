@@ -215,3 +215,125 @@ pub fn log_simulation(
     rec.flush_blocking().map_err(rr)?;
     Ok(())
 }
+
+/// A blue → yellow ramp (viridis-like end points) for a value in [0, 1].
+fn ramp(t: f64) -> rerun::Color {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let lerp = |a: f64, b: f64| (a + (b - a) * t).round() as u8;
+    rerun::Color::from_rgb(lerp(68.0, 253.0), lerp(1.0, 231.0), lerp(84.0, 37.0))
+}
+
+/// Logs a lumped-mass modal model to a new recording at `path`: `model/points` (the grid points,
+/// coloured and sized by mass, labelled with their grid ids), and for each mode n
+/// `model/mode_<n>/displaced` (the points displaced by the mode's translations, scaled so the
+/// largest displacement is 10 % of the model's extent) with `model/mode_<n>/motion` arrows from
+/// the rest position. Modes are 0-based.
+///
+/// # Errors
+/// rerun I/O errors; shapes that do not fit the points.
+pub fn log_modal_points(
+    path: &std::path::Path,
+    grids: &[String],
+    points: &crate::coupling::MassPoints,
+    shapes: &crate::coupling::ModeShapes,
+) -> Result<(), Error> {
+    let k = points.coords.len();
+    if shapes.phi.nrows() != 3 * k {
+        return Err(Error::Usage(format!(
+            "rerun: {} shape rows for {k} points",
+            shapes.phi.nrows()
+        )));
+    }
+    let rec = rerun::RecordingStreamBuilder::new("flexspace_coupling")
+        .save(path)
+        .map_err(rr)?;
+    let pos: Vec<[f32; 3]> = points
+        .coords
+        .iter()
+        .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32])
+        .collect();
+    let (lo, hi) = points
+        .masses
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(l, h), &m| (l.min(m), h.max(m)));
+    let mut extent = 0.0_f64;
+    for a in 0..3 {
+        let (mn, mx) = points
+            .coords
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
+                (l.min(c[a]), h.max(c[a]))
+            });
+        extent = extent.max(mx - mn);
+    }
+    let extent = if extent > 0.0 { extent } else { 1.0 };
+    let t = |m: f64| if hi > lo { (m - lo) / (hi - lo) } else { 0.5 };
+    rec.log_static(
+        "model/points",
+        &rerun::Points3D::new(pos.iter().copied())
+            .with_colors(points.masses.iter().map(|&m| ramp(t(m))))
+            .with_radii(
+                points
+                    .masses
+                    .iter()
+                    .map(|&m| (0.005 * extent * (0.5 + t(m))) as f32),
+            )
+            .with_labels(grids.iter().map(String::as_str)),
+    )
+    .map_err(rr)?;
+    for n in 0..shapes.count() {
+        let u: Vec<[f64; 3]> = (0..k)
+            .map(|i| {
+                [
+                    shapes.phi[(3 * i, n)],
+                    shapes.phi[(3 * i + 1, n)],
+                    shapes.phi[(3 * i + 2, n)],
+                ]
+            })
+            .collect();
+        let big = u
+            .iter()
+            .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            .fold(0.0, f64::max);
+        let s = if big > 0.0 { 0.1 * extent / big } else { 0.0 };
+        let vec: Vec<[f32; 3]> = u
+            .iter()
+            .map(|v| [(s * v[0]) as f32, (s * v[1]) as f32, (s * v[2]) as f32])
+            .collect();
+        let moved: Vec<[f32; 3]> = pos
+            .iter()
+            .zip(&vec)
+            .map(|(p, v)| [p[0] + v[0], p[1] + v[1], p[2] + v[2]])
+            .collect();
+        rec.log_static(
+            format!("model/mode_{n}/displaced"),
+            &rerun::Points3D::new(moved).with_radii([(0.004 * extent) as f32]),
+        )
+        .map_err(rr)?;
+        rec.log_static(
+            format!("model/mode_{n}/motion"),
+            &rerun::Arrows3D::from_vectors(vec).with_origins(pos.iter().copied()),
+        )
+        .map_err(rr)?;
+    }
+    rec.flush_blocking().map_err(rr)?;
+    Ok(())
+}
+
+/// [`log_modal_points`] for the files of `flexspace coupling`.
+///
+/// # Errors
+/// As [`crate::app::coupling_inputs`] and [`log_modal_points`].
+pub fn log_modal_model(
+    path: &std::path::Path,
+    modes: &std::path::Path,
+    masses: &std::path::Path,
+    opts: &crate::model::modal_io::ModalReadOptions,
+) -> Result<(), Error> {
+    let c = crate::app::coupling_inputs(modes, masses, opts)?;
+    log_modal_points(path, &c.masses.grids, &c.masses.points, &c.shapes)
+}

@@ -20,8 +20,9 @@ mod staircase;
 
 pub use lqr::{lqr, prescribed_stability};
 pub use modal::{
-    damping_ratio, modal_decoupling, spillover, state_feedback_decoupling, ControlError,
-    CoordinateDecoupling, ModalDecoupling, ModalModel, ModeTarget, Spillover, SpilloverPole,
+    damping_ratio, modal_controllability, modal_decoupling, spillover, state_feedback_decoupling,
+    ControlError, CoordinateDecoupling, ModalCluster, ModalControllability,
+    ModalControllabilityOptions, ModalDecoupling, ModalModel, ModeTarget, Spillover, SpilloverPole,
 };
 pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,

@@ -811,3 +811,192 @@ pub fn spillover(
         tolerance,
     })
 }
+
+/// Options of [`modal_controllability`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct ModalControllabilityOptions {
+    /// Frequencies within `cluster_rtol · max(ωᵢ, ωⱼ)` of each other (chained in sorted order)
+    /// form one cluster, tested as a repeated eigenvalue. Default 10⁻⁶: finite-element solvers
+    /// return the frequencies of symmetric structures' repeated modes equal to about 6 digits.
+    pub cluster_rtol: f64,
+    /// A cluster is controlled when its smallest singular value exceeds this absolute value;
+    /// `None` means `max(modes, inputs) · ε · ‖B̃‖₂`, the SVD's own backward error.
+    pub tolerance: Option<f64>,
+}
+
+impl Default for ModalControllabilityOptions {
+    fn default() -> Self {
+        ModalControllabilityOptions {
+            cluster_rtol: 1e-6,
+            tolerance: None,
+        }
+    }
+}
+
+/// One frequency cluster of [`modal_controllability`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModalCluster {
+    /// Its modes (0-based), in increasing frequency.
+    pub modes: Vec<usize>,
+    /// The smallest and largest frequency in it (rad/s).
+    pub frequency: [f64; 2],
+    /// σ_min of the cluster's rows of B̃ (0 when it has more modes than there are inputs).
+    pub sigma_min: f64,
+    /// Whether `sigma_min` exceeds the tolerance.
+    pub controlled: bool,
+}
+
+/// The verdict of [`modal_controllability`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModalControllability {
+    /// Whether every cluster is controlled.
+    pub controllable: bool,
+    /// The clusters, in increasing frequency.
+    pub clusters: Vec<ModalCluster>,
+    /// The smallest σ_min over the clusters: the margin.
+    pub margin: f64,
+    /// The cluster (index into `clusters`) attaining it.
+    pub weakest: usize,
+    /// The tolerance used.
+    pub tolerance: f64,
+}
+
+/// Controllability of the undamped modal model `q̈ᵢ + ωᵢ² qᵢ = (B̃u)ᵢ` (eq 5.3; `B̃ = diag(1/mᵢ)
+/// φᵀB_c`) from the modal input matrix alone: the pair of eq 5.4 is controllable iff, for each
+/// distinct frequency ω, the rows of `B̃` of the modes with that frequency have full row rank.
+///
+/// # Why
+/// A left null vector `[u; v]` of `A − λI` for `A = [0 I; −Ω² 0]` has `u = λv` and
+/// `(Ω² + λ²)v = 0`, so `λ = ±iω` and `v` lives on exactly the modes of frequency ω (at ω = 0,
+/// the rigid modes); `[u; v]ᵀ[0; B̃] = vᵀB̃`. The PBH test at λ therefore asks `vᵀB̃_c ≠ 0` for
+/// every nonzero `v` over the cluster — full row rank of the cluster's rows `B̃_c`. A single mode needs a nonzero row; a cluster of k
+/// repeated modes needs at least k independent actuators (the six rigid modes of the
+/// Hoop/Column need six: §V.3's minimum). σ_min(B̃_c) is then the modal gain of the weakest
+/// direction of the cluster: how hard the actuators must push to move it. The staircase on the
+/// 2m-state pair ([`super::second_order_controllability`]) is the independent check
+/// (`proptests/control.rs`).
+///
+/// # Algorithm
+/// Sort the frequencies, chain neighbours within `cluster_rtol`, one SVD per cluster (faer):
+/// O(m log m + Σ kᵢ² p) — for distinct frequencies O(m p), against O(m³) for the staircase on the
+/// m-state pair.
+///
+/// # Numerical behaviour
+/// Exact in the cluster assignment it is given: frequencies closer than the clustering
+/// tolerance but distinct are treated as repeated, which is the practically meaningful verdict
+/// (a pair with ω₁ − ω₂ = 10⁻⁹ ω and one actuator is controllable in exact arithmetic, with a
+/// PBH margin of order 10⁻⁹). The singular values are accurate to `ε‖B̃‖₂`.
+///
+/// # Errors
+/// [`ControlError::Shape`] (a frequency per row of `B̃`), [`ControlError::Linalg`] (NaN/Inf in
+/// either, a negative frequency, an SVD failure).
+///
+/// # Examples
+/// ```
+/// use flexspace::control::{modal_controllability, ModalControllabilityOptions};
+/// // two rigid modes and one elastic mode, two actuators
+/// let b = faer::mat![[1.0, 0.0], [1.0, 1e-3], [0.0, 2.0]];
+/// let v = modal_controllability(&[0.0, 0.0, 3.0], b.as_ref(), &ModalControllabilityOptions::default()).unwrap();
+/// assert!(v.controllable);
+/// assert_eq!(v.clusters[0].modes, vec![0, 1]);
+/// assert!((v.margin - 7.07e-4).abs() < 1e-6);
+/// ```
+///
+/// # References
+/// NASA CR-169360 Chapter V §V.3 (structural version), Chapter III eqs 8–15 (reduction); Hautus
+/// (1969) for the PBH test.
+pub fn modal_controllability(
+    frequencies: &[f64],
+    b: MatRef<'_, f64>,
+    opts: &ModalControllabilityOptions,
+) -> Result<ModalControllability, ControlError> {
+    let m = b.nrows();
+    if frequencies.len() != m {
+        return Err(ControlError::Shape {
+            what: "frequencies",
+            expected: format!("{m} (one per row of the modal input matrix)"),
+            found: format!("{}", frequencies.len()),
+        });
+    }
+    check_finite(b, "modal input matrix")?;
+    if let Some(i) = frequencies
+        .iter()
+        .position(|w| !(w.is_finite() && *w >= 0.0))
+    {
+        return Err(ControlError::Shape {
+            what: "frequency",
+            expected: "finite and >= 0 (rad/s)".into(),
+            found: format!("{} at mode {i} (0-based)", frequencies[i]),
+        });
+    }
+    let p = b.ncols();
+    let norm2 = if m == 0 || p == 0 {
+        0.0
+    } else {
+        crate::linalg::numerical_rank(b, crate::linalg::RankTolerance::Default)?
+            .singular_values
+            .first()
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let tol = opts
+        .tolerance
+        .unwrap_or(m.max(p) as f64 * f64::EPSILON * norm2);
+    if !(tol >= 0.0 && tol.is_finite()) {
+        return Err(ControlError::Shape {
+            what: "tolerance",
+            expected: "finite and >= 0".into(),
+            found: format!("{tol}"),
+        });
+    }
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&i, &j| frequencies[i].total_cmp(&frequencies[j]).then(i.cmp(&j)));
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for &i in &order {
+        match groups.last_mut() {
+            Some(g)
+                if {
+                    let last = frequencies[*g.last().unwrap_or(&i)];
+                    frequencies[i] - last <= opts.cluster_rtol * frequencies[i].max(last)
+                } =>
+            {
+                g.push(i)
+            }
+            _ => groups.push(vec![i]),
+        }
+    }
+    let mut clusters = Vec::with_capacity(groups.len());
+    for g in groups {
+        let k = g.len();
+        let sigma_min = if k > p {
+            0.0
+        } else {
+            let rows_c = Mat::<f64>::from_fn(k, p, |r, c| b[(g[r], c)]);
+            crate::linalg::numerical_rank(rows_c.as_ref(), crate::linalg::RankTolerance::Default)?
+                .singular_values
+                .get(k - 1)
+                .copied()
+                .unwrap_or(0.0)
+        };
+        clusters.push(ModalCluster {
+            frequency: [frequencies[g[0]], frequencies[g[k - 1]]],
+            modes: g,
+            sigma_min,
+            controlled: sigma_min > tol,
+        });
+    }
+    let (weakest, margin) = clusters
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (i, c.sigma_min))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0, f64::INFINITY));
+    Ok(ModalControllability {
+        controllable: clusters.iter().all(|c| c.controlled),
+        clusters,
+        margin,
+        weakest,
+        tolerance: tol,
+    })
+}

@@ -385,17 +385,7 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// Points on a ring (the report's subroutine DCS): `count` points at equal angles starting at
-/// `start_deg`, radius `radius`, in the plane z = `z` about the z axis (24 points at 15° for the
-/// Hoop/Column circles).
-pub fn ring(radius: f64, z: f64, count: usize, start_deg: f64) -> Vec<[f64; 3]> {
-    (0..count)
-        .map(|i| {
-            let t = (start_deg + 360.0 * i as f64 / count as f64).to_radians();
-            [radius * t.cos(), radius * t.sin(), z]
-        })
-        .collect()
-}
+pub use crate::model::geometry::ring;
 
 /// `MatRef` accessor for benches and tests: the H tensor of mode n as a 3 × 3 faer matrix.
 pub fn tensor(t: &[[f64; 3]; 3]) -> Mat<f64> {

@@ -1,14 +1,33 @@
-//! File formats: Matrix Market (through nalgebra-sparse's reader and writer) and the
-//! Fortran-style numbers of the report's tables.
+//! File formats: Matrix Market (through nalgebra-sparse's reader and writer), NASTRAN punch
+//! eigenvectors, and the Fortran-style numbers of the report's tables.
 
 mod fortran;
 mod mtx;
+mod punch;
 
 pub use fortran::parse_fortran_lost_d;
 pub use mtx::{
     parse_matrix_market, read_matrix_market, write_matrix_market, MtxField, MtxMatrix,
     MAX_DIMENSION,
 };
+pub use punch::{
+    fortran_e, parse_punch, read_punch, write_punch, PunchEigenvectors, PunchOptions, MAX_VALUES,
+};
+
+/// A piece of untrusted text as it may appear inside a one-line error message: trimmed, control
+/// characters (newlines inside a quoted CSV field, say) shown as `?`, cut to 60 characters.
+pub(crate) fn excerpt(s: &str) -> String {
+    let s = s.trim();
+    let mut out: String = s
+        .chars()
+        .take(60)
+        .map(|c| if c.is_control() { '?' } else { c })
+        .collect();
+    if s.chars().count() > 60 {
+        out.push_str("...");
+    }
+    out
+}
 
 /// Errors of file input and output. Each names the file (or source) and what was wrong.
 #[derive(Debug, thiserror::Error)]

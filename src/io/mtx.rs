@@ -232,12 +232,7 @@ fn guarded_load<T: nalgebra_sparse::io::MatrixMarketScalar>(
 }
 
 fn truncate(s: &str) -> String {
-    let s = s.trim();
-    if s.chars().count() > 60 {
-        format!("{}...", s.chars().take(60).collect::<String>())
-    } else {
-        s.to_string()
-    }
+    super::excerpt(s)
 }
 
 /// The reader's messages span several lines with indentation; fold them into one line.

@@ -2,6 +2,8 @@
 //! form of finite-element models (NASA CR-169360 Chapter III eqs 8–11, Chapter V eqs 5.1–5.4).
 
 pub mod fe;
+pub mod geometry;
+pub mod modal_io;
 
 use faer::{Mat, MatRef, Side};
 
@@ -26,6 +28,9 @@ pub enum ModelError {
     /// The mass matrix cannot be inverted as a mass matrix must be.
     #[error("mass matrix is not symmetric positive definite: {0}")]
     MassNotPositiveDefinite(String),
+    /// A modal data file that cannot be read (the message names the file and the line).
+    #[error("{0}")]
+    File(String),
     /// A modal mass or frequency out of range.
     #[error("mode {mode} (0-based): {what}")]
     BadMode {

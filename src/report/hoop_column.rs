@@ -66,6 +66,47 @@ pub fn table5_2_matrix() -> Result<Vec<Vec<f64>>, ReportError> {
     Ok(rows)
 }
 
+/// Table 5.1, the locations of the 13 actuators as (node, dof), dof 1–6 = T1 T2 T3 R1 R2 R3,
+/// in actuator order — read from the column names of Table 5.2's golden file (`a1_128_2`, …), so
+/// the two tables cannot drift apart (`golden/main.rs` checks them against the transcript).
+///
+/// # Errors
+/// [`ReportError::Golden`] when a column name does not have the form `a<k>_<node>_<dof>`.
+pub fn table5_1_actuators() -> Result<Vec<(u32, u8)>, ReportError> {
+    const FILE: &str = "table5_2_phiTBc.csv";
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_reader(data::TABLE5_2.as_bytes());
+    let header = rdr
+        .headers()
+        .map_err(|e| ReportError::Golden {
+            file: FILE,
+            message: e.to_string(),
+        })?
+        .clone();
+    header
+        .iter()
+        .skip(1)
+        .enumerate()
+        .map(|(k, h)| {
+            let parts: Vec<&str> = h.split('_').collect();
+            match parts.as_slice() {
+                [a, node, dof] if *a == format!("a{}", k + 1) => {
+                    match (node.parse::<u32>(), dof.parse::<u8>()) {
+                        (Ok(n), Ok(d)) if (1..=6).contains(&d) => Ok((n, d)),
+                        _ => Err(()),
+                    }
+                }
+                _ => Err(()),
+            }
+            .map_err(|()| ReportError::Golden {
+                file: FILE,
+                message: format!("column '{h}' is not a{}_<node>_<dof>", k + 1),
+            })
+        })
+        .collect()
+}
+
 /// The 2m-state structural pair of eq 5.4, `A = [0 I; −K₁/m₁ 0]`, `B = [0; φᵀB_c]`, for a modal
 /// model whose first `rigid` modes have zero stiffness, with `|φᵀB_c| ≤ zero_tol` counted as zero.
 ///
@@ -120,7 +161,8 @@ pub struct SetMargin {
     pub staircase_controllable: bool,
 }
 
-/// The margins of each actuator set, sorted by decreasing margin (ties by the set).
+/// The margins of each actuator set, sorted by decreasing margin (ties by decreasing rigid-body
+/// margin σ₆, then by the set).
 ///
 /// # Errors
 /// [`ReportError::Kernel`] when a set names a column out of range or a kernel fails.
@@ -211,9 +253,12 @@ pub fn actuator_set_margins(
             staircase_controllable: c.controllable,
         });
     }
+    // ties in the margin (many sets share the weakest flexible mode's gain) are broken by the
+    // rigid-body margin, then by the set
     out.sort_by(|p, q| {
         q.margin
             .total_cmp(&p.margin)
+            .then_with(|| q.rigid_sv_min.total_cmp(&p.rigid_sv_min))
             .then_with(|| p.set.cmp(&q.set))
     });
     Ok(out)
@@ -303,6 +348,13 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         computed.insert(
             "V3.margin.worst".to_string(),
             Computed::text(format!("({})", one_based(&worst.set))).with_note(describe(worst)),
+        );
+    }
+    // the ranked table (top ten by margin): not in the report
+    for (r, m) in margins.iter().take(10).enumerate() {
+        computed.insert(
+            format!("V3.ranked.{}", r + 1),
+            Computed::text(format!("({})", one_based(&m.set))).with_note(describe(m)),
         );
     }
     // the two sets the report names, computed once (margins are returned sorted, so looked up)

@@ -44,7 +44,10 @@ pub mod data {
     pub const CHAPTER2_CONTROL: &str = include_str!("../../golden/data/chapter2_control.csv");
 }
 
-pub use hoop_column::{hoop_column_modal_pattern, table5_2_matrix, HOOP_COLUMN_RIGID_MODES};
+pub use hoop_column::{
+    actuator_set_margins, hoop_column_modal_pattern, table5_1_actuators, table5_2_matrix,
+    SetMargin, HOOP_COLUMN_RIGID_MODES,
+};
 pub use table2::table1_k;
 
 /// A published or reproduced value: a number or a text (a set of states, a yes/no).
