@@ -1,6 +1,7 @@
 //! Coupling coefficients (eqs 6.12–6.13) as matrix products: H and L for the Hoop/Column size
 //! (112 points × 34 modes) and a large model (10⁵ points × 100 modes), and the report's
-//! point-by-point loop for H at the small size as the baseline.
+//! point-by-point loop for H at the small size as the baseline; the NASTRAN punch reader and
+//! writer; the frequency-cluster controllability test against the staircase.
 //!
 //! `cargo bench --bench coupling`.
 
@@ -69,5 +70,61 @@ fn coupling(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, coupling);
+/// The NASTRAN punch writer and reader (the path a user's mode shapes take in), and the
+/// frequency-cluster controllability test against the staircase on the same modal pair.
+fn modal_files(c: &mut Criterion) {
+    use flexspace::control::{
+        modal_controllability, second_order_controllability, ControllabilityOptions,
+        ModalControllabilityOptions,
+    };
+    use flexspace::model::fe::ModalData;
+    use flexspace::model::modal_io::{parse_modal_punch, ModalReadOptions};
+    let mut g = c.benchmark_group("modal_files");
+    g.sample_size(10);
+    for (k, nm) in [(112usize, 34usize), (10_000, 100)] {
+        let mut rng = ChaCha8Rng::seed_from_u64(k as u64);
+        let phi = faer::Mat::<f64>::from_fn(6 * k, nm, |_, _| rng.random::<f64>() - 0.5);
+        let w: Vec<f64> = (0..nm).map(|i| i as f64).collect();
+        let d = ModalData::new((1..=k as u32).collect(), phi, w, vec![1.0; nm]).unwrap();
+        let p = d.to_punch("BENCH");
+        let text = flexspace::io::write_punch(&p).unwrap();
+        let id = format!("{k}x{nm}");
+        g.throughput(criterion::Throughput::Bytes(text.len() as u64));
+        g.bench_with_input(BenchmarkId::new("write_punch", &id), &k, |b, _| {
+            b.iter(|| flexspace::io::write_punch(&p).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("read_punch", &id), &k, |b, _| {
+            b.iter(|| parse_modal_punch(&text, "bench", &ModalReadOptions::default()).unwrap())
+        });
+    }
+    g.throughput(criterion::Throughput::Elements(1));
+    for nm in [34usize, 200, 800] {
+        let mut rng = ChaCha8Rng::seed_from_u64(nm as u64);
+        let b = faer::Mat::<f64>::from_fn(nm, 8, |_, _| rng.random::<f64>() - 0.5);
+        let w: Vec<f64> = (0..nm)
+            .map(|i| if i < 6 { 0.0 } else { i as f64 })
+            .collect();
+        let a = faer::Mat::<f64>::from_fn(nm, nm, |i, j| if i == j { -w[i] * w[i] } else { 0.0 });
+        g.bench_with_input(BenchmarkId::new("modal_clusters", nm), &nm, |bch, _| {
+            bch.iter(|| {
+                modal_controllability(&w, b.as_ref(), &ModalControllabilityOptions::default())
+                    .unwrap()
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("staircase_reduced", nm), &nm, |bch, _| {
+            bch.iter(|| {
+                second_order_controllability(
+                    a.as_ref(),
+                    None,
+                    b.as_ref(),
+                    &ControllabilityOptions::default(),
+                )
+                .unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, coupling, modal_files);
 criterion_main!(benches);

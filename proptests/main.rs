@@ -14,6 +14,7 @@ mod control;
 mod coupling;
 mod linalg;
 mod modal;
+mod modal_files;
 mod model;
 mod orbit;
 mod place;

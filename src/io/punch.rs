@@ -128,8 +128,7 @@ struct ModeBuf {
 /// [`IoError::Parse`] naming the line: a data line outside any mode, a `G` record without its
 /// `-CONT-` line (or a `-CONT-` without a record), a short or non-numeric field, a repeated grid
 /// within a mode, a repeated mode number, complex output, modes with different grid lists, no
-/// real eigenvectors at all, more than [`MAX_VALUES`] values; [`IoError::NonFinite`] for a NaN or
-/// infinite value (row = 1-based line, column = 1-based field).
+/// real eigenvectors at all, more than [`MAX_VALUES`] values, a value that overflows to infinity.
 pub fn parse_punch(
     text: &str,
     source_name: &str,
@@ -161,7 +160,11 @@ pub fn parse_punch(
 
     for (i, raw) in text.lines().enumerate() {
         let ln = i + 1;
-        let line: String = raw.chars().take(DATA_COLUMNS).collect();
+        let line: std::borrow::Cow<'_, str> = if raw.is_ascii() {
+            std::borrow::Cow::Borrowed(&raw[..raw.len().min(DATA_COLUMNS)])
+        } else {
+            std::borrow::Cow::Owned(raw.chars().take(DATA_COLUMNS).collect())
+        };
         if line.trim().is_empty() {
             continue;
         }
@@ -213,12 +216,10 @@ pub fn parse_punch(
                         )
                     })?;
                     if !lambda.is_finite() {
-                        return Err(IoError::NonFinite {
-                            source_name: source_name.to_string(),
-                            row: ln,
-                            col: 1,
-                            value: lambda,
-                        });
+                        return Err(err(
+                            ln,
+                            format!("eigenvalue {lambda}: values must be finite"),
+                        ));
                     }
                     if first_titles.is_none() {
                         first_titles = Some((title.clone(), subtitle.clone(), label.clone()));
@@ -468,11 +469,14 @@ fn fields(line: &str, ln: usize, source_name: &str) -> Result<[f64; 3], IoError>
             ),
         })?;
         if !x.is_finite() {
-            return Err(IoError::NonFinite {
+            return Err(IoError::Parse {
                 source_name: source_name.to_string(),
-                row: ln,
-                col: k + 1,
-                value: x,
+                message: format!(
+                    "line {ln}: field {} (columns {}-{}) is {x}: values must be finite",
+                    k + 1,
+                    a + 1,
+                    a + FIELD
+                ),
             });
         }
         *v = x;
@@ -483,11 +487,27 @@ fn fields(line: &str, ln: usize, source_name: &str) -> Result<[f64; 3], IoError>
 /// NASTRAN's `1P,E18.6`-style number: 7 significant digits, `E`, a signed exponent of at least
 /// two digits (`-4.000000E+00`, `1.000000E-100`).
 pub fn fortran_e(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$E}");
-    let (m, e) = s.split_once('E').unwrap_or((&s, "0"));
+    let mut out = String::new();
+    push_e(&mut out, &mut String::new(), v, decimals, 0);
+    out
+}
+
+/// Appends [`fortran_e`]`(v, decimals)` right-aligned in `width` columns, formatting through
+/// the scratch `buf` (no allocation per value once `buf` has grown).
+fn push_e(out: &mut String, buf: &mut String, v: f64, decimals: usize, width: usize) {
+    use std::fmt::Write;
+    buf.clear();
+    let _ = write!(buf, "{v:.decimals$E}");
+    let (m, e) = buf.split_once('E').unwrap_or((buf.as_str(), "0"));
     let e: i32 = e.parse().unwrap_or(0);
-    let sign = if e < 0 { '-' } else { '+' };
-    format!("{m}E{sign}{:02}", e.abs())
+    let len = m.len() + 2 + if e.abs() >= 100 { 3 } else { 2 };
+    for _ in len..width {
+        out.push(' ');
+    }
+    out.push_str(m);
+    out.push('E');
+    out.push(if e < 0 { '-' } else { '+' });
+    let _ = write!(out, "{:02}", e.abs());
 }
 
 /// Writes real eigenvectors as a punch file (SORT1, the format above; one header block per mode,
@@ -548,38 +568,57 @@ pub fn write_punch(p: &PunchEigenvectors) -> Result<String, IoError> {
     };
     let mut out = String::with_capacity(nm * (8 + 2 * p.grids.len()) * 81);
     let mut seq = 0usize;
-    let mut card = |out: &mut String, body: &str| {
-        seq += 1;
+    let card = |out: &mut String, seq: &mut usize, body: &str| {
+        *seq += 1;
         let body: String = body.chars().take(DATA_COLUMNS).collect();
-        out.push_str(&format!("{body:<72}{seq:>8}\n"));
+        out.push_str(&format!("{body:<72}{:>8}\n", *seq));
     };
     for c in 0..nm {
-        card(&mut out, &format!("$TITLE   = {}", clip(&p.title)));
-        card(&mut out, &format!("$SUBTITLE= {}", clip(&p.subtitle)));
-        card(&mut out, &format!("$LABEL   = {}", clip(&p.label)));
-        card(&mut out, "$EIGENVECTOR");
-        card(&mut out, "$REAL OUTPUT");
+        card(
+            &mut out,
+            &mut seq,
+            &format!("$TITLE   = {}", clip(&p.title)),
+        );
+        card(
+            &mut out,
+            &mut seq,
+            &format!("$SUBTITLE= {}", clip(&p.subtitle)),
+        );
+        card(
+            &mut out,
+            &mut seq,
+            &format!("$LABEL   = {}", clip(&p.label)),
+        );
+        card(&mut out, &mut seq, "$EIGENVECTOR");
+        card(&mut out, &mut seq, "$REAL OUTPUT");
         if let Some(Some(s)) = p.subcases.get(c) {
-            card(&mut out, &format!("$SUBCASE ID = {s:>11}"));
+            card(&mut out, &mut seq, &format!("$SUBCASE ID = {s:>11}"));
         }
         card(
             &mut out,
+            &mut seq,
             &format!(
                 "$EIGENVALUE = {:>14}  MODE = {:>5}",
                 fortran_e(p.eigenvalues[c], 7),
                 p.modes[c]
             ),
         );
+        // the data cards, written in place: 10 + 8 + 3 x 18 = 72 columns, then the sequence
+        let mut buf = String::with_capacity(32);
         for (k, g) in p.grids.iter().enumerate() {
-            let v = |d: usize| format!("{:>18}", fortran_e(p.shapes[(6 * k + d, c)], 6));
-            card(
-                &mut out,
-                &format!("{g:>10}       G{}{}{}", v(0), v(1), v(2)),
-            );
-            card(
-                &mut out,
-                &format!("-CONT-            {}{}{}", v(3), v(4), v(5)),
-            );
+            use std::fmt::Write;
+            for (lead, first) in [(true, 0usize), (false, 3)] {
+                if lead {
+                    let _ = write!(out, "{g:>10}       G");
+                } else {
+                    out.push_str("-CONT-            ");
+                }
+                for d in first..first + 3 {
+                    push_e(&mut out, &mut buf, p.shapes[(6 * k + d, c)], 6, FIELD);
+                }
+                seq += 1;
+                let _ = writeln!(out, "{seq:>8}");
+            }
         }
     }
     Ok(out)
