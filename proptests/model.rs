@@ -175,3 +175,41 @@ mod fe_modal_data {
         ));
     }
 }
+
+/// Grid coordinates from the report's DCS (a ring of 24 points at 15°, the 122 m hoop) attached
+/// to modal data and looked up by grid id; wrong counts and NaN are errors naming the grid.
+#[test]
+fn modal_data_coordinates_by_grid_id() {
+    use flexspace::model::fe::ModalData;
+    use flexspace::model::geometry::ring;
+    let grids: Vec<u32> = (1101..1125).collect();
+    let d = ModalData::new(
+        grids.clone(),
+        faer::Mat::<f64>::zeros(6 * 24, 1),
+        vec![0.0],
+        vec![1.0],
+    )
+    .unwrap();
+    assert!(d.coordinate(1101).unwrap().is_none());
+    let pts = ring(61.0, 0.0, 24, 0.0);
+    let d = d.with_coordinates(pts.clone()).unwrap();
+    let c = d.coordinate(1107).unwrap().unwrap(); // 6 x 15 deg = 90 deg
+    assert!(c[0].abs() < 1e-13 && (c[1] - 61.0).abs() < 1e-13);
+    for (p, q) in pts.iter().zip(d.coordinates().unwrap()) {
+        assert!(((p[0] * p[0] + p[1] * p[1]).sqrt() - 61.0).abs() < 1e-12);
+        assert_eq!(p, q);
+    }
+    assert!(d.coordinate(99).is_err());
+    let d2 = ModalData::new(
+        grids,
+        faer::Mat::<f64>::zeros(6 * 24, 1),
+        vec![0.0],
+        vec![1.0],
+    )
+    .unwrap();
+    assert!(d2.clone().with_coordinates(pts[..23].to_vec()).is_err());
+    let mut bad = pts.clone();
+    bad[5][2] = f64::NAN;
+    let e = d2.with_coordinates(bad).unwrap_err().to_string();
+    assert!(e.contains("grid 1106"), "{e}");
+}

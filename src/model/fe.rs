@@ -23,6 +23,7 @@ pub struct ModalData {
     pub modal_masses: Vec<f64>,
     /// φ: 6 rows per grid point (dof 1–6 in order), one column per mode.
     pub shapes: Mat<f64>,
+    coords: Option<Vec<[f64; 3]>>,
 }
 
 impl ModalData {
@@ -84,7 +85,46 @@ impl ModalData {
             frequencies,
             modal_masses,
             shapes,
+            coords: None,
         })
+    }
+
+    /// The same data with the grid points' coordinates (body axes; one per grid, in grid order —
+    /// [`crate::model::geometry`] converts the report's cylindrical data).
+    ///
+    /// # Errors
+    /// [`ModelError::Shape`] for a wrong count or a non-finite coordinate (naming the grid).
+    pub fn with_coordinates(mut self, coords: Vec<[f64; 3]>) -> Result<Self, ModelError> {
+        if coords.len() != self.grids.len() {
+            return Err(ModelError::Shape {
+                what: "grid coordinates",
+                expected: format!("{} (one per grid)", self.grids.len()),
+                found: format!("{}", coords.len()),
+            });
+        }
+        if let Some(i) = coords.iter().position(|c| c.iter().any(|x| !x.is_finite())) {
+            return Err(ModelError::Shape {
+                what: "grid coordinates",
+                expected: "finite".into(),
+                found: format!("{:?} at grid {}", coords[i], self.grids[i]),
+            });
+        }
+        self.coords = Some(coords);
+        Ok(self)
+    }
+
+    /// The coordinates of every grid (grid order), when given.
+    pub fn coordinates(&self) -> Option<&[[f64; 3]]> {
+        self.coords.as_deref()
+    }
+
+    /// The coordinates of one grid, when given.
+    ///
+    /// # Errors
+    /// As [`ModalData::row`] for an unknown grid.
+    pub fn coordinate(&self, grid: u32) -> Result<Option<[f64; 3]>, ModelError> {
+        let r = self.row(grid, 1)?;
+        Ok(self.coords.as_ref().map(|c| c[r / DOF_PER_POINT]))
     }
 
     /// Grid ids in row order.

@@ -161,8 +161,8 @@ pub struct SetMargin {
     pub staircase_controllable: bool,
 }
 
-/// The margins of each actuator set, sorted by decreasing margin (ties by decreasing rigid-body
-/// margin σ₆, then by the set).
+/// The margins of each actuator set, sorted by decreasing margin (margins equal to 4 significant
+/// digits tie; ties by decreasing rigid-body margin σ₆, then by the set).
 ///
 /// # Errors
 /// [`ReportError::Kernel`] when a set names a column out of range or a kernel fails.
@@ -253,11 +253,14 @@ pub fn actuator_set_margins(
             staircase_controllable: c.controllable,
         });
     }
-    // ties in the margin (many sets share the weakest flexible mode's gain) are broken by the
-    // rigid-body margin, then by the set
+    // Margins equal to 4 significant digits tie: many sets share the weakest flexible mode's
+    // gain and differ only in the 7th digit, far below what the 6-digit table resolves (about
+    // 1e-5 absolute, 1e-4 relative of the best margins). Ties go to the larger rigid-body
+    // margin, then to the set. (Rounding each key keeps the order total.)
+    let key = |m: f64| -> f64 { format!("{m:.3e}").parse().unwrap_or(m) };
     out.sort_by(|p, q| {
-        q.margin
-            .total_cmp(&p.margin)
+        key(q.margin)
+            .total_cmp(&key(p.margin))
             .then_with(|| q.rigid_sv_min.total_cmp(&p.rigid_sv_min))
             .then_with(|| p.set.cmp(&q.set))
     });
