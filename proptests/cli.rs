@@ -1174,6 +1174,7 @@ fn coupling_cli_reads_punch_and_cylindrical_points() {
         ],
         "grid 5",
     );
+    assert_clean_error(&["coupling", pch.to_str().unwrap()], "--masses");
     let both = tmp("cpl_both.csv", b"grid,x,y,z,r,theta,mass\n1,1,0,0,1,0,1\n");
     assert_clean_error(
         &[

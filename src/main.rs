@@ -167,9 +167,10 @@ enum Command {
         /// in the order of the masses file).
         modes: PathBuf,
         /// Points and masses: CSV with the columns grid, mass and x,y,z or r,theta,z
-        /// (cylindrical, theta in degrees).
+        /// (cylindrical, theta in degrees). Required: H and L are sums over the lumped masses
+        /// at their coordinates, which no mode-shape file carries.
         #[arg(long)]
-        masses: PathBuf,
+        masses: Option<PathBuf>,
         /// Punch files: read only this subcase.
         #[arg(long)]
         subcase: Option<u32>,
@@ -670,6 +671,12 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             rerun,
             json: as_json,
         } => {
+            let masses = masses.ok_or_else(|| {
+                Error::Usage(format!(
+                    "coupling {}: give --masses POINTS.csv (columns grid, mass and x,y,z or r,theta,z): H and L sum over the lumped masses at their coordinates, and neither a punch, CSV nor Matrix Market mode file carries them",
+                    modes.display()
+                ))
+            })?;
             let mut opts = flexspace::model::modal_io::ModalReadOptions::default();
             opts.subcase = subcase;
             let s = flexspace::app::coupling_summary(&modes, &masses, &opts)?;
