@@ -1186,3 +1186,71 @@ fn coupling_cli_reads_punch_and_cylindrical_points() {
         "not both",
     );
 }
+
+#[test]
+fn fe_cli_cantilever_and_punch_pipeline() {
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/models/cantilever.toml"
+    );
+    let pch = std::env::temp_dir().join(format!("flexspace-fe-{}.pch", std::process::id()));
+    let (code, out, err) = run(&[
+        "fe",
+        model,
+        "--modes",
+        "4",
+        "--pch",
+        pch.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let w0 = v["modes"]["frequencies"][0].as_f64().unwrap();
+    let exact =
+        1.875_104_068_711_961_f64.powi(2) * (7.0e10 * 1e-6 / (2700.0 * 1e-3 * 4f64.powi(4))).sqrt();
+    assert!(((w0 - exact) / exact).abs() < 1e-7, "{w0} vs {exact}");
+    assert_eq!(v["active_dof"], 240);
+    for key in [
+        "nodes",
+        "elements",
+        "inactive_dof",
+        "total_mass",
+        "frequencies_hz",
+        "timings_ms",
+        "punch",
+    ] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    // the punch file feeds the modal-data pipeline: a tip actuator in x and y controls the
+    // first bending pair
+    let (code, out, err) = run(&[
+        "actuators",
+        pch.to_str().unwrap(),
+        "--actuator",
+        "2:1",
+        "--actuator",
+        "2:2",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let a: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(a["numerical"]["controllable"], true);
+    // one actuator in x cannot control the repeated (x, y) bending pair
+    let (_, out, _) = run(&[
+        "actuators",
+        pch.to_str().unwrap(),
+        "--actuator",
+        "2:1",
+        "--json",
+    ]);
+    let a: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(a["numerical"]["controllable"], false);
+    let _ = std::fs::remove_file(&pch);
+    // bad models: one-line errors naming the item
+    let bad = tmp("fe_bad.toml", b"[[node]]\nid = 1\nxyz = [0.0, 0.0, 0.0]\n[[frame]]\nnodes = [1, 2]\nsection = \"x\"\norientation = [1.0, 0.0, 0.0]\n");
+    assert_clean_error(&["fe", bad.to_str().unwrap()], "node 2 is not defined");
+    let unknown = tmp("fe_unknown.toml", b"colour = 3\n");
+    assert_clean_error(&["fe", unknown.to_str().unwrap()], "unknown field");
+    let empty = tmp("fe_empty.toml", b"");
+    assert_clean_error(&["fe", empty.to_str().unwrap()], "nothing vibrates");
+}

@@ -12,6 +12,7 @@ mod cli;
 mod common;
 mod control;
 mod coupling;
+mod fe;
 mod linalg;
 mod modal;
 mod modal_files;

@@ -1604,3 +1604,89 @@ pub fn actuators_summary(
         notes: f.notes,
     })
 }
+
+/// The output of `flexspace fe`.
+#[derive(Clone, Debug, Serialize)]
+pub struct FeSummary {
+    /// Nodes.
+    pub nodes: usize,
+    /// Frame and bar elements.
+    pub elements: usize,
+    /// Active dof (free, stiffened or loaded with mass).
+    pub active_dof: usize,
+    /// Free dof dropped as neither stiffened nor loaded (global numbering 6·node + d, 0-based).
+    pub inactive_dof: Vec<usize>,
+    /// Total mass (kg).
+    pub total_mass: f64,
+    /// The modes: eigenvalues, frequencies (rad/s), residuals, method, shift, dimension.
+    pub modes: crate::fe::eigen::Modes,
+    /// Frequencies in Hz.
+    pub frequencies_hz: Vec<f64>,
+    /// Milliseconds: assembly, eigensolution.
+    pub timings_ms: [f64; 2],
+    /// The punch file written, if any.
+    pub punch: Option<String>,
+}
+
+/// `flexspace fe MODEL.toml --modes N [--pch OUT.pch]`: assembles the frame/bar model
+/// ([`crate::fe::input`]), computes its lowest N modes, and optionally writes them as a NASTRAN
+/// punch file (all six dof of every node; fixed and inactive dof zero) for `actuators` and
+/// `coupling`.
+///
+/// # Errors
+/// Unreadable or malformed model files (the item is named), [`crate::fe::FeError`], write
+/// errors.
+pub fn fe_summary(model: &Path, modes: usize, pch: Option<&Path>) -> Result<FeSummary, Error> {
+    let text = std::fs::read_to_string(model)
+        .map_err(|e| Error::Usage(format!("{}: {e}", model.display())))?;
+    let m = crate::fe::input::parse_fe_model(&text)
+        .map_err(|e| Error::Usage(format!("{}: {e}", model.display())))?;
+    let t0 = Instant::now();
+    let a = m.assemble()?;
+    let ta = ms(t0);
+    let t1 = Instant::now();
+    let md = crate::fe::eigen::lowest_modes(&a.k, &a.m, modes, &Default::default())?;
+    let tm = ms(t1);
+    let punch = if let Some(path) = pch {
+        let n = m.nodes.len();
+        let mut shapes = faer::Mat::<f64>::zeros(6 * n, modes);
+        for (r, &g) in a.dofs.iter().enumerate() {
+            for c in 0..modes {
+                shapes[(g, c)] = md.shapes[(r, c)];
+            }
+        }
+        let data = crate::model::fe::ModalData::new(
+            m.ids.clone(),
+            shapes,
+            md.frequencies.clone(),
+            vec![1.0; modes],
+        )?;
+        let text = crate::io::write_punch(&data.to_punch(&format!(
+            "FLEXSPACE FE {}",
+            model.file_name().and_then(|s| s.to_str()).unwrap_or("MODEL")
+        )))?;
+        // written to a temporary file and renamed: no partial file on failure
+        let tmp = path.with_extension("pch.partial");
+        std::fs::write(&tmp, text)
+            .and_then(|()| std::fs::rename(&tmp, path))
+            .map_err(|e| Error::Usage(format!("{}: {e}", path.display())))?;
+        Some(path.display().to_string())
+    } else {
+        None
+    };
+    Ok(FeSummary {
+        nodes: m.nodes.len(),
+        elements: m.frames.len() + m.bars.len(),
+        active_dof: a.dofs.len(),
+        inactive_dof: a.inactive.clone(),
+        total_mass: a.total_mass,
+        frequencies_hz: md
+            .frequencies
+            .iter()
+            .map(|w| w / (2.0 * std::f64::consts::PI))
+            .collect(),
+        modes: md,
+        timings_ms: [ta, tm],
+        punch,
+    })
+}

@@ -15,6 +15,8 @@
 //! * [`quad`] — adaptive Gauss–Kronrod (G7–K15) quadrature for vector integrands.
 //! * [`control`] — numerical controllability: staircase (default), PBH with margins and a
 //!   distance-to-uncontrollability estimate, Kalman, second-order structures (Ch. III).
+//! * [`fe`] — 3-D frame and bar finite elements, sparse assembly, the lowest modes (Fig. 1's
+//!   structural dynamics).
 //! * [`model`] — second-order systems and modal models to state space (Ch. III, Ch. V).
 //! * [`io`] — Matrix Market files (nalgebra-sparse) and the report's Fortran numbers.
 //! * [`plot`] — SVG pictures of the report's figures (plotters).
@@ -30,6 +32,7 @@ pub mod app;
 pub mod beam;
 pub mod control;
 pub mod coupling;
+pub mod fe;
 pub mod io;
 pub mod linalg;
 pub mod model;
@@ -70,6 +73,9 @@ pub enum Error {
     /// Coupling coefficients.
     #[error(transparent)]
     Coupling(#[from] coupling::CouplingError),
+    /// Finite elements and their modes.
+    #[error(transparent)]
+    Fe(#[from] fe::FeError),
     /// Orbit dynamics.
     #[error(transparent)]
     Orbit(#[from] orbit::OrbitError),

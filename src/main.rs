@@ -182,6 +182,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The lowest modes of a 3-D frame/bar finite-element model (TOML), optionally written as a
+    /// NASTRAN punch file for `actuators` and `coupling`.
+    Fe {
+        /// The model: [[node]], [[section]], [[frame]], [[bar]], [[mass_point]], [[support]].
+        model: PathBuf,
+        /// How many of the lowest modes.
+        #[arg(long, default_value_t = 12)]
+        modes: usize,
+        /// Write the modes as a NASTRAN punch file.
+        #[arg(long, value_name = "OUT.pch")]
+        pch: Option<PathBuf>,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// phi^T B_c of actuators at (grid, dof) and the structural and numerical controllability of
     /// the modal model (Ch. V eqs 5.3-5.4, section V.3).
     Actuators {
@@ -719,6 +734,49 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                         e.beta,
                         e.value
                     );
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Fe {
+            model,
+            modes,
+            pch,
+            json: as_json,
+        } => {
+            let s = flexspace::app::fe_summary(&model, modes, pch.as_deref())?;
+            if as_json {
+                outln!(out, "{}", json(&s)?);
+            } else {
+                outln!(
+                    out,
+                    "{} nodes, {} elements, {} active dof ({} inactive), total mass {:.6e} kg; assembly {:.1} ms, {} modes by {} in {:.1} ms (dimension {}, shift {:e})",
+                    s.nodes,
+                    s.elements,
+                    s.active_dof,
+                    s.inactive_dof.len(),
+                    s.total_mass,
+                    s.timings_ms[0],
+                    s.modes.frequencies.len(),
+                    s.modes.method,
+                    s.timings_ms[1],
+                    s.modes.dimension,
+                    s.modes.shift
+                );
+                outln!(
+                    out,
+                    "mode (0-based)   omega (rad/s)      f (Hz)   relative residual"
+                );
+                for (i, w) in s.modes.frequencies.iter().enumerate() {
+                    outln!(
+                        out,
+                        "{i:>6} {w:>18.9e} {:>12.6e} {:>10.2e}",
+                        s.frequencies_hz[i],
+                        s.modes.residuals[i]
+                    );
+                }
+                if let Some(p) = &s.punch {
+                    outln!(out, "wrote {p}");
                 }
             }
             Ok(ExitCode::SUCCESS)

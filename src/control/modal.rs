@@ -265,7 +265,7 @@ pub struct ModalDecoupling {
 /// Modal decoupling (NASA CR-169360 Chapter II §IV eqs 3–5): for `M Z̈ + K Z = E u`, transform
 /// to mass-normalised modal coordinates `Z = φq` (`q̈ᵢ + ωᵢ² qᵢ = (φᵀE u)ᵢ`), choose for each of
 /// the first r modes the modal force `F′ᵢ = −gᵢqᵢ − hᵢq̇ᵢ` with `gᵢ = ωc² − ωᵢ²`, `hᵢ = 2ζωc` so
-/// that mode i closes at damping ratio ζ and frequency ωc (targets[i]), and command the
+/// that mode i closes at damping ratio ζ and frequency ωc (`targets[i]`), and command the
 /// actuators with `u = (φᵣᵀE)⁺ F′` — the report's `U = B⁻¹(φᵀ)⁻¹F′` when `φᵣᵀE` is square and
 /// invertible. The modal states are read from the physical ones by the modal filter
 /// `q = φᵣᵀ M Z`, so `u = −G_p Z − G_v Ż` with `G_p = (φᵣᵀE)⁺ diag(g) φᵣᵀM` and likewise G_v.

@@ -1,0 +1,49 @@
+//! Finite elements: assembly of K and M and the lowest 34 modes (block shift-invert) for
+//! free-free 3-D frame lattices of about 10³, 10⁴ and 10⁵ dof; the dense oracle at 10³ as the
+//! baseline.
+//!
+//! `cargo bench --bench fe`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use flexspace::fe::eigen::{lowest_modes, ModeOptions};
+use flexspace::fe::{lattice_model, Section};
+
+/// A thin aluminium tube.
+const SECTION: Section = Section {
+    e: 7e10,
+    g: 2.6e10,
+    area: 1e-4,
+    iy: 1e-8,
+    iz: 1e-8,
+    j: 2e-8,
+    density: 2700.0,
+};
+
+fn fe(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fe");
+    g.sample_size(10);
+    for (nx, ny, nz) in [(3usize, 3usize, 19usize), (5, 5, 67), (10, 10, 167)] {
+        let model = lattice_model(nx, ny, nz, 1.0, SECTION);
+        let dof = 6 * model.nodes.len();
+        g.bench_with_input(BenchmarkId::new("assemble", dof), &dof, |b, _| {
+            b.iter(|| model.assemble().unwrap())
+        });
+        let a = model.assemble().unwrap();
+        let mut o = ModeOptions::default();
+        o.dense_below = 0;
+        g.bench_with_input(BenchmarkId::new("lowest_34_modes", dof), &dof, |b, _| {
+            b.iter(|| lowest_modes(&a.k, &a.m, 34, &o).unwrap())
+        });
+        if dof <= 2000 {
+            let mut od = ModeOptions::default();
+            od.dense_below = usize::MAX;
+            g.bench_with_input(BenchmarkId::new("dense_oracle", dof), &dof, |b, _| {
+                b.iter(|| lowest_modes(&a.k, &a.m, 34, &od).unwrap())
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, fe);
+criterion_main!(benches);
