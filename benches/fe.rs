@@ -22,12 +22,17 @@ const SECTION: Section = Section {
 fn fe(c: &mut Criterion) {
     let mut g = c.benchmark_group("fe");
     g.sample_size(10);
+    // the 10⁵-dof eigensolution takes tens of seconds a run: only with FLEXSPACE_BENCH_LARGE=1
+    let large = std::env::var("FLEXSPACE_BENCH_LARGE").is_ok_and(|v| v == "1");
     for (nx, ny, nz) in [(3usize, 3usize, 19usize), (5, 5, 67), (10, 10, 167)] {
         let model = lattice_model(nx, ny, nz, 1.0, SECTION);
         let dof = 6 * model.nodes.len();
         g.bench_with_input(BenchmarkId::new("assemble", dof), &dof, |b, _| {
             b.iter(|| model.assemble().unwrap())
         });
+        if dof > 50_000 && !large {
+            continue;
+        }
         let a = model.assemble().unwrap();
         let mut o = ModeOptions::default();
         o.dense_below = 0;

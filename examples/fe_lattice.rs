@@ -31,6 +31,9 @@ fn main() {
     if let Ok(t) = std::env::var("FE_TOL") {
         o.tol = t.parse().expect("FE_TOL: a number");
     }
+    if let Ok(s) = std::env::var("FE_SHIFT") {
+        o.shift = Some(s.parse().expect("FE_SHIFT: a number"));
+    }
     if let Ok(b) = std::env::var("FE_BLOCK") {
         o.block = b.parse().expect("FE_BLOCK: an integer");
     }
@@ -45,7 +48,41 @@ fn main() {
         m.dimension,
         m.shift
     );
+    if std::env::var("FE_FACTOR_TIME").is_ok() {
+        // K + 1·M is positive definite for this free-free model: the cost of one factorisation
+        let mut t2: Vec<faer::sparse::Triplet<usize, usize, f64>> = Vec::new();
+        for (mat, s) in [(&a.k, 1.0), (&a.m, 1.0)] {
+            for j in 0..mat.ncols() {
+                let rows = mat.as_ref().symbolic().row_idx();
+                for p in mat.as_ref().col_range(j) {
+                    t2.push(faer::sparse::Triplet::new(
+                        rows[p],
+                        j,
+                        s * mat.as_ref().val()[p],
+                    ));
+                }
+            }
+        }
+        let km = faer::sparse::SparseColMat::<usize, f64>::try_new_from_triplets(
+            a.k.nrows(),
+            a.k.ncols(),
+            &t2,
+        )
+        .unwrap();
+        let t = std::time::Instant::now();
+        let llt = km.sp_cholesky(faer::Side::Lower);
+        println!(
+            "one sparse Cholesky of K: {:.1} ms (ok: {})",
+            t.elapsed().as_secs_f64() * 1e3,
+            llt.is_ok()
+        );
+    }
     let worst = m.residuals.iter().copied().fold(0.0, f64::max);
+    println!(
+        "omega[6] {:.10}, omega[33] {:.10}",
+        m.frequencies[6.min(m.frequencies.len() - 1)],
+        m.frequencies[m.frequencies.len() - 1]
+    );
     println!("frequencies (rad/s): {:.4?}", &m.frequencies);
     println!("worst relative residual {worst:e}");
 }

@@ -524,7 +524,8 @@ fn krylov(
         let dim = q.ncols();
         invariant_found = invariant_found || (added == 0 && last_was_fresh) || dim >= n;
         let exhausted = invariant_found || dim >= max_dim;
-        if (added > 0 && dim >= count + b && blocks_added.is_multiple_of(check_every)) || exhausted {
+        if (added > 0 && dim >= count + b && blocks_added.is_multiple_of(check_every)) || exhausted
+        {
             // Rayleigh–Ritz: with QᵀAQ = I, the Ritz values of the operator are the eigenvalues
             // θ of QᵀMQ, and λ = σ + 1/θ
             let mq = spmul(m, q.as_ref());
@@ -550,10 +551,10 @@ fn krylov(
                 .to_owned()
                 .partial_piv_lu()
                 .solve(Mat::<f64>::identity(dim, dim));
+            // QᵀMQ once (O(n dim²)); each level is then O(dim³)
+            let gq = q.transpose() * &mq;
             loop {
-                let bq = &q * &basis_u;
-                let bm = &mq * &basis_u;
-                let g = bq.transpose() * &bm;
+                let g = basis_u.transpose() * &gq * &basis_u;
                 let d = g.nrows();
                 if d == 0 {
                     break;

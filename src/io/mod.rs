@@ -7,8 +7,8 @@ mod punch;
 
 pub use fortran::parse_fortran_lost_d;
 pub use mtx::{
-    parse_matrix_market, read_matrix_market, write_matrix_market, MtxField, MtxMatrix,
-    MAX_DIMENSION,
+    matrix_market_text, parse_matrix_market, read_matrix_market, write_matrix_market, MtxField,
+    MtxMatrix, MAX_DIMENSION,
 };
 pub use punch::{
     fortran_e, parse_punch, read_punch, write_punch, PunchEigenvectors, PunchOptions, MAX_VALUES,

@@ -212,11 +212,22 @@ pub fn parse_matrix_market(text: &str, source_name: &str) -> Result<MtxMatrix, I
 /// # Errors
 /// [`IoError::Io`] when the file cannot be written.
 pub fn write_matrix_market(path: &std::path::Path, a: &CsrMatrix<f64>) -> Result<(), IoError> {
-    let text = save_to_matrix_market_str(a);
+    let text = matrix_market_text(a);
     std::fs::write(path, text).map_err(|e| IoError::Io {
         path: path.display().to_string(),
         source: e,
     })
+}
+
+/// The Matrix Market text of `a`: nalgebra-sparse's writer, with its banner spelled
+/// `%%MatrixMarket` as the NIST specification writes it — nalgebra-sparse 0.12 writes
+/// `%%matrixmarket`, which SciPy's reader (fast_matrix_market) rejects as "Missing banner".
+pub fn matrix_market_text(a: &CsrMatrix<f64>) -> String {
+    let text = save_to_matrix_market_str(a);
+    match text.strip_prefix("%%matrixmarket") {
+        Some(rest) => format!("%%MatrixMarket{rest}"),
+        None => text,
+    }
 }
 
 /// nalgebra-sparse's reader, with its message folded to one line and any panic inside it turned
@@ -242,5 +253,21 @@ fn clean_reader_message(m: &str) -> String {
         format!("{}...", folded.chars().take(300).collect::<String>())
     } else {
         folded
+    }
+}
+
+#[cfg(test)]
+mod banner_tests {
+    #[test]
+    fn the_banner_is_spelled_as_the_specification_spells_it() {
+        let mut coo = nalgebra_sparse::CooMatrix::<f64>::new(2, 2);
+        coo.push(0, 1, 2.5);
+        let t = super::matrix_market_text(&nalgebra_sparse::CsrMatrix::from(&coo));
+        assert!(
+            t.starts_with("%%MatrixMarket matrix coordinate real general\n"),
+            "{t}"
+        );
+        let back = super::parse_matrix_market(&t, "t").unwrap();
+        assert_eq!(back.triplets(), vec![(0, 1, 2.5)]);
     }
 }

@@ -1,0 +1,38 @@
+//! Writes K and M of the free-free frame lattice `nx ny nz` as Matrix Market files (for the
+//! SciPy peer run, `benches/peers/fe_peers.py`): `cargo run --release --example fe_export -- 5 5 67 DIR`.
+
+use flexspace::fe::{lattice_model, Section};
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let dims: Vec<usize> = args[..3]
+        .iter()
+        .map(|a| a.parse().expect("nx ny nz"))
+        .collect();
+    let dir = std::path::PathBuf::from(args.get(3).map_or("/tmp", String::as_str));
+    let section = Section {
+        e: 7e10,
+        g: 2.6e10,
+        area: 1e-4,
+        iy: 1e-8,
+        iz: 1e-8,
+        j: 2e-8,
+        density: 2700.0,
+    };
+    let a = lattice_model(dims[0], dims[1], dims[2], 1.0, section)
+        .assemble()
+        .expect("assembly");
+    for (name, mat) in [("K", &a.k), ("M", &a.m)] {
+        let mut coo = nalgebra_sparse::CooMatrix::<f64>::new(mat.nrows(), mat.ncols());
+        let rows = mat.as_ref().symbolic().row_idx();
+        for j in 0..mat.ncols() {
+            for p in mat.as_ref().col_range(j) {
+                coo.push(rows[p], j, mat.as_ref().val()[p]);
+            }
+        }
+        let csr = nalgebra_sparse::CsrMatrix::from(&coo);
+        let path = dir.join(format!("lattice_{name}.mtx"));
+        flexspace::io::write_matrix_market(&path, &csr).expect("write");
+        println!("wrote {}", path.display());
+    }
+}
