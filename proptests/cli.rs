@@ -1254,3 +1254,80 @@ fn fe_cli_cantilever_and_punch_pipeline() {
     let empty = tmp("fe_empty.toml", b"");
     assert_clean_error(&["fe", empty.to_str().unwrap()], "nothing vibrates");
 }
+
+/// The modal-data and finite-element commands on a catalogue of bad files: every case a one-line
+/// error naming the problem, exit code 2, no stdout, and no output file left behind.
+#[test]
+fn modal_and_fe_commands_reject_bad_files_cleanly() {
+    let pch = table5_2_punch();
+    let p = pch.to_str().unwrap();
+    let punch = std::fs::read_to_string(&pch).unwrap();
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("empty.pch", String::new(), "no real eigenvectors"),
+        ("garbage.pch", "hello\nworld\n".into(), "no real eigenvectors"),
+        ("truncated.pch", punch.lines().take(8).collect::<Vec<_>>().join("\n"), "-CONT-"),
+        ("badfield.pch", punch.replacen("E-", "Q-", 1), "not a number"),
+        ("complex.pch", punch.replacen("$REAL OUTPUT", "$REAL-IMAGINARY OUTPUT", 1), "complex"),
+        ("badtype.pch", punch.replacen("       G  ", "       X  ", 1), "point type"),
+        ("negeig.pch", punch.replacen("$EIGENVALUE =  0.0000000E+00", "$EIGENVALUE = -5.0000000E+00", 1), "unstable"),
+        ("empty.csv", String::new(), "header"),
+        ("nodof.csv", "grid,x,m1\n1,1,2\n".into(), "grid,dof"),
+        ("baddof.csv", "grid,dof,m1\nomega,,1\n1,7,1\n".into(), "dof '7'"),
+        ("nan.csv", "grid,dof,m1\nomega,,1\n1,1,nan\n".into(), "finite"),
+        ("ragged.csv", "grid,dof,m1\nomega,,1\n1,1,1,5\n".into(), "line 3"),
+        ("rows.mtx", "%%MatrixMarket matrix array real general\n% omega: 1\n5 1\n1\n2\n3\n4\n5\n".into(), "6 rows per grid"),
+        ("grids.mtx", "%%MatrixMarket matrix array real general\n% grids: 1 2\n% omega: 1\n6 1\n1\n2\n3\n4\n5\n6\n".into(), "grids"),
+        ("model.txt", "x".into(), "unknown modal data format"),
+    ];
+    for (name, text, needle) in &cases {
+        let f = tmp(name, text.as_bytes());
+        assert_clean_error(
+            &["actuators", f.to_str().unwrap(), "--actuator", "1:1"],
+            needle,
+        );
+    }
+    assert_clean_error(
+        &["actuators", p, "--actuator", "128:2", "--zero-tol", "-1"],
+        "zero-tol",
+    );
+    assert_clean_error(
+        &["actuators", "/nonexistent/x.pch", "--actuator", "1:1"],
+        "x.pch",
+    );
+    // finite-element models
+    let fe_cases: Vec<(&str, &str, &str)> = vec![
+        ("syntax.toml", "[[node]\n", "TOML"),
+        ("nan.toml", "[[node]]\nid = 1\nxyz = [nan, 0.0, 0.0]\n", "not finite"),
+        ("dup.toml", "[[node]]\nid = 1\nxyz = [0.0, 0.0, 0.0]\n[[node]]\nid = 1\nxyz = [1.0, 0.0, 0.0]\n", "defined twice"),
+        ("negE.toml", "[[node]]\nid = 1\nxyz = [0.0, 0.0, 0.0]\n[[node]]\nid = 2\nxyz = [1.0, 0.0, 0.0]\n[[section]]\nname = \"s\"\ne = -1.0\ng = 1.0\narea = 1.0\niy = 1.0\niz = 1.0\nj = 1.0\ndensity = 1.0\n[[frame]]\nnodes = [1, 2]\nsection = \"s\"\norientation = [0.0, 1.0, 0.0]\n", "E = -1"),
+        ("parallel.toml", "[[node]]\nid = 1\nxyz = [0.0, 0.0, 0.0]\n[[node]]\nid = 2\nxyz = [1.0, 0.0, 0.0]\n[[section]]\nname = \"s\"\ne = 1.0\ng = 1.0\narea = 1.0\niy = 1.0\niz = 1.0\nj = 1.0\ndensity = 1.0\n[[frame]]\nnodes = [1, 2]\nsection = \"s\"\norientation = [3.0, 0.0, 0.0]\n", "parallel"),
+        ("support.toml", "[[node]]\nid = 1\nxyz = [0.0, 0.0, 0.0]\n[[support]]\nnode = 1\ndof = [7]\n", "dof 7"),
+        ("mass.toml", "mass = \"heavy\"\n", "consistent"),
+        ("elements.toml", "[[node]]\nid = 1\nxyz = [0.0, 0.0, 0.0]\n[[node]]\nid = 2\nxyz = [1.0, 0.0, 0.0]\n[[section]]\nname = \"s\"\ne = 1.0\ng = 1.0\narea = 1.0\niy = 1.0\niz = 1.0\nj = 1.0\ndensity = 1.0\n[[frame]]\nnodes = [1, 2]\nsection = \"s\"\norientation = [0.0, 1.0, 0.0]\nelements = 0\n", "elements = 0"),
+    ];
+    let out_pch = std::env::temp_dir().join(format!("flexspace-bad-{}.pch", std::process::id()));
+    for (name, text, needle) in &fe_cases {
+        let f = tmp(name, text.as_bytes());
+        assert_clean_error(
+            &[
+                "fe",
+                f.to_str().unwrap(),
+                "--pch",
+                out_pch.to_str().unwrap(),
+            ],
+            needle,
+        );
+        assert!(!out_pch.exists(), "{name}: an output file was left behind");
+    }
+    // a good model, an unwritable output path: an error, nothing left behind
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/models/cantilever.toml"
+    );
+    assert_clean_error(
+        &["fe", model, "--pch", "/nonexistent/dir/out.pch"],
+        "out.pch",
+    );
+    assert_clean_error(&["fe", model, "--modes", "0"], "0 modes");
+    assert_clean_error(&["fe", model, "--modes", "100000"], "modes requested");
+}

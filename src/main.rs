@@ -208,7 +208,12 @@ enum Command {
         actuators: Vec<String>,
         /// Entries of phi^T B_c with |value| <= T count as zero in the structural test (the
         /// report's threshold, section V.3).
-        #[arg(long, default_value_t = 1e-5, value_name = "T")]
+        #[arg(
+            long,
+            default_value_t = 1e-5,
+            value_name = "T",
+            allow_hyphen_values = true
+        )]
         zero_tol: f64,
         /// Punch files: read only this subcase.
         #[arg(long)]
