@@ -433,6 +433,11 @@ fn solar_cli_json_and_bad_input() {
         &with(&["--length", "100", "--incidence", "10", "--h0", "0"]),
         "h0",
     );
+    // a negative value is our one-line error, not clap's usage text
+    assert_clean_error(
+        &with(&["--length", "100", "--incidence", "10", "--h0", "-1e-6"]),
+        "h0",
+    );
     assert_clean_error(
         &[
             "solar",

@@ -254,7 +254,7 @@ enum Command {
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         reflectivity: f64,
         /// Radiation pressure h0 (N/m^2); the report's 4.64e-6 by default.
-        #[arg(long, default_value_t = flexspace::solar::H0_REPORT)]
+        #[arg(long, default_value_t = flexspace::solar::H0_REPORT, allow_hyphen_values = true)]
         h0: f64,
         /// JSON output.
         #[arg(long)]
