@@ -1334,5 +1334,7 @@ fn modal_and_fe_commands_reject_bad_files_cleanly() {
         "out.pch",
     );
     assert_clean_error(&["fe", model, "--modes", "0"], "0 modes");
+    #[cfg(not(feature = "rerun"))]
+    assert_clean_error(&["fe", model, "--rerun", "/tmp/x.rrd"], "rerun");
     assert_clean_error(&["fe", model, "--modes", "100000"], "modes requested");
 }

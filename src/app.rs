@@ -1637,6 +1637,26 @@ pub struct FeSummary {
 /// Unreadable or malformed model files (the item is named), [`crate::fe::FeError`], write
 /// errors.
 pub fn fe_summary(model: &Path, modes: usize, pch: Option<&Path>) -> Result<FeSummary, Error> {
+    fe_run(model, modes, pch).map(|r| r.summary)
+}
+
+/// What `flexspace fe` computed: the summary, the model and the mode shapes on all six dof of
+/// every node (fixed and inactive dof zero), for the rerun pictures.
+#[derive(Clone, Debug)]
+pub struct FeRun {
+    /// The summary.
+    pub summary: FeSummary,
+    /// The model.
+    pub model: crate::fe::FeModel,
+    /// 6 rows per node, one column per mode.
+    pub shapes: faer::Mat<f64>,
+}
+
+/// [`fe_summary`], keeping the model and the full shapes.
+///
+/// # Errors
+/// As [`fe_summary`].
+pub fn fe_run(model: &Path, modes: usize, pch: Option<&Path>) -> Result<FeRun, Error> {
     let text = std::fs::read_to_string(model)
         .map_err(|e| Error::Usage(format!("{}: {e}", model.display())))?;
     let m = crate::fe::input::parse_fe_model(&text)
@@ -1647,17 +1667,17 @@ pub fn fe_summary(model: &Path, modes: usize, pch: Option<&Path>) -> Result<FeSu
     let t1 = Instant::now();
     let md = crate::fe::eigen::lowest_modes(&a.k, &a.m, modes, &Default::default())?;
     let tm = ms(t1);
-    let punch = if let Some(path) = pch {
-        let n = m.nodes.len();
-        let mut shapes = faer::Mat::<f64>::zeros(6 * n, modes);
-        for (r, &g) in a.dofs.iter().enumerate() {
-            for c in 0..modes {
-                shapes[(g, c)] = md.shapes[(r, c)];
-            }
+    let n = m.nodes.len();
+    let mut shapes = faer::Mat::<f64>::zeros(6 * n, modes);
+    for (r, &g) in a.dofs.iter().enumerate() {
+        for c in 0..modes {
+            shapes[(g, c)] = md.shapes[(r, c)];
         }
+    }
+    let punch = if let Some(path) = pch {
         let data = crate::model::fe::ModalData::new(
             m.ids.clone(),
-            shapes,
+            shapes.clone(),
             md.frequencies.clone(),
             vec![1.0; modes],
         )?;
@@ -1674,7 +1694,7 @@ pub fn fe_summary(model: &Path, modes: usize, pch: Option<&Path>) -> Result<FeSu
     } else {
         None
     };
-    Ok(FeSummary {
+    let summary = FeSummary {
         nodes: m.nodes.len(),
         elements: m.frames.len() + m.bars.len(),
         active_dof: a.dofs.len(),
@@ -1688,5 +1708,10 @@ pub fn fe_summary(model: &Path, modes: usize, pch: Option<&Path>) -> Result<FeSu
         modes: md,
         timings_ms: [ta, tm],
         punch,
+    };
+    Ok(FeRun {
+        summary,
+        model: m,
+        shapes,
     })
 }

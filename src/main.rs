@@ -193,6 +193,10 @@ enum Command {
         /// Write the modes as a NASTRAN punch file.
         #[arg(long, value_name = "OUT.pch")]
         pch: Option<PathBuf>,
+        /// Log the structure and each mode animated over a period to a rerun recording (needs
+        /// the `rerun` feature).
+        #[arg(long, value_name = "FILE.rrd")]
+        rerun: Option<PathBuf>,
         /// JSON output.
         #[arg(long)]
         json: bool,
@@ -747,9 +751,14 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
             model,
             modes,
             pch,
+            rerun,
             json: as_json,
         } => {
-            let s = flexspace::app::fe_summary(&model, modes, pch.as_deref())?;
+            let run = flexspace::app::fe_run(&model, modes, pch.as_deref())?;
+            if let Some(path) = rerun {
+                log_fe_modes(&path, &run)?;
+            }
+            let s = run.summary;
             if as_json {
                 outln!(out, "{}", json(&s)?);
             } else {
@@ -1043,6 +1052,23 @@ fn log_modal_model(
 ) -> Result<(), Error> {
     Err(Error::Usage(
         "--rerun needs the `rerun` feature: cargo run --release --features rerun -- coupling MODES --masses POINTS.csv --rerun OUT.rrd".into(),
+    ))
+}
+
+#[cfg(feature = "rerun")]
+fn log_fe_modes(path: &std::path::Path, run: &flexspace::app::FeRun) -> Result<(), Error> {
+    flexspace::viz::log_fe_modes(
+        path,
+        &run.model,
+        &run.shapes,
+        &run.summary.modes.frequencies,
+    )
+}
+
+#[cfg(not(feature = "rerun"))]
+fn log_fe_modes(_path: &std::path::Path, _run: &flexspace::app::FeRun) -> Result<(), Error> {
+    Err(Error::Usage(
+        "--rerun needs the `rerun` feature: cargo run --release --features rerun -- fe MODEL.toml --rerun OUT.rrd".into(),
     ))
 }
 

@@ -134,7 +134,7 @@ pub fn log_figures(
                     .collect();
                 let entity = format!("{}/panel_{k}/{label}", f.id);
                 for (i, &(x, y)) in s.points.iter().enumerate() {
-                    rec.set_time_sequence(timeline.clone(), i as i64);
+                    rec.set_time_sequence(timeline, i as i64);
                     rec.log(entity.as_str(), &rerun::Scalars::single(y))
                         .map_err(rr)?;
                     rec.log(format!("{entity}/x"), &rerun::Scalars::single(x))
@@ -201,7 +201,7 @@ pub fn log_simulation(
     let base = if name.is_empty() { "scenario" } else { name };
     let d = sim.columns.len();
     for (i, &t) in sim.tau.iter().enumerate() {
-        rec.set_time_sequence(timeline.clone(), i as i64);
+        rec.set_time_sequence(timeline, i as i64);
         rec.log(format!("simulation/{base}/tau"), &rerun::Scalars::single(t))
             .map_err(rr)?;
         for (k, c) in sim.columns.iter().enumerate() {
@@ -336,4 +336,108 @@ pub fn log_modal_model(
 ) -> Result<(), Error> {
     let c = crate::app::coupling_inputs(modes, masses, opts)?;
     log_modal_points(path, &c.masses.grids, &c.masses.points, &c.shapes)
+}
+
+/// Logs a finite-element model and its modes to a new recording at `path`: `fe/structure` (the
+/// elements as lines, at rest), and for each mode n on the sequence timeline `phase` (32 steps
+/// over one period) `fe/mode_<n>` — the elements displaced by `sin(2π k/32)` times the mode's
+/// translations, scaled so the largest is 10 % of the model's extent — with its frequency as a
+/// text label. Modes are 0-based.
+///
+/// # Errors
+/// rerun I/O errors; shapes that do not fit the model.
+pub fn log_fe_modes(
+    path: &std::path::Path,
+    model: &crate::fe::FeModel,
+    shapes: &faer::Mat<f64>,
+    frequencies: &[f64],
+) -> Result<(), Error> {
+    let n = model.nodes.len();
+    if shapes.nrows() != 6 * n || shapes.ncols() != frequencies.len() {
+        return Err(Error::Usage(format!(
+            "rerun: {} x {} shapes for {n} nodes and {} modes",
+            shapes.nrows(),
+            shapes.ncols(),
+            frequencies.len()
+        )));
+    }
+    let rec = rerun::RecordingStreamBuilder::new("flexspace_fe")
+        .save(path)
+        .map_err(rr)?;
+    let edges: Vec<[usize; 2]> = model
+        .frames
+        .iter()
+        .map(|f| f.nodes)
+        .chain(model.bars.iter().map(|b| b.nodes))
+        .collect();
+    let mut extent = 0.0_f64;
+    for a in 0..3 {
+        let (lo, hi) = model
+            .nodes
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                (l.min(x[a]), h.max(x[a]))
+            });
+        extent = extent.max(hi - lo);
+    }
+    let extent = if extent > 0.0 { extent } else { 1.0 };
+    let strips = |disp: &dyn Fn(usize) -> [f64; 3]| -> Vec<Vec<[f32; 3]>> {
+        edges
+            .iter()
+            .map(|e| {
+                e.iter()
+                    .map(|&i| {
+                        let d = disp(i);
+                        let x = model.nodes[i];
+                        [
+                            (x[0] + d[0]) as f32,
+                            (x[1] + d[1]) as f32,
+                            (x[2] + d[2]) as f32,
+                        ]
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    rec.log_static(
+        "fe/structure",
+        &rerun::LineStrips3D::new(strips(&|_| [0.0; 3])),
+    )
+    .map_err(rr)?;
+    let timeline = rerun::TimelineName::try_new("phase").map_err(rr)?;
+    const STEPS: usize = 32;
+    for (m, w) in frequencies.iter().enumerate() {
+        let big = (0..n)
+            .map(|i| {
+                (0..3)
+                    .map(|d| shapes[(6 * i + d, m)].powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .fold(0.0, f64::max);
+        let scale = if big > 0.0 { 0.1 * extent / big } else { 0.0 };
+        for k in 0..STEPS {
+            rec.set_time_sequence(timeline, k as i64);
+            let s = scale * (std::f64::consts::TAU * k as f64 / STEPS as f64).sin();
+            let disp = |i: usize| {
+                [
+                    s * shapes[(6 * i, m)],
+                    s * shapes[(6 * i + 1, m)],
+                    s * shapes[(6 * i + 2, m)],
+                ]
+            };
+            rec.log(
+                format!("fe/mode_{m}"),
+                &rerun::LineStrips3D::new(strips(&disp)),
+            )
+            .map_err(rr)?;
+        }
+        rec.log_static(
+            format!("fe/mode_{m}/label"),
+            &rerun::TextDocument::new(format!("mode {m}: omega = {w:.6e} rad/s")),
+        )
+        .map_err(rr)?;
+    }
+    rec.flush_blocking().map_err(rr)?;
+    Ok(())
 }
