@@ -37,7 +37,7 @@ fn adversarial_chain(n: usize) -> Pattern {
 fn sizes() -> Vec<usize> {
     match std::env::var("FLEXSPACE_BENCH_MAX_N")
         .ok()
-        .and_then(|s| s.parse().ok())
+        .and_then(|s| s.parse::<usize>().ok())
     {
         Some(max) => [10_000, 100_000, 1_000_000]
             .into_iter()
