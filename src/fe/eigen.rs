@@ -367,7 +367,8 @@ pub fn lowest_modes(
         None => {
             // Never σ = 0: a free-free K is singular, yet its Cholesky factorisation may
             // "succeed" on rounding-level pivots and return a useless factor. A first pass with
-            // σ₀ = −10⁻⁸ tr K/tr M to 10⁻⁶ finds the spectrum; the second is shifted to half the
+            // σ₀ = −10⁻⁸ tr K/tr M to 10⁻⁶ (for the lowest 6 + block modes) finds the spectrum's
+            // low end; the second is shifted to half the
             // first elastic eigenvalue, below it, where K − σM is far better conditioned
             // (cond ≈ λ_max/|σ| bounds the accuracy of every solve, and at σ₀ it stalled the
             // lattice benches near 10⁻⁷).
@@ -378,10 +379,13 @@ pub fn lowest_modes(
             let s0 = -1e-8 * trace(k) / tm;
             let mut loose = *opts;
             loose.tol = opts.tol.max(1e-6);
-            let first = krylov(k, m, count, s0, &loose)?;
             if loose.tol <= opts.tol {
-                return Ok(first);
+                return krylov(k, m, count, s0, &loose);
             }
+            // the first pass only has to find the first elastic eigenvalue: the rigid-body
+            // modes plus a block are enough
+            let probe = count.min(6 + opts.block);
+            let first = krylov(k, m, probe, s0, &loose)?;
             let top = first
                 .eigenvalues
                 .iter()
