@@ -84,6 +84,33 @@ fn norm1(a: &SparseColMat<usize, f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// ‖Kφ − λMφ‖₂, ‖φ‖₂ and ‖Mφ‖₂ of each column, from the products Kφ and Mφ.
+fn residual_norms(
+    kphi: MatRef<'_, f64>,
+    mphi: MatRef<'_, f64>,
+    phi: MatRef<'_, f64>,
+    lam: &[f64],
+) -> Vec<[f64; 3]> {
+    (0..phi.ncols())
+        .map(|c| {
+            let (mut r2, mut p2, mut m2) = (0.0, 0.0, 0.0);
+            for i in 0..phi.nrows() {
+                let r = kphi[(i, c)] - lam[c] * mphi[(i, c)];
+                r2 += r * r;
+                p2 += phi[(i, c)] * phi[(i, c)];
+                m2 += mphi[(i, c)] * mphi[(i, c)];
+            }
+            [r2.sqrt(), p2.sqrt(), m2.sqrt()]
+        })
+        .collect()
+}
+
+/// The normwise relative residual `‖Kφ − λMφ‖ / ((‖K‖₁ + |λ|‖M‖₁)‖φ‖)` of [`Modes::residuals`].
+fn relative_residual(norms: [f64; 3], lam: f64, nk: f64, nm: f64) -> f64 {
+    let [r, p, _] = norms;
+    r / ((nk + lam.abs() * nm) * p).max(f64::MIN_POSITIVE)
+}
+
 fn residuals(
     k: &SparseColMat<usize, f64>,
     m: &SparseColMat<usize, f64>,
@@ -95,18 +122,48 @@ fn residuals(
     let mut mp = Mat::<f64>::zeros(phi.nrows(), phi.ncols());
     sparse_dense_matmul(kp.as_mut(), Accum::Replace, k.as_ref(), phi, 1.0, Par::Seq);
     sparse_dense_matmul(mp.as_mut(), Accum::Replace, m.as_ref(), phi, 1.0, Par::Seq);
-    (0..phi.ncols())
-        .map(|c| {
-            let mut r2 = 0.0;
-            let mut p2 = 0.0;
-            for i in 0..phi.nrows() {
-                let r = kp[(i, c)] - lam[c] * mp[(i, c)];
-                r2 += r * r;
-                p2 += phi[(i, c)] * phi[(i, c)];
-            }
-            r2.sqrt() / ((nk + lam[c].abs() * nm) * p2.sqrt()).max(f64::MIN_POSITIVE)
-        })
+    residual_norms(kp.as_ref(), mp.as_ref(), phi, lam)
+        .into_iter()
+        .zip(lam)
+        .map(|(r, &l)| relative_residual(r, l, nk, nm))
         .collect()
+}
+
+/// Ritz vectors refined: each column of φ M-normalised (with its products Kφ and Mφ), its
+/// eigenvalue the Rayleigh quotient φᵀKφ/φᵀMφ — accurate to the square of the vector's error —
+/// or `fallback(c)` (σ + 1/θ) when φᵀMφ is not positive; then all sorted by ascending λ (the
+/// quotients may reorder nearly equal values). Returns (λ, φ, Kφ, Mφ).
+fn rayleigh_sorted(
+    mut phi: Mat<f64>,
+    mut kphi: Mat<f64>,
+    mut mphi: Mat<f64>,
+    fallback: impl Fn(usize) -> f64,
+) -> (Vec<f64>, Mat<f64>, Mat<f64>, Mat<f64>) {
+    let (n, nc) = (phi.nrows(), phi.ncols());
+    let mut lam = Vec::with_capacity(nc);
+    for c in 0..nc {
+        let (mut pk, mut pm) = (0.0, 0.0);
+        for i in 0..n {
+            pk += phi[(i, c)] * kphi[(i, c)];
+            pm += phi[(i, c)] * mphi[(i, c)];
+        }
+        let inv = 1.0 / pm.max(f64::MIN_POSITIVE).sqrt();
+        for i in 0..n {
+            phi[(i, c)] *= inv;
+            mphi[(i, c)] *= inv;
+            kphi[(i, c)] *= inv;
+        }
+        lam.push(if pm > 0.0 { pk / pm } else { fallback(c) });
+    }
+    let mut ord: Vec<usize> = (0..nc).collect();
+    ord.sort_by(|&x, &y| lam[x].total_cmp(&lam[y]));
+    let pick = |a: &Mat<f64>| Mat::<f64>::from_fn(n, nc, |i, c| a[(i, ord[c])]);
+    (
+        ord.iter().map(|&o| lam[o]).collect(),
+        pick(&phi),
+        pick(&kphi),
+        pick(&mphi),
+    )
 }
 
 /// All modes of a small model by dense linear algebra (faer), the oracle of [`lowest_modes`]:
@@ -228,26 +285,11 @@ pub fn dense_shift_invert(
         .filter(|&i| eig.S()[i] > n as f64 * f64::EPSILON * top)
         .collect();
     let u = Mat::<f64>::from_fn(n, keep.len(), |i, j| eig.U()[(i, keep[j])]);
-    let mut phi = l.transpose().to_owned().partial_piv_lu().solve(&u);
+    let phi = l.transpose().to_owned().partial_piv_lu().solve(&u);
     let kp = k * &phi;
     let mp = m * &phi;
-    let mut lam = Vec::with_capacity(keep.len());
-    for c in 0..keep.len() {
-        let (mut pk, mut pm) = (0.0, 0.0);
-        for i in 0..n {
-            pk += phi[(i, c)] * kp[(i, c)];
-            pm += phi[(i, c)] * mp[(i, c)];
-        }
-        let inv = 1.0 / pm.max(f64::MIN_POSITIVE).sqrt();
-        for i in 0..n {
-            phi[(i, c)] *= inv;
-        }
-        lam.push(pk / pm.max(f64::MIN_POSITIVE));
-    }
-    let mut order: Vec<usize> = (0..keep.len()).collect();
-    order.sort_by(|&p, &q| lam[p].total_cmp(&lam[q]));
-    let phi = Mat::<f64>::from_fn(n, keep.len(), |i, j| phi[(i, order[j])]);
-    Ok((order.iter().map(|&o| lam[o]).collect(), phi))
+    let (lam, phi, _, _) = rayleigh_sorted(phi, kp, mp, |c| sigma + 1.0 / eig.S()[keep[c]]);
+    Ok((lam, phi))
 }
 
 /// The lowest `count` modes of `Kφ = λMφ` for symmetric K ⪰ 0 and M ⪰ 0 (M may be singular:
@@ -595,52 +637,25 @@ fn krylov(
             // (the rigid modes' θ = 1/|σ| dominate), so each λ is the Rayleigh quotient
             // φᵀKφ/φᵀMφ — accurate to the square of the vector's error — and φ is
             // M-normalised explicitly
-            let mut phi = &q * &y;
-            let mut mphi = &mq * &y;
-            let mut kphi = &aq * &y + &mphi * faer::Scale(sigma);
-            let mut lam = Vec::with_capacity(take);
-            for c in 0..take {
-                let (mut pk, mut pm) = (0.0, 0.0);
-                for i in 0..n {
-                    pk += phi[(i, c)] * kphi[(i, c)];
-                    pm += phi[(i, c)] * mphi[(i, c)];
-                }
-                let inv = 1.0 / pm.max(f64::MIN_POSITIVE).sqrt();
-                for i in 0..n {
-                    phi[(i, c)] *= inv;
-                    mphi[(i, c)] *= inv;
-                    kphi[(i, c)] *= inv;
-                }
-                lam.push(if pm > 0.0 {
-                    pk / pm
-                } else {
-                    sigma + 1.0 / theta[c]
-                });
-            }
-            // the Rayleigh quotients may reorder nearly equal values
-            let mut ord: Vec<usize> = (0..take).collect();
-            ord.sort_by(|&x, &y| lam[x].total_cmp(&lam[y]));
-            let lam: Vec<f64> = ord.iter().map(|&o| lam[o]).collect();
-            let phi = Mat::<f64>::from_fn(n, take, |i, c| phi[(i, ord[c])]);
-            let mphi = Mat::<f64>::from_fn(n, take, |i, c| mphi[(i, ord[c])]);
-            let kphi = Mat::<f64>::from_fn(n, take, |i, c| kphi[(i, ord[c])]);
-            let mut res = Vec::with_capacity(take);
-            worst = 0.0;
-            for c in 0..take {
-                let (mut r2, mut p2, mut m2) = (0.0, 0.0, 0.0);
-                for i in 0..n {
-                    let r = kphi[(i, c)] - lam[c] * mphi[(i, c)];
-                    r2 += r * r;
-                    p2 += phi[(i, c)] * phi[(i, c)];
-                    m2 += mphi[(i, c)] * mphi[(i, c)];
-                }
-                let (r, p, mp) = (r2.sqrt(), p2.sqrt(), m2.sqrt());
-                res.push(r / ((nk + lam[c].abs() * nmn) * p).max(f64::MIN_POSITIVE));
-                // relative to the eigenvalue, down to the rounding floor of the residual
-                let allowed = opts.tol * lam[c].abs() * mp + floor * p;
-                worst = f64::max(worst, r / allowed.max(f64::MIN_POSITIVE));
-            }
-            // an invariant subspace makes the Ritz pairs exact to rounding
+            let phi = &q * &y;
+            let mphi = &mq * &y;
+            let kphi = &aq * &y + &mphi * faer::Scale(sigma);
+            let (lam, phi, kphi, mphi) =
+                rayleigh_sorted(phi, kphi, mphi, |c| sigma + 1.0 / theta[c]);
+            let norms = residual_norms(kphi.as_ref(), mphi.as_ref(), phi.as_ref(), &lam);
+            let res: Vec<f64> = norms
+                .iter()
+                .zip(&lam)
+                .map(|(&r, &l)| relative_residual(r, l, nk, nmn))
+                .collect();
+            // relative to the eigenvalue, down to the rounding floor of the residual
+            worst = norms
+                .iter()
+                .zip(&lam)
+                .map(|(&[r, p, mp], &l)| {
+                    r / (opts.tol * l.abs() * mp + floor * p).max(f64::MIN_POSITIVE)
+                })
+                .fold(0.0, f64::max);
             // an invariant subspace (or the whole space) makes the Ritz pairs exact up to the
             // rounding of the factorisation: accepted within 10³ of the bound
             if take == count && (worst <= 1.0 || (invariant_found && worst <= 1e3)) {
