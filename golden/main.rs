@@ -338,28 +338,12 @@ fn table5_1_actuators_match_the_transcript() {
 /// report's.
 #[test]
 fn section_v3_through_a_punch_file() {
-    use flexspace::model::fe::ModalData;
     use flexspace::model::modal_io::{parse_modal_punch, ModalReadOptions};
     let phi = table5_2_matrix().unwrap();
     let acts = flexspace::report::table5_1_actuators().unwrap();
-    let mut grids: Vec<u32> = acts.iter().map(|a| a.0).collect();
-    grids.sort_unstable();
-    grids.dedup();
-    // one extra grid without actuators, as a real model has
-    grids.push(1524);
     let nm = phi.len();
-    let mut shapes = faer::Mat::<f64>::zeros(6 * grids.len(), nm);
-    for (j, &(g, d)) in acts.iter().enumerate() {
-        let p = grids.iter().position(|&x| x == g).unwrap();
-        for (n, row) in phi.iter().enumerate() {
-            shapes[(6 * p + d as usize - 1, n)] = row[j];
-        }
-    }
-    // rigid modes 1-6 at zero frequency; stand-in distinct flexible frequencies
-    let w: Vec<f64> = (0..nm)
-        .map(|i| if i < 6 { 0.0 } else { (i as f64 - 4.0).sqrt() })
-        .collect();
-    let data = ModalData::new(grids, shapes, w, vec![1.0; nm]).unwrap();
+    // one extra grid without actuators, as a real model has
+    let data = flexspace::report::table5_2_modal_data(&[1524]).unwrap();
     let text = flexspace::io::write_punch(&data.to_punch("HOOP/COLUMN TABLE 5.2")).unwrap();
     let back = parse_modal_punch(&text, "table5_2.pch", &ModalReadOptions::default()).unwrap();
     let pb = back.data.modal_input(&acts).unwrap();

@@ -1023,27 +1023,10 @@ fn coupling_cli_json_and_bad_input() {
     );
 }
 
-/// The Hoop/Column modal model of Table 5.2 as a punch file (Table 5.2's rows at the Table 5.1
-/// locations, zeros elsewhere, six rigid modes and stand-in flexible frequencies).
+/// The Hoop/Column modal model of Table 5.2 as a punch file
+/// ([`flexspace::report::table5_2_modal_data`]).
 fn table5_2_punch() -> std::path::PathBuf {
-    use flexspace::model::fe::ModalData;
-    let phi = flexspace::report::table5_2_matrix().unwrap();
-    let acts = flexspace::report::table5_1_actuators().unwrap();
-    let mut grids: Vec<u32> = acts.iter().map(|a| a.0).collect();
-    grids.sort_unstable();
-    grids.dedup();
-    let nm = phi.len();
-    let mut shapes = faer::Mat::<f64>::zeros(6 * grids.len(), nm);
-    for (j, &(g, d)) in acts.iter().enumerate() {
-        let p = grids.iter().position(|&x| x == g).unwrap();
-        for (n, row) in phi.iter().enumerate() {
-            shapes[(6 * p + d as usize - 1, n)] = row[j];
-        }
-    }
-    let w: Vec<f64> = (0..nm)
-        .map(|i| if i < 6 { 0.0 } else { (i as f64 - 4.0).sqrt() })
-        .collect();
-    let data = ModalData::new(grids, shapes, w, vec![1.0; nm]).unwrap();
+    let data = flexspace::report::table5_2_modal_data(&[]).unwrap();
     let text = flexspace::io::write_punch(&data.to_punch("HOOP/COLUMN")).unwrap();
     tmp("hoop_column.pch", text.as_bytes())
 }

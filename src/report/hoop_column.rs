@@ -107,6 +107,64 @@ pub fn table5_1_actuators() -> Result<Vec<(u32, u8)>, ReportError> {
         .collect()
 }
 
+/// Stand-in frequencies for a modal model whose frequencies the report does not print: zero
+/// for the first `rigid` modes, `ω_k² = k − 5` (k = 7 … m, 1-based) for the others — distinct and
+/// nonzero, which is all the §V.3 verdicts need (the Chapter III reduction theorem).
+pub fn stand_in_frequencies(modes: usize, rigid: usize) -> Vec<f64> {
+    (0..modes)
+        .map(|i| {
+            if i < rigid {
+                0.0
+            } else {
+                ((i + 1 - rigid) as f64 + 1.0).sqrt()
+            }
+        })
+        .collect()
+}
+
+/// The Hoop/Column modal model as far as the report prints it: mode shapes holding Table 5.2's
+/// rows at the Table 5.1 (grid, dof) locations and zero elsewhere, on the actuator grids (sorted)
+/// followed by `extra_grids`, unit modal masses and [`stand_in_frequencies`] — the input the
+/// punch-file tests of §V.3 write and read.
+///
+/// # Errors
+/// As [`table5_2_matrix`] and [`table5_1_actuators`]; [`ReportError::Kernel`] when an extra grid
+/// repeats an actuator grid.
+pub fn table5_2_modal_data(
+    extra_grids: &[u32],
+) -> Result<crate::model::fe::ModalData, ReportError> {
+    let phi = table5_2_matrix()?;
+    let acts = table5_1_actuators()?;
+    let mut grids: Vec<u32> = acts.iter().map(|a| a.0).collect();
+    grids.sort_unstable();
+    grids.dedup();
+    let actuated = grids.len();
+    grids.extend_from_slice(extra_grids);
+    let nm = phi.len();
+    let mut shapes = faer::Mat::<f64>::zeros(6 * grids.len(), nm);
+    for (j, &(g, d)) in acts.iter().enumerate() {
+        let p = grids[..actuated]
+            .binary_search(&g)
+            .map_err(|_| ReportError::Kernel {
+                what: "Table 5.2 modal data",
+                message: format!("actuator grid {g} missing from the sorted grid list"),
+            })?;
+        for (n, row) in phi.iter().enumerate() {
+            shapes[(6 * p + d as usize - 1, n)] = row[j];
+        }
+    }
+    crate::model::fe::ModalData::new(
+        grids,
+        shapes,
+        stand_in_frequencies(nm, HOOP_COLUMN_RIGID_MODES),
+        vec![1.0; nm],
+    )
+    .map_err(|e| ReportError::Kernel {
+        what: "Table 5.2 modal data",
+        message: e.to_string(),
+    })
+}
+
 /// The 2m-state structural pair of eq 5.4, `A = [0 I; −K₁/m₁ 0]`, `B = [0; φᵀB_c]`, for a modal
 /// model whose first `rigid` modes have zero stiffness, with `|φᵀB_c| ≤ zero_tol` counted as zero.
 ///
@@ -186,13 +244,9 @@ pub fn actuator_set_margins(
             v
         }
     };
-    let om2 = faer::Mat::<f64>::from_fn(modes, modes, |i, j| {
-        if i == j && i >= rigid {
-            -((i + 1 - rigid) as f64 + 1.0)
-        } else {
-            0.0
-        }
-    });
+    let w = stand_in_frequencies(modes, rigid);
+    let om2 =
+        faer::Mat::<f64>::from_fn(modes, modes, |i, j| if i == j { -w[i] * w[i] } else { 0.0 });
     let mut out = Vec::with_capacity(sets.len());
     for set in sets {
         if let Some(&bad) = set.iter().find(|&&c| c >= cols) {

@@ -45,8 +45,8 @@ pub mod data {
 }
 
 pub use hoop_column::{
-    actuator_set_margins, hoop_column_modal_pattern, table5_1_actuators, table5_2_matrix,
-    SetMargin, HOOP_COLUMN_RIGID_MODES,
+    actuator_set_margins, hoop_column_modal_pattern, stand_in_frequencies, table5_1_actuators,
+    table5_2_matrix, table5_2_modal_data, SetMargin, HOOP_COLUMN_RIGID_MODES,
 };
 pub use table2::table1_k;
 
