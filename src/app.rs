@@ -1411,19 +1411,8 @@ pub fn parse_actuator(text: &str) -> Result<(u32, u8), String> {
         .trim()
         .parse::<u32>()
         .map_err(|_| format!("actuator '{shown}': the grid is not a grid id"))?;
-    let dof = match d.trim().to_ascii_uppercase().as_str() {
-        "T1" => 1,
-        "T2" => 2,
-        "T3" => 3,
-        "R1" => 4,
-        "R2" => 5,
-        "R3" => 6,
-        other => other
-            .parse::<u8>()
-            .ok()
-            .filter(|x| (1..=6).contains(x))
-            .ok_or_else(|| format!("actuator '{shown}': the dof is not 1-6 or T1..R3"))?,
-    };
+    let dof = crate::model::modal_io::parse_dof(d.trim())
+        .ok_or_else(|| format!("actuator '{shown}': the dof is not 1-6 or T1..R3"))?;
     Ok((grid, dof))
 }
 

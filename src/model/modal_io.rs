@@ -199,8 +199,9 @@ fn masses_or_unit(
     })
 }
 
-/// The dof column of a CSV: 1–6 or T1 T2 T3 R1 R2 R3.
-fn parse_dof(s: &str) -> Option<u8> {
+/// A degree of freedom as files and the command line write it: 1–6 or T1 T2 T3 R1 R2 R3
+/// (any case).
+pub fn parse_dof(s: &str) -> Option<u8> {
     match s.to_ascii_uppercase().as_str() {
         "T1" => Some(1),
         "T2" => Some(2),
