@@ -6,18 +6,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use flexspace::fe::eigen::{lowest_modes, ModeOptions};
-use flexspace::fe::{lattice_model, Section};
-
-/// A thin aluminium tube.
-const SECTION: Section = Section {
-    e: 7e10,
-    g: 2.6e10,
-    area: 1e-4,
-    iy: 1e-8,
-    iz: 1e-8,
-    j: 2e-8,
-    density: 2700.0,
-};
+use flexspace::fe::{lattice_model, LATTICE_SECTION};
 
 fn fe(c: &mut Criterion) {
     let mut g = c.benchmark_group("fe");
@@ -25,7 +14,7 @@ fn fe(c: &mut Criterion) {
     // the 10⁵-dof eigensolution takes tens of seconds a run: only with FLEXSPACE_BENCH_LARGE=1
     let large = std::env::var("FLEXSPACE_BENCH_LARGE").is_ok_and(|v| v == "1");
     for (nx, ny, nz) in [(3usize, 3usize, 19usize), (5, 5, 67), (10, 10, 167)] {
-        let model = lattice_model(nx, ny, nz, 1.0, SECTION);
+        let model = lattice_model(nx, ny, nz, 1.0, LATTICE_SECTION);
         let dof = 6 * model.nodes.len();
         g.bench_with_input(BenchmarkId::new("assemble", dof), &dof, |b, _| {
             b.iter(|| model.assemble().unwrap())

@@ -1,7 +1,7 @@
 //! Writes K and M of the free-free frame lattice `nx ny nz` as Matrix Market files (for the
 //! SciPy peer run, `benches/peers/fe_peers.py`): `cargo run --release --example fe_export -- 5 5 67 DIR`.
 
-use flexspace::fe::{lattice_model, Section};
+use flexspace::fe::{lattice_model, LATTICE_SECTION};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -10,16 +10,7 @@ fn main() {
         .map(|a| a.parse().expect("nx ny nz"))
         .collect();
     let dir = std::path::PathBuf::from(args.get(3).map_or("/tmp", String::as_str));
-    let section = Section {
-        e: 7e10,
-        g: 2.6e10,
-        area: 1e-4,
-        iy: 1e-8,
-        iz: 1e-8,
-        j: 2e-8,
-        density: 2700.0,
-    };
-    let a = lattice_model(dims[0], dims[1], dims[2], 1.0, section)
+    let a = lattice_model(dims[0], dims[1], dims[2], 1.0, LATTICE_SECTION)
         .assemble()
         .expect("assembly");
     for (name, mat) in [("K", &a.k), ("M", &a.m)] {

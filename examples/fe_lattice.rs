@@ -2,7 +2,7 @@
 //! `cargo run --release --example fe_lattice -- 10 10 167`.
 
 use flexspace::fe::eigen::{lowest_modes, ModeOptions};
-use flexspace::fe::{lattice_model, Section};
+use flexspace::fe::{lattice_model, LATTICE_SECTION};
 
 fn main() {
     let args: Vec<usize> = std::env::args()
@@ -13,16 +13,7 @@ fn main() {
         [a, b, c] => (*a, *b, *c),
         _ => (3, 3, 19),
     };
-    let section = Section {
-        e: 7e10,
-        g: 2.6e10,
-        area: 1e-4,
-        iy: 1e-8,
-        iz: 1e-8,
-        j: 2e-8,
-        density: 2700.0,
-    };
-    let model = lattice_model(nx, ny, nz, 1.0, section);
+    let model = lattice_model(nx, ny, nz, 1.0, LATTICE_SECTION);
     let t = std::time::Instant::now();
     let a = model.assemble().expect("assembly");
     let ta = t.elapsed();

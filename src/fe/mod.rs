@@ -595,6 +595,18 @@ pub fn line_model(
     }
 }
 
+/// The thin aluminium tube (E = 70 GPa, G = 26 GPa, A = 1 cm², I_y = I_z = 10⁻⁸ m⁴,
+/// J = 2 · 10⁻⁸ m⁴, ρ = 2700 kg/m³) of the lattice benches, examples and peer runs.
+pub const LATTICE_SECTION: Section = Section {
+    e: 7e10,
+    g: 2.6e10,
+    area: 1e-4,
+    iy: 1e-8,
+    iz: 1e-8,
+    j: 2e-8,
+    density: 2700.0,
+};
+
 /// An `nx × ny × nz` lattice of nodes `spacing` apart with a frame element along every grid line
 /// (section 0), free-free: a long truss-frame mast when `nz` is large. The model of the
 /// benches and the scale tests.
