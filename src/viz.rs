@@ -216,6 +216,25 @@ pub fn log_simulation(
     Ok(())
 }
 
+/// The largest side of the points' bounding box (1 when they coincide): the length the
+/// displayed mode shapes are scaled to.
+fn extent(points: &[[f64; 3]]) -> f64 {
+    let mut e = 0.0_f64;
+    for a in 0..3 {
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                (l.min(x[a]), h.max(x[a]))
+            });
+        e = e.max(hi - lo);
+    }
+    if e > 0.0 {
+        e
+    } else {
+        1.0
+    }
+}
+
 /// A blue → yellow ramp (viridis-like end points) for a value in [0, 1].
 fn ramp(t: f64) -> rerun::Color {
     let t = if t.is_finite() {
@@ -260,17 +279,7 @@ pub fn log_modal_points(
         .masses
         .iter()
         .fold((f64::INFINITY, 0.0_f64), |(l, h), &m| (l.min(m), h.max(m)));
-    let mut extent = 0.0_f64;
-    for a in 0..3 {
-        let (mn, mx) = points
-            .coords
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
-                (l.min(c[a]), h.max(c[a]))
-            });
-        extent = extent.max(mx - mn);
-    }
-    let extent = if extent > 0.0 { extent } else { 1.0 };
+    let extent = extent(&points.coords);
     let t = |m: f64| if hi > lo { (m - lo) / (hi - lo) } else { 0.5 };
     rec.log_static(
         "model/points",
@@ -370,17 +379,7 @@ pub fn log_fe_modes(
         .map(|f| f.nodes)
         .chain(model.bars.iter().map(|b| b.nodes))
         .collect();
-    let mut extent = 0.0_f64;
-    for a in 0..3 {
-        let (lo, hi) = model
-            .nodes
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
-                (l.min(x[a]), h.max(x[a]))
-            });
-        extent = extent.max(hi - lo);
-    }
-    let extent = if extent > 0.0 { extent } else { 1.0 };
+    let extent = extent(&model.nodes);
     let strips = |disp: &dyn Fn(usize) -> [f64; 3]| -> Vec<Vec<[f32; 3]>> {
         edges
             .iter()
