@@ -255,15 +255,20 @@ pub fn actuator_set_margins(
             )));
         }
         let phi_s = faer::Mat::<f64>::from_fn(modes, set.len(), |i, j| entry(i, set[j]));
-        let rig = faer::Mat::<f64>::from_fn(rigid.min(modes), set.len(), |i, j| phi_s[(i, j)]);
-        let sv = crate::linalg::numerical_rank(rig.as_ref(), crate::linalg::RankTolerance::Default)
-            .map_err(|e| kerr(e.to_string()))?
-            .singular_values;
-        let rigid_sv_min = if sv.len() < rig.nrows() {
-            0.0
-        } else {
-            sv.last().copied().unwrap_or(f64::INFINITY)
-        };
+        // the frequency-cluster test of the control module: the rigid modes (ω = 0) form one
+        // cluster, whose σ_min is σ₆ (0 with fewer than six actuators), each stand-in flexible
+        // frequency its own, whose σ_min is the row norm
+        let mc = crate::control::modal_controllability(
+            &w,
+            phi_s.as_ref(),
+            &crate::control::ModalControllabilityOptions::default(),
+        )
+        .map_err(|e| kerr(e.to_string()))?;
+        let rigid_sv_min = mc
+            .clusters
+            .iter()
+            .find(|c| c.modes.first().is_some_and(|&i| i < rigid))
+            .map_or(f64::INFINITY, |c| c.sigma_min);
         let mut res2 = 0.0;
         for row in phi_t_bc {
             for &c in set {
@@ -279,14 +284,10 @@ pub fn actuator_set_margins(
         }
         let resolution = res2.sqrt();
         let (mut flexible_min_gain, mut weakest_mode) = (f64::INFINITY, rigid);
-        for k in rigid..modes {
-            let g = (0..set.len())
-                .map(|j| phi_s[(k, j)].powi(2))
-                .sum::<f64>()
-                .sqrt();
-            if g < flexible_min_gain {
-                flexible_min_gain = g;
-                weakest_mode = k;
+        for c in mc.clusters.iter().filter(|c| c.modes[0] >= rigid) {
+            if c.sigma_min < flexible_min_gain {
+                flexible_min_gain = c.sigma_min;
+                weakest_mode = c.modes[0];
             }
         }
         let c = crate::control::controllability(
