@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use flexspace::linalg::{dense_eigenvalues, eigenvalues_by_blocks, EigOptions};
 use flexspace::structure::{
     input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components,
-    Pattern,
+    strongly_connected_components_with, Pattern, SccMethod,
 };
 use nalgebra_sparse::{CooMatrix, CsrMatrix};
 use rand::{Rng, SeedableRng};
@@ -32,6 +32,28 @@ fn adversarial_chain(n: usize) -> Pattern {
     let mut e: Vec<(usize, usize)> = (0..n - 1).flat_map(|i| [(i, i), (i, i + 1)]).collect();
     e.push((n - 1, 0));
     Pattern::from_entries(n, n, e).unwrap()
+}
+
+/// The 7-point Laplacian pattern of a k × k × k grid, natural ordering.
+fn grid_laplacian(k: usize) -> Pattern {
+    let idx = |x: usize, y: usize, z: usize| (x * k + y) * k + z;
+    let mut e = Vec::new();
+    for x in 0..k {
+        for y in 0..k {
+            for z in 0..k {
+                let i = idx(x, y, z);
+                e.push((i, i));
+                for (dx, dy, dz) in [(1, 0, 0), (0, 1, 0), (0, 0, 1)] {
+                    let (x2, y2, z2) = (x + dx, y + dy, z + dz);
+                    if x2 < k && y2 < k && z2 < k {
+                        let j = idx(x2, y2, z2);
+                        e.extend([(i, j), (j, i)]);
+                    }
+                }
+            }
+        }
+    }
+    Pattern::from_entries(k * k * k, k * k * k, e).unwrap()
 }
 
 fn sizes() -> Vec<usize> {
@@ -57,6 +79,9 @@ fn structure(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("scc", n), &a, |bch, a| {
             bch.iter(|| strongly_connected_components(a).unwrap())
         });
+        g.bench_with_input(BenchmarkId::new("scc_dfs_only", n), &a, |bch, a| {
+            bch.iter(|| strongly_connected_components_with(a, SccMethod::Dfs).unwrap())
+        });
         g.bench_with_input(BenchmarkId::new("term_rank", n), &a, |bch, a| {
             bch.iter(|| maximum_matching(a).size)
         });
@@ -72,6 +97,24 @@ fn structure(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("term_rank_chain", n), &chain, |bch, p| {
             bch.iter(|| maximum_matching(p).size)
         });
+        // SCC on structured patterns, the default search beside the plain depth-first one:
+        // the cycle of the chain, a lower bidiagonal pattern (n singletons, no core to find)
+        // and the 7-point Laplacian of a cubic grid (one component, banded).
+        let bidiagonal = Pattern::from_entries(n, n, (1..n).map(|i| (i, i - 1))).unwrap();
+        let grid = grid_laplacian((n as f64).cbrt().round() as usize);
+        for (name, p) in [
+            ("chain", &chain),
+            ("bidiagonal", &bidiagonal),
+            ("grid", &grid),
+        ] {
+            for (method, label) in [(SccMethod::Auto, "scc"), (SccMethod::Dfs, "scc_dfs_only")] {
+                g.bench_with_input(
+                    BenchmarkId::new(format!("{label}_{name}"), n),
+                    p,
+                    |bch, p| bch.iter(|| strongly_connected_components_with(p, method).unwrap()),
+                );
+            }
+        }
     }
     g.finish();
 }

@@ -58,8 +58,9 @@ proptest! {
     }
 
     #[test]
-    fn scc_blocks_are_the_mutual_reachability_classes(a in square_pattern(14)) {
-        let scc = strongly_connected_components(&a).unwrap();
+    fn scc_blocks_are_the_mutual_reachability_classes(a in square_pattern(14), m in 0..3usize) {
+        let method = [SccMethod::Auto, SccMethod::Dfs, SccMethod::CoreFirst][m];
+        let scc = strongly_connected_components_with(&a, method).unwrap();
         prop_assert!(check_block_lower_triangular(&a, &scc).is_ok());
         let r = closure(&a);
         let n = a.nrows();
@@ -78,6 +79,24 @@ proptest! {
         }
         for (i, j) in pa.entries() {
             prop_assert!(pos_block[i] >= pos_block[j]);
+        }
+    }
+
+    #[test]
+    fn scc_finds_planted_components_with_every_method((a, planted) in planted_components(600)) {
+        // Planted components: each a shuffled Hamiltonian cycle plus chords, joined by edges
+        // that go one way only in a hidden block order, then all states relabelled at random.
+        // The planted partition is the exact answer; the methods must agree with it, list
+        // the blocks in a valid block-lower-triangular order, and keep members increasing.
+        let mut want: Vec<Vec<usize>> = planted.clone();
+        want.sort();
+        for method in [SccMethod::Auto, SccMethod::Dfs, SccMethod::CoreFirst] {
+            let scc = strongly_connected_components_with(&a, method).unwrap();
+            prop_assert!(check_block_lower_triangular(&a, &scc).is_ok(), "{:?}", method);
+            let mut got = scc.to_vecs();
+            prop_assert!(got.iter().all(|b| b.windows(2).all(|w| w[0] < w[1])));
+            got.sort();
+            prop_assert_eq!(&got, &want, "{:?}", method);
         }
     }
 
@@ -290,4 +309,77 @@ fn actuator_search_budget_is_an_error() {
     opts.max_nodes = 1_000;
     let s = minimum_actuator_sets(&a, &b, &opts).unwrap();
     assert_eq!((s.min_count, s.count), (n, 1));
+}
+
+/// A pattern with planted strongly connected components (see
+/// `scc_finds_planted_components_with_every_method`): one large component half the time, so
+/// that the core-first search finds a core, shuffled cycles that its sweeps follow only part of
+/// the way, and singletons; returns the pattern and the components (sorted members).
+fn planted_components(max_n: usize) -> impl Strategy<Value = (Pattern, Vec<Vec<usize>>)> {
+    (1..=max_n, any::<u64>(), 0.0f64..3.0, any::<bool>()).prop_map(|(n, seed, chords, giant)| {
+        let mut s = seed | 1;
+        let mut next = move |k: usize| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % k.max(1) as u64) as usize
+        };
+        // component sizes in hidden order
+        let mut sizes = Vec::new();
+        let mut left = n;
+        if giant && n >= 4 {
+            sizes.push(n / 2 + next(n / 2));
+            left -= sizes[0];
+        }
+        while left > 0 {
+            let spread = if next(3) == 0 { 40 } else { 3 };
+            let k = (1 + next(spread)).min(left);
+            sizes.push(k);
+            left -= k;
+        }
+        let mut label: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            label.swap(i, next(i + 1));
+        }
+        let mut entries = Vec::new();
+        let mut blocks: Vec<Vec<usize>> = Vec::new();
+        let mut first = 0;
+        for &k in &sizes {
+            let members: Vec<usize> = (first..first + k).collect();
+            if k > 1 {
+                for t in 0..k {
+                    entries.push((members[t], members[(t + 1) % k]));
+                }
+                for _ in 0..((chords * k as f64) as usize) {
+                    entries.push((members[next(k)], members[next(k)]));
+                }
+            } else if next(2) == 0 {
+                entries.push((first, first));
+            }
+            blocks.push(members);
+            first += k;
+        }
+        // one-way edges: from a later hidden block's row to an earlier block's column
+        let nb = blocks.len();
+        for _ in 0..(n + next(2 * n + 1)) {
+            let (b1, b2) = (next(nb), next(nb));
+            if b1 != b2 {
+                let (hi, lo) = (b1.max(b2), b1.min(b2));
+                let i = blocks[hi][next(blocks[hi].len())];
+                let j = blocks[lo][next(blocks[lo].len())];
+                entries.push((i, j));
+            }
+        }
+        let a = Pattern::from_entries(n, n, entries.iter().map(|&(i, j)| (label[i], label[j])))
+            .unwrap();
+        let planted = blocks
+            .iter()
+            .map(|b| {
+                let mut v: Vec<usize> = b.iter().map(|&i| label[i]).collect();
+                v.sort();
+                v
+            })
+            .collect();
+        (a, planted)
+    })
 }

@@ -37,6 +37,17 @@ def adversarial_chain(n):
     return sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
 
 
+def same_partition(blocks, labels):
+    """Whether flexspace's blocks are exactly SciPy's components (one label per block, no label twice)."""
+    seen = set()
+    for b in blocks:
+        lab = labels[np.asarray(b, dtype=np.int64)]
+        if len(lab) == 0 or (lab != lab[0]).any() or int(lab[0]) in seen:
+            return False
+        seen.add(int(lab[0]))
+    return sum(len(b) for b in blocks) == len(labels)
+
+
 def best_of(f, repeat):
     best = float("inf")
     out = None
@@ -63,7 +74,7 @@ def main():
             path = os.path.join(args.out, name.replace(" ", "_").replace("=", "") + ".mtx")
             scipy.io.mmwrite(path, a, field="pattern")
             t_rank, rank = best_of(lambda: structural_rank(a), args.repeat)
-            t_scc, (ncomp, _) = best_of(lambda: connected_components(a, directed=True, connection="strong"), args.repeat)
+            t_scc, (ncomp, labels) = best_of(lambda: connected_components(a, directed=True, connection="strong"), args.repeat)
             fx = None
             for _ in range(args.repeat):
                 r = subprocess.run([args.flexspace, "structure", path, "--json"], capture_output=True, text=True, check=True)
@@ -74,7 +85,7 @@ def main():
                     for k in ("scc", "term_rank"):
                         fx["timings"][k] = min(fx["timings"][k], j["timings"][k])
             ok_rank = fx["term_rank"] == rank
-            ok_scc = len(fx["blocks"]) == ncomp
+            ok_scc = len(fx["blocks"]) == ncomp and same_partition(fx["blocks"], labels)
             for kernel, ts, tf, ok in [("term_rank", t_rank, fx["timings"]["term_rank"], ok_rank),
                                        ("scc", t_scc, fx["timings"]["scc"], ok_scc)]:
                 ratio = ts / tf if tf > 0 else float("inf")

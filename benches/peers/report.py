@@ -31,7 +31,7 @@ def main():
     fx, py, q = a.flexspace, a.python, a.quick
     sections = [
         ("Structure: term rank and strongly connected components (SciPy csgraph)",
-         "Seeded random patterns (5 nonzeros a row) and an adversarial chain; SciPy's `structural_rank` and `connected_components(connection='strong')` on the loaded matrix against `flexspace structure --json` kernel timings on the same file; best of 3; answers compared.",
+         "Seeded random patterns (5 nonzeros a row) and an adversarial chain; SciPy's `structural_rank` and `connected_components(connection='strong')` on the loaded matrix against `flexspace structure --json` kernel timings on the same file; best of 3; answers compared (term rank; for SCC the partition itself, block by block against SciPy's labels).",
          [py, f"{here}/peers.py", "--flexspace", fx, "--out", a.out, "--sizes"] + (["10000", "100000"] if q else ["10000", "100000", "1000000"])),
         ("Eigenvalues by blocks and characteristic polynomials (NumPy)",
          "Reducible matrices with hidden 50 x 50 blocks of known eigenvalues (NumPy `eigvals` on the whole matrix against `flexspace eig`), and Q diag(1..n) Q^T against the exact integer coefficients (NumPy `poly` against `flexspace charpoly --method hessenberg`).",

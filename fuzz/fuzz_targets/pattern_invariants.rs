@@ -1,12 +1,13 @@
 //! Arbitrary small patterns: term rank ≤ min(rows, cols), a valid maximum matching with a tight
-//! König witness, a valid block order, reachability consistent with Lin's verdict.
+//! König witness, a valid block order (the same partition from the plain and the core-first
+//! search), reachability consistent with Lin's verdict.
 #![no_main]
 
 use arbitrary::Arbitrary;
 use flexspace::structure::{
     check_block_lower_triangular, dilation_witness, input_reachable_states, maximum_matching,
     min_dedicated_inputs, min_driver_inputs, strongly_connected_components,
-    structural_controllability, Pattern,
+    strongly_connected_components_with, structural_controllability, Pattern, SccMethod,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -36,6 +37,15 @@ fuzz_target!(|inp: Input| {
     if r == c {
         let scc = strongly_connected_components(&p).unwrap();
         assert!(check_block_lower_triangular(&p, &scc).is_ok());
+        // the core-first search: the same partition, in a valid order of its own
+        let core = strongly_connected_components_with(&p, SccMethod::CoreFirst).unwrap();
+        assert!(check_block_lower_triangular(&p, &core).is_ok());
+        let sorted = |s: &flexspace::structure::Scc| {
+            let mut b = s.to_vecs();
+            b.sort();
+            b
+        };
+        assert_eq!(sorted(&scc), sorted(&core));
         let b_entries = inp
             .inputs
             .iter()

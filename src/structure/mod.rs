@@ -29,7 +29,10 @@ pub use matching::{
 };
 pub use pattern::{inverse_permutation, Pattern, MAX_PATTERN_DIM};
 pub use reach::input_reachable_states;
-pub use scc::{check_block_lower_triangular, strongly_connected_components, Scc};
+pub use scc::{
+    check_block_lower_triangular, strongly_connected_components,
+    strongly_connected_components_with, Scc, SccMethod, CORE_FIRST_MIN_ORDER, CORE_SWEEP_LIMIT,
+};
 
 /// Errors of the structure kernels. Every variant names what was wrong and where.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
