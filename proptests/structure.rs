@@ -258,6 +258,31 @@ fn long_chain_does_not_overflow_the_stack_and_matches_fast() {
 }
 
 #[test]
+fn a_search_blocked_by_a_blocked_search_proves_nothing() {
+    // A random 100 x 100 pattern, 4 entries a row: with the first phase from the columns, a
+    // search that met only the targets of a search that had failed *because it was blocked*
+    // was taken for a closed region, and a row with an augmenting path was marked hopeless
+    // (97 matched of 98). Every other search of the phase now counts as a blocker.
+    let n = 100;
+    let mut s: u64 = 1599u64.wrapping_mul(0x9E3779B97F4A7C15) | 1;
+    let mut e = Vec::new();
+    for i in 0..n {
+        for _ in 0..4 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            e.push((i, (s % n as u64) as usize));
+        }
+    }
+    let p = Pattern::from_entries(n, n, e).unwrap();
+    let m = maximum_matching(&p);
+    assert!(m.is_valid_for(&p));
+    assert_eq!(m.size, maximum_matching_hopcroft_karp(&p).size);
+    assert_eq!(m.size, 98);
+    assert_eq!(maximum_matching(&p.transpose()).size, 98);
+}
+
+#[test]
 fn bad_shapes_are_errors() {
     let a = Pattern::from_entries(2, 3, [(0, 0)]).unwrap();
     assert!(matches!(

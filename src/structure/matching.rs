@@ -53,16 +53,24 @@ impl Matching {
 ///    one side, each vertex of the other side visited at most once per phase, with a persistent
 ///    lookahead pointer (a column once matched is never free again, so lookahead costs O(nnz) in
 ///    all) and the scan direction alternating between phases. A search that fails without
-///    meeting the tree of a *successful* search of its phase has explored a closed alternating
-///    region without a free vertex; everything in it is marked dead **for good** and its source
+///    meeting the tree of any other search of its phase still standing (one that augmented, or
+///    one that failed because it met such a tree) has explored a closed alternating region
+///    without a free vertex; everything in it is marked dead **for good** and its source
 ///    hopeless (augmenting elsewhere never changes such a region: an augmenting path through it
-///    would extend to one from that source).
-/// 3. Phases run from the rows first, then once from the columns (on the transpose), then on
-///    whichever side's last phase cost fewer edge scans. The side matters: the alternating
-///    regions of the two sides are the horizontal and vertical parts of the Dulmage–Mendelsohn
-///    decomposition, and one can be the whole matrix while the other is tiny. Measured on a
-///    random n = 10⁶ pattern with 5 nonzeros a row: from the rows alone, 15 phases and 43 · 10⁶
-///    edge scans; from the columns, 3 phases and 3.3 · 10⁶.
+///    would extend to one from that source). Until session 7 only augmenting searches counted
+///    as blockers, which is unsound: a search meeting only a blocked search's targets could
+///    mark a live row hopeless (regression test
+///    `a_search_blocked_by_a_blocked_search_proves_nothing`; never seen with the rows-first
+///    order, 5 in 30 000 random patterns with the first phase from the columns).
+/// 3. The first phase runs from the side (rows, or columns on the transpose) with more lines
+///    of at most one entry; the driver stays on a side while its phases at least halve in
+///    cost, else tries the other side once and then takes whichever side's last phase was
+///    cheaper. The side matters: the alternating regions of the two sides are the horizontal
+///    and vertical parts of the Dulmage–Mendelsohn decomposition, and one can be the whole
+///    matrix while the other is tiny. Measured on a random n = 10⁶ pattern with 5 nonzeros a
+///    row (structurally empty columns, no short rows): from the rows, phase 1 alone costs
+///    6.3 · 10⁶ edge scans; from the columns, 3 phases cost 3.3 · 10⁶ in all (0.34 s against
+///    0.54–0.70 s for the whole matching, same binary).
 /// 4. A phase that augments nothing proves the matching maximum. After a work budget of
 ///    `8 (nnz + rows + cols)` edge scans, Hopcroft–Karp phases finish from the current matching
 ///    (dead columns excluded), which keeps the worst case at Hopcroft–Karp's bound.
@@ -108,17 +116,22 @@ pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
     let p_ptr = ptr32(p);
     let mut rows = Side::new(nr, nc, &p_ptr);
     let mut cols: Option<(Pattern, Vec<u32>, Side)> = None; // the transpose, built when needed
+                                                            // The first phase runs from the side with more lines of at most one entry: structural
+                                                            // deficiency often comes from such lines, and the searches from their side stay short.
+    let mut side = {
+        let rows_low = p.row_ptr().windows(2).filter(|w| w[1] - w[0] <= 1).count();
+        let mut col_deg = vec![0u32; nc];
+        for &j in p.col_idx() {
+            col_deg[j as usize] = col_deg[j as usize].saturating_add(1);
+        }
+        let cols_low = col_deg.iter().filter(|&&d| d <= 1).count();
+        usize::from(cols_low > rows_low)
+    };
     let mut last_cost: [Option<usize>; 2] = [None, None];
     let mut work = 0usize;
     let mut phase = 0usize;
     let mut proven = false;
     while size < nr.min(nc) && work <= budget {
-        // rows first, then columns once, then whichever side's last phase was cheaper
-        let side = match last_cost {
-            [None, _] => 0,
-            [Some(_), None] => 1,
-            [Some(a), Some(b)] => usize::from(b < a),
-        };
         let forward = phase.is_multiple_of(2);
         let (aug, cost) = if side == 0 {
             rows.phase(&p_ptr, p.col_idx(), &mut row_match, &mut col_match, forward)
@@ -134,12 +147,22 @@ pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
         phase += 1;
         work += cost;
         size += aug;
-        last_cost[side] = Some(cost);
+        let before = last_cost[side].replace(cost);
         if aug == 0 {
             // A phase that augments nothing proves the matching maximum: every augmenting path
             // joins a free row to a free column, so it would have been found from either side.
             proven = true;
             break;
+        }
+        // Stay on a side while its phases at least halve in cost (its first phase included);
+        // else try the other side once, then take whichever side's last phase was cheaper.
+        let shrinking = before.is_none_or(|b| 2 * cost <= b);
+        if !shrinking {
+            side = match last_cost[1 - side] {
+                None => 1 - side,
+                Some(other) if other < cost => 1 - side,
+                Some(_) => side,
+            };
         }
     }
     if !proven && size < nr.min(nc) {
@@ -226,8 +249,6 @@ struct Side {
     /// Search id that last visited each target, or [`DEAD`] for a target in a closed alternating
     /// region without a free target (never on an augmenting path).
     stamp: Vec<u32>,
-    /// Whether search id k augmented.
-    succeeded: Vec<bool>,
     search: u32,
     /// Free sources with no augmenting path, for good.
     hopeless: Vec<bool>,
@@ -240,7 +261,6 @@ impl Side {
         Side {
             lookahead: ptr[..nsrc].to_vec(),
             stamp: vec![0; ndst],
-            succeeded: vec![false],
             search: 0,
             hopeless: vec![false; nsrc],
             stack: Vec::new(),
@@ -271,8 +291,6 @@ impl Side {
                 }
             }
             self.search = 0;
-            self.succeeded.clear();
-            self.succeeded.push(false);
         }
         let phase_start = self.search + 1;
         let (mut aug, mut work) = (0usize, 0usize);
@@ -284,7 +302,6 @@ impl Side {
             }
             self.search += 1;
             let search = self.search;
-            self.succeeded.push(false);
             let mut blocked = false;
             let mut success = false;
             self.stack.clear();
@@ -338,8 +355,13 @@ impl Side {
                     work += 1;
                     let st = self.stamp[c as usize];
                     if st >= phase_start {
-                        // dead, or visited in this phase
-                        if st != DEAD && st != search && self.succeeded[st as usize] {
+                        // Dead, or visited in this phase by another search: one that
+                        // augmented, or one that failed but was itself blocked (a cleanly
+                        // failed search's targets are dead already). Either may have changed
+                        // or hidden the region beyond, so this search proves nothing if it
+                        // fails. (Counting only augmenting searches as blockers marked live
+                        // rows hopeless: found with the first phase from the columns.)
+                        if st != DEAD && st != search {
                             blocked = true;
                         }
                         continue;
@@ -370,11 +392,11 @@ impl Side {
                 });
             }
             if success {
-                self.succeeded[search as usize] = true;
                 aug += 1;
             } else if !blocked {
-                // A closed region without a free target: dead for good. (Targets visited by
-                // failed searches are closed too, so only successful trees can block.)
+                // A closed region without a free target: dead for good. (Only the searches of
+                // this phase that augmented or were blocked leave live stamps, and meeting
+                // either blocks.)
                 for &c in &self.touched {
                     self.stamp[c as usize] = DEAD;
                 }
