@@ -85,13 +85,11 @@ def main():
             "is faster.\n\n")
     tail = (
         "## Where a peer is faster, and why\n\n"
-        "* **SCC at n = 10⁶ and on chains** (SciPy `connected_components`): the same algorithm "
-        "(Pearce's, iterative) in C on both sides; at 10⁶ the working set (~40 MB) leaves the L3 "
-        "cache and both are bound by DRAM misses, so the ratio is set by memory layout, and "
-        "flexspace also builds the block-triangular order and member lists SciPy does not. The "
-        "gains made so far (u32 indices, 8-byte DFS frames, software prefetch) are in the "
-        "README's Benchmarks section; ratios between 0.7× and 2.3× have been measured in different "
-        "runs on this VM.\n"
+        "* **SCC on chains** (SciPy `connected_components`, one cycle through all states): both "
+        "run a depth-first search that streams through memory in order; SciPy's Pearce search "
+        "is about 15 % faster there, and flexspace also builds the block-triangular order and the "
+        "member lists SciPy's labels do not. On the random patterns flexspace finds the giant "
+        "component by streaming sweeps first (README, Benchmarks), which SciPy does not.\n"
         "* **CARE** (SLICOT SB02MD, few inputs, m = n/10): SB02MD is faster at every size in this "
         "configuration (about 2× from n = 50). The sign iteration costs 8–12 inversions of the "
         "2n × 2n Hamiltonian, and when its residual is not yet at working precision one Newton "
