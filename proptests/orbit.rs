@@ -315,6 +315,29 @@ mod scenarios {
         assert!(diff < 0.05 * g.max_abs(0), "{diff}");
     }
 
+    /// `Scenario::without_solar`: on the beam along the local vertical the pitch is driven by the
+    /// solar torque alone (eq 4.24), so without it θ stays exactly zero; the modes still move.
+    /// On Fig. 4.15's run the solar forcing changes the pitch, and the same run is otherwise kept.
+    #[test]
+    fn without_solar_removes_the_forcing_and_nothing_else() {
+        let sc = Scenario::from_toml(&read("fig4_11_local_vertical.toml")).unwrap();
+        let (with, without) = (
+            sc.run(&mut |_, _| {}).unwrap(),
+            sc.without_solar().run(&mut |_, _| {}).unwrap(),
+        );
+        assert!(with.max_abs(0) > 1e-4);
+        assert_eq!(without.max_abs(0), 0.0);
+        assert!(without.max_abs(2) > 0.09, "eps1 keeps its free oscillation");
+        let f15 = Scenario::from_toml(&read("fig4_15_dumbbell.toml")).unwrap();
+        let (a, b) = (
+            f15.run(&mut |_, _| {}).unwrap(),
+            f15.without_solar().run(&mut |_, _| {}).unwrap(),
+        );
+        assert_eq!(a.tau, b.tau);
+        assert!(a.max_abs(0) != b.max_abs(0));
+        assert!((a.max_abs(0) / b.max_abs(0) - 1.0).abs() < 0.1);
+    }
+
     #[test]
     fn errors_name_the_field() {
         let base = "[model]\nkind = \"local_vertical\"\nomega1 = 10.0\n[run]\norbits = 1\n";
@@ -387,6 +410,7 @@ mod dumbbell {
             pitch_coefficient: 0.0,
             modal_coefficients: [0.0, 0.0],
             sun: (1.0, 0.0),
+            large_amplitude: false,
         }
     }
 
@@ -418,6 +442,117 @@ mod dumbbell {
                 prop_assert!((out.y[i] - z.re).abs() < 1e-8 * scale * (1.0 + w1 * w1), "component {i}: {} vs {}", out.y[i], z.re);
             }
         }
+    }
+
+    /// The large-amplitude form agrees with eqs 4.28–4.30 to second order: from initial states
+    /// of size a, the largest difference over 5 orbits scales as a² (a = 10⁻³ against 10⁻⁴:
+    /// a ratio near 100; first-order agreement would give 10, a missing nonlinearity 0).
+    #[test]
+    fn large_amplitude_form_agrees_with_the_linear_one_to_second_order() {
+        let lin = {
+            let mut m = model(10.0, 1.0, 0.5, 10.0);
+            m.pitch_coefficient = 3.6;
+            m.modal_coefficients = [3.001e-2, 1.563e-4];
+            m
+        };
+        let mut big = lin;
+        big.large_amplitude = true;
+        let t = 5.0 * std::f64::consts::TAU;
+        let grid: Vec<f64> = (1..=500).map(|k| t * k as f64 / 500.0).collect();
+        let diff = |a: f64| {
+            let y0 = [a, -0.5 * a, 0.7 * a, 0.2 * a, a, 0.0, -a, 0.3 * a];
+            let opts = OdeOptions::tolerances(1e-12, 1e-18);
+            let (mut l, mut b) = (lin, big);
+            let p = integrate(&mut l, Method::Dop853, 0.0, &y0, t, &grid, &opts).unwrap();
+            let q = integrate(&mut b, Method::Dop853, 0.0, &y0, t, &grid, &opts).unwrap();
+            p.y.iter()
+                .zip(&q.y)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        };
+        let (d3, d4) = (diff(1e-3), diff(1e-4));
+        assert!(d4 > 0.0, "the nonlinear terms must act");
+        let ratio = d3 / d4;
+        assert!(
+            (50.0..200.0).contains(&ratio),
+            "d(1e-3) = {d3:e}, d(1e-4) = {d4:e}, ratio {ratio}"
+        );
+    }
+
+    proptest! {
+        #![proptest_config(cases(64))]
+        /// The large-amplitude modal stiffness against vectors: for a transverse deflection ε t of
+        /// a beam pitched by θ (t = (−sin θ, cos θ) with the local vertical r̂ = (0, 1)), the
+        /// tidal acceleration 3 (r̂·ρ) r̂ − ρ plus the centrifugal Ω² ρ of the beam frame turning
+        /// at Ω = 1 + θ′, projected on t, is what the modal equation adds to −ω²ε.
+        #[test]
+        fn large_amplitude_modal_softening_is_tide_plus_centrifugal(th in -1.5f64..1.5, dth in -2.0f64..2.0, e in -0.01f64..0.01) {
+            use flexspace::orbit::OdeSystem;
+            let mut m = model(0.0, 0.0, 0.5, 10.0);
+            m.large_amplitude = true;
+            let y = [th, dth, 0.0, 0.0, e, 0.0, 0.0, 0.0];
+            let mut dy = [0.0; 8];
+            m.rhs(0.0, &y, &mut dy);
+            let t = [-th.sin(), th.cos()];
+            let rho = [e * t[0], e * t[1]];
+            let rr = rho[1]; // r̂·ρ
+            let tide = [-rho[0], 3.0 * rr - rho[1]];
+            let omega = 1.0 + dth;
+            let acc = [tide[0] + omega * omega * rho[0], tide[1] + omega * omega * rho[1]];
+            let along_t = acc[0] * t[0] + acc[1] * t[1];
+            let want = -m.omega[0].powi(2) * e + along_t;
+            prop_assert!((dy[5] - want).abs() <= 1e-12 * (1.0 + want.abs()), "{} vs {}", dy[5], want);
+        }
+    }
+
+    /// With the hinge free (k̄ = c̄ = 0) the dumbbell is an exact pendulum in the gravity-gradient
+    /// field, 2α″ = −3 sin 2α: its energy α′²/2 − (3/4) cos 2α is conserved and its period is
+    /// 4 K(sin α₀)/√3 (K by the arithmetic–geometric mean), at a 57° swing where the linear
+    /// period 2π/√3 is 18 % short.
+    #[test]
+    fn a_free_dumbbell_swings_as_the_exact_pendulum() {
+        let mut m = model(0.0, 0.0, 0.5, 10.0);
+        m.large_amplitude = true;
+        let a0 = 1.0f64;
+        let y0 = [0.0, 0.0, a0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let t = 20.0;
+        let grid: Vec<f64> = (1..=4000).map(|k| t * k as f64 / 4000.0).collect();
+        let out = integrate(
+            &mut m,
+            Method::Dop853,
+            0.0,
+            &y0,
+            t,
+            &grid,
+            &OdeOptions::tolerances(1e-12, 1e-15),
+        )
+        .unwrap();
+        let (al, dal) = (out.component(2), out.component(3));
+        let e0 = -0.75 * (2.0 * a0).cos();
+        for (a, da) in al.iter().zip(&dal) {
+            let e = 0.5 * da * da - 0.75 * (2.0 * a).cos();
+            assert!((e - e0).abs() < 1e-9, "energy {e} vs {e0}");
+        }
+        // period from the first two downward zero crossings of α′ (α at its maxima)
+        let mut peaks = Vec::new();
+        for k in 1..dal.len() {
+            if dal[k - 1] > 0.0 && dal[k] <= 0.0 {
+                let f = dal[k - 1] / (dal[k - 1] - dal[k]);
+                peaks.push(grid[k - 1] + f * (grid[k] - grid[k - 1]));
+            }
+        }
+        assert!(peaks.len() >= 2, "{peaks:?}");
+        let period = peaks[1] - peaks[0];
+        let k = a0.sin();
+        let (mut x, mut y) = (1.0f64, (1.0 - k * k).sqrt());
+        for _ in 0..30 {
+            (x, y) = (0.5 * (x + y), (x * y).sqrt());
+        }
+        let exact = 4.0 * (std::f64::consts::PI / (2.0 * x)) / 3f64.sqrt();
+        assert!(
+            (period - exact).abs() < 1e-5 * exact,
+            "period {period} vs {exact}"
+        );
+        assert!(exact > 1.15 * std::f64::consts::TAU / 3f64.sqrt());
     }
 
     /// The second mode is reached only through the hinge: with C₂ = 0 it stays at rest, with the

@@ -19,6 +19,26 @@ use crate::beam::{BeamError, FreeFreeMode};
 ///
 /// The report prints none of k̄, c̄, c₁ (they are in its Ref. 2); they are inputs here, with no
 /// defaults.
+///
+/// # Large amplitude (Fig. 4.15)
+/// For Fig. 4.15 (pitch near 12°) the report used "the original non-linear equations of
+/// motion" of its Ref. 2, which it does not print. With [`DumbbellBeam::large_amplitude`] the
+/// terms that the small-angle assumption linearised are kept exact — derived here, not taken
+/// from Ref. 2:
+/// * the gravity-gradient torque on the beam along the local horizontal, `3θ → (3/2) sin 2θ`
+///   (the beam's axis at π/2 + θ from the local vertical: −(3/2) sin 2(π/2 + θ));
+/// * that on the dumbbell along the local vertical, `3α → (3/2) sin 2α`;
+/// * the in-plane modes' softening by the tidal field and the rotation of the beam frame,
+///   `3 → (1 + θ′)² − 1 + 3 cos²θ` (the tidal acceleration ω²(3 (r̂·ρ) r̂ − ρ) projected on the
+///   beam's transverse direction, which makes the angle θ with r̂, plus the centrifugal
+///   acceleration of a frame turning at ω(1 + θ′));
+/// * the sun's incidence on the pitched beam, `θ₁ = τ → τ + θ` (the sun is fixed inertially and
+///   the beam's inertial angle is τ + θ).
+///
+/// Still neglected, as in the linear equations: the deformation's change of the pitch inertia
+/// and the Coriolis coupling to axial motion (both second order in εₙ, below 10⁻⁴ relative for
+/// εₙ ≤ 0.01), and the hinge stays a linear spring and damper. For small θ, α and θ′ the two
+/// forms agree to second order (tested).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DumbbellBeam {
     /// k̄.
@@ -40,6 +60,9 @@ pub struct DumbbellBeam {
     /// Sun incidence θ₁ = `sun.0` · τ + `sun.1` (the report: (1, 0); see
     /// [`super::LocalVerticalBeam::sun`]).
     pub sun: (f64, f64),
+    /// Keep the gravity-gradient, frame-rotation and incidence terms exact (see above) instead
+    /// of the small-angle forms of eqs 4.28–4.30.
+    pub large_amplitude: bool,
 }
 
 /// The slopes dφₙ/dξ at ξ = ½ of the first two free-free elastic modes, unit modal mass
@@ -61,6 +84,7 @@ impl DumbbellBeam {
         let mut unit = [0.0; 8];
         let mut dy = [0.0; 8];
         let mut s = *self;
+        s.large_amplitude = false;
         s.pitch_coefficient = 0.0;
         s.modal_coefficients = [0.0, 0.0];
         for j in 0..8 {
@@ -92,16 +116,27 @@ impl OdeSystem for DumbbellBeam {
         let h: f64 = (0..2)
             .map(|n| (c * de[n] + k * e[n]) * self.slopes[n])
             .sum();
-        let (s, co) = (self.sun.0 * tau + self.sun.1).sin_cos();
+        // gravity gradient on the beam and the dumbbell, the modes' softening, the incidence
+        let (gg_beam, gg_dumbbell, soft, incidence) = if self.large_amplitude {
+            (
+                1.5 * (2.0 * th).sin(),
+                1.5 * (2.0 * al).sin(),
+                (1.0 + dth).powi(2) - 1.0 + 3.0 * th.cos().powi(2),
+                self.sun.0 * tau + self.sun.1 + th,
+            )
+        } else {
+            (3.0 * th, 3.0 * al, 3.0, self.sun.0 * tau + self.sun.1)
+        };
+        let (s, co) = incidence.sin_cos();
         dy[0] = dth;
-        dy[1] = -c * dth - (k - 3.0) * th + c * dal + k * al - h
+        dy[1] = -c * dth - k * th + gg_beam + c * dal + k * al - h
             + self.pitch_coefficient * e[0] * s * co;
         dy[2] = dal;
-        dy[3] = -c1 * c * dal - (c1 * k + 3.0) * al + c1 * c * dth + c1 * k * th + c1 * h;
+        dy[3] = -c1 * c * dal - c1 * k * al - gg_dumbbell + c1 * c * dth + c1 * k * th + c1 * h;
         let hinge = k * (al - th) + c * (dal - dth);
         for n in 0..2 {
             dy[4 + 2 * n] = de[n];
-            dy[5 + 2 * n] = -(self.omega[n].powi(2) - 3.0) * e[n] + hinge * self.slopes[n] * jb
+            dy[5 + 2 * n] = -(self.omega[n].powi(2) - soft) * e[n] + hinge * self.slopes[n] * jb
                 - h * self.slopes[n] * jb
                 + self.modal_coefficients[n] * e[n] * co * co;
         }

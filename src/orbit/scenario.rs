@@ -114,6 +114,10 @@ pub enum ModelSpec {
         /// cₙ (default 3.001e-2, 1.563e-4).
         #[serde(default = "default_modal_coefficients")]
         modal_coefficients: [f64; 2],
+        /// Exact gravity-gradient, frame-rotation and incidence terms for large pitch (Fig.
+        /// 4.15; see [`DumbbellBeam`]); default false, the linear eqs 4.28–4.30.
+        #[serde(default)]
+        large_amplitude: bool,
     },
     /// Eq 4.26: the pitch equation with the first mode as a free oscillation ε₀ cos ω₁τ.
     #[serde(rename = "eq_4_26")]
@@ -267,6 +271,29 @@ fn check_modal_coefficients(c: &[f64; 2]) -> Result<(), ScenarioError> {
 }
 
 impl Scenario {
+    /// The same run without the solar forcing: every solar coefficient of the model (c_θ, cₙ,
+    /// or eq 4.26's coefficient) set to zero — the report's solid lines beside its dashed ones.
+    pub fn without_solar(&self) -> Scenario {
+        let mut s = self.clone();
+        match &mut s.model {
+            ModelSpec::LocalVertical {
+                pitch_coefficient,
+                modal_coefficients,
+                ..
+            }
+            | ModelSpec::Dumbbell {
+                pitch_coefficient,
+                modal_coefficients,
+                ..
+            } => {
+                *pitch_coefficient = 0.0;
+                *modal_coefficients = [0.0, 0.0];
+            }
+            ModelSpec::Eq426 { coefficient, .. } => *coefficient = 0.0,
+        }
+        s
+    }
+
     /// Parses and validates a scenario.
     ///
     /// # Errors
@@ -315,6 +342,7 @@ impl Scenario {
                 slopes,
                 pitch_coefficient,
                 modal_coefficients,
+                large_amplitude: _,
             } => {
                 check_frequencies(*omega1, *omega2)?;
                 range(
@@ -541,6 +569,7 @@ impl Scenario {
                 slopes,
                 pitch_coefficient,
                 modal_coefficients,
+                large_amplitude,
             } => {
                 let slopes = match slopes {
                     Some(s) => s,
@@ -564,6 +593,7 @@ impl Scenario {
                         modal_coefficients[1] * r * r,
                     ],
                     sun,
+                    large_amplitude,
                 };
                 let y0 = [
                     i.theta, i.dtheta, i.alpha, i.dalpha, i.eps[0], i.deps[0], i.eps[1], i.deps[1],

@@ -43,6 +43,7 @@ pub fn assumed_dumbbell(omega1: f64) -> Result<DumbbellBeam, crate::beam::BeamEr
         pitch_coefficient: 3.6,
         modal_coefficients: [3.001e-2, 1.563e-4],
         sun: (1.0, 0.0),
+        large_amplitude: false,
     })
 }
 
@@ -261,6 +262,36 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     c.insert(
         "C4.fig416.ratio_to_geo".to_string(),
         Computed::num(leo_max / peaks[0].0),
+    );
+    // Fig. 4.15: the large-amplitude equations from eps1(0) = eps2(0) = 0.005, with and without
+    // the solar forcing, and the linear equations on the same run
+    let sc15 = scenario(scenarios::FIG4_15)?;
+    let with15 = simulate(&sc15)?.max_abs(0);
+    let without15 = simulate(&sc15.without_solar())?.max_abs(0);
+    let mut linear15 = sc15.without_solar();
+    if let crate::orbit::scenario::ModelSpec::Dumbbell {
+        large_amplitude, ..
+    } = &mut linear15.model
+    {
+        *large_amplitude = false;
+    }
+    let lin15 = simulate(&linear15)?.max_abs(0);
+    let note15 = format!("{assumed} (here eps1(0) = eps2(0) = 0.005); large-amplitude equations");
+    c.insert(
+        "C4.fig415.max_pitch_no_solar_deg".to_string(),
+        Computed::num(without15.to_degrees()).with_note(note15.clone()),
+    );
+    c.insert(
+        "C4.fig415.max_pitch_solar_deg".to_string(),
+        Computed::num(with15.to_degrees()).with_note(note15.clone()),
+    );
+    c.insert(
+        "C4.fig415.solar_difference_deg".to_string(),
+        Computed::num((without15 - with15).to_degrees()).with_note(note15),
+    );
+    c.insert(
+        "C4.fig415.linear_no_solar_deg".to_string(),
+        Computed::num(lin15.to_degrees()),
     );
     c.insert(
         "C4.fig412.eps2_via_dumbbell".to_string(),

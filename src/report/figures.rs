@@ -291,13 +291,16 @@ pub mod scenarios {
     pub const FIG4_13: &str = include_str!("../../scenarios/fig4_13_dumbbell.toml");
     /// Fig. 4.14.
     pub const FIG4_14: &str = include_str!("../../scenarios/fig4_14_dumbbell.toml");
+    /// Fig. 4.15 (with the solar forcing; `Scenario::without_solar` for the solid line).
+    pub const FIG4_15: &str = include_str!("../../scenarios/fig4_15_dumbbell.toml");
     /// Fig. 4.16.
     pub const FIG4_16: &str = include_str!("../../scenarios/fig4_16_dumbbell.toml");
 }
 
-/// Figs 4.11–4.14 and 4.16, the time responses, from the shipped scenarios: θ in degrees and
-/// the other states against orbits (τ/2π). Fig. 4.15 (the nonlinear large-amplitude equations of
-/// Ref. 2, not printed in the report) is not drawn.
+/// Figs 4.11–4.16, the time responses, from the shipped scenarios: θ in degrees and the other
+/// states against orbits (τ/2π). Fig. 4.15 runs the large-amplitude form of eqs 4.28–4.30
+/// (derived here: Ref. 2's nonlinear equations are not printed), with and without the solar
+/// forcing.
 ///
 /// # Errors
 /// A scenario failing to parse or run (reported, not hidden).
@@ -394,6 +397,35 @@ pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
                 series(&d, 0, "with the annual drift", true),
             ],
         )],
+    });
+    let sc15 = Scenario::from_toml(scenarios::FIG4_15)?;
+    let (with15, without15) = (
+        sc15.run(&mut |_, _| {})?,
+        sc15.without_solar().run(&mut |_, _| {})?,
+    );
+    figs.push(Figure {
+        id: "fig4_15".into(),
+        title: "Fig. 4.15 Effect of solar radiation pressure on the pitch response, initial condition in the second mode included (large-amplitude equations)".into(),
+        note: format!("{assumed} eps1(0) = eps2(0) = 0.005; gravity-gradient, frame-rotation and incidence terms exact (src/orbit/dumbbell.rs)."),
+        panels: vec![
+            tpanel(
+                "(i) Pitch",
+                "theta (deg)",
+                vec![
+                    series(&without15, 0, "without solar pressure", true),
+                    series(&with15, 0, "with solar pressure", true),
+                ],
+            ),
+            tpanel(
+                "(ii) Dumbbell",
+                "alpha (deg)",
+                vec![
+                    series(&without15, 2, "without solar pressure", true),
+                    series(&with15, 2, "with solar pressure", true),
+                ],
+            ),
+            tpanel("(iii) Second mode", "eps2", vec![series(&with15, 6, "with solar pressure", false)]),
+        ],
     });
     let s16 = run(scenarios::FIG4_16)?;
     figs.push(Figure {
