@@ -102,22 +102,29 @@ fn orbit(c: &mut Criterion) {
         })
     });
     let db = flexspace::report::chapter4_orbit::assumed_dumbbell(10.0).unwrap();
-    let y8 = [0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0];
-    g.bench_function("eq4_28_30_dumbbell_30_orbits_dop853", |b| {
-        b.iter(|| {
-            let mut s = db;
-            integrate(
-                &mut s,
-                Method::Dop853,
-                0.0,
-                &y8,
-                60.0 * std::f64::consts::PI,
-                &[],
-                &tight,
-            )
-            .unwrap()
-        })
-    });
+    // Fig. 4.15's large-amplitude form from eps1(0) = eps2(0) = 0.005
+    let mut big = db;
+    big.large_amplitude = true;
+    for (name, model, y0) in [
+        (
+            "eq4_28_30_dumbbell_30_orbits_dop853",
+            db,
+            [0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0],
+        ),
+        (
+            "eq4_28_30_large_amplitude_30_orbits_dop853",
+            big,
+            [0.0, 0.0, 0.0, 0.0, 0.005, 0.0, 0.005, 0.0],
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut s = model;
+                let t_end = 60.0 * std::f64::consts::PI;
+                integrate(&mut s, Method::Dop853, 0.0, &y0, t_end, &[], &tight).unwrap()
+            })
+        });
+    }
     g.finish();
 }
 
