@@ -202,13 +202,26 @@ pub fn strongly_connected_components_with(
         SccMethod::CoreFirst => true,
     };
     let col_idx = a.col_idx();
-    // With nnz < 2³¹ the row pointers are copied to u32 (half the cache footprint, and 8-byte
-    // DFS frames): measured 18 % faster on a random 10⁶ pattern, A/B in one binary.
-    let rindex = if a.nnz() < (1usize << 31) {
-        let row_ptr: Vec<u32> = a.row_ptr().iter().map(|&p| p as u32).collect();
-        components(&row_ptr, col_idx, n, core_first)
-    } else {
-        components(a.row_ptr(), col_idx, n, core_first)
+    let rows = Rows {
+        row_ptr: a.row_ptr(),
+        col_idx,
+    };
+    // The sweeps stream the row pointers as they are; a core found, the search runs on what
+    // is left of the digraph (little, where the core is large).
+    let core = if core_first { find_core(rows, n) } else { None };
+    let rindex = match core {
+        Some((core, _attempt)) => pearce_collapsed(rows, n, &core),
+        // With nnz < 2³¹ the plain search copies the row pointers to u32 (half the cache
+        // footprint, and 8-byte DFS frames): measured 18 % faster on a random 10⁶ pattern.
+        None if a.nnz() < (1usize << 31) => {
+            let row_ptr: Vec<u32> = a.row_ptr().iter().map(|&p| p as u32).collect();
+            let g = Rows {
+                row_ptr: &row_ptr[..],
+                col_idx,
+            };
+            pearce(&Plain(g), n, 0..n)
+        }
+        None => pearce(&Plain(rows), n, 0..n),
     };
     let comp = rindex.iter().copied().min().unwrap_or(0).wrapping_sub(1);
     // Component k (in emission order) has number n − 1 − k.
@@ -423,18 +436,6 @@ fn core_set<P: RowPtr>(g: Rows<'_, P>, n: usize, p: usize, min: usize) -> Core {
         reached: f,
         complete: closed && converged,
     }
-}
-
-/// The component numbers of every vertex (see [`pearce`]), with a strongly connected core
-/// collapsed first when `core_first` and one is found.
-fn components<P: RowPtr>(row_ptr: &[P], col_idx: &[u32], n: usize, core_first: bool) -> Vec<u32> {
-    let g = Rows { row_ptr, col_idx };
-    if core_first {
-        if let Some((core, _attempt)) = find_core(g, n) {
-            return pearce_collapsed(g, n, &core);
-        }
-    }
-    pearce(&Plain(g), n, 0..n)
 }
 
 /// A core of at least n/16 vertices (and the attempt, 0 or 1, that found it), or `None`.
