@@ -61,7 +61,7 @@ impl Matching {
 ///    as blockers, which is unsound: a search meeting only a blocked search's targets could
 ///    mark a live row hopeless (regression test
 ///    `a_search_blocked_by_a_blocked_search_proves_nothing`; never seen with the rows-first
-///    order, 5 in 30 000 random patterns with the first phase from the columns).
+///    order, on 5 of 15 000 random patterns with the first phase from the columns).
 /// 3. The first phase runs from the side (rows, or columns on the transpose) with more lines
 ///    of at most one entry; the driver stays on a side while its phases at least halve in
 ///    cost, else tries the other side once and then takes whichever side's last phase was
