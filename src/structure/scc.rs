@@ -290,6 +290,15 @@ impl Bits {
     fn set(&mut self, i: usize) {
         self.0[i >> 6] |= 1 << (i & 63);
     }
+    /// The members, increasing.
+    fn ones(&self) -> impl Iterator<Item = usize> + '_ {
+        set_bits(self.0.iter().copied())
+    }
+    /// The members not in `other` (a set of the same size), increasing.
+    fn minus<'a>(&'a self, other: &'a Bits) -> impl Iterator<Item = usize> + 'a {
+        debug_assert_eq!(self.0.len(), other.0.len());
+        set_bits(self.0.iter().zip(&other.0).map(|(&a, &b)| a & !b))
+    }
 }
 
 /// The rows of a pattern as a successor list.
@@ -469,10 +478,10 @@ fn find_core<P: RowPtr>(g: Rows<'_, P>, n: usize) -> Option<(Core, usize)> {
     None
 }
 
-/// The vertices whose bits are set in `a` and clear in `b` (`b` may be shorter).
-fn ones_minus<'a>(a: &'a Bits, b: &'a Bits) -> impl Iterator<Item = usize> + 'a {
-    a.0.iter().enumerate().flat_map(move |(wi, &word)| {
-        let mut bits = word & !b.0.get(wi).copied().unwrap_or(0);
+/// The positions of the set bits of a sequence of words, increasing.
+fn set_bits(words: impl Iterator<Item = u64>) -> impl Iterator<Item = usize> {
+    words.enumerate().flat_map(|(wi, word)| {
+        let mut bits = word;
         std::iter::from_fn(move || {
             (bits != 0).then(|| {
                 let v = wi * 64 + bits.trailing_zeros() as usize;
@@ -534,30 +543,28 @@ struct Collapsed<'a, 'b, P> {
 
 impl<P: RowPtr> Succ for Collapsed<'_, '_, P> {
     type Pos = P;
+    // Every vertex but the core's is the plain digraph's.
     #[inline(always)]
     fn range(&self, v: usize) -> (usize, usize) {
         if v == self.n {
             (0, self.out.len())
         } else {
-            (self.g.row_ptr[v].get(), self.g.row_ptr[v + 1].get())
+            Plain(self.g).range(v)
         }
     }
     #[inline(always)]
     fn target(&self, v: usize, pos: usize) -> usize {
         let w = if v == self.n {
-            self.out[pos]
+            self.out[pos] as usize
         } else {
-            self.g.col_idx[pos]
-        } as usize;
+            Plain(self.g).target(v, pos)
+        };
         self.vertex(w)
     }
     #[inline(always)]
     fn prefetch(&self, w: usize, rindex: &[u32]) {
         if w != self.n {
-            for &x in self.g.row(w) {
-                crate::prefetch::read(rindex, x as usize);
-                crate::prefetch::read(self.g.row_ptr, x as usize);
-            }
+            Plain(self.g).prefetch(w, rindex);
         }
     }
     #[inline(always)]
@@ -583,7 +590,7 @@ fn pearce_collapsed<P: RowPtr>(g: Rows<'_, P>, n: usize, core: &Core) -> Vec<u32
     let m = &core.m;
     let mut out: Vec<u32> = Vec::new();
     if !core.complete {
-        for v in ones_minus(m, &Bits(Vec::new())) {
+        for v in m.ones() {
             out.extend(g.row(v).iter().filter(|&&w| !m.get(w as usize)));
         }
         out.sort_unstable();
@@ -591,7 +598,7 @@ fn pearce_collapsed<P: RowPtr>(g: Rows<'_, P>, n: usize, core: &Core) -> Vec<u32
     }
     let c = Collapsed { g, n, m, out };
     let mut rindex = if core.complete {
-        pearce(&c, n + 1, ones_minus(&core.reached, m).chain(0..n))
+        pearce(&c, n + 1, core.reached.minus(m).chain(0..n))
     } else {
         pearce(&c, n + 1, 0..n)
     };
@@ -603,7 +610,7 @@ fn pearce_collapsed<P: RowPtr>(g: Rows<'_, P>, n: usize, core: &Core) -> Vec<u32
     }
     let number = rindex[n];
     rindex.truncate(n);
-    for v in ones_minus(m, &Bits(Vec::new())) {
+    for v in m.ones() {
         rindex[v] = number;
     }
     rindex
