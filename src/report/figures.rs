@@ -403,27 +403,20 @@ pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
         sc15.run(&mut |_, _| {})?,
         sc15.without_solar().run(&mut |_, _| {})?,
     );
+    // state k in degrees, without and with the solar forcing
+    let both = |k: usize| {
+        vec![
+            series(&without15, k, "without solar pressure", true),
+            series(&with15, k, "with solar pressure", true),
+        ]
+    };
     figs.push(Figure {
         id: "fig4_15".into(),
         title: "Fig. 4.15 Effect of solar radiation pressure on the pitch response, initial condition in the second mode included (large-amplitude equations)".into(),
         note: format!("{assumed} eps1(0) = eps2(0) = 0.005; gravity-gradient, frame-rotation and incidence terms exact (src/orbit/dumbbell.rs)."),
         panels: vec![
-            tpanel(
-                "(i) Pitch",
-                "theta (deg)",
-                vec![
-                    series(&without15, 0, "without solar pressure", true),
-                    series(&with15, 0, "with solar pressure", true),
-                ],
-            ),
-            tpanel(
-                "(ii) Dumbbell",
-                "alpha (deg)",
-                vec![
-                    series(&without15, 2, "without solar pressure", true),
-                    series(&with15, 2, "with solar pressure", true),
-                ],
-            ),
+            tpanel("(i) Pitch", "theta (deg)", both(0)),
+            tpanel("(ii) Dumbbell", "alpha (deg)", both(2)),
             tpanel("(iii) Second mode", "eps2", vec![series(&with15, 6, "with solar pressure", false)]),
         ],
     });
