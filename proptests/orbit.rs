@@ -394,7 +394,10 @@ mod dumbbell {
     use faer::c64;
     use faer::linalg::solvers::Solve;
     use faer::Mat;
-    use flexspace::orbit::{free_free_hinge_slopes, integrate, DumbbellBeam, Method, OdeOptions};
+    use flexspace::orbit::{
+        free_free_hinge_slopes, integrate, integrate_events, DumbbellBeam, Event, Method,
+        OdeOptions,
+    };
     use proptest::prelude::*;
 
     use crate::common::cases;
@@ -516,7 +519,14 @@ mod dumbbell {
         let y0 = [0.0, 0.0, a0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let t = 20.0;
         let grid: Vec<f64> = (1..=4000).map(|k| t * k as f64 / 4000.0).collect();
-        let out = integrate(
+        // the maxima of α: α′ falling through zero, located on the dense output
+        let mut falling = |_t: f64, y: &[f64]| y[3];
+        let mut ev = [Event {
+            g: &mut falling,
+            direction: -1.0,
+            terminal: false,
+        }];
+        let (out, hits) = integrate_events(
             &mut m,
             Method::Dop853,
             0.0,
@@ -524,6 +534,8 @@ mod dumbbell {
             t,
             &grid,
             &OdeOptions::tolerances(1e-12, 1e-15),
+            &mut ev,
+            &mut |_| {},
         )
         .unwrap();
         let (al, dal) = (out.component(2), out.component(3));
@@ -532,14 +544,8 @@ mod dumbbell {
             let e = 0.5 * da * da - 0.75 * (2.0 * a).cos();
             assert!((e - e0).abs() < 1e-9, "energy {e} vs {e0}");
         }
-        // period from the first two downward zero crossings of α′ (α at its maxima)
-        let mut peaks = Vec::new();
-        for k in 1..dal.len() {
-            if dal[k - 1] > 0.0 && dal[k] <= 0.0 {
-                let f = dal[k - 1] / (dal[k - 1] - dal[k]);
-                peaks.push(grid[k - 1] + f * (grid[k] - grid[k - 1]));
-            }
-        }
+        // period from the first two maxima after the start
+        let peaks: Vec<f64> = hits.iter().map(|h| h.t).collect();
         assert!(peaks.len() >= 2, "{peaks:?}");
         let period = peaks[1] - peaks[0];
         let k = a0.sin();
@@ -600,7 +606,10 @@ mod dumbbell {
 /// Event location on the dense output (`orbit::integrate_events`): zeros of closed-form
 /// solutions, directions, terminal stops, the evaluation cost.
 mod events {
-    use flexspace::orbit::{integrate, integrate_events, Event, FnSystem, Method, OdeOptions};
+    use flexspace::orbit::{
+        integrate, integrate_events, Event, EventHit, FnSystem, Method, OdeError, OdeOptions,
+        Trajectory,
+    };
     use proptest::prelude::*;
 
     use crate::common::cases;
@@ -651,6 +660,37 @@ mod events {
         }
     }
 
+    /// y = sin(w t) (y(0) = 0, y′(0) = w) up to `t_end` with the single event `g`.
+    #[allow(clippy::too_many_arguments)]
+    fn sine_with_event(
+        w: f64,
+        method: Method,
+        t_end: f64,
+        t_eval: &[f64],
+        opts: &OdeOptions,
+        g: &mut dyn FnMut(f64, &[f64]) -> f64,
+        direction: f64,
+        terminal: bool,
+    ) -> Result<(Trajectory, Vec<EventHit>), OdeError> {
+        let mut sys = oscillator(w);
+        let mut ev = [Event {
+            g,
+            direction,
+            terminal,
+        }];
+        integrate_events(
+            &mut sys,
+            method,
+            0.0,
+            &[0.0, w],
+            t_end,
+            t_eval,
+            opts,
+            &mut ev,
+            &mut |_| {},
+        )
+    }
+
     /// Directions filter crossings; a terminal event ends the trajectory at the event, outputs
     /// after it are not produced, and the path up to it equals the run without events.
     #[test]
@@ -659,23 +699,16 @@ mod events {
         let t_end = 20.0;
         let grid: Vec<f64> = (0..=200).map(|i| i as f64 * 0.1).collect();
         let opts = OdeOptions::tolerances(1e-11, 1e-13);
-        let mut sys = oscillator(w);
         let mut rising = |_t: f64, y: &[f64]| y[0];
-        let mut ev = [Event {
-            g: &mut rising,
-            direction: 1.0,
-            terminal: false,
-        }];
-        let (_, hits) = integrate_events(
-            &mut sys,
+        let (_, hits) = sine_with_event(
+            w,
             Method::Dop853,
-            0.0,
-            &[0.0, w],
             t_end,
             &grid,
             &opts,
-            &mut ev,
-            &mut |_| {},
+            &mut rising,
+            1.0,
+            false,
         )
         .unwrap();
         // sin(2t) rises through 0 at t = k pi (k >= 1)
@@ -684,23 +717,16 @@ mod events {
             assert!((h.t - (k + 1) as f64 * std::f64::consts::PI).abs() < 1e-9);
         }
         // terminal: stop where y reaches 0.5 on the way down (sin 2t = 0.5, falling: 2t = 5 pi/6)
-        let mut sys = oscillator(w);
         let mut half = |_t: f64, y: &[f64]| y[0] - 0.5;
-        let mut ev = [Event {
-            g: &mut half,
-            direction: -1.0,
-            terminal: true,
-        }];
-        let (tr, hits) = integrate_events(
-            &mut sys,
+        let (tr, hits) = sine_with_event(
+            w,
             Method::Dop853,
-            0.0,
-            &[0.0, w],
             t_end,
             &grid,
             &opts,
-            &mut ev,
-            &mut |_| {},
+            &mut half,
+            -1.0,
+            true,
         )
         .unwrap();
         let te = 5.0 * std::f64::consts::PI / 12.0;
@@ -723,67 +749,17 @@ mod events {
             assert_eq!(tr.state(i), plain.state(i));
         }
         // with no output grid the event state is the last output
-        let mut sys = oscillator(w);
-        let mut half = |_t: f64, y: &[f64]| y[0] - 0.5;
-        let mut ev = [Event {
-            g: &mut half,
-            direction: -1.0,
-            terminal: true,
-        }];
-        let (tr, hits) = integrate_events(
-            &mut sys,
-            Method::Dopri5,
-            0.0,
-            &[0.0, w],
-            t_end,
-            &[],
-            &opts,
-            &mut ev,
-            &mut |_| {},
-        )
-        .unwrap();
+        let (tr, hits) =
+            sine_with_event(w, Method::Dopri5, t_end, &[], &opts, &mut half, -1.0, true).unwrap();
         assert_eq!(*tr.t.last().unwrap(), hits[0].t);
         assert!((tr.state(tr.t.len() - 1)[0] - 0.5).abs() < 1e-9);
         // a start exactly on the zero is not a crossing; a NaN event value is an error
-        let mut sys = oscillator(w);
         let mut g = |_t: f64, y: &[f64]| y[0];
-        let mut ev = [Event {
-            g: &mut g,
-            direction: 0.0,
-            terminal: false,
-        }];
-        let (_, hits) = integrate_events(
-            &mut sys,
-            Method::Dop853,
-            0.0,
-            &[0.0, w],
-            1.0,
-            &[],
-            &opts,
-            &mut ev,
-            &mut |_| {},
-        )
-        .unwrap();
+        let (_, hits) =
+            sine_with_event(w, Method::Dop853, 1.0, &[], &opts, &mut g, 0.0, false).unwrap();
         assert!(hits.is_empty(), "{hits:?}");
-        let mut sys = oscillator(w);
         let mut g = |t: f64, _y: &[f64]| if t > 0.5 { f64::NAN } else { 1.0 };
-        let mut ev = [Event {
-            g: &mut g,
-            direction: 0.0,
-            terminal: false,
-        }];
-        assert!(integrate_events(
-            &mut sys,
-            Method::Dop853,
-            0.0,
-            &[0.0, w],
-            1.0,
-            &[],
-            &opts,
-            &mut ev,
-            &mut |_| {}
-        )
-        .is_err());
+        assert!(sine_with_event(w, Method::Dop853, 1.0, &[], &opts, &mut g, 0.0, false).is_err());
     }
 
     /// Event location costs DOP853 three evaluations per step with a crossing (the dense
@@ -795,25 +771,9 @@ mod events {
         for (method, extra) in [(Method::Dop853, 3), (Method::Dopri5, 0)] {
             let mut sys = oscillator(w);
             let plain = integrate(&mut sys, method, 0.0, &[0.0, w], 30.0, &[], &opts).unwrap();
-            let mut sys = oscillator(w);
             let mut g = |_t: f64, y: &[f64]| y[0];
-            let mut ev = [Event {
-                g: &mut g,
-                direction: 0.0,
-                terminal: false,
-            }];
-            let (tr, hits) = integrate_events(
-                &mut sys,
-                method,
-                0.0,
-                &[0.0, w],
-                30.0,
-                &[],
-                &opts,
-                &mut ev,
-                &mut |_| {},
-            )
-            .unwrap();
+            let (tr, hits) =
+                sine_with_event(w, method, 30.0, &[], &opts, &mut g, 0.0, false).unwrap();
             assert_eq!(tr.stats.steps, plain.stats.steps);
             assert_eq!(
                 tr.stats.rhs_evaluations,
