@@ -8,11 +8,10 @@
 //! `cargo bench --bench orbit`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use flexspace::orbit::{
-    eq_4_26_forcing, integrate, Eq426, ForcedOscillator, LocalVerticalBeam, Method, OdeOptions,
-};
+use flexspace::ode::{integrate, Method, OdeOptions};
+use flexspace::orbit::{eq_4_26_forcing, Eq426, ForcedOscillator, LocalVerticalBeam};
 
-fn run(method: Method, t_eval: &[f64], opts: &OdeOptions) -> flexspace::orbit::Trajectory {
+fn run(method: Method, t_eval: &[f64], opts: &OdeOptions) -> flexspace::ode::Trajectory {
     let mut s = Eq426 {
         amplitude: 0.18,
         omega1: 10.0,

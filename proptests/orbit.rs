@@ -59,9 +59,8 @@ fn bad_parameters_are_typed_errors() {
 }
 
 mod integrators {
-    use flexspace::orbit::{
-        integrate, FnSystem, ForcedOscillator, Method, OdeError, OdeOptions, Sinusoid,
-    };
+    use flexspace::ode::{integrate, FnSystem, Method, OdeError, OdeOptions};
+    use flexspace::orbit::{ForcedOscillator, Sinusoid};
     use proptest::prelude::*;
 
     use crate::common::cases;
@@ -394,10 +393,8 @@ mod dumbbell {
     use faer::c64;
     use faer::linalg::solvers::Solve;
     use faer::Mat;
-    use flexspace::orbit::{
-        free_free_hinge_slopes, integrate, integrate_events, DumbbellBeam, Event, Method,
-        OdeOptions,
-    };
+    use flexspace::ode::{integrate, integrate_events, Event, Method, OdeOptions};
+    use flexspace::orbit::{free_free_hinge_slopes, DumbbellBeam};
     use proptest::prelude::*;
 
     use crate::common::cases;
@@ -489,7 +486,7 @@ mod dumbbell {
         /// at Ω = 1 + θ′, projected on t, is what the modal equation adds to −ω²ε.
         #[test]
         fn large_amplitude_modal_softening_is_tide_plus_centrifugal(th in -1.5f64..1.5, dth in -2.0f64..2.0, e in -0.01f64..0.01) {
-            use flexspace::orbit::OdeSystem;
+            use flexspace::ode::OdeSystem;
             let mut m = model(0.0, 0.0, 0.5, 10.0);
             m.large_amplitude = true;
             let y = [th, dth, 0.0, 0.0, e, 0.0, 0.0, 0.0];
@@ -593,7 +590,7 @@ mod dumbbell {
             &OdeOptions::default(),
         )
         .unwrap();
-        let max_e2 = |tr: &flexspace::orbit::Trajectory| {
+        let max_e2 = |tr: &flexspace::ode::Trajectory| {
             tr.component(6).iter().fold(0.0f64, |s, v| s.max(v.abs()))
         };
         assert!(max_e2(&a) > 1e-7, "{}", max_e2(&a));
@@ -603,10 +600,10 @@ mod dumbbell {
     }
 }
 
-/// Event location on the dense output (`orbit::integrate_events`): zeros of closed-form
+/// Event location on the dense output (`ode::integrate_events`): zeros of closed-form
 /// solutions, directions, terminal stops, the evaluation cost.
 mod events {
-    use flexspace::orbit::{
+    use flexspace::ode::{
         integrate, integrate_events, Event, EventHit, FnSystem, Method, OdeError, OdeOptions,
         Trajectory,
     };

@@ -967,7 +967,7 @@ pub struct SimulateSummary {
     /// Output points.
     pub outputs: usize,
     /// Integrator counters.
-    pub stats: crate::orbit::Stats,
+    pub stats: crate::ode::Stats,
     /// Integration wall time, ms.
     pub wall_ms: f64,
     /// Orbit rate ω_c (rad/s) and period (s) when the scenario gives an altitude.

@@ -1,6 +1,6 @@
 //! The report's Fig. 1 software chain end to end: a structure ([`crate::fe`]), its modes, an
 //! LQR designed on the first r modes ([`crate::control::lqr`]), the full modal model simulated
-//! under a disturbance ([`crate::orbit::integrate`], DOP853), and what the report's Chapter VII
+//! under a disturbance ([`crate::ode::integrate`], DOP853), and what the report's Chapter VII
 //! asks of it: settling, the "force-impulse requirements" (peak force and total impulse per
 //! actuator) and spillover from the residual modes ([`crate::control::spillover`]).
 //!

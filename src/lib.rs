@@ -37,6 +37,7 @@ pub mod fe;
 pub mod io;
 pub mod linalg;
 pub mod model;
+pub mod ode;
 pub mod orbit;
 pub mod plot;
 mod prefetch;

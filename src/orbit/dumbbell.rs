@@ -3,8 +3,8 @@
 //! beam's centre of mass through a torsional spring k and a viscous damper c, and the beam's
 //! first two transverse modes εₙ, with the solar forcing of eq 4.24.
 
-use super::ode::OdeSystem;
 use crate::beam::{BeamError, FreeFreeMode};
+use crate::ode::OdeSystem;
 
 /// Eqs 4.28–4.30, nondimensional (τ = ω_c t, k̄ = k/(J_y ω_c²), c̄ = c/(J_y ω_c)), two modes:
 ///

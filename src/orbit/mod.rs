@@ -1,20 +1,14 @@
 //! Orbital pitch dynamics of flexible beams (NASA CR-169360 Chapter IV §IV.4–IV.5): the closed
 //! forms the report derives, to check its printed coefficients and to serve as the oracle of
-//! the numerical integrations, and the explicit Runge–Kutta integrators.
+//! the numerical integrations ([`crate::ode`]).
 
 mod dumbbell;
 mod harmonic;
-mod ode;
 pub mod scenario;
-mod tableaus;
 mod vertical;
 
 pub use dumbbell::{free_free_hinge_slopes, DumbbellBeam};
 pub use harmonic::{eq_4_26_forcing, ForcedOscillator, Sinusoid};
-pub use ode::{
-    integrate, integrate_events, integrate_observed, Event, EventHit, FnSystem, Method, OdeError,
-    OdeOptions, OdeSystem, Stats, Trajectory,
-};
 pub use vertical::{Eq426, LocalVerticalBeam};
 
 /// Errors of the orbit kernels.

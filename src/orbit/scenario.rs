@@ -5,8 +5,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::dumbbell::{free_free_hinge_slopes, DumbbellBeam};
-use super::ode::{integrate_observed, Method, OdeError, OdeOptions, OdeSystem, Stats};
 use super::vertical::{Eq426, LocalVerticalBeam};
+use crate::ode::{integrate_observed, Method, OdeError, OdeOptions, OdeSystem, Stats};
 
 /// Errors of scenarios.
 #[derive(Debug, thiserror::Error)]
@@ -640,7 +640,7 @@ fn run_system<S: OdeSystem>(
     t_eval: &[f64],
     opts: &OdeOptions,
     obs: &mut dyn FnMut(f64),
-) -> Result<super::ode::Trajectory, OdeError> {
+) -> Result<crate::ode::Trajectory, OdeError> {
     integrate_observed(sys, method, 0.0, y0, tau_end, t_eval, opts, obs)
 }
 

@@ -1,7 +1,7 @@
 //! The beam along the local vertical (NASA CR-169360 eqs 4.23–4.26), in the report's
 //! nondimensional time τ = ω_c t.
 
-use super::ode::OdeSystem;
+use crate::ode::OdeSystem;
 
 /// Eq 4.24 with the report's coefficients as parameters: pitch θ and the first two modal
 /// amplitudes εₙ = Aₙ/l, the sun's incidence θ₁ = s·τ + θ₁(0) (eq 4.18 with θ small: s = 1;

@@ -4,9 +4,10 @@ use std::collections::BTreeMap;
 
 use super::figures::scenarios;
 use super::{compare, data, golden_rows, Computed, Record, ReportError};
+use crate::ode::{integrate, Method, OdeOptions};
 use crate::orbit::{
-    eq_4_26_forcing, free_free_hinge_slopes, integrate, DumbbellBeam, Eq426, ForcedOscillator,
-    LocalVerticalBeam, Method, OdeOptions,
+    eq_4_26_forcing, free_free_hinge_slopes, DumbbellBeam, Eq426, ForcedOscillator,
+    LocalVerticalBeam,
 };
 
 /// The hinge and dumbbell parameters of eqs 4.28–4.30 are in the report's Ref. 2 (Bainum &
@@ -111,7 +112,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     // eq 4.24 (ε₁ from its own equation, with the parametric term) against eq 4.27
     let t_end = ORBITS * std::f64::consts::TAU;
     let grid: Vec<f64> = (0..=4000).map(|i| t_end * i as f64 / 4000.0).collect();
-    let oerr = |e: crate::orbit::OdeError| ReportError::Kernel {
+    let oerr = |e: crate::ode::OdeError| ReportError::Kernel {
         what: "Chapter IV eq 4.24/4.26 integration",
         message: e.to_string(),
     };

@@ -12,7 +12,9 @@
 
 use serde::Serialize;
 
-use super::tableaus::*;
+mod tableaus;
+
+use tableaus::*;
 
 /// The right-hand side `y′ = f(t, y)`.
 pub trait OdeSystem {
@@ -247,7 +249,7 @@ fn first_nonfinite(v: &[f64]) -> Option<usize> {
 ///
 /// # Examples
 /// ```
-/// use flexspace::orbit::{integrate, FnSystem, Method, OdeOptions};
+/// use flexspace::ode::{integrate, FnSystem, Method, OdeOptions};
 /// // y' = -y: y(1) = e^-1
 /// let mut sys = FnSystem { dim: 1, f: |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -y[0] };
 /// let out = integrate(&mut sys, Method::Dop853, 0.0, &[1.0], 1.0, &[1.0], &OdeOptions::default()).unwrap();
