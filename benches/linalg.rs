@@ -100,7 +100,7 @@ fn matrix_equations(c: &mut Criterion) {
 /// Q = I, R = I, n = 50 … 400 (Newton–Kleinman to 200: seconds a solve beyond); and the
 /// CAREX 4.3 spring–mass–dashpot chain with l = 30 masses (n = 60, 2 inputs).
 fn riccati(c: &mut Criterion) {
-    use flexspace::linalg::{care, CareOptions};
+    use flexspace::control::{care, CareOptions};
     let mut g = c.benchmark_group("care");
     g.sample_size(10);
     for n in [50usize, 100, 200, 400] {
@@ -139,7 +139,7 @@ fn riccati(c: &mut Criterion) {
         }
     }
     // CAREX 4.3: mu = 4, kappa = 1, delta = 4
-    let (a, b) = flexspace::linalg::carex::spring_mass_dashpot_chain(30, 4.0, 1.0, 4.0).unwrap();
+    let (a, b) = flexspace::control::carex::spring_mass_dashpot_chain(30, 4.0, 1.0, 4.0).unwrap();
     let n = a.nrows();
     let q = faer::Mat::<f64>::identity(n, n);
     let r = faer::Mat::<f64>::identity(2, 2);

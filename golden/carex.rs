@@ -11,8 +11,8 @@
 //! --nocapture`).
 
 use faer::Mat;
-use flexspace::linalg::carex::spring_mass_dashpot_chain;
-use flexspace::linalg::{care, CareOptions, CareSolution};
+use flexspace::control::carex::spring_mass_dashpot_chain;
+use flexspace::control::{care, CareOptions, CareSolution};
 
 fn m(r: usize, c: usize, v: &[f64]) -> Mat<f64> {
     Mat::from_fn(r, c, |i, j| v[i * c + j])
@@ -50,7 +50,7 @@ fn solve_both(
     // Laub's ordered-Schur method too: its X within the same error, its residual within its own
     // refinement tolerance 10 n eps (checked here, not folded into the bounds of the callers)
     let mut so = CareOptions::default();
-    so.method = flexspace::linalg::CareMethod::Schur;
+    so.method = flexspace::control::CareMethod::Schur;
     let sc = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &so).unwrap();
     let n = a.nrows() as f64;
     let best = s.relative_residual.max(nk.relative_residual);
@@ -197,8 +197,8 @@ fn carex_2_5_over_its_range() {
     assert!(
         matches!(
             e,
-            flexspace::linalg::RiccatiError::ImaginaryAxis { .. }
-                | flexspace::linalg::RiccatiError::SignStalled { .. }
+            flexspace::control::RiccatiError::ImaginaryAxis { .. }
+                | flexspace::control::RiccatiError::SignStalled { .. }
         ),
         "{e}"
     );

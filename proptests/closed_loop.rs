@@ -122,7 +122,7 @@ proptest! {
             let br = Mat::<f64>::from_fn(2 * rr, acts.len(), |p, j| if p < rr { 0.0 } else { bm[(p - rr, j)] });
             let q = Mat::<f64>::from_fn(2 * rr, 2 * rr, |p, qq| if p != qq { 0.0 } else if p < rr { (w[p] * w[p]).max(we * we) } else { 1.0 });
             let rm = Mat::<f64>::from_fn(acts.len(), acts.len(), |i, j| if i == j { 1e-3 } else { 0.0 });
-            flexspace::control::lqr(ar.as_ref(), br.as_ref(), q.as_ref(), rm.as_ref(), None, &Default::default()).unwrap().k
+            flexspace::control::care(ar.as_ref(), br.as_ref(), q.as_ref(), rm.as_ref(), None, &Default::default()).unwrap().k
         };
         let cl = flexspace::control::closed_loop_matrices(&mm, retained, gain.as_ref()).unwrap();
         let eig = cl.a.eigen().unwrap();

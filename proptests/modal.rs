@@ -4,11 +4,11 @@
 //! non-colocated sensor with the wrong sign does, and is flagged.
 
 use faer::{c64, Mat};
+use flexspace::control::CareOptions;
 use flexspace::control::{
-    damping_ratio, lqr, modal_decoupling, spillover, state_feedback_decoupling, ControlError,
+    care, damping_ratio, modal_decoupling, spillover, state_feedback_decoupling, ControlError,
     ModalModel, ModeTarget,
 };
-use flexspace::linalg::CareOptions;
 use proptest::prelude::*;
 
 use crate::common::{cases, gaussian};
@@ -121,7 +121,7 @@ proptest! {
         let br = Mat::from_fn(2 * r, 2, |i, j| if i < r { 0.0 } else { bm[(i - r, j)] });
         let q = Mat::<f64>::identity(2 * r, 2 * r);
         let rr = Mat::<f64>::identity(2, 2);
-        let Ok(sol) = lqr(ar.as_ref(), br.as_ref(), q.as_ref(), rr.as_ref(), None, &CareOptions::default()) else {
+        let Ok(sol) = care(ar.as_ref(), br.as_ref(), q.as_ref(), rr.as_ref(), None, &CareOptions::default()) else {
             return Ok(());
         };
         let model = ModalModel { frequencies: &w, damping: &z, modal_input: bm.as_ref(), modal_output: cm.as_ref() };

@@ -4,7 +4,8 @@
 //! equivalent problem without it; scaling X(αQ, αR) = αX; and every documented failure.
 
 use faer::Mat;
-use flexspace::linalg::{care, lyapunov, CareOptions, RiccatiError};
+use flexspace::control::{care, CareOptions, RiccatiError};
+use flexspace::linalg::lyapunov;
 use proptest::prelude::*;
 
 use crate::common::{cases, gaussian};
@@ -80,7 +81,7 @@ proptest! {
         prop_assert!(rel(&sol.x, &nk.x) <= fwd, "methods differ by {:e} (bound {:e})", rel(&sol.x, &nk.x), fwd);
         // Laub's ordered-Schur method: the same X
         let mut so = CareOptions::default();
-        so.method = flexspace::linalg::CareMethod::Schur;
+        so.method = flexspace::control::CareMethod::Schur;
         let sc = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &so).unwrap();
         prop_assert!(sc.relative_residual <= bound, "Schur residual {:e} above {:e}", sc.relative_residual, bound);
         prop_assert!(rel(&sol.x, &sc.x) <= fwd, "sign and Schur differ by {:e} (bound {:e})", rel(&sol.x, &sc.x), fwd);

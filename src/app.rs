@@ -624,7 +624,7 @@ pub struct LqrSummary {
     pub method: &'static str,
     /// X, K, closed-loop eigenvalues, iterations, residual.
     #[serde(flatten)]
-    pub solution: crate::linalg::CareSummary,
+    pub solution: crate::control::CareSummary,
     /// Largest closed-loop real part (< −α).
     pub max_real_part: f64,
     /// Milliseconds: reading the files, solving.
@@ -685,7 +685,7 @@ impl RiccatiMethod {
 /// Q and R default to identities.
 ///
 /// # Errors
-/// Unreadable files, shapes, and every [`crate::linalg::RiccatiError`] (R not positive
+/// Unreadable files, shapes, and every [`crate::control::RiccatiError`] (R not positive
 /// definite, not stabilizable, Hamiltonian eigenvalues on the imaginary axis, …); a cross term
 /// together with α > 0 is a usage error (the shifted design has no cross term).
 pub fn lqr_summary(
@@ -693,7 +693,7 @@ pub fn lqr_summary(
     alpha: f64,
     method: RiccatiMethod,
 ) -> Result<LqrSummary, Error> {
-    use crate::linalg::CareOptions;
+    use crate::control::CareOptions;
     let (b, q, r, n_cross) = (
         files.b.as_path(),
         files.q.as_deref(),
@@ -729,7 +729,7 @@ pub fn lqr_summary(
         RiccatiMethod::Newton => CareOptions::newton_kleinman(None),
         RiccatiMethod::Sign => CareOptions::default(),
         RiccatiMethod::Schur => CareOptions {
-            method: crate::linalg::CareMethod::Schur,
+            method: crate::control::CareMethod::Schur,
             ..Default::default()
         },
     };
@@ -749,7 +749,7 @@ pub fn lqr_summary(
             &opts,
         )?
     } else {
-        crate::control::lqr(
+        crate::control::care(
             am.as_ref(),
             bm.as_ref(),
             qm.as_ref(),
@@ -785,7 +785,7 @@ pub struct CareCliSummary {
     /// Sign-function iterations.
     pub sign_iterations: usize,
     /// Newton steps (residual and step length of each).
-    pub newton_steps: Vec<crate::linalg::NewtonStep>,
+    pub newton_steps: Vec<crate::control::NewtonStep>,
     /// The relative residual by the definition.
     pub residual_rel: f64,
     /// Eigenvalues of A − BK, `[re, im]`.

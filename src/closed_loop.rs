@@ -1,5 +1,5 @@
 //! The report's Fig. 1 software chain end to end: a structure ([`crate::fe`]), its modes, an
-//! LQR designed on the first r modes ([`crate::control::lqr`]), the full modal model simulated
+//! LQR designed on the first r modes ([`crate::control::care`]), the full modal model simulated
 //! under a disturbance ([`crate::ode::integrate`], DOP853), and what the report's Chapter VII
 //! asks of it: settling, the "force-impulse requirements" (peak force and total impulse per
 //! actuator) and spillover from the residual modes ([`crate::control::spillover`]).
@@ -456,7 +456,7 @@ pub fn run(sc: &Scenario, st: &Structure) -> Result<ClosedLoopResult, Error> {
         }
     });
     let rr = Mat::<f64>::from_fn(m, m, |i, j| if i == j { c.r_weight } else { 0.0 });
-    let care = crate::control::lqr(
+    let care = crate::control::care(
         ar.as_ref(),
         br.as_ref(),
         q.as_ref(),

@@ -65,7 +65,7 @@ pub enum Error {
     Beam(#[from] beam::BeamError),
     /// Riccati equations.
     #[error(transparent)]
-    Riccati(#[from] linalg::RiccatiError),
+    Riccati(#[from] control::RiccatiError),
     /// Pole placement.
     #[error(transparent)]
     Place(#[from] control::PlaceError),

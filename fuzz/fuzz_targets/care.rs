@@ -6,7 +6,7 @@
 
 use arbitrary::Arbitrary;
 use flexspace::control::prescribed_stability;
-use flexspace::linalg::{care, CareOptions};
+use flexspace::control::{care, CareOptions};
 use libfuzzer_sys::fuzz_target;
 
 #[derive(Arbitrary, Debug)]
@@ -45,7 +45,7 @@ fuzz_target!(|inp: Input| {
     } else if inp.alpha % 2 == 1 {
         // Laub's ordered-Schur method on every other input
         let mut o = CareOptions::default();
-        o.method = flexspace::linalg::CareMethod::Schur;
+        o.method = flexspace::control::CareMethod::Schur;
         o
     } else {
         CareOptions::default()

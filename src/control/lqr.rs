@@ -1,26 +1,10 @@
-//! The linear regulator (NASA CR-169360 Chapter II §IV eq 7) and ORACLS's "pole clustering",
-//! a prescribed degree of stability.
+//! ORACLS's "pole clustering": the linear regulator (NASA CR-169360 Chapter II §IV eq 7) with a
+//! prescribed degree of stability. The plain regulator's gain is [`care`]'s `k`.
 
 use faer::{c64, Mat, MatRef};
 
-use crate::linalg::{care, dense_eigenvalues, CareOptions, CareSolution, RiccatiError};
-
-/// The LQR gain for `ẋ = Ax + Bu`, cost `∫ xᵀQx + 2xᵀNu + uᵀRu`: `u = −Kx`,
-/// `K = R⁻¹(BᵀX + Nᵀ)` with X the stabilizing CARE solution ([`crate::linalg::care`], whose
-/// outcome carries the evidence: residual, closed-loop eigenvalues).
-///
-/// # Errors
-/// As [`crate::linalg::care`].
-pub fn lqr(
-    a: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    r: MatRef<'_, f64>,
-    cross: Option<MatRef<'_, f64>>,
-    opts: &CareOptions,
-) -> Result<CareSolution, RiccatiError> {
-    care(a, b, q, r, cross, opts)
-}
+use super::{care, CareOptions, CareSolution, RiccatiError};
+use crate::linalg::dense_eigenvalues;
 
 /// Gains that place every closed-loop eigenvalue left of `−α` (ORACLS's pole clustering, the
 /// prescribed degree of stability of Anderson & Moore): the LQR design for `A + αI`, whose
@@ -41,7 +25,7 @@ pub fn lqr(
 /// of the shifted equation.
 ///
 /// # Errors
-/// [`RiccatiError::Linalg`] for a negative or non-finite α, and as [`crate::linalg::care`] (with
+/// [`RiccatiError::Linalg`] for a negative or non-finite α, and as [`care`] (with
 /// `Q = 0`, a mode of A on `Re λ = −α` is a Hamiltonian eigenvalue on the axis).
 pub fn prescribed_stability(
     a: MatRef<'_, f64>,

@@ -11,14 +11,16 @@
 //! noise, and left-eigenvector certificates catching the modes a backward-stable staircase can
 //! still miss (see [`ControllabilityOptions::modal_check`]).
 
+pub mod carex;
 mod lqr;
 mod modal;
 mod pbh;
 mod place;
+mod riccati;
 mod second_order;
 mod staircase;
 
-pub use lqr::{lqr, prescribed_stability};
+pub use lqr::prescribed_stability;
 pub(crate) use modal::modal_open_loop;
 pub use modal::{
     closed_loop_matrices, damping_ratio, modal_controllability, modal_decoupling, spillover,
@@ -31,6 +33,9 @@ pub use pbh::{
     DistanceEstimate, Pbh,
 };
 pub use place::{ackermann, place, PlaceError, PlaceOptions, Placement, PlacementSummary};
+pub use riccati::{
+    care, CareMethod, CareOptions, CareSolution, CareSummary, NewtonStep, RiccatiError,
+};
 pub use second_order::{second_order_controllability, second_order_pair, SecondOrder};
 pub use staircase::{
     controllability, Arbiter, Controllability, ControllabilityOptions, RankDecision,

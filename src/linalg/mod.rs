@@ -5,11 +5,9 @@
 //! NaN), audit trails (singular values and tolerances returned) and the graph-theoretic block
 //! decomposition of NASA CR-169360 Chapter II §III.
 
-pub mod carex;
 mod charpoly;
 mod eig;
 mod rank;
-mod riccati;
 mod sylvester;
 
 pub use charpoly::{
@@ -17,10 +15,7 @@ pub use charpoly::{
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigen, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
-pub(crate) use riccati::rows;
-pub use riccati::{
-    care, CareMethod, CareOptions, CareSolution, CareSummary, NewtonStep, RiccatiError,
-};
+pub(crate) use sylvester::schur;
 pub use sylvester::{lyapunov, sylvester, MatrixEquation, MatrixEquationSummary};
 
 /// Errors of the linear-algebra kernels.
@@ -143,6 +138,13 @@ pub(crate) fn scaled_by_pow2(a: faer::MatRef<'_, f64>, k: i32) -> faer::Mat<f64>
         }
     }
     out
+}
+
+/// A matrix as row-major nested vectors (the JSON summaries).
+pub(crate) fn rows(m: &faer::Mat<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
 }
 
 /// Largest absolute entry.

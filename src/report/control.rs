@@ -11,11 +11,12 @@ use faer::{c64, Mat};
 
 use super::{compare, data, golden_rows, Computed, Record, ReportError};
 use crate::beam::{FreeFreeMode, Mode, Normalisation};
+use crate::control::CareOptions;
 use crate::control::{
-    lqr, modal_decoupling, place, prescribed_stability, spillover, ModalModel, ModeTarget,
+    care, modal_decoupling, place, prescribed_stability, spillover, ModalModel, ModeTarget,
     PlaceOptions,
 };
-use crate::linalg::{dense_eigenvalues, CareOptions};
+use crate::linalg::dense_eigenvalues;
 
 /// An example's open- and closed-loop eigenvalues.
 #[derive(Clone, Debug)]
@@ -159,7 +160,7 @@ fn examples() -> Result<Examples, ReportError> {
     }];
     // LQR on the same beam, Q = I: off the line
     let qi = Mat::<f64>::identity(n, n);
-    let lq = lqr(
+    let lq = care(
         a.as_ref(),
         b.as_ref(),
         qi.as_ref(),
@@ -235,7 +236,7 @@ fn examples() -> Result<Examples, ReportError> {
     let (ar, br) = modal_state_space(&wf[..rmodes], &bfr);
     let qr = Mat::<f64>::identity(2 * rmodes, 2 * rmodes);
     let rr = Mat::<f64>::identity(2, 2);
-    let design = lqr(
+    let design = care(
         ar.as_ref(),
         br.as_ref(),
         qr.as_ref(),

@@ -4,7 +4,7 @@
 
 use faer::Mat;
 
-use super::LinalgError;
+use crate::linalg::LinalgError;
 
 /// CAREX 4.3 (example 19 of the 1995 report): a chain of `l` masses μ joined by springs κ, each
 /// with a damper δ to ground, forces on the first and the last mass. State `[positions;

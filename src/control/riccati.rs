@@ -55,7 +55,7 @@ use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
 use faer::{c64, Mat, MatRef, Side};
 use serde::Serialize;
 
-use super::{check_finite, dense_eigenvalues, lyapunov, LinalgError};
+use crate::linalg::{check_finite, dense_eigenvalues, lyapunov, LinalgError};
 
 /// Errors of the Riccati solvers, each naming its cause.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -248,19 +248,12 @@ pub struct CareSummary {
     pub relative_residual: f64,
 }
 
-/// A matrix as row-major nested vectors (the JSON summaries).
-pub(crate) fn rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
-}
-
 impl CareSolution {
     /// The JSON summary.
     pub fn summary(&self) -> CareSummary {
         CareSummary {
-            x: rows(&self.x),
-            k: rows(&self.k),
+            x: crate::linalg::rows(&self.x),
+            k: crate::linalg::rows(&self.k),
             closed_loop_eigenvalues: self
                 .closed_loop_eigenvalues
                 .iter()
@@ -282,7 +275,7 @@ fn sym(x: &Mat<f64>) -> Mat<f64> {
 }
 
 fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), RiccatiError> {
-    match super::first_asymmetry(m, 100.0 * f64::EPSILON * super::max_abs(m)) {
+    match crate::linalg::first_asymmetry(m, 100.0 * f64::EPSILON * crate::linalg::max_abs(m)) {
         Some((row, col)) => Err(RiccatiError::NotSymmetric {
             what,
             row,
@@ -719,7 +712,7 @@ fn unreached_eigenvalue(
     let tol = pbh_tol(norm, a.nrows());
     for z in dense_eigenvalues(a)? {
         if select(z, norm) {
-            let (margin, _) = crate::control::pbh_margin_at(a, b, z)?;
+            let (margin, _) = super::pbh_margin_at(a, b, z)?;
             if margin <= tol {
                 return Ok(Some((z, margin, tol)));
             }
@@ -743,7 +736,7 @@ fn check_stabilizable(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<(), Ricc
 
 /// The PBH threshold for a pair of norm `norm` and order n (the staircase's).
 fn pbh_tol(norm: f64, n: usize) -> f64 {
-    crate::control::pbh_factor() * n as f64 * f64::EPSILON * norm
+    super::pbh_factor() * n as f64 * f64::EPSILON * norm
 }
 
 /// `|Re λ|` at or below this counts as on the imaginary axis (eigenvalues of a matrix of norm
@@ -837,16 +830,16 @@ fn schur_solution(red: &Reduced) -> Result<Mat<f64>, RiccatiError> {
     let h = hamiltonian(red, c);
     // nalgebra's Schur iteration judges convergence by an absolute threshold: scale H by an
     // exact power of two into [0.5, 1) first (measured: CAREX 2.5 did not converge unscaled)
-    let e = super::pow2_exponent(super::max_abs(h.as_ref()));
-    let hd = nalgebra::DMatrix::from_fn(nn, nn, |i, j| super::ldexp(h[(i, j)], e));
-    let (q, t) = match super::sylvester::schur(hd, "Hamiltonian real Schur form") {
+    let e = crate::linalg::pow2_exponent(crate::linalg::max_abs(h.as_ref()));
+    let hd = nalgebra::DMatrix::from_fn(nn, nn, |i, j| crate::linalg::ldexp(h[(i, j)], e));
+    let (q, t) = match crate::linalg::schur(hd, "Hamiltonian real Schur form") {
         Ok(qt) => qt,
         // nalgebra's Francis iteration can stall (measured: CAREX 2.5 at eps = 1e-6, a 4 × 4
         // Hamiltonian with eigenvalues ±eps near the axis): the stable eigenvectors (faer)
         // span the same subspace when H is diagonalizable
         Err(_) => return eigenvector_solution(&h, n, c),
     };
-    let t = t.map(|v| super::ldexp(v, -e));
+    let t = t.map(|v| crate::linalg::ldexp(v, -e));
     let mut tc: Vec<Vec<c64>> = (0..nn)
         .map(|i| (0..nn).map(|j| c64::new(t[(i, j)], 0.0)).collect())
         .collect();
