@@ -77,8 +77,8 @@ fn modal_files(c: &mut Criterion) {
         modal_controllability, second_order_controllability, ControllabilityOptions,
         ModalControllabilityOptions,
     };
-    use flexspace::model::fe::ModalData;
-    use flexspace::model::modal_io::{parse_modal_punch, ModalReadOptions};
+    use flexspace::io::modal::{parse_modal_punch, ModalReadOptions};
+    use flexspace::model::ModalData;
     let mut g = c.benchmark_group("modal_files");
     g.sample_size(10);
     for (k, nm) in [(112usize, 34usize), (10_000, 100)] {
@@ -86,7 +86,7 @@ fn modal_files(c: &mut Criterion) {
         let phi = faer::Mat::<f64>::from_fn(6 * k, nm, |_, _| rng.random::<f64>() - 0.5);
         let w: Vec<f64> = (0..nm).map(|i| i as f64).collect();
         let d = ModalData::new((1..=k as u32).collect(), phi, w, vec![1.0; nm]).unwrap();
-        let p = d.to_punch("BENCH");
+        let p = flexspace::io::modal::modal_data_to_punch(&d, "BENCH");
         let text = flexspace::io::write_punch(&p).unwrap();
         let id = format!("{k}x{nm}");
         g.throughput(criterion::Throughput::Bytes(text.len() as u64));

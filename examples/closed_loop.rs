@@ -39,9 +39,9 @@ fn main() -> Result<(), flexspace::Error> {
         // momentum balance: sum of the net force impulses per direction
         let mut net = [0.0; 3];
         for (a, d) in r.actuators.iter().zip(&r.demand) {
-            let (_, dof) = flexspace::app::parse_actuator(a).map_err(flexspace::Error::Usage)?;
-            if (1..=3).contains(&dof) {
-                net[usize::from(dof) - 1] += d.net_impulse;
+            let at: flexspace::model::GridDof = a.parse().map_err(flexspace::Error::Model)?;
+            if !at.dof.is_rotation() {
+                net[at.dof.offset()] += d.net_impulse;
             }
         }
         println!("  net actuator impulse (x, y, z) N s: {net:.4?}");

@@ -305,8 +305,8 @@ fn free_free_beam_against_high_precision_values() {
 fn table5_1_actuators_match_the_transcript() {
     let acts = flexspace::report::table5_1_actuators().unwrap();
     assert_eq!(acts.len(), 13);
-    assert_eq!(acts[0], (128, 2));
-    assert_eq!(acts[7], (98, 6));
+    assert_eq!(acts[0].to_string(), "128:2");
+    assert_eq!(acts[7].to_string(), "98:6");
     let Some(text) = transcript() else {
         return;
     };
@@ -316,13 +316,13 @@ fn table5_1_actuators_match_the_transcript() {
     let start = text[..end]
         .rfind("Actuator Number")
         .expect("Table 5.1 header");
-    let printed: Vec<(u32, u8)> = text[start..end]
+    let printed: Vec<flexspace::model::GridDof> = text[start..end]
         .lines()
         .filter_map(|l| {
             let f: Vec<&str> = l.split_whitespace().collect();
             match f.as_slice() {
                 [k, node, dof] if k.parse::<u32>().is_ok() => {
-                    Some((node.parse().ok()?, dof.parse().ok()?))
+                    flexspace::model::GridDof::new(node.parse().ok()?, dof.parse().ok()?).ok()
                 }
                 _ => None,
             }
@@ -338,13 +338,17 @@ fn table5_1_actuators_match_the_transcript() {
 /// report's.
 #[test]
 fn section_v3_through_a_punch_file() {
-    use flexspace::model::modal_io::{parse_modal_punch, ModalReadOptions};
+    use flexspace::io::modal::{parse_modal_punch, ModalReadOptions};
     let phi = table5_2_matrix().unwrap();
     let acts = flexspace::report::table5_1_actuators().unwrap();
     let nm = phi.len();
     // one extra grid without actuators, as a real model has
     let data = flexspace::report::table5_2_modal_data(&[1524]).unwrap();
-    let text = flexspace::io::write_punch(&data.to_punch("HOOP/COLUMN TABLE 5.2")).unwrap();
+    let text = flexspace::io::write_punch(&flexspace::io::modal::modal_data_to_punch(
+        &data,
+        "HOOP/COLUMN TABLE 5.2",
+    ))
+    .unwrap();
     let back = parse_modal_punch(&text, "table5_2.pch", &ModalReadOptions::default()).unwrap();
     let pb = back.data.modal_input(&acts).unwrap();
     for (n, row) in phi.iter().enumerate() {

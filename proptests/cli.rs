@@ -1027,7 +1027,11 @@ fn coupling_cli_json_and_bad_input() {
 /// ([`flexspace::report::table5_2_modal_data`]).
 fn table5_2_punch() -> std::path::PathBuf {
     let data = flexspace::report::table5_2_modal_data(&[]).unwrap();
-    let text = flexspace::io::write_punch(&data.to_punch("HOOP/COLUMN")).unwrap();
+    let text = flexspace::io::write_punch(&flexspace::io::modal::modal_data_to_punch(
+        &data,
+        "HOOP/COLUMN",
+    ))
+    .unwrap();
     tmp("hoop_column.pch", text.as_bytes())
 }
 
@@ -1100,7 +1104,7 @@ fn actuators_cli_reproduces_section_v3_from_a_punch_file() {
 fn coupling_cli_reads_punch_and_cylindrical_points() {
     // the 4-point model of `coupling_cli_json_and_bad_input`, as a punch file with the grids in
     // another order and one massless grid, and the points in cylindrical coordinates
-    use flexspace::model::fe::ModalData;
+    use flexspace::model::ModalData;
     let pts = [
         (1u32, 1.0, 0.0),
         (2, -1.0, 0.0),
@@ -1121,9 +1125,12 @@ fn coupling_cli_reads_punch_and_cylindrical_points() {
     let data = ModalData::new(order.to_vec(), shapes, vec![0.0, 0.0], vec![1.0, 1.0]).unwrap();
     let pch = tmp(
         "cpl.pch",
-        flexspace::io::write_punch(&data.to_punch("FOUR POINTS"))
-            .unwrap()
-            .as_bytes(),
+        flexspace::io::write_punch(&flexspace::io::modal::modal_data_to_punch(
+            &data,
+            "FOUR POINTS",
+        ))
+        .unwrap()
+        .as_bytes(),
     );
     let masses = tmp(
         "cpl_cyl.csv",

@@ -91,10 +91,10 @@ proptest! {
             Err(e) => { prop_assert!(!ideal, "{}", e); return Ok(()); }
         };
         // rebuild A_cl from the public kernel and solve exactly
-        let data = flexspace::model::fe::ModalData::new(
+        let data = flexspace::model::ModalData::new(
             st.model.ids.clone(), st.shapes.clone(), st.frequencies.clone(), vec![1.0; 16]).unwrap();
-        let acts: Vec<(u32, u8)> = sc.controller.actuators.iter()
-            .map(|a| flexspace::app::parse_actuator(a).unwrap()).collect();
+        let acts: Vec<flexspace::model::GridDof> = sc.controller.actuators.iter()
+            .map(|a| a.parse().unwrap()).collect();
         let bm = data.modal_input(&acts).unwrap();
         let damping = vec![0.005; 16];
         let out = if ideal {
@@ -162,9 +162,9 @@ fn net_actuator_impulse_cancels_the_disturbance() {
         assert!(r.settling_time.is_some(), "{at}: not settled");
         let mut net = [0.0; 3];
         for (a, d) in r.actuators.iter().zip(&r.demand) {
-            let (_, dof) = flexspace::app::parse_actuator(a).unwrap();
-            if (1..=3).contains(&dof) {
-                net[usize::from(dof) - 1] += d.net_impulse;
+            let at: flexspace::model::GridDof = a.parse().unwrap();
+            if !at.dof.is_rotation() {
+                net[at.dof.offset()] += d.net_impulse;
             }
         }
         assert!(

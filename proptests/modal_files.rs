@@ -3,11 +3,9 @@
 //! fixed-column layout against its definition, CSV and Matrix Market against the punch reader
 //! on the same model, and a corrupted field is an error naming its line.
 
+use flexspace::io::modal::{parse_modal_csv, parse_modal_mtx, parse_modal_punch, ModalReadOptions};
 use flexspace::io::{parse_punch, write_punch, PunchOptions};
-use flexspace::model::fe::ModalData;
-use flexspace::model::modal_io::{
-    parse_modal_csv, parse_modal_mtx, parse_modal_punch, ModalReadOptions,
-};
+use flexspace::model::ModalData;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -61,7 +59,7 @@ proptest! {
     #[test]
     fn punch_round_trip(points in 1usize..12, modes in 1usize..6, seed in any::<u64>()) {
         let d = model(points, modes, seed);
-        let text = write_punch(&d.to_punch("ROUND TRIP")).unwrap();
+        let text = write_punch(&flexspace::io::modal::modal_data_to_punch(&d, "ROUND TRIP")).unwrap();
         // the layout: every card 80 columns, sequence numbers 1, 2, … in 73-80
         for (i, l) in text.lines().enumerate() {
             prop_assert_eq!(l.len(), 80);
@@ -86,7 +84,7 @@ proptest! {
     #[test]
     fn a_corrupted_field_names_its_line(points in 1usize..6, modes in 1usize..4, seed in any::<u64>(), pick in any::<prop::sample::Index>(), field in 0usize..3) {
         let d = model(points, modes, seed);
-        let text = write_punch(&d.to_punch("X")).unwrap();
+        let text = write_punch(&flexspace::io::modal::modal_data_to_punch(&d, "X")).unwrap();
         let data_lines: Vec<usize> = text
             .lines()
             .enumerate()
@@ -166,7 +164,7 @@ proptest! {
 fn punch_reader_edge_cases() {
     let d = model(3, 3, 7);
     assert_eq!(d.frequencies[0], 0.0);
-    let text = write_punch(&d.to_punch("EDGE")).unwrap();
+    let text = write_punch(&flexspace::io::modal::modal_data_to_punch(&d, "EDGE")).unwrap();
     let o = PunchOptions::default();
     // lines without the sequence numbers (72 columns) read the same
     let short: String = text

@@ -93,8 +93,8 @@ fn modal_state_space_matches_eq_5_4() {
 
 mod fe_modal_data {
     use faer::Mat;
-    use flexspace::model::fe::ModalData;
-    use flexspace::model::{modal_state_space, ModelError};
+    use flexspace::model::ModalData;
+    use flexspace::model::{modal_state_space, GridDof, ModelError};
     use proptest::prelude::*;
 
     use crate::common::{cases, gaussian};
@@ -117,7 +117,7 @@ mod fe_modal_data {
         #[test]
         fn addressing_equals_the_product(k in 1usize..12, nm in 1usize..8, seed in any::<u64>(), picks in proptest::collection::vec((0usize..64, 1u8..=6), 1..6)) {
             let d = data(k, nm, seed);
-            let acts: Vec<(u32, u8)> = picks.iter().map(|&(p, dof)| (d.grids()[p % k], dof)).collect();
+            let acts: Vec<GridDof> = picks.iter().map(|&(p, dof)| GridDof::new(d.grids()[p % k], dof).unwrap()).collect();
             let bc = d.influence(&acts).unwrap();
             let direct = d.modal_input(&acts).unwrap();
             let product = d.modal_input_general(bc.as_ref()).unwrap();
@@ -125,7 +125,7 @@ mod fe_modal_data {
             for n in 0..nm {
                 for j in 0..acts.len() {
                     prop_assert_eq!(direct[(n, j)], product[(n, j)]);
-                    prop_assert_eq!(direct[(n, j)], d.phi(n, acts[j].0, acts[j].1).unwrap());
+                    prop_assert_eq!(direct[(n, j)], d.phi(n, acts[j]).unwrap());
                 }
             }
             let sp = d.state_pair(&acts).unwrap();
@@ -137,20 +137,32 @@ mod fe_modal_data {
     #[test]
     fn bad_addresses_and_data_are_typed_errors() {
         let d = data(3, 2, 1);
-        assert!(matches!(d.row(9999, 1), Err(ModelError::Shape { .. })));
+        let at = |g: u32, dof: u8| GridDof::new(g, dof).unwrap();
+        assert!(matches!(d.row(at(9999, 1)), Err(ModelError::Shape { .. })));
         assert!(d
-            .row(9999, 1)
+            .row(at(9999, 1))
             .unwrap_err()
             .to_string()
             .contains("grid 9999"));
-        assert!(d
-            .row(1101, 7)
+        assert!(GridDof::new(1101, 7)
             .unwrap_err()
             .to_string()
-            .contains("7 at grid 1101"));
-        assert!(matches!(d.row(1101, 0), Err(ModelError::Shape { .. })));
-        assert!(matches!(d.phi(5, 1101, 1), Err(ModelError::BadMode { .. })));
-        assert_eq!(d.row(1107, 2).unwrap(), 7);
+            .contains("1101:7"));
+        assert!(matches!(
+            GridDof::new(1101, 0),
+            Err(ModelError::BadGridDof { .. })
+        ));
+        assert!(matches!(
+            "1101:R4".parse::<GridDof>(),
+            Err(ModelError::BadGridDof { .. })
+        ));
+        assert_eq!("1101:r3".parse::<GridDof>().unwrap(), at(1101, 6));
+        assert_eq!(at(128, 2).to_string(), "128:2");
+        assert!(matches!(
+            d.phi(5, at(1101, 1)),
+            Err(ModelError::BadMode { .. })
+        ));
+        assert_eq!(d.row(at(1107, 2)).unwrap(), 7);
         assert!(matches!(
             ModalData::new(vec![1, 1], Mat::zeros(12, 1), vec![0.0], vec![1.0]),
             Err(ModelError::Shape { .. })
@@ -180,8 +192,8 @@ mod fe_modal_data {
 /// to modal data and looked up by grid id; wrong counts and NaN are errors naming the grid.
 #[test]
 fn modal_data_coordinates_by_grid_id() {
-    use flexspace::model::fe::ModalData;
     use flexspace::model::geometry::ring;
+    use flexspace::model::ModalData;
     let grids: Vec<u32> = (1101..1125).collect();
     let d = ModalData::new(
         grids.clone(),

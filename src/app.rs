@@ -1267,7 +1267,7 @@ pub struct CouplingInputs {
 /// in MODES matched to the points and masses of a CSV file (see [`parse_mass_points`]).
 ///
 /// MODES is a NASTRAN punch file, a modal CSV or a Matrix Market file (see
-/// [`crate::model::modal_io`]). When it names its grids (punch, CSV, Matrix Market with
+/// [`crate::io::modal`]). When it names its grids (punch, CSV, Matrix Market with
 /// `% grids:` lines) the points are matched to them by grid id — the model's other grids carry
 /// no lumped mass and are left out; otherwise (a Matrix Market file without ids, 3 or 6 rows per
 /// point) the rows are taken in the order of the masses file. Rotations (R1 R2 R3) carry no
@@ -1279,7 +1279,7 @@ pub struct CouplingInputs {
 pub fn coupling_inputs(
     modes: &Path,
     masses: &Path,
-    opts: &crate::model::modal_io::ModalReadOptions,
+    opts: &crate::io::modal::ModalReadOptions,
 ) -> Result<CouplingInputs, Error> {
     let text = std::fs::read_to_string(masses)
         .map_err(|e| Error::Usage(format!("{}: {e}", masses.display())))?;
@@ -1316,7 +1316,7 @@ pub fn coupling_inputs(
     let (t, matched_by, model_grids) = if let Some(d) = three_rows {
         (by_order(d)?, "order", k)
     } else {
-        let f = crate::model::modal_io::read_modal_data(modes, opts)?;
+        let f = crate::io::modal::read_modal_data(modes, opts)?;
         if f.grid_ids_given {
             let ids = gm.ids().ok_or_else(|| {
                 Error::Usage(format!(
@@ -1351,7 +1351,7 @@ pub fn coupling_inputs(
 pub fn coupling_summary(
     modes: &Path,
     masses: &Path,
-    opts: &crate::model::modal_io::ModalReadOptions,
+    opts: &crate::io::modal::ModalReadOptions,
 ) -> Result<CouplingSummary, Error> {
     use crate::coupling::{first_moment_coefficients, modal_coupling_coefficients};
     let CouplingInputs {
@@ -1413,18 +1413,8 @@ pub fn coupling_summary(
 ///
 /// # Errors
 /// A message naming the text.
-pub fn parse_actuator(text: &str) -> Result<(u32, u8), String> {
-    let shown = crate::io::excerpt(text);
-    let (g, d) = text
-        .split_once([':', ','])
-        .ok_or_else(|| format!("actuator '{shown}': expected GRID:DOF, e.g. 128:2"))?;
-    let grid = g
-        .trim()
-        .parse::<u32>()
-        .map_err(|_| format!("actuator '{shown}': the grid is not a grid id"))?;
-    let dof = crate::model::modal_io::parse_dof(d.trim())
-        .ok_or_else(|| format!("actuator '{shown}': the dof is not 1-6 or T1..R3"))?;
-    Ok((grid, dof))
+pub fn parse_actuator(text: &str) -> Result<crate::model::GridDof, String> {
+    text.parse().map_err(|e| format!("actuator {e}"))
 }
 
 /// The structural verdict of `flexspace actuators`.
@@ -1471,7 +1461,7 @@ pub struct ActuatorsNumerical {
 #[derive(Clone, Debug, Serialize)]
 pub struct ActuatorsSummary {
     /// The modal data's format.
-    pub format: crate::model::modal_io::ModalFormat,
+    pub format: crate::io::modal::ModalFormat,
     /// Grid points of the model.
     pub grids: usize,
     /// Modes.
@@ -1505,9 +1495,9 @@ pub struct ActuatorsSummary {
 /// kernel errors.
 pub fn actuators_summary(
     modes: &Path,
-    actuators: &[(u32, u8)],
+    actuators: &[crate::model::GridDof],
     zero_tol: f64,
-    opts: &crate::model::modal_io::ModalReadOptions,
+    opts: &crate::io::modal::ModalReadOptions,
 ) -> Result<ActuatorsSummary, Error> {
     use crate::control::{
         modal_controllability, second_order_controllability, ControllabilityOptions,
@@ -1521,7 +1511,7 @@ pub fn actuators_summary(
             "--zero-tol {zero_tol}: must be finite and >= 0"
         )));
     }
-    let f = crate::model::modal_io::read_modal_data(modes, opts)?;
+    let f = crate::io::modal::read_modal_data(modes, opts)?;
     if !f.frequencies_given {
         return Err(Error::Usage(format!(
             "{}: the file gives no frequencies (a CSV needs an 'omega' row, a Matrix Market file '% omega:' lines); the controllability of eq 5.4 depends on them",
@@ -1576,7 +1566,7 @@ pub fn actuators_summary(
         format: f.format,
         grids: d.grids().len(),
         modes: nm,
-        actuators: actuators.iter().map(|(g, d)| format!("{g}:{d}")).collect(),
+        actuators: actuators.iter().map(ToString::to_string).collect(),
         frequencies: d.frequencies.clone(),
         modal_masses_given: f.modal_masses_given,
         rigid_clamped: f.rigid_clamped.clone(),
@@ -1671,16 +1661,22 @@ pub fn fe_run(model: &Path, modes: usize, pch: Option<&Path>) -> Result<FeRun, E
         }
     }
     let punch = if let Some(path) = pch {
-        let data = crate::model::fe::ModalData::new(
+        let data = crate::model::ModalData::new(
             m.ids.clone(),
             shapes.clone(),
             md.frequencies.clone(),
             vec![1.0; modes],
         )?;
-        let text = crate::io::write_punch(&data.to_punch(&format!(
-            "FLEXSPACE FE {}",
-            model.file_name().and_then(|s| s.to_str()).unwrap_or("MODEL")
-        )))?;
+        let text = crate::io::write_punch(&crate::io::modal::modal_data_to_punch(
+            &data,
+            &format!(
+                "FLEXSPACE FE {}",
+                model
+                    .file_name()
+                    .and_then(|s| s.to_str())
+                    .unwrap_or("MODEL")
+            ),
+        ))?;
         write_atomic(path, &text)?;
         Some(path.display().to_string())
     } else {
@@ -1862,14 +1858,17 @@ pub fn hoop_column_summary(
         }
         masses.push(1.0 / (s * s));
     }
-    let data = crate::model::fe::ModalData::new(
+    let data = crate::model::ModalData::new(
         hc.model.ids.clone(),
         shapes,
         run.frequencies.clone(),
         masses.clone(),
     )?
     .with_coordinates(hc.model.nodes.clone())?;
-    let punch = crate::io::write_punch(&data.to_punch("FLEXSPACE HOOP/COLUMN-LIKE MODEL"))?;
+    let punch = crate::io::write_punch(&crate::io::modal::modal_data_to_punch(
+        &data,
+        "FLEXSPACE HOOP/COLUMN-LIKE MODEL",
+    ))?;
     let mut csv_text =
         String::from("# Table 6.1 masses (kg) at the model's grid points (m)\ngrid,mass,x,y,z\n");
     for &(g, kg) in &hc.masses {
@@ -1896,7 +1895,7 @@ pub fn hoop_column_summary(
         write_atomic(&pch, &punch)?;
         write_atomic(&mcsv, &csv_text)?;
         let actuators = crate::report::table5_1_actuators()?;
-        let opts = crate::model::modal_io::ModalReadOptions {
+        let opts = crate::io::modal::ModalReadOptions {
             modal_masses: Some(masses.clone()),
             ..Default::default()
         };

@@ -319,7 +319,7 @@ pub fn structure(spec: &ModelSpec, base: &Path) -> Result<Structure, Error> {
     }
 }
 
-fn parse_at(s: &str, what: &str) -> Result<(u32, u8), Error> {
+fn parse_at(s: &str, what: &str) -> Result<crate::model::GridDof, Error> {
     crate::app::parse_actuator(s).map_err(|e| bad(format!("{what}: {e}")))
 }
 
@@ -381,7 +381,7 @@ pub fn run(sc: &Scenario, st: &Structure) -> Result<ClosedLoopResult, Error> {
         .iter()
         .map(|a| parse_at(a, "controller.actuators"))
         .collect::<Result<Vec<_>, _>>()?;
-    let data = crate::model::fe::ModalData::new(
+    let data = crate::model::ModalData::new(
         st.model.ids.clone(),
         st.shapes.clone(),
         st.frequencies.clone(),
@@ -401,9 +401,9 @@ pub fn run(sc: &Scenario, st: &Structure) -> Result<ClosedLoopResult, Error> {
                     imp.value
                 )));
             }
-            let (g, dof) = parse_at(&imp.at, "disturbance.impulse.at")?;
+            let at = parse_at(&imp.at, "disturbance.impulse.at")?;
             for (k, x) in x0[nm..].iter_mut().enumerate() {
-                *x = data.phi(k, g, dof)? * imp.value;
+                *x = data.phi(k, at)? * imp.value;
             }
         }
         (None, Some(md)) => {

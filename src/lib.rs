@@ -45,6 +45,7 @@ pub mod quad;
 pub mod report;
 pub mod solar;
 pub mod structure;
+mod text;
 #[cfg(feature = "rerun")]
 pub mod viz;
 

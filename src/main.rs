@@ -937,7 +937,7 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                     modes.display()
                 ))
             })?;
-            let mut opts = flexspace::model::modal_io::ModalReadOptions::default();
+            let mut opts = flexspace::io::modal::ModalReadOptions::default();
             opts.subcase = subcase;
             let s = flexspace::app::coupling_summary(&modes, &masses, &opts)?;
             if let Some(path) = rerun {
@@ -1119,7 +1119,7 @@ fn run(cli: Cli, out: &mut String) -> Result<ExitCode, Error> {
                 .map(|a| flexspace::app::parse_actuator(a))
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(Error::Usage)?;
-            let mut opts = flexspace::model::modal_io::ModalReadOptions::default();
+            let mut opts = flexspace::io::modal::ModalReadOptions::default();
             opts.subcase = subcase;
             let s = flexspace::app::actuators_summary(&modes, &acts, zero_tol, &opts)?;
             if as_json {
@@ -1350,7 +1350,7 @@ fn log_modal_model(
     path: &std::path::Path,
     modes: &std::path::Path,
     masses: &std::path::Path,
-    opts: &flexspace::model::modal_io::ModalReadOptions,
+    opts: &flexspace::io::modal::ModalReadOptions,
 ) -> Result<(), Error> {
     flexspace::viz::log_modal_model(path, modes, masses, opts)
 }
@@ -1360,7 +1360,7 @@ fn log_modal_model(
     _path: &std::path::Path,
     _modes: &std::path::Path,
     _masses: &std::path::Path,
-    _opts: &flexspace::model::modal_io::ModalReadOptions,
+    _opts: &flexspace::io::modal::ModalReadOptions,
 ) -> Result<(), Error> {
     Err(Error::Usage(
         "--rerun needs the `rerun` feature: cargo run --release --features rerun -- coupling MODES --masses POINTS.csv --rerun OUT.rrd".into(),

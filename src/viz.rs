@@ -341,7 +341,7 @@ pub fn log_modal_model(
     path: &std::path::Path,
     modes: &std::path::Path,
     masses: &std::path::Path,
-    opts: &crate::model::modal_io::ModalReadOptions,
+    opts: &crate::io::modal::ModalReadOptions,
 ) -> Result<(), Error> {
     let c = crate::app::coupling_inputs(modes, masses, opts)?;
     log_modal_points(path, &c.masses.grids, &c.masses.points, &c.shapes)

@@ -5,7 +5,7 @@
 #![no_main]
 
 use flexspace::io::write_punch;
-use flexspace::model::modal_io::{
+use flexspace::io::modal::{
     parse_modal_csv, parse_modal_mtx, parse_modal_punch, ModalReadOptions,
 };
 use libfuzzer_sys::fuzz_target;
@@ -27,7 +27,7 @@ fuzz_target!(|data: (u8, &str)| {
             let d = &f.data;
             assert_eq!(d.shapes.nrows(), 6 * d.grids().len());
             assert!(d.frequencies.iter().all(|w| w.is_finite() && *w >= 0.0));
-            let p = d.to_punch("fuzz");
+            let p = flexspace::io::modal::modal_data_to_punch(d, "fuzz");
             // ω² may overflow for absurd frequencies; only representable models round-trip
             if p.eigenvalues.iter().all(|l| l.is_finite()) {
                 let w = write_punch(&p).expect("a valid model writes");

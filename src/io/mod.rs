@@ -1,7 +1,8 @@
 //! File formats: Matrix Market (through nalgebra-sparse's reader and writer), NASTRAN punch
-//! eigenvectors, and the Fortran-style numbers of the report's tables.
+//! eigenvectors, modal data files, and the Fortran-style numbers of the report's tables.
 
 mod fortran;
+pub mod modal;
 mod mtx;
 mod punch;
 
@@ -14,20 +15,7 @@ pub use punch::{
     fortran_e, parse_punch, read_punch, write_punch, PunchEigenvectors, PunchOptions, MAX_VALUES,
 };
 
-/// A piece of untrusted text as it may appear inside a one-line error message: trimmed, control
-/// characters (newlines inside a quoted CSV field, say) shown as `?`, cut to 60 characters.
-pub(crate) fn excerpt(s: &str) -> String {
-    let s = s.trim();
-    let mut out: String = s
-        .chars()
-        .take(60)
-        .map(|c| if c.is_control() { '?' } else { c })
-        .collect();
-    if s.chars().count() > 60 {
-        out.push_str("...");
-    }
-    out
-}
+pub(crate) use crate::text::excerpt;
 
 /// Errors of file input and output. Each names the file (or source) and what was wrong.
 #[derive(Debug, thiserror::Error)]
@@ -61,6 +49,14 @@ pub enum IoError {
         ncols: u64,
         /// The limit.
         limit: u64,
+    },
+    /// Data that parse but do not make a valid model (a modal mass ≤ 0, a repeated grid, …).
+    #[error("{source_name}: {source}")]
+    Model {
+        /// Which file or source.
+        source_name: String,
+        /// What is wrong with the data.
+        source: crate::model::ModelError,
     },
     /// A NaN or infinite value.
     #[error("{source_name}: entry ({row}, {col}) (1-based, as in the file) is {value}: values must be finite")]

@@ -1,9 +1,10 @@
 //! System models: second-order structural equations to first-order state space, and the modal
 //! form of finite-element models (NASA CR-169360 Chapter III eqs 8–11, Chapter V eqs 5.1–5.4).
 
-pub mod fe;
 pub mod geometry;
-pub mod modal_io;
+mod modal;
+
+pub use modal::{Dof, GridDof, ModalData, DOF_PER_POINT};
 
 use faer::{Mat, MatRef, Side};
 
@@ -28,9 +29,14 @@ pub enum ModelError {
     /// The mass matrix cannot be inverted as a mass matrix must be.
     #[error("mass matrix is not symmetric positive definite: {0}")]
     MassNotPositiveDefinite(String),
-    /// A modal data file that cannot be read (the message names the file and the line).
-    #[error("{0}")]
-    File(String),
+    /// A grid point's degree of freedom that does not parse (`GRID:DOF`, dof 1–6 or T1…R3).
+    #[error("'{text}': {why}")]
+    BadGridDof {
+        /// The text as given (an excerpt).
+        text: String,
+        /// What is wrong.
+        why: &'static str,
+    },
     /// A modal mass or frequency out of range.
     #[error("mode {mode} (0-based): {what}")]
     BadMode {

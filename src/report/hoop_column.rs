@@ -72,7 +72,7 @@ pub fn table5_2_matrix() -> Result<Vec<Vec<f64>>, ReportError> {
 ///
 /// # Errors
 /// [`ReportError::Golden`] when a column name does not have the form `a<k>_<node>_<dof>`.
-pub fn table5_1_actuators() -> Result<Vec<(u32, u8)>, ReportError> {
+pub fn table5_1_actuators() -> Result<Vec<crate::model::GridDof>, ReportError> {
     const FILE: &str = "table5_2_phiTBc.csv";
     let mut rdr = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
@@ -93,7 +93,7 @@ pub fn table5_1_actuators() -> Result<Vec<(u32, u8)>, ReportError> {
             match parts.as_slice() {
                 [a, node, dof] if *a == format!("a{}", k + 1) => {
                     match (node.parse::<u32>(), dof.parse::<u8>()) {
-                        (Ok(n), Ok(d)) if (1..=6).contains(&d) => Ok((n, d)),
+                        (Ok(n), Ok(d)) => crate::model::GridDof::new(n, d).map_err(|_| ()),
                         _ => Err(()),
                     }
                 }
@@ -130,19 +130,18 @@ pub fn stand_in_frequencies(modes: usize, rigid: usize) -> Vec<f64> {
 /// # Errors
 /// As [`table5_2_matrix`] and [`table5_1_actuators`]; [`ReportError::Kernel`] when an extra grid
 /// repeats an actuator grid.
-pub fn table5_2_modal_data(
-    extra_grids: &[u32],
-) -> Result<crate::model::fe::ModalData, ReportError> {
+pub fn table5_2_modal_data(extra_grids: &[u32]) -> Result<crate::model::ModalData, ReportError> {
     let phi = table5_2_matrix()?;
     let acts = table5_1_actuators()?;
-    let mut grids: Vec<u32> = acts.iter().map(|a| a.0).collect();
+    let mut grids: Vec<u32> = acts.iter().map(|a| a.grid).collect();
     grids.sort_unstable();
     grids.dedup();
     let actuated = grids.len();
     grids.extend_from_slice(extra_grids);
     let nm = phi.len();
     let mut shapes = faer::Mat::<f64>::zeros(6 * grids.len(), nm);
-    for (j, &(g, d)) in acts.iter().enumerate() {
+    for (j, at) in acts.iter().enumerate() {
+        let g = at.grid;
         let p = grids[..actuated]
             .binary_search(&g)
             .map_err(|_| ReportError::Kernel {
@@ -150,10 +149,10 @@ pub fn table5_2_modal_data(
                 message: format!("actuator grid {g} missing from the sorted grid list"),
             })?;
         for (n, row) in phi.iter().enumerate() {
-            shapes[(6 * p + d as usize - 1, n)] = row[j];
+            shapes[(6 * p + at.dof.offset(), n)] = row[j];
         }
     }
-    crate::model::fe::ModalData::new(
+    crate::model::ModalData::new(
         grids,
         shapes,
         stand_in_frequencies(nm, HOOP_COLUMN_RIGID_MODES),

@@ -18,9 +18,8 @@ use std::path::Path;
 
 use faer::Mat;
 
-use super::fe::{ModalData, DOF_PER_POINT};
-use super::ModelError;
-use crate::io::{parse_matrix_market, parse_punch, PunchEigenvectors, PunchOptions};
+use super::{parse_matrix_market, parse_punch, IoError, PunchEigenvectors, PunchOptions};
+use crate::model::{Dof, ModalData, ModelError, DOF_PER_POINT};
 
 /// Options of the modal readers.
 #[derive(Clone, Debug)]
@@ -81,11 +80,14 @@ pub struct ModalFile {
 /// Reads modal data, the format chosen by the extension (`.pch`/`.punch`, `.csv`, `.mtx`).
 ///
 /// # Errors
-/// [`ModelError::File`] naming the file (and the line for parse errors), an unknown extension;
-/// the validation errors of [`ModalData::new`].
-pub fn read_modal_data(path: &Path, opts: &ModalReadOptions) -> Result<ModalFile, ModelError> {
+/// [`IoError::Io`], [`IoError::Parse`] naming the file (and the line), an unknown extension;
+/// [`IoError::Model`] with the validation errors of [`ModalData::new`].
+pub fn read_modal_data(path: &Path, opts: &ModalReadOptions) -> Result<ModalFile, IoError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| ModelError::File(format!("{name}: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| IoError::Io {
+        path: name.clone(),
+        source: e,
+    })?;
     let text = String::from_utf8_lossy(&bytes);
     let ext = path
         .extension()
@@ -96,34 +98,34 @@ pub fn read_modal_data(path: &Path, opts: &ModalReadOptions) -> Result<ModalFile
         "pch" | "punch" => parse_modal_punch(&text, &name, opts),
         "csv" => parse_modal_csv(&text, &name, opts),
         "mtx" => parse_modal_mtx(&text, &name, opts),
-        _ => Err(ModelError::File(format!(
-            "{name}: unknown modal data format '.{ext}' (expected .pch, .csv or .mtx)"
-        ))),
+        _ => Err(IoError::Parse {
+            source_name: name,
+            message: format!("unknown modal data format '.{ext}' (expected .pch, .csv or .mtx)"),
+        }),
     }
 }
 
-/// Modal data from NASTRAN punch text (see [`crate::io::parse_punch`]).
+/// Modal data from NASTRAN punch text (see [`super::parse_punch`]).
 ///
 /// # Errors
-/// As [`crate::io::parse_punch`] (as [`ModelError::File`]), a large negative eigenvalue, and
-/// [`ModalData::new`].
+/// As [`super::parse_punch`]; [`IoError::Model`] for a large negative eigenvalue and the errors
+/// of [`ModalData::new`].
 pub fn parse_modal_punch(
     text: &str,
     name: &str,
     opts: &ModalReadOptions,
-) -> Result<ModalFile, ModelError> {
+) -> Result<ModalFile, IoError> {
     let p = parse_punch(
         text,
         name,
         &PunchOptions {
             subcase: opts.subcase,
         },
-    )
-    .map_err(|e| ModelError::File(e.to_string()))?;
+    )?;
     let (frequencies, rigid_clamped) =
-        frequencies_from_eigenvalues(&p.eigenvalues, opts.rigid_tol)?;
+        frequencies_from_eigenvalues(&p.eigenvalues, opts.rigid_tol).map_err(invalid(name))?;
     let nm = p.modes.len();
-    let (modal_masses, given) = masses_or_unit(opts, None, nm)?;
+    let (modal_masses, given) = masses_or_unit(opts, None, nm).map_err(invalid(name))?;
     let mut notes = Vec::new();
     if !p.skipped_blocks.is_empty() {
         notes.push(format!(
@@ -138,7 +140,8 @@ pub fn parse_modal_punch(
         ));
     }
     Ok(ModalFile {
-        data: ModalData::new(p.grids, p.shapes, frequencies, modal_masses)?,
+        data: ModalData::new(p.grids, p.shapes, frequencies, modal_masses)
+            .map_err(invalid(name))?,
         format: ModalFormat::Punch,
         grid_ids_given: true,
         frequencies_given: true,
@@ -146,6 +149,14 @@ pub fn parse_modal_punch(
         rigid_clamped,
         notes,
     })
+}
+
+/// Wraps a validation error of the data read from `name`.
+fn invalid(name: &str) -> impl Fn(ModelError) -> IoError + '_ {
+    move |source| IoError::Model {
+        source_name: name.to_string(),
+        source,
+    }
 }
 
 /// Modes (0-based) whose small negative eigenvalue was read as ω = 0, with the eigenvalue.
@@ -199,37 +210,23 @@ fn masses_or_unit(
     })
 }
 
-/// A degree of freedom as files and the command line write it: 1–6 or T1 T2 T3 R1 R2 R3
-/// (any case).
-pub fn parse_dof(s: &str) -> Option<u8> {
-    match s.to_ascii_uppercase().as_str() {
-        "T1" => Some(1),
-        "T2" => Some(2),
-        "T3" => Some(3),
-        "R1" => Some(4),
-        "R2" => Some(5),
-        "R3" => Some(6),
-        other => other
-            .parse::<u8>()
-            .ok()
-            .filter(|d| (1..=DOF_PER_POINT as u8).contains(d)),
-    }
-}
-
 /// Modal data from CSV: a header `grid,dof,<mode names…>`, one row per (grid, dof) — dof 1–6
 /// or T1 T2 T3 R1 R2 R3, every grid with all six — and optional rows `omega,,…` (rad/s) and
 /// `modal_mass,,…`; `#` starts a comment. Grids are kept in the order of first appearance.
 ///
 /// # Errors
-/// [`ModelError::File`] naming the record (1-based line of the file): a non-numeric value, a
+/// [`IoError::Parse`] naming the record (1-based line of the file): a non-numeric value, a
 /// wrong field count, a grid id that is not a non-negative integer, a dof outside 1–6, a
-/// repeated (grid, dof), a grid without all six dof; [`ModalData::new`].
+/// repeated (grid, dof), a grid without all six dof; [`IoError::Model`] ([`ModalData::new`]).
 pub fn parse_modal_csv(
     text: &str,
     name: &str,
     opts: &ModalReadOptions,
-) -> Result<ModalFile, ModelError> {
-    let err = |line: u64, m: String| ModelError::File(format!("{name}: line {line}: {m}"));
+) -> Result<ModalFile, IoError> {
+    let err = |line: u64, m: String| IoError::Parse {
+        source_name: name.to_string(),
+        message: format!("line {line}: {m}"),
+    };
     let mut rdr = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
@@ -237,16 +234,22 @@ pub fn parse_modal_csv(
         .from_reader(text.as_bytes());
     let header = rdr
         .headers()
-        .map_err(|e| ModelError::File(format!("{name}: header: {e}")))?
+        .map_err(|e| IoError::Parse {
+            source_name: name.to_string(),
+            message: format!("header: {e}"),
+        })?
         .clone();
     if header.len() < 3
         || !header[0].eq_ignore_ascii_case("grid")
         || !header[1].eq_ignore_ascii_case("dof")
     {
-        return Err(ModelError::File(format!(
-            "{name}: the header must be 'grid,dof,<one column per mode>', found '{}'",
-            crate::io::excerpt(&header.iter().collect::<Vec<_>>().join(","))
-        )));
+        return Err(IoError::Parse {
+            source_name: name.to_string(),
+            message: format!(
+                "the header must be 'grid,dof,<one column per mode>', found '{}'",
+                super::excerpt(&header.iter().collect::<Vec<_>>().join(","))
+            ),
+        });
     }
     let nm = header.len() - 2;
     let mut omega: Option<Vec<f64>> = None;
@@ -280,8 +283,8 @@ pub fn parse_modal_csv(
                             line,
                             format!(
                                 "column '{}' = '{}' is not a finite number",
-                                crate::io::excerpt(&header[k + 2]),
-                                crate::io::excerpt(s)
+                                super::excerpt(&header[k + 2]),
+                                super::excerpt(s)
                             ),
                         )
                     })
@@ -307,16 +310,16 @@ pub fn parse_modal_csv(
                 line,
                 format!(
                     "grid '{}' is not a grid id (a non-negative integer), 'omega' or 'modal_mass'",
-                    crate::io::excerpt(&rec[0])
+                    super::excerpt(&rec[0])
                 ),
             )
         })?;
-        let d = parse_dof(&rec[1]).ok_or_else(|| {
+        let d = rec[1].parse::<Dof>().map_err(|_| {
             err(
                 line,
                 format!(
                     "dof '{}' is not 1-6 or T1 T2 T3 R1 R2 R3",
-                    crate::io::excerpt(&rec[1])
+                    super::excerpt(&rec[1])
                 ),
             )
         })?;
@@ -326,14 +329,18 @@ pub fn parse_modal_csv(
             first_line.push(line);
             grids.len() - 1
         });
-        if rows[p][d as usize - 1].replace(values).is_some() {
-            return Err(err(line, format!("grid {g} dof {d} appears twice")));
+        if rows[p][d.offset()].replace(values).is_some() {
+            return Err(err(
+                line,
+                format!("grid {g} dof {} appears twice", d.number()),
+            ));
         }
     }
     if grids.is_empty() {
-        return Err(ModelError::File(format!(
-            "{name}: no grid-point rows (grid,dof,...) after the header"
-        )));
+        return Err(IoError::Parse {
+            source_name: name.to_string(),
+            message: "no grid-point rows (grid,dof,...) after the header".into(),
+        });
     }
     let mut shapes = Mat::<f64>::zeros(DOF_PER_POINT * grids.len(), nm);
     for (p, r) in rows.iter().enumerate() {
@@ -354,14 +361,16 @@ pub fn parse_modal_csv(
         }
     }
     let frequencies_given = omega.is_some();
-    let (modal_masses, modal_masses_given) = masses_or_unit(opts, masses, nm)?;
+    let (modal_masses, modal_masses_given) =
+        masses_or_unit(opts, masses, nm).map_err(invalid(name))?;
     Ok(ModalFile {
         data: ModalData::new(
             grids,
             shapes,
             omega.unwrap_or_else(|| vec![0.0; nm]),
             modal_masses,
-        )?,
+        )
+        .map_err(invalid(name))?,
         format: ModalFormat::Csv,
         grid_ids_given: true,
         frequencies_given,
@@ -395,15 +404,19 @@ fn directive(text: &str, key: &str) -> Option<Vec<String>> {
 /// `% omega: …` (rad/s) and `% modal_mass: …` lines (several lines concatenate).
 ///
 /// # Errors
-/// [`ModelError::File`]: the Matrix Market reader's errors, a row count that is not a multiple
-/// of 6, a directive with a non-numeric entry or the wrong count; [`ModalData::new`].
+/// [`IoError::Parse`]: the Matrix Market reader's errors, a row count that is not a multiple
+/// of 6, a directive with a non-numeric entry or the wrong count; [`IoError::Model`]
+/// ([`ModalData::new`]).
 pub fn parse_modal_mtx(
     text: &str,
     name: &str,
     opts: &ModalReadOptions,
-) -> Result<ModalFile, ModelError> {
-    let ferr = |m: String| ModelError::File(format!("{name}: {m}"));
-    let m = parse_matrix_market(text, name).map_err(|e| ModelError::File(e.to_string()))?;
+) -> Result<ModalFile, IoError> {
+    let ferr = |message: String| IoError::Parse {
+        source_name: name.to_string(),
+        message,
+    };
+    let m = parse_matrix_market(text, name)?;
     let (r, nm) = (m.csr.nrows(), m.csr.ncols());
     if r % DOF_PER_POINT != 0 || r == 0 {
         return Err(ferr(format!(
@@ -415,14 +428,14 @@ pub fn parse_modal_mtx(
             "no columns: modal data needs one column per mode".into(),
         ));
     }
-    if r.saturating_mul(nm) > crate::io::MAX_VALUES {
+    if r.saturating_mul(nm) > super::MAX_VALUES {
         return Err(ferr(format!(
             "{r} x {nm} is more than {} values",
-            crate::io::MAX_VALUES
+            super::MAX_VALUES
         )));
     }
     let npts = r / DOF_PER_POINT;
-    let numbers = |key: &str, count: usize| -> Result<Option<Vec<f64>>, ModelError> {
+    let numbers = |key: &str, count: usize| -> Result<Option<Vec<f64>>, IoError> {
         let Some(tokens) = directive(text, key) else {
             return Ok(None);
         };
@@ -441,7 +454,7 @@ pub fn parse_modal_mtx(
                     .ok_or_else(|| {
                         ferr(format!(
                             "'% {key}:' entry '{}' is not a finite number",
-                            crate::io::excerpt(t)
+                            super::excerpt(t)
                         ))
                     })
             })
@@ -462,7 +475,7 @@ pub fn parse_modal_mtx(
                         s.parse::<u32>().map_err(|_| {
                             ferr(format!(
                                 "'% grids:' entry '{}' is not a grid id",
-                                crate::io::excerpt(s)
+                                super::excerpt(s)
                             ))
                         })
                     })
@@ -479,14 +492,16 @@ pub fn parse_modal_mtx(
     }
     let grid_ids_given = grids.is_some();
     let frequencies_given = omega.is_some();
-    let (modal_masses, modal_masses_given) = masses_or_unit(opts, masses, nm)?;
+    let (modal_masses, modal_masses_given) =
+        masses_or_unit(opts, masses, nm).map_err(invalid(name))?;
     Ok(ModalFile {
         data: ModalData::new(
             grids.unwrap_or_else(|| (1..=npts as u32).collect()),
             shapes,
             omega.unwrap_or_else(|| vec![0.0; nm]),
             modal_masses,
-        )?,
+        )
+        .map_err(invalid(name))?,
         format: ModalFormat::MatrixMarket,
         grid_ids_given,
         frequencies_given,
@@ -496,40 +511,22 @@ pub fn parse_modal_mtx(
     })
 }
 
-impl ModalData {
-    /// The data as punch eigenvectors (λ = ω², modes numbered 1, 2, … as NASTRAN numbers them),
-    /// for [`crate::io::write_punch`]. Modal masses are not part of the format: a punch file
-    /// holds mass-normalised shapes when NASTRAN wrote it.
-    pub fn to_punch(&self, title: &str) -> PunchEigenvectors {
-        let nm = self.modes();
-        PunchEigenvectors {
-            title: title.to_string(),
-            subtitle: String::new(),
-            label: String::new(),
-            subcases: vec![Some(1); nm],
-            modes: (1..=nm as u32).collect(),
-            eigenvalues: self.frequencies.iter().map(|w| w * w).collect(),
-            grids: self.grids().to_vec(),
-            shapes: self.shapes.clone(),
-            skipped_blocks: Vec::new(),
-            skipped_scalar_points: 0,
-        }
-    }
-
-    /// The translational components (T1 T2 T3) at `grids`, in that order, as coupling mode
-    /// shapes (rows `3i + β`), for [`crate::coupling`]; the model's other grids carry no lumped
-    /// mass and are left out.
-    ///
-    /// # Errors
-    /// [`ModelError::Shape`] naming a grid the model does not have.
-    pub fn translations_at(&self, grids: &[u32]) -> Result<Mat<f64>, ModelError> {
-        let rows: Vec<usize> = grids
-            .iter()
-            .map(|&g| self.row(g, 1))
-            .collect::<Result<_, _>>()?;
-        Ok(Mat::from_fn(3 * grids.len(), self.modes(), |r, n| {
-            self.shapes[(rows[r / 3] + r % 3, n)]
-        }))
+/// Modal data as punch eigenvectors (λ = ω², modes numbered 1, 2, … as NASTRAN numbers them),
+/// for [`super::write_punch`]. Modal masses are not part of the format: a punch file holds
+/// mass-normalised shapes when NASTRAN wrote it.
+pub fn modal_data_to_punch(data: &ModalData, title: &str) -> PunchEigenvectors {
+    let nm = data.modes();
+    PunchEigenvectors {
+        title: title.to_string(),
+        subtitle: String::new(),
+        label: String::new(),
+        subcases: vec![Some(1); nm],
+        modes: (1..=nm as u32).collect(),
+        eigenvalues: data.frequencies.iter().map(|w| w * w).collect(),
+        grids: data.grids().to_vec(),
+        shapes: data.shapes.clone(),
+        skipped_blocks: Vec::new(),
+        skipped_scalar_points: 0,
     }
 }
 
@@ -548,7 +545,7 @@ mod tests {
         let f = parse_modal_csv(&text, "t.csv", &ModalReadOptions::default()).unwrap();
         assert_eq!(f.data.grids(), &[98, 99]);
         assert_eq!(f.data.frequencies, vec![0.0, 2.5]);
-        assert_eq!(f.data.phi(1, 99, 6).unwrap(), -1.0);
+        assert_eq!(f.data.phi(1, "99:6".parse().unwrap()).unwrap(), -1.0);
         assert!(f.frequencies_given && !f.modal_masses_given);
         let bad = text.replace("99,R2,99.0", "99,R2,9x");
         let e = parse_modal_csv(&bad, "t.csv", &ModalReadOptions::default()).unwrap_err();
@@ -579,7 +576,7 @@ mod tests {
         let f = parse_modal_mtx(text, "t.mtx", &ModalReadOptions::default()).unwrap();
         assert_eq!(f.data.grids(), &[7]);
         assert_eq!(f.data.frequencies, vec![3.0]);
-        assert_eq!(f.data.phi(0, 7, 4).unwrap(), 4.0);
+        assert_eq!(f.data.phi(0, "7:4".parse().unwrap()).unwrap(), 4.0);
         let bad = text.replace("% grids: 7", "% grids: 7 8");
         assert!(parse_modal_mtx(&bad, "t.mtx", &ModalReadOptions::default()).is_err());
     }

@@ -12,6 +12,123 @@ use crate::linalg::check_finite;
 /// Degrees of freedom per grid point: T1 T2 T3 R1 R2 R3 (NASTRAN's order), numbered 1–6.
 pub const DOF_PER_POINT: usize = 6;
 
+/// A degree of freedom of a grid point, in NASTRAN's order: translations T1 T2 T3 and rotations
+/// R1 R2 R3 about x, y, z. Files and the command line number them 1–6 as the report does
+/// (`B_c(128, 2, 1)`: grid 128, dof 2 = T2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Dof {
+    /// Translation along x (dof 1).
+    T1,
+    /// Translation along y (dof 2).
+    T2,
+    /// Translation along z (dof 3).
+    T3,
+    /// Rotation about x (dof 4).
+    R1,
+    /// Rotation about y (dof 5).
+    R2,
+    /// Rotation about z (dof 6).
+    R3,
+}
+
+impl Dof {
+    /// The six, in order.
+    pub const ALL: [Dof; 6] = [Dof::T1, Dof::T2, Dof::T3, Dof::R1, Dof::R2, Dof::R3];
+
+    /// The dof numbered `n` (1–6), as files and the report number them.
+    pub fn from_number(n: u8) -> Option<Dof> {
+        Dof::ALL.get(usize::from(n).checked_sub(1)?).copied()
+    }
+
+    /// The 1-based number (1–6).
+    pub fn number(self) -> u8 {
+        self as u8 + 1
+    }
+
+    /// The 0-based offset within a grid point's six rows.
+    pub fn offset(self) -> usize {
+        self as usize
+    }
+
+    /// Whether it is a rotation (R1–R3: the load is a torque, N·m).
+    pub fn is_rotation(self) -> bool {
+        self.offset() >= 3
+    }
+}
+
+impl std::str::FromStr for Dof {
+    type Err = ModelError;
+
+    /// `1`–`6` or `T1 T2 T3 R1 R2 R3` (any case).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let t = s.trim();
+        let by_name = Dof::ALL
+            .iter()
+            .copied()
+            .find(|d| format!("{d:?}").eq_ignore_ascii_case(t));
+        by_name
+            .or_else(|| t.parse::<u8>().ok().and_then(Dof::from_number))
+            .ok_or_else(|| ModelError::BadGridDof {
+                text: crate::text::excerpt(s),
+                why: "the dof is not 1-6 or T1..R3",
+            })
+    }
+}
+
+/// A grid point's degree of freedom: where an actuator, a sensor or a load acts, written
+/// `GRID:DOF` as Table 5.1 lists the actuators (`128:2`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GridDof {
+    /// The grid point's id.
+    pub grid: u32,
+    /// The degree of freedom.
+    pub dof: Dof,
+}
+
+impl GridDof {
+    /// Grid `grid`, dof numbered `dof` (1–6).
+    ///
+    /// # Errors
+    /// [`ModelError::BadGridDof`] for a dof outside 1–6.
+    pub fn new(grid: u32, dof: u8) -> Result<GridDof, ModelError> {
+        let dof = Dof::from_number(dof).ok_or_else(|| ModelError::BadGridDof {
+            text: format!("{grid}:{dof}"),
+            why: "the dof is not 1-6",
+        })?;
+        Ok(GridDof { grid, dof })
+    }
+}
+
+impl std::fmt::Display for GridDof {
+    /// `GRID:DOF` with the dof's number, as Table 5.1 (`128:2`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}", self.grid, self.dof.number())
+    }
+}
+
+impl std::str::FromStr for GridDof {
+    type Err = ModelError;
+
+    /// `GRID:DOF` or `GRID,DOF`, the dof 1–6 or T1 T2 T3 R1 R2 R3.
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let bad = |why: &'static str| ModelError::BadGridDof {
+            text: crate::text::excerpt(text),
+            why,
+        };
+        let (g, d) = text
+            .split_once([':', ','])
+            .ok_or_else(|| bad("expected GRID:DOF, e.g. 128:2"))?;
+        let grid = g
+            .trim()
+            .parse::<u32>()
+            .map_err(|_| bad("the grid is not a grid id"))?;
+        let dof = d
+            .parse::<Dof>()
+            .map_err(|_| bad("the dof is not 1-6 or T1..R3"))?;
+        Ok(GridDof { grid, dof })
+    }
+}
+
 /// Mode shapes at grid points with their frequencies and modal masses.
 #[derive(Clone, Debug)]
 pub struct ModalData {
@@ -123,7 +240,7 @@ impl ModalData {
     /// # Errors
     /// As [`ModalData::row`] for an unknown grid.
     pub fn coordinate(&self, grid: u32) -> Result<Option<[f64; 3]>, ModelError> {
-        let r = self.row(grid, 1)?;
+        let r = self.row(GridDof { grid, dof: Dof::T1 })?;
         Ok(self.coords.as_ref().map(|c| c[r / DOF_PER_POINT]))
     }
 
@@ -137,32 +254,25 @@ impl ModalData {
         self.shapes.ncols()
     }
 
-    /// The row of (grid, dof), dof 1–6.
+    /// The row of a grid point's degree of freedom.
     ///
     /// # Errors
-    /// [`ModelError::Shape`] naming an unknown grid or a dof outside 1–6.
-    pub fn row(&self, grid: u32, dof: u8) -> Result<usize, ModelError> {
-        let p = *self.index.get(&grid).ok_or_else(|| ModelError::Shape {
+    /// [`ModelError::Shape`] naming a grid the model does not have.
+    pub fn row(&self, at: GridDof) -> Result<usize, ModelError> {
+        let p = *self.index.get(&at.grid).ok_or_else(|| ModelError::Shape {
             what: "actuator or sensor grid id",
             expected: "a grid of the model".into(),
-            found: format!("grid {grid}"),
+            found: format!("grid {}", at.grid),
         })?;
-        if !(1..=DOF_PER_POINT as u8).contains(&dof) {
-            return Err(ModelError::Shape {
-                what: "degree of freedom",
-                expected: "1-6 (T1 T2 T3 R1 R2 R3)".into(),
-                found: format!("{dof} at grid {grid}"),
-            });
-        }
-        Ok(DOF_PER_POINT * p + (dof as usize - 1))
+        Ok(DOF_PER_POINT * p + at.dof.offset())
     }
 
-    /// φ⁽ᵐᵒᵈᵉ⁾ at (grid, dof); mode 0-based.
+    /// φ⁽ᵐᵒᵈᵉ⁾ at a grid point's dof; mode 0-based.
     ///
     /// # Errors
     /// As [`ModalData::row`], and a mode out of range.
-    pub fn phi(&self, mode: usize, grid: u32, dof: u8) -> Result<f64, ModelError> {
-        let r = self.row(grid, dof)?;
+    pub fn phi(&self, mode: usize, at: GridDof) -> Result<f64, ModelError> {
+        let r = self.row(at)?;
         if mode >= self.modes() {
             return Err(ModelError::BadMode {
                 mode,
@@ -177,10 +287,10 @@ impl ModalData {
     ///
     /// # Errors
     /// As [`ModalData::row`].
-    pub fn influence(&self, actuators: &[(u32, u8)]) -> Result<Mat<f64>, ModelError> {
+    pub fn influence(&self, actuators: &[GridDof]) -> Result<Mat<f64>, ModelError> {
         let mut b = Mat::<f64>::zeros(self.shapes.nrows(), actuators.len());
-        for (j, &(g, d)) in actuators.iter().enumerate() {
-            b[(self.row(g, d)?, j)] = 1.0;
+        for (j, &at) in actuators.iter().enumerate() {
+            b[(self.row(at)?, j)] = 1.0;
         }
         Ok(b)
     }
@@ -190,10 +300,10 @@ impl ModalData {
     ///
     /// # Errors
     /// As [`ModalData::row`].
-    pub fn modal_input(&self, actuators: &[(u32, u8)]) -> Result<Mat<f64>, ModelError> {
+    pub fn modal_input(&self, actuators: &[GridDof]) -> Result<Mat<f64>, ModelError> {
         let rows: Vec<usize> = actuators
             .iter()
-            .map(|&(g, d)| self.row(g, d))
+            .map(|&at| self.row(at))
             .collect::<Result<_, _>>()?;
         Ok(Mat::from_fn(self.modes(), rows.len(), |n, j| {
             self.shapes[(rows[j], n)]
@@ -204,7 +314,7 @@ impl ModalData {
     ///
     /// # Errors
     /// As [`ModalData::row`] and [`modal_state_space`].
-    pub fn state_pair(&self, actuators: &[(u32, u8)]) -> Result<StatePair, ModelError> {
+    pub fn state_pair(&self, actuators: &[GridDof]) -> Result<StatePair, ModelError> {
         let pb = self.modal_input(actuators)?;
         modal_state_space(&self.modal_masses, &self.frequencies, pb.as_ref())
     }
@@ -222,5 +332,21 @@ impl ModalData {
             });
         }
         Ok(self.shapes.transpose() * b)
+    }
+
+    /// The translational components (T1 T2 T3) at `grids`, in that order, as coupling mode
+    /// shapes (rows `3i + β`), for [`crate::coupling`]; the model's other grids carry no lumped
+    /// mass and are left out.
+    ///
+    /// # Errors
+    /// [`ModelError::Shape`] naming a grid the model does not have.
+    pub fn translations_at(&self, grids: &[u32]) -> Result<Mat<f64>, ModelError> {
+        let rows: Vec<usize> = grids
+            .iter()
+            .map(|&grid| self.row(GridDof { grid, dof: Dof::T1 }))
+            .collect::<Result<_, _>>()?;
+        Ok(Mat::from_fn(3 * grids.len(), self.modes(), |r, n| {
+            self.shapes[(rows[r / 3] + r % 3, n)]
+        }))
     }
 }
