@@ -42,7 +42,7 @@ fn fe(c: &mut Criterion) {
 /// The Hoop/Column-like model (954 dof): build and assemble, the 34 modes with their names, and
 /// the shipped closed-loop scenario (LQR on 13 modes, 34-mode simulation of 120 s).
 fn hoop_column(c: &mut Criterion) {
-    use flexspace::fe::hoop_column::{hoop_column_model, hoop_column_modes, HoopColumnSpec};
+    use flexspace::hoop_column::{hoop_column_model, hoop_column_modes, HoopColumnSpec};
     let mut g = c.benchmark_group("hoop_column");
     g.sample_size(10);
     let spec = HoopColumnSpec::default();
@@ -53,8 +53,12 @@ fn hoop_column(c: &mut Criterion) {
         b.iter(|| hoop_column_modes(&spec, 34).unwrap())
     });
     let text = include_str!("../scenarios/closed_loop/hoop_column.toml");
-    let sc = flexspace::closed_loop::parse_scenario(text).unwrap();
-    let st = flexspace::closed_loop::structure(&sc.model, std::path::Path::new(".")).unwrap();
+    let sc = flexspace::closed_loop::parse_scenario(text, "scenario").unwrap();
+    let st = flexspace::closed_loop::structure(
+        &flexspace::closed_loop::StructureSource::HoopColumn(Default::default()),
+        sc.model.modes,
+    )
+    .unwrap();
     g.bench_function("closed_loop_scenario", |b| {
         b.iter(|| flexspace::closed_loop::run(&sc, &st).unwrap())
     });

@@ -24,7 +24,7 @@ fn charpolys(c: &mut Criterion) {
             ("eig", CharpolyMethod::Eig),
         ] {
             g.bench_with_input(BenchmarkId::new(name, n), &a, |b, a| {
-                b.iter(|| charpoly(a.as_ref(), m).unwrap())
+                b.iter(|| charpoly(a.as_ref(), &m.into()).unwrap())
             });
         }
     }
@@ -165,7 +165,7 @@ fn riccati(c: &mut Criterion) {
 /// its answers fail the acceptance test); modal decoupling and spillover on a 50-mode model.
 fn placement(c: &mut Criterion) {
     use faer::c64;
-    use flexspace::control::{ackermann, place, PlaceOptions};
+    use flexspace::control::{place, PlaceMethod, PlaceOptions};
     let mut g = c.benchmark_group("place");
     g.sample_size(10);
     let mirrored = |a: &faer::Mat<f64>| -> Vec<c64> {
@@ -189,7 +189,14 @@ fn placement(c: &mut Criterion) {
                 bch.iter(|| place(a.as_ref(), b1.as_ref(), &poles, &PlaceOptions::default()))
             });
             g.bench_with_input(BenchmarkId::new("ackermann", n), &n, |bch, _| {
-                bch.iter(|| ackermann(a.as_ref(), b1.as_ref(), &poles, &PlaceOptions::default()))
+                bch.iter(|| {
+                    place(
+                        a.as_ref(),
+                        b1.as_ref(),
+                        &poles,
+                        &PlaceOptions::default().with_method(PlaceMethod::Ackermann),
+                    )
+                })
             });
         }
     }

@@ -9,6 +9,8 @@
 
 use std::path::PathBuf;
 
+use flexspace::closed_loop::Sensing;
+
 fn main() -> Result<(), flexspace::Error> {
     let path = std::env::args()
         .nth(1)
@@ -19,11 +21,16 @@ fn main() -> Result<(), flexspace::Error> {
                 "/scenarios/closed_loop/hoop_column.toml"
             ))
         });
-    let mut sc = flexspace::closed_loop::read_scenario(&path)?;
-    let base = path.parent().map(PathBuf::from).unwrap_or_default();
-    let st = flexspace::closed_loop::structure(&sc.model, &base)?;
-    for sensing in ["ideal", "collocated"] {
-        sc.controller.sensing = sensing.into();
+    let text = std::fs::read_to_string(&path).map_err(|source| flexspace::io::IoError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let mut sc = flexspace::closed_loop::parse_scenario(&text, &path.display().to_string())?;
+    // the shipped scenario runs the built-in Hoop/Column-like model
+    let source = flexspace::closed_loop::StructureSource::HoopColumn(Default::default());
+    let st = flexspace::closed_loop::structure(&source, sc.model.modes)?;
+    for sensing in [Sensing::Ideal, Sensing::Collocated] {
+        sc.controller.sensing = sensing;
         let r = flexspace::closed_loop::run(&sc, &st)?;
         println!(
             "sensing {sensing}: peak {:.3e} m at {:.2} s, settling {}, destabilised residual modes {:?}",

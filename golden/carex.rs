@@ -197,8 +197,8 @@ fn carex_2_5_over_its_range() {
     assert!(
         matches!(
             e,
-            flexspace::control::RiccatiError::ImaginaryAxis { .. }
-                | flexspace::control::RiccatiError::SignStalled { .. }
+            flexspace::control::ControlError::ImaginaryAxis { .. }
+                | flexspace::control::ControlError::SignStalled { .. }
         ),
         "{e}"
     );

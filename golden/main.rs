@@ -7,9 +7,10 @@
 
 mod carex;
 
+use flexspace::data::{table1_k, table5_2_matrix};
 use flexspace::io::{parse_fortran_lost_d, parse_matrix_market};
 use flexspace::linalg::{eigenvalues_by_blocks, EigOptions};
-use flexspace::report::{reproduce_all, table1_k, table5_2_matrix, Status, Value};
+use flexspace::report::{reproduce_all, Status, Value};
 
 #[test]
 fn every_reproduced_row_is_ok_or_explained() {
@@ -66,8 +67,8 @@ fn table1_correction_evidence() {
         );
     }
     // (2) the printed text (K(5,6) = 13.3938, no K(6,6)) does not reproduce S_6 of Table II
-    let printed = flexspace::report::data::TABLE1_K.replace("\n6 6 13.3938\n", "\n5 6 13.3938\n");
-    assert_ne!(printed, flexspace::report::data::TABLE1_K);
+    let printed = flexspace::data::golden::TABLE1_K.replace("\n6 6 13.3938\n", "\n5 6 13.3938\n");
+    assert_ne!(printed, flexspace::data::golden::TABLE1_K);
     let kp = parse_matrix_market(&printed, "printed").unwrap().csr;
     let ev = s6_eigenvalues(&kp);
     assert!(
@@ -95,18 +96,21 @@ fn s6_eigenvalues(k: &nalgebra_sparse::CsrMatrix<f64>) -> Vec<f64> {
 #[test]
 fn table5_2_parses_completely() {
     let m = table5_2_matrix().unwrap();
-    assert_eq!((m.len(), m[0].len()), (13, 13));
+    assert_eq!((m.nrows(), m.ncols()), (13, 13));
     // spot values, one per printed form
-    assert_eq!(m[0][0], 0.449003e-12);
-    assert_eq!(m[0][4], 0.635848);
-    assert_eq!(m[3][4], -0.209589e-4);
-    assert_eq!(m[0][6], 0.0);
-    assert_eq!(m[2][6], 1.0);
+    assert_eq!(m[(0, 0)], 0.449003e-12);
+    assert_eq!(m[(0, 4)], 0.635848);
+    assert_eq!(m[(3, 4)], -0.209589e-4);
+    assert_eq!(m[(0, 6)], 0.0);
+    assert_eq!(m[(2, 6)], 1.0);
     // the eq 5.4 input pattern keeps exactly the entries above the report's threshold
-    let above = m.iter().flatten().filter(|v| v.abs() > 1e-5).count();
-    let (_, b) = flexspace::report::hoop_column_modal_pattern(&m, 6, 1e-5).unwrap();
+    let above = (0..13)
+        .flat_map(|i| (0..13).map(move |j| (i, j)))
+        .filter(|&(i, j)| m[(i, j)].abs() > 1e-5)
+        .count();
+    let (_, b) = flexspace::hoop_column::v3::modal_pattern(&m, 6, 1e-5).unwrap();
     assert_eq!(b.nnz(), above);
-    assert!(b.row(13 + 7).is_empty() || m[7].iter().any(|v| v.abs() > 1e-5));
+    assert!(b.row(13 + 7).is_empty() || (0..13).any(|j| m[(7, j)].abs() > 1e-5));
     assert!(
         parse_fortran_lost_d("0.4490O30-12").is_err(),
         "an OCR 'O' must not parse"
@@ -186,7 +190,7 @@ fn table5_2_golden_tokens_match_the_transcript() {
         .filter(|t| !t.is_empty())
         .collect();
     assert_eq!(tokens.len(), 169);
-    let golden: Vec<String> = flexspace::report::data::TABLE5_2
+    let golden: Vec<String> = flexspace::data::golden::TABLE5_2
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("mode"))
         .flat_map(|l| l.split(',').skip(1).map(str::to_string).collect::<Vec<_>>())
@@ -209,9 +213,9 @@ fn table1_characteristic_polynomial_by_every_method() {
     for (i, j, &v) in k.triplet_iter() {
         a[(i, j)] = v;
     }
-    let h = charpoly(a.as_ref(), CharpolyMethod::Hessenberg).unwrap();
+    let h = charpoly(a.as_ref(), &CharpolyMethod::Hessenberg.into()).unwrap();
     let scale = h.coefficients.iter().map(|c| c.abs()).fold(0.0, f64::max);
-    let eig = charpoly(a.as_ref(), CharpolyMethod::Eig).unwrap();
+    let eig = charpoly(a.as_ref(), &CharpolyMethod::Eig.into()).unwrap();
     let d = eig
         .coefficients
         .iter()
@@ -226,7 +230,7 @@ fn table1_characteristic_polynomial_by_every_method() {
     // rounding errors grow like eps ||K||^k (||K|| = 1.7e3), so c_13 keeps three digits and
     // c_14..c_16 (exactly 0: K has three zero rows) come out as -4.6e27, -7.0e30, -1.1e34.
     // Measured and documented (linalg::leverrier); asserted here: the leading coefficients.
-    let lev = charpoly(a.as_ref(), CharpolyMethod::Leverrier).unwrap();
+    let lev = charpoly(a.as_ref(), &CharpolyMethod::Leverrier.into()).unwrap();
     for k in 1..=11 {
         let (x, y) = (lev.coefficients[k], h.coefficients[k]);
         assert!(
@@ -303,7 +307,7 @@ fn free_free_beam_against_high_precision_values() {
 /// Table 5.1 as read from Table 5.2's column names equals the transcript's Table 5.1.
 #[test]
 fn table5_1_actuators_match_the_transcript() {
-    let acts = flexspace::report::table5_1_actuators().unwrap();
+    let acts = flexspace::data::table5_1_actuators().unwrap();
     assert_eq!(acts.len(), 13);
     assert_eq!(acts[0].to_string(), "128:2");
     assert_eq!(acts[7].to_string(), "98:6");
@@ -340,10 +344,10 @@ fn table5_1_actuators_match_the_transcript() {
 fn section_v3_through_a_punch_file() {
     use flexspace::io::modal::{parse_modal_punch, ModalReadOptions};
     let phi = table5_2_matrix().unwrap();
-    let acts = flexspace::report::table5_1_actuators().unwrap();
-    let nm = phi.len();
+    let acts = flexspace::data::table5_1_actuators().unwrap();
+    let nm = phi.nrows();
     // one extra grid without actuators, as a real model has
-    let data = flexspace::report::table5_2_modal_data(&[1524]).unwrap();
+    let data = flexspace::hoop_column::v3::table5_2_modal_data(&[1524]).unwrap();
     let text = flexspace::io::write_punch(&flexspace::io::modal::modal_data_to_punch(
         &data,
         "HOOP/COLUMN TABLE 5.2",
@@ -351,8 +355,9 @@ fn section_v3_through_a_punch_file() {
     .unwrap();
     let back = parse_modal_punch(&text, "table5_2.pch", &ModalReadOptions::default()).unwrap();
     let pb = back.data.modal_input(&acts).unwrap();
-    for (n, row) in phi.iter().enumerate() {
-        for (j, &v) in row.iter().enumerate() {
+    for n in 0..nm {
+        for j in 0..phi.ncols() {
+            let v = phi[(n, j)];
             assert!(
                 (pb[(n, j)] - v).abs() <= 5e-7 * v.abs(),
                 "mode {n} actuator {j}: {} vs {v}",
@@ -364,10 +369,8 @@ fn section_v3_through_a_punch_file() {
         ([0usize, 1, 2, 3, 4, 11], true),
         ([0, 1, 2, 3, 5, 6], false),
     ] {
-        let rows: Vec<Vec<f64>> = (0..nm)
-            .map(|n| set.iter().map(|&j| pb[(n, j)]).collect())
-            .collect();
-        let (a, b) = flexspace::report::hoop_column_modal_pattern(&rows, 6, 1e-5).unwrap();
+        let rows = faer::Mat::<f64>::from_fn(nm, set.len(), |n, j| pb[(n, set[j])]);
+        let (a, b) = flexspace::hoop_column::v3::modal_pattern(&rows, 6, 1e-5).unwrap();
         let v = flexspace::structure::structural_controllability(&a, &b).unwrap();
         assert_eq!(v.controllable, controllable, "set {set:?}");
     }

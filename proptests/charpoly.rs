@@ -106,7 +106,7 @@ proptest! {
         let mut want = vec![1.0];
         want.extend_from_slice(&c);
         for m in METHODS {
-            let p = charpoly(a.as_ref(), m).unwrap();
+            let p = charpoly(a.as_ref(), &m.into()).unwrap();
             let tol = if m == CharpolyMethod::Eig { 1e-6 } else { 1e-12 };
             prop_assert!(rel_coeff_error(&p.coefficients, &want) <= tol, "{:?}: {:?} vs {:?}", m, p.coefficients, want);
         }
@@ -119,8 +119,8 @@ proptest! {
         let a = Mat::<f64>::from_fn(n, n, |i, j| a0[(i, j)] * scale);
         let q = orthogonal(n, seed ^ 77);
         let b = &q * &a * q.transpose();
-        let pa = charpoly(a.as_ref(), CharpolyMethod::Hessenberg).unwrap();
-        let pb = charpoly(b.as_ref(), CharpolyMethod::Hessenberg).unwrap();
+        let pa = charpoly(a.as_ref(), &CharpolyMethod::Hessenberg.into()).unwrap();
+        let pb = charpoly(b.as_ref(), &CharpolyMethod::Hessenberg.into()).unwrap();
         // coefficient c_k scales like scale^k: compare each against its own yardstick
         for k in 0..=n {
             let yard = scale.powi(k as i32) * 4f64.powi(k as i32) * (1u64 << n.min(20)) as f64;
@@ -155,7 +155,7 @@ fn methods_agree_and_leverrier_breaks_down_on_large_n() {
         let errs: Vec<f64> = METHODS
             .iter()
             .map(|&m| {
-                let p = charpoly(a.as_ref(), m).unwrap();
+                let p = charpoly(a.as_ref(), &m.into()).unwrap();
                 // relative error coefficient by coefficient
                 p.coefficients
                     .iter()
@@ -182,25 +182,28 @@ fn bad_input_is_an_error() {
     let rect = Mat::<f64>::zeros(2, 3);
     for m in METHODS {
         assert!(matches!(
-            charpoly(rect.as_ref(), m),
+            charpoly(rect.as_ref(), &m.into()),
             Err(LinalgError::NotSquare { .. })
         ));
     }
     let nan = faer::mat![[1.0, f64::NAN], [0.0, 1.0]];
     for m in METHODS {
         assert!(matches!(
-            charpoly(nan.as_ref(), m),
+            charpoly(nan.as_ref(), &m.into()),
             Err(LinalgError::NonFinite { .. })
         ));
     }
     let empty = Mat::<f64>::zeros(0, 0);
     for m in METHODS {
-        assert_eq!(charpoly(empty.as_ref(), m).unwrap().coefficients, vec![1.0]);
+        assert_eq!(
+            charpoly(empty.as_ref(), &m.into()).unwrap().coefficients,
+            vec![1.0]
+        );
     }
     // overflow is reported, not returned as Inf: c_n = det = 1e200^2
     let huge = faer::mat![[1e200, 0.0], [0.0, 1e200]];
     assert!(matches!(
-        charpoly(huge.as_ref(), CharpolyMethod::Hessenberg),
+        charpoly(huge.as_ref(), &CharpolyMethod::Hessenberg.into()),
         Err(LinalgError::Overflow { index: 2, .. })
     ));
     let _ = c64::new(0.0, 0.0);

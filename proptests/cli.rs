@@ -1026,7 +1026,7 @@ fn coupling_cli_json_and_bad_input() {
 /// The Hoop/Column modal model of Table 5.2 as a punch file
 /// ([`flexspace::report::table5_2_modal_data`]).
 fn table5_2_punch() -> std::path::PathBuf {
-    let data = flexspace::report::table5_2_modal_data(&[]).unwrap();
+    let data = flexspace::hoop_column::v3::table5_2_modal_data(&[]).unwrap();
     let text = flexspace::io::write_punch(&flexspace::io::modal::modal_data_to_punch(
         &data,
         "HOOP/COLUMN",
@@ -1329,7 +1329,8 @@ fn modal_and_fe_commands_reject_bad_files_cleanly() {
     assert_clean_error(&["fe", model, "--modes", "100000"], "modes requested");
 }
 
-/// `hoop-column`: the files it writes feed `actuators` to the same φᵀB_c; `--print-spec`
+/// `hoop-column`: the punch file it writes feeds `actuators` to the φᵀB_c it computed in memory,
+/// within the punch format's 7 significant digits, and to the same verdicts; `--print-spec`
 /// round-trips; bad specs and too few modes are one-line errors.
 #[test]
 fn hoop_column_cli_pipeline_and_bad_specs() {
@@ -1363,9 +1364,36 @@ fn hoop_column_cli_pipeline_and_bad_specs() {
         for (col, act) in [(0, 0), (1, 10)] {
             let x = a["phi_t_bc"][m][col].as_f64().unwrap();
             let y = v["actuators"]["phi_t_bc"][m][act].as_f64().unwrap();
-            assert_eq!(x, y, "mode {m} actuator {act}");
+            // write_punch prints 7 significant digits: half a unit of the 7th, relative
+            assert!(
+                (x - y).abs() <= 5e-7 * y.abs(),
+                "mode {m} actuator {act}: {x} vs {y}"
+            );
         }
     }
+    // all 13 actuators through the file: the same verdicts as in memory
+    let all: Vec<String> = [
+        "128:2", "129:1", "130:2", "131:1", "118:1", "118:2", "1101:2", "98:6", "109:1", "109:2",
+        "127:3", "99:1", "99:2",
+    ]
+    .iter()
+    .flat_map(|s| ["--actuator".to_string(), s.to_string()])
+    .collect();
+    let mut cmd = vec!["actuators".to_string(), pch.to_str().unwrap().to_string()];
+    cmd.extend(all);
+    cmd.push("--json".into());
+    let cmd: Vec<&str> = cmd.iter().map(String::as_str).collect();
+    let (code, out3, err) = run(&cmd);
+    assert_eq!(code, 0, "{err}");
+    let f: serde_json::Value = serde_json::from_str(&out3).unwrap();
+    for k in ["structural", "numerical"] {
+        assert_eq!(
+            f[k]["controllable"], v["actuators"][k]["controllable"],
+            "{k} verdict through the punch file"
+        );
+    }
+    // (the margins differ: a punch file holds no modal masses, so `actuators` reads 1 where the
+    // in-memory model has 1/max|phi|^2)
     // the z translation (canonical rigid mode 2) is moved by the z force at 127 only
     assert_eq!(a["phi_t_bc"][2][0].as_f64().unwrap(), 0.0);
     assert!(a["phi_t_bc"][2][1].as_f64().unwrap().abs() > 0.1);
@@ -1373,8 +1401,8 @@ fn hoop_column_cli_pipeline_and_bad_specs() {
     // the printed defaults read back
     let (code, spec, _) = run(&["hoop-column", "--print-spec"]);
     assert_eq!(code, 0);
-    let back: flexspace::fe::hoop_column::HoopColumnSpec = toml::from_str(&spec).unwrap();
-    assert_eq!(back, flexspace::fe::hoop_column::HoopColumnSpec::default());
+    let back: flexspace::hoop_column::HoopColumnSpec = toml::from_str(&spec).unwrap();
+    assert_eq!(back, flexspace::hoop_column::HoopColumnSpec::default());
     let unknown = tmp("hc_unknown.toml", b"hoop_radius = 61.0\nmast_colour = 3\n");
     assert_clean_error(
         &["hoop-column", "--spec", unknown.to_str().unwrap()],

@@ -6,8 +6,9 @@
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use flexspace::closed_loop::{
-    run, structure, ControllerSpec, DisturbanceSpec, ImpulseSpec, ModeDeflection, ModelSpec,
-    Scenario, SimulationSpec, Structure,
+    run, structure, ClosedLoopScenario as Scenario, ControllerSpec, DisturbanceSpec, ImpulseSpec,
+    ModeDeflection, Sensing, SimulationSpec, Structure, StructureSource,
+    StructureSpec as ModelSpec,
 };
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -16,19 +17,10 @@ use crate::common::cases;
 
 fn hoop16() -> &'static Structure {
     static S: OnceLock<Structure> = OnceLock::new();
-    S.get_or_init(|| {
-        structure(
-            &ModelSpec {
-                modes: 16,
-                ..Default::default()
-            },
-            std::path::Path::new("."),
-        )
-        .unwrap()
-    })
+    S.get_or_init(|| structure(&StructureSource::HoopColumn(Default::default()), 16).unwrap())
 }
 
-fn scenario(retained: usize, sensing: &str, dist: DisturbanceSpec, duration: f64) -> Scenario {
+fn scenario(retained: usize, sensing: Sensing, dist: DisturbanceSpec, duration: f64) -> Scenario {
     Scenario {
         model: ModelSpec {
             modes: 16,
@@ -46,7 +38,7 @@ fn scenario(retained: usize, sensing: &str, dist: DisturbanceSpec, duration: f64
             q_weight: 1.0,
             r_weight: 1e-3,
             damping: 0.005,
-            sensing: sensing.into(),
+            sensing,
         },
         disturbance: dist,
         simulation: SimulationSpec {
@@ -78,7 +70,7 @@ proptest! {
         ideal in any::<bool>(),
     ) {
         let st = hoop16();
-        let sensing = if ideal { "ideal" } else { "collocated" };
+        let sensing = if ideal { Sensing::Ideal } else { Sensing::Collocated };
         let sc = scenario(
             retained,
             sensing,
@@ -158,7 +150,7 @@ fn net_actuator_impulse_cancels_the_disturbance() {
         ("118:1", -3.0, 0),
         ("127:3", 2.0, 2),
     ] {
-        let r = run(&scenario(13, "ideal", impulse(at, value), 150.0), st).unwrap();
+        let r = run(&scenario(13, Sensing::Ideal, impulse(at, value), 150.0), st).unwrap();
         assert!(r.settling_time.is_some(), "{at}: not settled");
         let mut net = [0.0; 3];
         for (a, d) in r.actuators.iter().zip(&r.demand) {
@@ -187,7 +179,11 @@ fn net_actuator_impulse_cancels_the_disturbance() {
 #[test]
 fn ideal_sensing_leaves_residual_modes_alone() {
     let st = hoop16();
-    let r = run(&scenario(10, "ideal", impulse("1101:2", 1.0), 5.0), st).unwrap();
+    let r = run(
+        &scenario(10, Sensing::Ideal, impulse("1101:2", 1.0), 5.0),
+        st,
+    )
+    .unwrap();
     assert!(r.destabilised.is_empty() && r.less_damped.is_empty());
     assert_eq!(r.residual_modes.len(), 6);
     for m in &r.residual_modes {
@@ -207,20 +203,37 @@ fn ideal_sensing_leaves_residual_modes_alone() {
 fn closed_loop_rejects_bad_scenarios() {
     let st = hoop16();
     let msg = |sc: Scenario| run(&sc, st).unwrap_err().to_string();
-    assert!(msg(scenario(4, "ideal", impulse("1101:2", 1.0), 1.0)).contains("rigid-body"));
-    assert!(msg(scenario(0, "ideal", impulse("1101:2", 1.0), 1.0)).contains("retained"));
-    assert!(msg(scenario(8, "psychic", impulse("1101:2", 1.0), 1.0)).contains("sensing"));
-    assert!(msg(scenario(8, "ideal", impulse("1101:9", 1.0), 1.0)).contains("impulse"));
-    assert!(msg(scenario(8, "ideal", impulse("4242:1", 1.0), 1.0)).contains("4242"));
-    assert!(msg(scenario(8, "ideal", impulse("1101:2", f64::NAN), 1.0)).contains("value"));
-    assert!(msg(scenario(8, "ideal", DisturbanceSpec::default(), 1.0)).contains("exactly one"));
-    assert!(msg(scenario(8, "ideal", impulse("1101:2", 1.0), -1.0)).contains("duration"));
-    let mut sc = scenario(8, "ideal", impulse("1101:2", 1.0), 1.0);
+    assert!(msg(scenario(4, Sensing::Ideal, impulse("1101:2", 1.0), 1.0)).contains("rigid-body"));
+    assert!(msg(scenario(0, Sensing::Ideal, impulse("1101:2", 1.0), 1.0)).contains("retained"));
+    assert!(msg(scenario(8, Sensing::Ideal, impulse("1101:9", 1.0), 1.0)).contains("impulse"));
+    assert!(msg(scenario(8, Sensing::Ideal, impulse("4242:1", 1.0), 1.0)).contains("4242"));
+    assert!(msg(scenario(
+        8,
+        Sensing::Ideal,
+        impulse("1101:2", f64::NAN),
+        1.0
+    ))
+    .contains("value"));
+    assert!(
+        msg(scenario(8, Sensing::Ideal, DisturbanceSpec::default(), 1.0)).contains("exactly one")
+    );
+    assert!(msg(scenario(8, Sensing::Ideal, impulse("1101:2", 1.0), -1.0)).contains("duration"));
+    let mut sc = scenario(8, Sensing::Ideal, impulse("1101:2", 1.0), 1.0);
     sc.controller.r_weight = 0.0;
     assert!(msg(sc).contains("r_weight"));
-    let mut sc = scenario(8, "ideal", impulse("1101:2", 1.0), 1.0);
+    let mut sc = scenario(8, Sensing::Ideal, impulse("1101:2", 1.0), 1.0);
     sc.controller.actuators.clear();
     assert!(msg(sc).contains("actuators"));
+    // an unknown sensing is refused when the scenario is read, naming the value and the choices
+    let text = include_str!("../scenarios/closed_loop/hoop_column.toml");
+    assert!(text.contains("sensing = \"ideal\""));
+    let e = flexspace::closed_loop::parse_scenario(
+        &text.replace("sensing = \"ideal\"", "sensing = \"psychic\""),
+        "t.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("psychic") && e.contains("collocated"), "{e}");
 }
 
 /// Fuzz regression (`closed_loop`, session 6): the spillover scenario with ζ = 0.001 on the
@@ -233,7 +246,7 @@ fn closed_loop_rejects_bad_scenarios() {
 fn regression_violently_unstable_loop_is_finite_or_an_error() {
     let text = include_str!("../scenarios/closed_loop/hoop_column_spillover.toml")
         .replace("damping = 0.005", "damping = 0.001");
-    let mut sc = flexspace::closed_loop::parse_scenario(&text).unwrap();
+    let mut sc = flexspace::closed_loop::parse_scenario(&text, "scenario").unwrap();
     sc.model = ModelSpec {
         modes: 16,
         ..Default::default()

@@ -405,7 +405,7 @@ fn bad_models_are_errors() {
 // ---------------------------------------------------------------------------------------------
 // The Hoop/Column-like model (src/fe/hoop_column.rs)
 
-use flexspace::fe::hoop_column::{
+use flexspace::hoop_column::{
     classify_modes, hoop_column_model, hoop_column_modes, GroupKind, HoopColumnSpec,
 };
 
@@ -426,7 +426,7 @@ fn point_mass_diag(m: &FeModel) -> Vec<f64> {
 fn hoop_column_masses_rigid_modes_and_orthonormality() {
     let r = hoop_column_modes(&HoopColumnSpec::default(), 20).unwrap();
     let total: f64 = r.hc.model.point_masses.iter().map(|p| p.mass).sum();
-    let lb = total / flexspace::coupling::table6_1::LB_TO_KG;
+    let lb = total / flexspace::data::LB_TO_KG;
     assert!((lb - 9803.0).abs() < 1e-9, "{lb}");
     assert_eq!(
         r.classes.iter().filter(|c| c.label == "rigid body").count(),

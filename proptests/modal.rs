@@ -277,7 +277,7 @@ fn decoupling_errors_are_typed() {
             e.as_ref(),
             &[ModeTarget::new(0.2, 1.0)]
         ),
-        Err(ControlError::MassNotPositiveDefinite(_))
+        Err(ControlError::NotPositiveDefinite { .. })
     ));
     let mut asym = k.clone();
     asym[(0, 1)] += 1.0;

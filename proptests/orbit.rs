@@ -246,7 +246,7 @@ mod integrators {
 }
 
 mod scenarios {
-    use flexspace::orbit::scenario::{Scenario, ScenarioError};
+    use flexspace::io::{parse_orbit_scenario, IoError};
     use flexspace::orbit::{eq_4_26_forcing, ForcedOscillator};
 
     fn read(name: &str) -> String {
@@ -256,7 +256,7 @@ mod scenarios {
     /// The shipped eq 4.26 scenario against the closed form at every output.
     #[test]
     fn eq_4_26_scenario_matches_the_closed_form() {
-        let sc = Scenario::from_toml(&read("eq4_26.toml")).unwrap();
+        let sc = parse_orbit_scenario(&read("eq4_26.toml"), "scenario").unwrap();
         let sim = sc.run(&mut |_, _| {}).unwrap();
         let exact = ForcedOscillator::new(3.0, &eq_4_26_forcing(1.8, 0.1, 10.0), 0.0, 0.0).unwrap();
         let th = sim.column(0);
@@ -278,7 +278,7 @@ mod scenarios {
         for e in std::fs::read_dir(dir).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "toml") {
-                let sc = Scenario::from_toml(&std::fs::read_to_string(&p).unwrap())
+                let sc = parse_orbit_scenario(&std::fs::read_to_string(&p).unwrap(), "scenario")
                     .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
                 let sim = sc.run(&mut |_, _| {}).unwrap();
                 assert!(sim.states.iter().all(|v| v.is_finite()));
@@ -292,8 +292,8 @@ mod scenarios {
     /// (ω_ref/ω_c)², and the annual drift leaves the first orbit nearly unchanged.
     #[test]
     fn altitude_rescaling_and_annual_drift() {
-        let geo = Scenario::from_toml(&read("fig4_12_dumbbell.toml")).unwrap();
-        let leo = Scenario::from_toml(&read("fig4_16_dumbbell.toml")).unwrap();
+        let geo = parse_orbit_scenario(&read("fig4_12_dumbbell.toml"), "scenario").unwrap();
+        let leo = parse_orbit_scenario(&read("fig4_16_dumbbell.toml"), "scenario").unwrap();
         let (g, l) = (
             geo.run(&mut |_, _| {}).unwrap(),
             leo.run(&mut |_, _| {}).unwrap(),
@@ -303,7 +303,7 @@ mod scenarios {
         .powi(2);
         let ratio = l.max_abs(0) / g.max_abs(0);
         assert!((ratio / r2 - 1.0).abs() < 0.02, "ratio {ratio} vs r^2 {r2}");
-        let drift = Scenario::from_toml(&read("fig4_14_dumbbell.toml")).unwrap();
+        let drift = parse_orbit_scenario(&read("fig4_14_dumbbell.toml"), "scenario").unwrap();
         assert!(drift.sun.annual_drift);
         let d = drift.run(&mut |_, _| {}).unwrap();
         // same first orbit to within the drift's 1 deg of incidence
@@ -319,7 +319,7 @@ mod scenarios {
     /// On Fig. 4.15's run the solar forcing changes the pitch, and the same run is otherwise kept.
     #[test]
     fn without_solar_removes_the_forcing_and_nothing_else() {
-        let sc = Scenario::from_toml(&read("fig4_11_local_vertical.toml")).unwrap();
+        let sc = parse_orbit_scenario(&read("fig4_11_local_vertical.toml"), "scenario").unwrap();
         let (with, without) = (
             sc.run(&mut |_, _| {}).unwrap(),
             sc.without_solar().run(&mut |_, _| {}).unwrap(),
@@ -327,7 +327,7 @@ mod scenarios {
         assert!(with.max_abs(0) > 1e-4);
         assert_eq!(without.max_abs(0), 0.0);
         assert!(without.max_abs(2) > 0.09, "eps1 keeps its free oscillation");
-        let f15 = Scenario::from_toml(&read("fig4_15_dumbbell.toml")).unwrap();
+        let f15 = parse_orbit_scenario(&read("fig4_15_dumbbell.toml"), "scenario").unwrap();
         let (a, b) = (
             f15.run(&mut |_, _| {}).unwrap(),
             f15.without_solar().run(&mut |_, _| {}).unwrap(),
@@ -377,8 +377,8 @@ mod scenarios {
             ),
         ];
         for (text, needle) in cases {
-            match Scenario::from_toml(&text) {
-                Err(e @ (ScenarioError::Parse(_) | ScenarioError::Range { .. })) => {
+            match parse_orbit_scenario(&text, "scenario") {
+                Err(e @ (IoError::Parse { .. } | IoError::Orbit { .. })) => {
                     let m = e.to_string();
                     assert!(m.contains(needle), "'{needle}' not in '{m}'");
                     assert!(!m.contains('\n'), "not one line: {m}");

@@ -5,7 +5,7 @@
 //! failure.
 
 use faer::{c64, mat, Mat};
-use flexspace::control::{ackermann, place, PlaceError, PlaceOptions, Placement};
+use flexspace::control::{place, ControlError, PlaceMethod, PlaceOptions, Placement};
 use flexspace::linalg::hessenberg_charpoly;
 use proptest::prelude::*;
 
@@ -113,7 +113,7 @@ proptest! {
         let p = match place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()) {
             Ok(p) => p,
             // a random pair can be near-uncontrollable; the error must then say why
-            Err(PlaceError::Inaccurate { sensitivity, .. }) => {
+            Err(ControlError::Inaccurate { sensitivity, .. }) => {
                 prop_assert!(sensitivity > 1e5, "inaccurate at sensitivity {sensitivity}");
                 return Ok(());
             }
@@ -134,7 +134,7 @@ proptest! {
         let poles = random_poles(n, seed ^ 2, 1);
         let (Ok(p), Ok(q)) = (
             place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()),
-            ackermann(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()),
+            place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default().with_method(PlaceMethod::Ackermann)),
         ) else {
             return Ok(());
         };
@@ -237,22 +237,27 @@ fn documented_failures_are_typed_errors() {
     let re = |v: &[f64]| v.iter().map(|&x| c64::new(x, 0.0)).collect::<Vec<_>>();
     assert!(matches!(
         place(a.as_ref(), b.as_ref(), &re(&[-1.0, -2.0]), &o),
-        Err(PlaceError::PoleCount {
+        Err(ControlError::PoleCount {
             expected: 3,
             found: 2
         })
     ));
     assert!(matches!(
         place(a.as_ref(), b.as_ref(), &re(&[-1.0, -1.0, -2.0]), &o),
-        Err(PlaceError::Multiplicity {
+        Err(ControlError::Multiplicity {
             multiplicity: 2,
             rank_b: 1,
             ..
         })
     ));
     assert!(matches!(
-        ackermann(a.as_ref(), b.as_ref(), &re(&[-1.0, -1.0, -2.0]), &o),
-        Err(PlaceError::Multiplicity { .. })
+        place(
+            a.as_ref(),
+            b.as_ref(),
+            &re(&[-1.0, -1.0, -2.0]),
+            &o.clone().with_method(PlaceMethod::Ackermann)
+        ),
+        Err(ControlError::Multiplicity { .. })
     ));
     assert!(matches!(
         place(
@@ -265,7 +270,7 @@ fn documented_failures_are_typed_errors() {
             ],
             &o
         ),
-        Err(PlaceError::UnpairedComplex { index: 0, .. })
+        Err(ControlError::UnpairedComplex { index: 0, .. })
     ));
     assert!(matches!(
         place(
@@ -278,13 +283,13 @@ fn documented_failures_are_typed_errors() {
             ],
             &o
         ),
-        Err(PlaceError::NonFinitePole { index: 0 })
+        Err(ControlError::NonFinitePole { index: 0 })
     ));
     // an uncontrollable pair: the third state is not reached
     let a2 = mat![[-1.0, 1.0, 0.0], [0.0, -2.0, 0.0], [0.0, 0.0, 5.0]];
     let b2 = mat![[0.0], [1.0], [0.0]];
     match place(a2.as_ref(), b2.as_ref(), &re(&[-1.0, -2.0, -3.0]), &o) {
-        Err(PlaceError::NotControllable {
+        Err(ControlError::NotControllable {
             controllable_dim: 2,
             n: 3,
             uncontrollable,
@@ -292,31 +297,36 @@ fn documented_failures_are_typed_errors() {
         other => panic!("{other:?}"),
     }
     assert!(matches!(
-        ackermann(a2.as_ref(), b2.as_ref(), &re(&[-1.0, -2.0, -3.0]), &o),
-        Err(PlaceError::NotControllable { .. })
+        place(
+            a2.as_ref(),
+            b2.as_ref(),
+            &re(&[-1.0, -2.0, -3.0]),
+            &o.clone().with_method(PlaceMethod::Ackermann)
+        ),
+        Err(ControlError::NotControllable { .. })
     ));
     let b3 = Mat::<f64>::zeros(3, 2);
     assert!(matches!(
         place(a.as_ref(), b3.as_ref(), &re(&[-1.0, -2.0, -3.0]), &o),
-        Err(PlaceError::NotControllable {
+        Err(ControlError::NotControllable {
             controllable_dim: 0,
             ..
         })
     ));
     assert!(matches!(
-        ackermann(
+        place(
             a.as_ref(),
             gaussian(3, 2, 1).as_ref(),
             &re(&[-1.0, -2.0, -3.0]),
-            &o
+            &o.clone().with_method(PlaceMethod::Ackermann)
         ),
-        Err(PlaceError::SingleInputOnly { inputs: 2 })
+        Err(ControlError::SingleInputOnly { inputs: 2 })
     ));
     let mut bad = a.clone();
     bad[(1, 2)] = f64::INFINITY;
     assert!(matches!(
         place(bad.as_ref(), b.as_ref(), &re(&[-1.0, -2.0, -3.0]), &o),
-        Err(PlaceError::Linalg(_))
+        Err(ControlError::Linalg(_))
     ));
     // an ill-conditioned request: 12 states, one input, poles far from A's spectrum: the
     // Ackermann gain misplaces them and says so
@@ -326,8 +336,13 @@ fn documented_failures_are_typed_errors() {
     let far: Vec<c64> = (0..n)
         .map(|i| c64::new(-100.0 - 10.0 * i as f64, 0.0))
         .collect();
-    match ackermann(a4.as_ref(), b4.as_ref(), &far, &o) {
-        Err(PlaceError::Inaccurate {
+    match place(
+        a4.as_ref(),
+        b4.as_ref(),
+        &far,
+        &o.clone().with_method(PlaceMethod::Ackermann),
+    ) {
+        Err(ControlError::Inaccurate {
             error, tolerance, ..
         }) => assert!(error > tolerance),
         Ok(p) => check_evidence(&p),

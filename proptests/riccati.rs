@@ -4,7 +4,7 @@
 //! equivalent problem without it; scaling X(αQ, αR) = αX; and every documented failure.
 
 use faer::Mat;
-use flexspace::control::{care, CareOptions, RiccatiError};
+use flexspace::control::{care, CareOptions, ControlError};
 use flexspace::linalg::lyapunov;
 use proptest::prelude::*;
 
@@ -53,7 +53,7 @@ proptest! {
             // explodes: seed 8327394951473333806, n = 10, single input, has an unstable mode with
             // PBH certificate 4e-5 and ‖X‖ ≈ 1e15, where SciPy's residual is 9e-3 and SLICOT's
             // 4.5e-2 — there is no accurate X to return)
-            Err(e @ (RiccatiError::SignStalled { .. } | RiccatiError::NoConvergence { .. })) => {
+            Err(e @ (ControlError::SignStalled { .. } | ControlError::NoConvergence { .. })) => {
                 let c = flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default()).unwrap();
                 let cert = c.min_modal_certificate.unwrap_or(0.0);
                 prop_assert!(cert < 1e-3, "{e} on a pair whose weakest mode has certificate {cert:e}");
@@ -168,7 +168,7 @@ fn documented_failures_are_typed_errors() {
         &CareOptions::default(),
     )
     .unwrap_err();
-    assert!(matches!(e, RiccatiError::NotStabilizable { .. }), "{e}");
+    assert!(matches!(e, ControlError::NotStabilizable { .. }), "{e}");
     // not detectable: Q does not see a marginal (zero) eigenvalue
     let b_all = Mat::from_fn(2, 1, |_, _| 1.0);
     let q_blind = Mat::from_fn(2, 2, |i, j| if i == 1 && j == 1 { 1.0 } else { 0.0 });
@@ -182,7 +182,7 @@ fn documented_failures_are_typed_errors() {
         &CareOptions::default(),
     )
     .unwrap_err();
-    assert!(matches!(e, RiccatiError::NotDetectable { .. }), "{e}");
+    assert!(matches!(e, ControlError::NotDetectable { .. }), "{e}");
     // an unstable mode Q does not see is reflected, not an error: λ = 1 ↦ −1
     let s = care(
         a_unstable.as_ref(),
@@ -209,7 +209,7 @@ fn documented_failures_are_typed_errors() {
     assert!(
         matches!(
             e,
-            RiccatiError::ImaginaryAxis { .. } | RiccatiError::NotDetectable { .. }
+            ControlError::ImaginaryAxis { .. } | ControlError::NotDetectable { .. }
         ),
         "{e}"
     );
@@ -224,7 +224,7 @@ fn documented_failures_are_typed_errors() {
         &CareOptions::default(),
     )
     .unwrap_err();
-    assert!(matches!(e, RiccatiError::RNotPositiveDefinite(_)), "{e}");
+    assert!(matches!(e, ControlError::NotPositiveDefinite { .. }), "{e}");
     // Q not symmetric, NaN, shapes, empty
     // upper triangle and diagonal 1, lower 0
     let qns = Mat::from_fn(2, 2, |i, j| if i <= j { 1.0 } else { 0.0 });
@@ -237,7 +237,7 @@ fn documented_failures_are_typed_errors() {
             None,
             &CareOptions::default()
         ),
-        Err(RiccatiError::NotSymmetric { .. })
+        Err(ControlError::NotSymmetric { .. })
     ));
     let nan = Mat::from_fn(2, 2, |i, j| if i == 0 && j == 0 { f64::NAN } else { 0.0 });
     assert!(matches!(
@@ -249,7 +249,7 @@ fn documented_failures_are_typed_errors() {
             None,
             &CareOptions::default()
         ),
-        Err(RiccatiError::Linalg(_))
+        Err(ControlError::Linalg(_))
     ));
     assert!(matches!(
         care(
@@ -260,7 +260,7 @@ fn documented_failures_are_typed_errors() {
             None,
             &CareOptions::default()
         ),
-        Err(RiccatiError::Linalg(_))
+        Err(ControlError::Linalg(_))
     ));
     let empty = Mat::<f64>::zeros(0, 0);
     assert!(matches!(
@@ -272,7 +272,7 @@ fn documented_failures_are_typed_errors() {
             None,
             &CareOptions::default()
         ),
-        Err(RiccatiError::Linalg(_))
+        Err(ControlError::Linalg(_))
     ));
     // a gain that does not stabilize
     let k_bad = Mat::from_fn(1, 2, |_, _| 0.0);
@@ -286,7 +286,7 @@ fn documented_failures_are_typed_errors() {
     )
     .unwrap_err();
     assert!(
-        matches!(e, RiccatiError::InitialGainNotStabilizing { .. }),
+        matches!(e, ControlError::InitialGainNotStabilizing { .. }),
         "{e}"
     );
 }

@@ -28,9 +28,8 @@
 
 #![warn(missing_docs)]
 
-pub mod app;
+// kernels
 pub mod beam;
-pub mod closed_loop;
 pub mod control;
 pub mod coupling;
 pub mod fe;
@@ -39,15 +38,22 @@ pub mod linalg;
 pub mod model;
 pub mod ode;
 pub mod orbit;
-pub mod plot;
 mod prefetch;
 pub mod quad;
-pub mod report;
 pub mod solar;
 pub mod structure;
 mod text;
-#[cfg(feature = "rerun")]
-pub mod viz;
+
+// the report's data
+pub mod data;
+
+// case studies
+pub mod closed_loop;
+pub mod hoop_column;
+
+// the reproduction of the report
+#[cfg(feature = "report")]
+pub mod report;
 
 /// Any error of the library, for callers (like the command line) that handle them alike.
 #[derive(Debug, thiserror::Error)]
@@ -64,13 +70,8 @@ pub enum Error {
     /// Beam kernels.
     #[error(transparent)]
     Beam(#[from] beam::BeamError),
-    /// Riccati equations.
-    #[error(transparent)]
-    Riccati(#[from] control::RiccatiError),
-    /// Pole placement.
-    #[error(transparent)]
-    Place(#[from] control::PlaceError),
-    /// Control design (decoupling, spillover).
+    /// Control: controllability, Riccati equations and LQR, pole placement, decoupling and
+    /// spillover.
     #[error(transparent)]
     Control(#[from] control::ControlError),
     /// Coupling coefficients.
@@ -79,22 +80,29 @@ pub enum Error {
     /// Finite elements and their modes.
     #[error(transparent)]
     Fe(#[from] fe::FeError),
-    /// Orbit dynamics.
+    /// Integration of ordinary differential equations.
+    #[error(transparent)]
+    Ode(#[from] ode::OdeError),
+    /// Orbit dynamics and scenarios.
     #[error(transparent)]
     Orbit(#[from] orbit::OrbitError),
-    /// Simulation scenarios.
-    #[error(transparent)]
-    Scenario(#[from] orbit::scenario::ScenarioError),
     /// Solar radiation pressure kernels.
     #[error(transparent)]
     Solar(#[from] solar::SolarError),
     /// Files.
     #[error(transparent)]
     Io(#[from] io::IoError),
+    /// The report's embedded data.
+    #[error(transparent)]
+    Data(#[from] data::DataError),
+    /// The Hoop/Column case study.
+    #[error(transparent)]
+    HoopColumn(#[from] hoop_column::HoopColumnError),
+    /// The closed-loop chain.
+    #[error(transparent)]
+    ClosedLoop(#[from] closed_loop::ClosedLoopError),
     /// Reproduction of the report.
+    #[cfg(feature = "report")]
     #[error(transparent)]
     Report(#[from] report::ReportError),
-    /// Invalid use (bad option combination, wrong kind of file).
-    #[error("{0}")]
-    Usage(String),
 }

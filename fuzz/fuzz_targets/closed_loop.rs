@@ -7,21 +7,17 @@
 
 use std::sync::OnceLock;
 
-use flexspace::closed_loop::{parse_scenario, run, structure, ModelSpec, Structure};
-use flexspace::fe::hoop_column::{hoop_column_model, HoopColumnSpec};
+use flexspace::closed_loop::{
+    parse_scenario, run, structure, Structure, StructureSource, StructureSpec,
+};
+use flexspace::hoop_column::{hoop_column_model, HoopColumnSpec};
 use libfuzzer_sys::fuzz_target;
 
 fn hoop16() -> &'static Structure {
     static S: OnceLock<Structure> = OnceLock::new();
     S.get_or_init(|| {
-        structure(
-            &ModelSpec {
-                modes: 16,
-                ..Default::default()
-            },
-            std::path::Path::new("."),
-        )
-        .expect("the built-in model")
+        structure(&StructureSource::HoopColumn(Default::default()), 16)
+            .expect("the built-in model")
     })
 }
 
@@ -33,11 +29,11 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     if first % 2 == 0 {
-        match parse_scenario(text) {
-            Err(e) => assert!(!e.contains('\n'), "{e}"),
+        match parse_scenario(text, "fuzz") {
+            Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
             Ok(mut sc) => {
                 // the model section is fixed (16 built-in modes); keep runs short
-                sc.model = ModelSpec {
+                sc.model = StructureSpec {
                     modes: 16,
                     ..Default::default()
                 };
@@ -67,7 +63,7 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     } else {
-        match toml::from_str::<HoopColumnSpec>(text) {
+        match flexspace::io::parse_toml::<HoopColumnSpec>(text, "fuzz") {
             Err(e) => {
                 let _ = e.to_string();
             }

@@ -7,9 +7,10 @@ use flexspace::coupling::{first_moment_coefficients, rigid_body_modes};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|text: &str| {
-    match flexspace::app::parse_mass_points(text) {
-        Err(e) => assert!(!e.contains('\n'), "{e}"),
-        Ok(p) => {
+    match flexspace::io::parse_grid_masses(text, "fuzz") {
+        Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
+        Ok(g) => {
+            let p = g.points;
             assert!(p.masses.iter().all(|m| m.is_finite() && *m > 0.0));
             if let Ok(rm) = rigid_body_modes(&p) {
                 if let Ok(h) = first_moment_coefficients(&p, &rm.shapes) {

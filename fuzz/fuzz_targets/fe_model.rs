@@ -4,11 +4,11 @@
 #![no_main]
 
 use flexspace::fe::eigen::{lowest_modes, ModeOptions};
-use flexspace::fe::input::parse_fe_model;
+use flexspace::io::parse_fe_model;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|text: &str| {
-    match parse_fe_model(text) {
+    match parse_fe_model(text, "fuzz") {
         Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
         Ok(model) => {
             if model.nodes.len() > 200 {

@@ -7,7 +7,7 @@
 
 use arbitrary::Arbitrary;
 use faer::c64;
-use flexspace::control::{ackermann, place, PlaceOptions};
+use flexspace::control::{place, PlaceMethod, PlaceOptions};
 use libfuzzer_sys::fuzz_target;
 
 #[derive(Arbitrary, Debug)]
@@ -23,7 +23,7 @@ struct Input {
 }
 
 fuzz_target!(|inp: Input| {
-    if let Ok(p) = flexspace::app::parse_poles(&inp.text) {
+    if let Ok(p) = flexspace::io::parse_poles(&inp.text, "fuzz") {
         assert!(p.iter().all(|z| z.re.is_finite() && z.im.is_finite()));
     }
     let n = inp.n as usize % 7;
@@ -53,7 +53,12 @@ fuzz_target!(|inp: Input| {
     }
     let opts = PlaceOptions::default();
     let res = if inp.ackermann {
-        ackermann(a.as_ref(), b.as_ref(), &poles, &opts)
+        place(
+            a.as_ref(),
+            b.as_ref(),
+            &poles,
+            &opts.clone().with_method(PlaceMethod::Ackermann),
+        )
     } else {
         place(a.as_ref(), b.as_ref(), &poles, &opts)
     };

@@ -3,11 +3,11 @@
 //! a typed integration error.
 #![no_main]
 
-use flexspace::orbit::scenario::Scenario;
+use flexspace::io::parse_orbit_scenario;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|text: &str| {
-    match Scenario::from_toml(text) {
+    match parse_orbit_scenario(text, "fuzz") {
         Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
         Ok(sc) => {
             if sc.run.orbits <= 2.0 && (sc.run.outputs_per_orbit as f64) * sc.run.orbits <= 1e4 {

@@ -2,6 +2,7 @@
 //! Mehrmann 1995; Abels & Benner 1999), as the collection's `carex.m` defines them — for tests,
 //! benchmarks and users comparing Riccati solvers on the case closest to our structures.
 
+use super::ControlError;
 use faer::Mat;
 
 use crate::linalg::LinalgError;
@@ -18,22 +19,24 @@ pub fn spring_mass_dashpot_chain(
     mu: f64,
     kappa: f64,
     delta: f64,
-) -> Result<(Mat<f64>, Mat<f64>), LinalgError> {
+) -> Result<(Mat<f64>, Mat<f64>), ControlError> {
     if l == 0 {
         return Err(LinalgError::Empty {
             what: "CAREX 4.3 chain (l = 0 masses)",
-        });
+        }
+        .into());
     }
     for (what, v) in [("CAREX 4.3 kappa", kappa), ("CAREX 4.3 delta", delta)] {
         if !v.is_finite() {
-            return Err(LinalgError::BadTolerance { what, value: v });
+            return Err(LinalgError::BadTolerance { what, value: v }.into());
         }
     }
     if !(mu.is_finite() && mu > 0.0) {
         return Err(LinalgError::BadTolerance {
             what: "CAREX 4.3 mass mu (must be > 0)",
             value: mu,
-        });
+        }
+        .into());
     }
     let n = 2 * l;
     let mut a = Mat::<f64>::zeros(n, n);

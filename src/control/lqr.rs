@@ -3,7 +3,7 @@
 
 use faer::{c64, Mat, MatRef};
 
-use super::{care, CareOptions, CareSolution, RiccatiError};
+use super::{care, CareOptions, CareSolution, ControlError};
 use crate::linalg::dense_eigenvalues;
 
 /// Gains that place every closed-loop eigenvalue left of `−α` (ORACLS's pole clustering, the
@@ -25,7 +25,7 @@ use crate::linalg::dense_eigenvalues;
 /// of the shifted equation.
 ///
 /// # Errors
-/// [`RiccatiError::Linalg`] for a negative or non-finite α, and as [`care`] (with
+/// [`ControlError::Linalg`] for a negative or non-finite α, and as [`care`] (with
 /// `Q = 0`, a mode of A on `Re λ = −α` is a Hamiltonian eigenvalue on the axis).
 pub fn prescribed_stability(
     a: MatRef<'_, f64>,
@@ -34,7 +34,7 @@ pub fn prescribed_stability(
     r: MatRef<'_, f64>,
     alpha: f64,
     opts: &CareOptions,
-) -> Result<CareSolution, RiccatiError> {
+) -> Result<CareSolution, ControlError> {
     if !(alpha.is_finite() && alpha >= 0.0) {
         return Err(crate::linalg::LinalgError::BadTolerance {
             what: "degree of stability alpha",

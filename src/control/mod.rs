@@ -11,6 +11,7 @@
 //! noise, and left-eigenvector certificates catching the modes a backward-stable staircase can
 //! still miss (see [`ControllabilityOptions::modal_check`]).
 
+mod actuators;
 pub mod carex;
 mod lqr;
 mod modal;
@@ -20,28 +21,274 @@ mod riccati;
 mod second_order;
 mod staircase;
 
+pub use actuators::{
+    modal_actuators, ActuatorsNumerical, ActuatorsStructural, ModalActuatorsOptions,
+    ModalActuatorsOutcome,
+};
 pub use lqr::prescribed_stability;
 pub(crate) use modal::modal_open_loop;
 pub use modal::{
     closed_loop_matrices, damping_ratio, modal_controllability, modal_decoupling, spillover,
-    state_feedback_decoupling, ClosedLoopMatrices, ControlError, CoordinateDecoupling,
-    ModalCluster, ModalControllability, ModalControllabilityOptions, ModalDecoupling, ModalModel,
-    ModeTarget, Spillover, SpilloverPole,
+    state_feedback_decoupling, ClosedLoopMatrices, CoordinateDecoupling, ModalCluster,
+    ModalControllability, ModalControllabilityOptions, ModalDecoupling, ModalModel, ModeTarget,
+    Spillover, SpilloverPole,
 };
 pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
     DistanceEstimate, Pbh,
 };
-pub use place::{ackermann, place, PlaceError, PlaceOptions, Placement, PlacementSummary};
-pub use riccati::{
-    care, CareMethod, CareOptions, CareSolution, CareSummary, NewtonStep, RiccatiError,
-};
+pub use place::{place, PlaceMethod, PlaceOptions, Placement, PlacementSummary};
+pub use riccati::{care, CareMethod, CareOptions, CareSolution, CareSummary, NewtonStep};
 pub use second_order::{second_order_controllability, second_order_pair, SecondOrder};
 pub use staircase::{
     controllability, Arbiter, Controllability, ControllabilityOptions, RankDecision,
 };
 
 use faer::MatRef;
+
+/// Errors of the control kernels: controllability, Riccati equations and LQR, pole placement,
+/// modal decoupling and spillover. Each names its cause and where it is.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// Invalid matrices, or a decomposition that failed.
+    #[error(transparent)]
+    Linalg(#[from] LinalgError),
+    /// A structural test's failure (a bad pattern or threshold).
+    #[error(transparent)]
+    Structure(#[from] crate::structure::StructureError),
+    /// Modal data that cannot be addressed as asked (a grid the model lacks, a mode out of
+    /// range).
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    /// A matrix that must be symmetric positive definite (a mass matrix, the input weight R) is
+    /// not, or is numerically singular.
+    #[error("{what} must be symmetric positive definite: {why}")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// What the factorisation found.
+        why: String,
+    },
+    /// Q (or Q − NR⁻¹Nᵀ) is not symmetric.
+    #[error(
+        "{what} must be symmetric: entry ({row}, {col}) is {a} but ({col}, {row}) is {b} (0-based)"
+    )]
+    NotSymmetric {
+        /// Which matrix.
+        what: &'static str,
+        /// Row.
+        row: usize,
+        /// Column.
+        col: usize,
+        /// (row, col).
+        a: f64,
+        /// (col, row).
+        b: f64,
+    },
+    /// More targets than modes, or none.
+    #[error("{found} targets were given for {available} modes/coordinates: give between 1 and {available}")]
+    TargetCount {
+        /// Modes or coordinates available.
+        available: usize,
+        /// Targets given.
+        found: usize,
+    },
+    /// A damping ratio or frequency out of range.
+    #[error("target {index} (0-based): {what} = {value} is invalid ({why})")]
+    BadTarget {
+        /// 0-based target.
+        index: usize,
+        /// Which field.
+        what: &'static str,
+        /// The value.
+        value: f64,
+        /// The rule.
+        why: &'static str,
+    },
+    /// A rigid (zero-frequency) mode, or a coordinate, without a target frequency.
+    #[error("target {index} (0-based): a closed-loop frequency is needed (the open-loop frequency is {open_loop}: a rigid mode has none to keep)")]
+    FrequencyNeeded {
+        /// 0-based target.
+        index: usize,
+        /// The open-loop frequency (rad/s).
+        open_loop: f64,
+    },
+    /// A retained mode no actuator moves: no modal force can be commanded.
+    #[error("mode {mode} (0-based) is not actuated: its row of the modal input matrix is zero to working precision (norm {norm:e})")]
+    ModeNotActuated {
+        /// 0-based mode.
+        mode: usize,
+        /// Norm of its row of φᵀE.
+        norm: f64,
+    },
+    /// The sensors cannot tell the retained modes apart.
+    #[error("the sensors see the {retained} retained modes with rank {rank} only: at least {retained} independent sensor readings of those modes are needed")]
+    SensorsRankDeficient {
+        /// Retained modes.
+        retained: usize,
+        /// Rank of the sensor readings of the retained modes.
+        rank: usize,
+    },
+    /// Inconsistent shapes.
+    #[error("{what}: expected {expected}, found {found}")]
+    Shape {
+        /// Which operand.
+        what: &'static str,
+        /// Expected.
+        expected: String,
+        /// Found.
+        found: String,
+    },
+    /// An eigenvalue of A with Re λ ≥ 0 is not controllable: no gain stabilizes the closed loop.
+    #[error("(A, B) is not stabilizable: the eigenvalue {re} {im:+}i of A has PBH margin {margin:e} (<= {tol:e}), so no feedback moves it")]
+    NotStabilizable {
+        /// Re λ.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// σ_min[A − λI, B].
+        margin: f64,
+        /// The threshold.
+        tol: f64,
+    },
+    /// An eigenvalue of Ã on the imaginary axis is unobservable through Q̃ (Q̃ ⪰ 0): it stays
+    /// an eigenvalue of the Hamiltonian on the axis.
+    #[error("(Q, A) is not detectable: the eigenvalue {re} {im:+}i of A - B R^-1 N^T lies on the imaginary axis and has margin {margin:e} (<= {tol:e}) against Q - N R^-1 N^T: the cost does not see it, so no stabilizing solution exists (add cost on it, or use a prescribed degree of stability)")]
+    NotDetectable {
+        /// Re λ.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// σ_min[Ãᵀ − λ̄I, Q̃].
+        margin: f64,
+        /// The threshold.
+        tol: f64,
+    },
+    /// The Hamiltonian has an eigenvalue on (or numerically on) the imaginary axis.
+    #[error("the Hamiltonian matrix has the eigenvalue {re:e} {im:+e}i on the imaginary axis (|Re| <= {tol:e}): no stabilizing solution (undamped modes with no cost on them? use a prescribed degree of stability)")]
+    ImaginaryAxis {
+        /// Re λ.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// The threshold.
+        tol: f64,
+    },
+    /// The sign iteration stalled: the Hamiltonian has an eigenvalue numerically on the axis
+    /// (typically a defective one, which the eigenvalue solver places √ε off the axis).
+    #[error("the matrix sign iteration stalled after {iterations} iterations: the Hamiltonian eigenvalue {re:e} {im:+e}i is numerically on the imaginary axis, so there is no (computable) stabilizing solution")]
+    SignStalled {
+        /// Re λ of the Hamiltonian eigenvalue closest to the axis.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// Iterations made.
+        iterations: usize,
+    },
+    /// The given initial gain does not stabilize A − BK₀.
+    #[error("the initial gain does not stabilize A - B K0: an eigenvalue has real part {max_re}")]
+    InitialGainNotStabilizing {
+        /// The largest real part.
+        max_re: f64,
+    },
+    /// An iteration did not converge.
+    #[error("{what} did not converge in {iterations} iterations (last relative change or residual {last:e})")]
+    NoConvergence {
+        /// Which iteration.
+        what: &'static str,
+        /// Iterations made.
+        iterations: usize,
+        /// The last measure.
+        last: f64,
+    },
+    /// The computed X does not stabilize the closed loop (ill-conditioning at the limit of
+    /// double precision): refused rather than returned.
+    #[error("the computed solution does not stabilize A - B K (an eigenvalue has real part {max_re:e}): the problem is too ill-conditioned for double precision")]
+    NotStabilizing {
+        /// The largest closed-loop real part.
+        max_re: f64,
+    },
+    /// The number of poles is not the order of A.
+    #[error("{found} poles were given, but A has order {expected}: give one pole per state")]
+    PoleCount {
+        /// The order of A.
+        expected: usize,
+        /// Poles given.
+        found: usize,
+    },
+    /// A NaN or infinite pole.
+    #[error("pole {index} (0-based) is not finite")]
+    NonFinitePole {
+        /// 0-based index in the list given.
+        index: usize,
+    },
+    /// A complex pole without its conjugate (a real gain gives a real closed loop).
+    #[error("pole {index} (0-based) = {re} {im:+}i has no conjugate in the list: complex poles must come in conjugate pairs")]
+    UnpairedComplex {
+        /// 0-based index in the list given.
+        index: usize,
+        /// Real part.
+        re: f64,
+        /// Imaginary part.
+        im: f64,
+    },
+    /// A pole repeated more often than the rank of B: state feedback cannot give an eigenvalue
+    /// more independent eigenvectors than there are independent inputs.
+    #[error("pole {re} {im:+}i is requested {multiplicity} times, but rank(B) = {rank_b}: a pole's multiplicity cannot exceed the rank of B")]
+    Multiplicity {
+        /// Real part.
+        re: f64,
+        /// Imaginary part.
+        im: f64,
+        /// Times requested.
+        multiplicity: usize,
+        /// Numerical rank of B.
+        rank_b: usize,
+    },
+    /// (A, B) is not controllable: the uncontrollable eigenvalues cannot be moved.
+    #[error("(A, B) is not controllable ({controllable_dim} of {n} states reachable; uncontrollable eigenvalues {uncontrollable:?}): those eigenvalues stay where they are whatever the gain")]
+    NotControllable {
+        /// Dimension of the controllable subspace.
+        controllable_dim: usize,
+        /// Order of A.
+        n: usize,
+        /// Uncontrollable eigenvalues as `[re, im]`.
+        uncontrollable: Vec<[f64; 2]>,
+    },
+    /// Ackermann's formula needs one input.
+    #[error("Ackermann's formula is for a single input, but B has {inputs} columns: use the robust (KNV) method")]
+    SingleInputOnly {
+        /// Columns of B.
+        inputs: usize,
+    },
+    /// The eigenvector matrix the method built is singular to working precision.
+    #[error("the closed-loop eigenvector matrix is singular to working precision (reciprocal condition {rcond:e}): the requested poles are too close together for this pair")]
+    SingularEigenvectors {
+        /// Estimated reciprocal condition number.
+        rcond: f64,
+    },
+    /// The computed gain does not place a pole to the tolerance: the problem is too ill
+    /// conditioned (see the sensitivity).
+    #[error("pole {index} (0-based) was requested at {requested_re} {requested_im:+}i but the closed loop has {achieved_re} {achieved_im:+}i (error {error:e} > tolerance {tolerance:e}; eigenvalue sensitivity {sensitivity:e})")]
+    Inaccurate {
+        /// 0-based index in the list given.
+        index: usize,
+        /// Requested, real part.
+        requested_re: f64,
+        /// Requested, imaginary part.
+        requested_im: f64,
+        /// Achieved, real part.
+        achieved_re: f64,
+        /// Achieved, imaginary part.
+        achieved_im: f64,
+        /// Distance.
+        error: f64,
+        /// The tolerance it exceeded.
+        tolerance: f64,
+        /// Condition number of the pole (‖x‖‖y‖/|yᴴx|).
+        sensitivity: f64,
+    },
+}
 
 /// The PBH threshold factor (margins ≤ factor · n · ε · ‖[A, B]‖ count as zero), for kernels
 /// outside this module that make the same judgement (the Riccati solvers' stabilizability test).

@@ -9,83 +9,8 @@
 use faer::{c64, Mat, MatRef, Side};
 use serde::Serialize;
 
-use super::pseudo_inverse;
+use super::{pseudo_inverse, ControlError};
 use crate::linalg::{check_finite, dense_eigenvalues, first_asymmetry, max_abs, rows, LinalgError};
-
-/// Errors of the decoupling and spillover kernels.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ControlError {
-    /// Invalid matrices, or a decomposition that failed.
-    #[error(transparent)]
-    Linalg(#[from] LinalgError),
-    /// A mass matrix that is not symmetric positive definite.
-    #[error("mass matrix M is not symmetric positive definite ({0})")]
-    MassNotPositiveDefinite(String),
-    /// A matrix that must be symmetric is not.
-    #[error("{what} is not symmetric: entries ({row}, {col}) and ({col}, {row}) (0-based) differ")]
-    NotSymmetric {
-        /// Which matrix.
-        what: &'static str,
-        /// 0-based row.
-        row: usize,
-        /// 0-based column.
-        col: usize,
-    },
-    /// More targets than modes, or none.
-    #[error("{found} targets were given for {available} modes/coordinates: give between 1 and {available}")]
-    TargetCount {
-        /// Modes or coordinates available.
-        available: usize,
-        /// Targets given.
-        found: usize,
-    },
-    /// A damping ratio or frequency out of range.
-    #[error("target {index} (0-based): {what} = {value} is invalid ({why})")]
-    BadTarget {
-        /// 0-based target.
-        index: usize,
-        /// Which field.
-        what: &'static str,
-        /// The value.
-        value: f64,
-        /// The rule.
-        why: &'static str,
-    },
-    /// A rigid (zero-frequency) mode, or a coordinate, without a target frequency.
-    #[error("target {index} (0-based): a closed-loop frequency is needed (the open-loop frequency is {open_loop}: a rigid mode has none to keep)")]
-    FrequencyNeeded {
-        /// 0-based target.
-        index: usize,
-        /// The open-loop frequency (rad/s).
-        open_loop: f64,
-    },
-    /// A retained mode no actuator moves: no modal force can be commanded.
-    #[error("mode {mode} (0-based) is not actuated: its row of the modal input matrix is zero to working precision (norm {norm:e})")]
-    ModeNotActuated {
-        /// 0-based mode.
-        mode: usize,
-        /// Norm of its row of φᵀE.
-        norm: f64,
-    },
-    /// The sensors cannot tell the retained modes apart.
-    #[error("the sensors see the {retained} retained modes with rank {rank} only: at least {retained} independent sensor readings of those modes are needed")]
-    SensorsRankDeficient {
-        /// Retained modes.
-        retained: usize,
-        /// Rank of the sensor readings of the retained modes.
-        rank: usize,
-    },
-    /// Inconsistent shapes.
-    #[error("{what}: expected {expected}, found {found}")]
-    Shape {
-        /// Which operand.
-        what: &'static str,
-        /// Expected.
-        expected: String,
-        /// Found.
-        found: String,
-    },
-}
 
 /// The closed-loop behaviour requested of one mode (or coordinate):
 /// `q̈ + 2ζω q̇ + ω² q = 0`.
@@ -176,6 +101,8 @@ fn modes(m: MatRef<'_, f64>, k: MatRef<'_, f64>) -> Result<Modes, ControlError> 
             what: "mass matrix M",
             row,
             col,
+            a: m[(row, col)],
+            b: m[(col, row)],
         });
     }
     let ks = max_abs(k).max(f64::MIN_POSITIVE);
@@ -184,11 +111,16 @@ fn modes(m: MatRef<'_, f64>, k: MatRef<'_, f64>) -> Result<Modes, ControlError> 
             what: "stiffness matrix K",
             row,
             col,
+            a: k[(row, col)],
+            b: k[(col, row)],
         });
     }
     let llt = m
         .llt(Side::Lower)
-        .map_err(|e| ControlError::MassNotPositiveDefinite(format!("{e:?}")))?;
+        .map_err(|e| ControlError::NotPositiveDefinite {
+            what: "mass matrix M",
+            why: format!("{e:?}"),
+        })?;
     let l = llt.L().to_owned();
     // C = L⁻¹ K L⁻ᵀ by two triangular solves
     let linv_k = solve_lower(&l, k.to_owned());

@@ -1,6 +1,7 @@
 //! The Kalman rank test (eq 2), the PBH test (eq 3) and a distance-to-uncontrollability
 //! estimate.
 
+use super::ControlError;
 use faer::{c64, Mat, MatRef};
 use serde::Serialize;
 
@@ -39,7 +40,7 @@ pub(crate) const PBH_FACTOR: f64 = 100.0;
 ///
 /// # Errors
 /// Shape errors, empty A, NaN/Inf, SVD non-convergence.
-pub fn kalman_rank(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<usize, LinalgError> {
+pub fn kalman_rank(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<usize, ControlError> {
     check_pair(a, b)?;
     let (n, m) = (a.nrows(), b.ncols());
     if m == 0 {
@@ -73,7 +74,7 @@ pub fn pbh_margin_at(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     lambda: c64,
-) -> Result<(f64, Vec<c64>), LinalgError> {
+) -> Result<(f64, Vec<c64>), ControlError> {
     check_pair(a, b)?;
     if !(lambda.re.is_finite() && lambda.im.is_finite()) {
         return Err(LinalgError::NonFinite {
@@ -85,9 +86,10 @@ pub fn pbh_margin_at(
             } else {
                 lambda.re
             },
-        });
+        }
+        .into());
     }
-    margin_unchecked(a, b, lambda)
+    Ok(margin_unchecked(a, b, lambda)?)
 }
 
 pub(crate) fn margin_unchecked(
@@ -180,7 +182,7 @@ fn ser_margins<S: serde::Serializer>(v: &[(c64, f64)], s: S) -> Result<S::Ok, S:
 ///
 /// # Errors
 /// Shape errors, empty A, NaN/Inf, eigenvalue or SVD non-convergence.
-pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, LinalgError> {
+pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, ControlError> {
     check_pair(a, b)?;
     let n = a.nrows();
     let norm = frobenius(a).max(frobenius(b));
@@ -402,7 +404,7 @@ pub(crate) const DISTANCE_STARTS: usize = 8;
 pub fn distance_estimate(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
-) -> Result<DistanceEstimate, LinalgError> {
+) -> Result<DistanceEstimate, ControlError> {
     let p = pbh(a, b)?;
     distance_estimate_from_pbh(a, b, &p)
 }
@@ -417,14 +419,15 @@ pub fn distance_estimate_from_pbh(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     p: &Pbh,
-) -> Result<DistanceEstimate, LinalgError> {
+) -> Result<DistanceEstimate, ControlError> {
     check_pair(a, b)?;
     if p.margins.len() != a.nrows() {
         return Err(LinalgError::ShapeMismatch {
             what: "PBH margins for the distance estimate",
             expected: format!("{} margins (the order of A)", a.nrows()),
             found: format!("{}", p.margins.len()),
-        });
+        }
+        .into());
     }
     let mut out = DistanceEstimate {
         distance: f64::INFINITY,
@@ -486,7 +489,7 @@ fn polish_at_kink(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     out: &mut DistanceEstimate,
-) -> Result<(), LinalgError> {
+) -> Result<(), ControlError> {
     let s0 = out.distance;
     if !(s0 > 0.0 && s0.is_finite()) {
         return Ok(());

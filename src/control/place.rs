@@ -15,101 +15,15 @@ use faer::{c64, Accum, Mat, MatRef, Par};
 use serde::Serialize;
 
 use super::staircase::{controllability, ControllabilityOptions};
-use super::{check_pair, frobenius};
+use super::{check_pair, frobenius, ControlError};
 use crate::linalg::{dense_eigenvalues, LinalgError};
 
-/// Errors of pole placement.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PlaceError {
-    /// Invalid matrices, or a decomposition that failed.
-    #[error(transparent)]
-    Linalg(#[from] LinalgError),
-    /// The number of poles is not the order of A.
-    #[error("{found} poles were given, but A has order {expected}: give one pole per state")]
-    PoleCount {
-        /// The order of A.
-        expected: usize,
-        /// Poles given.
-        found: usize,
-    },
-    /// A NaN or infinite pole.
-    #[error("pole {index} (0-based) is not finite")]
-    NonFinitePole {
-        /// 0-based index in the list given.
-        index: usize,
-    },
-    /// A complex pole without its conjugate (a real gain gives a real closed loop).
-    #[error("pole {index} (0-based) = {re} {im:+}i has no conjugate in the list: complex poles must come in conjugate pairs")]
-    UnpairedComplex {
-        /// 0-based index in the list given.
-        index: usize,
-        /// Real part.
-        re: f64,
-        /// Imaginary part.
-        im: f64,
-    },
-    /// A pole repeated more often than the rank of B: state feedback cannot give an eigenvalue
-    /// more independent eigenvectors than there are independent inputs.
-    #[error("pole {re} {im:+}i is requested {multiplicity} times, but rank(B) = {rank_b}: a pole's multiplicity cannot exceed the rank of B")]
-    Multiplicity {
-        /// Real part.
-        re: f64,
-        /// Imaginary part.
-        im: f64,
-        /// Times requested.
-        multiplicity: usize,
-        /// Numerical rank of B.
-        rank_b: usize,
-    },
-    /// (A, B) is not controllable: the uncontrollable eigenvalues cannot be moved.
-    #[error("(A, B) is not controllable ({controllable_dim} of {n} states reachable; uncontrollable eigenvalues {uncontrollable:?}): those eigenvalues stay where they are whatever the gain")]
-    NotControllable {
-        /// Dimension of the controllable subspace.
-        controllable_dim: usize,
-        /// Order of A.
-        n: usize,
-        /// Uncontrollable eigenvalues as `[re, im]`.
-        uncontrollable: Vec<[f64; 2]>,
-    },
-    /// Ackermann's formula needs one input.
-    #[error("Ackermann's formula is for a single input, but B has {inputs} columns: use the robust (KNV) method")]
-    SingleInputOnly {
-        /// Columns of B.
-        inputs: usize,
-    },
-    /// The eigenvector matrix the method built is singular to working precision.
-    #[error("the closed-loop eigenvector matrix is singular to working precision (reciprocal condition {rcond:e}): the requested poles are too close together for this pair")]
-    SingularEigenvectors {
-        /// Estimated reciprocal condition number.
-        rcond: f64,
-    },
-    /// The computed gain does not place a pole to the tolerance: the problem is too ill
-    /// conditioned (see the sensitivity).
-    #[error("pole {index} (0-based) was requested at {requested_re} {requested_im:+}i but the closed loop has {achieved_re} {achieved_im:+}i (error {error:e} > tolerance {tolerance:e}; eigenvalue sensitivity {sensitivity:e})")]
-    Inaccurate {
-        /// 0-based index in the list given.
-        index: usize,
-        /// Requested, real part.
-        requested_re: f64,
-        /// Requested, imaginary part.
-        requested_im: f64,
-        /// Achieved, real part.
-        achieved_re: f64,
-        /// Achieved, imaginary part.
-        achieved_im: f64,
-        /// Distance.
-        error: f64,
-        /// The tolerance it exceeded.
-        tolerance: f64,
-        /// Condition number of the pole (‖x‖‖y‖/|yᴴx|).
-        sensitivity: f64,
-    },
-}
-
-/// Options for [`place`] and [`ackermann`].
+/// Options for [`place`].
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct PlaceOptions {
+    /// The method (default: KNV).
+    pub method: PlaceMethod,
     /// Maximum KNV sweeps (default 30, SciPy's `maxiter`).
     pub max_sweeps: usize,
     /// Stop sweeping when the Frobenius condition number of the eigenvector matrix changes by
@@ -117,7 +31,7 @@ pub struct PlaceOptions {
     pub rtol: f64,
     /// Acceptance of the result (default 1e-8): every achieved pole must lie within
     /// `pole_tol · max(‖A‖_F, ‖BK‖_F, |λ|max)` of the requested one, or the call fails with
-    /// [`PlaceError::Inaccurate`]. Rounding alone moves a pole by about `ε · κ · ‖A − BK‖`, κ its
+    /// [`ControlError::Inaccurate`]. Rounding alone moves a pole by about `ε · κ · ‖A − BK‖`, κ its
     /// sensitivity; the default admits κ up to about 10⁷.
     pub pole_tol: f64,
 }
@@ -125,6 +39,7 @@ pub struct PlaceOptions {
 impl Default for PlaceOptions {
     fn default() -> Self {
         PlaceOptions {
+            method: PlaceMethod::Knv,
             max_sweeps: 30,
             rtol: 1e-3,
             pole_tol: 1e-8,
@@ -132,7 +47,22 @@ impl Default for PlaceOptions {
     }
 }
 
+/// How [`place`] computes the gain.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlaceMethod {
+    /// Kautsky–Nichols–Van Dooren robust assignment (any number of inputs).
+    #[default]
+    Knv,
+    /// Ackermann's formula (one input; small, well-scaled problems: see [`place`]).
+    Ackermann,
+}
+
 impl PlaceOptions {
+    /// With another method.
+    pub fn with_method(mut self, method: PlaceMethod) -> Self {
+        self.method = method;
+        self
+    }
     /// With another acceptance tolerance.
     pub fn with_pole_tol(mut self, pole_tol: f64) -> Self {
         self.pole_tol = pole_tol;
@@ -228,9 +158,9 @@ struct Slot {
 
 /// Validated poles grouped into slots; the distinct pole values (im ≥ 0) with their
 /// multiplicity.
-fn group_poles(poles: &[c64], n: usize) -> Result<(Vec<Slot>, Vec<c64>), PlaceError> {
+fn group_poles(poles: &[c64], n: usize) -> Result<(Vec<Slot>, Vec<c64>), ControlError> {
     if poles.len() != n {
-        return Err(PlaceError::PoleCount {
+        return Err(ControlError::PoleCount {
             expected: n,
             found: poles.len(),
         });
@@ -239,7 +169,7 @@ fn group_poles(poles: &[c64], n: usize) -> Result<(Vec<Slot>, Vec<c64>), PlaceEr
         .iter()
         .position(|z| !(z.re.is_finite() && z.im.is_finite()))
     {
-        return Err(PlaceError::NonFinitePole { index });
+        return Err(ControlError::NonFinitePole { index });
     }
     // pair every pole with im > 0 to one with im < 0 (relative tolerance 1e-12: poles read from
     // text with 13+ significant digits pair up); the pair then uses the im > 0 member exactly
@@ -272,7 +202,7 @@ fn group_poles(poles: &[c64], n: usize) -> Result<(Vec<Slot>, Vec<c64>), PlaceEr
                 values.push(z);
             }
             None => {
-                return Err(PlaceError::UnpairedComplex {
+                return Err(ControlError::UnpairedComplex {
                     index: i,
                     re: z.re,
                     im: z.im,
@@ -281,7 +211,7 @@ fn group_poles(poles: &[c64], n: usize) -> Result<(Vec<Slot>, Vec<c64>), PlaceEr
         }
     }
     if let Some(index) = used.iter().position(|u| !u) {
-        return Err(PlaceError::UnpairedComplex {
+        return Err(ControlError::UnpairedComplex {
             index,
             re: poles[index].re,
             im: poles[index].im,
@@ -328,11 +258,11 @@ struct Stairs {
 }
 
 impl Stairs {
-    fn new(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Stairs, PlaceError> {
+    fn new(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Stairs, ControlError> {
         let n = a.nrows();
         let c = controllability(a, b, &ControllabilityOptions::default())?;
         if !c.controllable {
-            return Err(PlaceError::NotControllable {
+            return Err(ControlError::NotControllable {
                 controllable_dim: c.controllable_dim,
                 n,
                 uncontrollable: c
@@ -384,7 +314,7 @@ impl Stairs {
     /// eigenvectors x that some gain gives to eigenvalue λ (`(Ã − B̃K̃)x = λx` holds for some K̃
     /// exactly when the rows outside the range of B̃ vanish). Block back substitution up the
     /// staircase, O(n² r), then a QR of the n × r result.
-    fn subspace(&self, lambda: c64) -> Result<Mat<c64>, PlaceError> {
+    fn subspace(&self, lambda: c64) -> Result<Mat<c64>, ControlError> {
         let n = self.a.nrows();
         let r = self.rank_b();
         let k = self.sizes.len() - 1;
@@ -449,15 +379,15 @@ impl Stairs {
     }
 }
 
-fn inverse_c(x: &Mat<c64>) -> Result<Mat<c64>, PlaceError> {
+fn inverse_c(x: &Mat<c64>) -> Result<Mat<c64>, ControlError> {
     let lu = x.partial_piv_lu();
     let rcond = lu_rcond(lu.U());
     if rcond <= f64::EPSILON {
-        return Err(PlaceError::SingularEigenvectors { rcond });
+        return Err(ControlError::SingularEigenvectors { rcond });
     }
     let inv = lu.inverse();
     if !inv.as_ref().is_all_finite() {
-        return Err(PlaceError::SingularEigenvectors { rcond: 0.0 });
+        return Err(ControlError::SingularEigenvectors { rcond: 0.0 });
     }
     Ok(inv)
 }
@@ -532,7 +462,7 @@ fn replace_column(x: &mut Mat<c64>, xinv: &mut Mat<c64>, j: usize, new: &[c64]) 
 ///
 /// # Algorithm
 /// 1. The orthogonal controllability staircase (`Tᵀ A T`, `Tᵀ B`, [`controllability`]) — it
-///    also proves the pair controllable (else [`PlaceError::NotControllable`]) and gives
+///    also proves the pair controllable (else [`ControlError::NotControllable`]) and gives
 ///    r = rank B.
 /// 2. For each distinct pole λ, an orthonormal basis Sλ (n × r) of the vectors x for which
 ///    `(Ã − λI)x` vanishes outside the first stair — exactly the eigenvectors some gain can give
@@ -550,7 +480,7 @@ fn replace_column(x: &mut Mat<c64>, xinv: &mut Mat<c64>, j: usize, new: &[c64]) 
 ///    B has dependent columns), `K = K̃ Tᵀ`.
 /// 5. Evidence: the eigenvalues of `A − BK` (faer), matched to the requested ones (nearest
 ///    first), their errors and condition numbers; an error above the acceptance bound
-///    ([`PlaceOptions::pole_tol`]) is [`PlaceError::Inaccurate`].
+///    ([`PlaceOptions::pole_tol`]) is [`ControlError::Inaccurate`].
 ///
 /// # Complexity
 /// O(n³ r) for the subspaces plus O(n³) per sweep; memory n² r complex numbers for the
@@ -566,10 +496,20 @@ fn replace_column(x: &mut Mat<c64>, xinv: &mut Mat<c64>, j: usize, new: &[c64]) 
 /// test instead. Poles requested far from A's spectrum need large gains: ‖K‖ grows, and so
 /// does `‖A − BK‖` in the error bound.
 ///
+/// # Methods
+/// `opts.method` chooses KNV ([`PlaceMethod::Knv`], the default, above) or Ackermann's formula
+/// ([`PlaceMethod::Ackermann`]) for a single input: `K = e_nᵀ 𝒞⁻¹ p(A)`, 𝒞 = [b, Ab, …, Aⁿ⁻¹b]
+/// and p the monic polynomial with the requested roots, by one LU solve with 𝒞ᵀ and n
+/// vector–matrix products (O(n³)). Ackermann's formula is unstable: 𝒞 is exponentially
+/// ill-conditioned (the Kalman matrix, see [`kalman_rank`](super::kalman_rank)) and p(A) sums
+/// large terms with cancellation. It is right for small well-scaled problems (the oracle the
+/// single-input KNV is checked against), and the same acceptance test rejects its failures.
+///
 /// # Errors
-/// [`PlaceError`]: bad shapes or non-finite entries, a pole count other than n, non-finite or
+/// [`ControlError`]: bad shapes or non-finite entries, a pole count other than n, non-finite or
 /// unpaired complex poles, a multiplicity above rank B, an uncontrollable pair, a singular
-/// eigenvector matrix, or an inaccurate result.
+/// eigenvector matrix, or an inaccurate result; for Ackermann, more than one input
+/// ([`ControlError::SingleInputOnly`]) and a singular 𝒞 ([`ControlError::NotControllable`]).
 ///
 /// # References
 /// J. Kautsky, N. K. Nichols, P. Van Dooren, "Robust pole assignment in linear state feedback",
@@ -593,7 +533,20 @@ pub fn place(
     b: MatRef<'_, f64>,
     poles: &[c64],
     opts: &PlaceOptions,
-) -> Result<Placement, PlaceError> {
+) -> Result<Placement, ControlError> {
+    match opts.method {
+        PlaceMethod::Knv => knv(a, b, poles, opts),
+        PlaceMethod::Ackermann => ackermann(a, b, poles, opts),
+    }
+}
+
+/// [`place`] by KNV.
+fn knv(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    poles: &[c64],
+    opts: &PlaceOptions,
+) -> Result<Placement, ControlError> {
     check_pair(a, b)?;
     check_options(opts)?;
     let n = a.nrows();
@@ -832,7 +785,7 @@ fn best_pair_vector(
     sp: &Mat<c64>,
     xinv: &Mat<c64>,
     j: usize,
-) -> Result<Option<Vec<c64>>, PlaceError> {
+) -> Result<Option<Vec<c64>>, ControlError> {
     let (n, r) = (sp.nrows(), sp.ncols());
     let y = dual(xinv, j);
     let re: Vec<f64> = y.iter().map(|z| z.re).collect();
@@ -892,7 +845,7 @@ fn best_real_pair(
     xinv: &Mat<c64>,
     i: usize,
     j: usize,
-) -> Result<Option<VectorPair>, PlaceError> {
+) -> Result<Option<VectorPair>, ControlError> {
     let (n, r) = (si.nrows(), si.ncols());
     let yi: Vec<f64> = dual(xinv, i).iter().map(|z| z.re).collect();
     let yj: Vec<f64> = dual(xinv, j).iter().map(|z| z.re).collect();
@@ -956,7 +909,7 @@ fn normalize(v: &mut [c64], pair: bool) {
     }
 }
 
-fn check_options(opts: &PlaceOptions) -> Result<(), PlaceError> {
+fn check_options(opts: &PlaceOptions) -> Result<(), ControlError> {
     for (what, v) in [("pole_tol", opts.pole_tol), ("rtol", opts.rtol)] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(LinalgError::BadTolerance { what, value: v }.into());
@@ -965,11 +918,11 @@ fn check_options(opts: &PlaceOptions) -> Result<(), PlaceError> {
     Ok(())
 }
 
-fn check_multiplicity(slots: &[Slot], rank_b: usize) -> Result<(), PlaceError> {
+fn check_multiplicity(slots: &[Slot], rank_b: usize) -> Result<(), ControlError> {
     for s in slots {
         if s.occurrence + 1 > rank_b {
             let multiplicity = slots.iter().filter(|t| t.space == s.space).count();
-            return Err(PlaceError::Multiplicity {
+            return Err(ControlError::Multiplicity {
                 re: s.pole.re,
                 im: s.pole.im,
                 multiplicity,
@@ -985,7 +938,7 @@ fn gain_from_eigenvectors(
     st: &Stairs,
     slots: &[Slot],
     x: &Mat<c64>,
-) -> Result<Mat<f64>, PlaceError> {
+) -> Result<Mat<f64>, ControlError> {
     let n = x.nrows();
     let mut xr = Mat::<f64>::zeros(n, n);
     let mut g = Mat::<f64>::zeros(n, n);
@@ -1011,7 +964,7 @@ fn gain_from_eigenvectors(
     let lu = xr.transpose().to_owned().partial_piv_lu();
     let mt = lu.solve(g.transpose().to_owned());
     if !mt.as_ref().is_all_finite() {
-        return Err(PlaceError::SingularEigenvectors { rcond: 0.0 });
+        return Err(ControlError::SingularEigenvectors { rcond: 0.0 });
     }
     let r = st.rank_b();
     let d = Mat::from_fn(r, n, |i, j| st.a[(i, j)] - mt[(j, i)]);
@@ -1032,7 +985,7 @@ fn verify(
     method: &'static str,
     sweeps: usize,
     eigenvector_condition: f64,
-) -> Result<Placement, PlaceError> {
+) -> Result<Placement, ControlError> {
     if !k.as_ref().is_all_finite() {
         return Err(LinalgError::Overflow {
             what: "gain matrix K, entry",
@@ -1078,7 +1031,7 @@ fn verify(
     })
 }
 
-fn accept(p: Placement) -> Result<Placement, PlaceError> {
+fn accept(p: Placement) -> Result<Placement, ControlError> {
     if let Some((index, &error)) = p
         .errors
         .iter()
@@ -1086,7 +1039,7 @@ fn accept(p: Placement) -> Result<Placement, PlaceError> {
         .filter(|(_, e)| !(**e <= p.tolerance))
         .max_by(|x, y| x.1.total_cmp(y.1))
     {
-        return Err(PlaceError::Inaccurate {
+        return Err(ControlError::Inaccurate {
             index,
             requested_re: p.requested[index].re,
             requested_im: p.requested[index].im,
@@ -1100,7 +1053,7 @@ fn accept(p: Placement) -> Result<Placement, PlaceError> {
     Ok(p)
 }
 
-/// Ackermann's formula for a single input: `K = e_nᵀ 𝒞⁻¹ p(A)`, 𝒞 = [b, Ab, …, Aⁿ⁻¹b] and p
+/// [`place`] by Ackermann's formula for a single input: `K = e_nᵀ 𝒞⁻¹ p(A)`, 𝒞 = [b, Ab, …, Aⁿ⁻¹b] and p
 /// the monic polynomial with the requested roots.
 ///
 /// # Algorithm and complexity
@@ -1112,26 +1065,26 @@ fn accept(p: Placement) -> Result<Placement, PlaceError> {
 /// [`kalman_rank`](super::kalman_rank)), and p(A) sums large terms with cancellation. Right for
 /// small well-scaled problems (it is the oracle the single-input [`place`] is checked against
 /// in `proptests/place.rs`), and the same acceptance test rejects its failures
-/// ([`PlaceError::Inaccurate`]); use [`place`] otherwise. The sensitivities are those of the
+/// ([`ControlError::Inaccurate`]); use [`place`] otherwise. The sensitivities are those of the
 /// closed loop's eigenvectors (faer), and `eigenvector_condition` the condition of their matrix.
 ///
 /// # Errors
-/// As [`place`], plus [`PlaceError::SingleInputOnly`]; a singular 𝒞 is
-/// [`PlaceError::NotControllable`] (its dimension unknown: reported as the rank the LU saw).
+/// As [`place`], plus [`ControlError::SingleInputOnly`]; a singular 𝒞 is
+/// [`ControlError::NotControllable`] (its dimension unknown: reported as the rank the LU saw).
 ///
 /// # References
 /// J. Ackermann, "Der Entwurf linearer Regelungssysteme im Zustandsraum",
 /// Regelungstechnik 20 (1972) 297–300.
-pub fn ackermann(
+fn ackermann(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     poles: &[c64],
     opts: &PlaceOptions,
-) -> Result<Placement, PlaceError> {
+) -> Result<Placement, ControlError> {
     check_pair(a, b)?;
     check_options(opts)?;
     if b.ncols() != 1 {
-        return Err(PlaceError::SingleInputOnly { inputs: b.ncols() });
+        return Err(ControlError::SingleInputOnly { inputs: b.ncols() });
     }
     let n = a.nrows();
     let (slots, _) = group_poles(poles, n)?;
@@ -1164,7 +1117,7 @@ pub fn ackermann(
         hi = hi.max(u[(i, i)].abs());
     }
     if !(hi > 0.0 && lo / hi > f64::EPSILON) {
-        return Err(PlaceError::NotControllable {
+        return Err(ControlError::NotControllable {
             controllable_dim: (0..n)
                 .filter(|&i| u[(i, i)].abs() > f64::EPSILON * hi)
                 .count(),

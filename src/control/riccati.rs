@@ -6,14 +6,14 @@
 //! # Reduction
 //! With `Ã = A − BR⁻¹Nᵀ`, `G = BR⁻¹Bᵀ`, `Q̃ = Q − NR⁻¹Nᵀ` the equation is
 //! `ÃᵀX + XÃ − XGX + Q̃ = 0` (R⁻¹ through its Cholesky factor; R not symmetric positive definite
-//! is [`RiccatiError::RNotPositiveDefinite`]). Its stabilizing solution is the one for which
+//! is [`ControlError::NotPositiveDefinite`]). Its stabilizing solution is the one for which
 //! `Ã − GX = A − BK` is stable; it exists and is unique when (A, B) is stabilizable and the
 //! Hamiltonian `H = [[Ã, −G], [−Q̃, −Ãᵀ]]` has no eigenvalue on the imaginary axis (for
 //! `Q̃ ⪰ 0` this holds when no eigenvalue of Ã on the axis is hidden from Q̃). Each failure is
-//! named: an uncontrollable eigenvalue with Re λ ≥ 0 ([`RiccatiError::NotStabilizable`]), an
-//! eigenvalue on the axis that Q̃ does not see ([`RiccatiError::NotDetectable`]), any other
-//! Hamiltonian eigenvalue on the axis ([`RiccatiError::ImaginaryAxis`],
-//! [`RiccatiError::SignStalled`]). Unstable modes that Q̃ does not see are not an error: the
+//! named: an uncontrollable eigenvalue with Re λ ≥ 0 ([`ControlError::NotStabilizable`]), an
+//! eigenvalue on the axis that Q̃ does not see ([`ControlError::NotDetectable`]), any other
+//! Hamiltonian eigenvalue on the axis ([`ControlError::ImaginaryAxis`],
+//! [`ControlError::SignStalled`]). Unstable modes that Q̃ does not see are not an error: the
 //! stabilizing solution reflects them (X ⪰ 0, not ≻ 0) and is the optimum over stabilizing
 //! controls — the case of a prescribed degree of stability with Q = 0.
 //!
@@ -49,109 +49,14 @@
 //! `‖AᵀX + XA − (XB + N)K + Q‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖XB + N‖_F‖K‖_F)` (the sizes of the
 //! terms as computed)
 //! computed from the data as given. A solution whose closed loop is not stable is never
-//! returned: [`RiccatiError::NotStabilizing`].
+//! returned: [`ControlError::NotStabilizing`].
 
 use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
 use faer::{c64, Mat, MatRef, Side};
 use serde::Serialize;
 
+use super::ControlError;
 use crate::linalg::{check_finite, dense_eigenvalues, lyapunov, LinalgError};
-
-/// Errors of the Riccati solvers, each naming its cause.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RiccatiError {
-    /// Shapes, NaN/Inf, emptiness.
-    #[error(transparent)]
-    Linalg(#[from] LinalgError),
-    /// R is not symmetric positive definite.
-    #[error("R must be symmetric positive definite: {0}")]
-    RNotPositiveDefinite(String),
-    /// Q (or Q − NR⁻¹Nᵀ) is not symmetric.
-    #[error(
-        "{what} must be symmetric: entry ({row}, {col}) is {a} but ({col}, {row}) is {b} (0-based)"
-    )]
-    NotSymmetric {
-        /// Which matrix.
-        what: &'static str,
-        /// Row.
-        row: usize,
-        /// Column.
-        col: usize,
-        /// (row, col).
-        a: f64,
-        /// (col, row).
-        b: f64,
-    },
-    /// An eigenvalue of A with Re λ ≥ 0 is not controllable: no gain stabilizes the closed loop.
-    #[error("(A, B) is not stabilizable: the eigenvalue {re} {im:+}i of A has PBH margin {margin:e} (<= {tol:e}), so no feedback moves it")]
-    NotStabilizable {
-        /// Re λ.
-        re: f64,
-        /// Im λ.
-        im: f64,
-        /// σ_min[A − λI, B].
-        margin: f64,
-        /// The threshold.
-        tol: f64,
-    },
-    /// An eigenvalue of Ã on the imaginary axis is unobservable through Q̃ (Q̃ ⪰ 0): it stays
-    /// an eigenvalue of the Hamiltonian on the axis.
-    #[error("(Q, A) is not detectable: the eigenvalue {re} {im:+}i of A - B R^-1 N^T lies on the imaginary axis and has margin {margin:e} (<= {tol:e}) against Q - N R^-1 N^T: the cost does not see it, so no stabilizing solution exists (add cost on it, or use a prescribed degree of stability)")]
-    NotDetectable {
-        /// Re λ.
-        re: f64,
-        /// Im λ.
-        im: f64,
-        /// σ_min[Ãᵀ − λ̄I, Q̃].
-        margin: f64,
-        /// The threshold.
-        tol: f64,
-    },
-    /// The Hamiltonian has an eigenvalue on (or numerically on) the imaginary axis.
-    #[error("the Hamiltonian matrix has the eigenvalue {re:e} {im:+e}i on the imaginary axis (|Re| <= {tol:e}): no stabilizing solution (undamped modes with no cost on them? use a prescribed degree of stability)")]
-    ImaginaryAxis {
-        /// Re λ.
-        re: f64,
-        /// Im λ.
-        im: f64,
-        /// The threshold.
-        tol: f64,
-    },
-    /// The sign iteration stalled: the Hamiltonian has an eigenvalue numerically on the axis
-    /// (typically a defective one, which the eigenvalue solver places √ε off the axis).
-    #[error("the matrix sign iteration stalled after {iterations} iterations: the Hamiltonian eigenvalue {re:e} {im:+e}i is numerically on the imaginary axis, so there is no (computable) stabilizing solution")]
-    SignStalled {
-        /// Re λ of the Hamiltonian eigenvalue closest to the axis.
-        re: f64,
-        /// Im λ.
-        im: f64,
-        /// Iterations made.
-        iterations: usize,
-    },
-    /// The given initial gain does not stabilize A − BK₀.
-    #[error("the initial gain does not stabilize A - B K0: an eigenvalue has real part {max_re}")]
-    InitialGainNotStabilizing {
-        /// The largest real part.
-        max_re: f64,
-    },
-    /// An iteration did not converge.
-    #[error("{what} did not converge in {iterations} iterations (last relative change or residual {last:e})")]
-    NoConvergence {
-        /// Which iteration.
-        what: &'static str,
-        /// Iterations made.
-        iterations: usize,
-        /// The last measure.
-        last: f64,
-    },
-    /// The computed X does not stabilize the closed loop (ill-conditioning at the limit of
-    /// double precision): refused rather than returned.
-    #[error("the computed solution does not stabilize A - B K (an eigenvalue has real part {max_re:e}): the problem is too ill-conditioned for double precision")]
-    NotStabilizing {
-        /// The largest closed-loop real part.
-        max_re: f64,
-    },
-}
 
 /// How to solve.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -274,9 +179,9 @@ fn sym(x: &Mat<f64>) -> Mat<f64> {
     Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]))
 }
 
-fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), RiccatiError> {
+fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), ControlError> {
     match crate::linalg::first_asymmetry(m, 100.0 * f64::EPSILON * crate::linalg::max_abs(m)) {
-        Some((row, col)) => Err(RiccatiError::NotSymmetric {
+        Some((row, col)) => Err(ControlError::NotSymmetric {
             what,
             row,
             col,
@@ -287,7 +192,7 @@ fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), Riccati
     }
 }
 
-fn shape(what: &'static str, m: MatRef<'_, f64>, r: usize, c: usize) -> Result<(), RiccatiError> {
+fn shape(what: &'static str, m: MatRef<'_, f64>, r: usize, c: usize) -> Result<(), ControlError> {
     if m.nrows() != r || m.ncols() != c {
         return Err(LinalgError::ShapeMismatch {
             what,
@@ -318,11 +223,11 @@ struct Reduced {
 /// Solves the CARE `AᵀX + XA − (XB + N)R⁻¹(BᵀX + Nᵀ) + Q = 0` for its stabilizing solution.
 ///
 /// # Errors
-/// Shapes and non-finite entries ([`RiccatiError::Linalg`]), [`RiccatiError::NotSymmetric`],
-/// [`RiccatiError::RNotPositiveDefinite`], [`RiccatiError::NotStabilizable`],
-/// [`RiccatiError::NotDetectable`], [`RiccatiError::ImaginaryAxis`],
-/// [`RiccatiError::InitialGainNotStabilizing`], [`RiccatiError::NoConvergence`],
-/// [`RiccatiError::NotStabilizing`].
+/// Shapes and non-finite entries ([`ControlError::Linalg`]), [`ControlError::NotSymmetric`],
+/// [`ControlError::NotPositiveDefinite`], [`ControlError::NotStabilizable`],
+/// [`ControlError::NotDetectable`], [`ControlError::ImaginaryAxis`],
+/// [`ControlError::InitialGainNotStabilizing`], [`ControlError::NoConvergence`],
+/// [`ControlError::NotStabilizing`].
 pub fn care(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
@@ -330,7 +235,7 @@ pub fn care(
     r: MatRef<'_, f64>,
     cross: Option<MatRef<'_, f64>>,
     opts: &CareOptions,
-) -> Result<CareSolution, RiccatiError> {
+) -> Result<CareSolution, ControlError> {
     let n = a.nrows();
     if a.ncols() != n {
         return Err(LinalgError::NotSquare {
@@ -371,8 +276,8 @@ fn diagnose(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     red: &Reduced,
-    e: RiccatiError,
-) -> RiccatiError {
+    e: ControlError,
+) -> ControlError {
     if let Err(cause) = check_stabilizable(a, b) {
         return cause;
     }
@@ -395,14 +300,14 @@ fn diagnose(
             }
         });
     if closest.re.abs() <= tol {
-        return RiccatiError::ImaginaryAxis {
+        return ControlError::ImaginaryAxis {
             re: closest.re,
             im: closest.im,
             tol,
         };
     }
     match e {
-        RiccatiError::SignStalled { iterations, .. } => RiccatiError::SignStalled {
+        ControlError::SignStalled { iterations, .. } => ControlError::SignStalled {
             re: closest.re,
             im: closest.im,
             iterations,
@@ -418,7 +323,7 @@ fn solve(
     cross: Option<MatRef<'_, f64>>,
     red: &Reduced,
     opts: &CareOptions,
-) -> Result<CareSolution, RiccatiError> {
+) -> Result<CareSolution, ControlError> {
     let n = red.n;
     let m = b.ncols();
     let tol = opts
@@ -436,7 +341,7 @@ fn solve(
             // tolerance: the Hamiltonian eigenvalue nearest the axis is (numerically) on it
             return finish(a, b, q, cross, red, x, it, opts.refine_steps, tol, false).map_err(
                 |e| match e {
-                    RiccatiError::NoConvergence { .. } => RiccatiError::SignStalled {
+                    ControlError::NoConvergence { .. } => ControlError::SignStalled {
                         re: f64::NAN,
                         im: f64::NAN,
                         iterations: it,
@@ -466,7 +371,7 @@ fn solve(
                         // Bass's gain can be so poor (its Gramian's condition grows
                         // exponentially with n for few inputs) that Newton needs more than
                         // max_iter halvings: restart from the sign method's gain
-                        Some(Err(RiccatiError::NoConvergence { .. })) | None => {
+                        Some(Err(ControlError::NoConvergence { .. })) | None => {
                             let (x, _) = sign_solution(red, opts.max_iter)?;
                             gain(red, &x)
                         }
@@ -507,7 +412,7 @@ fn finish(
     newton_limit: usize,
     tol: f64,
     newton: bool,
-) -> Result<CareSolution, RiccatiError> {
+) -> Result<CareSolution, ControlError> {
     let mut x = x0;
     let mut steps = Vec::new();
     let mut res = relative_residual(a, b, q, cross, red, &x);
@@ -565,7 +470,7 @@ fn finish(
     // the attainable residual grows with the conditioning (n·ε·κ); beyond √ε the iterate is
     // not a solution in any useful sense
     if res > f64::EPSILON.sqrt() {
-        return Err(RiccatiError::NoConvergence {
+        return Err(ControlError::NoConvergence {
             what: if newton {
                 "Newton-Kleinman"
             } else {
@@ -589,12 +494,12 @@ fn finish(
             }
         });
     if worst.re >= 0.0 {
-        return Err(RiccatiError::NotStabilizing { max_re: worst.re });
+        return Err(ControlError::NotStabilizing { max_re: worst.re });
     }
     // a closed loop within rounding of the axis: the Hamiltonian's eigenvalue is on it
     let tol_axis = axis_tol(frob(acl.as_ref()), red.n);
     if worst.re >= -tol_axis {
-        return Err(RiccatiError::ImaginaryAxis {
+        return Err(ControlError::ImaginaryAxis {
             re: worst.re,
             im: worst.im,
             tol: tol_axis,
@@ -616,12 +521,15 @@ fn reduce(
     q: MatRef<'_, f64>,
     r: MatRef<'_, f64>,
     cross: Option<MatRef<'_, f64>>,
-) -> Result<Reduced, RiccatiError> {
+) -> Result<Reduced, ControlError> {
     let n = a.nrows();
     let m = b.ncols();
     let llt = r
         .llt(Side::Lower)
-        .map_err(|e| RiccatiError::RNotPositiveDefinite(format!("Cholesky failed ({e:?})")))?;
+        .map_err(|e| ControlError::NotPositiveDefinite {
+            what: "R",
+            why: format!("Cholesky failed ({e:?})"),
+        })?;
     // condition: reject an R whose Cholesky factor has a pivot below √ε of the largest
     let l = llt.L();
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
@@ -630,9 +538,10 @@ fn reduce(
         hi = hi.max(l[(i, i)].abs());
     }
     if lo <= f64::EPSILON.sqrt() * 1e-4 * hi {
-        return Err(RiccatiError::RNotPositiveDefinite(format!(
-            "numerically singular (Cholesky pivots from {lo:e} to {hi:e})"
-        )));
+        return Err(ControlError::NotPositiveDefinite {
+            what: "R",
+            why: format!("numerically singular (Cholesky pivots from {lo:e} to {hi:e})"),
+        });
     }
     let rinv_bt = llt.solve(b.transpose().to_owned());
     let rinv_nt = match cross {
@@ -707,7 +616,7 @@ fn unreached_eigenvalue(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     select: impl Fn(c64, f64) -> bool,
-) -> Result<Option<(c64, f64, f64)>, RiccatiError> {
+) -> Result<Option<(c64, f64, f64)>, ControlError> {
     let norm = frob(a).max(frob(b));
     let tol = pbh_tol(norm, a.nrows());
     for z in dense_eigenvalues(a)? {
@@ -721,10 +630,10 @@ fn unreached_eigenvalue(
     Ok(None)
 }
 
-fn check_stabilizable(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<(), RiccatiError> {
+fn check_stabilizable(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<(), ControlError> {
     let n = a.nrows();
     match unreached_eigenvalue(a, b, |z, norm| z.re >= -pbh_tol(norm, n))? {
-        Some((z, margin, tol)) => Err(RiccatiError::NotStabilizable {
+        Some((z, margin, tol)) => Err(ControlError::NotStabilizable {
             re: z.re,
             im: z.im,
             margin,
@@ -750,7 +659,7 @@ fn axis_tol(norm: f64, n: usize) -> f64 {
 /// solution exists. (An undetectable eigenvalue off the axis does not prevent one: the
 /// stabilizing solution then reflects it, X is only semidefinite, and it is the optimum over
 /// stabilizing controls — what a prescribed degree of stability with Q = 0 relies on.)
-fn check_detectable(red: &Reduced) -> Result<(), RiccatiError> {
+fn check_detectable(red: &Reduced) -> Result<(), ControlError> {
     let n = red.n;
     let qev = dense_eigenvalues(red.q_t.as_ref())?;
     let qmax = qev.iter().map(|z| z.re.abs()).fold(0.0, f64::max);
@@ -775,7 +684,7 @@ fn check_detectable(red: &Reduced) -> Result<(), RiccatiError> {
     match unreached_eigenvalue(at.as_ref(), qs.as_ref(), |z, norm| {
         z.re.abs() <= axis_tol(norm, n)
     })? {
-        Some((z, margin, tol)) => Err(RiccatiError::NotDetectable {
+        Some((z, margin, tol)) => Err(ControlError::NotDetectable {
             re: z.re,
             im: z.im,
             margin,
@@ -823,7 +732,7 @@ fn lartg(f: c64, g: c64) -> (f64, c64) {
 
 /// Laub's method ([`CareMethod::Schur`]): X from the ordered complex Schur form of the
 /// Hamiltonian.
-fn schur_solution(red: &Reduced) -> Result<Mat<f64>, RiccatiError> {
+fn schur_solution(red: &Reduced) -> Result<Mat<f64>, ControlError> {
     let n = red.n;
     let nn = 2 * n;
     let c = symplectic_scale(red);
@@ -889,7 +798,7 @@ fn schur_solution(red: &Reduced) -> Result<Mat<f64>, RiccatiError> {
         .max(f64::MIN_POSITIVE);
     let axis_tol = 100.0 * nn as f64 * f64::EPSILON * scale;
     if let Some(i) = (0..nn).find(|&i| tc[i][i].re.abs() <= axis_tol) {
-        return Err(RiccatiError::ImaginaryAxis {
+        return Err(ControlError::ImaginaryAxis {
             re: tc[i][i].re,
             im: tc[i][i].im,
             tol: axis_tol,
@@ -924,7 +833,7 @@ fn schur_solution(red: &Reduced) -> Result<Mat<f64>, RiccatiError> {
         }
     }
     if (0..n).any(|i| !stable(tc[i][i])) || (n..nn).any(|i| stable(tc[i][i])) {
-        return Err(RiccatiError::SignStalled {
+        return Err(ControlError::SignStalled {
             re: f64::NAN,
             im: f64::NAN,
             iterations: 0,
@@ -941,7 +850,7 @@ fn schur_solution(red: &Reduced) -> Result<Mat<f64>, RiccatiError> {
 
 /// The stable invariant subspace from the eigenvectors of H (faer) — the fallback of
 /// [`schur_solution`]; X = c · V₂₁V₁₁⁻¹ over the n eigenvectors with Re λ < 0.
-fn eigenvector_solution(h: &Mat<f64>, n: usize, c: f64) -> Result<Mat<f64>, RiccatiError> {
+fn eigenvector_solution(h: &Mat<f64>, n: usize, c: f64) -> Result<Mat<f64>, ControlError> {
     let eig = h.eigen().map_err(|_| LinalgError::NoConvergence {
         what: "Hamiltonian eigenvectors",
         block: None,
@@ -952,7 +861,7 @@ fn eigenvector_solution(h: &Mat<f64>, n: usize, c: f64) -> Result<Mat<f64>, Ricc
         let i = (0..2 * n)
             .min_by(|&p, &q| lam[p].re.abs().total_cmp(&lam[q].re.abs()))
             .unwrap_or(0);
-        return Err(RiccatiError::SignStalled {
+        return Err(ControlError::SignStalled {
             re: lam[i].re,
             im: lam[i].im,
             iterations: 0,
@@ -969,7 +878,7 @@ fn eigenvector_solution(h: &Mat<f64>, n: usize, c: f64) -> Result<Mat<f64>, Ricc
 }
 
 /// The sign-function solution: (X, iterations).
-fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), RiccatiError> {
+fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), ControlError> {
     let n = red.n;
     let c = symplectic_scale(red);
     let (y, it) = stable_subspace_solution(hamiltonian(red, c), n, max_iter)?;
@@ -982,9 +891,9 @@ fn stable_subspace_solution(
     h: Mat<f64>,
     n: usize,
     max_iter: usize,
-) -> Result<(Mat<f64>, usize), RiccatiError> {
+) -> Result<(Mat<f64>, usize), ControlError> {
     // the Hamiltonian eigenvalue nearest the axis is filled in by `diagnose`
-    let stalled = |iterations: usize| RiccatiError::SignStalled {
+    let stalled = |iterations: usize| ControlError::SignStalled {
         re: f64::NAN,
         im: f64::NAN,
         iterations,
@@ -1055,7 +964,7 @@ fn stable_subspace_solution(
 }
 
 /// Whether Ã − GX is stable.
-fn stabilizing(red: &Reduced, x: &Mat<f64>) -> Result<bool, RiccatiError> {
+fn stabilizing(red: &Reduced, x: &Mat<f64>) -> Result<bool, ControlError> {
     let ak = &red.a_t - g_times(red, x);
     Ok(dense_eigenvalues(ak.as_ref())?.iter().all(|z| z.re < 0.0))
 }
@@ -1066,7 +975,7 @@ fn newton_step(
     red: &Reduced,
     x: &Mat<f64>,
     rx: &Mat<f64>,
-) -> Result<(Mat<f64>, f64), RiccatiError> {
+) -> Result<(Mat<f64>, f64), ControlError> {
     let ak = &red.a_t - g_times(red, x);
     // (Ã − GX)ᵀ N + N (Ã − GX) + R(X) = 0
     let nstep = lyapunov(ak.as_ref(), rx.as_ref())?.x;
@@ -1161,12 +1070,12 @@ fn initial_x(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     k0: &Mat<f64>,
-) -> Result<Mat<f64>, RiccatiError> {
+) -> Result<Mat<f64>, ControlError> {
     let acl = a - b * k0;
     let ev = dense_eigenvalues(acl.as_ref())?;
     let max_re = ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
     if max_re >= 0.0 {
-        return Err(RiccatiError::InitialGainNotStabilizing { max_re });
+        return Err(ControlError::InitialGainNotStabilizing { max_re });
     }
     let kt = k0 - &red.rinv_nt;
     let cost = sym(&(&red.q_t + kt.transpose() * &red.r * &kt));

@@ -1,5 +1,6 @@
 //! Second-order structures `ẍ = A x + D′ ẋ + B u` (Chapter III eqs 8–15).
 
+use super::ControlError;
 use faer::{Mat, MatRef};
 use serde::Serialize;
 
@@ -17,7 +18,7 @@ pub fn second_order_pair(
     a: MatRef<'_, f64>,
     d: Option<MatRef<'_, f64>>,
     b: MatRef<'_, f64>,
-) -> Result<(Mat<f64>, Mat<f64>), LinalgError> {
+) -> Result<(Mat<f64>, Mat<f64>), ControlError> {
     check_pair(a, b)?;
     let n = a.nrows();
     if let Some(d) = d {
@@ -26,7 +27,8 @@ pub fn second_order_pair(
                 what: "damping matrix D'",
                 expected: format!("{n} x {n} (the shape of A)"),
                 found: format!("{} x {}", d.nrows(), d.ncols()),
-            });
+            }
+            .into());
         }
         check_finite(d, "damping matrix D'")?;
     }
@@ -74,7 +76,7 @@ pub fn second_order_controllability(
     d: Option<MatRef<'_, f64>>,
     b: MatRef<'_, f64>,
     opts: &ControllabilityOptions,
-) -> Result<SecondOrder, LinalgError> {
+) -> Result<SecondOrder, ControlError> {
     let (abar, bbar) = second_order_pair(a, d, b)?;
     let undamped =
         d.is_none_or(|d| (0..d.ncols()).all(|j| (0..d.nrows()).all(|i| d[(i, j)] == 0.0)));

@@ -1,5 +1,6 @@
 //! The orthogonal controllability staircase with audited rank decisions and a PBH arbiter.
 
+use super::ControlError;
 use faer::linalg::matmul::matmul;
 use faer::{c64, Accum, Mat, MatRef, Par};
 use serde::Serialize;
@@ -468,21 +469,23 @@ pub fn controllability(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     opts: &ControllabilityOptions,
-) -> Result<Controllability, LinalgError> {
+) -> Result<Controllability, ControlError> {
     check_pair(a, b)?;
     if let Some(t) = opts.tol {
         if !(t.is_finite() && t >= 0.0) {
             return Err(LinalgError::BadTolerance {
                 what: "controllability tolerance",
                 value: t,
-            });
+            }
+            .into());
         }
     }
     if !(opts.close_factor.is_finite() && opts.close_factor >= 1.0) {
         return Err(LinalgError::BadTolerance {
             what: "controllability close_factor (must be >= 1)",
             value: opts.close_factor,
-        });
+        }
+        .into());
     }
     let n = a.nrows();
     let m = b.ncols();

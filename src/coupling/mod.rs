@@ -1,6 +1,5 @@
 //! Rigid/flexible coupling coefficients of a lumped-mass model (NASA CR-169360 Chapter VI,
-//! eqs 6.12–6.13), the rigid-body modes computed from geometry and masses, and the mass
-//! distribution of the Hoop/Column antenna (Table 6.1).
+//! eqs 6.12–6.13) and the rigid-body modes computed from geometry and masses.
 //!
 //! `H_αβ⁽ⁿ⁾ = Σᵢ (ξ_α)ᵢ (φ_β⁽ⁿ⁾)ᵢ mᵢ` couples the rigid rotation to mode n, `L_αβ⁽ᵐⁿ⁾ = Σᵢ (φ_α⁽ᵐ⁾)ᵢ (φ_β⁽ⁿ⁾)ᵢ mᵢ`
 //! couples modes m and n; the report evaluated them point by point in loops (its Fig. 6.2); here
@@ -14,7 +13,6 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, Par};
 use serde::Serialize;
 
-pub mod table6_1;
 pub mod terms;
 
 /// Errors of the coupling kernels.
@@ -259,6 +257,101 @@ impl ModalCoupling {
         }
         t
     }
+
+    /// `trace L⁽ᵐⁿ⁾ = Σᵢ mᵢ φ⁽ᵐ⁾ᵢ·φ⁽ⁿ⁾ᵢ`: the modal mass matrix of the translational part
+    /// (N × N).
+    pub fn trace(&self) -> Mat<f64> {
+        let n = self.l[0][0].nrows();
+        Mat::from_fn(n, n, |m, k| (0..3).map(|a| self.l[a][a][(m, k)]).sum())
+    }
+
+    /// The `count` largest `|L_αβ⁽ᵐⁿ⁾|` with m ≠ n, largest first: the strongest couplings
+    /// between different modes. O(9 N² log N²).
+    pub fn largest_intermodal(&self, count: usize) -> Vec<CouplingEntry> {
+        let nm = self.l[0][0].nrows();
+        let mut entries = Vec::with_capacity(9 * nm * nm.saturating_sub(1));
+        for m in 0..nm {
+            for n in (0..nm).filter(|&n| n != m) {
+                for alpha in 0..3 {
+                    for beta in 0..3 {
+                        entries.push(CouplingEntry {
+                            m,
+                            n,
+                            alpha,
+                            beta,
+                            value: self.l[alpha][beta][(m, n)],
+                        });
+                    }
+                }
+            }
+        }
+        entries.sort_by(|x, y| y.value.abs().total_cmp(&x.value.abs()));
+        entries.truncate(count);
+        entries
+    }
+}
+
+/// The mass properties of a lumped-mass model with its coupling coefficients H (eq 6.12) and L
+/// (eq 6.13), as [`coefficients`] returns them.
+#[derive(Clone, Debug, Serialize)]
+pub struct CouplingOutcome {
+    /// Mass points.
+    pub points: usize,
+    /// Modes.
+    pub modes: usize,
+    /// Total mass (units of the masses).
+    pub total_mass: f64,
+    /// Centre of mass.
+    pub center: [f64; 3],
+    /// Inertia tensor about the centre of mass.
+    pub inertia: [[f64; 3]; 3],
+    /// H⁽ⁿ⁾ per mode, `h[n][α][β]` (eq 6.12), coordinates as given.
+    pub h: Vec<[[f64; 3]; 3]>,
+    /// trace L⁽ᵐⁿ⁾ = Σ mᵢ φ⁽ᵐ⁾·φ⁽ⁿ⁾ (the modal mass matrix of the translational part), row-major.
+    pub l_trace: Vec<Vec<f64>>,
+    /// The largest |L_αβ⁽ᵐⁿ⁾| with m ≠ n (up to 10): the strongest intra-modal couplings.
+    pub largest_intermodal: Vec<CouplingEntry>,
+}
+
+/// H and L of a lumped-mass model with its total mass, centre of mass and inertia, and the ten
+/// strongest couplings between different modes. O(k N²) (see [`modal_coupling_coefficients`]).
+///
+/// # Errors
+/// As [`first_moment_coefficients`] and [`modal_coupling_coefficients`].
+pub fn coefficients(
+    points: &MassPoints,
+    shapes: &ModeShapes,
+) -> Result<CouplingOutcome, CouplingError> {
+    let h = first_moment_coefficients(points, shapes)?;
+    let l = modal_coupling_coefficients(points, shapes)?;
+    let t = l.trace();
+    Ok(CouplingOutcome {
+        points: points.coords.len(),
+        modes: shapes.count(),
+        total_mass: points.total(),
+        center: points.center(),
+        inertia: points.inertia(),
+        h,
+        l_trace: (0..t.nrows())
+            .map(|i| (0..t.ncols()).map(|j| t[(i, j)]).collect())
+            .collect(),
+        largest_intermodal: l.largest_intermodal(10),
+    })
+}
+
+/// One coefficient `L_αβ⁽ᵐⁿ⁾` (see [`ModalCoupling::largest_intermodal`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CouplingEntry {
+    /// Mode m (0-based).
+    pub m: usize,
+    /// Mode n (0-based).
+    pub n: usize,
+    /// α (0 = x, 1 = y, 2 = z).
+    pub alpha: usize,
+    /// β.
+    pub beta: usize,
+    /// L_αβ⁽ᵐⁿ⁾.
+    pub value: f64,
 }
 
 /// `L_αβ⁽ᵐⁿ⁾` (eq 6.13) for all pairs, as nine products `Φ_αᵀ diag(m) Φ_β`.

@@ -21,12 +21,11 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod eigen;
-pub mod hoop_column;
-pub mod input;
 
 use std::collections::HashMap;
 
 use faer::sparse::{SparseColMat, Triplet};
+use faer::Mat;
 use serde::Serialize;
 
 /// Dof per node.
@@ -58,8 +57,11 @@ pub enum FeError {
     Request(String),
 }
 
-/// Cross-section and material of a frame element (SI: Pa, m², m⁴, kg/m³).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// Cross-section and material of a frame element (SI: Pa, m², m⁴, kg/m³). As a serde record
+/// (model specs in TOML), unknown fields are errors and an absent `density` is 0 (a massless
+/// element, whose mass is carried by point masses).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Section {
     /// Young's modulus E.
     pub e: f64,
@@ -75,7 +77,25 @@ pub struct Section {
     pub j: f64,
     /// Density ρ (the element's mass per length is ρA; its torsional inertia per length
     /// ρ(I_y + I_z)).
+    #[serde(default)]
     pub density: f64,
+}
+
+impl Section {
+    /// A thin-walled circular tube of diameter `d` and wall `t` (m), massless: A = πdt,
+    /// I = πd³t/8, J = 2I.
+    pub fn tube(e: f64, g: f64, d: f64, t: f64) -> Self {
+        let i = std::f64::consts::PI * d.powi(3) * t / 8.0;
+        Section {
+            e,
+            g,
+            area: std::f64::consts::PI * d * t,
+            iy: i,
+            iz: i,
+            j: 2.0 * i,
+            density: 0.0,
+        }
+    }
 }
 
 /// A frame element between two nodes (indices into [`FeModel::nodes`]).
@@ -156,6 +176,21 @@ pub struct Assembled {
     pub inactive: Vec<usize>,
     /// Total mass of the model (kg): elements and point masses.
     pub total_mass: f64,
+}
+
+impl Assembled {
+    /// Shapes on the active dof (rows as [`Assembled::dofs`]) spread to all six dof of each of
+    /// `nodes` nodes (fixed and inactive dof zero): `6 · nodes` rows, one column per mode, as
+    /// the modal data of [`crate::model::ModalData`] has them.
+    pub fn nodal_shapes(&self, shapes: &Mat<f64>, nodes: usize) -> Mat<f64> {
+        let mut out = Mat::<f64>::zeros(DOF * nodes, shapes.ncols());
+        for (r, &g) in self.dofs.iter().enumerate() {
+            for c in 0..shapes.ncols() {
+                out[(g, c)] = shapes[(r, c)];
+            }
+        }
+        out
+    }
 }
 
 fn bad(m: String) -> FeError {

@@ -1,5 +1,7 @@
 //! Numbers printed in Fortran `D` format whose `D` the report's transcription lost.
 
+use super::IoError;
+
 /// Parses a number from the transcription of NASA CR-169360 Table 5.2, printed by Fortran as
 /// `0.449003D-12` and transcribed with the `D` read as a zero: `0.4490030-12` is
 /// `0.449003e-12`, `0.6358480 00` is `0.635848`, `-0.2095890-04` is `-0.209589e-4`, and a bare
@@ -12,7 +14,7 @@
 /// Written by hand because the format is an artefact of this transcription: no crate parses it.
 ///
 /// # Errors
-/// A message naming the token when it does not have that form.
+/// [`IoError::Parse`] naming the token when it does not have that form.
 ///
 /// # Examples
 /// ```
@@ -23,13 +25,18 @@
 /// assert_eq!(parse_fortran_lost_d("0.0").unwrap(), 0.0);
 /// assert!(parse_fortran_lost_d("0.449003D-12x").is_err());
 /// ```
-pub fn parse_fortran_lost_d(token: &str) -> Result<f64, String> {
+pub fn parse_fortran_lost_d(token: &str) -> Result<f64, IoError> {
     let t = token.trim();
     if t == "0.0" {
         return Ok(0.0);
     }
-    let bad =
-        || format!("'{token}' is not a lost-D Fortran number like 0.4490030-12 or 0.6358480 00");
+    let bad = || IoError::Parse {
+        source_name: "lost-D Fortran number".into(),
+        message: format!(
+            "'{}' is not a lost-D Fortran number like 0.4490030-12 or 0.6358480 00",
+            super::excerpt(token)
+        ),
+    };
     let (sign, body) = match t.as_bytes().first() {
         Some(b'-') => (-1.0, &t[1..]),
         Some(b'+') => (1.0, &t[1..]),

@@ -13,13 +13,16 @@
 //! [`ModalFile::rigid_clamped`]; a larger negative eigenvalue (an unstable or buckled model) is
 //! an error.
 
+#[cfg(feature = "formats")]
 use std::collections::HashMap;
 use std::path::Path;
 
 use faer::Mat;
 
 use super::{parse_matrix_market, parse_punch, IoError, PunchEigenvectors, PunchOptions};
-use crate::model::{Dof, ModalData, ModelError, DOF_PER_POINT};
+#[cfg(feature = "formats")]
+use crate::model::Dof;
+use crate::model::{ModalData, ModelError, DOF_PER_POINT};
 
 /// Options of the modal readers.
 #[derive(Clone, Debug)]
@@ -96,7 +99,13 @@ pub fn read_modal_data(path: &Path, opts: &ModalReadOptions) -> Result<ModalFile
         .unwrap_or_default();
     match ext.as_str() {
         "pch" | "punch" => parse_modal_punch(&text, &name, opts),
+        #[cfg(feature = "formats")]
         "csv" => parse_modal_csv(&text, &name, opts),
+        #[cfg(not(feature = "formats"))]
+        "csv" => Err(IoError::Parse {
+            source_name: name,
+            message: "modal CSV needs the `formats` feature of flexspace".into(),
+        }),
         "mtx" => parse_modal_mtx(&text, &name, opts),
         _ => Err(IoError::Parse {
             source_name: name,
@@ -210,6 +219,7 @@ fn masses_or_unit(
     })
 }
 
+#[cfg(feature = "formats")]
 /// Modal data from CSV: a header `grid,dof,<mode names…>`, one row per (grid, dof) — dof 1–6
 /// or T1 T2 T3 R1 R2 R3, every grid with all six — and optional rows `omega,,…` (rad/s) and
 /// `modal_mass,,…`; `#` starts a comment. Grids are kept in the order of first appearance.

@@ -22,6 +22,25 @@ pub enum CharpolyMethod {
     Eig,
 }
 
+/// Options of [`charpoly`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct CharpolyOptions {
+    /// The method (default: Hessenberg).
+    pub method: CharpolyMethod,
+}
+
+impl From<CharpolyMethod> for CharpolyOptions {
+    fn from(method: CharpolyMethod) -> Self {
+        CharpolyOptions { method }
+    }
+}
+
+/// Largest order [`leverrier`] accepts: its n products cost O(n⁴) time and its Faddeev sequence
+/// O(n³) memory (1 GiB at n = 512, 128 MiB at this limit), and its coefficients lose accuracy
+/// long before (a few digits at n = 30 on random matrices).
+pub const LEVERRIER_MAX_ORDER: usize = 256;
+
 /// A monic characteristic polynomial `det(λI − A) = λⁿ + c₁λⁿ⁻¹ + … + cₙ`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Charpoly {
@@ -50,8 +69,10 @@ impl Charpoly {
 ///
 /// # Errors
 /// [`LinalgError::NotSquare`], [`LinalgError::NonFinite`], [`LinalgError::NoConvergence`]
-/// (eigenvalue route), [`LinalgError::Overflow`] when a coefficient exceeds the double range.
-pub fn charpoly(a: MatRef<'_, f64>, method: CharpolyMethod) -> Result<Charpoly, LinalgError> {
+/// (eigenvalue route), [`LinalgError::Overflow`] when a coefficient exceeds the double range,
+/// [`LinalgError::TooLarge`] for Leverrier beyond [`LEVERRIER_MAX_ORDER`].
+pub fn charpoly(a: MatRef<'_, f64>, opts: &CharpolyOptions) -> Result<Charpoly, LinalgError> {
+    let method = opts.method;
     let coefficients = match method {
         CharpolyMethod::Leverrier => leverrier(a)?.coefficients,
         CharpolyMethod::Hessenberg => hessenberg_charpoly(a)?,
@@ -98,8 +119,16 @@ pub struct Leverrier {
 /// As [`charpoly`].
 pub fn leverrier(a: MatRef<'_, f64>) -> Result<Leverrier, LinalgError> {
     check_square(a)?;
-    check_finite(a, "matrix")?;
     let n = a.nrows();
+    if n > LEVERRIER_MAX_ORDER {
+        return Err(LinalgError::TooLarge {
+            what: "Leverrier's method",
+            n,
+            limit: LEVERRIER_MAX_ORDER,
+            why: "O(n^4) time and O(n^3) memory; use the Hessenberg method",
+        });
+    }
+    check_finite(a, "matrix")?;
     let k = pow2_exponent(max_abs(a));
     let s = scaled_by_pow2(a, k);
     let mut coefficients = vec![1.0];

@@ -11,7 +11,8 @@ mod rank;
 mod sylvester;
 
 pub use charpoly::{
-    charpoly, eig_charpoly, hessenberg_charpoly, leverrier, Charpoly, CharpolyMethod, Leverrier,
+    charpoly, eig_charpoly, hessenberg_charpoly, leverrier, Charpoly, CharpolyMethod,
+    CharpolyOptions, Leverrier, LEVERRIER_MAX_ORDER,
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigen, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
@@ -68,6 +69,18 @@ pub enum LinalgError {
         what: &'static str,
         /// Its index.
         index: usize,
+    },
+    /// A problem larger than the method accepts (its time or memory would not be reasonable).
+    #[error("{what} accepts order up to {limit}, but the matrix has order {n}: {why}")]
+    TooLarge {
+        /// Which method.
+        what: &'static str,
+        /// The order given.
+        n: usize,
+        /// The largest accepted.
+        limit: usize,
+        /// Why, and what to use instead.
+        why: &'static str,
     },
     /// A user-given tolerance is negative or not finite.
     #[error("{what} = {value} is invalid: it must be finite and >= 0")]
@@ -145,6 +158,24 @@ pub(crate) fn rows(m: &faer::Mat<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows())
         .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
         .collect()
+}
+
+/// Serialises a matrix as row-major nested sequences, for `#[serde(serialize_with = …)]` on
+/// outcome fields that hold a matrix (JSON output).
+///
+/// # Errors
+/// The serializer's.
+pub(crate) fn serialize_rows<S: serde::Serializer>(
+    m: &faer::Mat<f64>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(m.nrows()))?;
+    for i in 0..m.nrows() {
+        let row: Vec<f64> = (0..m.ncols()).map(|j| m[(i, j)]).collect();
+        seq.serialize_element(&row)?;
+    }
+    seq.end()
 }
 
 /// Largest absolute entry.

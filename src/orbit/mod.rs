@@ -11,9 +11,22 @@ pub use dumbbell::{free_free_hinge_slopes, DumbbellBeam};
 pub use harmonic::{eq_4_26_forcing, ForcedOscillator, Sinusoid};
 pub use vertical::{Eq426, LocalVerticalBeam};
 
-/// Errors of the orbit kernels.
+/// Errors of the orbit kernels and their scenarios.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OrbitError {
+    /// A scenario value out of range.
+    #[error("scenario: field `{field}` = {value} is invalid: {why}")]
+    Scenario {
+        /// Dotted path of the field.
+        field: String,
+        /// The value.
+        value: f64,
+        /// The rule.
+        why: &'static str,
+    },
+    /// The integration failed.
+    #[error("scenario: integration failed: {0}")]
+    Ode(#[from] crate::ode::OdeError),
     /// A parameter out of its range.
     #[error("{what} = {value} is invalid: {why}")]
     BadParameter {

@@ -1,34 +1,14 @@
-//! Simulation scenarios: a TOML file describing one run (model and its parameters, initial
-//! conditions, duration, output rate, integrator, optional orbit altitude), parsed with serde
-//! (`toml`), every unknown field refused by name and every value range-checked by name.
+//! Simulation scenarios: one run described as a serde record (model and its parameters, initial
+//! conditions, duration, output rate, integrator, optional orbit altitude), every unknown field
+//! refused by name and every value range-checked by name ([`Scenario::validate`]; the TOML
+//! reader is `crate::io::parse_orbit_scenario`).
 
 use serde::{Deserialize, Serialize};
 
 use super::dumbbell::{free_free_hinge_slopes, DumbbellBeam};
 use super::vertical::{Eq426, LocalVerticalBeam};
+use super::OrbitError;
 use crate::ode::{integrate_observed, Method, OdeError, OdeOptions, OdeSystem, Stats};
-
-/// Errors of scenarios.
-#[derive(Debug, thiserror::Error)]
-pub enum ScenarioError {
-    /// Not TOML, an unknown field, a missing field or a wrong type (toml's message names the
-    /// field and the line).
-    #[error("scenario: {0}")]
-    Parse(String),
-    /// A value out of range.
-    #[error("scenario: field `{field}` = {value} is invalid: {why}")]
-    Range {
-        /// Dotted path of the field.
-        field: String,
-        /// The value.
-        value: f64,
-        /// The rule.
-        why: &'static str,
-    },
-    /// The integration failed.
-    #[error("scenario: integration failed: {0}")]
-    Ode(#[from] OdeError),
-}
 
 /// A scenario file.
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -236,11 +216,11 @@ pub struct OrbitSpec {
 /// Largest number of output points (memory guard: 8 columns × 10⁷ doubles).
 pub const MAX_OUTPUTS: f64 = 1e7;
 
-fn range(field: &str, value: f64, ok: bool, why: &'static str) -> Result<(), ScenarioError> {
+fn range(field: &str, value: f64, ok: bool, why: &'static str) -> Result<(), OrbitError> {
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(ScenarioError::Range {
+        Err(OrbitError::Scenario {
             field: field.to_string(),
             value,
             why,
@@ -249,7 +229,7 @@ fn range(field: &str, value: f64, ok: bool, why: &'static str) -> Result<(), Sce
 }
 
 /// `model.omega1` > 0 and, when given, `model.omega2` > 0.
-fn check_frequencies(omega1: f64, omega2: Option<f64>) -> Result<(), ScenarioError> {
+fn check_frequencies(omega1: f64, omega2: Option<f64>) -> Result<(), OrbitError> {
     range("model.omega1", omega1, omega1 > 0.0, "must be > 0")?;
     if let Some(w) = omega2 {
         range("model.omega2", w, w > 0.0, "must be > 0")?;
@@ -258,7 +238,7 @@ fn check_frequencies(omega1: f64, omega2: Option<f64>) -> Result<(), ScenarioErr
 }
 
 /// Every `model.modal_coefficients[i]` finite.
-fn check_modal_coefficients(c: &[f64; 2]) -> Result<(), ScenarioError> {
+fn check_modal_coefficients(c: &[f64; 2]) -> Result<(), OrbitError> {
     for (i, v) in c.iter().enumerate() {
         range(
             &format!("model.modal_coefficients[{i}]"),
@@ -294,28 +274,11 @@ impl Scenario {
         s
     }
 
-    /// Parses and validates a scenario.
+    /// Checks every value of the scenario against its range.
     ///
     /// # Errors
-    /// [`ScenarioError::Parse`] (syntax, unknown or missing fields, types — toml names the
-    /// field), [`ScenarioError::Range`] (the dotted field name and the rule).
-    pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| {
-            // one line: the position (1-based line) and toml's message
-            let line = e
-                .span()
-                .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1);
-            let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
-            ScenarioError::Parse(match line {
-                Some(l) => format!("line {l}: {msg}"),
-                None => msg,
-            })
-        })?;
-        s.validate()?;
-        Ok(s)
-    }
-
-    fn validate(&self) -> Result<(), ScenarioError> {
+    /// [`OrbitError::Scenario`] naming the dotted field and the rule.
+    pub fn validate(&self) -> Result<(), OrbitError> {
         match &self.model {
             ModelSpec::LocalVertical {
                 pitch_coefficient,
@@ -453,7 +416,7 @@ impl Scenario {
         )?;
         match (r.method, r.step) {
             (MethodSpec::Rk4, None) => {
-                return Err(ScenarioError::Range {
+                return Err(OrbitError::Scenario {
                     field: "run.step".into(),
                     value: f64::NAN,
                     why: "RK4 needs a fixed step",
@@ -496,8 +459,8 @@ impl Scenario {
     /// Runs the scenario; `progress(τ, τ_end)` is called after every accepted step.
     ///
     /// # Errors
-    /// [`ScenarioError::Ode`].
-    pub fn run(&self, progress: &mut dyn FnMut(f64, f64)) -> Result<Simulation, ScenarioError> {
+    /// [`OrbitError::Ode`].
+    pub fn run(&self, progress: &mut dyn FnMut(f64, f64)) -> Result<Simulation, OrbitError> {
         let tau_end = std::f64::consts::TAU * self.run.orbits;
         let n_out = (self.run.outputs_per_orbit as f64 * self.run.orbits)
             .round()
@@ -514,7 +477,7 @@ impl Scenario {
         opts.step = self.run.step;
         let i = &self.initial;
         let rate = |h_km: f64, field: &str| {
-            crate::solar::orbit_rate(h_km * 1e3).map_err(|_| ScenarioError::Range {
+            crate::solar::orbit_rate(h_km * 1e3).map_err(|_| OrbitError::Scenario {
                 field: field.to_string(),
                 value: h_km,
                 why: "must be a finite altitude >= 0",
@@ -573,7 +536,7 @@ impl Scenario {
             } => {
                 let slopes = match slopes {
                     Some(s) => s,
-                    None => free_free_hinge_slopes().map_err(|_| ScenarioError::Range {
+                    None => free_free_hinge_slopes().map_err(|_| OrbitError::Scenario {
                         field: "model.slopes".into(),
                         value: f64::NAN,
                         why: "the free-free modes could not be evaluated",

@@ -2,7 +2,8 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, data, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, Computed, Record, ReportError};
+use crate::data::golden;
 use crate::linalg::{dense_eigenvalues, numerical_rank, RankTolerance};
 
 /// The report's u is unspecified; any u below √ε shows the effect (the golden file says why 1e-9).
@@ -56,6 +57,6 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         "C3.precise_2".to_string(),
         Computed::num(svd.singular_values[1]),
     );
-    let rows = golden_rows(FILE, data::CHAPTER3)?;
+    let rows = golden_rows(FILE, golden::CHAPTER3)?;
     compare(FILE, &rows, c)
 }

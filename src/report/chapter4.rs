@@ -3,8 +3,9 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, data, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, Computed, Record, ReportError};
 use crate::beam::Mode;
+use crate::data::golden;
 use crate::solar::{
     linear_generalized_force, radiation_pressure, DeflectedBeam, DisturbanceModel, H0_REPORT,
     SOLAR_IRRADIANCE_IAU2015,
@@ -30,7 +31,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         what: "Chapter IV solar loads",
         message: e.to_string(),
     };
-    let golden = golden_rows(FILE, data::CHAPTER4)?;
+    let golden = golden_rows(FILE, golden::CHAPTER4)?;
     let published = |id: &str| -> Result<f64, ReportError> {
         golden
             .iter()

@@ -2,8 +2,9 @@
 
 use std::collections::BTreeMap;
 
-use super::figures::scenarios;
-use super::{compare, data, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, Computed, Record, ReportError};
+use crate::data::golden;
+use crate::data::scenarios;
 use crate::ode::{integrate, Method, OdeOptions};
 use crate::orbit::{
     eq_4_26_forcing, free_free_hinge_slopes, DumbbellBeam, Eq426, ForcedOscillator,
@@ -76,7 +77,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         what: "Chapter IV eq 4.27",
         message: e.to_string(),
     };
-    let golden = golden_rows(FILE, data::CHAPTER4_ORBIT)?;
+    let golden = golden_rows(FILE, golden::CHAPTER4_ORBIT)?;
     let s = eq_4_27().map_err(kerr)?;
     let coef = |om: f64| {
         s.terms
@@ -180,7 +181,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     };
     // the shipped scenarios behind Figs 4.12–4.16 are the single source of these runs' parameters
     let scenario = |text: &str| -> Result<crate::orbit::scenario::Scenario, ReportError> {
-        crate::orbit::scenario::Scenario::from_toml(text).map_err(|e| ReportError::Kernel {
+        crate::io::parse_orbit_scenario(text, "shipped scenario").map_err(|e| ReportError::Kernel {
             what: "Chapter IV dumbbell scenarios",
             message: e.to_string(),
         })

@@ -2,18 +2,14 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, data, golden_rows, Computed, Record, ReportError};
-use crate::coupling::table6_1::{
-    table6_1, totals, COMPONENTS, HOOP_POINTS, HOOP_POINT_LB, STATED_WEIGHT_LB,
-};
+use super::{compare, golden_rows, Computed, Record, ReportError};
+use crate::data::golden;
+use crate::data::{table6_1, totals, COMPONENTS, HOOP_POINTS, HOOP_POINT_LB, STATED_WEIGHT_LB};
 
 pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     const FILE: &str = "chapter6.csv";
-    let golden = golden_rows(FILE, data::CHAPTER6)?;
-    let rows = table6_1().map_err(|m| ReportError::Golden {
-        file: "table6_1.csv",
-        message: m,
-    })?;
+    let golden = golden_rows(FILE, golden::CHAPTER6)?;
+    let rows = table6_1()?;
     let t = totals(&rows);
     let mut c = BTreeMap::new();
     c.insert("C6.total_lb".to_string(), Computed::num(t.total_lb));

@@ -9,13 +9,14 @@ use std::collections::BTreeMap;
 
 use faer::{c64, Mat};
 
-use super::{compare, data, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, Computed, Record, ReportError};
 use crate::beam::{FreeFreeMode, Mode, Normalisation};
 use crate::control::CareOptions;
 use crate::control::{
     care, modal_decoupling, place, prescribed_stability, spillover, ModalModel, ModeTarget,
     PlaceOptions,
 };
+use crate::data::golden;
 use crate::linalg::dense_eigenvalues;
 
 /// An example's open- and closed-loop eigenvalues.
@@ -322,7 +323,7 @@ pub fn pole_maps() -> Result<Vec<PoleMap>, ReportError> {
 
 pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     const FILE: &str = "chapter2_control.csv";
-    let golden = golden_rows(FILE, data::CHAPTER2_CONTROL)?;
+    let golden = golden_rows(FILE, golden::CHAPTER2_CONTROL)?;
     let ex = examples()?;
     let mut c = BTreeMap::new();
     let on_line = ex.cluster_spread <= 1e-6;

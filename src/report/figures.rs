@@ -280,23 +280,6 @@ fn fig4_5() -> Result<Figure, SolarError> {
     })
 }
 
-/// The shipped scenarios behind Figs 4.11–4.16 (`scenarios/`, the single source of their
-/// parameters for the pictures).
-pub mod scenarios {
-    /// Fig. 4.11.
-    pub const FIG4_11: &str = include_str!("../../scenarios/fig4_11_local_vertical.toml");
-    /// Fig. 4.12.
-    pub const FIG4_12: &str = include_str!("../../scenarios/fig4_12_dumbbell.toml");
-    /// Fig. 4.13.
-    pub const FIG4_13: &str = include_str!("../../scenarios/fig4_13_dumbbell.toml");
-    /// Fig. 4.14.
-    pub const FIG4_14: &str = include_str!("../../scenarios/fig4_14_dumbbell.toml");
-    /// Fig. 4.15 (with the solar forcing; `Scenario::without_solar` for the solid line).
-    pub const FIG4_15: &str = include_str!("../../scenarios/fig4_15_dumbbell.toml");
-    /// Fig. 4.16.
-    pub const FIG4_16: &str = include_str!("../../scenarios/fig4_16_dumbbell.toml");
-}
-
 /// Figs 4.11–4.16, the time responses, from the shipped scenarios: θ in degrees and the other
 /// states against orbits (τ/2π). Fig. 4.15 runs the large-amplitude form of eqs 4.28–4.30
 /// (derived here: Ref. 2's nonlinear equations are not printed), with and without the solar
@@ -305,9 +288,10 @@ pub mod scenarios {
 /// # Errors
 /// A scenario failing to parse or run (reported, not hidden).
 pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
-    use crate::orbit::scenario::Scenario;
+    use crate::data::scenarios;
+    let parse = |text: &str| crate::io::parse_orbit_scenario(text, "shipped scenario");
     let run = |text: &str| -> Result<crate::orbit::scenario::Simulation, crate::Error> {
-        Ok(Scenario::from_toml(text)?.run(&mut |_, _| {})?)
+        Ok(parse(text)?.run(&mut |_, _| {})?)
     };
     let series = |sim: &crate::orbit::scenario::Simulation, k: usize, label: &str, deg: bool| {
         let col = sim.column(k);
@@ -381,7 +365,7 @@ pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
             ],
         });
     }
-    let drift_sc = Scenario::from_toml(scenarios::FIG4_14)?;
+    let drift_sc = parse(scenarios::FIG4_14)?;
     let mut fixed_sc = drift_sc.clone();
     fixed_sc.sun.annual_drift = false;
     let (d, f) = (drift_sc.run(&mut |_, _| {})?, fixed_sc.run(&mut |_, _| {})?);
@@ -398,7 +382,7 @@ pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
             ],
         )],
     });
-    let sc15 = Scenario::from_toml(scenarios::FIG4_15)?;
+    let sc15 = parse(scenarios::FIG4_15)?;
     let (with15, without15) = (
         sc15.run(&mut |_, _| {})?,
         sc15.without_solar().run(&mut |_, _| {})?,
@@ -438,13 +422,13 @@ pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
 /// # Errors
 /// The kernels' errors (as [`ReportError::Kernel`]).
 pub fn hoop_column_figures() -> Result<Vec<Figure>, ReportError> {
-    let kerr = |e: crate::Error| ReportError::Kernel {
+    let kerr = |e: crate::closed_loop::ClosedLoopError| ReportError::Kernel {
         what: "Hoop/Column figures",
         message: e.to_string(),
     };
-    let (s, _) = crate::app::hoop_column_summary(None, 34, None).map_err(kerr)?;
+    let s = crate::hoop_column::hoop_column_study(&Default::default(), 34)?;
     let mut groups: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
-    for m in &s.modes {
+    for m in &s.run.classes {
         let kind = if m.label == "rigid body" {
             "rigid body"
         } else if m.label.contains("torsion") {
@@ -480,15 +464,18 @@ pub fn hoop_column_figures() -> Result<Vec<Figure>, ReportError> {
                 .collect(),
         }],
     };
-    let text = include_str!("../../scenarios/closed_loop/hoop_column.toml");
-    let mut sc: crate::closed_loop::Scenario =
-        toml::from_str(text).map_err(|e| ReportError::Golden {
-            file: "scenarios/closed_loop/hoop_column.toml",
-            message: e.to_string(),
-        })?;
-    let st = crate::closed_loop::structure(&sc.model, std::path::Path::new(".")).map_err(kerr)?;
+    let mut sc = crate::closed_loop::parse_scenario(
+        crate::data::scenarios::CLOSED_LOOP_HOOP_COLUMN,
+        "scenarios/closed_loop/hoop_column.toml",
+    )
+    .map_err(|e| ReportError::Golden {
+        file: "scenarios/closed_loop/hoop_column.toml",
+        message: e.to_string(),
+    })?;
+    let source = crate::closed_loop::StructureSource::HoopColumn(Default::default());
+    let st = crate::closed_loop::structure(&source, sc.model.modes).map_err(kerr)?;
     let ideal = crate::closed_loop::run(&sc, &st).map_err(kerr)?;
-    sc.controller.sensing = "collocated".into();
+    sc.controller.sensing = crate::closed_loop::Sensing::Collocated;
     sc.simulation.duration = 1.0;
     let coll = crate::closed_loop::run(&sc, &st).map_err(kerr)?;
     let open: Vec<(f64, f64)> = st

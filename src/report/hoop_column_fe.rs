@@ -3,29 +3,27 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, data, golden_rows, Computed, Record, ReportError};
-use crate::coupling::table6_1::LB_TO_KG;
+use super::{compare, golden_rows, Computed, Record, ReportError};
+use crate::data::golden;
+use crate::data::LB_TO_KG;
 
 pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     const FILE: &str = "hoop_column_fe.csv";
-    let golden = golden_rows(FILE, data::HOOP_COLUMN_FE)?;
-    let kerr = |e: crate::Error| ReportError::Kernel {
-        what: "Hoop/Column-like frame model",
-        message: e.to_string(),
-    };
-    let (s, _) = crate::app::hoop_column_summary(None, 34, None).map_err(kerr)?;
+    let golden = golden_rows(FILE, golden::HOOP_COLUMN_FE)?;
+    let s = crate::hoop_column::hoop_column_study(&Default::default(), 34)?;
+    let classes = &s.run.classes;
     let mut c = BTreeMap::new();
     c.insert(
         "HCFE.total_lb".to_string(),
-        Computed::num(s.total_mass_kg / LB_TO_KG),
+        Computed::num(s.total_mass_kg() / LB_TO_KG),
     );
-    let rigid = s.modes.iter().filter(|m| m.label == "rigid body").count();
+    let rigid = classes.iter().filter(|m| m.label == "rigid body").count();
     c.insert(
         "HCFE.rigid".to_string(),
         Computed::num(rigid as f64).with_note(format!(
             "computed omega of the rigid modes <= {:.1e} rad/s; first elastic {:.4} rad/s",
-            s.rigid_computed.iter().fold(0.0_f64, |a, &b| a.max(b)),
-            s.modes.get(6).map_or(f64::NAN, |m| m.frequency)
+            s.run.rigid_computed.iter().fold(0.0_f64, |a, &b| a.max(b)),
+            classes.get(6).map_or(f64::NAN, |m| m.frequency)
         )),
     );
     for cmp in &s.comparison {
@@ -34,9 +32,9 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             .map_or("none".to_string(), |k| format!("mode {}", k + 1));
         let note = match (cmp.model_mode, cmp.model_frequency) {
             (Some(k), Some(w)) => {
-                format!("model mode {} at {w:.4} rad/s: {}", k + 1, s.modes[k].label)
+                format!("model mode {} at {w:.4} rad/s: {}", k + 1, classes[k].label)
             }
-            _ => format!("no mode of this name among the first {}", s.modes.len()),
+            _ => format!("no mode of this name among the first {}", classes.len()),
         };
         c.insert(
             format!("HCFE.mode{}", cmp.report_mode + 1),
@@ -45,22 +43,19 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     }
     c.insert(
         "HCFE.min_actuators".to_string(),
-        Computed::num(s.study.min_count as f64).with_note(format!(
+        Computed::num(s.v3.min_count as f64).with_note(format!(
             "{} minimum sets; best by margin ({}) {:.3e}",
-            s.study.count,
-            s.study.best.first().map_or(String::new(), |b| b
+            s.v3.count,
+            s.v3.best.first().map_or(String::new(), |b| b
                 .set
                 .iter()
                 .map(|k| (k + 1).to_string())
                 .collect::<Vec<_>>()
                 .join(" ")),
-            s.study.best.first().map_or(f64::NAN, |b| b.margin)
+            s.v3.best.first().map_or(f64::NAN, |b| b.margin)
         )),
     );
-    for (key, set) in ["HCFE.set_A", "HCFE.set_B"]
-        .iter()
-        .zip(&s.study.report_sets)
-    {
+    for (key, set) in ["HCFE.set_A", "HCFE.set_B"].iter().zip(&s.v3.report_sets) {
         c.insert(
             key.to_string(),
             Computed::text(if set.structural { "yes" } else { "no" }).with_note(format!(

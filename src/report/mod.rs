@@ -14,44 +14,13 @@ pub mod control;
 pub mod figures;
 mod hoop_column;
 mod hoop_column_fe;
+pub mod plot;
 mod table2;
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
-
-/// The golden data files, embedded at build time.
-pub mod data {
-    /// Table I: the 16 × 16 K matrix (Matrix Market, with the K(6,6) correction).
-    pub const TABLE1_K: &str = include_str!("../../golden/data/table1_K.mtx");
-    /// Table II: published eigenvalues (both columns) and block membership.
-    pub const TABLE2: &str = include_str!("../../golden/data/table2.csv");
-    /// Table 5.2: φᵀB_c as printed (lost-D Fortran tokens).
-    pub const TABLE5_2: &str = include_str!("../../golden/data/table5_2_phiTBc.csv");
-    /// Chapter III eqs 6–7: SVD rank against the normal equations.
-    pub const CHAPTER3: &str = include_str!("../../golden/data/chapter3_eq6_7.csv");
-    /// §V.3: the published controllability claims.
-    pub const SECTION_V3: &str = include_str!("../../golden/data/section_v3.csv");
-    /// Chapter IV: solar radiation moments, modal forces, eq 4.24 coefficients.
-    pub const CHAPTER4: &str = include_str!("../../golden/data/chapter4.csv");
-    /// Chapter VI: the Table 6.1 sums and the text's statements about them.
-    pub const CHAPTER6: &str = include_str!("../../golden/data/chapter6.csv");
-    /// Chapter VI Table 6.1: the Hoop/Column mass distribution (lb).
-    pub const TABLE6_1: &str = include_str!("../../golden/data/table6_1.csv");
-    /// Chapter IV §IV.4: the closed form of eqs 4.26–4.27.
-    pub const CHAPTER4_ORBIT: &str = include_str!("../../golden/data/chapter4_orbit.csv");
-    /// Chapter II §IV: the control-law statements.
-    pub const CHAPTER2_CONTROL: &str = include_str!("../../golden/data/chapter2_control.csv");
-    /// The Hoop/Column-like frame model beside the report (assumptions and findings).
-    pub const HOOP_COLUMN_FE: &str = include_str!("../../golden/data/hoop_column_fe.csv");
-}
-
-pub use hoop_column::{
-    actuator_set_margins, hoop_column_modal_pattern, stand_in_frequencies, table5_1_actuators,
-    table5_2_matrix, table5_2_modal_data, SetMargin, HOOP_COLUMN_RIGID_MODES,
-};
-pub use table2::table1_k;
 
 /// A published or reproduced value: a number or a text (a set of states, a yes/no).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -183,6 +152,12 @@ pub enum ReportError {
         /// What is wrong.
         message: String,
     },
+    /// A figure could not be drawn.
+    #[error("plot: {message}")]
+    Plot {
+        /// plotters' message.
+        message: String,
+    },
     /// A kernel failed on the report's data.
     #[error("computing {what}: {message}")]
     Kernel {
@@ -191,6 +166,24 @@ pub enum ReportError {
         /// The kernel's error.
         message: String,
     },
+}
+
+impl From<crate::data::DataError> for ReportError {
+    fn from(e: crate::data::DataError) -> Self {
+        ReportError::Golden {
+            file: e.file,
+            message: format!("line {}: {}", e.line, e.message),
+        }
+    }
+}
+
+impl From<crate::hoop_column::HoopColumnError> for ReportError {
+    fn from(e: crate::hoop_column::HoopColumnError) -> Self {
+        ReportError::Kernel {
+            what: "Hoop/Column study",
+            message: e.to_string(),
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]

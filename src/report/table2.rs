@@ -2,24 +2,10 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra_sparse::CsrMatrix;
-
-use super::{compare, data, golden_rows, Computed, Record, ReportError};
-use crate::io::parse_matrix_market;
+use super::{compare, golden_rows, Computed, Record, ReportError};
+use crate::data::golden;
+use crate::data::table1_k;
 use crate::linalg::{eigenvalues_by_blocks, EigOptions};
-
-/// The Table I stiffness matrix (16 × 16, with the K(6,6) correction recorded in the data file).
-///
-/// # Errors
-/// [`ReportError::Golden`] if the embedded file does not parse.
-pub fn table1_k() -> Result<CsrMatrix<f64>, ReportError> {
-    parse_matrix_market(data::TABLE1_K, "golden/data/table1_K.mtx")
-        .map(|m| m.csr)
-        .map_err(|e| ReportError::Golden {
-            file: "table1_K.mtx",
-            message: e.to_string(),
-        })
-}
 
 fn members_text(states: &[usize]) -> String {
     states
@@ -38,7 +24,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             message: err.to_string(),
         })?;
     let scale = e.all().iter().map(|z| z.norm()).fold(0.0, f64::max);
-    let rows = golden_rows(FILE, data::TABLE2)?;
+    let rows = golden_rows(FILE, golden::TABLE2)?;
     let mut computed = BTreeMap::new();
     computed.insert("T2.count".to_string(), Computed::num(e.blocks.len() as f64));
     computed.insert(

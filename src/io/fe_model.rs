@@ -1,6 +1,6 @@
 //! Frame/bar models from TOML: nodes by id, named sections, elements, point masses and supports
 //! (dof numbered 1–6 as NASTRAN numbers them), read with serde and the `toml` crate and checked
-//! into a [`FeModel`].
+//! into a [`FeModel`](crate::fe::FeModel).
 //!
 //! ```toml
 //! mass = "consistent"            # or "lumped"
@@ -41,7 +41,8 @@ use std::collections::HashMap;
 
 use serde::Deserialize;
 
-use super::{Bar, FeError, FeModel, Frame, MassKind, PointMass, Section};
+use super::IoError;
+use crate::fe::{Bar, FeModel, Frame, MassKind, PointMass, Section};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -122,27 +123,25 @@ pub const MAX_ITEMS: usize = 1 << 22;
 
 /// Parses a TOML model (the module doc shows the form); point masses are `[[mass_point]]`.
 ///
+/// `source_name` names the text in messages.
+///
 /// # Errors
-/// [`FeError::Model`]: TOML syntax or unknown fields (the `toml` crate's message with line and
-/// column), an unknown node id or section name (naming the item), a repeated id, a dof outside
-/// 1–6, an unknown mass kind, too many items; then [`FeModel::validate`]'s errors.
-pub fn parse_fe_model(text: &str) -> Result<FeModel, FeError> {
-    let spec: Spec = toml::from_str(text).map_err(|e| {
-        FeError::Model(
-            e.to_string()
-                .split_whitespace()
-                .collect::<Vec<_>>()
-                .join(" "),
-        )
-    })?;
-    let bad = |m: String| FeError::Model(m);
+/// [`IoError::Parse`]: TOML syntax or unknown fields (the `toml` crate's message with the line),
+/// an unknown node id or section name (naming the item), a repeated id, a dof outside 1–6, an
+/// unknown mass kind, too many items; [`IoError::Fe`] with [`FeModel::validate`]'s errors.
+pub fn parse_fe_model(text: &str, source_name: &str) -> Result<FeModel, IoError> {
+    let spec: Spec = super::parse_toml(text, source_name)?;
+    let bad = |message: String| IoError::Parse {
+        source_name: source_name.to_string(),
+        message,
+    };
     let mass_kind = match spec.mass.as_deref() {
         None | Some("consistent") => MassKind::Consistent,
         Some("lumped") => MassKind::Lumped,
         Some(other) => {
             return Err(bad(format!(
                 "mass = '{}': expected \"consistent\" or \"lumped\"",
-                crate::io::excerpt(other)
+                super::excerpt(other)
             )))
         }
     };
@@ -161,18 +160,18 @@ pub fn parse_fe_model(text: &str) -> Result<FeModel, FeError> {
         model.ids.push(nd.id);
         model.nodes.push(nd.xyz);
     }
-    let node = |id: u32, what: &str| -> Result<usize, FeError> {
+    let node = |id: u32, what: &str| -> Result<usize, IoError> {
         index
             .get(&id)
             .copied()
-            .ok_or_else(|| FeError::Model(format!("{what}: node {id} is not defined")))
+            .ok_or_else(|| bad(format!("{what}: node {id} is not defined")))
     };
     let mut sections: HashMap<&str, usize> = HashMap::new();
     for (i, s) in spec.section.iter().enumerate() {
         if sections.insert(s.name.as_str(), i).is_some() {
             return Err(bad(format!(
                 "section '{}' is defined twice",
-                crate::io::excerpt(&s.name)
+                super::excerpt(&s.name)
             )));
         }
         model.sections.push(Section {
@@ -192,7 +191,7 @@ pub fn parse_fe_model(text: &str) -> Result<FeModel, FeError> {
         let section = *sections.get(f.section.as_str()).ok_or_else(|| {
             bad(format!(
                 "{what}: section '{}' is not defined",
-                crate::io::excerpt(&f.section)
+                super::excerpt(&f.section)
             ))
         })?;
         let parts = f.elements.unwrap_or(1);
@@ -252,6 +251,9 @@ pub fn parse_fe_model(text: &str) -> Result<FeModel, FeError> {
             model.supports.push((nd, d as usize - 1));
         }
     }
-    model.validate()?;
+    model.validate().map_err(|source| IoError::Fe {
+        source_name: source_name.to_string(),
+        source,
+    })?;
     Ok(model)
 }

@@ -1,14 +1,14 @@
-//! rerun logging (feature `rerun`): pictures for visual debugging. No kernel depends on this
-//! module; it only observes results.
+//! rerun logging (feature `rerun`): pictures for visual debugging. Nothing in the library depends
+//! on this module; it only observes results.
 
-use crate::report::{
-    hoop_column_modal_pattern, table1_k, table5_2_matrix, HOOP_COLUMN_RIGID_MODES,
-};
-use crate::structure::{strongly_connected_components, Pattern};
-use crate::Error;
+use flexspace::data::{table1_k, table5_2_matrix, HOOP_COLUMN_RIGID_MODES, V3_ZERO_TOL};
+use flexspace::hoop_column::v3::modal_pattern;
+use flexspace::structure::{strongly_connected_components, Pattern};
+
+use crate::output::{usage, CliError as Error};
 
 fn rr(e: impl std::fmt::Display) -> Error {
-    Error::Usage(format!("rerun: {e}"))
+    usage(format!("rerun: {e}"))
 }
 
 /// A palette of distinguishable colours for blocks.
@@ -84,7 +84,7 @@ fn log_digraph(
 /// rerun I/O errors, or the report data failing to load.
 pub fn log_report_digraphs(
     path: &std::path::Path,
-    figures: &[crate::report::figures::Figure],
+    figures: &[flexspace::report::figures::Figure],
 ) -> Result<(), Error> {
     let rec = rerun::RecordingStreamBuilder::new("flexspace_reproduce")
         .save(path)
@@ -100,19 +100,19 @@ pub fn log_report_digraphs(
         .collect();
     log_digraph(&rec, "fig3_table1_K", &kp, None, &circle)?;
     let phi = table5_2_matrix()?;
-    let (a, b) = hoop_column_modal_pattern(&phi, HOOP_COLUMN_RIGID_MODES, 1e-5)?;
-    let m = phi.len();
+    let (a, b) = modal_pattern(&phi, HOOP_COLUMN_RIGID_MODES, V3_ZERO_TOL)?;
+    let m = phi.nrows();
     let mut pos: Vec<(f32, f32)> = (0..m).map(|i| (i as f32 * 80.0, 0.0)).collect();
     pos.extend((0..m).map(|i| (i as f32 * 80.0, 200.0)));
     pos.extend((0..b.ncols()).map(|k| (k as f32 * 80.0, 400.0)));
     log_digraph(&rec, "fig5_5_hoop_column", &a, Some(&b), &pos)?;
     log_figures(&rec, figures)?;
-    log_pole_maps(&rec, &crate::report::control::pole_maps()?)?;
+    log_pole_maps(&rec, &flexspace::report::control::pole_maps()?)?;
     rec.flush_blocking().map_err(rr)?;
     Ok(())
 }
 
-/// Logs the report's figures (as computed by [`crate::report::figures::chapter4_figures`]) to
+/// Logs the report's figures (as computed by [`flexspace::report::figures::chapter4_figures`]) to
 /// `rec`: each series as a scalar time series `fig_id/panel_k/series_label` on a sequence
 /// timeline `<fig_id>_x` whose steps are the series' points in order (the x values, e.g. the
 /// incidence angle in degrees, are logged beside as `…/x`).
@@ -121,7 +121,7 @@ pub fn log_report_digraphs(
 /// rerun I/O errors.
 pub fn log_figures(
     rec: &rerun::RecordingStream,
-    figures: &[crate::report::figures::Figure],
+    figures: &[flexspace::report::figures::Figure],
 ) -> Result<(), Error> {
     for f in figures {
         let timeline = rerun::TimelineName::try_new(format!("{}_x", f.id)).map_err(rr)?;
@@ -154,7 +154,7 @@ pub fn log_figures(
 /// rerun I/O errors.
 pub fn log_pole_maps(
     rec: &rerun::RecordingStream,
-    maps: &[crate::report::control::PoleMap],
+    maps: &[flexspace::report::control::PoleMap],
 ) -> Result<(), Error> {
     for (k, m) in maps.iter().enumerate() {
         let pts = |v: &[faer::c64]| -> Vec<(f32, f32)> {
@@ -192,7 +192,7 @@ pub fn log_pole_maps(
 pub fn log_simulation(
     path: &std::path::Path,
     name: &str,
-    sim: &crate::orbit::scenario::Simulation,
+    sim: &flexspace::orbit::scenario::Simulation,
 ) -> Result<(), Error> {
     let rec = rerun::RecordingStreamBuilder::new("flexspace_simulate")
         .save(path)
@@ -257,12 +257,12 @@ fn ramp(t: f64) -> rerun::Color {
 pub fn log_modal_points(
     path: &std::path::Path,
     grids: &[String],
-    points: &crate::coupling::MassPoints,
-    shapes: &crate::coupling::ModeShapes,
+    points: &flexspace::coupling::MassPoints,
+    shapes: &flexspace::coupling::ModeShapes,
 ) -> Result<(), Error> {
     let k = points.coords.len();
     if shapes.phi.nrows() != 3 * k {
-        return Err(Error::Usage(format!(
+        return Err(usage(format!(
             "rerun: {} shape rows for {k} points",
             shapes.phi.nrows()
         )));
@@ -333,22 +333,8 @@ pub fn log_modal_points(
     Ok(())
 }
 
-/// [`log_modal_points`] for the files of `flexspace coupling`.
-///
-/// # Errors
-/// As [`crate::app::coupling_inputs`] and [`log_modal_points`].
-pub fn log_modal_model(
-    path: &std::path::Path,
-    modes: &std::path::Path,
-    masses: &std::path::Path,
-    opts: &crate::io::modal::ModalReadOptions,
-) -> Result<(), Error> {
-    let c = crate::app::coupling_inputs(modes, masses, opts)?;
-    log_modal_points(path, &c.masses.grids, &c.masses.points, &c.shapes)
-}
-
 /// The (node, node) pairs of a model's frames and bars, drawn as lines.
-fn element_edges(model: &crate::fe::FeModel) -> Vec<[usize; 2]> {
+fn element_edges(model: &flexspace::fe::FeModel) -> Vec<[usize; 2]> {
     model
         .frames
         .iter()
@@ -367,13 +353,13 @@ fn element_edges(model: &crate::fe::FeModel) -> Vec<[usize; 2]> {
 /// rerun I/O errors; shapes that do not fit the model.
 pub fn log_fe_modes(
     path: &std::path::Path,
-    model: &crate::fe::FeModel,
+    model: &flexspace::fe::FeModel,
     shapes: &faer::Mat<f64>,
     frequencies: &[f64],
 ) -> Result<(), Error> {
     let n = model.nodes.len();
     if shapes.nrows() != 6 * n || shapes.ncols() != frequencies.len() {
-        return Err(Error::Usage(format!(
+        return Err(usage(format!(
             "rerun: {} x {} shapes for {n} nodes and {} modes",
             shapes.nrows(),
             shapes.ncols(),
@@ -446,7 +432,7 @@ pub fn log_fe_modes(
     Ok(())
 }
 
-/// Logs a closed-loop run ([`crate::closed_loop::run`]): the structure deformed at each output
+/// Logs a closed-loop run ([`flexspace::closed_loop::run`]): the structure deformed at each output
 /// (displacements magnified so that the peak is a tenth of the structure's extent; at most 600
 /// frames), the largest grid translation and every actuator force, on one `time` timeline (the
 /// output index; the time in seconds is logged as `closed_loop/t`).
@@ -455,14 +441,14 @@ pub fn log_fe_modes(
 /// Recording errors; shapes that do not match the model.
 pub fn log_closed_loop(
     path: &std::path::Path,
-    st: &crate::closed_loop::Structure,
-    r: &crate::closed_loop::ClosedLoopResult,
+    st: &flexspace::closed_loop::Structure,
+    r: &flexspace::closed_loop::ClosedLoopOutcome,
 ) -> Result<(), Error> {
     let model = &st.model;
     let n = model.nodes.len();
     let nm = st.frequencies.len();
     if st.shapes.nrows() != 6 * n || st.shapes.ncols() != nm {
-        return Err(Error::Usage(format!(
+        return Err(usage(format!(
             "rerun: {} x {} shapes for {n} nodes and {nm} modes",
             st.shapes.nrows(),
             st.shapes.ncols()

@@ -1,13 +1,11 @@
 //! SVG pictures of the report's figures (plotters, SVG backend only: no font or bitmap
-//! dependencies). Each [`Figure`] becomes one file with its panels stacked, axes with units,
+//! dependencies). Each [`Figure`] becomes one SVG text with its panels stacked, axes with units,
 //! and a legend.
-
-use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use crate::report::figures::{Figure, Panel};
-use crate::Error;
+use super::figures::{Figure, Panel};
+use super::ReportError;
 
 const WIDTH: u32 = 900;
 const PANEL_HEIGHT: u32 = 480;
@@ -23,33 +21,17 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(127, 127, 127),
 ];
 
-fn perr(e: impl std::fmt::Display) -> Error {
-    Error::Usage(format!("plot: {e}"))
-}
-
-/// Writes every figure to `dir/<id>.svg` (creating `dir`); returns the paths written.
-///
-/// # Errors
-/// The directory cannot be created or a file cannot be written.
-pub fn write_svgs(figures: &[Figure], dir: &Path) -> Result<Vec<PathBuf>, Error> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Error::Usage(format!("--plots {}: {e}", dir.display())))?;
-    let mut out = Vec::new();
-    for f in figures {
-        let path = dir.join(format!("{}.svg", f.id));
-        let svg = render_svg(f)?;
-        std::fs::write(&path, svg)
-            .map_err(|e| Error::Usage(format!("writing {}: {e}", path.display())))?;
-        out.push(path);
+fn perr(e: impl std::fmt::Display) -> ReportError {
+    ReportError::Plot {
+        message: e.to_string(),
     }
-    Ok(out)
 }
 
 /// The SVG text of one figure.
 ///
 /// # Errors
-/// plotters failing to lay out the chart (reported as a usage error).
-pub fn render_svg(f: &Figure) -> Result<String, Error> {
+/// [`ReportError::Plot`]: plotters failing to lay out the chart.
+pub fn render_svg(f: &Figure) -> Result<String, ReportError> {
     let mut buf = String::new();
     let notes = wrap(&f.note, 150);
     let header = 40 + 15 * notes.len() as u32;
@@ -102,7 +84,7 @@ fn wrap(s: &str, width: usize) -> Vec<String> {
 fn draw_panel<DB: DrawingBackend>(
     p: &Panel,
     area: &DrawingArea<DB, plotters::coord::Shift>,
-) -> Result<(), Error>
+) -> Result<(), ReportError>
 where
     DB::ErrorType: 'static,
 {
@@ -174,7 +156,7 @@ fn draw_curves<'a, DB, Y>(
     p: &Panel,
     y_format: impl Fn(&f64) -> String,
     y_of: fn(f64) -> Option<f64>,
-) -> Result<(), Error>
+) -> Result<(), ReportError>
 where
     DB: DrawingBackend + 'a,
     DB::ErrorType: 'static,

@@ -25,58 +25,17 @@
 //! Every assumption is a field of [`HoopColumnSpec`] (serde, so a TOML file can change it; an
 //! unknown field is an error).
 
+// Index loops mirror the geometry; `!(x > 0)` rejects NaN on purpose.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 use std::collections::HashMap;
 
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
-use super::{Bar, FeError, FeModel, Frame, MassKind, PointMass, Section, DOF};
-use crate::coupling::table6_1::{table6_1, HOOP_POINTS, HOOP_POINT_LB, LB_TO_KG};
-
-/// A frame section without density (the model's elements are massless).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BeamSection {
-    /// Young's modulus (Pa).
-    pub e: f64,
-    /// Shear modulus (Pa).
-    pub g: f64,
-    /// Area (m²).
-    pub area: f64,
-    /// Second moment about local y (m⁴).
-    pub iy: f64,
-    /// Second moment about local z (m⁴).
-    pub iz: f64,
-    /// Torsion constant (m⁴).
-    pub j: f64,
-}
-
-impl BeamSection {
-    /// A thin-walled circular tube of diameter `d` and wall `t` (m): A = πdt, I = πd³t/8, J = 2I.
-    pub fn tube(e: f64, g: f64, d: f64, t: f64) -> Self {
-        let i = std::f64::consts::PI * d.powi(3) * t / 8.0;
-        BeamSection {
-            e,
-            g,
-            area: std::f64::consts::PI * d * t,
-            iy: i,
-            iz: i,
-            j: 2.0 * i,
-        }
-    }
-
-    fn section(&self) -> Section {
-        Section {
-            e: self.e,
-            g: self.g,
-            area: self.area,
-            iy: self.iy,
-            iz: self.iz,
-            j: self.j,
-            density: 0.0,
-        }
-    }
-}
+use super::HoopColumnError;
+use crate::data::{table6_1, HOOP_POINTS, HOOP_POINT_LB, LB_TO_KG};
+use crate::fe::{Bar, FeModel, Frame, MassKind, PointMass, Section, DOF};
 
 /// Every dimension and stiffness of the model (SI). See the module documentation for which
 /// values come from the report and which are assumptions.
@@ -102,15 +61,15 @@ pub struct HoopColumnSpec {
     /// Arm of the solar panels 100, 101, 135 (m).
     pub solar_arm: f64,
     /// Mast section.
-    pub mast: BeamSection,
+    pub mast: Section,
     /// Hoop section.
-    pub hoop: BeamSection,
+    pub hoop: Section,
     /// Feed mast section.
-    pub feed_mast: BeamSection,
+    pub feed_mast: Section,
     /// Section of the appendage arms.
-    pub arm: BeamSection,
+    pub arm: Section,
     /// Section of the spokes that carry the innermost ring to the mast.
-    pub spoke: BeamSection,
+    pub spoke: Section,
     /// EA of the 48 hoop cables (N).
     pub hoop_cable_ea: f64,
     /// EA of the surface cord net (N).
@@ -133,18 +92,19 @@ impl Default for HoopColumnSpec {
             feed_mast_length: 6.0,
             feed_arm: 2.0,
             solar_arm: 6.0,
-            mast: BeamSection::tube(e, g, 0.8, 0.004),
-            hoop: BeamSection {
+            mast: Section::tube(e, g, 0.8, 0.004),
+            hoop: Section {
                 e,
                 g,
                 area: 2.4e-3,
                 iy: 3.6e-5,
                 iz: 3.6e-5,
                 j: 5.4e-5,
+                density: 0.0,
             },
-            feed_mast: BeamSection::tube(e, g, 0.4, 0.003),
-            arm: BeamSection::tube(e, g, 0.3, 0.005),
-            spoke: BeamSection::tube(e, g, 0.1, 0.002),
+            feed_mast: Section::tube(e, g, 0.4, 0.003),
+            arm: Section::tube(e, g, 0.3, 0.005),
+            spoke: Section::tube(e, g, 0.1, 0.002),
             hoop_cable_ea: 2.0e5,
             cord_ea: 2.0e5,
             tie_ea: 5.0e5,
@@ -192,18 +152,21 @@ pub struct HoopColumn {
     pub masses: Vec<(u32, f64)>,
 }
 
-fn bad(m: String) -> FeError {
-    FeError::Model(m)
+fn spec(field: impl Into<String>, value: f64, why: &'static str) -> HoopColumnError {
+    HoopColumnError::Spec {
+        field: field.into(),
+        value,
+        why,
+    }
 }
 
 /// Builds the model of [`HoopColumnSpec`] with Table 6.1's masses.
 ///
 /// # Errors
-/// [`FeError::Model`] for a non-positive or non-finite dimension, a mast too short to hold its
-/// 28 grids, rings not strictly inside the hoop, or a Table 6.1 grid the model lacks; and
-/// [`FeModel::validate`]'s errors.
-pub fn hoop_column_model(spec: &HoopColumnSpec) -> Result<HoopColumn, FeError> {
-    let s = spec;
+/// [`HoopColumnError::Spec`] for a non-positive or non-finite dimension, a mast bottom above its
+/// top, rings not strictly inside the hoop; [`HoopColumnError::Masses`] for a Table 6.1 row the
+/// model cannot place; [`FeModel::validate`]'s errors.
+pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnError> {
     for (what, v) in [
         ("hoop_radius", s.hoop_radius),
         ("focal_length", s.focal_length),
@@ -215,7 +178,7 @@ pub fn hoop_column_model(spec: &HoopColumnSpec) -> Result<HoopColumn, FeError> {
         ("tie_ea", s.tie_ea),
     ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(bad(format!("{what} = {v}: must be finite and > 0")));
+            return Err(spec(what, v, "must be finite and > 0"));
         }
     }
     for (what, v) in [
@@ -224,21 +187,39 @@ pub fn hoop_column_model(spec: &HoopColumnSpec) -> Result<HoopColumn, FeError> {
         ("mast_top_z", s.mast_top_z),
     ] {
         if !v.is_finite() {
-            return Err(bad(format!("{what} = {v}: must be finite")));
+            return Err(spec(what, v, "must be finite"));
         }
     }
     if !(s.mast_top_z > s.mast_bottom_z) {
-        return Err(bad(format!(
-            "mast_top_z = {} must be above mast_bottom_z = {}",
-            s.mast_top_z, s.mast_bottom_z
-        )));
+        return Err(spec(
+            "mast_top_z",
+            s.mast_top_z,
+            "must be above mast_bottom_z",
+        ));
+    }
+    for (what, sec) in [
+        ("mast.density", &s.mast),
+        ("hoop.density", &s.hoop),
+        ("feed_mast.density", &s.feed_mast),
+        ("arm.density", &s.arm),
+        ("spoke.density", &s.spoke),
+    ] {
+        if sec.density != 0.0 {
+            return Err(spec(
+                what,
+                sec.density,
+                "must be 0: the elements are massless, Table 6.1's point masses hold the structure's mass",
+            ));
+        }
     }
     let mut prev = s.hoop_radius;
     for (k, &r) in s.ring_radii.iter().enumerate() {
         if !(r.is_finite() && r > 0.0 && r < prev) {
-            return Err(bad(format!(
-                "ring_radii[{k}] = {r}: the rings must be strictly inside the hoop and each inside the previous, > 0"
-            )));
+            return Err(spec(
+                format!("ring_radii[{k}]"),
+                r,
+                "the rings must be strictly inside the hoop and each inside the previous, > 0",
+            ));
         }
         prev = r;
     }
@@ -253,8 +234,8 @@ pub fn hoop_column_model(spec: &HoopColumnSpec) -> Result<HoopColumn, FeError> {
         index.insert(id, m.nodes.len() - 1);
         m.nodes.len() - 1
     };
-    let sec = |m: &mut FeModel, b: &BeamSection| -> usize {
-        m.sections.push(b.section());
+    let sec = |m: &mut FeModel, b: &Section| -> usize {
+        m.sections.push(*b);
         m.sections.len() - 1
     };
     let (mast_s, hoop_s, feed_s, arm_s, spoke_s) = (
@@ -369,15 +350,15 @@ pub fn hoop_column_model(spec: &HoopColumnSpec) -> Result<HoopColumn, FeError> {
         frame(&mut m, n, hub, spoke_s, Z);
     }
     // Table 6.1's masses
-    let rows = table6_1().map_err(bad)?;
+    let rows = table6_1()?;
     let mut masses: Vec<(u32, f64)> = Vec::new();
     for r in &rows {
         let lb: f64 = r.components.iter().sum();
         if let Some(series) = r.grid.strip_suffix(" series") {
-            let base: u32 = series
-                .trim()
-                .parse()
-                .map_err(|_| bad(format!("Table 6.1 row '{}': not a series", r.grid)))?;
+            let base: u32 = series.trim().parse().map_err(|_| HoopColumnError::Masses {
+                row: r.grid.clone(),
+                why: "not a series",
+            })?;
             let mut spread = lb;
             for &h in HOOP_POINTS.iter().filter(|&&h| h / 100 * 100 == base) {
                 masses.push((h, HOOP_POINT_LB * LB_TO_KG));
@@ -387,11 +368,10 @@ pub fn hoop_column_model(spec: &HoopColumnSpec) -> Result<HoopColumn, FeError> {
                 masses.push((base + j, spread / 24.0 * LB_TO_KG));
             }
         } else {
-            let g: u32 = r
-                .grid
-                .trim()
-                .parse()
-                .map_err(|_| bad(format!("Table 6.1 row '{}': not a grid id", r.grid)))?;
+            let g: u32 = r.grid.trim().parse().map_err(|_| HoopColumnError::Masses {
+                row: r.grid.clone(),
+                why: "not a grid id",
+            })?;
             masses.push((g, lb * LB_TO_KG));
         }
     }
@@ -403,9 +383,10 @@ pub fn hoop_column_model(spec: &HoopColumnSpec) -> Result<HoopColumn, FeError> {
         }
     }
     for &(g, kg) in &merged {
-        let node = *index
-            .get(&g)
-            .ok_or_else(|| bad(format!("Table 6.1 grid {g} is not in the model")))?;
+        let node = *index.get(&g).ok_or_else(|| HoopColumnError::Masses {
+            row: g.to_string(),
+            why: "the grid is not in the model",
+        })?;
         m.point_masses.push(PointMass {
             node,
             mass: kg,
@@ -517,7 +498,7 @@ fn sym3_pinv_apply(j: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
 }
 
 /// Names every mode of `shapes` (6 rows per node, one column per mode, e.g.
-/// [`crate::app::FeRun::shapes`]) by where its kinetic energy goes.
+/// the shapes of [`HoopColumnModes`]) by where its kinetic energy goes.
 ///
 /// # Algorithm
 /// Per group, the translations `uᵢ` of its massive points are fitted by one rigid motion
@@ -539,23 +520,25 @@ fn sym3_pinv_apply(j: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
 /// changes are returned too).
 ///
 /// # Errors
-/// [`FeError::Request`] when `shapes` does not have 6 rows per node or its column count differs
-/// from `frequencies`.
+/// [`HoopColumnError::Shape`] when `shapes` does not have 6 rows per node or its column count
+/// differs from `frequencies`.
 pub fn classify_modes(
     hc: &HoopColumn,
     shapes: &Mat<f64>,
     frequencies: &[f64],
-) -> Result<Vec<ModeClass>, FeError> {
+) -> Result<Vec<ModeClass>, HoopColumnError> {
     let model = &hc.model;
     let n = model.nodes.len();
     if shapes.nrows() != DOF * n || shapes.ncols() != frequencies.len() {
-        return Err(FeError::Request(format!(
-            "mode shapes are {} x {}; expected {} rows (6 per node) and {} columns",
-            shapes.nrows(),
-            shapes.ncols(),
-            DOF * n,
-            frequencies.len()
-        )));
+        return Err(HoopColumnError::Shape {
+            what: "mode shapes",
+            expected: format!(
+                "{} rows (6 per node) and {} columns",
+                DOF * n,
+                frequencies.len()
+            ),
+            found: format!("{} x {}", shapes.nrows(), shapes.ncols()),
+        });
     }
     let mut mass = vec![0.0; n];
     for p in &model.point_masses {
@@ -743,18 +726,6 @@ pub fn classify_modes(
     Ok(out)
 }
 
-/// The report's names for modes 7–13 (Fig. 5.3, 0-based mode index): what [`classify_modes`]'s
-/// labels are compared with.
-pub const REPORT_MODE_LIST: [(usize, &str); 7] = [
-    (6, "yaw / first torsion"),
-    (7, "first bending about y"),
-    (8, "first bending about x"),
-    (9, "surface torsion"),
-    (10, "second mast bending"),
-    (11, "feed mast torsion"),
-    (12, "second mast bending"),
-];
-
 /// The rigid-body modes in the report's canonical form: translations along x, y, z and rotations
 /// about the principal axes through the centre of mass, each mass-normalised, as 6 rows per node
 /// (rotational rows the rotation itself). A free-free model's computed rigid modes span the same
@@ -762,8 +733,8 @@ pub const REPORT_MODE_LIST: [(usize, &str); 7] = [
 /// rigid modes readable (a force along x moves only the x translation and the rotations).
 ///
 /// # Errors
-/// [`FeError::Model`] when the model has no mass.
-pub fn canonical_rigid_modes(model: &FeModel) -> Result<Mat<f64>, FeError> {
+/// [`HoopColumnError::RigidModes`] when the model has no mass or its masses are collinear.
+pub fn canonical_rigid_modes(model: &FeModel) -> Result<Mat<f64>, HoopColumnError> {
     let n = model.nodes.len();
     let mut mt = 0.0;
     let mut cm = [0.0; 3];
@@ -774,9 +745,9 @@ pub fn canonical_rigid_modes(model: &FeModel) -> Result<Mat<f64>, FeError> {
         }
     }
     if !(mt > 0.0) {
-        return Err(bad(
-            "the model has no point mass: no rigid-body modes to form".into(),
-        ));
+        return Err(HoopColumnError::RigidModes {
+            detail: "the model has no point mass: no rigid-body modes to form".into(),
+        });
     }
     cm = cm.map(|v| v / mt);
     let mut j = nalgebra::Matrix3::<f64>::zeros();
@@ -817,9 +788,11 @@ pub fn canonical_rigid_modes(model: &FeModel) -> Result<Mat<f64>, FeError> {
         }
         let lam = eig.eigenvalues[k];
         if !(lam > 0.0) {
-            return Err(bad(format!(
-                "principal moment {lam} about axis {col}: the masses are collinear, a rotation has no inertia"
-            )));
+            return Err(HoopColumnError::RigidModes {
+                detail: format!(
+                    "principal moment {lam} about axis {col}: the masses are collinear, a rotation has no inertia"
+                ),
+            });
         }
         let sr = 1.0 / lam.sqrt();
         for i in 0..n {
@@ -858,33 +831,33 @@ pub struct HoopColumnModes {
     pub timings_ms: [f64; 2],
 }
 
-/// Builds the model, computes its lowest `count` modes ([`super::eigen::lowest_modes`]),
+/// Builds the model, computes its lowest `count` modes ([`crate::fe::eigen::lowest_modes`]),
 /// replaces the six rigid-body modes by their canonical form and names every mode.
 ///
 /// # Errors
-/// The model's and the solver's errors; [`FeError::Request`] for fewer than 6 modes;
-/// [`FeError::NoConvergence`] when the model does not have exactly six rigid-body modes (a
-/// mechanism) or the canonical rigid modes are not in the span of the computed ones.
-pub fn hoop_column_modes(spec: &HoopColumnSpec, count: usize) -> Result<HoopColumnModes, FeError> {
+/// The model's and the solver's errors; [`HoopColumnError::TooFewModes`] for fewer than 6
+/// modes; [`HoopColumnError::RigidModes`] when the model does not have exactly six rigid-body
+/// modes (a mechanism) or the canonical rigid modes are not in the span of the computed ones.
+pub fn hoop_column_modes(
+    spec: &HoopColumnSpec,
+    count: usize,
+) -> Result<HoopColumnModes, HoopColumnError> {
     if count < 6 {
-        return Err(FeError::Request(format!(
-            "{count} modes requested: at least the 6 rigid-body modes are needed"
-        )));
+        return Err(HoopColumnError::TooFewModes {
+            requested: count,
+            needed: 6,
+            why: "at least the 6 rigid-body modes are needed",
+        });
     }
     let hc = hoop_column_model(spec)?;
     let t0 = std::time::Instant::now();
     let a = hc.model.assemble()?;
     let ta = t0.elapsed().as_secs_f64() * 1e3;
     let t1 = std::time::Instant::now();
-    let md = super::eigen::lowest_modes(&a.k, &a.m, count, &Default::default())?;
+    let md = crate::fe::eigen::lowest_modes(&a.k, &a.m, count, &Default::default())?;
     let tm = t1.elapsed().as_secs_f64() * 1e3;
     let n = hc.model.nodes.len();
-    let mut shapes = Mat::<f64>::zeros(DOF * n, count);
-    for (r, &g) in a.dofs.iter().enumerate() {
-        for c in 0..count {
-            shapes[(g, c)] = md.shapes[(r, c)];
-        }
-    }
+    let mut shapes = a.nodal_shapes(&md.shapes, n);
     // rigid modes: ω below 1e-6 of the first elastic frequency
     let wmax = md.frequencies.iter().fold(0.0_f64, |x, &y| x.max(y));
     let rigid = md
@@ -894,8 +867,7 @@ pub fn hoop_column_modes(spec: &HoopColumnSpec, count: usize) -> Result<HoopColu
         .count();
     let elastic = md.frequencies.get(6).copied().unwrap_or(wmax);
     if rigid != 6 || md.frequencies[5] > 1e-4 * elastic {
-        return Err(FeError::NoConvergence {
-            what: "Hoop/Column rigid-body modes",
+        return Err(HoopColumnError::RigidModes {
             detail: format!(
                 "{rigid} modes with omega <= 1e-4 omega_max (expected 6: a mechanism or a support); omega = {:?}",
                 &md.frequencies[..md.frequencies.len().min(8)]
@@ -921,8 +893,7 @@ pub fn hoop_column_modes(spec: &HoopColumnSpec, count: usize) -> Result<HoopColu
         span_err = span_err.max((own - proj).max(0.0).sqrt() / own.sqrt());
     }
     if !(span_err < 1e-6) {
-        return Err(FeError::NoConvergence {
-            what: "Hoop/Column rigid-body modes",
+        return Err(HoopColumnError::RigidModes {
             detail: format!(
                 "the canonical rigid modes lie {span_err:.2e} outside the computed ones' span"
             ),

@@ -1,7 +1,9 @@
 //! Table 6.1: the Hoop/Column mass distribution (pounds, as printed) with its subtotals,
 //! component totals and the grand total, in pounds and in SI.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+
+use super::{golden, records, DataError};
 
 /// Pounds to kilograms (exact, international pound).
 pub const LB_TO_KG: f64 = 0.453_592_37;
@@ -29,7 +31,7 @@ pub const COMPONENTS: [&str; 10] = [
 ];
 
 /// One printed row.
-#[derive(Clone, Debug, Deserialize, Serialize)]
+#[derive(Clone, Debug, Serialize)]
 pub struct MassRow {
     /// Grid point id or series label.
     pub grid: String,
@@ -39,52 +41,71 @@ pub struct MassRow {
     pub subtotal: f64,
 }
 
-#[derive(Deserialize)]
-struct Raw {
-    grid: String,
-    mast: Option<f64>,
-    feed_mast: Option<f64>,
-    lower_solar: Option<f64>,
-    upper_solar: Option<f64>,
-    feed_panels: Option<f64>,
-    sband_feed: Option<f64>,
-    sband_reflector: Option<f64>,
-    lower_electronics: Option<f64>,
-    upper_electronics: Option<f64>,
-    hoop_mesh_reflector: Option<f64>,
-    subtotal: f64,
-}
+/// The column names of the component columns in the shipped file, printed order.
+const COLUMNS: [&str; 10] = [
+    "mast",
+    "feed_mast",
+    "lower_solar",
+    "upper_solar",
+    "feed_panels",
+    "sband_feed",
+    "sband_reflector",
+    "lower_electronics",
+    "upper_electronics",
+    "hoop_mesh_reflector",
+];
 
-/// Table 6.1 as shipped in `golden/data/table6_1.csv`.
+/// Table 6.1 as shipped in `golden/data/table6_1.csv` (blank component cells are 0).
 ///
 /// # Errors
-/// A malformed row (the message names it).
-pub fn table6_1() -> Result<Vec<MassRow>, String> {
-    let text = crate::report::data::TABLE6_1;
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+/// [`DataError`] naming the line of a malformed row or a header without the expected columns.
+pub fn table6_1() -> Result<Vec<MassRow>, DataError> {
+    let err = |line: usize, message: String| DataError {
+        file: "table6_1.csv",
+        line,
+        message,
+    };
+    let mut recs = records(golden::TABLE6_1);
+    let (hline, header) = recs.next().ok_or_else(|| err(0, "no header".into()))?;
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h.trim() == name)
+            .ok_or_else(|| err(hline, format!("no column '{name}'")))
+    };
+    let grid = col("grid")?;
+    let subtotal = col("subtotal")?;
+    let comps = COLUMNS
+        .iter()
+        .map(|c| col(c))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut out = Vec::new();
-    for (i, r) in rdr.deserialize::<Raw>().enumerate() {
-        let r = r.map_err(|e| format!("table6_1.csv row {}: {e}", i + 1))?;
-        let c = [
-            r.mast,
-            r.feed_mast,
-            r.lower_solar,
-            r.upper_solar,
-            r.feed_panels,
-            r.sband_feed,
-            r.sband_reflector,
-            r.lower_electronics,
-            r.upper_electronics,
-            r.hoop_mesh_reflector,
-        ]
-        .map(|v| v.unwrap_or(0.0));
+    for (line, rec) in recs {
+        if rec.len() != header.len() {
+            return Err(err(
+                line,
+                format!("{} fields, the header has {}", rec.len(), header.len()),
+            ));
+        }
+        let num = |k: usize| -> Result<f64, DataError> {
+            let t = rec[k].trim();
+            t.parse::<f64>().map_err(|_| {
+                err(
+                    line,
+                    format!("{} = '{t}' is not a number", header[k].trim()),
+                )
+            })
+        };
+        let mut components = [0.0; 10];
+        for (c, &k) in components.iter_mut().zip(&comps) {
+            if !rec[k].trim().is_empty() {
+                *c = num(k)?;
+            }
+        }
         out.push(MassRow {
-            grid: r.grid,
-            components: c,
-            subtotal: r.subtotal,
+            grid: rec[grid].trim().to_string(),
+            components,
+            subtotal: num(subtotal)?,
         });
     }
     Ok(out)

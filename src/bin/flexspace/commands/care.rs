@@ -1,0 +1,196 @@
+//! `flexspace care --a A --b B [--q Q] [--r R] [--n N] [--method sign|newton|schur] [--out X.mtx]`:
+//! the stabilizing solution of the continuous algebraic Riccati equation.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use flexspace::control::{CareMethod, CareOptions, CareSolution, NewtonStep};
+use serde::Serialize;
+
+use crate::input::RiccatiFiles;
+use crate::outln;
+use crate::output::{json, pairs, rows, write_atomic, CliError};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    files: RiccatiFiles,
+    /// sign (matrix sign function + Newton refinement), newton (Newton-Kleinman) or schur
+    /// (Laub's ordered Schur form + Newton refinement).
+    #[arg(long, value_enum, default_value_t = MethodArg::Sign)]
+    method: MethodArg,
+    /// Write X to this Matrix Market file instead of printing it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// JSON output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The CARE method of `flexspace care` (and `lqr`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Matrix sign function + Newton refinement.
+    Sign,
+    /// Newton–Kleinman with exact line search.
+    Newton,
+    /// Laub's ordered Schur form + Newton refinement.
+    Schur,
+}
+
+impl MethodArg {
+    /// The name printed and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            MethodArg::Sign => "sign",
+            MethodArg::Newton => "newton",
+            MethodArg::Schur => "schur",
+        }
+    }
+
+    /// The library's options for this method.
+    pub fn options(self) -> CareOptions {
+        match self {
+            MethodArg::Newton => CareOptions::newton_kleinman(None),
+            MethodArg::Sign => CareOptions::default(),
+            MethodArg::Schur => {
+                let mut o = CareOptions::default();
+                o.method = CareMethod::Schur;
+                o
+            }
+        }
+    }
+}
+
+/// X, K, closed-loop eigenvalues, iterations, residual: a CARE solution in JSON.
+#[derive(Clone, Debug, Serialize)]
+pub struct SolutionJson {
+    /// X, row-major.
+    pub x: Vec<Vec<f64>>,
+    /// K, row-major.
+    pub k: Vec<Vec<f64>>,
+    /// `[re, im]` pairs.
+    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// Sign iterations.
+    pub sign_iterations: usize,
+    /// Newton steps.
+    pub newton_steps: Vec<NewtonStep>,
+    /// Relative residual.
+    pub relative_residual: f64,
+}
+
+impl From<&CareSolution> for SolutionJson {
+    fn from(s: &CareSolution) -> Self {
+        SolutionJson {
+            x: rows(&s.x),
+            k: rows(&s.k),
+            closed_loop_eigenvalues: pairs(&s.closed_loop_eigenvalues),
+            sign_iterations: s.sign_iterations,
+            newton_steps: s.newton_steps.clone(),
+            relative_residual: s.relative_residual,
+        }
+    }
+}
+
+/// The output of `flexspace care`.
+#[derive(Clone, Debug, Serialize)]
+struct Summary {
+    /// `sign`, `newton` or `schur`.
+    method: &'static str,
+    /// Sign iterations plus Newton steps.
+    iterations: usize,
+    /// Sign-function iterations.
+    sign_iterations: usize,
+    /// Newton steps (residual and step length of each).
+    newton_steps: Vec<NewtonStep>,
+    /// The relative residual by the definition.
+    residual_rel: f64,
+    /// Eigenvalues of A − BK, `[re, im]`.
+    closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// X row-major (absent with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x: Option<Vec<Vec<f64>>>,
+    /// Where X was written (with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x_file: Option<String>,
+    /// K = R⁻¹(BᵀX + Nᵀ), row per input.
+    k: Vec<Vec<f64>>,
+}
+
+fn print(out: &mut String, s: &Summary) {
+    outln!(
+        out,
+        "CARE by {}: relative residual {:.2e}, {} iterations ({} sign, {} Newton)",
+        s.method,
+        s.residual_rel,
+        s.iterations,
+        s.sign_iterations,
+        s.newton_steps.len()
+    );
+    match (&s.x, &s.x_file) {
+        (Some(x), _) => {
+            outln!(out, "X:");
+            for row in x {
+                let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
+                outln!(out, "  {}", r.join(" "));
+            }
+        }
+        (None, Some(f)) => outln!(out, "X written to {f}"),
+        _ => {}
+    }
+    outln!(out, "closed-loop eigenvalues:");
+    for z in &s.closed_loop_eigenvalues {
+        outln!(out, "  {:.10e} {:+.10e}i", z[0], z[1]);
+    }
+}
+
+pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
+    let d = args.files.read()?;
+    let sol = flexspace::control::care(
+        d.a.as_ref(),
+        d.b.as_ref(),
+        d.q.as_ref(),
+        d.r.as_ref(),
+        d.n.as_ref().map(|x| x.as_ref()),
+        &args.method.options(),
+    )?;
+    // X goes to the file (written whole: a failure leaves no partial file) or into the output
+    let x_file = match &args.out {
+        Some(p) => {
+            let n = sol.x.nrows();
+            let mut coo = nalgebra_sparse::CooMatrix::<f64>::new(n, n);
+            for i in 0..n {
+                for j in 0..n {
+                    if sol.x[(i, j)] != 0.0 {
+                        coo.push(i, j, sol.x[(i, j)]);
+                    }
+                }
+            }
+            let text = flexspace::io::matrix_market_text(&nalgebra_sparse::CsrMatrix::from(&coo));
+            write_atomic(p, &text)?;
+            Some(p.display().to_string())
+        }
+        None => None,
+    };
+    let s = Summary {
+        method: args.method.name(),
+        iterations: sol.sign_iterations + sol.newton_steps.len(),
+        sign_iterations: sol.sign_iterations,
+        newton_steps: sol.newton_steps.clone(),
+        residual_rel: sol.relative_residual,
+        closed_loop_eigenvalues: pairs(&sol.closed_loop_eigenvalues),
+        x: if x_file.is_some() {
+            None
+        } else {
+            Some(rows(&sol.x))
+        },
+        x_file,
+        k: rows(&sol.k),
+    };
+    if args.json {
+        outln!(out, "{}", json(&s)?);
+    } else {
+        print(out, &s);
+    }
+    Ok(ExitCode::SUCCESS)
+}

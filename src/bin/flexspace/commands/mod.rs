@@ -1,0 +1,18 @@
+//! One module per subcommand: its arguments (`Args`), its run (`run`) and its text output.
+
+pub mod actuators;
+pub mod beam;
+pub mod care;
+pub mod charpoly;
+pub mod closed_loop;
+pub mod controllability;
+pub mod coupling;
+pub mod eig;
+pub mod fe;
+pub mod hoop_column;
+pub mod lqr;
+pub mod place;
+pub mod reproduce;
+pub mod simulate;
+pub mod solar;
+pub mod structure;

@@ -1,0 +1,245 @@
+//! File reading shared by the subcommands: every reader names the file in its errors.
+
+use std::path::{Path, PathBuf};
+
+use flexspace::coupling::ModeShapes;
+use flexspace::io::modal::ModalReadOptions;
+use flexspace::io::{read_matrix_market, GridMasses, MtxField, MtxMatrix};
+use flexspace::structure::Pattern;
+
+use crate::output::{usage, CliError};
+
+/// Largest order accepted for dense kernels from a file (a 10⁴ × 10⁴ dense matrix is 800 MB).
+pub const MAX_DENSE_ORDER: usize = 10_000;
+
+/// The whole text of a file.
+pub fn read_text(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))
+}
+
+/// The display name of a path, for the library's messages.
+pub fn name(path: &Path) -> String {
+    path.display().to_string()
+}
+
+/// A Matrix Market file as a pattern with the zero threshold.
+pub fn read_pattern(path: &Path, zero_tol: f64) -> Result<(MtxMatrix, Pattern), CliError> {
+    let m = read_matrix_market(path)?;
+    let p = Pattern::from_csr(&m.csr, zero_tol)
+        .map_err(|e| usage(format!("{}: {e}", path.display())))?;
+    Ok((m, p))
+}
+
+/// A real matrix from a Matrix Market file, dense; a pattern file or more than
+/// [`MAX_DENSE_ORDER`] rows or columns is refused.
+pub fn read_dense(path: &Path) -> Result<faer::Mat<f64>, CliError> {
+    let m = read_matrix_market(path)?;
+    if m.field == MtxField::Pattern {
+        return Err(usage(format!(
+            "{}: a pattern file has no values; this needs a real or integer matrix",
+            path.display()
+        )));
+    }
+    let (r, c) = (m.csr.nrows(), m.csr.ncols());
+    if r > MAX_DENSE_ORDER || c > MAX_DENSE_ORDER {
+        return Err(usage(format!(
+            "{}: {r} x {c} exceeds the dense limit {MAX_DENSE_ORDER}",
+            path.display()
+        )));
+    }
+    let mut a = faer::Mat::<f64>::zeros(r, c);
+    for (i, j, &v) in m.csr.triplet_iter() {
+        a[(i, j)] = v;
+    }
+    Ok(a)
+}
+
+/// As [`read_dense`], square.
+pub fn read_dense_square(path: &Path) -> Result<faer::Mat<f64>, CliError> {
+    let a = read_dense(path)?;
+    if a.nrows() != a.ncols() {
+        return Err(usage(format!(
+            "{}: the matrix must be square, but it is {} x {}",
+            path.display(),
+            a.nrows(),
+            a.ncols()
+        )));
+    }
+    Ok(a)
+}
+
+/// `A` (square) and `B` (n rows) of a pair.
+pub fn read_pair(a: &Path, b: &Path) -> Result<(faer::Mat<f64>, faer::Mat<f64>), CliError> {
+    let am = read_dense_square(a)?;
+    let bm = read_dense(b)?;
+    if bm.nrows() != am.nrows() {
+        let n = am.nrows();
+        return Err(usage(format!(
+            "{}: B has {} rows but A is {n} x {n}",
+            b.display(),
+            bm.nrows()
+        )));
+    }
+    Ok((am, bm))
+}
+
+/// The data files of `flexspace care` and `flexspace lqr` (one set of options for both).
+#[derive(Clone, Debug, clap::Args)]
+pub struct RiccatiFiles {
+    /// The state matrix A (Matrix Market, n x n).
+    #[arg(long)]
+    pub a: PathBuf,
+    /// The input matrix B (Matrix Market, n x m).
+    #[arg(long)]
+    pub b: PathBuf,
+    /// State weight Q (n x n, symmetric); the identity by default.
+    #[arg(long)]
+    pub q: Option<PathBuf>,
+    /// Input weight R (m x m, symmetric positive definite); the identity by default.
+    #[arg(long)]
+    pub r: Option<PathBuf>,
+    /// Cross weight N (n x m) of 2 x'N u.
+    #[arg(long)]
+    pub n: Option<PathBuf>,
+}
+
+/// The matrices of a CARE: A, B, Q, R and the cross term N.
+pub struct Riccati {
+    pub a: faer::Mat<f64>,
+    pub b: faer::Mat<f64>,
+    pub q: faer::Mat<f64>,
+    pub r: faer::Mat<f64>,
+    pub n: Option<faer::Mat<f64>>,
+}
+
+impl RiccatiFiles {
+    /// Reads the files; Q and R default to identities.
+    pub fn read(&self) -> Result<Riccati, CliError> {
+        let (a, b) = read_pair(&self.a, &self.b)?;
+        let (n, m) = (a.nrows(), b.ncols());
+        let q = match &self.q {
+            Some(p) => read_dense_square(p)?,
+            None => faer::Mat::<f64>::identity(n, n),
+        };
+        let r = match &self.r {
+            Some(p) => read_dense_square(p)?,
+            None => faer::Mat::<f64>::identity(m, m),
+        };
+        let n = match &self.n {
+            Some(p) => Some(read_dense(p)?),
+            None => None,
+        };
+        Ok(Riccati { a, b, q, r, n })
+    }
+}
+
+/// A poles file (see [`flexspace::io::parse_poles`]).
+pub fn read_poles(path: &Path) -> Result<Vec<faer::c64>, CliError> {
+    Ok(flexspace::io::parse_poles(&read_text(path)?, &name(path))?)
+}
+
+/// A mass-points CSV (see [`flexspace::io::parse_grid_masses`]).
+pub fn read_masses(path: &Path) -> Result<GridMasses, CliError> {
+    Ok(flexspace::io::parse_grid_masses(
+        &read_text(path)?,
+        &name(path),
+    )?)
+}
+
+/// A Hoop/Column spec (TOML; unknown fields are errors).
+pub fn read_hoop_column_spec(
+    path: &Path,
+) -> Result<flexspace::hoop_column::HoopColumnSpec, CliError> {
+    Ok(flexspace::io::parse_toml(&read_text(path)?, &name(path))?)
+}
+
+/// A frame/bar model (TOML).
+pub fn read_fe_model(path: &Path) -> Result<flexspace::fe::FeModel, CliError> {
+    Ok(flexspace::io::parse_fe_model(
+        &read_text(path)?,
+        &name(path),
+    )?)
+}
+
+/// The mass points and matched translational mode shapes of `flexspace coupling` (and its
+/// rerun pictures).
+pub struct CouplingInputs {
+    /// The points file.
+    pub masses: GridMasses,
+    /// T1 T2 T3 of every mode at the mass points, in the points file's order.
+    pub shapes: ModeShapes,
+    /// `"grid id"` or `"order"`.
+    pub matched_by: &'static str,
+    /// Grid points of the modal model.
+    pub model_grids: usize,
+}
+
+/// The translational mode shapes in `modes` matched to the points and masses of a CSV file.
+///
+/// When the modal file names its grids (punch, CSV, Matrix Market with `% grids:` lines) the
+/// points are matched to them by grid id — the model's other grids carry no lumped mass and are
+/// left out; otherwise (a Matrix Market file without ids, 3 or 6 rows per point) the rows are
+/// taken in the order of the masses file. Rotations carry no lumped mass and are not used.
+pub fn coupling_inputs(
+    modes: &Path,
+    masses: &Path,
+    opts: &ModalReadOptions,
+) -> Result<CouplingInputs, CliError> {
+    let gm = read_masses(masses)?;
+    let k = gm.points.coords.len();
+    let is_mtx = modes
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mtx"));
+    let by_order = |phi: faer::Mat<f64>| -> Result<faer::Mat<f64>, CliError> {
+        let per = if phi.nrows() == 3 * k {
+            3
+        } else if phi.nrows() == 6 * k {
+            6
+        } else {
+            return Err(usage(format!(
+                "{}: {} rows, but {} points need 3 or 6 rows each ({} or {})",
+                modes.display(),
+                phi.nrows(),
+                k,
+                3 * k,
+                6 * k
+            )));
+        };
+        Ok(faer::Mat::<f64>::from_fn(3 * k, phi.ncols(), |r, n| {
+            phi[(per * (r / 3) + r % 3, n)]
+        }))
+    };
+    let three_rows = if is_mtx {
+        Some(read_dense(modes)?).filter(|d| d.nrows() == 3 * k)
+    } else {
+        None
+    };
+    let (t, matched_by, model_grids) = if let Some(d) = three_rows {
+        (by_order(d)?, "order", k)
+    } else {
+        let f = flexspace::io::modal::read_modal_data(modes, opts)?;
+        if f.grid_ids_given {
+            let ids = gm.ids().ok_or_else(|| {
+                usage(format!(
+                    "{}: the grid column must hold integer grid ids to match the grids of {}",
+                    masses.display(),
+                    modes.display()
+                ))
+            })?;
+            (
+                f.data.translations_at(&ids)?,
+                "grid id",
+                f.data.grids().len(),
+            )
+        } else {
+            (by_order(f.data.shapes.clone())?, "order", k)
+        }
+    };
+    let shapes = ModeShapes::new(t, k)?;
+    Ok(CouplingInputs {
+        masses: gm,
+        shapes,
+        matched_by,
+        model_grids,
+    })
+}

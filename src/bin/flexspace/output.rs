@@ -1,0 +1,132 @@
+//! Output shared by the subcommands: the error type, the text buffer, JSON, files written whole.
+
+use std::io::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// An error of the command line: the library's, or a use of the command line that cannot work.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The library's error.
+    #[error(transparent)]
+    Lib(#[from] flexspace::Error),
+    /// A bad combination of arguments, an argument out of range, a file that cannot be read or
+    /// written (the message names the flag or the path).
+    #[error("{0}")]
+    Usage(String),
+}
+
+macro_rules! from_lib {
+    ($($t:ty),* $(,)?) => {$(
+        impl From<$t> for CliError {
+            fn from(e: $t) -> Self {
+                CliError::Lib(e.into())
+            }
+        }
+    )*};
+}
+
+from_lib!(
+    flexspace::beam::BeamError,
+    flexspace::closed_loop::ClosedLoopError,
+    flexspace::control::ControlError,
+    flexspace::coupling::CouplingError,
+    flexspace::data::DataError,
+    flexspace::fe::FeError,
+    flexspace::hoop_column::HoopColumnError,
+    flexspace::io::IoError,
+    flexspace::linalg::LinalgError,
+    flexspace::model::ModelError,
+    flexspace::ode::OdeError,
+    flexspace::orbit::OrbitError,
+    flexspace::report::ReportError,
+    flexspace::solar::SolarError,
+    flexspace::structure::StructureError,
+);
+
+/// A usage error.
+pub fn usage(message: impl Into<String>) -> CliError {
+    CliError::Usage(message.into())
+}
+
+/// `writeln!` into the output buffer (writing to a `String` cannot fail).
+#[macro_export]
+macro_rules! outln {
+    ($o:expr, $($t:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($o, $($t)*);
+    }};
+}
+
+/// Pretty JSON of a summary.
+pub fn json<T: serde::Serialize>(v: &T) -> Result<String, CliError> {
+    serde_json::to_string_pretty(v).map_err(|e| usage(format!("JSON output failed: {e}")))
+}
+
+/// Writes `text` to `path` through a temporary `<name>.<ext>.partial` renamed into place, so that
+/// a failure leaves no partial output file behind (removed on error).
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
+    write_atomic_with(path, |w| w.write_all(text.as_bytes()))
+}
+
+/// As [`write_atomic`], the content streamed by `fill` into a buffered writer.
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let tmp = path.with_extension(format!("{ext}.partial"));
+    let written = std::fs::File::create(&tmp).and_then(|f| {
+        let mut w = std::io::BufWriter::new(f);
+        fill(&mut w)?;
+        w.flush()
+    });
+    written
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            usage(format!("{}: {e}", path.display()))
+        })
+}
+
+/// Writes the assembled output to stdout once; a closed pipe ends quietly.
+pub fn write_stdout(out: &str, code: ExitCode) -> ExitCode {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(out.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            eprintln!("error: writing the output failed: {e}");
+            ExitCode::from(2)
+        }
+        _ => code,
+    }
+}
+
+/// A matrix as row-major nested vectors (JSON summaries).
+pub fn rows(m: &faer::Mat<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+/// Complex numbers as `[re, im]` pairs (JSON summaries).
+pub fn pairs(v: &[faer::c64]) -> Vec<[f64; 2]> {
+    v.iter().map(|z| [z.re, z.im]).collect()
+}
+
+/// Milliseconds since `t`.
+pub fn ms(t: std::time::Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// The error for `--rerun` in a build without the `rerun` feature.
+#[cfg(not(feature = "rerun"))]
+pub fn no_rerun(example: &str) -> CliError {
+    usage(format!(
+        "--rerun needs the `rerun` feature: cargo run --release --features rerun -- {example}"
+    ))
+}
