@@ -8,22 +8,21 @@
 //! `cargo bench --bench orbit`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use flexspace::ode::{integrate, Method, OdeOptions};
+use flexspace::ode::{integrate, OdeMethod, OdeOptions};
 use flexspace::orbit::{eq_4_26_forcing, Eq426, ForcedOscillator, LocalVerticalBeam};
 
-fn run(method: Method, t_eval: &[f64], opts: &OdeOptions) -> flexspace::ode::Trajectory {
+fn run(method: OdeMethod, t_eval: &[f64], opts: &OdeOptions) -> flexspace::ode::OdeOutcome {
     let mut s = Eq426 {
         amplitude: 0.18,
         omega1: 10.0,
     };
     integrate(
         &mut s,
-        method,
         0.0,
         &[0.0, 0.0],
         40.0 * std::f64::consts::PI,
         t_eval,
-        opts,
+        &opts.clone().with_method(method),
     )
     .unwrap()
 }
@@ -34,34 +33,34 @@ fn orbit(c: &mut Criterion) {
     let exact = ForcedOscillator::new(3.0, &eq_4_26_forcing(1.8, 0.1, 10.0), 0.0, 0.0).unwrap();
     let tight = OdeOptions::tolerances(1e-10, 1e-12);
     let rk4 = OdeOptions::fixed_step(2e-3);
-    let cases: [(&str, Method, &[f64], &OdeOptions); 5] = [
+    let cases: [(&str, OdeMethod, &[f64], &OdeOptions); 5] = [
         (
             "eq4_26_20_orbits_dop853_every_step",
-            Method::Dop853,
+            OdeMethod::Dop853,
             &[],
             &tight,
         ),
         (
             "eq4_26_20_orbits_dop853_2001_points",
-            Method::Dop853,
+            OdeMethod::Dop853,
             &grid,
             &tight,
         ),
         (
             "eq4_26_20_orbits_dopri5_every_step",
-            Method::Dopri5,
+            OdeMethod::Dopri5,
             &[],
             &tight,
         ),
         (
             "eq4_26_20_orbits_rk4_h2e-3_2001_points",
-            Method::Rk4,
+            OdeMethod::Rk4,
             &grid,
             &rk4,
         ),
         (
             "eq4_26_20_orbits_dop853_rtol1e-6",
-            Method::Dop853,
+            OdeMethod::Dop853,
             &[],
             &OdeOptions::tolerances(1e-6, 1e-9),
         ),
@@ -90,12 +89,11 @@ fn orbit(c: &mut Criterion) {
             let mut s = beam;
             integrate(
                 &mut s,
-                Method::Dop853,
                 0.0,
                 &y0,
                 60.0 * std::f64::consts::PI,
                 &[],
-                &tight,
+                &tight.clone().with_method(OdeMethod::Dop853),
             )
             .unwrap()
         })
@@ -120,7 +118,15 @@ fn orbit(c: &mut Criterion) {
             b.iter(|| {
                 let mut s = model;
                 let t_end = 60.0 * std::f64::consts::PI;
-                integrate(&mut s, Method::Dop853, 0.0, &y0, t_end, &[], &tight).unwrap()
+                integrate(
+                    &mut s,
+                    0.0,
+                    &y0,
+                    t_end,
+                    &[],
+                    &tight.clone().with_method(OdeMethod::Dop853),
+                )
+                .unwrap()
             })
         });
     }

@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use flexspace::linalg::{dense_eigenvalues, eigenvalues_by_blocks, EigOptions};
 use flexspace::structure::{
     input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components,
-    strongly_connected_components_with, Pattern, SccMethod,
+    Pattern, SccMethod, SccOptions,
 };
 use nalgebra_sparse::{CooMatrix, CsrMatrix};
 use rand::{Rng, SeedableRng};
@@ -77,10 +77,13 @@ fn structure(c: &mut Criterion) {
         let b = Pattern::from_entries(n, 3, [(0, 0), (n / 2, 1), (n - 1, 2)]).unwrap();
         g.throughput(Throughput::Elements(a.nnz() as u64));
         g.bench_with_input(BenchmarkId::new("scc", n), &a, |bch, a| {
-            bch.iter(|| strongly_connected_components(a).unwrap())
+            bch.iter(|| strongly_connected_components(a, &Default::default()).unwrap())
         });
         g.bench_with_input(BenchmarkId::new("scc_dfs_only", n), &a, |bch, a| {
-            bch.iter(|| strongly_connected_components_with(a, SccMethod::Dfs).unwrap())
+            bch.iter(|| {
+                strongly_connected_components(a, &SccOptions::default().with_method(SccMethod::Dfs))
+                    .unwrap()
+            })
         });
         g.bench_with_input(BenchmarkId::new("term_rank", n), &a, |bch, a| {
             bch.iter(|| maximum_matching(a).size)
@@ -111,7 +114,15 @@ fn structure(c: &mut Criterion) {
                 g.bench_with_input(
                     BenchmarkId::new(format!("{label}_{name}"), n),
                     p,
-                    |bch, p| bch.iter(|| strongly_connected_components_with(p, method).unwrap()),
+                    |bch, p| {
+                        bch.iter(|| {
+                            strongly_connected_components(
+                                p,
+                                &SccOptions::default().with_method(method),
+                            )
+                            .unwrap()
+                        })
+                    },
                 );
             }
         }

@@ -12,7 +12,7 @@
 
 use faer::Mat;
 use flexspace::control::carex::spring_mass_dashpot_chain;
-use flexspace::control::{care, CareOptions, CareSolution};
+use flexspace::control::{care, CareOptions, CareOutcome};
 
 fn m(r: usize, c: usize, v: &[f64]) -> Mat<f64> {
     Mat::from_fn(r, c, |i, j| v[i * c + j])
@@ -28,7 +28,7 @@ fn both_methods(
     b: &Mat<f64>,
     q: &Mat<f64>,
     r: &Mat<f64>,
-) -> (CareSolution, CareSolution) {
+) -> (CareOutcome, CareOutcome) {
     let solve =
         |o: &CareOptions| care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, o).unwrap();
     (

@@ -111,7 +111,7 @@ proptest! {
         prop_assert!(d <= 1e-6 * norm, "distance {:e} > 1e-6 ‖A‖ = {:e}; blocks {:?}, dense {:?}", d, 1e-6 * norm, all, dense);
         // The blocks are a block-lower-triangular decomposition of the pattern.
         let p = Pattern::from_faer(m.as_ref(), 0.0).unwrap();
-        let scc = flexspace::structure::strongly_connected_components(&p).unwrap();
+        let scc = flexspace::structure::strongly_connected_components(&p, &Default::default()).unwrap();
         prop_assert_eq!(scc.to_vecs(), by_blocks.blocks);
     }
 

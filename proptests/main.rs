@@ -15,6 +15,7 @@ mod common;
 mod control;
 mod coupling;
 mod fe;
+mod layers;
 mod linalg;
 mod modal;
 mod modal_files;

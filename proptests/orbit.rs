@@ -59,7 +59,7 @@ fn bad_parameters_are_typed_errors() {
 }
 
 mod integrators {
-    use flexspace::ode::{integrate, FnSystem, Method, OdeError, OdeOptions};
+    use flexspace::ode::{integrate, FnSystem, OdeError, OdeMethod, OdeOptions};
     use flexspace::orbit::{ForcedOscillator, Sinusoid};
     use proptest::prelude::*;
 
@@ -76,16 +76,15 @@ mod integrators {
     }
 
     /// Error at t = 2 of the fixed-step method on y'' = −y from (1, 0).
-    fn fixed_step_error(m: Method, h: f64) -> f64 {
+    fn fixed_step_error(m: OdeMethod, h: f64) -> f64 {
         let mut s = oscillator();
         let out = integrate(
             &mut s,
-            m,
             0.0,
             &[1.0, 0.0],
             2.0,
             &[2.0],
-            &OdeOptions::fixed_step(h),
+            &OdeOptions::fixed_step(h).with_method(m),
         )
         .unwrap();
         (out.y[0] - 2f64.cos()).hypot(out.y[1] + 2f64.sin())
@@ -95,9 +94,9 @@ mod integrators {
     #[test]
     fn observed_order_of_convergence() {
         for (m, p, h) in [
-            (Method::Rk4, 4.0, 0.1),
-            (Method::Dopri5, 5.0, 0.2),
-            (Method::Dop853, 8.0, 0.5),
+            (OdeMethod::Rk4, 4.0, 0.1),
+            (OdeMethod::Dopri5, 5.0, 0.2),
+            (OdeMethod::Dop853, 8.0, 0.5),
         ] {
             let (e1, e2) = (fixed_step_error(m, h), fixed_step_error(m, h / 2.0));
             let order = (e1 / e2).log2();
@@ -114,14 +113,14 @@ mod integrators {
         /// Quadrature of a polynomial of degree < order is exact (to rounding), with any step.
         #[test]
         fn low_degree_polynomials_exactly(c in proptest::collection::vec(-3.0f64..3.0, 1..5), h in 0.05f64..0.7) {
-            for (m, order) in [(Method::Rk4, 4usize), (Method::Dopri5, 5), (Method::Dop853, 8)] {
+            for (m, order) in [(OdeMethod::Rk4, 4usize), (OdeMethod::Dopri5, 5), (OdeMethod::Dop853, 8)] {
                 let deg = (c.len() - 1).min(order - 1);
                 let cc: Vec<f64> = c[..=deg].to_vec();
                 let cf = cc.clone();
                 let mut s = FnSystem { dim: 1, f: move |t: f64, _y: &[f64], dy: &mut [f64]| {
                     dy[0] = cf.iter().rev().fold(0.0, |a, x| a * t + x);
                 } };
-                let out = integrate(&mut s, m, 0.0, &[0.0], 3.0, &[3.0], &OdeOptions::fixed_step(h)).unwrap();
+                let out = integrate(&mut s, 0.0, &[0.0], 3.0, &[3.0], &OdeOptions::fixed_step(h).with_method(m)).unwrap();
                 let exact: f64 = cc.iter().enumerate().map(|(k, x)| x * 3f64.powi(k as i32 + 1) / (k + 1) as f64).sum();
                 let scale = 1.0 + cc.iter().enumerate().map(|(k, x)| (x * 3f64.powi(k as i32 + 1)).abs()).sum::<f64>();
                 prop_assert!((out.y[0] - exact).abs() < 1e-12 * scale, "{m:?}: {} vs {exact}", out.y[0]);
@@ -132,7 +131,7 @@ mod integrators {
         /// the truth; compared against the forced oscillator's closed form too).
         #[test]
         fn dense_output_agrees_with_stepping(w2 in 0.5f64..10.0, a in -1.0f64..1.0, om in 0.3f64..6.0, dop in any::<bool>()) {
-            let m = if dop { Method::Dop853 } else { Method::Dopri5 };
+            let m = if dop { OdeMethod::Dop853 } else { OdeMethod::Dopri5 };
             let exact = ForcedOscillator::new(w2, &[Sinusoid { amplitude: a, frequency: om }], 0.1, 0.0).unwrap();
             let mk = || FnSystem { dim: 2, f: move |t: f64, y: &[f64], dy: &mut [f64]| {
                 dy[0] = y[1];
@@ -141,11 +140,11 @@ mod integrators {
             let ts: Vec<f64> = (1..=15).map(|k| 0.61 * k as f64).collect();
             let opts = OdeOptions::tolerances(1e-10, 1e-12);
             let mut s = mk();
-            let dense = integrate(&mut s, m, 0.0, &[0.1, 0.0], 10.0, &ts, &opts).unwrap();
+            let dense = integrate(&mut s, 0.0, &[0.1, 0.0], 10.0, &ts, &opts.clone().with_method(m)).unwrap();
             prop_assert_eq!(dense.t.len(), ts.len());
             for (i, &te) in ts.iter().enumerate() {
                 let mut s2 = mk();
-                let direct = integrate(&mut s2, m, 0.0, &[0.1, 0.0], te, &[te], &opts).unwrap();
+                let direct = integrate(&mut s2, 0.0, &[0.1, 0.0], te, &[te], &opts.clone().with_method(m)).unwrap();
                 let d = (dense.state(i)[0] - direct.y[0]).abs();
                 prop_assert!(d < 1e-8, "t = {te}: dense {} vs direct {}", dense.state(i)[0], direct.y[0]);
                 let e = (dense.state(i)[0] - exact.theta(te)).abs();
@@ -157,7 +156,10 @@ mod integrators {
     /// y'' = −y over 1000 periods: the energy stays within the tolerance's reach.
     #[test]
     fn harmonic_oscillator_energy_over_1000_periods() {
-        for (m, rtol, bound) in [(Method::Dop853, 1e-12, 1e-8), (Method::Dopri5, 1e-11, 1e-6)] {
+        for (m, rtol, bound) in [
+            (OdeMethod::Dop853, 1e-12, 1e-8),
+            (OdeMethod::Dopri5, 1e-11, 1e-6),
+        ] {
             let mut s = oscillator();
             let t_end = 1000.0 * std::f64::consts::TAU;
             let ts: Vec<f64> = (1..=1000)
@@ -165,12 +167,11 @@ mod integrators {
                 .collect();
             let out = integrate(
                 &mut s,
-                m,
                 0.0,
                 &[1.0, 0.0],
                 t_end,
                 &ts,
-                &OdeOptions::tolerances(rtol, rtol * 1e-2),
+                &OdeOptions::tolerances(rtol, rtol * 1e-2).with_method(m),
             )
             .unwrap();
             let worst = (0..ts.len())
@@ -188,38 +189,57 @@ mod integrators {
         let opts = OdeOptions::default();
         let mut s = oscillator();
         assert!(matches!(
-            integrate(&mut s, Method::Dop853, 0.0, &[1.0], 1.0, &[], &opts),
+            integrate(
+                &mut s,
+                0.0,
+                &[1.0],
+                1.0,
+                &[],
+                &opts.clone().with_method(OdeMethod::Dop853)
+            ),
             Err(OdeError::Dimension { .. })
         ));
         assert!(matches!(
-            integrate(&mut s, Method::Dop853, 0.0, &[1.0, 0.0], -1.0, &[], &opts),
+            integrate(
+                &mut s,
+                0.0,
+                &[1.0, 0.0],
+                -1.0,
+                &[],
+                &opts.clone().with_method(OdeMethod::Dop853)
+            ),
             Err(OdeError::BadParameter { .. })
         ));
         assert!(matches!(
-            integrate(&mut s, Method::Rk4, 0.0, &[1.0, 0.0], 1.0, &[], &opts),
+            integrate(
+                &mut s,
+                0.0,
+                &[1.0, 0.0],
+                1.0,
+                &[],
+                &opts.clone().with_method(OdeMethod::Rk4)
+            ),
             Err(OdeError::BadParameter { what: "step", .. })
         ));
         assert!(matches!(
             integrate(
                 &mut s,
-                Method::Dop853,
                 0.0,
                 &[1.0, 0.0],
                 1.0,
                 &[0.5, 0.2],
-                &opts
+                &opts.clone().with_method(OdeMethod::Dop853)
             ),
             Err(OdeError::BadOutputTime { index: 1, .. })
         ));
         assert!(matches!(
             integrate(
                 &mut s,
-                Method::Dop853,
                 0.0,
                 &[f64::NAN, 0.0],
                 1.0,
                 &[],
-                &opts
+                &opts.clone().with_method(OdeMethod::Dop853)
             ),
             Err(OdeError::NonFinite { .. })
         ));
@@ -228,7 +248,14 @@ mod integrators {
             dim: 1,
             f: |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = y[0] * y[0],
         };
-        let r = integrate(&mut blow, Method::Dop853, 0.0, &[1.0], 2.0, &[], &opts);
+        let r = integrate(
+            &mut blow,
+            0.0,
+            &[1.0],
+            2.0,
+            &[],
+            &opts.clone().with_method(OdeMethod::Dop853),
+        );
         assert!(
             matches!(
                 r,
@@ -239,7 +266,14 @@ mod integrators {
         let mut o = OdeOptions::default();
         o.max_steps = 3;
         assert!(matches!(
-            integrate(&mut s, Method::Dop853, 0.0, &[1.0, 0.0], 100.0, &[], &o),
+            integrate(
+                &mut s,
+                0.0,
+                &[1.0, 0.0],
+                100.0,
+                &[],
+                &o.clone().with_method(OdeMethod::Dop853)
+            ),
             Err(OdeError::TooManySteps { .. })
         ));
     }
@@ -393,7 +427,7 @@ mod dumbbell {
     use faer::c64;
     use faer::linalg::solvers::Solve;
     use faer::Mat;
-    use flexspace::ode::{integrate, integrate_events, Event, Method, OdeOptions};
+    use flexspace::ode::{integrate, integrate_events, Event, OdeMethod, OdeOptions};
     use flexspace::orbit::{free_free_hinge_slopes, DumbbellBeam};
     use proptest::prelude::*;
 
@@ -432,7 +466,7 @@ mod dumbbell {
             let coef = v.partial_piv_lu().solve(x0c);
             let t = 7.5;
             let mut sys = m;
-            let out = integrate(&mut sys, Method::Dop853, 0.0, &x0, t, &[t], &OdeOptions::tolerances(1e-12, 1e-16)).unwrap();
+            let out = integrate(&mut sys, 0.0, &x0, t, &[t], &OdeOptions::tolerances(1e-12, 1e-16).with_method(OdeMethod::Dop853)).unwrap();
             let scale = x0.iter().fold(0.0f64, |s, v| s.max(v.abs()));
             for i in 0..8 {
                 let mut z = c64::new(0.0, 0.0);
@@ -463,8 +497,24 @@ mod dumbbell {
             let y0 = [a, -0.5 * a, 0.7 * a, 0.2 * a, a, 0.0, -a, 0.3 * a];
             let opts = OdeOptions::tolerances(1e-12, 1e-18);
             let (mut l, mut b) = (lin, big);
-            let p = integrate(&mut l, Method::Dop853, 0.0, &y0, t, &grid, &opts).unwrap();
-            let q = integrate(&mut b, Method::Dop853, 0.0, &y0, t, &grid, &opts).unwrap();
+            let p = integrate(
+                &mut l,
+                0.0,
+                &y0,
+                t,
+                &grid,
+                &opts.clone().with_method(OdeMethod::Dop853),
+            )
+            .unwrap();
+            let q = integrate(
+                &mut b,
+                0.0,
+                &y0,
+                t,
+                &grid,
+                &opts.clone().with_method(OdeMethod::Dop853),
+            )
+            .unwrap();
             p.y.iter()
                 .zip(&q.y)
                 .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
@@ -525,12 +575,11 @@ mod dumbbell {
         }];
         let (out, hits) = integrate_events(
             &mut m,
-            Method::Dop853,
             0.0,
             &y0,
             t,
             &grid,
-            &OdeOptions::tolerances(1e-12, 1e-15),
+            &OdeOptions::tolerances(1e-12, 1e-15).with_method(OdeMethod::Dop853),
             &mut ev,
             &mut |_| {},
         )
@@ -570,27 +619,25 @@ mod dumbbell {
         let mut coupled = m;
         let a = integrate(
             &mut coupled,
-            Method::Dop853,
             0.0,
             &y0,
             t,
             &[],
-            &OdeOptions::default(),
+            &OdeOptions::default().with_method(OdeMethod::Dop853),
         )
         .unwrap();
         let mut cut = m;
         cut.slopes[1] = 0.0;
         let b = integrate(
             &mut cut,
-            Method::Dop853,
             0.0,
             &y0,
             t,
             &[],
-            &OdeOptions::default(),
+            &OdeOptions::default().with_method(OdeMethod::Dop853),
         )
         .unwrap();
-        let max_e2 = |tr: &flexspace::ode::Trajectory| {
+        let max_e2 = |tr: &flexspace::ode::OdeOutcome| {
             tr.component(6).iter().fold(0.0f64, |s, v| s.max(v.abs()))
         };
         assert!(max_e2(&a) > 1e-7, "{}", max_e2(&a));
@@ -604,8 +651,8 @@ mod dumbbell {
 /// solutions, directions, terminal stops, the evaluation cost.
 mod events {
     use flexspace::ode::{
-        integrate, integrate_events, Event, EventHit, FnSystem, Method, OdeError, OdeOptions,
-        Trajectory,
+        integrate, integrate_events, Event, EventHit, FnSystem, OdeError, OdeMethod, OdeOptions,
+        OdeOutcome,
     };
     use proptest::prelude::*;
 
@@ -627,7 +674,7 @@ mod events {
         /// 1e-9 of the exact times, by both adaptive methods.
         #[test]
         fn zeros_of_a_harmonic_oscillator(w in 0.3_f64..20.0, p in 0.1_f64..3.0, dop853 in any::<bool>()) {
-            let method = if dop853 { Method::Dop853 } else { Method::Dopri5 };
+            let method = if dop853 { OdeMethod::Dop853 } else { OdeMethod::Dopri5 };
             let t_end = 10.0 * std::f64::consts::PI / w;
             let mut sys = oscillator(w);
             let mut g0 = |_t: f64, y: &[f64]| y[0];
@@ -636,8 +683,8 @@ mod events {
                 Event { g: &mut g0, direction: 0.0, terminal: false },
                 Event { g: &mut g1, direction: 0.0, terminal: false },
             ];
-            let (_, hits) = integrate_events(&mut sys, method, 0.0, &[p.sin(), w * p.cos()], t_end, &[],
-                &OdeOptions::tolerances(1e-12, 1e-14), &mut ev, &mut |_| {}).unwrap();
+            let (_, hits) = integrate_events(&mut sys, 0.0, &[p.sin(), w * p.cos()], t_end, &[],
+                &OdeOptions::tolerances(1e-12, 1e-14).with_method(method), &mut ev, &mut |_| {}).unwrap();
             // exact zeros of sin(w t + p) are (k pi - p)/w, of cos at ((k + 1/2) pi - p)/w
             let mut want: Vec<(usize, f64)> = Vec::new();
             for k in 1..12 {
@@ -661,14 +708,14 @@ mod events {
     #[allow(clippy::too_many_arguments)]
     fn sine_with_event(
         w: f64,
-        method: Method,
+        method: OdeMethod,
         t_end: f64,
         t_eval: &[f64],
         opts: &OdeOptions,
         g: &mut dyn FnMut(f64, &[f64]) -> f64,
         direction: f64,
         terminal: bool,
-    ) -> Result<(Trajectory, Vec<EventHit>), OdeError> {
+    ) -> Result<(OdeOutcome, Vec<EventHit>), OdeError> {
         let mut sys = oscillator(w);
         let mut ev = [Event {
             g,
@@ -677,12 +724,11 @@ mod events {
         }];
         integrate_events(
             &mut sys,
-            method,
             0.0,
             &[0.0, w],
             t_end,
             t_eval,
-            opts,
+            &opts.clone().with_method(method),
             &mut ev,
             &mut |_| {},
         )
@@ -699,7 +745,7 @@ mod events {
         let mut rising = |_t: f64, y: &[f64]| y[0];
         let (_, hits) = sine_with_event(
             w,
-            Method::Dop853,
+            OdeMethod::Dop853,
             t_end,
             &grid,
             &opts,
@@ -717,7 +763,7 @@ mod events {
         let mut half = |_t: f64, y: &[f64]| y[0] - 0.5;
         let (tr, hits) = sine_with_event(
             w,
-            Method::Dop853,
+            OdeMethod::Dop853,
             t_end,
             &grid,
             &opts,
@@ -734,29 +780,39 @@ mod events {
         let mut sys = oscillator(w);
         let plain = integrate(
             &mut sys,
-            Method::Dop853,
             0.0,
             &[0.0, w],
             t_end,
             &grid,
-            &opts,
+            &opts.clone().with_method(OdeMethod::Dop853),
         )
         .unwrap();
         for i in 0..tr.t.len() {
             assert_eq!(tr.state(i), plain.state(i));
         }
         // with no output grid the event state is the last output
-        let (tr, hits) =
-            sine_with_event(w, Method::Dopri5, t_end, &[], &opts, &mut half, -1.0, true).unwrap();
+        let (tr, hits) = sine_with_event(
+            w,
+            OdeMethod::Dopri5,
+            t_end,
+            &[],
+            &opts,
+            &mut half,
+            -1.0,
+            true,
+        )
+        .unwrap();
         assert_eq!(*tr.t.last().unwrap(), hits[0].t);
         assert!((tr.state(tr.t.len() - 1)[0] - 0.5).abs() < 1e-9);
         // a start exactly on the zero is not a crossing; a NaN event value is an error
         let mut g = |_t: f64, y: &[f64]| y[0];
         let (_, hits) =
-            sine_with_event(w, Method::Dop853, 1.0, &[], &opts, &mut g, 0.0, false).unwrap();
+            sine_with_event(w, OdeMethod::Dop853, 1.0, &[], &opts, &mut g, 0.0, false).unwrap();
         assert!(hits.is_empty(), "{hits:?}");
         let mut g = |t: f64, _y: &[f64]| if t > 0.5 { f64::NAN } else { 1.0 };
-        assert!(sine_with_event(w, Method::Dop853, 1.0, &[], &opts, &mut g, 0.0, false).is_err());
+        assert!(
+            sine_with_event(w, OdeMethod::Dop853, 1.0, &[], &opts, &mut g, 0.0, false).is_err()
+        );
     }
 
     /// Event location costs DOP853 three evaluations per step with a crossing (the dense
@@ -765,9 +821,17 @@ mod events {
     fn event_cost_in_evaluations() {
         let w = 3.0;
         let opts = OdeOptions::tolerances(1e-10, 1e-12);
-        for (method, extra) in [(Method::Dop853, 3), (Method::Dopri5, 0)] {
+        for (method, extra) in [(OdeMethod::Dop853, 3), (OdeMethod::Dopri5, 0)] {
             let mut sys = oscillator(w);
-            let plain = integrate(&mut sys, method, 0.0, &[0.0, w], 30.0, &[], &opts).unwrap();
+            let plain = integrate(
+                &mut sys,
+                0.0,
+                &[0.0, w],
+                30.0,
+                &[],
+                &opts.clone().with_method(method),
+            )
+            .unwrap();
             let mut g = |_t: f64, y: &[f64]| y[0];
             let (tr, hits) =
                 sine_with_event(w, method, 30.0, &[], &opts, &mut g, 0.0, false).unwrap();

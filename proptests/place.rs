@@ -5,7 +5,7 @@
 //! failure.
 
 use faer::{c64, mat, Mat};
-use flexspace::control::{place, ControlError, PlaceMethod, PlaceOptions, Placement};
+use flexspace::control::{place, ControlError, PlaceMethod, PlaceOptions, PlaceOutcome};
 use flexspace::linalg::hessenberg_charpoly;
 use proptest::prelude::*;
 
@@ -61,7 +61,7 @@ fn random_poles(n: usize, seed: u64, max_mult: usize) -> Vec<c64> {
 
 /// The characteristic polynomial of A − BK (Hessenberg reduction) against that of the poles,
 /// coefficient by coefficient relative to the largest.
-fn charpoly_error(a: &Mat<f64>, b: &Mat<f64>, p: &Placement) -> f64 {
+fn charpoly_error(a: &Mat<f64>, b: &Mat<f64>, p: &PlaceOutcome) -> f64 {
     let acl = a - b * &p.k;
     let got = hessenberg_charpoly(acl.as_ref()).unwrap();
     let want = poly_of(&p.requested);
@@ -72,7 +72,7 @@ fn charpoly_error(a: &Mat<f64>, b: &Mat<f64>, p: &Placement) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn check_evidence(p: &Placement) {
+fn check_evidence(p: &PlaceOutcome) {
     let n = p.requested.len();
     assert_eq!(p.achieved.len(), n);
     for i in 0..n {

@@ -60,7 +60,7 @@ proptest! {
     #[test]
     fn scc_blocks_are_the_mutual_reachability_classes(a in square_pattern(14), m in 0..3usize) {
         let method = [SccMethod::Auto, SccMethod::Dfs, SccMethod::CoreFirst][m];
-        let scc = strongly_connected_components_with(&a, method).unwrap();
+        let scc = strongly_connected_components(&a, &SccOptions::default().with_method(method)).unwrap();
         prop_assert!(check_block_lower_triangular(&a, &scc).is_ok());
         let r = closure(&a);
         let n = a.nrows();
@@ -91,7 +91,7 @@ proptest! {
         let mut want: Vec<Vec<usize>> = planted.clone();
         want.sort();
         for method in [SccMethod::Auto, SccMethod::Dfs, SccMethod::CoreFirst] {
-            let scc = strongly_connected_components_with(&a, method).unwrap();
+            let scc = strongly_connected_components(&a, &SccOptions::default().with_method(method)).unwrap();
             prop_assert!(check_block_lower_triangular(&a, &scc).is_ok(), "{:?}", method);
             let mut got = scc.to_vecs();
             prop_assert!(got.iter().all(|b| b.windows(2).all(|w| w[0] < w[1])));
@@ -135,7 +135,7 @@ proptest! {
         let pa = a.permute(&perm, &perm).unwrap();
         let pb = b.permute(&perm, &ident).unwrap();
         prop_assert_eq!(term_rank(&a), term_rank(&pa));
-        let (s1, s2) = (strongly_connected_components(&a).unwrap(), strongly_connected_components(&pa).unwrap());
+        let (s1, s2) = (strongly_connected_components(&a, &Default::default()).unwrap(), strongly_connected_components(&pa, &Default::default()).unwrap());
         let mut b1: Vec<Vec<usize>> = s1.to_vecs();
         let mut b2: Vec<Vec<usize>> = s2.blocks().map(|blk| { let mut v: Vec<usize> = blk.iter().map(|&i| perm[i]).collect(); v.sort(); v }).collect();
         b1.sort();
@@ -243,7 +243,7 @@ fn long_chain_does_not_overflow_the_stack_and_matches_fast() {
     // x0 → x1 → … → x(n−1): n blocks, term rank n − 1, one driver, reachable from x0.
     let n = 1_000_000;
     let a = Pattern::from_entries(n, n, (1..n).map(|i| (i, i - 1))).unwrap();
-    let scc = strongly_connected_components(&a).unwrap();
+    let scc = strongly_connected_components(&a, &Default::default()).unwrap();
     assert_eq!(scc.len(), n);
     assert_eq!(scc.block(0), &[0]);
     assert_eq!(term_rank(&a), n - 1);
@@ -253,7 +253,12 @@ fn long_chain_does_not_overflow_the_stack_and_matches_fast() {
     let mut e: Vec<(usize, usize)> = (1..n).map(|i| (i, i - 1)).collect();
     e.push((0, n - 1));
     let c = Pattern::from_entries(n, n, e).unwrap();
-    assert_eq!(strongly_connected_components(&c).unwrap().len(), 1);
+    assert_eq!(
+        strongly_connected_components(&c, &Default::default())
+            .unwrap()
+            .len(),
+        1
+    );
     assert_eq!(min_dedicated_inputs(&c).unwrap().count, 1);
 }
 
@@ -286,7 +291,7 @@ fn a_search_blocked_by_a_blocked_search_proves_nothing() {
 fn bad_shapes_are_errors() {
     let a = Pattern::from_entries(2, 3, [(0, 0)]).unwrap();
     assert!(matches!(
-        strongly_connected_components(&a),
+        strongly_connected_components(&a, &Default::default()),
         Err(StructureError::NotSquare { .. })
     ));
     let sq = Pattern::identity(3);

@@ -28,6 +28,11 @@
 
 #![warn(missing_docs)]
 
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
+
 // kernels
 pub mod beam;
 pub mod control;

@@ -1,14 +1,316 @@
 """Runs every peer script of benches/peers/ and writes BENCHMARKS.md (called by all.sh).
 
-Each section holds the command that produced it and its output verbatim: sizes, times (medians
-or best-of as each script states), ratios and the accuracy columns side by side. Nothing here
-is edited by hand: rerun `benches/peers/all.sh` to refresh it.
+Each generated section holds the command that produced it and its output verbatim: sizes, times
+(medians or best-of as each script states), ratios and the accuracy columns side by side. The
+last section, STATIC below, is fixed text written after them unchanged: flexspace's criterion
+figures, side-by-side runs recorded with the individual peer scripts, and the explanations.
+Nothing in BENCHMARKS.md is edited by hand: rerun `benches/peers/all.sh` to refresh the
+generated sections, edit STATIC here to change the rest.
 """
 import argparse, datetime, json, os, platform, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(os.path.dirname(here))
 
+# Written unchanged at the end of BENCHMARKS.md by every run.
+STATIC = """## flexspace alone, and recorded side-by-side runs
+
+The sections above are rewritten by every run of `benches/peers/all.sh`. This section is static
+text kept in `benches/peers/report.py` (a regeneration writes it unchanged): the criterion
+figures of flexspace's own benches, side-by-side runs recorded with the individual peer scripts,
+and the explanations, each with the command that produces it. Measured on a 2-core VM, noisy:
+repeat runs vary by ±20 %; ratios are from one side-by-side run.
+
+```sh
+benches/peers/all.sh [--quick]                # every peer comparison -> BENCHMARKS.md
+cargo bench --bench structure                 # criterion; FLEXSPACE_BENCH_MAX_N=100000 to skip 10^6
+cargo bench --bench linalg                    # characteristic polynomials, controllability
+cargo bench --bench beam                      # free-free beam roots and shapes
+cargo bench --bench solar                     # solar loads: 91-angle curves for 4 modes
+benches/peers/run.sh --sizes 100000 1000000   # side by side with SciPy on identical inputs
+benches/peers/run_control.sh                  # controllability beside NumPy and SLICOT
+benches/peers/run_care.sh                     # CARE beside SciPy and SLICOT SB02MD
+benches/peers/run_place.sh [--complex]        # pole placement beside SciPy place_poles
+cargo bench --bench orbit                     # ODE integrators on eqs 4.24/4.26
+cargo bench --bench coupling                  # coupling coefficients H, L; punch files; cluster test
+cargo bench --bench fe                        # frame assembly, lowest 34 modes (FLEXSPACE_BENCH_LARGE=1 adds 10^5 dof)
+benches/peers/.venv/bin/python benches/peers/orbit_peers.py   # eq 4.26 with SciPy solve_ivp
+```
+
+`benches/peers/run.sh` makes its own virtual environment (NumPy, SciPy from PyPI), writes the same
+seeded patterns as Matrix Market files, times SciPy's `structural_rank` and
+`connected_components(connection='strong')` on the loaded matrix and flexspace's kernel timings
+(`structure --json`, file reading excluded) on the same file, checks that the answers agree, and
+prints the ratios.
+
+### Structure
+
+criterion medians, seeded random patterns with 5 nonzeros a row (`cargo bench --bench structure`):
+
+| kernel | n = 10⁴ | n = 10⁵ | n = 10⁶ |
+|---|---|---|---|
+| SCC (core-first search, the default) | 0.42 ms | 3.8 ms | 53 ms |
+| SCC, plain Pearce search (`SccMethod::Dfs`) | 0.48 ms | 6.4 ms | 209 ms |
+| term rank (matching) | 0.47 ms | 6.2 ms | 308 ms |
+| term rank, adversarial chain (one augmenting path of length n) | 0.17 ms | 1.7 ms | 47 ms |
+| input reachability (3 inputs) | 0.18 ms | 4.7 ms | 169 ms |
+| minimum dedicated inputs | 1.6 ms | 19 ms | 640 ms |
+
+SCC on structured patterns, default against plain search: one cycle through all states (the
+chain) 16.0 / 15.7 ms at 10⁶; a lower bidiagonal pattern (10⁶ singletons, no core to find)
+10.0 / 9.7 ms; the 7-point Laplacian of a 100³ grid 20 / 56 ms.
+
+The operation counts are linear in nnz; the plain searches' wall time grows faster from 10⁵ to
+10⁶ because the working set (≈ 40 MB at 10⁶) leaves the cache: a dependent random load costs
+about 160 ns here from 8 MB up (measured with a pointer chase), and a depth-first search pays
+one or two of them for every vertex it enters. Two design choices keep that chain of misses out
+of the two kernels:
+
+* **SCC, core-first.** Sparse patterns with a few nonzeros a row have a giant strongly connected
+  component. It is found first by streaming sweeps (forward–backward from a pivot, push and
+  pull sweeps over the rows in index order with one mark bit a vertex in cache; see the doc
+  comment of `structure::strongly_connected_components`), collapsed to one vertex, and Pearce's
+  search runs on what is left (1 % of the vertices on the random pattern). Every sweep result is
+  a subset of the pivot's component, so stopping early is safe; patterns without a large core
+  fall back to the plain search after a few wasted sweeps (+3 % on the bidiagonal pattern).
+* **Term rank, side choice.** The first Pothen–Fan phase runs from the side with more lines of
+  at most one entry (the random pattern's structurally empty columns), and the driver stays on
+  a side while its phases halve in cost: 3.3 · 10⁶ edge scans instead of 6.7 · 10⁶. A search
+  that meets only a *blocked* search's targets has not found a closed region, and its row is not
+  marked hopeless: that pruning rule gives wrong term ranks on 5 of 15 000 random patterns
+  (n = 30 to 3000 with 1–4 entries a row, each also transposed, with the columns first; none
+  seen with the rows first), and a regression test keeps such a pattern.
+
+Side by side with SciPy 1.17.1 on the same Matrix Market files (`benches/peers/run.sh`, best of
+5, kernel time only; the term ranks agree and the SCC partitions agree block by block). One full
+run, then the 10⁶ rows of two more runs:
+
+| case | kernel | SciPy | flexspace | ratio |
+|---|---|---|---|---|
+| random n = 10⁴ | term rank (`structural_rank`) | 4.15 ms | 0.46 ms | 9.1× |
+| random n = 10⁴ | SCC (`connected_components(strong)`) | 0.55 ms | 0.44 ms | 1.2× |
+| random n = 10⁵ | term rank | 74.9 ms | 6.43 ms | 11.6× |
+| random n = 10⁵ | SCC | 8.66 ms | 3.81 ms | 2.3× |
+| random n = 10⁶ | term rank | 3298 ms | 252 ms | 13.1× (other runs: 13.2×, 13.4×) |
+| random n = 10⁶ | SCC | 332 ms | 47.1 ms | 7.0× (other runs: 7.3×, 8.6×) |
+| chain n = 10⁶ | term rank | 36.9 ms | 18.7 ms | 2.0× |
+| chain n = 10⁶ | SCC | 13.4 ms | 15.9 ms | 0.8× (other runs: 0.9×, 0.9×) |
+
+At n = 10⁶ the term rank is more than 10× and the SCC more than 2× as fast as SciPy's in all
+three runs. On the chain (one cycle, where every search streams through memory in order)
+SciPy's Pearce search is 15 % faster: ours also builds the block-triangular order and the member
+lists, which SciPy's labels do not.
+
+### Eigenvalues by blocks and characteristic polynomials
+
+Eigenvalues by blocks, reducible n = 2000 with 40 blocks of 50 (`cargo bench --bench linalg`,
+`eig_blocks`): 22.5 ms against 2.77 s for faer's dense eigenvalues of the whole matrix — **123×
+faster** — and more accurate: the backward error on the diagonal blocks, σ_min(A_kk − λI)/‖A‖,
+is 4.3 · 10⁻¹⁶ for the block eigenvalues and 1.2 · 10⁻⁸ for faer's whole-matrix eigenvalues
+(they differ from each other by up to 7.3 · 10⁻⁸ ‖A‖).
+
+Characteristic polynomials (`cargo bench --bench linalg`, criterion medians, random dense
+matrices):
+
+| n | 10 | 25 | 50 | 100 | 200 |
+|---|---|---|---|---|---|
+| Hessenberg route (O(n³)) | 4.3 µs | 24 µs | 116 µs | 0.37 ms | 2.2 ms |
+| eigenvalue route | 17 µs | 117 µs | 0.51 ms | 2.5 ms | 13.5 ms |
+| Leverrier (O(n⁴)) | 5.9 µs | 68 µs | 0.59 ms | 10.7 ms | 117 ms |
+
+Leverrier is also the inaccurate one: largest relative coefficient error on `Q·diag(1..n)·Qᵀ` is
+3.8 · 10⁻¹⁴ at n = 10, 1.3 · 10⁻⁹ at n = 20 and 4.9 · 10⁻³ at n = 30, against ≤ 7 · 10⁻¹⁵ for the
+Hessenberg route; on Table I's K (n = 16) its three lowest coefficients (exactly 0) come out as
+−4.6 · 10²⁷, −7.0 · 10³⁰ and −1.1 · 10³⁴.
+
+### Numerical controllability
+
+Side by side with NumPy (python-control's `ctrb` + `matrix_rank`) and SLICOT's AB01ND (slycot
+0.7.1, default tolerance, `jobz='I'`) on the same seeded Matrix Market pairs
+(`benches/peers/run_control.sh`; each time the best of runs totalling ≥ 0.2 s; flexspace's is its
+bare staircase with T, `timings_ms.staircase` with `--time-staircase`). Single input;
+`random`/`timing`: standard normal A and b (controllable); `hidden`: n₁ controllable + n₂
+uncontrollable states coupled into the rest, hidden by a random orthogonal similarity. Bold =
+wrong. Two runs agreed to ±5 % except where shown.
+
+| case | n | true dim | NumPy Kalman rank | AB01ND | flexspace | NumPy ms | AB01ND ms | flexspace ms |
+|---|---|---|---|---|---|---|---|---|
+| random | 10 | 10 | 10 | 10 | 10 | 0.030 | 0.008 | 0.003 |
+| random | 20 | 20 | **16** | 20 | 20 | 0.050 | 0.017 | 0.009 |
+| random | 40 | 40 | **13** | 40 | 40 | 0.12 | 0.049 | 0.037 |
+| random | 80 | 80 | **11** | 80 | 80 | 0.32 | 0.22 | 0.22 |
+| hidden 30 + 10 | 40 | 30 | **13** | 30 | 30 | 0.12 | 0.044 | 0.052 |
+| hidden 35 + 5 | 40 | 35 | **14** | 35 | 35 | 0.12 | 0.046 | 0.040 |
+| hidden 20 + 20 | 40 | 20 | **14** | **40** | 20 | 0.11 | 0.048 | 0.037 |
+| hidden 60 + 20 | 80 | 60 | **11** | **80** | 60 | 0.32 | 0.22 | 0.22 |
+| timing | 50 | 50 | **14** | 50 | 50 | 0.17 | 0.075 | 0.062 |
+| timing | 100 | 100 | **12** | 100 | 100 | 0.57 | 0.52 | 0.39 |
+| timing | 200 | 200 | **7** | 200 | 200 | 2.5–3.2 | 5.7–6.5 | 2.5 |
+| timing | 400 | 400 | fails (`ctrb` overflows) | 400 | 400 | — | 42–48 | 19 |
+
+The staircase is as fast as SLICOT's at n = 80 and faster elsewhere (2.2–2.5× at n = 200 and
+400), except when it stops early on an uncontrollable part: it then also computes that part's
+eigenvalues (AB01ND does not), 1.2× slower at 30 + 10. AB01ND's default tolerance misses the
+hidden blocks of 20 + 20 (coupling left 3.9 · 10⁻¹⁰ by rounding, its tolerance 1.2 · 10⁻¹¹) and
+60 + 20 (4.0 · 10⁻⁸); flexspace flags those decisions close and its PBH arbiter confirms them
+(refined margins ≤ 10⁻¹⁵). NumPy's Kalman rank depends on the scaling of A: on unscaled
+standard-normal A, as here, it is wrong from n = 20.
+
+criterion medians (`cargo bench --bench linalg -- controllability`, same timing family):
+
+| n | 50 | 100 | 200 | 400 |
+|---|---|---|---|---|
+| staircase (bare, with T), 1 input | 0.066 ms | 0.42 ms | 2.7 ms | 23 ms |
+| staircase, 5 inputs | 0.13 ms | 0.57 ms | 3.4 ms | 23 ms |
+| full verdict (+ arbiter + modal check) | 1.2 ms | 4.0 ms | 22 ms | 106 ms |
+| Kalman rank | 0.28 ms | 0.76 ms | 3.7 ms | 22 ms |
+| PBH at every eigenvalue (O(n⁴)) | 16 ms | 119 ms | 1.25 s | — |
+
+The full verdict costs 4–8× the bare staircase: its modal check needs the eigenvectors of the
+controllable part. That check is what catches the pairs on which every staircase, SLICOT's
+included, is blind: a 150-state pair with a hidden 50-state block left the coupling 0.52 at
+step 100 (no small number anywhere in the staircase) while each hidden mode's PBH margin was
+below 4 · 10⁻¹⁵ (`proptests/control.rs`, `hidden_blocks_of_order_40_and_80`).
+
+Sylvester / Lyapunov (`cargo bench --bench linalg -- matrix_equations`, criterion medians):
+n = 10: 25 / 28 µs; 50: 1.1 / 1.1 ms; 100: 7.0 / 7.1 ms; 200: 50 / 49 ms — dominated by
+nalgebra's Schur form.
+
+### CARE
+
+A run of `benches/peers/run_care.sh` with m = n/4 (medians in ms of the solve alone; random A,
+Q = R = I; residuals by one NumPy definition; `care_peers.py` as it stands fixes
+m = max(n/10, 1), so this run needs that line changed): n = 10: flexspace sign 0.45,
+Newton–Kleinman 0.81, SciPy `solve_continuous_are` 0.66, SLICOT SB02MD 0.076; n = 50: 2.3 / 68 /
+36 / 7.4; n = 100: 9.9 / 471 / 140 / 28; n = 200: 47 / 3471 / 656 / 145 — the sign method 3.1×
+faster than SB02MD and 14× faster than SciPy at n = 200, residuals 2 · 10⁻¹⁵ for all four.
+Newton–Kleinman (ORACLS's method) is slow from a computed start: Bass's gain is far from the
+solution and each step is a Lyapunov solve.
+
+criterion (`cargo bench --bench linalg -- care`): sign 0.17 / 2.1 / 11 / 67 ms at
+n = 10 / 50 / 100 / 200. `control::care` examines stabilizability, detectability and the
+Hamiltonian's spectrum only on failure (a verified stabilizing solution proves them): measured
+with the O(n⁴) stabilizability pre-check up front, the n = 200 solve took 1.45 s.
+
+A run with m = n/10 (`benches/peers/run_care.sh --newton-max-n 100`, its default sizes 50, 100,
+200 and 400): n = 50: sign 6.8, NK 10, SciPy 30, SB02MD 4.4; n = 100: 37 / 63 / 85 / 26; n = 200:
+252 / – / 464 / 106; n = 400: 333 / – / 4271 / 1354 — at n = 400 the sign method is 4.1× faster
+than SB02MD and 12.8× faster than SciPy; at n = 200 it is 2.4× slower than SB02MD in this run:
+that problem's sign solution gets one Newton refinement step, whose Lyapunov solve (nalgebra's
+unblocked Schur form) takes ~190 of the 255 ms. Residuals: flexspace ≤ 5.3 · 10⁻¹³, SciPy up to
+5.2 · 10⁻¹² and SB02MD up to 1.3 · 10⁻¹¹ (n = 50).
+
+Laub's ordered Schur method (`flexspace care --method schur`) gives the same X and residuals as
+the sign method on the peer inputs, but is slower, nalgebra's Schur form being unblocked:
+n = 400 in 5.5 s against 0.8 s.
+
+### Pole placement
+
+`benches/peers/run_place.sh` (medians in ms of the solve alone; random A, m = max(n/10, 2);
+poles = A's spectrum mirrored into the left half plane and shifted by 0.5; cond₂ of the
+unit-column eigenvector matrix of A − BK and the pole errors measured in NumPy for both):
+n = 10: flexspace 1.4, SciPy `place_poles` (YT) 19 — cond 210 vs 308; n = 20: 2.2 / 399 —
+2.3 · 10⁵ vs 4.2 · 10⁵; n = 50: 8.1 / 1237 — 1.1 · 10⁵ vs 1.6 · 10⁵; n = 100 (SciPy once: YT
+is O(n⁵)): 39 / 105 564 — 1.4 · 10⁵ vs 1.6 · 10⁵; flexspace alone: n = 200 560 ms, n = 400
+2.4 s. Pole errors ≤ 4 · 10⁻¹⁰ relative for both. Lightly damped complex pairs (`--complex`,
+−0.05k ± ik): n = 10: 0.62 / 12 ms, cond 220 vs SciPy 152; n = 20: 1.1 / 244, 4.4 · 10⁴ vs
+2.6 · 10⁴; n = 50: 14 / 979, 9.9 · 10⁴ vs 1.6 · 10⁵ — SciPy's YT, which revisits every pair of
+columns each sweep (O(n²) rank-2 updates), finds better-conditioned eigenvectors on the small
+complex cases; flexspace's sweeps are O(n³) and it is 17–70× faster. KNV's §4 Example 1
+(`proptests/place.rs`): cond 4.18 (SciPy KNV0 4.28, YT 4.51), complex poles 5.40 (YT 5.55),
+2, 2, 3, 3: 28.0 (YT 28.0). criterion (`cargo bench --bench linalg -- place`): KNV 0.38 / 0.99 /
+6.1 / 56 / 168 ms at n = 10 / 20 / 50 / 100 / 200; single input n = 10: KNV 0.13 ms, Ackermann
+0.068 ms; modal decoupling n = 50, r = 10: 2.1 ms; spillover, 50 modes: 3.1 ms.
+
+### Solar loads
+
+`cargo bench --bench solar` (criterion medians): one 91-angle curve for the first four modes,
+absorbing and reflecting loads together, 0.21 ms at tip deflection 0.01 l and 0.67 ms at 0.1 l
+(shadow boundaries at grazing angles: a Newton solve and a fresh 15-point rule per partly lit
+piece); preparing the four beams adds 0.1 ms; one load of mode 4 at 80°: 0.54 µs (fully lit) and
+5.9 µs (shadowed).
+
+### ODE integration and event location
+
+Event location (`ode::integrate_events`, `proptests/orbit.rs`): zeros of an event function
+located on the dense output by Illinois regula falsi to a few ulps of t — every zero of
+sin(ωt + p) and of its derivative found in order within 10⁻⁹ of the exact times by both adaptive
+methods, directions and terminal stops; the cost is 3 extra evaluations per step with a crossing
+for DOP853 (its dense output) and none for Dopri5, checked by counting.
+
+ODE integration (`cargo bench --bench orbit`, `benches/peers/orbit_peers.py`): eq 4.26 over 20
+orbits, DOP853 with rtol 10⁻¹⁰, atol 10⁻¹²: flexspace 40 022 evaluations, 2910 steps (425
+rejected), max error against the closed form 1.0 · 10⁻¹², 2.4 ms; SciPy `solve_ivp` 40 022
+evaluations, 2910 steps, 1.0 · 10⁻¹², 202 ms — the same algorithm step for step, 84× less wall
+time. On a 2001-point output grid: 46 022 vs 46 025 evaluations, error 2.3 · 10⁻¹² both, 3.0 vs
+355 ms (118×). Dopri5 on the same problem: 82 214 evaluations, 4.4 ms; RK4 with h = 0.002:
+251 329 evaluations, 11 ms; eq 4.24 (pitch and two modes) over 30 orbits: 8.5 ms; the dumbbell
+model (eqs 4.28–4.30, 8 states) over 30 orbits: 11.6 ms, its large-amplitude form (Fig. 4.15)
+11.3 ms.
+
+### Coupling coefficients and modal files
+
+`cargo bench --bench coupling`: 112 points × 34 modes: H 13 µs, L 86 µs (the report's
+point-by-point loops for L: 3.0 ms, 34× slower); 10⁵ points × 100 modes: H 194 ms, L 794 ms.
+NASTRAN punch files (`modal_files` group), 112 grids × 34 modes (1.2 MB): write 3.9 ms, read
+2.3 ms; 10⁴ grids × 100 modes (150 MB): write 1.09 s, read 0.51 s (300 MiB/s). The
+frequency-cluster controllability test against the staircase on the same reduced modal pair
+(8 actuators, 6 rigid modes): 34 modes 44 µs vs 497 µs, 200 modes 0.28 vs 20 ms, 800 modes 0.72
+vs 653 ms — O(m p) against O(m³).
+
+### Finite elements and the Hoop/Column-like model
+
+`cargo bench --bench fe` (free-free frame lattices, criterion medians): assembly of K and M
+2.0 ms (1026 dof), 19 ms (10 050), 0.50 s (100 200); the lowest 34 modes 96 ms (1026; the dense
+shift-invert oracle of all modes 607 ms) and 1.10 s (10 050, automatic two-pass shift, the first
+pass limited to the lowest 14 modes), 18.9 s at 100 200 dof (one run of
+`cargo run --release --example fe_lattice -- 10 10 167`). Beside SciPy
+(`benches/peers/fe_peers.py`, `scipy.sparse.linalg.eigsh` shift-invert, ARPACK + SuperLU, best
+of 3) on the same 10 050-dof K and M (written by `examples/fe_export.rs`) with the same shift:
+0.76 s vs 0.84 s here (1.1× slower); the automatic shift's first pass adds about 30 %. The
+frequencies agree to 10 digits (ω₆ = 3.6011517975 rad/s, ω₃₃ = 37.1927619484 both).
+
+The Hoop/Column-like model (`cargo bench --bench fe -- hoop_column`, criterion medians): build
+and assemble 0.92 ms (954 dof), the 34 modes with their names 62 ms (954 active dof, above the
+300 of the dense shift-invert: the block shift-invert method), the shipped closed-loop scenario
+(LQR on 13 modes, 34-mode response over 120 s, 2401 outputs) 29 ms with the exact propagator
+e^{A_cl Δt}; integrated instead by DOP853 at rtol 10⁻⁹ the same response took 298 ms (61 808
+evaluations of the 68-state right-hand side).
+
+### Free-free beam
+
+`cargo bench --bench beam` (criterion medians): the first 1000 roots 1.39 ms (1.4 µs a root); a
+1001-point curve of φ 53 µs (mode 1) … 59 µs (mode 100), 55 ns a point.
+
+### Building with `rerun`
+
+The rerun dependency tree is the heavy part of a build: about 3 minutes for
+`cargo check --features rerun` and 20+ minutes for the first release build on 2 cores (the
+figures `.ci/run` states; no build log is kept with them).
+"""
+
+# Written after the generated sections by every run.
+TAIL = (
+    "## Where a peer is faster, and why\n\n"
+    "* **SCC on chains** (SciPy `connected_components`, one cycle through all states): both "
+    "run a depth-first search that streams through memory in order; SciPy's Pearce search "
+    "is about 15 % faster there, and flexspace also builds the block-triangular order and the "
+    "member lists SciPy's labels do not. On the random patterns flexspace finds the giant "
+    "component by streaming sweeps first (Structure, below), which SciPy does not.\n"
+    "* **CARE** (SLICOT SB02MD, few inputs, m = n/10): SB02MD is faster at every size in this "
+    "configuration (about 2× from n = 50). The sign iteration costs 8–12 inversions of the "
+    "2n × 2n Hamiltonian, and when its residual is not yet at working precision one Newton "
+    "refinement step follows, whose Lyapunov solve runs on nalgebra's unblocked real Schur "
+    "form (faer 0.24 keeps its Schur reduction crate-private): measured at n = 200, about "
+    "190 of the 255 ms. What the time buys: residuals 2–3 orders of magnitude smaller than "
+    "SB02MD's and SciPy's at every size, and the evidence returned (residual by definition, "
+    "closed-loop eigenvalues). With m = n/4 the sign method is 3.1× faster than SB02MD at "
+    "n = 200 (CARE, below).\n"
+    "* **Controllability on the hidden-block cases** (SLICOT AB01ND): when the staircase stops "
+    "on an uncontrollable part flexspace also computes that part's eigenvalues and confirms "
+    "the close decision with its PBH arbiter; AB01ND does neither (and misses two of the "
+    "hidden blocks at its default tolerance).\n"
+)
 
 def run(cmd, cwd=root):
     t = time.perf_counter()
@@ -80,32 +382,11 @@ def main():
             f"{vers}; {subprocess.run([fx, '--version'], capture_output=True, text=True).stdout.strip()}.\n\n"
             "Run with nothing else on the machine. These machines are noisy (repeat runs vary by about "
             "±20 %): compare the columns of one run, "
-            "not runs with each other. The criterion benches (`cargo bench`) and the README's "
-            "Benchmarks section hold the flexspace-only figures and the explanations of where a peer "
-            "is faster.\n\n")
-    tail = (
-        "## Where a peer is faster, and why\n\n"
-        "* **SCC on chains** (SciPy `connected_components`, one cycle through all states): both "
-        "run a depth-first search that streams through memory in order; SciPy's Pearce search "
-        "is about 15 % faster there, and flexspace also builds the block-triangular order and the "
-        "member lists SciPy's labels do not. On the random patterns flexspace finds the giant "
-        "component by streaming sweeps first (README, Benchmarks), which SciPy does not.\n"
-        "* **CARE** (SLICOT SB02MD, few inputs, m = n/10): SB02MD is faster at every size in this "
-        "configuration (about 2× from n = 50). The sign iteration costs 8–12 inversions of the "
-        "2n × 2n Hamiltonian, and when its residual is not yet at working precision one Newton "
-        "refinement step follows, whose Lyapunov solve runs on nalgebra's unblocked real Schur "
-        "form (faer 0.24 keeps its Schur reduction crate-private): measured at n = 200, about "
-        "190 of the 255 ms. What the time buys: residuals 2–3 orders of magnitude smaller than "
-        "SB02MD's and SciPy's at every size, and the evidence returned (residual by definition, "
-        "closed-loop eigenvalues). With m = n/4 the sign method was 3.1× faster than SB02MD at "
-        "n = 200 (README). Not fixed this session.\n"
-        "* **Controllability on the hidden-block cases** (SLICOT AB01ND): when the staircase stops "
-        "on an uncontrollable part flexspace also computes that part's eigenvalues and confirms "
-        "the close decision with its PBH arbiter; AB01ND does neither (and misses two of the "
-        "hidden blocks at its default tolerance).\n"
-    )
-    with open(a.markdown, "w") as f:
-        f.write(head + "\n".join(parts) + "\n" + tail)
+            "not runs with each other. The last section (flexspace alone, and recorded side-by-side "
+            "runs) holds the criterion figures (`cargo bench`), runs recorded with the individual "
+            "peer scripts and the explanations of where a peer is faster.\n\n")
+    with open(a.markdown, "w", encoding="utf-8") as f:
+        f.write(head + "\n".join(parts) + "\n" + TAIL + "\n" + STATIC)
     print(f"wrote {a.markdown}", file=sys.stderr)
 
 

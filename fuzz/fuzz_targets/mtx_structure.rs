@@ -27,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
     assert!(mm.is_valid_for(&p));
     assert!(mm.size <= r.min(c));
     if p.is_square() {
-        let scc = strongly_connected_components(&p).unwrap();
+        let scc = strongly_connected_components(&p, &Default::default()).unwrap();
         assert!(check_block_lower_triangular(&p, &scc).is_ok());
         assert_eq!(scc.blocks().map(<[usize]>::len).sum::<usize>(), r);
         let d = min_dedicated_inputs(&p).unwrap();

@@ -6,8 +6,8 @@
 use arbitrary::Arbitrary;
 use flexspace::structure::{
     check_block_lower_triangular, dilation_witness, input_reachable_states, maximum_matching,
-    min_dedicated_inputs, min_driver_inputs, strongly_connected_components,
-    strongly_connected_components_with, structural_controllability, Pattern, SccMethod,
+    min_dedicated_inputs, min_driver_inputs, strongly_connected_components, SccOptions,
+    structural_controllability, Pattern, SccMethod,
 };
 use libfuzzer_sys::fuzz_target;
 
@@ -35,10 +35,10 @@ fuzz_target!(|inp: Input| {
     }
     assert_eq!(p.transpose().transpose(), p);
     if r == c {
-        let scc = strongly_connected_components(&p).unwrap();
+        let scc = strongly_connected_components(&p, &Default::default()).unwrap();
         assert!(check_block_lower_triangular(&p, &scc).is_ok());
         // the core-first search: the same partition, in a valid order of its own
-        let core = strongly_connected_components_with(&p, SccMethod::CoreFirst).unwrap();
+        let core = strongly_connected_components(&p, &SccOptions::default().with_method(SccMethod::CoreFirst)).unwrap();
         assert!(check_block_lower_triangular(&p, &core).is_ok());
         let sorted = |s: &flexspace::structure::Scc| {
             let mut b = s.to_vecs();

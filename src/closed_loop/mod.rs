@@ -519,7 +519,7 @@ fn design(
     w: &[f64],
     damping: &[f64],
     bm: &Mat<f64>,
-) -> Result<crate::control::CareSolution, ClosedLoopError> {
+) -> Result<crate::control::CareOutcome, ClosedLoopError> {
     let r = c.retained;
     let m = bm.ncols();
     let we = w.iter().copied().find(|&x| x > 0.0).unwrap_or(1.0);
@@ -659,7 +659,7 @@ fn zeta(re: f64, im: f64) -> f64 {
 
 /// Each residual mode's least damped closed-loop pole.
 fn residual_modes(
-    sp: &crate::control::Spillover,
+    sp: &crate::control::SpilloverOutcome,
     r: usize,
     nm: usize,
     open: f64,

@@ -3,7 +3,7 @@
 
 use faer::{c64, Mat, MatRef};
 
-use super::{care, CareOptions, CareSolution, ControlError};
+use super::{care, CareOptions, CareOutcome, ControlError};
 use crate::linalg::dense_eigenvalues;
 
 /// Gains that place every closed-loop eigenvalue left of `−α` (ORACLS's pole clustering, the
@@ -34,7 +34,7 @@ pub fn prescribed_stability(
     r: MatRef<'_, f64>,
     alpha: f64,
     opts: &CareOptions,
-) -> Result<CareSolution, ControlError> {
+) -> Result<CareOutcome, ControlError> {
     if !(alpha.is_finite() && alpha >= 0.0) {
         return Err(crate::linalg::LinalgError::BadTolerance {
             what: "degree of stability alpha",

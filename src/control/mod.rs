@@ -29,19 +29,19 @@ pub use lqr::prescribed_stability;
 pub(crate) use modal::modal_open_loop;
 pub use modal::{
     closed_loop_matrices, damping_ratio, modal_controllability, modal_decoupling, spillover,
-    state_feedback_decoupling, ClosedLoopMatrices, CoordinateDecoupling, ModalCluster,
-    ModalControllability, ModalControllabilityOptions, ModalDecoupling, ModalModel, ModeTarget,
-    Spillover, SpilloverPole,
+    state_feedback_decoupling, ClosedLoopMatrices, CoordinateDecouplingOutcome, ModalCluster,
+    ModalControllabilityOptions, ModalControllabilityOutcome, ModalDecouplingOutcome, ModalModel,
+    ModeTarget, SpilloverOutcome, SpilloverPole,
 };
 pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
-    DistanceEstimate, Pbh,
+    DistanceOutcome, PbhOutcome,
 };
-pub use place::{place, PlaceMethod, PlaceOptions, Placement, PlacementSummary};
-pub use riccati::{care, CareMethod, CareOptions, CareSolution, CareSummary, NewtonStep};
-pub use second_order::{second_order_controllability, second_order_pair, SecondOrder};
+pub use place::{place, PlaceMethod, PlaceOptions, PlaceOutcome};
+pub use riccati::{care, CareMethod, CareOptions, CareOutcome, NewtonStep};
+pub use second_order::{second_order_controllability, second_order_pair, SecondOrderOutcome};
 pub use staircase::{
-    controllability, Arbiter, Controllability, ControllabilityOptions, RankDecision,
+    controllability, Arbiter, ControllabilityOptions, ControllabilityOutcome, RankDecision,
 };
 
 use faer::MatRef;

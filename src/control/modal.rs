@@ -165,7 +165,7 @@ fn solve_lower(l: &Mat<f64>, mut rhs: Mat<f64>) -> Mat<f64> {
 
 /// The independent modal space controller of eqs 3–5 and its evidence.
 #[derive(Clone, Debug, Serialize)]
-pub struct ModalDecoupling {
+pub struct ModalDecouplingOutcome {
     /// Open-loop ω² of the retained modes (ascending; ≈ 0 for rigid modes).
     pub open_loop_omega_squared: Vec<f64>,
     /// Closed-loop natural frequencies used (rad/s).
@@ -229,7 +229,7 @@ pub fn modal_decoupling(
     k: MatRef<'_, f64>,
     e: MatRef<'_, f64>,
     targets: &[ModeTarget],
-) -> Result<ModalDecoupling, ControlError> {
+) -> Result<ModalDecouplingOutcome, ControlError> {
     let n = m.nrows();
     square(m, "mass matrix M")?;
     same_shape(k, n, n, "stiffness matrix K")?;
@@ -319,7 +319,7 @@ pub fn modal_decoupling(
         achieved.push(ev[j]);
         errors.push(d);
     }
-    Ok(ModalDecoupling {
+    Ok(ModalDecouplingOutcome {
         open_loop_omega_squared: lam[..r].to_vec(),
         target_frequencies: wc,
         target_damping: targets.iter().map(|t| t.damping_ratio).collect(),
@@ -369,7 +369,7 @@ fn same_shape(
 
 /// The coordinate decoupling of eqs 1–2 and its evidence.
 #[derive(Clone, Debug, Serialize)]
-pub struct CoordinateDecoupling {
+pub struct CoordinateDecouplingOutcome {
     /// K_r (m × c) of `U = K_r Ż + K_p Z`, row-major.
     pub rate_gain: Vec<Vec<f64>>,
     /// K_p (m × c), row-major.
@@ -407,7 +407,7 @@ pub fn state_feedback_decoupling(
     e: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     targets: &[ModeTarget],
-) -> Result<CoordinateDecoupling, ControlError> {
+) -> Result<CoordinateDecouplingOutcome, ControlError> {
     let c = d.nrows();
     square(d, "damping-like matrix D")?;
     same_shape(e, c, c, "stiffness-like matrix E")?;
@@ -475,7 +475,7 @@ pub fn state_feedback_decoupling(
         (false, false) => dc[(i - c, j - c)],
     });
     let ev = dense_eigenvalues(acl.as_ref())?;
-    Ok(CoordinateDecoupling {
+    Ok(CoordinateDecouplingOutcome {
         rate_gain: rows(&kr),
         position_gain: rows(&kp),
         exact: rank == c,
@@ -518,7 +518,7 @@ pub struct SpilloverPole {
 
 /// The outcome of [`spillover`].
 #[derive(Clone, Debug, Serialize)]
-pub struct Spillover {
+pub struct SpilloverOutcome {
     /// Modes the controller was designed on.
     pub retained: usize,
     /// Modes in the full model.
@@ -561,8 +561,8 @@ pub(crate) fn modal_open_loop(w: &[f64], z: &[f64], i: usize, dim: usize) -> Mat
 
 /// The matrices of the closed loop that [`spillover`] analyses: `A_cl` (2N × 2N, state
 /// `[q; q̇]` of all N modes), the feedback `K_F = K blockdiag(F, F)` (m × 2N: the actuator forces
-/// are `u = −K_F x`) and the modal filter `F = (CΦᵣ)⁺CΦ` (r × N). For simulations of the
-/// closed loop ([`crate::closed_loop`]).
+/// are `u = −K_F x`) and the modal filter `F = (CΦᵣ)⁺CΦ` (r × N), for simulations of the
+/// closed loop.
 ///
 /// # Errors
 /// As [`spillover`].
@@ -701,7 +701,7 @@ pub fn spillover(
     model: &ModalModel<'_>,
     retained: usize,
     gain: MatRef<'_, f64>,
-) -> Result<Spillover, ControlError> {
+) -> Result<SpilloverOutcome, ControlError> {
     let ClosedLoopMatrices { a: acl, .. } = closed_loop_matrices(model, retained, gain)?;
     let nm = model.frequencies.len();
     let r = retained;
@@ -772,7 +772,7 @@ pub fn spillover(
         .filter(|(_, p)| p.stability == "unstable")
         .map(|(i, _)| i)
         .collect();
-    Ok(Spillover {
+    Ok(SpilloverOutcome {
         retained: r,
         modes: nm,
         design_eigenvalues: design.iter().map(|z| [z.re, z.im]).collect(),
@@ -821,7 +821,7 @@ pub struct ModalCluster {
 
 /// The verdict of [`modal_controllability`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ModalControllability {
+pub struct ModalControllabilityOutcome {
     /// Whether every cluster is controlled.
     pub controllable: bool,
     /// The clusters, in increasing frequency.
@@ -834,7 +834,7 @@ pub struct ModalControllability {
     pub tolerance: f64,
 }
 
-impl ModalControllability {
+impl ModalControllabilityOutcome {
     /// The modes (0-based) of the weakest cluster (empty when there are no clusters).
     pub fn weakest_modes(&self) -> Vec<usize> {
         self.clusters
@@ -892,7 +892,7 @@ pub fn modal_controllability(
     frequencies: &[f64],
     b: MatRef<'_, f64>,
     opts: &ModalControllabilityOptions,
-) -> Result<ModalControllability, ControlError> {
+) -> Result<ModalControllabilityOutcome, ControlError> {
     let m = b.nrows();
     if frequencies.len() != m {
         return Err(ControlError::Shape {
@@ -974,7 +974,7 @@ pub fn modal_controllability(
         .map(|(i, c)| (i, c.sigma_min))
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap_or((0, f64::INFINITY));
-    Ok(ModalControllability {
+    Ok(ModalControllabilityOutcome {
         controllable: clusters.iter().all(|c| c.controlled),
         clusters,
         margin,

@@ -141,7 +141,7 @@ pub(crate) fn margin_and_slope(
 
 /// The PBH test (eq 3): `σ_min[A − λI, B]` at every eigenvalue λ of A.
 #[derive(Clone, Debug, Serialize)]
-pub struct Pbh {
+pub struct PbhOutcome {
     /// `(λ, σ_min[A − λI, B])` for every eigenvalue, repeated ones included, as faer orders them.
     #[serde(serialize_with = "ser_margins")]
     pub margins: Vec<(c64, f64)>,
@@ -182,7 +182,7 @@ fn ser_margins<S: serde::Serializer>(v: &[(c64, f64)], s: S) -> Result<S::Ok, S:
 ///
 /// # Errors
 /// Shape errors, empty A, NaN/Inf, eigenvalue or SVD non-convergence.
-pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, ControlError> {
+pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<PbhOutcome, ControlError> {
     check_pair(a, b)?;
     let n = a.nrows();
     let norm = frobenius(a).max(frobenius(b));
@@ -199,7 +199,7 @@ pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, ControlError> 
         margins.push((z, s));
     }
     let min_sv = margins.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
-    Ok(Pbh {
+    Ok(PbhOutcome {
         controllable: margins.iter().all(|m| m.1 > tol),
         margins,
         min_sv,
@@ -209,7 +209,7 @@ pub fn pbh(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Pbh, ControlError> 
 
 /// A local minimum of `σ_min[A − λI, B]` over complex λ, started from each eigenvalue.
 #[derive(Clone, Debug, Serialize)]
-pub struct DistanceEstimate {
+pub struct DistanceOutcome {
     /// The smallest local minimum found: an upper bound on the distance to uncontrollability
     /// `min_λ σ_min[A − λI, B]` (Eising), attained at `lambda`.
     pub distance: f64,
@@ -404,7 +404,7 @@ pub(crate) const DISTANCE_STARTS: usize = 8;
 pub fn distance_estimate(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
-) -> Result<DistanceEstimate, ControlError> {
+) -> Result<DistanceOutcome, ControlError> {
     let p = pbh(a, b)?;
     distance_estimate_from_pbh(a, b, &p)
 }
@@ -413,13 +413,13 @@ pub fn distance_estimate(
 /// (the command line needs both; this saves the eigenvalues and one SVD per eigenvalue).
 ///
 /// # Errors
-/// As [`distance_estimate`]; a `Pbh` with one margin per eigenvalue is expected (one from a
+/// As [`distance_estimate`]; a `PbhOutcome` with one margin per eigenvalue is expected (one from a
 /// pair of another order is a shape error).
 pub fn distance_estimate_from_pbh(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
-    p: &Pbh,
-) -> Result<DistanceEstimate, ControlError> {
+    p: &PbhOutcome,
+) -> Result<DistanceOutcome, ControlError> {
     check_pair(a, b)?;
     if p.margins.len() != a.nrows() {
         return Err(LinalgError::ShapeMismatch {
@@ -429,7 +429,7 @@ pub fn distance_estimate_from_pbh(
         }
         .into());
     }
-    let mut out = DistanceEstimate {
+    let mut out = DistanceOutcome {
         distance: f64::INFINITY,
         lambda: c64::new(0.0, 0.0),
         start_margin: f64::INFINITY,
@@ -488,7 +488,7 @@ pub fn distance_estimate_from_pbh(
 fn polish_at_kink(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
-    out: &mut DistanceEstimate,
+    out: &mut DistanceOutcome,
 ) -> Result<(), ControlError> {
     let s0 = out.distance;
     if !(s0 > 0.0 && s0.is_finite()) {

@@ -12,7 +12,6 @@
 use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{c64, Accum, Mat, MatRef, Par};
-use serde::Serialize;
 
 use super::staircase::{controllability, ControllabilityOptions};
 use super::{check_pair, frobenius, ControlError};
@@ -77,7 +76,7 @@ impl PlaceOptions {
 
 /// A placing gain and its evidence.
 #[derive(Clone, Debug)]
-pub struct Placement {
+pub struct PlaceOutcome {
     /// K (m × n): `A − BK` has the requested eigenvalues.
     pub k: Mat<f64>,
     /// The poles requested, in the order given.
@@ -99,47 +98,6 @@ pub struct Placement {
     pub method: &'static str,
     /// The acceptance bound every error met.
     pub tolerance: f64,
-}
-
-/// JSON summary of a [`Placement`].
-#[derive(Clone, Debug, Serialize)]
-pub struct PlacementSummary {
-    /// Method.
-    pub method: &'static str,
-    /// K, row-major.
-    pub k: Vec<Vec<f64>>,
-    /// `[re, im]`.
-    pub requested: Vec<[f64; 2]>,
-    /// `[re, im]`, matched.
-    pub achieved: Vec<[f64; 2]>,
-    /// Distances.
-    pub errors: Vec<f64>,
-    /// Eigenvalue condition numbers.
-    pub sensitivities: Vec<f64>,
-    /// cond₂ of the unit-column eigenvector matrix.
-    pub eigenvector_condition: f64,
-    /// KNV sweeps.
-    pub sweeps: usize,
-    /// Acceptance bound.
-    pub tolerance: f64,
-}
-
-impl Placement {
-    /// The JSON summary.
-    pub fn summary(&self) -> PlacementSummary {
-        let pairs = |v: &[c64]| v.iter().map(|z| [z.re, z.im]).collect();
-        PlacementSummary {
-            method: self.method,
-            k: crate::linalg::rows(&self.k),
-            requested: pairs(&self.requested),
-            achieved: pairs(&self.achieved),
-            errors: self.errors.clone(),
-            sensitivities: self.sensitivities.clone(),
-            eigenvector_condition: self.eigenvector_condition,
-            sweeps: self.sweeps,
-            tolerance: self.tolerance,
-        }
-    }
 }
 
 /// One eigenvector slot of the design: a real pole (one column) or a conjugate pair (two
@@ -533,7 +491,7 @@ pub fn place(
     b: MatRef<'_, f64>,
     poles: &[c64],
     opts: &PlaceOptions,
-) -> Result<Placement, ControlError> {
+) -> Result<PlaceOutcome, ControlError> {
     match opts.method {
         PlaceMethod::Knv => knv(a, b, poles, opts),
         PlaceMethod::Ackermann => ackermann(a, b, poles, opts),
@@ -546,7 +504,7 @@ fn knv(
     b: MatRef<'_, f64>,
     poles: &[c64],
     opts: &PlaceOptions,
-) -> Result<Placement, ControlError> {
+) -> Result<PlaceOutcome, ControlError> {
     check_pair(a, b)?;
     check_options(opts)?;
     let n = a.nrows();
@@ -985,7 +943,7 @@ fn verify(
     method: &'static str,
     sweeps: usize,
     eigenvector_condition: f64,
-) -> Result<Placement, ControlError> {
+) -> Result<PlaceOutcome, ControlError> {
     if !k.as_ref().is_all_finite() {
         return Err(LinalgError::Overflow {
             what: "gain matrix K, entry",
@@ -1018,7 +976,7 @@ fn verify(
     }
     let pmax = poles.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let tolerance = opts.pole_tol * frobenius(a).max(frobenius(bk.as_ref())).max(pmax);
-    Ok(Placement {
+    Ok(PlaceOutcome {
         k,
         requested: poles.to_vec(),
         achieved,
@@ -1031,7 +989,7 @@ fn verify(
     })
 }
 
-fn accept(p: Placement) -> Result<Placement, ControlError> {
+fn accept(p: PlaceOutcome) -> Result<PlaceOutcome, ControlError> {
     if let Some((index, &error)) = p
         .errors
         .iter()
@@ -1080,7 +1038,7 @@ fn ackermann(
     b: MatRef<'_, f64>,
     poles: &[c64],
     opts: &PlaceOptions,
-) -> Result<Placement, ControlError> {
+) -> Result<PlaceOutcome, ControlError> {
     check_pair(a, b)?;
     check_options(opts)?;
     if b.ncols() != 1 {

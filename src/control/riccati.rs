@@ -121,7 +121,7 @@ pub struct NewtonStep {
 
 /// The stabilizing solution and its evidence.
 #[derive(Clone, Debug)]
-pub struct CareSolution {
+pub struct CareOutcome {
     /// X, symmetric.
     pub x: Mat<f64>,
     /// K = R⁻¹(BᵀX + Nᵀ) (m × n).
@@ -134,41 +134,6 @@ pub struct CareSolution {
     pub newton_steps: Vec<NewtonStep>,
     /// The relative residual by the definition (module doc).
     pub relative_residual: f64,
-}
-
-/// Summary for JSON output.
-#[derive(Clone, Debug, Serialize)]
-pub struct CareSummary {
-    /// X, row-major.
-    pub x: Vec<Vec<f64>>,
-    /// K, row-major.
-    pub k: Vec<Vec<f64>>,
-    /// `[re, im]` pairs.
-    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
-    /// Sign iterations.
-    pub sign_iterations: usize,
-    /// Newton steps.
-    pub newton_steps: Vec<NewtonStep>,
-    /// Relative residual.
-    pub relative_residual: f64,
-}
-
-impl CareSolution {
-    /// The JSON summary.
-    pub fn summary(&self) -> CareSummary {
-        CareSummary {
-            x: crate::linalg::rows(&self.x),
-            k: crate::linalg::rows(&self.k),
-            closed_loop_eigenvalues: self
-                .closed_loop_eigenvalues
-                .iter()
-                .map(|z| [z.re, z.im])
-                .collect(),
-            sign_iterations: self.sign_iterations,
-            newton_steps: self.newton_steps.clone(),
-            relative_residual: self.relative_residual,
-        }
-    }
 }
 
 fn frob(a: MatRef<'_, f64>) -> f64 {
@@ -235,7 +200,7 @@ pub fn care(
     r: MatRef<'_, f64>,
     cross: Option<MatRef<'_, f64>>,
     opts: &CareOptions,
-) -> Result<CareSolution, ControlError> {
+) -> Result<CareOutcome, ControlError> {
     let n = a.nrows();
     if a.ncols() != n {
         return Err(LinalgError::NotSquare {
@@ -323,7 +288,7 @@ fn solve(
     cross: Option<MatRef<'_, f64>>,
     red: &Reduced,
     opts: &CareOptions,
-) -> Result<CareSolution, ControlError> {
+) -> Result<CareOutcome, ControlError> {
     let n = red.n;
     let m = b.ncols();
     let tol = opts
@@ -412,7 +377,7 @@ fn finish(
     newton_limit: usize,
     tol: f64,
     newton: bool,
-) -> Result<CareSolution, ControlError> {
+) -> Result<CareOutcome, ControlError> {
     let mut x = x0;
     let mut steps = Vec::new();
     let mut res = relative_residual(a, b, q, cross, red, &x);
@@ -505,7 +470,7 @@ fn finish(
             tol: tol_axis,
         });
     }
-    Ok(CareSolution {
+    Ok(CareOutcome {
         x,
         k: kk,
         closed_loop_eigenvalues: ev,

@@ -4,7 +4,7 @@ use super::ControlError;
 use faer::{Mat, MatRef};
 use serde::Serialize;
 
-use super::{check_pair, controllability, Controllability, ControllabilityOptions};
+use super::{check_pair, controllability, ControllabilityOptions, ControllabilityOutcome};
 use crate::linalg::{check_finite, LinalgError};
 
 /// The first-order pair of eq 11: `Ā = [0 I; A D′]`, `B̄ = [0; B]`, states `[x; ẋ]`, for
@@ -45,7 +45,7 @@ pub fn second_order_pair(
 
 /// The outcome of [`second_order_controllability`].
 #[derive(Clone, Debug, Serialize)]
-pub struct SecondOrder {
+pub struct SecondOrderOutcome {
     /// Whether the 2n-state pair `(Ā, B̄)` is controllable.
     pub controllable: bool,
     /// Dimension of its controllable subspace (out of 2n).
@@ -54,7 +54,7 @@ pub struct SecondOrder {
     /// `(A, B)`, whose controllable subspace R gives `R ⊕ R` for `(Ā, B̄)`.
     pub reduced: bool,
     /// The staircase outcome of the pair actually tested (`(A, B)` when `reduced`).
-    pub staircase: Controllability,
+    pub staircase: ControllabilityOutcome,
 }
 
 /// Controllability of the second-order structure `ẍ = A x + D′ ẋ + B u` (Chapter III eq 11).
@@ -76,13 +76,13 @@ pub fn second_order_controllability(
     d: Option<MatRef<'_, f64>>,
     b: MatRef<'_, f64>,
     opts: &ControllabilityOptions,
-) -> Result<SecondOrder, ControlError> {
+) -> Result<SecondOrderOutcome, ControlError> {
     let (abar, bbar) = second_order_pair(a, d, b)?;
     let undamped =
         d.is_none_or(|d| (0..d.ncols()).all(|j| (0..d.nrows()).all(|i| d[(i, j)] == 0.0)));
     if undamped {
         let c = controllability(a, b, opts)?;
-        Ok(SecondOrder {
+        Ok(SecondOrderOutcome {
             controllable: c.controllable,
             controllable_dim: 2 * c.controllable_dim,
             reduced: true,
@@ -90,7 +90,7 @@ pub fn second_order_controllability(
         })
     } else {
         let c = controllability(abar.as_ref(), bbar.as_ref(), opts)?;
-        Ok(SecondOrder {
+        Ok(SecondOrderOutcome {
             controllable: c.controllable,
             controllable_dim: c.controllable_dim,
             reduced: false,

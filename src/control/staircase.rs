@@ -134,7 +134,7 @@ pub struct RankDecision {
 
 /// The outcome of [`controllability`].
 #[derive(Clone, Debug, Serialize)]
-pub struct Controllability {
+pub struct ControllabilityOutcome {
     /// Order of A.
     pub n: usize,
     /// The verdict: all n states reached.
@@ -173,7 +173,7 @@ pub struct Controllability {
     pub b: Mat<f64>,
 }
 
-impl Controllability {
+impl ControllabilityOutcome {
     /// Whether any rank decision was close.
     pub fn any_close(&self) -> bool {
         self.decisions.iter().any(|d| d.close)
@@ -469,7 +469,7 @@ pub fn controllability(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     opts: &ControllabilityOptions,
-) -> Result<Controllability, ControlError> {
+) -> Result<ControllabilityOutcome, ControlError> {
     check_pair(a, b)?;
     if let Some(t) = opts.tol {
         if !(t.is_finite() && t >= 0.0) {
@@ -663,7 +663,7 @@ pub fn controllability(
     // back to the units of the pair as given (exact: powers of two)
     let a_out = scaled_by_pow2(at.as_ref(), -ea);
     let b_out = scaled_by_pow2(bt.as_ref(), -eb);
-    Ok(Controllability {
+    Ok(ControllabilityOutcome {
         n,
         controllable: dim == n,
         verdict_from: verdict,

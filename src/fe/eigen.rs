@@ -43,9 +43,9 @@ impl Default for ModeOptions {
     }
 }
 
-/// Modes of a model.
+/// The lowest modes of a model and their evidence.
 #[derive(Clone, Debug, Serialize)]
-pub struct Modes {
+pub struct ModesOutcome {
     /// Eigenvalues λ = ω² ((rad/s)²), ascending; rigid-body modes come out at zero to working
     /// precision (of either sign).
     pub eigenvalues: Vec<f64>,
@@ -105,7 +105,7 @@ fn residual_norms(
         .collect()
 }
 
-/// The normwise relative residual `‖Kφ − λMφ‖ / ((‖K‖₁ + |λ|‖M‖₁)‖φ‖)` of [`Modes::residuals`].
+/// The normwise relative residual `‖Kφ − λMφ‖ / ((‖K‖₁ + |λ|‖M‖₁)‖φ‖)` of [`ModesOutcome::residuals`].
 fn relative_residual(norms: [f64; 3], lam: f64, nk: f64, nm: f64) -> f64 {
     let [r, p, _] = norms;
     r / ((nk + lam.abs() * nm) * p).max(f64::MIN_POSITIVE)
@@ -327,7 +327,7 @@ pub fn lowest_modes(
     m: &SparseColMat<usize, f64>,
     count: usize,
     opts: &ModeOptions,
-) -> Result<Modes, FeError> {
+) -> Result<ModesOutcome, FeError> {
     let n = k.nrows();
     if k.ncols() != n || m.nrows() != n || m.ncols() != n {
         return Err(FeError::Request(format!(
@@ -393,7 +393,7 @@ pub fn lowest_modes(
         let lam: Vec<f64> = lam[..count].to_vec();
         let phi = phi.subcols(0, count).to_owned();
         let res = residuals(k, m, &lam, phi.as_ref());
-        return Ok(Modes {
+        return Ok(ModesOutcome {
             frequencies: lam.iter().map(|l| l.max(0.0).sqrt()).collect(),
             eigenvalues: lam,
             shapes: phi,
@@ -455,7 +455,7 @@ fn krylov(
     count: usize,
     sigma: f64,
     opts: &ModeOptions,
-) -> Result<Modes, FeError> {
+) -> Result<ModesOutcome, FeError> {
     let n = k.nrows();
     let shifted = |sigma: f64| -> Result<SparseColMat<usize, f64>, FeError> {
         if sigma == 0.0 {
@@ -659,7 +659,7 @@ fn krylov(
             // an invariant subspace (or the whole space) makes the Ritz pairs exact up to the
             // rounding of the factorisation: accepted within 10³ of the bound
             if take == count && (worst <= 1.0 || (invariant_found && worst <= 1e3)) {
-                return Ok(Modes {
+                return Ok(ModesOutcome {
                     frequencies: lam.iter().map(|l| l.max(0.0).sqrt()).collect(),
                     eigenvalues: lam,
                     shapes: phi,

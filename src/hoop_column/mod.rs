@@ -12,10 +12,11 @@ pub mod v3;
 
 pub use model::{
     canonical_rigid_modes, classify_modes, hoop_column_model, hoop_column_modes, Group, GroupKind,
-    HoopColumn, HoopColumnModes, HoopColumnSpec, ModeClass,
+    HoopColumn, HoopColumnModesOutcome, HoopColumnSpec, ModeClass,
 };
 pub use study::{
-    hoop_column_study, HoopColumnSet, HoopColumnStudy, ModeComparison, ModelV3Study, STUDY_MODES,
+    hoop_column_study, HoopColumnSet, HoopColumnStudyOutcome, ModeComparison, V3StudyOutcome,
+    STUDY_MODES,
 };
 
 /// Errors of the Hoop/Column case study.

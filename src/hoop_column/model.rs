@@ -498,7 +498,7 @@ fn sym3_pinv_apply(j: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
 }
 
 /// Names every mode of `shapes` (6 rows per node, one column per mode, e.g.
-/// the shapes of [`HoopColumnModes`]) by where its kinetic energy goes.
+/// the shapes of [`HoopColumnModesOutcome`]) by where its kinetic energy goes.
 ///
 /// # Algorithm
 /// Per group, the translations `uᵢ` of its massive points are fitted by one rigid motion
@@ -809,7 +809,7 @@ pub fn canonical_rigid_modes(model: &FeModel) -> Result<Mat<f64>, HoopColumnErro
 
 /// The lowest modes of a [`HoopColumn`] model, on all six dof of every node.
 #[derive(Clone, Debug)]
-pub struct HoopColumnModes {
+pub struct HoopColumnModesOutcome {
     /// The model.
     pub hc: HoopColumn,
     /// ω (rad/s), ascending; the rigid-body modes exactly 0 (their computed values are in
@@ -841,7 +841,7 @@ pub struct HoopColumnModes {
 pub fn hoop_column_modes(
     spec: &HoopColumnSpec,
     count: usize,
-) -> Result<HoopColumnModes, HoopColumnError> {
+) -> Result<HoopColumnModesOutcome, HoopColumnError> {
     if count < 6 {
         return Err(HoopColumnError::TooFewModes {
             requested: count,
@@ -910,7 +910,7 @@ pub fn hoop_column_modes(
         *w = 0.0;
     }
     let classes = classify_modes(&hc, &shapes, &frequencies)?;
-    Ok(HoopColumnModes {
+    Ok(HoopColumnModesOutcome {
         hc,
         frequencies,
         shapes,

@@ -6,7 +6,9 @@
 use faer::Mat;
 use serde::Serialize;
 
-use super::{hoop_column_modes, HoopColumnError, HoopColumnModes, HoopColumnSpec, ModeClass};
+use super::{
+    hoop_column_modes, HoopColumnError, HoopColumnModesOutcome, HoopColumnSpec, ModeClass,
+};
 use crate::control::{
     modal_actuators, modal_controllability, ModalActuatorsOptions, ModalActuatorsOutcome,
 };
@@ -54,7 +56,7 @@ pub struct HoopColumnSet {
 
 /// The report's §V.3 study repeated on the model's first 13 modes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ModelV3Study {
+pub struct V3StudyOutcome {
     /// Modes used (13, as the report).
     pub modes: usize,
     /// Minimum number of Table 5.1's actuators for structural controllability.
@@ -73,9 +75,9 @@ pub struct ModelV3Study {
 
 /// Everything the study computed.
 #[derive(Clone, Debug)]
-pub struct HoopColumnStudy {
+pub struct HoopColumnStudyOutcome {
     /// The model and its modes (mass-normalised shapes on all six dof of every node).
-    pub run: HoopColumnModes,
+    pub run: HoopColumnModesOutcome,
     /// The modal model the analyses ran on: each shape scaled to max |φ| = 1 (NASTRAN's
     /// `NORM=MAX`, as the report's Table 5.2 reads), the modal masses then `1/max²`, with the
     /// grid coordinates.
@@ -91,10 +93,10 @@ pub struct HoopColumnStudy {
     /// Table 6.1's masses at the grids as points (the order of `run.hc.masses`).
     pub mass_points: MassPoints,
     /// §V.3 on the first 13 modes.
-    pub v3: ModelV3Study,
+    pub v3: V3StudyOutcome,
 }
 
-impl HoopColumnStudy {
+impl HoopColumnStudyOutcome {
     /// The total mass of the model (kg): Table 6.1's 9803 lb.
     pub fn total_mass_kg(&self) -> f64 {
         self.run.hc.masses.iter().map(|m| m.1).sum()
@@ -102,7 +104,7 @@ impl HoopColumnStudy {
 }
 
 /// The modal model of `run` with each shape scaled to max |φ| = 1 and the modal masses `1/s²`.
-fn normalised_modal_data(run: &HoopColumnModes) -> Result<ModalData, HoopColumnError> {
+fn normalised_modal_data(run: &HoopColumnModesOutcome) -> Result<ModalData, HoopColumnError> {
     let hc = &run.hc;
     let rows = run.shapes.nrows();
     let modes = run.shapes.ncols();
@@ -157,7 +159,7 @@ fn compare_modes(classes: &[ModeClass], frequencies: &[f64]) -> Vec<ModeComparis
 pub fn model_v3_study(
     data: &ModalData,
     phi_t_bc: &Mat<f64>,
-) -> Result<ModelV3Study, HoopColumnError> {
+) -> Result<V3StudyOutcome, HoopColumnError> {
     if phi_t_bc.nrows() < STUDY_MODES {
         return Err(HoopColumnError::TooFewModes {
             requested: phi_t_bc.nrows(),
@@ -204,7 +206,7 @@ pub fn model_v3_study(
         .iter()
         .map(|s| judge(s))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(ModelV3Study {
+    Ok(V3StudyOutcome {
         modes: STUDY_MODES,
         min_count: sets.min_count,
         count: sets.count,
@@ -224,7 +226,7 @@ pub fn model_v3_study(
 pub fn hoop_column_study(
     spec: &HoopColumnSpec,
     modes: usize,
-) -> Result<HoopColumnStudy, HoopColumnError> {
+) -> Result<HoopColumnStudyOutcome, HoopColumnError> {
     if modes < STUDY_MODES {
         return Err(HoopColumnError::TooFewModes {
             requested: modes,
@@ -252,7 +254,7 @@ pub fn hoop_column_study(
     let coupling = coefficients(&mass_points, &shapes)?;
     let v3 = model_v3_study(&data, &actuator_outcome.phi_t_bc)?;
     let comparison = compare_modes(&run.classes, &run.frequencies);
-    Ok(HoopColumnStudy {
+    Ok(HoopColumnStudyOutcome {
         run,
         data,
         comparison,

@@ -43,14 +43,14 @@ pub const LEVERRIER_MAX_ORDER: usize = 256;
 
 /// A monic characteristic polynomial `det(λI − A) = λⁿ + c₁λⁿ⁻¹ + … + cₙ`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Charpoly {
+pub struct CharpolyOutcome {
     /// `[1, c₁, …, cₙ]`, highest degree first (`n + 1` entries).
     pub coefficients: Vec<f64>,
     /// The method used.
     pub method: CharpolyMethod,
 }
 
-impl Charpoly {
+impl CharpolyOutcome {
     /// `p(z)` by Horner's rule, and the scale `Σ |cₖ| |z|ⁿ⁻ᵏ` of its terms (the natural yardstick
     /// for `|p(z)|`: rounding alone gives `|p(z)| ≈ ε · scale`).
     pub fn eval(&self, z: c64) -> (c64, f64) {
@@ -71,14 +71,17 @@ impl Charpoly {
 /// [`LinalgError::NotSquare`], [`LinalgError::NonFinite`], [`LinalgError::NoConvergence`]
 /// (eigenvalue route), [`LinalgError::Overflow`] when a coefficient exceeds the double range,
 /// [`LinalgError::TooLarge`] for Leverrier beyond [`LEVERRIER_MAX_ORDER`].
-pub fn charpoly(a: MatRef<'_, f64>, opts: &CharpolyOptions) -> Result<Charpoly, LinalgError> {
+pub fn charpoly(
+    a: MatRef<'_, f64>,
+    opts: &CharpolyOptions,
+) -> Result<CharpolyOutcome, LinalgError> {
     let method = opts.method;
     let coefficients = match method {
         CharpolyMethod::Leverrier => leverrier(a)?.coefficients,
         CharpolyMethod::Hessenberg => hessenberg_charpoly(a)?,
         CharpolyMethod::Eig => eig_charpoly(a)?,
     };
-    Ok(Charpoly {
+    Ok(CharpolyOutcome {
         coefficients,
         method,
     })
@@ -86,7 +89,7 @@ pub fn charpoly(a: MatRef<'_, f64>, opts: &CharpolyOptions) -> Result<Charpoly, 
 
 /// The outcome of [`leverrier`].
 #[derive(Clone, Debug)]
-pub struct Leverrier {
+pub struct LeverrierOutcome {
     /// `[1, c₁, …, cₙ]`, highest degree first.
     pub coefficients: Vec<f64>,
     /// The Faddeev sequence `M₁ = I, M_{k+1} = A Mₖ + cₖ I` (k = 1 … n); `M_n` gives the adjugate,
@@ -117,7 +120,7 @@ pub struct Leverrier {
 ///
 /// # Errors
 /// As [`charpoly`].
-pub fn leverrier(a: MatRef<'_, f64>) -> Result<Leverrier, LinalgError> {
+pub fn leverrier(a: MatRef<'_, f64>) -> Result<LeverrierOutcome, LinalgError> {
     check_square(a)?;
     let n = a.nrows();
     if n > LEVERRIER_MAX_ORDER {
@@ -160,7 +163,7 @@ pub fn leverrier(a: MatRef<'_, f64>) -> Result<Leverrier, LinalgError> {
         }
     }
     check_coefficients(&coefficients)?;
-    Ok(Leverrier {
+    Ok(LeverrierOutcome {
         coefficients,
         sequence,
     })

@@ -20,7 +20,7 @@ pub struct EigOptions {
 
 /// The eigenvalues of a matrix as the union of those of its diagonal blocks.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct BlockEigen {
+pub struct BlockEigenOutcome {
     /// The blocks (0-based states, sorted), in block-lower-triangular order.
     pub blocks: Vec<Vec<usize>>,
     /// `eigenvalues[k]` are the eigenvalues of block `k` (as faer returns them, sorted by real
@@ -29,7 +29,7 @@ pub struct BlockEigen {
     pub eigenvalues: Vec<Vec<c64>>,
 }
 
-impl BlockEigen {
+impl BlockEigenOutcome {
     /// All eigenvalues, block by block.
     pub fn all(&self) -> Vec<c64> {
         self.eigenvalues.iter().flatten().copied().collect()
@@ -85,7 +85,7 @@ fn ser_complex_blocks<S: serde::Serializer>(v: &[Vec<c64>], s: S) -> Result<S::O
 pub fn eigenvalues_by_blocks(
     a: &CsrMatrix<f64>,
     opts: &EigOptions,
-) -> Result<BlockEigen, LinalgError> {
+) -> Result<BlockEigenOutcome, LinalgError> {
     let n = a.nrows();
     if a.ncols() != n {
         return Err(LinalgError::NotSquare {
@@ -111,7 +111,7 @@ pub fn eigenvalues_by_blocks(
         },
         other => other.into(),
     })?;
-    let scc = strongly_connected_components(&pattern)?;
+    let scc = strongly_connected_components(&pattern, &Default::default())?;
     let mut local = vec![usize::MAX; n];
     let mut eigenvalues = Vec::with_capacity(scc.len());
     for (b, members) in scc.blocks().enumerate() {
@@ -141,7 +141,7 @@ pub fn eigenvalues_by_blocks(
         };
         eigenvalues.push(ev);
     }
-    Ok(BlockEigen {
+    Ok(BlockEigenOutcome {
         blocks: scc.to_vecs(),
         eigenvalues,
     })

@@ -11,13 +11,13 @@ mod rank;
 mod sylvester;
 
 pub use charpoly::{
-    charpoly, eig_charpoly, hessenberg_charpoly, leverrier, Charpoly, CharpolyMethod,
-    CharpolyOptions, Leverrier, LEVERRIER_MAX_ORDER,
+    charpoly, eig_charpoly, hessenberg_charpoly, leverrier, CharpolyMethod, CharpolyOptions,
+    CharpolyOutcome, LeverrierOutcome, LEVERRIER_MAX_ORDER,
 };
-pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigen, EigOptions};
+pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
 pub(crate) use sylvester::schur;
-pub use sylvester::{lyapunov, sylvester, MatrixEquation, MatrixEquationSummary};
+pub use sylvester::{lyapunov, sylvester, MatrixEquationOutcome};
 
 /// Errors of the linear-algebra kernels.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -4,13 +4,12 @@
 
 use faer::{Mat, MatRef};
 use nalgebra::DMatrix;
-use serde::Serialize;
 
 use super::{check_finite, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
 
 /// The solution of a matrix equation and the evidence that it is one.
 #[derive(Clone, Debug)]
-pub struct MatrixEquation {
+pub struct MatrixEquationOutcome {
     /// The solution X.
     pub x: Mat<f64>,
     /// `‖residual‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)`, the residual by the equation's
@@ -19,28 +18,6 @@ pub struct MatrixEquation {
     /// The smallest pivot met in the quasi-triangular solve, relative to `‖S‖_F + ‖T‖_F`: an
     /// (optimistic) indicator of `sep(A, −B)`; near ε the solution is ill-conditioned.
     pub min_pivot: f64,
-}
-
-/// Summary for JSON output.
-#[derive(Clone, Debug, Serialize)]
-pub struct MatrixEquationSummary {
-    /// Order of X (rows, columns).
-    pub shape: [usize; 2],
-    /// See [`MatrixEquation::relative_residual`].
-    pub relative_residual: f64,
-    /// See [`MatrixEquation::min_pivot`].
-    pub min_pivot: f64,
-}
-
-impl MatrixEquation {
-    /// The JSON summary.
-    pub fn summary(&self) -> MatrixEquationSummary {
-        MatrixEquationSummary {
-            shape: [self.x.nrows(), self.x.ncols()],
-            relative_residual: self.relative_residual,
-            min_pivot: self.min_pivot,
-        }
-    }
 }
 
 fn frob(a: &DMatrix<f64>) -> f64 {
@@ -253,7 +230,7 @@ pub fn sylvester(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
-) -> Result<MatrixEquation, LinalgError> {
+) -> Result<MatrixEquationOutcome, LinalgError> {
     for (m, what) in [(a, "Sylvester A"), (b, "Sylvester B")] {
         if m.nrows() != m.ncols() {
             return Err(LinalgError::NotSquare {
@@ -300,7 +277,7 @@ pub fn sylvester(
             });
         }
     }
-    Ok(MatrixEquation {
+    Ok(MatrixEquationOutcome {
         x,
         relative_residual,
         min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
@@ -319,7 +296,10 @@ pub fn sylvester(
 ///
 /// # Errors
 /// As [`sylvester`]; Q not square, not of A's order, or not symmetric to `n ε ‖Q‖_max`.
-pub fn lyapunov(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<MatrixEquation, LinalgError> {
+pub fn lyapunov(
+    a: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> Result<MatrixEquationOutcome, LinalgError> {
     if q.nrows() != a.nrows() || q.ncols() != a.nrows() {
         return Err(LinalgError::ShapeMismatch {
             what: "Lyapunov Q",

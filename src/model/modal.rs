@@ -334,8 +334,8 @@ impl ModalData {
         Ok(self.shapes.transpose() * b)
     }
 
-    /// The translational components (T1 T2 T3) at `grids`, in that order, as coupling mode
-    /// shapes (rows `3i + β`), for [`crate::coupling`]; the model's other grids carry no lumped
+    /// The translational components (T1 T2 T3) at `grids`, in that order, as the coupling
+    /// coefficients take mode shapes (rows `3i + β`); the model's other grids carry no lumped
     /// mass and are left out.
     ///
     /// # Errors

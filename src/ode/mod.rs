@@ -42,15 +42,16 @@ impl<F: FnMut(f64, &[f64], &mut [f64])> OdeSystem for FnSystem<F> {
 }
 
 /// The integration method.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Method {
+pub enum OdeMethod {
     /// Dormand–Prince 5(4), 6 evaluations a step (FSAL), 4th-order dense output (no extra
     /// evaluations).
     Dopri5,
     /// Hairer's DOP853: order 8, error estimated by the 5th- and 3rd-order embedded formulas, 12
     /// evaluations a step, 7th-order dense output (3 extra evaluations in each step that holds an
     /// output point).
+    #[default]
     Dop853,
     /// Classic 4th-order Runge–Kutta with a fixed step (the reference); 4 evaluations a step,
     /// cubic Hermite output between steps.
@@ -61,6 +62,8 @@ pub enum Method {
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct OdeOptions {
+    /// The method (default DOP853).
+    pub method: OdeMethod,
     /// Relative tolerance (default 1e-10).
     pub rtol: f64,
     /// Absolute tolerance (default 1e-12).
@@ -77,6 +80,7 @@ pub struct OdeOptions {
 impl Default for OdeOptions {
     fn default() -> Self {
         OdeOptions {
+            method: OdeMethod::Dop853,
             rtol: 1e-10,
             atol: 1e-12,
             step: None,
@@ -87,6 +91,11 @@ impl Default for OdeOptions {
 }
 
 impl OdeOptions {
+    /// With another method.
+    pub fn with_method(mut self, method: OdeMethod) -> Self {
+        self.method = method;
+        self
+    }
     /// With these tolerances.
     pub fn tolerances(rtol: f64, atol: f64) -> Self {
         OdeOptions {
@@ -172,7 +181,7 @@ pub struct Stats {
 
 /// The states at the output times.
 #[derive(Clone, Debug, Serialize)]
-pub struct Trajectory {
+pub struct OdeOutcome {
     /// Dimension.
     pub dim: usize,
     /// Output times.
@@ -183,7 +192,7 @@ pub struct Trajectory {
     pub stats: Stats,
 }
 
-impl Trajectory {
+impl OdeOutcome {
     /// The state at output i.
     pub fn state(&self, i: usize) -> &[f64] {
         &self.y[i * self.dim..(i + 1) * self.dim]
@@ -249,22 +258,21 @@ fn first_nonfinite(v: &[f64]) -> Option<usize> {
 ///
 /// # Examples
 /// ```
-/// use flexspace::ode::{integrate, FnSystem, Method, OdeOptions};
+/// use flexspace::ode::{integrate, FnSystem, OdeOptions};
 /// // y' = -y: y(1) = e^-1
 /// let mut sys = FnSystem { dim: 1, f: |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -y[0] };
-/// let out = integrate(&mut sys, Method::Dop853, 0.0, &[1.0], 1.0, &[1.0], &OdeOptions::default()).unwrap();
+/// let out = integrate(&mut sys, 0.0, &[1.0], 1.0, &[1.0], &OdeOptions::default()).unwrap();
 /// assert!((out.y[0] - (-1.0f64).exp()).abs() < 1e-11);
 /// ```
 pub fn integrate<S: OdeSystem>(
     sys: &mut S,
-    method: Method,
     t0: f64,
     y0: &[f64],
     t_end: f64,
     t_eval: &[f64],
     opts: &OdeOptions,
-) -> Result<Trajectory, OdeError> {
-    integrate_observed(sys, method, t0, y0, t_end, t_eval, opts, &mut |_| {})
+) -> Result<OdeOutcome, OdeError> {
+    integrate_observed(sys, t0, y0, t_end, t_eval, opts, &mut |_| {})
 }
 
 /// [`integrate`], calling `observer(t)` after every accepted step (progress reporting).
@@ -274,15 +282,14 @@ pub fn integrate<S: OdeSystem>(
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_observed<S: OdeSystem>(
     sys: &mut S,
-    method: Method,
     t0: f64,
     y0: &[f64],
     t_end: f64,
     t_eval: &[f64],
     opts: &OdeOptions,
     observer: &mut dyn FnMut(f64),
-) -> Result<Trajectory, OdeError> {
-    integrate_events(sys, method, t0, y0, t_end, t_eval, opts, &mut [], observer).map(|r| r.0)
+) -> Result<OdeOutcome, OdeError> {
+    integrate_events(sys, t0, y0, t_end, t_eval, opts, &mut [], observer).map(|r| r.0)
 }
 
 /// An event function `g(t, y)` whose zeros [`integrate_events`] locates.
@@ -327,7 +334,6 @@ pub struct EventHit {
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_events<S: OdeSystem>(
     sys: &mut S,
-    method: Method,
     t0: f64,
     y0: &[f64],
     t_end: f64,
@@ -335,7 +341,8 @@ pub fn integrate_events<S: OdeSystem>(
     opts: &OdeOptions,
     events: &mut [Event<'_>],
     observer: &mut dyn FnMut(f64),
-) -> Result<(Trajectory, Vec<EventHit>), OdeError> {
+) -> Result<(OdeOutcome, Vec<EventHit>), OdeError> {
+    let method = opts.method;
     let n = sys.dim();
     if y0.len() != n {
         return Err(OdeError::Dimension {
@@ -367,7 +374,7 @@ pub fn integrate_events<S: OdeSystem>(
         if !(h.is_finite() && h > 0.0) {
             return bad("step", h, "must be finite and > 0");
         }
-    } else if method == Method::Rk4 {
+    } else if method == OdeMethod::Rk4 {
         return bad("step", f64::NAN, "RK4 needs a fixed step");
     }
     if let Some(i) = first_nonfinite(y0) {
@@ -380,7 +387,7 @@ pub fn integrate_events<S: OdeSystem>(
         }
         last = t;
     }
-    let mut out = Trajectory {
+    let mut out = OdeOutcome {
         dim: n,
         t: Vec::new(),
         y: Vec::new(),
@@ -409,11 +416,11 @@ pub fn integrate_events<S: OdeSystem>(
     }
     let mut cnt = Counter { sys, n: 0 };
     let (stages, q) = match method {
-        Method::Dopri5 => (6, 4),
-        Method::Dop853 => (DOP853_STAGES, 7),
-        Method::Rk4 => (4, 3),
+        OdeMethod::Dopri5 => (6, 4),
+        OdeMethod::Dop853 => (DOP853_STAGES, 7),
+        OdeMethod::Rk4 => (4, 3),
     };
-    let ext = if method == Method::Dop853 {
+    let ext = if method == OdeMethod::Dop853 {
         DOP853_STAGES_EXTENDED
     } else {
         stages + 1
@@ -614,7 +621,7 @@ pub fn integrate_events<S: OdeSystem>(
     Ok((out, hits))
 }
 
-fn steps_done(out: &mut Trajectory, steps: usize, evaluations: usize) {
+fn steps_done(out: &mut OdeOutcome, steps: usize, evaluations: usize) {
     out.stats.steps = steps;
     out.stats.rhs_evaluations = evaluations;
 }
@@ -625,11 +632,11 @@ fn ulp(t: f64) -> f64 {
     f64::from_bits(a.to_bits() + 1) - a
 }
 
-fn coef_a(m: Method, i: usize, j: usize) -> f64 {
+fn coef_a(m: OdeMethod, i: usize, j: usize) -> f64 {
     match m {
-        Method::Dopri5 => DP5_A[i][j],
-        Method::Dop853 => DOP853_A[i][j],
-        Method::Rk4 => {
+        OdeMethod::Dopri5 => DP5_A[i][j],
+        OdeMethod::Dop853 => DOP853_A[i][j],
+        OdeMethod::Rk4 => {
             if j + 1 == i {
                 [0.0, 0.5, 0.5, 1.0][i]
             } else {
@@ -639,30 +646,30 @@ fn coef_a(m: Method, i: usize, j: usize) -> f64 {
     }
 }
 
-fn coef_c(m: Method, i: usize) -> f64 {
+fn coef_c(m: OdeMethod, i: usize) -> f64 {
     match m {
-        Method::Dopri5 => DP5_C[i],
-        Method::Dop853 => DOP853_C[i],
-        Method::Rk4 => [0.0, 0.5, 0.5, 1.0][i],
+        OdeMethod::Dopri5 => DP5_C[i],
+        OdeMethod::Dop853 => DOP853_C[i],
+        OdeMethod::Rk4 => [0.0, 0.5, 0.5, 1.0][i],
     }
 }
 
-fn coef_b(m: Method, j: usize) -> f64 {
+fn coef_b(m: OdeMethod, j: usize) -> f64 {
     match m {
-        Method::Dopri5 => DP5_B[j],
-        Method::Dop853 => DOP853_B[j],
-        Method::Rk4 => [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0][j],
+        OdeMethod::Dopri5 => DP5_B[j],
+        OdeMethod::Dop853 => DOP853_B[j],
+        OdeMethod::Rk4 => [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0][j],
     }
 }
 
-fn error_norm(m: Method, k: &[Vec<f64>], h: f64, scale: &[f64]) -> f64 {
+fn error_norm(m: OdeMethod, k: &[Vec<f64>], h: f64, scale: &[f64]) -> f64 {
     let n = scale.len();
     match m {
-        Method::Dopri5 => rms(
+        OdeMethod::Dopri5 => rms(
             (0..n).map(|i| h * (0..7).map(|j| DP5_E[j] * k[j][i]).sum::<f64>() / scale[i]),
             n,
         ),
-        Method::Dop853 => {
+        OdeMethod::Dop853 => {
             let (mut e5, mut e3) = (0.0, 0.0);
             for i in 0..n {
                 let (mut a5, mut a3) = (0.0, 0.0);
@@ -679,7 +686,7 @@ fn error_norm(m: Method, k: &[Vec<f64>], h: f64, scale: &[f64]) -> f64 {
                 h.abs() * e5 / ((e5 + 0.01 * e3) * n as f64).sqrt()
             }
         }
-        Method::Rk4 => 0.0,
+        OdeMethod::Rk4 => 0.0,
     }
 }
 
@@ -743,7 +750,7 @@ enum Dense {
 impl Dense {
     #[allow(clippy::too_many_arguments)]
     fn new<S: OdeSystem>(
-        m: Method,
+        m: OdeMethod,
         cnt: &mut Counter<'_, S>,
         k: &mut [Vec<f64>],
         t: f64,
@@ -755,7 +762,7 @@ impl Dense {
     ) -> Dense {
         let n = y.len();
         match m {
-            Method::Dopri5 => Dense::Poly {
+            OdeMethod::Dopri5 => Dense::Poly {
                 y: y.to_vec(),
                 h,
                 q: (0..n)
@@ -770,7 +777,7 @@ impl Dense {
                     })
                     .collect(),
             },
-            Method::Dop853 => {
+            OdeMethod::Dop853 => {
                 let mut tmp = vec![0.0; n];
                 for s in DOP853_STAGES + 1..DOP853_STAGES_EXTENDED {
                     for i in 0..n {
@@ -798,7 +805,7 @@ impl Dense {
                 }
                 Dense::Dop { y: y.to_vec(), fr }
             }
-            Method::Rk4 => Dense::Hermite {
+            OdeMethod::Rk4 => Dense::Hermite {
                 y0: y.to_vec(),
                 y1: y_new.to_vec(),
                 f0: f.to_vec(),

@@ -1,14 +1,14 @@
 //! Simulation scenarios: one run described as a serde record (model and its parameters, initial
 //! conditions, duration, output rate, integrator, optional orbit altitude), every unknown field
-//! refused by name and every value range-checked by name ([`Scenario::validate`]; the TOML
-//! reader is `crate::io::parse_orbit_scenario`).
+//! refused by name and every value range-checked by name ([`Scenario::validate`]). The file
+//! format (TOML) is read in the file-format layer.
 
 use serde::{Deserialize, Serialize};
 
 use super::dumbbell::{free_free_hinge_slopes, DumbbellBeam};
 use super::vertical::{Eq426, LocalVerticalBeam};
 use super::OrbitError;
-use crate::ode::{integrate_observed, Method, OdeError, OdeOptions, OdeSystem, Stats};
+use crate::ode::{integrate_observed, OdeError, OdeMethod, OdeOptions, OdeSystem, Stats};
 
 /// A scenario file.
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -460,7 +460,7 @@ impl Scenario {
     ///
     /// # Errors
     /// [`OrbitError::Ode`].
-    pub fn run(&self, progress: &mut dyn FnMut(f64, f64)) -> Result<Simulation, OrbitError> {
+    pub fn run(&self, progress: &mut dyn FnMut(f64, f64)) -> Result<SimulationOutcome, OrbitError> {
         let tau_end = std::f64::consts::TAU * self.run.orbits;
         let n_out = (self.run.outputs_per_orbit as f64 * self.run.orbits)
             .round()
@@ -469,9 +469,9 @@ impl Scenario {
             .map(|k| tau_end * k as f64 / n_out as f64)
             .collect();
         let method = match self.run.method {
-            MethodSpec::Dop853 => Method::Dop853,
-            MethodSpec::Dopri5 => Method::Dopri5,
-            MethodSpec::Rk4 => Method::Rk4,
+            MethodSpec::Dop853 => OdeMethod::Dop853,
+            MethodSpec::Dopri5 => OdeMethod::Dopri5,
+            MethodSpec::Rk4 => OdeMethod::Rk4,
         };
         let mut opts = OdeOptions::tolerances(self.run.rtol, self.run.atol);
         opts.step = self.run.step;
@@ -584,7 +584,7 @@ impl Scenario {
             }
         };
         let wall_ms = t0.elapsed().as_secs_f64() * 1e3;
-        Ok(Simulation {
+        Ok(SimulationOutcome {
             columns: self.columns(),
             tau: traj.t.clone(),
             states: traj.y.clone(),
@@ -597,19 +597,27 @@ impl Scenario {
 
 fn run_system<S: OdeSystem>(
     sys: &mut S,
-    method: Method,
+    method: OdeMethod,
     y0: &[f64],
     tau_end: f64,
     t_eval: &[f64],
     opts: &OdeOptions,
     obs: &mut dyn FnMut(f64),
-) -> Result<crate::ode::Trajectory, OdeError> {
-    integrate_observed(sys, method, 0.0, y0, tau_end, t_eval, opts, obs)
+) -> Result<crate::ode::OdeOutcome, OdeError> {
+    integrate_observed(
+        sys,
+        0.0,
+        y0,
+        tau_end,
+        t_eval,
+        &opts.clone().with_method(method),
+        obs,
+    )
 }
 
 /// The result of a scenario.
 #[derive(Clone, Debug, Serialize)]
-pub struct Simulation {
+pub struct SimulationOutcome {
     /// State columns.
     pub columns: Vec<&'static str>,
     /// Output times τ.
@@ -624,7 +632,7 @@ pub struct Simulation {
     pub wall_ms: f64,
 }
 
-impl Simulation {
+impl SimulationOutcome {
     /// Component k over the outputs.
     pub fn column(&self, k: usize) -> Vec<f64> {
         let d = self.columns.len();

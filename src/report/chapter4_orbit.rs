@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use super::{compare, golden_rows, Computed, Record, ReportError};
 use crate::data::golden;
 use crate::data::scenarios;
-use crate::ode::{integrate, Method, OdeOptions};
+use crate::ode::{integrate, OdeMethod, OdeOptions};
 use crate::orbit::{
     eq_4_26_forcing, free_free_hinge_slopes, DumbbellBeam, Eq426, ForcedOscillator,
     LocalVerticalBeam,
@@ -124,12 +124,11 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     };
     let num = integrate(
         &mut sys,
-        Method::Dop853,
         0.0,
         &[0.0, 0.0],
         t_end,
         &[],
-        &opts,
+        &opts.clone().with_method(OdeMethod::Dop853),
     )
     .map_err(oerr)?;
     let err = (0..num.t.len())
@@ -145,12 +144,11 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     let mut beam = LocalVerticalBeam::report(OMEGA1);
     let full = integrate(
         &mut beam,
-        Method::Dop853,
         0.0,
         &[0.0, 0.0, EPS0, 0.0, 0.0, 0.0],
         t_end,
         &grid,
-        &opts,
+        &opts.clone().with_method(OdeMethod::Dop853),
     )
     .map_err(oerr)?;
     let theta = full.component(0);
@@ -200,7 +198,15 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     }
     let mut cut = assumed_dumbbell(10.0).map_err(berr)?;
     cut.slopes[1] = 0.0;
-    let tr = integrate(&mut cut, Method::Dop853, 0.0, &y0, t_end, &grid, &opts).map_err(oerr)?;
+    let tr = integrate(
+        &mut cut,
+        0.0,
+        &y0,
+        t_end,
+        &grid,
+        &opts.clone().with_method(OdeMethod::Dop853),
+    )
+    .map_err(oerr)?;
     let e2_cut = tr.max_abs(6);
     let assumed = format!(
         "assumed k = {ASSUMED_HINGE_STIFFNESS}, c = {ASSUMED_HINGE_DAMPING}, c1 = {ASSUMED_INERTIA_RATIO}, eps1(0) = {DUMBBELL_EPS1}"

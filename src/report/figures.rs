@@ -1,5 +1,5 @@
 //! The curves of Chapter IV's Figs 4.2–4.8, computed by the solar kernels, as data that
-//! [`crate::plot`] writes to SVG and `viz` (feature `rerun`) logs.
+//! [`super::plot`] renders as SVG and the command line logs to rerun recordings.
 //!
 //! The report's beam: l = 100 m, tip deflections 0.01 l and 0.1 l, h₀ = 4.64e-6 N/m², elastic
 //! modes 1–4 (1-based, as the report numbers them). Assumptions the text does not state are in
@@ -69,7 +69,7 @@ pub const GEO_ALTITUDE: f64 = 35_786e3;
 /// absorbing and the reflecting surface together).
 struct LoadTable {
     /// `loads[tip][mode − 1][angle]`
-    loads: Vec<Vec<Vec<crate::solar::SolarLoad>>>,
+    loads: Vec<Vec<Vec<crate::solar::SolarLoadOutcome>>>,
 }
 
 impl LoadTable {
@@ -290,26 +290,27 @@ fn fig4_5() -> Result<Figure, SolarError> {
 pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
     use crate::data::scenarios;
     let parse = |text: &str| crate::io::parse_orbit_scenario(text, "shipped scenario");
-    let run = |text: &str| -> Result<crate::orbit::scenario::Simulation, crate::Error> {
+    let run = |text: &str| -> Result<crate::orbit::scenario::SimulationOutcome, crate::Error> {
         Ok(parse(text)?.run(&mut |_, _| {})?)
     };
-    let series = |sim: &crate::orbit::scenario::Simulation, k: usize, label: &str, deg: bool| {
-        let col = sim.column(k);
-        Series {
-            label: label.into(),
-            points: sim
-                .tau
-                .iter()
-                .zip(col)
-                .map(|(t, y)| {
-                    (
-                        t / std::f64::consts::TAU,
-                        if deg { y.to_degrees() } else { y },
-                    )
-                })
-                .collect(),
-        }
-    };
+    let series =
+        |sim: &crate::orbit::scenario::SimulationOutcome, k: usize, label: &str, deg: bool| {
+            let col = sim.column(k);
+            Series {
+                label: label.into(),
+                points: sim
+                    .tau
+                    .iter()
+                    .zip(col)
+                    .map(|(t, y)| {
+                        (
+                            t / std::f64::consts::TAU,
+                            if deg { y.to_degrees() } else { y },
+                        )
+                    })
+                    .collect(),
+            }
+        };
     let tpanel = |title: &str, y: &str, s: Vec<Series>| Panel {
         title: title.into(),
         x_label: "orbits (tau / 2 pi)".into(),
@@ -319,7 +320,7 @@ pub fn chapter4_time_figures() -> Result<Vec<Figure>, crate::Error> {
         series: s,
     };
     // the solar pitch torque N/(J w_c^2) = c_theta eps1 sin(theta1) cos(theta1), theta1 = tau
-    let torque = |sim: &crate::orbit::scenario::Simulation, k_eps1: usize| {
+    let torque = |sim: &crate::orbit::scenario::SimulationOutcome, k_eps1: usize| {
         let e = sim.column(k_eps1);
         Series {
             label: "N / (J w_c^2)".into(),

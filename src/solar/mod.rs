@@ -258,7 +258,7 @@ impl Load {
 
 /// The solar loads at one incidence angle.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SolarLoad {
+pub struct SolarLoadOutcome {
     /// Incidence angle θ (rad).
     pub incidence: f64,
     /// Reflectivity εᵣ.
@@ -572,7 +572,12 @@ impl DeflectedBeam {
     /// # Errors
     /// [`SolarError::BadIncidence`], [`SolarError::BadReflectivity`], [`SolarError::BadPressure`],
     /// [`SolarError::NotConverged`].
-    pub fn load(&self, theta: f64, reflectivity: f64, h0: f64) -> Result<SolarLoad, SolarError> {
+    pub fn load(
+        &self,
+        theta: f64,
+        reflectivity: f64,
+        h0: f64,
+    ) -> Result<SolarLoadOutcome, SolarError> {
         check_inputs(theta, reflectivity, h0)?;
         let (a0, c0, sign) = light(theta);
         let mut evals = 0usize;
@@ -651,7 +656,7 @@ impl DeflectedBeam {
             force: [2.0 * h0 * l * r[0], 2.0 * h0 * l * r[1]],
             moment: -2.0 * h0 * l * l * (r[2] + r[3]),
         };
-        let mut out = SolarLoad {
+        let mut out = SolarLoadOutcome {
             incidence: theta,
             reflectivity,
             absorbing,

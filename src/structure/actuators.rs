@@ -11,7 +11,7 @@ use super::{Pattern, StructureError};
 /// (Liu–Slotine–Barabási): `max(n − |M*|, 1)` with `M*` a maximum matching of the digraph of `A`
 /// (equivalently `n − term_rank(A)`, at least one input for `n ≥ 1`).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct DriverInputs {
+pub struct DriverInputsOutcome {
     /// The minimum number of inputs (0 only for the empty system).
     pub count: usize,
     /// A set of driver states (0-based): the states left unmatched by a maximum matching, or
@@ -33,7 +33,7 @@ pub struct DriverInputs {
 /// # References
 /// Y.-Y. Liu, J.-J. Slotine, A.-L. Barabási, "Controllability of complex networks", Nature 473
 /// (2011).
-pub fn min_driver_inputs(a: &Pattern) -> Result<DriverInputs, StructureError> {
+pub fn min_driver_inputs(a: &Pattern) -> Result<DriverInputsOutcome, StructureError> {
     if !a.is_square() {
         return Err(StructureError::NotSquare {
             what: "state matrix A",
@@ -43,7 +43,7 @@ pub fn min_driver_inputs(a: &Pattern) -> Result<DriverInputs, StructureError> {
     }
     let n = a.nrows();
     if n == 0 {
-        return Ok(DriverInputs {
+        return Ok(DriverInputsOutcome {
             count: 0,
             driver_states: vec![],
         });
@@ -53,7 +53,7 @@ pub fn min_driver_inputs(a: &Pattern) -> Result<DriverInputs, StructureError> {
     if driver_states.is_empty() {
         driver_states.push(0);
     }
-    Ok(DriverInputs {
+    Ok(DriverInputsOutcome {
         count: driver_states.len(),
         driver_states,
     })
@@ -61,7 +61,7 @@ pub fn min_driver_inputs(a: &Pattern) -> Result<DriverInputs, StructureError> {
 
 /// Minimum number of *dedicated* inputs (each driving a single state), with one optimal set.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct DedicatedInputs {
+pub struct DedicatedInputsOutcome {
     /// The minimum number of dedicated inputs.
     pub count: usize,
     /// States (0-based, sorted) that an optimal set of dedicated inputs drives.
@@ -100,11 +100,11 @@ pub struct DedicatedInputs {
 /// S. Pequito, S. Kar, A. P. Aguiar, "A framework for structural input/output and control
 /// configuration selection in large-scale systems", IEEE TAC 61 (2016). The brute-force oracle in
 /// `proptests/structure.rs` checks the count on every pattern with up to 7 states it draws.
-pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputs, StructureError> {
-    let scc = strongly_connected_components(a)?;
+pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputsOutcome, StructureError> {
+    let scc = strongly_connected_components(a, &Default::default())?;
     let n = a.nrows();
     if n == 0 {
-        return Ok(DedicatedInputs {
+        return Ok(DedicatedInputsOutcome {
             count: 0,
             states: vec![],
             deficiency: 0,
@@ -134,7 +134,7 @@ pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputs, StructureErr
     }
     let states: Vec<usize> = (0..n).filter(|&i| chosen[i]).collect();
     debug_assert_eq!(states.len(), n + sources.len() - m.size);
-    Ok(DedicatedInputs {
+    Ok(DedicatedInputsOutcome {
         count: states.len(),
         states,
         deficiency,
@@ -164,7 +164,7 @@ impl Default for ActuatorSearchOptions {
 
 /// The minimum subsets of candidate actuators found by [`minimum_actuator_sets`].
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct ActuatorSets {
+pub struct ActuatorSetsOutcome {
     /// The minimum number of candidate columns that make the pair structurally controllable.
     pub min_count: usize,
     /// How many subsets of that size work.
@@ -205,7 +205,7 @@ pub fn minimum_actuator_sets(
     a: &Pattern,
     candidates: &Pattern,
     opts: &ActuatorSearchOptions,
-) -> Result<ActuatorSets, StructureError> {
+) -> Result<ActuatorSetsOutcome, StructureError> {
     check_pair(a, candidates)?;
     let n = a.nrows();
     let p = candidates.ncols();
@@ -217,7 +217,7 @@ pub fn minimum_actuator_sets(
         });
     }
     if n == 0 {
-        return Ok(ActuatorSets {
+        return Ok(ActuatorSetsOutcome {
             min_count: 0,
             count: 1,
             subsets: vec![vec![]],
@@ -225,7 +225,7 @@ pub fn minimum_actuator_sets(
             lower_bound: 0,
         });
     }
-    let scc = strongly_connected_components(a)?;
+    let scc = strongly_connected_components(a, &Default::default())?;
     let sources = scc.source_blocks(a);
     let mut source_index = vec![usize::MAX; scc.len()];
     for (k, &b) in sources.iter().enumerate() {
@@ -276,7 +276,7 @@ pub fn minimum_actuator_sets(
         search.k = k;
         search.dfs(0)?;
         if search.count > 0 {
-            return Ok(ActuatorSets {
+            return Ok(ActuatorSetsOutcome {
                 min_count: k,
                 count: search.count,
                 subsets: search.found,

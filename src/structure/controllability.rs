@@ -2,13 +2,13 @@
 
 use serde::Serialize;
 
-use super::matching::{dilation_witness, maximum_matching, Dilation};
+use super::matching::{dilation_witness, maximum_matching, DilationOutcome};
 use super::reach::{check_pair, input_reachable_states};
 use super::{Pattern, StructureError};
 
 /// The verdict of [`structural_controllability`], with its reasons.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct StructuralControllability {
+pub struct StructuralControllabilityOutcome {
     /// Order of the state.
     pub n: usize,
     /// Whether `(A, B)` is structurally controllable: controllable for almost every choice of
@@ -22,7 +22,7 @@ pub struct StructuralControllability {
     pub dilation_deficiency: usize,
     /// A witness of the dilation when there is one: a set of rows of `[A B]` with fewer neighbour
     /// columns than rows (columns `≥ n` are inputs).
-    pub dilation: Option<Dilation>,
+    pub dilation: Option<DilationOutcome>,
 }
 
 /// Structural controllability of `(A, B)` by Lin's theorem: the pair is structurally
@@ -62,7 +62,7 @@ pub struct StructuralControllability {
 pub fn structural_controllability(
     a: &Pattern,
     b: &Pattern,
-) -> Result<StructuralControllability, StructureError> {
+) -> Result<StructuralControllabilityOutcome, StructureError> {
     check_pair(a, b)?;
     let n = a.nrows();
     let reach = input_reachable_states(a, b)?;
@@ -70,7 +70,7 @@ pub fn structural_controllability(
     let ab = a.hcat(b)?;
     let m = maximum_matching(&ab);
     let dilation = dilation_witness(&ab, &m);
-    Ok(StructuralControllability {
+    Ok(StructuralControllabilityOutcome {
         n,
         controllable: unreachable_states.is_empty() && m.size == n,
         unreachable_states,

@@ -517,16 +517,16 @@ pub fn term_rank(p: &Pattern) -> usize {
 ///
 /// O(nnz + nrows + ncols).
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
-pub struct Dilation {
+pub struct DilationOutcome {
     /// Rows (0-based) of the deficient set, sorted.
     pub rows: Vec<usize>,
     /// Their neighbour columns (0-based), sorted; fewer than `rows`.
     pub cols: Vec<usize>,
 }
 
-/// Computes the [`Dilation`] witness for a maximum matching `m` of `p`; `None` when `m` matches
+/// Computes the [`DilationOutcome`] witness for a maximum matching `m` of `p`; `None` when `m` matches
 /// every row. The caller must pass a *maximum* matching for the witness to be tight.
-pub fn dilation_witness(p: &Pattern, m: &Matching) -> Option<Dilation> {
+pub fn dilation_witness(p: &Pattern, m: &Matching) -> Option<DilationOutcome> {
     let free: Vec<usize> = m.unmatched_rows();
     if free.is_empty() {
         return None;
@@ -554,7 +554,7 @@ pub fn dilation_witness(p: &Pattern, m: &Matching) -> Option<Dilation> {
             }
         }
     }
-    Some(Dilation {
+    Some(DilationOutcome {
         rows: (0..p.nrows()).filter(|&i| row_seen[i]).collect(),
         cols: (0..p.ncols()).filter(|&j| col_seen[j]).collect(),
     })

@@ -19,19 +19,19 @@ mod scc;
 
 pub use actuators::{
     min_dedicated_inputs, min_driver_inputs, minimum_actuator_sets, ActuatorSearchOptions,
-    ActuatorSets, DedicatedInputs, DriverInputs,
+    ActuatorSetsOutcome, DedicatedInputsOutcome, DriverInputsOutcome,
 };
-pub use controllability::{structural_controllability, StructuralControllability};
+pub use controllability::{structural_controllability, StructuralControllabilityOutcome};
 pub use digraph::Digraph;
 pub use matching::{
     dilation_witness, maximum_matching, maximum_matching_hopcroft_karp,
-    maximum_matching_with_budget, term_rank, Dilation, Matching,
+    maximum_matching_with_budget, term_rank, DilationOutcome, Matching,
 };
 pub use pattern::{inverse_permutation, Pattern, MAX_PATTERN_DIM};
 pub use reach::input_reachable_states;
 pub use scc::{
-    check_block_lower_triangular, strongly_connected_components,
-    strongly_connected_components_with, Scc, SccMethod, CORE_FIRST_MIN_ORDER, CORE_SWEEP_LIMIT,
+    check_block_lower_triangular, strongly_connected_components, Scc, SccMethod, SccOptions,
+    CORE_FIRST_MIN_ORDER, CORE_SWEEP_LIMIT,
 };
 
 /// Errors of the structure kernels. Every variant names what was wrong and where.

@@ -70,7 +70,7 @@ impl Scc {
     }
 }
 
-/// How [`strongly_connected_components_with`] searches. Every method returns the same partition
+/// How [`strongly_connected_components`] searches. Every method returns the same partition
 /// into components, listed in *a* valid block-lower-triangular order; when the condensation has
 /// more than one topological order, different methods may list unrelated blocks differently.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -84,6 +84,25 @@ pub enum SccMethod {
     /// on the digraph with the core collapsed to one vertex (at any order; for tests and benches).
     CoreFirst,
 }
+
+/// Options of [`strongly_connected_components`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct SccOptions {
+    /// The search (default [`SccMethod::Auto`]).
+    pub method: SccMethod,
+}
+
+impl SccOptions {
+    /// With another search method.
+    pub fn with_method(mut self, method: SccMethod) -> Self {
+        self.method = method;
+        self
+    }
+}
+
+/// The most sweeps of either kind the core search makes for one pivot.
+pub const CORE_SWEEP_LIMIT: usize = 12;
 
 /// The order from which [`SccMethod::Auto`] looks for a strongly connected core first. Below it
 /// the pattern's arrays fit in the L2 cache and the plain search is as fast (measured 0.5 ms
@@ -159,24 +178,14 @@ pub const CORE_FIRST_MIN_ORDER: usize = 1 << 15;
 /// use flexspace::structure::{Pattern, strongly_connected_components};
 /// // 0 → 1 → 2 → 1 (a_10, a_21, a_12 nonzero)
 /// let a = Pattern::from_entries(3, 3, [(1, 0), (2, 1), (1, 2)]).unwrap();
-/// let scc = strongly_connected_components(&a).unwrap();
+/// let scc = strongly_connected_components(&a, &Default::default()).unwrap();
 /// assert_eq!(scc.to_vecs(), vec![vec![0], vec![1, 2]]);
 /// ```
-pub fn strongly_connected_components(a: &Pattern) -> Result<Scc, StructureError> {
-    strongly_connected_components_with(a, SccMethod::Auto)
-}
-
-/// The most sweeps of either kind the core search makes for one pivot.
-pub const CORE_SWEEP_LIMIT: usize = 12;
-
-/// [`strongly_connected_components`] with the search method chosen (see [`SccMethod`]).
-///
-/// # Errors
-/// As [`strongly_connected_components`].
-pub fn strongly_connected_components_with(
+pub fn strongly_connected_components(
     a: &Pattern,
-    method: SccMethod,
+    opts: &SccOptions,
 ) -> Result<Scc, StructureError> {
+    let method = opts.method;
     if !a.is_square() {
         return Err(StructureError::NotSquare {
             what: "matrix of the digraph",
@@ -728,7 +737,11 @@ mod tests {
         for a in [cycle(n, |i| i), cycle(n, |i| n - 1 - i)] {
             let (core, attempt) = find_core(rows(&a), n).expect("core");
             assert_eq!((core.size, core.complete, attempt), (n, true, 0));
-            let scc = strongly_connected_components_with(&a, SccMethod::CoreFirst).unwrap();
+            let scc = strongly_connected_components(
+                &a,
+                &SccOptions::default().with_method(SccMethod::CoreFirst),
+            )
+            .unwrap();
             assert_eq!(scc.len(), 1);
         }
     }
@@ -758,9 +771,12 @@ mod tests {
         let r = pearce_collapsed(g, n, &core);
         assert!(r.iter().all(|&x| x == r[0]), "one component");
         assert_eq!(
-            strongly_connected_components_with(&a, SccMethod::CoreFirst)
-                .unwrap()
-                .len(),
+            strongly_connected_components(
+                &a,
+                &SccOptions::default().with_method(SccMethod::CoreFirst)
+            )
+            .unwrap()
+            .len(),
             1
         );
     }
@@ -770,8 +786,14 @@ mod tests {
         // fuzz target pattern_invariants: the core's unsearched members held rank 0, and the
         // renumbering underflowed in debug builds
         let a = Pattern::from_entries(36, 36, [(0, 5), (5, 0), (0, 0)]).unwrap();
-        let core = strongly_connected_components_with(&a, SccMethod::CoreFirst).unwrap();
-        let dfs = strongly_connected_components_with(&a, SccMethod::Dfs).unwrap();
+        let core = strongly_connected_components(
+            &a,
+            &SccOptions::default().with_method(SccMethod::CoreFirst),
+        )
+        .unwrap();
+        let dfs =
+            strongly_connected_components(&a, &SccOptions::default().with_method(SccMethod::Dfs))
+                .unwrap();
         assert_eq!(core.len(), 35);
         let sorted = |s: &Scc| {
             let mut b = s.to_vecs();
@@ -787,7 +809,11 @@ mod tests {
         let n = 5000;
         let a = Pattern::from_entries(n, n, (1..n).map(|i| (i, i - 1))).unwrap();
         assert!(find_core(rows(&a), n).is_none());
-        let scc = strongly_connected_components_with(&a, SccMethod::CoreFirst).unwrap();
+        let scc = strongly_connected_components(
+            &a,
+            &SccOptions::default().with_method(SccMethod::CoreFirst),
+        )
+        .unwrap();
         assert_eq!(scc.len(), n);
         assert!(check_block_lower_triangular(&a, &scc).is_ok());
     }
@@ -817,14 +843,19 @@ mod tests {
             (0..100).all(|v| !core.m.get(v)),
             "the core lies on the large cycle"
         );
-        let scc = strongly_connected_components_with(&a, SccMethod::CoreFirst).unwrap();
+        let scc = strongly_connected_components(
+            &a,
+            &SccOptions::default().with_method(SccMethod::CoreFirst),
+        )
+        .unwrap();
         assert_eq!(scc.len(), 2);
         assert!(check_block_lower_triangular(&a, &scc).is_ok());
         // the sink of the rows' digraph is upstream in the state digraph: block 0
         assert_eq!(scc.block(0), (0..100).collect::<Vec<_>>().as_slice());
         assert_eq!(
             scc,
-            strongly_connected_components_with(&a, SccMethod::Dfs).unwrap()
+            strongly_connected_components(&a, &SccOptions::default().with_method(SccMethod::Dfs))
+                .unwrap()
         );
     }
 }

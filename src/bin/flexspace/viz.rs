@@ -39,7 +39,7 @@ fn log_digraph(
     positions: &[(f32, f32)],
 ) -> Result<(), Error> {
     let n = a.nrows();
-    let scc = strongly_connected_components(a)?;
+    let scc = strongly_connected_components(a, &Default::default())?;
     let mut ids: Vec<String> = (1..=n).map(|i| format!("x{i}")).collect();
     let mut labels = ids.clone();
     let mut colors: Vec<rerun::Color> = (0..n).map(|i| block_color(scc.block_of[i])).collect();
@@ -192,7 +192,7 @@ pub fn log_pole_maps(
 pub fn log_simulation(
     path: &std::path::Path,
     name: &str,
-    sim: &flexspace::orbit::scenario::Simulation,
+    sim: &flexspace::orbit::scenario::SimulationOutcome,
 ) -> Result<(), Error> {
     let rec = rerun::RecordingStreamBuilder::new("flexspace_simulate")
         .save(path)

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use flexspace::control::{CareMethod, CareOptions, CareSolution, NewtonStep};
+use flexspace::control::{CareMethod, CareOptions, CareOutcome, NewtonStep};
 use serde::Serialize;
 
 use crate::input::RiccatiFiles;
@@ -79,8 +79,8 @@ pub struct SolutionJson {
     pub relative_residual: f64,
 }
 
-impl From<&CareSolution> for SolutionJson {
-    fn from(s: &CareSolution) -> Self {
+impl From<&CareOutcome> for SolutionJson {
+    fn from(s: &CareOutcome) -> Self {
         SolutionJson {
             x: rows(&s.x),
             k: rows(&s.k),

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use flexspace::fe::eigen::{lowest_modes, Modes};
+use flexspace::fe::eigen::{lowest_modes, ModesOutcome};
 use flexspace::model::ModalData;
 use serde::Serialize;
 
@@ -47,7 +47,7 @@ struct Summary {
     /// Total mass (kg).
     total_mass: f64,
     /// The modes: eigenvalues, frequencies (rad/s), residuals, method, shift, dimension.
-    modes: Modes,
+    modes: ModesOutcome,
     /// Frequencies in Hz.
     frequencies_hz: Vec<f64>,
     /// Milliseconds: assembly, eigensolution.

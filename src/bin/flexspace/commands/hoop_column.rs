@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use flexspace::hoop_column::{
-    hoop_column_study, HoopColumnSpec, HoopColumnStudy, ModeClass, ModeComparison, ModelV3Study,
-    STUDY_MODES,
+    hoop_column_study, HoopColumnSpec, HoopColumnStudyOutcome, ModeClass, ModeComparison,
+    V3StudyOutcome, STUDY_MODES,
 };
 use serde::Serialize;
 
@@ -71,13 +71,13 @@ struct Summary {
     /// Table 5.1's actuators on the modal model (all modes), as `flexspace actuators`.
     actuators: actuators::Summary,
     /// The §V.3 study on the first 13 modes.
-    study: ModelV3Study,
+    study: V3StudyOutcome,
     /// The coupling coefficients at Table 6.1's masses, as `flexspace coupling`.
     coupling: coupling::Summary,
 }
 
 /// Writes the modal model (punch) and the masses (CSV) into `dir`; returns the paths.
-fn write_files(s: &HoopColumnStudy, dir: &std::path::Path) -> Result<Vec<String>, CliError> {
+fn write_files(s: &HoopColumnStudyOutcome, dir: &std::path::Path) -> Result<Vec<String>, CliError> {
     std::fs::create_dir_all(dir).map_err(|e| usage(format!("{}: {e}", dir.display())))?;
     let punch = flexspace::io::write_punch(&flexspace::io::modal::modal_data_to_punch(
         &s.data,
@@ -95,7 +95,7 @@ fn write_files(s: &HoopColumnStudy, dir: &std::path::Path) -> Result<Vec<String>
     Ok(vec![pch.display().to_string(), mcsv.display().to_string()])
 }
 
-fn summary(spec: HoopColumnSpec, s: &HoopColumnStudy, files: Vec<String>) -> Summary {
+fn summary(spec: HoopColumnSpec, s: &HoopColumnStudyOutcome, files: Vec<String>) -> Summary {
     let run = &s.run;
     let points = s.mass_points.coords.len();
     Summary {

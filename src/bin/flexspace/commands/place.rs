@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use flexspace::control::{PlaceMethod, PlaceOptions, Placement};
+use flexspace::control::{PlaceMethod, PlaceOptions, PlaceOutcome};
 use serde::Serialize;
 
 use super::lqr::Timings;
@@ -61,8 +61,8 @@ struct PlacementJson {
     tolerance: f64,
 }
 
-impl From<&Placement> for PlacementJson {
-    fn from(p: &Placement) -> Self {
+impl From<&PlaceOutcome> for PlacementJson {
+    fn from(p: &PlaceOutcome) -> Self {
         PlacementJson {
             method: p.method,
             k: rows(&p.k),

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use flexspace::ode::Stats;
-use flexspace::orbit::scenario::{ModelSpec, Scenario, Simulation};
+use flexspace::orbit::scenario::{ModelSpec, Scenario, SimulationOutcome};
 use serde::Serialize;
 
 use crate::input::{name, read_text};
@@ -62,7 +62,7 @@ struct Summary {
 }
 
 /// Runs the scenario, with a progress bar for runs of more than 10 orbits.
-fn simulate(sc: &Scenario) -> Result<Simulation, CliError> {
+fn simulate(sc: &Scenario) -> Result<SimulationOutcome, CliError> {
     let bar = (sc.run.orbits > 10.0).then(|| {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
@@ -92,7 +92,7 @@ fn simulate(sc: &Scenario) -> Result<Simulation, CliError> {
 }
 
 /// The series as CSV: tau, [t_s,] the state columns, 17 significant digits.
-fn write_csv(sim: &Simulation, w: &mut impl std::io::Write) -> std::io::Result<()> {
+fn write_csv(sim: &SimulationOutcome, w: &mut impl std::io::Write) -> std::io::Result<()> {
     let d = sim.columns.len();
     let mut w = csv::Writer::from_writer(w);
     let mut header = vec!["tau".to_string()];
@@ -116,7 +116,7 @@ fn write_csv(sim: &Simulation, w: &mut impl std::io::Write) -> std::io::Result<(
     w.flush()
 }
 
-fn summary(sc: &Scenario, sim: &Simulation, csv: Option<String>) -> Summary {
+fn summary(sc: &Scenario, sim: &SimulationOutcome, csv: Option<String>) -> Summary {
     let max_abs = sim
         .columns
         .iter()
@@ -199,11 +199,19 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
 }
 
 #[cfg(feature = "rerun")]
-fn log_simulation(path: &std::path::Path, name: &str, sim: &Simulation) -> Result<(), CliError> {
+fn log_simulation(
+    path: &std::path::Path,
+    name: &str,
+    sim: &SimulationOutcome,
+) -> Result<(), CliError> {
     crate::viz::log_simulation(path, name, sim)
 }
 
 #[cfg(not(feature = "rerun"))]
-fn log_simulation(_path: &std::path::Path, _name: &str, _sim: &Simulation) -> Result<(), CliError> {
+fn log_simulation(
+    _path: &std::path::Path,
+    _name: &str,
+    _sim: &SimulationOutcome,
+) -> Result<(), CliError> {
     Err(crate::output::no_rerun("simulate FILE --rerun OUT.rrd"))
 }

@@ -111,7 +111,7 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
         ..Timings::default()
     };
     let t = Instant::now();
-    let scc = strongly_connected_components(&a)?;
+    let scc = strongly_connected_components(&a, &Default::default())?;
     timings.scc = ms(t);
     let t = Instant::now();
     let tr = maximum_matching(&a).size;
