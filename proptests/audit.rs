@@ -3,7 +3,7 @@
 //! or the item, nothing on stdout, no panic, no output file left behind — except the cases the
 //! catalogue marks as legitimate input (each with its reason), which must succeed. Matrix files
 //! are read under a 1 GiB address-space limit, so a declared size is never allocated before it
-//! is validated. `FLEXSPACE_AUDIT_TABLE=FILE` writes the Markdown table the README shows.
+//! is validated. `FLEXSPACE_AUDIT_TABLE=FILE` writes the Markdown table of `docs/bad-input.md`.
 
 use std::fmt::Write as _;
 use std::io::Write as _;

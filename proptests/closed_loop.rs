@@ -236,12 +236,10 @@ fn closed_loop_rejects_bad_scenarios() {
     assert!(e.contains("psychic") && e.contains("collocated"), "{e}");
 }
 
-/// Fuzz regression (`closed_loop`, session 6): the spillover scenario with ζ = 0.001 on the
-/// 16-mode model (duration clamped to 1 s, as the fuzz target runs it) returned infinite
-/// displacements. Root cause: the loop grows by 10⁶ in less than one 0.05 s output interval, and
-/// the propagator still stepped a full interval (growth e^50 and more), overflowing the
-/// displacement sums. Now the last interval ends at the stop time, and any overflow left is a
-/// typed error.
+/// Fuzz regression (`closed_loop`): the spillover scenario with ζ = 0.001 on the 16-mode model
+/// (duration clamped to 1 s, as the fuzz target runs it) grows by 10⁶ in less than one 0.05 s
+/// output interval: the last interval must end at the stop time (a full interval grows by e^50
+/// and more and overflows the displacement sums), and any overflow left is a typed error.
 #[test]
 fn regression_violently_unstable_loop_is_finite_or_an_error() {
     let text = include_str!("../scenarios/closed_loop/hoop_column_spillover.toml")

@@ -255,11 +255,10 @@ fn punch_reader_edge_cases() {
     assert_eq!(f.data.frequencies[0], 0.0);
 }
 
-/// Fuzz regression (`modal_files`, session 6: a 13-second unit): a dense `array` file declaring
-/// 60 100 000 rows and 0 columns passed the size check (60 100 000 · 0 = 0 entries) and sent
-/// nalgebra-sparse's array reader through 6 · 10⁷ empty rows. Root cause: a matrix with a zero
-/// dimension was not rejected before the reader; it now is, at once, for every Matrix Market
-/// reader (`io::parse_matrix_market`).
+/// Fuzz regression (`modal_files`): a dense `array` file declaring 60 100 000 rows and 0 columns
+/// passes a size check on the entry count (60 100 000 · 0 = 0 entries) and would send a reader
+/// through 6 · 10⁷ empty rows: a matrix with a zero dimension is rejected at once, for every
+/// Matrix Market reader (`io::parse_matrix_market`).
 #[test]
 fn regression_array_with_a_zero_dimension_is_rejected_at_once() {
     let text = "%%MatrixMarket matrix array real general\n%%\u{10}ega: 0\n60100000 0";

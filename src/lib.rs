@@ -2,26 +2,41 @@
 //!
 //! Verified numerical kernels for the dynamics and control of large flexible space structures,
 //! after NASA CR-169360, *The Dynamics and Control of Large Flexible Space Structures V*
-//! (Howard University, 1982).
+//! (Howard University, 1982). The layers, each naming only those below it (the rule book is
+//! `docs/architecture.md`):
 //!
+//! **Kernels** (no optional dependency):
 //! * [`structure`] — sparsity patterns, digraphs, strongly connected components, term rank,
 //!   reachability, structural controllability, minimum actuators (Ch. II §III, Ch. III, Ch. V §3).
-//! * [`linalg`] — numerical rank by SVD, eigenvalues by blocks, characteristic polynomials
-//!   (Ch. II §III, Ch. III).
+//! * [`linalg`] — numerical rank by SVD, eigenvalues by blocks, characteristic polynomials,
+//!   Sylvester and Lyapunov equations (Ch. II §III, Ch. III).
+//! * [`control`] — numerical controllability (staircase, PBH with margins, a
+//!   distance-to-uncontrollability estimate, Kalman), Riccati equations and LQR, pole placement,
+//!   modal decoupling and spillover, point actuators on modal models (Ch. II §IV, Ch. III, Ch. V).
+//! * [`model`] — second-order systems and modal models to state space; modal data addressed by
+//!   grid point and dof (Ch. III, Ch. V).
+//! * [`fe`] — 3-D frame and bar finite elements, sparse assembly, the lowest modes (Fig. 1's
+//!   structural dynamics).
 //! * [`beam`] — the free-free uniform beam: roots, mode shapes (scaled, accurate for any mode),
 //!   symmetry, rigid-body modes, normalisations (Ch. IV §IV.2).
 //! * [`solar`] — solar radiation forces and moments on a deflected beam, shadow boundaries,
 //!   the disturbance model and the gravity-gradient comparison (Ch. IV §IV.2–IV.3).
 //! * [`quad`] — adaptive Gauss–Kronrod (G7–K15) quadrature for vector integrands.
-//! * [`control`] — numerical controllability: staircase (default), PBH with margins and a
-//!   distance-to-uncontrollability estimate, Kalman, second-order structures (Ch. III).
-//! * [`fe`] — 3-D frame and bar finite elements, sparse assembly, the lowest modes (Fig. 1's
-//!   structural dynamics).
-//! * [`model`] — second-order systems and modal models to state space (Ch. III, Ch. V).
-//! * [`io`] — Matrix Market files (nalgebra-sparse) and the report's Fortran numbers.
-//! * [`plot`] — SVG pictures of the report's figures (plotters).
-//! * [`report`] — `reproduce`: the report's published numbers, recomputed.
-//! * [`app`] — the summaries the command line prints (no numerics of its own).
+//! * [`ode`] — explicit Runge–Kutta integration with dense output and event location.
+//! * [`orbit`] — orbital pitch dynamics of flexible beams and their scenarios (Ch. IV §IV.4–IV.5).
+//! * [`coupling`] — rigid/flexible coupling coefficients of lumped-mass models (Ch. VI).
+//! * [`io`] — file formats: Matrix Market, NASTRAN punch, modal files, poles, the report's
+//!   Fortran numbers; with the `formats` feature TOML models and scenarios and mass-point CSV.
+//!
+//! **The report's data**: [`data`] — its tables, golden files and shipped scenarios, embedded.
+//!
+//! **Case studies**: [`hoop_column`] — the Hoop/Column antenna as a frame model and the §V.3
+//! study; [`closed_loop`] — the Fig. 1 chain from modes to the closed-loop response.
+//!
+//! **Reproduction** (feature `report`): `report` — `reproduce`, the report's published numbers
+//! recomputed, and its figures.
+//!
+//! The `flexspace` command line is a binary of its own (feature `cli`, on by default).
 //!
 //! Indices are 0-based everywhere in the API and in JSON output; tables that mirror the report
 //! print its 1-based numbering and say so.

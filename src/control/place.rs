@@ -517,17 +517,49 @@ fn knv(
         .map(|&z| st.subspace(z))
         .collect::<Result<_, _>>()?;
 
+    let (mut x, mut xinv) = initial_eigenvectors(n, r, &slots, &spaces)?;
+    let sweeps = if r > 1 {
+        knv_sweeps(&mut x, &mut xinv, &slots, &spaces, opts)?
+    } else {
+        0
+    };
+    let k = gain_from_eigenvectors(&st, &slots, &x)?;
+    let sensitivities_by_col = column_sensitivities(&x, &xinv);
+    let cond2 = condition_2(&x)?;
+    let mut out = verify(a, b, k, poles, opts, "knv", sweeps, cond2)?;
+    out.sensitivities = pole_sensitivities(&slots, &sensitivities_by_col, poles);
+    accept(out)
+}
+
+/// Writes the slot's eigenvector v into X: column `s.col` (real part only for a real pole),
+/// and v̄ into the next column for a pair.
+fn fill_slot(x: &mut Mat<c64>, s: &Slot, v: &[c64]) {
+    for (i, z) in v.iter().enumerate() {
+        x[(i, s.col)] = if s.pair { *z } else { c64::new(z.re, 0.0) };
+        if s.pair {
+            x[(i, s.col + 1)] = z.conj();
+        }
+    }
+}
+
+/// The combination `Σₜ coef[t] · sp[:, t]` of the first r basis vectors of a subspace.
+fn combine(sp: &Mat<c64>, coef: &[c64], n: usize, r: usize) -> Vec<c64> {
+    (0..n)
+        .map(|i| (0..r).map(|t| sp[(i, t)] * coef[t]).sum())
+        .collect()
+}
+
+/// The starting eigenvector matrix X and its inverse: fixed combinations of each slot's
+/// subspace basis, or pseudo-random ones when those are dependent.
+fn initial_eigenvectors(
+    n: usize,
+    r: usize,
+    slots: &[Slot],
+    spaces: &[Mat<c64>],
+) -> Result<(Mat<c64>, Mat<c64>), ControlError> {
     // initial X: the occurrence-th basis vector of each subspace
     let mut x = Mat::<c64>::zeros(n, n);
-    let fill = |x: &mut Mat<c64>, s: &Slot, v: &[c64]| {
-        for (i, z) in v.iter().enumerate() {
-            x[(i, s.col)] = if s.pair { *z } else { c64::new(z.re, 0.0) };
-            if s.pair {
-                x[(i, s.col + 1)] = z.conj();
-            }
-        }
-    };
-    for s in &slots {
+    for s in slots {
         let sp = &spaces[s.space];
         // SciPy's choice: the sum of the basis vectors (a basis vector alone often has zeros
         // in the same rows for every pole, a slow start); another basis vector for each
@@ -548,19 +580,17 @@ fn knv(
                 }
             })
             .collect();
-        let mut v: Vec<c64> = (0..n)
-            .map(|i| (0..r).map(|t| sp[(i, t)] * coef[t]).sum())
-            .collect();
+        let mut v = combine(sp, &coef, n, r);
         normalize(&mut v, s.pair);
-        fill(&mut x, s, &v);
+        fill_slot(&mut x, s, &v);
     }
-    let mut xinv = match inverse_c(&x) {
+    let xinv = match inverse_c(&x) {
         Ok(inv) => inv,
         Err(_) => {
             // a degenerate start: generic combinations of each basis (fixed pseudo-random
             // coefficients) are independent unless the problem itself is degenerate
             let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-            for s in &slots {
+            for s in slots {
                 let sp = &spaces[s.space];
                 let mut next = || {
                     seed ^= seed << 13;
@@ -571,86 +601,121 @@ fn knv(
                 let coef: Vec<c64> = (0..r)
                     .map(|_| c64::new(next(), if s.pair { next() } else { 0.0 }))
                     .collect();
-                let mut v: Vec<c64> = (0..n)
-                    .map(|i| (0..r).map(|t| sp[(i, t)] * coef[t]).sum())
-                    .collect();
+                let mut v = combine(sp, &coef, n, r);
                 normalize(&mut v, s.pair);
-                fill(&mut x, s, &v);
+                fill_slot(&mut x, s, &v);
             }
             inverse_c(&x)?
         }
     };
+    Ok((x, xinv))
+}
 
+/// The KNV sweeps (at most `opts.max_sweeps`, until the condition number settles); leaves X
+/// and X⁻¹ at the best-conditioned X seen and returns the number of sweeps.
+fn knv_sweeps(
+    x: &mut Mat<c64>,
+    xinv: &mut Mat<c64>,
+    slots: &[Slot],
+    spaces: &[Mat<c64>],
+    opts: &PlaceOptions,
+) -> Result<usize, ControlError> {
+    let n = x.nrows();
     let mut sweeps = 0;
-    if r > 1 {
-        let mut last = (n as f64).sqrt() * frob_c(xinv.as_ref());
-        let mut best = (last, x.clone(), xinv.clone());
-        let reals: Vec<usize> = (0..slots.len()).filter(|&i| !slots[i].pair).collect();
-        while sweeps < opts.max_sweeps {
-            sweeps += 1;
-            for s in &slots {
-                let v = if s.pair {
-                    best_pair_vector(&spaces[s.space], &xinv, s.col)?
-                } else {
-                    best_single_vector(&spaces[s.space], &xinv, s.col)
-                };
-                if let Some(v) = v {
-                    let mut cols = vec![(s.col, v.clone())];
-                    if s.pair {
-                        cols.push((s.col + 1, v.iter().map(|z| z.conj()).collect()));
-                    }
-                    try_replace(&mut x, &mut xinv, &cols);
-                }
+    let mut last = (n as f64).sqrt() * frob_c(xinv.as_ref());
+    let mut best = (last, x.clone(), xinv.clone());
+    let reals: Vec<usize> = (0..slots.len()).filter(|&i| !slots[i].pair).collect();
+    while sweeps < opts.max_sweeps {
+        sweeps += 1;
+        sweep(x, xinv, slots, spaces, &reals, sweeps)?;
+        *xinv = inverse_c(x)?;
+        let cond = (n as f64).sqrt() * frob_c(xinv.as_ref());
+        let change = (last - cond).abs() / cond;
+        last = cond;
+        if cond < best.0 {
+            best = (cond, x.clone(), xinv.clone());
+        }
+        if change < opts.rtol {
+            break;
+        }
+    }
+    // every step raises |det X| (unit columns), which need not lower the condition
+    // number: keep the best-conditioned X seen
+    *x = best.1;
+    *xinv = best.2;
+    Ok(sweeps)
+}
+
+/// One sweep (number `sweeps`): every slot's column(s) replaced by KNV's best vector, then
+/// Tits–Yang rank-2 steps on pairs of real poles (`reals`, the real slots).
+fn sweep(
+    x: &mut Mat<c64>,
+    xinv: &mut Mat<c64>,
+    slots: &[Slot],
+    spaces: &[Mat<c64>],
+    reals: &[usize],
+    sweeps: usize,
+) -> Result<(), ControlError> {
+    for s in slots {
+        let v = if s.pair {
+            best_pair_vector(&spaces[s.space], xinv, s.col)?
+        } else {
+            best_single_vector(&spaces[s.space], xinv, s.col)
+        };
+        if let Some(v) = v {
+            let mut cols = vec![(s.col, v.clone())];
+            if s.pair {
+                cols.push((s.col + 1, v.iter().map(|z| z.conj()).collect()));
             }
-            // Tits–Yang rank-2 steps on pairs of real poles, a different pairing every sweep
-            if reals.len() >= 2 {
-                let d = 1 + (sweeps - 1) % (reals.len() - 1);
-                for (idx, &i) in reals.iter().enumerate() {
-                    let j = reals[(idx + d) % reals.len()];
-                    let (si, sj) = (&slots[i], &slots[j]);
-                    if let Some((vi, vj)) =
-                        best_real_pair(&spaces[si.space], &spaces[sj.space], &xinv, si.col, sj.col)?
-                    {
-                        try_replace(&mut x, &mut xinv, &[(si.col, vi), (sj.col, vj)]);
-                    }
-                }
-            }
-            xinv = inverse_c(&x)?;
-            let cond = (n as f64).sqrt() * frob_c(xinv.as_ref());
-            let change = (last - cond).abs() / cond;
-            last = cond;
-            if cond < best.0 {
-                best = (cond, x.clone(), xinv.clone());
-            }
-            if change < opts.rtol {
-                break;
+            try_replace(x, xinv, &cols);
+        }
+    }
+    // Tits–Yang rank-2 steps on pairs of real poles, a different pairing every sweep
+    if reals.len() >= 2 {
+        let d = 1 + (sweeps - 1) % (reals.len() - 1);
+        for (idx, &i) in reals.iter().enumerate() {
+            let j = reals[(idx + d) % reals.len()];
+            let (si, sj) = (&slots[i], &slots[j]);
+            if let Some((vi, vj)) =
+                best_real_pair(&spaces[si.space], &spaces[sj.space], xinv, si.col, sj.col)?
+            {
+                try_replace(x, xinv, &[(si.col, vi), (sj.col, vj)]);
             }
         }
-        // every step raises |det X| (unit columns), which need not lower the condition
-        // number: keep the best-conditioned X seen
-        x = best.1;
-        xinv = best.2;
     }
-    let k = gain_from_eigenvectors(&st, &slots, &x)?;
-    let sensitivities_by_col: Vec<f64> = (0..n)
+    Ok(())
+}
+
+/// The sensitivity of each column of X: `‖row j of X⁻¹‖ ‖column j of X‖`.
+fn column_sensitivities(x: &Mat<c64>, xinv: &Mat<c64>) -> Vec<f64> {
+    let n = x.nrows();
+    (0..n)
         .map(|j| {
             let row = (0..n).map(|k| xinv[(j, k)].norm_sqr()).sum::<f64>().sqrt();
             let col = (0..n).map(|i| x[(i, j)].norm_sqr()).sum::<f64>().sqrt();
             row * col
         })
-        .collect();
-    let cond2 = {
-        let sv = x
-            .singular_values()
-            .map_err(|_| LinalgError::NoConvergence {
-                what: "eigenvector matrix singular values",
-                block: None,
-            })?;
-        sv[0] / sv[n - 1]
-    };
+        .collect()
+}
+
+/// The 2-norm condition number of X.
+fn condition_2(x: &Mat<c64>) -> Result<f64, ControlError> {
+    let n = x.nrows();
+    let sv = x
+        .singular_values()
+        .map_err(|_| LinalgError::NoConvergence {
+            what: "eigenvector matrix singular values",
+            block: None,
+        })?;
+    Ok(sv[0] / sv[n - 1])
+}
+
+/// The sensitivity of each requested pole, from its slot's column (a pole with im < 0 by its
+/// conjugate).
+fn pole_sensitivities(slots: &[Slot], sensitivities_by_col: &[f64], poles: &[c64]) -> Vec<f64> {
     // sensitivity of each requested pole: its slot's column
     let mut sens_of_value: Vec<(c64, f64)> = Vec::new();
-    for s in &slots {
+    for s in slots {
         sens_of_value.push((s.pole, sensitivities_by_col[s.col]));
     }
     let sensitivity = |z: c64| -> f64 {
@@ -661,9 +726,7 @@ fn knv(
             .map(|(_, s)| *s)
             .fold(f64::NAN, f64::max)
     };
-    let mut out = verify(a, b, k, poles, opts, "knv", sweeps, cond2)?;
-    out.sensitivities = poles.iter().map(|&z| sensitivity(z)).collect();
-    accept(out)
+    poles.iter().map(|&z| sensitivity(z)).collect()
 }
 
 /// Column j of X⁻ᴴ: orthogonal to every column of X but the j-th.

@@ -471,6 +471,48 @@ pub fn controllability(
     opts: &ControllabilityOptions,
 ) -> Result<ControllabilityOutcome, ControlError> {
     check_pair(a, b)?;
+    check_options(opts)?;
+    let sc = ScaledPair::new(a, b, opts);
+    let (n, m) = (sc.n, sc.m);
+    let mut st = Staircase::new(&sc);
+    while st.off < n {
+        let (zc0, zc1) = if st.step == 0 {
+            (0, m)
+        } else {
+            (st.prev, st.off)
+        };
+        let cols = zc1 - zc0;
+        if cols == 0 {
+            break;
+        }
+        let rows = n - st.off;
+        let k = rows.min(cols);
+        st.householder_qr(zc0, k);
+        let sv = st.stair_singular_values(zc0, k, cols)?;
+        let r = st.decide_rank(&sv)?;
+        // the entries decided zero: rows off + r .. of the block
+        {
+            let off = st.off;
+            let host = if st.step == 0 { &mut st.bt } else { &mut st.at };
+            for j in zc0..zc1 {
+                host.col_as_slice_mut(j)[off + r..].fill(0.0);
+            }
+        }
+        if r == 0 {
+            break;
+        }
+        let nrm = if st.step == 0 { sc.norm_b } else { sc.norm_a };
+        st.amplification = st.amplification.max(nrm / sv[r - 1]).min(MAX_AMPLIFICATION);
+        st.stairs.push(r);
+        st.prev = st.off;
+        st.off += r;
+        st.step += 1;
+    }
+    st.finish()
+}
+
+/// Checks `tol` (finite, ≥ 0) and `close_factor` (finite, ≥ 1).
+fn check_options(opts: &ControllabilityOptions) -> Result<(), ControlError> {
     if let Some(t) = opts.tol {
         if !(t.is_finite() && t >= 0.0) {
             return Err(LinalgError::BadTolerance {
@@ -487,56 +529,119 @@ pub fn controllability(
         }
         .into());
     }
-    let n = a.nrows();
-    let m = b.ncols();
-    let ea = pow2_exponent(max_abs(a));
-    let eb = pow2_exponent(max_abs(b));
-    let a0 = scaled_by_pow2(a, ea);
-    let b0 = scaled_by_pow2(b, eb);
-    let norm_a = frobenius(a0.as_ref());
-    let norm_b = frobenius(b0.as_ref());
-    let pbh_tol = PBH_FACTOR * n as f64 * f64::EPSILON * norm_a.max(norm_b);
-    let threshold = |step: usize| {
-        let nrm = if step == 0 { norm_b } else { norm_a };
-        match opts.tol {
+    Ok(())
+}
+
+/// The pair scaled by powers of two, with its norms and the PBH threshold.
+struct ScaledPair<'a> {
+    opts: &'a ControllabilityOptions,
+    n: usize,
+    m: usize,
+    ea: i32,
+    eb: i32,
+    a0: Mat<f64>,
+    b0: Mat<f64>,
+    norm_a: f64,
+    norm_b: f64,
+    pbh_tol: f64,
+}
+
+impl<'a> ScaledPair<'a> {
+    /// A and B scaled to max entries in [0.5, 1), their Frobenius norms and the PBH threshold.
+    fn new(a: MatRef<'_, f64>, b: MatRef<'_, f64>, opts: &'a ControllabilityOptions) -> Self {
+        let n = a.nrows();
+        let m = b.ncols();
+        let ea = pow2_exponent(max_abs(a));
+        let eb = pow2_exponent(max_abs(b));
+        let a0 = scaled_by_pow2(a, ea);
+        let b0 = scaled_by_pow2(b, eb);
+        let norm_a = frobenius(a0.as_ref());
+        let norm_b = frobenius(b0.as_ref());
+        let pbh_tol = PBH_FACTOR * n as f64 * f64::EPSILON * norm_a.max(norm_b);
+        ScaledPair {
+            opts,
+            n,
+            m,
+            ea,
+            eb,
+            a0,
+            b0,
+            norm_a,
+            norm_b,
+            pbh_tol,
+        }
+    }
+
+    /// The rank threshold τⱼ of step j.
+    fn threshold(&self, step: usize) -> f64 {
+        let n = self.n;
+        let nrm = if step == 0 { self.norm_b } else { self.norm_a };
+        match self.opts.tol {
             Some(t) => t * nrm,
             None => NOISE_FACTOR * n as f64 * (step + 1) as f64 * f64::EPSILON * nrm,
         }
-    };
+    }
+}
 
-    let mut at = a0.clone();
-    let mut bt = b0.clone();
-    // T = O₁ O₂ ⋯ (reflectors and stair rotations, in order), accumulated backwards at the
-    // end (see `accumulate_t`)
-    let mut ops: Vec<TOp> = Vec::new();
-    let mut w = vec![0.0; n];
-    let mut off = 0usize; // states reached so far
-    let mut prev = 0usize; // first column of the previous stair
-    let mut stairs = Vec::new();
-    let mut decisions = Vec::new();
-    let mut amplification = 1.0f64;
-    let mut consulted = false;
-    let mut eig_a: Option<Vec<c64>> = None;
-    let mut step = 0usize;
-    while off < n {
-        let (zc0, zc1) = if step == 0 { (0, m) } else { (prev, off) };
-        let cols = zc1 - zc0;
-        if cols == 0 {
-            break;
+/// The staircase in progress: the transformed pair, the transformations so far, the stairs and
+/// decisions, and the arbiter's state.
+struct Staircase<'a> {
+    sc: &'a ScaledPair<'a>,
+    at: Mat<f64>,
+    bt: Mat<f64>,
+    ops: Vec<TOp>,
+    w: Vec<f64>,
+    off: usize,
+    prev: usize,
+    stairs: Vec<usize>,
+    decisions: Vec<RankDecision>,
+    amplification: f64,
+    consulted: bool,
+    eig_a: Option<Vec<c64>>,
+    step: usize,
+}
+
+impl<'a> Staircase<'a> {
+    /// The staircase's start: the scaled pair, nothing reached.
+    fn new(sc: &'a ScaledPair<'a>) -> Self {
+        Staircase {
+            sc,
+            at: sc.a0.clone(),
+            bt: sc.b0.clone(),
+            // T = O₁ O₂ ⋯ (reflectors and stair rotations, in order), accumulated backwards at
+            // the end (see `accumulate_t`)
+            ops: Vec::new(),
+            w: vec![0.0; sc.n],
+            off: 0,  // states reached so far
+            prev: 0, // first column of the previous stair
+            stairs: Vec::new(),
+            decisions: Vec::new(),
+            amplification: 1.0,
+            consulted: false,
+            eig_a: None,
+            step: 0,
         }
-        let rows = n - off;
-        let k = rows.min(cols);
+    }
+
+    /// Reduces the block Z (first column `zc0`, k reflectors) to `[R; 0]` by Householder
+    /// reflectors, each applied to the pair from both sides and recorded for T.
+    fn householder_qr(&mut self, zc0: usize, k: usize) {
+        let (n, m, step, off) = (self.sc.n, self.sc.m, self.step, self.off);
         // Householder QR of Z, every reflector applied to the whole pair
         for c in 0..k {
             let r0 = off + c;
             let x: Vec<f64> = if step == 0 {
-                bt.col_as_slice(zc0 + c)[r0..].to_vec()
+                self.bt.col_as_slice(zc0 + c)[r0..].to_vec()
             } else {
-                at.col_as_slice(zc0 + c)[r0..].to_vec()
+                self.at.col_as_slice(zc0 + c)[r0..].to_vec()
             };
             let (tau, beta, v) = reflector(&x);
             {
-                let host = if step == 0 { &mut bt } else { &mut at };
+                let host = if step == 0 {
+                    &mut self.bt
+                } else {
+                    &mut self.at
+                };
                 let col = host.col_as_slice_mut(zc0 + c);
                 col[r0] = beta;
                 col[r0 + 1..].fill(0.0);
@@ -545,43 +650,66 @@ pub fn controllability(
                 continue;
             }
             if step == 0 {
-                apply_left(&mut bt, r0, zc0 + c + 1..m, &v, tau);
-                apply_left(&mut at, r0, 0..n, &v, tau);
+                apply_left(&mut self.bt, r0, zc0 + c + 1..m, &v, tau);
+                apply_left(&mut self.at, r0, 0..n, &v, tau);
             } else {
                 // columns before the previous stair are zero in these rows
-                apply_left(&mut at, r0, zc0 + c + 1..n, &v, tau);
+                apply_left(&mut self.at, r0, zc0 + c + 1..n, &v, tau);
             }
-            apply_right(&mut at, r0, &v, tau, &mut w);
-            ops.push(TOp::Reflector {
+            apply_right(&mut self.at, r0, &v, tau, &mut self.w);
+            self.ops.push(TOp::Reflector {
                 step_start: off,
                 r0,
                 tau,
                 v,
             });
         }
+    }
+
+    /// The singular values of the stair's R (k × cols); for more than one column its SVD
+    /// rotation U is applied to the pair and recorded for T.
+    fn stair_singular_values(
+        &mut self,
+        zc0: usize,
+        k: usize,
+        cols: usize,
+    ) -> Result<Vec<f64>, ControlError> {
+        let (step, off) = (self.step, self.off);
         // singular values of R (k × cols) and, for more than one column, its rotation U
         let sv: Vec<f64> = if cols == 1 {
-            let host = if step == 0 { &bt } else { &at };
+            let host = if step == 0 { &self.bt } else { &self.at };
             vec![host[(off, zc0)].abs()]
         } else {
-            let host = if step == 0 { &bt } else { &at };
+            let host = if step == 0 { &self.bt } else { &self.at };
             let r = Mat::<f64>::from_fn(k, cols, |i, j| host[(off + i, zc0 + j)]);
             let svd = r.svd().map_err(|_| LinalgError::NoConvergence {
                 what: "staircase singular value decomposition",
                 block: Some(step),
             })?;
             let u = svd.U().to_owned();
-            rotate_rows(&mut at, off, u.as_ref(), if step == 0 { 0 } else { zc0 });
+            rotate_rows(
+                &mut self.at,
+                off,
+                u.as_ref(),
+                if step == 0 { 0 } else { zc0 },
+            );
             if step == 0 {
-                rotate_rows(&mut bt, off, u.as_ref(), 0);
+                rotate_rows(&mut self.bt, off, u.as_ref(), 0);
             }
-            rotate_cols(&mut at, off, u.as_ref());
-            ops.push(TOp::Rotation { off, u: u.clone() });
+            rotate_cols(&mut self.at, off, u.as_ref());
+            self.ops.push(TOp::Rotation { off, u: u.clone() });
             (0..k).map(|i| svd.S()[i]).collect()
         };
-        let tau_j = threshold(step);
+        Ok(sv)
+    }
+
+    /// The rank of the step from its singular values `sv`: the threshold's count, settled by
+    /// the PBH arbiter when close; the decision is recorded.
+    fn decide_rank(&mut self, sv: &[f64]) -> Result<usize, ControlError> {
+        let (sc, opts, step) = (self.sc, self.sc.opts, self.step);
+        let tau_j = sc.threshold(step);
         let mut r = sv.iter().filter(|&&x| x > tau_j).count();
-        let close_hi = opts.close_factor * tau_j * amplification;
+        let close_hi = opts.close_factor * tau_j * self.amplification;
         let close_lo = tau_j / opts.close_factor;
         let kept_close = r > 0 && sv[r - 1] <= close_hi;
         let dropped_close = r < sv.len() && sv[r] >= close_lo && sv[r] > 0.0;
@@ -589,12 +717,13 @@ pub fn controllability(
         let mut arbiter_margin = None;
         let all_kept_close = r > 0 && sv[0] <= close_hi;
         if opts.arbiter && (all_kept_close || (r == 0 && dropped_close)) {
-            consulted = true;
-            if eig_a.is_none() {
-                eig_a = Some(dense_eigenvalues(a0.as_ref())?);
+            self.consulted = true;
+            if self.eig_a.is_none() {
+                self.eig_a = Some(dense_eigenvalues(sc.a0.as_ref())?);
             }
-            let ev_a = eig_a.as_deref().unwrap_or(&[]);
-            let (stop, margin) = remaining_uncontrollable(&a0, &b0, ev_a, &at, off, pbh_tol)?;
+            let ev_a = self.eig_a.as_deref().unwrap_or(&[]);
+            let (stop, margin) =
+                remaining_uncontrollable(&sc.a0, &sc.b0, ev_a, &self.at, self.off, sc.pbh_tol)?;
             arbiter_margin = Some(margin);
             if stop {
                 arbiter = Arbiter::ConfirmedStop;
@@ -606,8 +735,8 @@ pub fn controllability(
                 arbiter = Arbiter::RefutedStop;
             }
         }
-        let unit = if step == 0 { eb } else { ea };
-        decisions.push(RankDecision {
+        let unit = if step == 0 { sc.eb } else { sc.ea };
+        self.decisions.push(RankDecision {
             step,
             rank: r,
             singular_values: sv.iter().map(|&x| ldexp(x, -unit)).collect(),
@@ -616,68 +745,61 @@ pub fn controllability(
             arbiter,
             arbiter_margin,
         });
-        // the entries decided zero: rows off + r .. of the block
-        {
-            let host = if step == 0 { &mut bt } else { &mut at };
-            for j in zc0..zc1 {
-                host.col_as_slice_mut(j)[off + r..].fill(0.0);
+        Ok(r)
+    }
+
+    /// The outcome: the uncontrollable part's eigenvalues, the modal check, T, and the form
+    /// back in the units of the pair as given.
+    fn finish(self) -> Result<ControllabilityOutcome, ControlError> {
+        let (sc, opts, n, off) = (self.sc, self.sc.opts, self.sc.n, self.off);
+        let (at, bt, consulted) = (self.at, self.bt, self.consulted);
+        let (ea, eb) = (sc.ea, sc.eb);
+        let a22 = Mat::<f64>::from_fn(n - off, n - off, |i, j| at[(off + i, off + j)]);
+        let mut unc = dense_eigenvalues(a22.as_ref())?;
+        let mut verdict = if consulted {
+            "staircase+pbh"
+        } else {
+            "staircase"
+        };
+        let mut min_cert = None;
+        let mut dim = off;
+        if opts.modal_check && off > 0 {
+            let (missed, smallest) = modal_check(&at, &bt, off, sc.pbh_tol)?;
+            min_cert = smallest;
+            if !missed.is_empty() {
+                verdict = if consulted {
+                    "staircase+pbh+modal"
+                } else {
+                    "staircase+modal"
+                };
+                dim = off.saturating_sub(missed.len());
+                unc.extend(missed);
             }
         }
-        if r == 0 {
-            break;
-        }
-        let nrm = if step == 0 { norm_b } else { norm_a };
-        amplification = amplification.max(nrm / sv[r - 1]).min(MAX_AMPLIFICATION);
-        stairs.push(r);
-        prev = off;
-        off += r;
-        step += 1;
+        let uncontrollable_eigenvalues = unc
+            .into_iter()
+            .map(|z| c64::new(ldexp(z.re, -ea), ldexp(z.im, -ea)))
+            .collect();
+        let t = accumulate_t(n, &self.ops);
+        // back to the units of the pair as given (exact: powers of two)
+        let a_out = scaled_by_pow2(at.as_ref(), -ea);
+        let b_out = scaled_by_pow2(bt.as_ref(), -eb);
+        Ok(ControllabilityOutcome {
+            n,
+            controllable: dim == n,
+            verdict_from: verdict,
+            controllable_dim: dim,
+            staircase_dim: off,
+            min_modal_certificate: min_cert,
+            stairs: self.stairs,
+            uncontrollable_eigenvalues,
+            decisions: self.decisions,
+            pbh_tol: sc.pbh_tol,
+            t,
+            a: a_out,
+            b: b_out,
+        })
     }
-    let a22 = Mat::<f64>::from_fn(n - off, n - off, |i, j| at[(off + i, off + j)]);
-    let mut unc = dense_eigenvalues(a22.as_ref())?;
-    let mut verdict = if consulted {
-        "staircase+pbh"
-    } else {
-        "staircase"
-    };
-    let mut min_cert = None;
-    let mut dim = off;
-    if opts.modal_check && off > 0 {
-        let (missed, smallest) = modal_check(&at, &bt, off, pbh_tol)?;
-        min_cert = smallest;
-        if !missed.is_empty() {
-            verdict = if consulted {
-                "staircase+pbh+modal"
-            } else {
-                "staircase+modal"
-            };
-            dim = off.saturating_sub(missed.len());
-            unc.extend(missed);
-        }
-    }
-    let uncontrollable_eigenvalues = unc
-        .into_iter()
-        .map(|z| c64::new(ldexp(z.re, -ea), ldexp(z.im, -ea)))
-        .collect();
-    let t = accumulate_t(n, &ops);
-    // back to the units of the pair as given (exact: powers of two)
-    let a_out = scaled_by_pow2(at.as_ref(), -ea);
-    let b_out = scaled_by_pow2(bt.as_ref(), -eb);
-    Ok(ControllabilityOutcome {
-        n,
-        controllable: dim == n,
-        verdict_from: verdict,
-        controllable_dim: dim,
-        staircase_dim: off,
-        min_modal_certificate: min_cert,
-        stairs,
-        uncontrollable_eigenvalues,
-        decisions,
-        pbh_tol,
-        t,
-        a: a_out,
-        b: b_out,
-    })
 }
 
 /// The modal check ([`ControllabilityOptions::modal_check`]), on the staircase's controllable

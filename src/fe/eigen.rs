@@ -457,40 +457,9 @@ fn krylov(
     opts: &ModeOptions,
 ) -> Result<ModesOutcome, FeError> {
     let n = k.nrows();
-    let shifted = |sigma: f64| -> Result<SparseColMat<usize, f64>, FeError> {
-        if sigma == 0.0 {
-            return Ok(k.clone());
-        }
-        let mut t: Vec<faer::sparse::Triplet<usize, usize, f64>> = Vec::new();
-        for (mat, sc) in [(k, 1.0), (m, -sigma)] {
-            let rows = mat.as_ref().symbolic().row_idx();
-            let vals = mat.as_ref().val();
-            for j in 0..n {
-                for p in mat.as_ref().col_range(j) {
-                    t.push(faer::sparse::Triplet::new(rows[p], j, sc * vals[p]));
-                }
-            }
-        }
-        SparseColMat::try_new_from_triplets(n, n, &t)
-            .map_err(|e| FeError::Request(format!("K - sigma M: {e:?}")))
-    };
-    let factor = |sigma: f64| -> Result<Shifted, FeError> {
-        let a = shifted(sigma)?;
-        let llt = a.sp_cholesky(Side::Lower).map_err(|e| {
-            FeError::NotPositiveDefinite(format!(
-                "K - sigma M with sigma = {sigma:e} is not positive definite ({e:?})"
-            ))
-        })?;
-        Ok((a, llt))
-    };
-    let (amat, llt) = factor(sigma)?;
-    let spmul = |a: &SparseColMat<usize, f64>, x: MatRef<'_, f64>| -> Mat<f64> {
-        let mut y = Mat::<f64>::zeros(n, x.ncols());
-        sparse_dense_matmul(y.as_mut(), Accum::Replace, a.as_ref(), x, 1.0, Par::Seq);
-        y
-    };
+    let (amat, llt) = factor_shifted(k, m, sigma)?;
     let op = |x: MatRef<'_, f64>| -> Mat<f64> {
-        let mut y = spmul(m, x);
+        let mut y = spmul(n, m, x);
         llt.solve_in_place(y.as_mut());
         y
     };
@@ -500,25 +469,24 @@ fn krylov(
         .unwrap_or_else(|| (20 * count).max(400))
         .min(n)
         .max(count.min(n));
-    // SplitMix64: a start block needs no statistical quality, only no accidental orthogonality
-    // to the wanted modes (and a runtime dependency on `rand` for it would be a waste)
-    let mut state = opts.seed;
-    let mut next = move || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = SplitMix64 { state: opts.seed };
     // The basis Q is orthonormal in the A-inner product, A = K − σM positive definite: the
     // operator (K − σM)⁻¹M is self-adjoint in it, and — unlike the M-inner product — it is
     // definite even when M is singular, so rounding in the massless directions cannot be
     // amplified into the basis. AQ is kept beside Q.
     let mut q = Mat::<f64>::zeros(n, 0);
     let mut aq = Mat::<f64>::zeros(n, 0);
-    let mut block = op(Mat::<f64>::from_fn(n, b, |_, _| next()).as_ref());
+    let mut block = op(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref());
     let (nk, nmn) = (norm1(k), norm1(m));
-    let floor = 64.0 * (n as f64).sqrt() * f64::EPSILON * nk;
+    let ritz = Ritz {
+        m,
+        count,
+        sigma,
+        tol: opts.tol,
+        nk,
+        nmn,
+        floor: 64.0 * (n as f64).sqrt() * f64::EPSILON * nk,
+    };
     let mut worst = f64::INFINITY;
     let mut check_every = 1usize;
     let mut blocks_added = 0usize;
@@ -527,44 +495,10 @@ fn krylov(
     let mut last_was_fresh = false;
     let mut invariant_found = false;
     loop {
-        // A-orthonormalise the block column by column: classical Gram–Schmidt against Q and the
-        // columns kept so far, twice (faer products), A v formed afresh after each pass
-        let mut newq: Vec<(Mat<f64>, Mat<f64>)> = Vec::new();
-        for c in 0..block.ncols() {
-            let mut v = block.subcols(c, 1).to_owned();
-            let mut av = spmul(&amat, v.as_ref());
-            let norm0 = (v.transpose() * &av)[(0, 0)].max(0.0).sqrt();
-            for _pass in 0..2 {
-                if q.ncols() > 0 {
-                    let h = aq.transpose() * &v;
-                    v -= &q * &h;
-                }
-                for (qp, aqp) in &newq {
-                    let h = (aqp.transpose() * &v)[(0, 0)];
-                    v -= qp * faer::Scale(h);
-                }
-                av = spmul(&amat, v.as_ref());
-            }
-            let nv = (v.transpose() * &av)[(0, 0)].max(0.0).sqrt();
-            // below 1e-10 of its length a remainder is rounding noise
-            if nv > 1e-10 * norm0 && nv > 0.0 {
-                let inv = faer::Scale(1.0 / nv);
-                newq.push((&v * inv, &av * inv));
-            }
-        }
+        let newq = a_orthonormalise(n, &amat, &q, &aq, &block);
         let added = newq.len();
         if added > 0 {
-            let d0 = q.ncols();
-            let mut q2 = Mat::<f64>::zeros(n, d0 + added);
-            let mut aq2 = Mat::<f64>::zeros(n, d0 + added);
-            q2.subcols_mut(0, d0).copy_from(&q);
-            aq2.subcols_mut(0, d0).copy_from(&aq);
-            for (t, (qv, av)) in newq.iter().enumerate() {
-                q2.col_mut(d0 + t).copy_from(qv.col(0));
-                aq2.col_mut(d0 + t).copy_from(av.col(0));
-            }
-            q = q2;
-            aq = aq2;
+            append_columns(n, &mut q, &mut aq, &newq);
             blocks_added += 1;
         }
         let dim = q.ncols();
@@ -572,102 +506,10 @@ fn krylov(
         let exhausted = invariant_found || dim >= max_dim;
         if (added > 0 && dim >= count + b && blocks_added.is_multiple_of(check_every)) || exhausted
         {
-            // Rayleigh–Ritz: with QᵀAQ = I, the Ritz values of the operator are the eigenvalues
-            // θ of QᵀMQ, and λ = σ + 1/θ
-            let mq = spmul(m, q.as_ref());
-            // Levels: the eigenvalues of QᵀMQ span 1/|σ| (rigid modes) down to 1/λ_max, and an
-            // eigensolver resolves the small ones only to ε · 1/|σ| absolute; so the θ within
-            // 10⁶ of the largest are taken, the rest of the space (its basis Q·U_low, well
-            // defined as the complement of a well-separated invariant subspace) is projected
-            // again, and so on — each level accurate relative to its own largest θ.
-            let mut thetas: Vec<f64> = Vec::new();
-            let mut ycols: Vec<Mat<f64>> = Vec::new();
-            // the current level's basis in Q coordinates, starting from L⁻ᵀ for QᵀAQ = LLᵀ: the
-            // Gram–Schmidt basis is A-orthonormal only to rounding amplified by cancellation, and
-            // the Ritz problem below assumes it exactly
-            let h = q.transpose() * &aq;
-            let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
-            let hl = h.llt(Side::Lower).map_err(|e| FeError::NoConvergence {
-                what: "block shift-invert eigensolver",
-                detail: format!("the basis lost its A-orthonormality ({e:?})"),
-            })?;
-            let mut basis_u = hl
-                .L()
-                .transpose()
-                .to_owned()
-                .partial_piv_lu()
-                .solve(Mat::<f64>::identity(dim, dim));
-            // QᵀMQ once (O(n dim²)); each level is then O(dim³)
-            let gq = q.transpose() * &mq;
-            loop {
-                let g = basis_u.transpose() * &gq * &basis_u;
-                let d = g.nrows();
-                if d == 0 {
-                    break;
-                }
-                let g = Mat::<f64>::from_fn(d, d, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
-                let eig =
-                    g.self_adjoint_eigen(Side::Lower)
-                        .map_err(|_| FeError::NoConvergence {
-                            what: "Rayleigh-Ritz eigensolver",
-                            detail: format!("dimension {d}"),
-                        })?;
-                let top = (0..d).map(|i| eig.S()[i]).fold(0.0, f64::max);
-                if !(top > 0.0) {
-                    break;
-                }
-                let split = 1e-6 * top;
-                let (hi, lo): (Vec<usize>, Vec<usize>) = (0..d).partition(|&i| eig.S()[i] > split);
-                for &i in &hi {
-                    thetas.push(eig.S()[i]);
-                    ycols.push(&basis_u * eig.U().subcols(i, 1));
-                }
-                if lo.is_empty() || thetas.len() >= count {
-                    break;
-                }
-                basis_u = &basis_u * Mat::<f64>::from_fn(d, lo.len(), |r, c| eig.U()[(r, lo[c])]);
-            }
-            // largest θ first (smallest λ)
-            let mut idx: Vec<usize> = (0..thetas.len()).collect();
-            idx.sort_by(|&x, &y| thetas[y].total_cmp(&thetas[x]));
-            let take = count.min(idx.len());
-            let theta: Vec<f64> = idx[..take].iter().map(|&i| thetas[i]).collect();
-            let y = Mat::<f64>::from_fn(dim, take, |r, c| ycols[idx[c]][(r, 0)]);
-            // φ = Q y, Kφ = Aφ + σMφ; the eigenvalues of QᵀMQ are accurate to ε/|σ| absolute
-            // (the rigid modes' θ = 1/|σ| dominate), so each λ is the Rayleigh quotient
-            // φᵀKφ/φᵀMφ — accurate to the square of the vector's error — and φ is
-            // M-normalised explicitly
-            let phi = &q * &y;
-            let mphi = &mq * &y;
-            let kphi = &aq * &y + &mphi * faer::Scale(sigma);
-            let (lam, phi, kphi, mphi) =
-                rayleigh_sorted(phi, kphi, mphi, |c| sigma + 1.0 / theta[c]);
-            let norms = residual_norms(kphi.as_ref(), mphi.as_ref(), phi.as_ref(), &lam);
-            let res: Vec<f64> = norms
-                .iter()
-                .zip(&lam)
-                .map(|(&r, &l)| relative_residual(r, l, nk, nmn))
-                .collect();
-            // relative to the eigenvalue, down to the rounding floor of the residual
-            worst = norms
-                .iter()
-                .zip(&lam)
-                .map(|(&[r, p, mp], &l)| {
-                    r / (opts.tol * l.abs() * mp + floor * p).max(f64::MIN_POSITIVE)
-                })
-                .fold(0.0, f64::max);
-            // an invariant subspace (or the whole space) makes the Ritz pairs exact up to the
-            // rounding of the factorisation: accepted within 10³ of the bound
-            if take == count && (worst <= 1.0 || (invariant_found && worst <= 1e3)) {
-                return Ok(ModesOutcome {
-                    frequencies: lam.iter().map(|l| l.max(0.0).sqrt()).collect(),
-                    eigenvalues: lam,
-                    shapes: phi,
-                    residuals: res,
-                    method: "block shift-invert",
-                    shift: sigma,
-                    dimension: dim,
-                });
+            let (w, converged) = ritz.check(&q, &aq, invariant_found)?;
+            worst = w;
+            if let Some(out) = converged {
+                return Ok(out);
             }
             // check less often as the space grows (Rayleigh–Ritz costs O(n dim²))
             check_every = (dim / (4 * b)).max(1);
@@ -684,11 +526,265 @@ fn krylov(
         // next block: the operator on the newest vectors, or a fresh random block
         let d = q.ncols();
         if added == 0 {
-            block = op(Mat::<f64>::from_fn(n, b, |_, _| next()).as_ref());
+            block = op(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref());
             last_was_fresh = true;
         } else {
             block = op(q.subcols(d - added, added));
             last_was_fresh = false;
         }
+    }
+}
+
+/// `K − σM` as a sparse matrix (K itself for σ = 0).
+fn shifted_matrix(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    sigma: f64,
+) -> Result<SparseColMat<usize, f64>, FeError> {
+    let n = k.nrows();
+    if sigma == 0.0 {
+        return Ok(k.clone());
+    }
+    let mut t: Vec<faer::sparse::Triplet<usize, usize, f64>> = Vec::new();
+    for (mat, sc) in [(k, 1.0), (m, -sigma)] {
+        let rows = mat.as_ref().symbolic().row_idx();
+        let vals = mat.as_ref().val();
+        for j in 0..n {
+            for p in mat.as_ref().col_range(j) {
+                t.push(faer::sparse::Triplet::new(rows[p], j, sc * vals[p]));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(n, n, &t)
+        .map_err(|e| FeError::Request(format!("K - sigma M: {e:?}")))
+}
+
+/// `K − σM` and its sparse Cholesky factor; an indefinite `K − σM` is an error.
+fn factor_shifted(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    sigma: f64,
+) -> Result<Shifted, FeError> {
+    let a = shifted_matrix(k, m, sigma)?;
+    let llt = a.sp_cholesky(Side::Lower).map_err(|e| {
+        FeError::NotPositiveDefinite(format!(
+            "K - sigma M with sigma = {sigma:e} is not positive definite ({e:?})"
+        ))
+    })?;
+    Ok((a, llt))
+}
+
+/// The product `a x` of a sparse n × n matrix and a dense block.
+fn spmul(n: usize, a: &SparseColMat<usize, f64>, x: MatRef<'_, f64>) -> Mat<f64> {
+    let mut y = Mat::<f64>::zeros(n, x.ncols());
+    sparse_dense_matmul(y.as_mut(), Accum::Replace, a.as_ref(), x, 1.0, Par::Seq);
+    y
+}
+
+// SplitMix64: a start block needs no statistical quality, only no accidental orthogonality
+// to the wanted modes (and a runtime dependency on `rand` for it would be a waste)
+/// SplitMix64, uniform in [−0.5, 0.5): the entries of the random start blocks.
+struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// The next number.
+    fn next(&mut self) -> f64 {
+        self.state = self.state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
+/// The columns of `block` A-orthonormalised against Q and each other, as `(v, Av)` pairs;
+/// columns that are rounding noise after the projection are dropped.
+fn a_orthonormalise(
+    n: usize,
+    amat: &SparseColMat<usize, f64>,
+    q: &Mat<f64>,
+    aq: &Mat<f64>,
+    block: &Mat<f64>,
+) -> Vec<(Mat<f64>, Mat<f64>)> {
+    // A-orthonormalise the block column by column: classical Gram–Schmidt against Q and the
+    // columns kept so far, twice (faer products), A v formed afresh after each pass
+    let mut newq: Vec<(Mat<f64>, Mat<f64>)> = Vec::new();
+    for c in 0..block.ncols() {
+        let mut v = block.subcols(c, 1).to_owned();
+        let mut av = spmul(n, amat, v.as_ref());
+        let norm0 = (v.transpose() * &av)[(0, 0)].max(0.0).sqrt();
+        for _pass in 0..2 {
+            if q.ncols() > 0 {
+                let h = aq.transpose() * &v;
+                v -= q * &h;
+            }
+            for (qp, aqp) in &newq {
+                let h = (aqp.transpose() * &v)[(0, 0)];
+                v -= qp * faer::Scale(h);
+            }
+            av = spmul(n, amat, v.as_ref());
+        }
+        let nv = (v.transpose() * &av)[(0, 0)].max(0.0).sqrt();
+        // below 1e-10 of its length a remainder is rounding noise
+        if nv > 1e-10 * norm0 && nv > 0.0 {
+            let inv = faer::Scale(1.0 / nv);
+            newq.push((&v * inv, &av * inv));
+        }
+    }
+    newq
+}
+
+/// Appends the new columns `(v, Av)` to Q and AQ.
+fn append_columns(n: usize, q: &mut Mat<f64>, aq: &mut Mat<f64>, newq: &[(Mat<f64>, Mat<f64>)]) {
+    let added = newq.len();
+    let d0 = q.ncols();
+    let mut q2 = Mat::<f64>::zeros(n, d0 + added);
+    let mut aq2 = Mat::<f64>::zeros(n, d0 + added);
+    q2.subcols_mut(0, d0).copy_from(&*q);
+    aq2.subcols_mut(0, d0).copy_from(&*aq);
+    for (t, (qv, av)) in newq.iter().enumerate() {
+        q2.col_mut(d0 + t).copy_from(qv.col(0));
+        aq2.col_mut(d0 + t).copy_from(av.col(0));
+    }
+    *q = q2;
+    *aq = aq2;
+}
+
+/// What the Rayleigh–Ritz check needs besides the basis: M, the request, the shift and the
+/// acceptance bound's norms and rounding floor.
+struct Ritz<'a> {
+    m: &'a SparseColMat<usize, f64>,
+    count: usize,
+    sigma: f64,
+    tol: f64,
+    nk: f64,
+    nmn: f64,
+    floor: f64,
+}
+
+impl Ritz<'_> {
+    /// Rayleigh–Ritz on the basis Q: the worst residual relative to the acceptance bound, and
+    /// the modes when the `count` lowest are accepted.
+    fn check(
+        &self,
+        q: &Mat<f64>,
+        aq: &Mat<f64>,
+        invariant_found: bool,
+    ) -> Result<(f64, Option<ModesOutcome>), FeError> {
+        let (count, sigma) = (self.count, self.sigma);
+        let dim = q.ncols();
+        // Rayleigh–Ritz: with QᵀAQ = I, the Ritz values of the operator are the eigenvalues
+        // θ of QᵀMQ, and λ = σ + 1/θ
+        let mq = spmul(q.nrows(), self.m, q.as_ref());
+        let (thetas, ycols) = self.levels(q, aq, &mq)?;
+        // largest θ first (smallest λ)
+        let mut idx: Vec<usize> = (0..thetas.len()).collect();
+        idx.sort_by(|&x, &y| thetas[y].total_cmp(&thetas[x]));
+        let take = count.min(idx.len());
+        let theta: Vec<f64> = idx[..take].iter().map(|&i| thetas[i]).collect();
+        let y = Mat::<f64>::from_fn(dim, take, |r, c| ycols[idx[c]][(r, 0)]);
+        // φ = Q y, Kφ = Aφ + σMφ; the eigenvalues of QᵀMQ are accurate to ε/|σ| absolute
+        // (the rigid modes' θ = 1/|σ| dominate), so each λ is the Rayleigh quotient
+        // φᵀKφ/φᵀMφ — accurate to the square of the vector's error — and φ is
+        // M-normalised explicitly
+        let phi = q * &y;
+        let mphi = &mq * &y;
+        let kphi = aq * &y + &mphi * faer::Scale(sigma);
+        let (lam, phi, kphi, mphi) = rayleigh_sorted(phi, kphi, mphi, |c| sigma + 1.0 / theta[c]);
+        let norms = residual_norms(kphi.as_ref(), mphi.as_ref(), phi.as_ref(), &lam);
+        let res: Vec<f64> = norms
+            .iter()
+            .zip(&lam)
+            .map(|(&r, &l)| relative_residual(r, l, self.nk, self.nmn))
+            .collect();
+        // relative to the eigenvalue, down to the rounding floor of the residual
+        let worst = norms
+            .iter()
+            .zip(&lam)
+            .map(|(&[r, p, mp], &l)| {
+                r / (self.tol * l.abs() * mp + self.floor * p).max(f64::MIN_POSITIVE)
+            })
+            .fold(0.0, f64::max);
+        // an invariant subspace (or the whole space) makes the Ritz pairs exact up to the
+        // rounding of the factorisation: accepted within 10³ of the bound
+        if take == count && (worst <= 1.0 || (invariant_found && worst <= 1e3)) {
+            let out = ModesOutcome {
+                frequencies: lam.iter().map(|l| l.max(0.0).sqrt()).collect(),
+                eigenvalues: lam,
+                shapes: phi,
+                residuals: res,
+                method: "block shift-invert",
+                shift: sigma,
+                dimension: dim,
+            };
+            return Ok((worst, Some(out)));
+        }
+        Ok((worst, None))
+    }
+
+    /// The Ritz values θ of QᵀMQ, level by level, and their vectors in Q coordinates (until
+    /// `count` are found or the space is used up).
+    fn levels(
+        &self,
+        q: &Mat<f64>,
+        aq: &Mat<f64>,
+        mq: &Mat<f64>,
+    ) -> Result<(Vec<f64>, Vec<Mat<f64>>), FeError> {
+        let dim = q.ncols();
+        // Levels: the eigenvalues of QᵀMQ span 1/|σ| (rigid modes) down to 1/λ_max, and an
+        // eigensolver resolves the small ones only to ε · 1/|σ| absolute; so the θ within
+        // 10⁶ of the largest are taken, the rest of the space (its basis Q·U_low, well
+        // defined as the complement of a well-separated invariant subspace) is projected
+        // again, and so on — each level accurate relative to its own largest θ.
+        let mut thetas: Vec<f64> = Vec::new();
+        let mut ycols: Vec<Mat<f64>> = Vec::new();
+        // the current level's basis in Q coordinates, starting from L⁻ᵀ for QᵀAQ = LLᵀ: the
+        // Gram–Schmidt basis is A-orthonormal only to rounding amplified by cancellation, and
+        // the Ritz problem below assumes it exactly
+        let h = q.transpose() * aq;
+        let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
+        let hl = h.llt(Side::Lower).map_err(|e| FeError::NoConvergence {
+            what: "block shift-invert eigensolver",
+            detail: format!("the basis lost its A-orthonormality ({e:?})"),
+        })?;
+        let mut basis_u = hl
+            .L()
+            .transpose()
+            .to_owned()
+            .partial_piv_lu()
+            .solve(Mat::<f64>::identity(dim, dim));
+        // QᵀMQ once (O(n dim²)); each level is then O(dim³)
+        let gq = q.transpose() * mq;
+        loop {
+            let g = basis_u.transpose() * &gq * &basis_u;
+            let d = g.nrows();
+            if d == 0 {
+                break;
+            }
+            let g = Mat::<f64>::from_fn(d, d, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
+            let eig = g
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|_| FeError::NoConvergence {
+                    what: "Rayleigh-Ritz eigensolver",
+                    detail: format!("dimension {d}"),
+                })?;
+            let top = (0..d).map(|i| eig.S()[i]).fold(0.0, f64::max);
+            if !(top > 0.0) {
+                break;
+            }
+            let split = 1e-6 * top;
+            let (hi, lo): (Vec<usize>, Vec<usize>) = (0..d).partition(|&i| eig.S()[i] > split);
+            for &i in &hi {
+                thetas.push(eig.S()[i]);
+                ycols.push(&basis_u * eig.U().subcols(i, 1));
+            }
+            if lo.is_empty() || thetas.len() >= self.count {
+                break;
+            }
+            basis_u = &basis_u * Mat::<f64>::from_fn(d, lo.len(), |r, c| eig.U()[(r, lo[c])]);
+        }
+        Ok((thetas, ycols))
     }
 }

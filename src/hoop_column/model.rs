@@ -160,13 +160,9 @@ fn spec(field: impl Into<String>, value: f64, why: &'static str) -> HoopColumnEr
     }
 }
 
-/// Builds the model of [`HoopColumnSpec`] with Table 6.1's masses.
-///
-/// # Errors
-/// [`HoopColumnError::Spec`] for a non-positive or non-finite dimension, a mast bottom above its
-/// top, rings not strictly inside the hoop; [`HoopColumnError::Masses`] for a Table 6.1 row the
-/// model cannot place; [`FeModel::validate`]'s errors.
-pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnError> {
+/// Every dimension finite (and > 0 where a length or stiffness), the mast bottom below its top,
+/// the elements massless, the rings nested strictly inside the hoop.
+fn validate_spec(s: &HoopColumnSpec) -> Result<(), HoopColumnError> {
     for (what, v) in [
         ("hoop_radius", s.hoop_radius),
         ("focal_length", s.focal_length),
@@ -223,133 +219,231 @@ pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnErr
         }
         prev = r;
     }
-    let mut m = FeModel {
-        mass_kind: MassKind::Lumped,
-        ..Default::default()
-    };
-    let mut index: HashMap<u32, usize> = HashMap::new();
-    let mut add = |m: &mut FeModel, id: u32, p: [f64; 3]| -> usize {
-        m.ids.push(id);
-        m.nodes.push(p);
-        index.insert(id, m.nodes.len() - 1);
-        m.nodes.len() - 1
-    };
-    let sec = |m: &mut FeModel, b: &Section| -> usize {
-        m.sections.push(*b);
-        m.sections.len() - 1
-    };
-    let (mast_s, hoop_s, feed_s, arm_s, spoke_s) = (
-        sec(&mut m, &s.mast),
-        sec(&mut m, &s.hoop),
-        sec(&mut m, &s.feed_mast),
-        sec(&mut m, &s.arm),
-        sec(&mut m, &s.spoke),
-    );
-    let frame = |m: &mut FeModel, a: usize, b: usize, section: usize, o: [f64; 3]| {
-        m.frames.push(Frame {
+    Ok(())
+}
+
+/// Local x axis, the orientation of the axial frames.
+const X: [f64; 3] = [1.0, 0.0, 0.0];
+/// Local z axis, the orientation of the arms, hoop and spokes.
+const Z: [f64; 3] = [0.0, 0.0, 1.0];
+
+/// The model under construction, the grid-id → node-index map and the section indices.
+struct Builder {
+    m: FeModel,
+    index: HashMap<u32, usize>,
+    mast_s: usize,
+    hoop_s: usize,
+    feed_s: usize,
+    arm_s: usize,
+    spoke_s: usize,
+}
+
+/// The nodes of the feed mast and the appendages that the groups name.
+struct Appendages {
+    n100: usize,
+    n101: usize,
+    n132: usize,
+    n133: usize,
+    n134: usize,
+    n135: usize,
+    n136: usize,
+    panels: Vec<usize>,
+}
+
+impl Builder {
+    /// An empty lumped-mass model with the spec's five sections.
+    fn new(s: &HoopColumnSpec) -> Self {
+        let mut m = FeModel {
+            mass_kind: MassKind::Lumped,
+            ..Default::default()
+        };
+        let mut sec = |b: &Section| -> usize {
+            m.sections.push(*b);
+            m.sections.len() - 1
+        };
+        let (mast_s, hoop_s, feed_s, arm_s, spoke_s) = (
+            sec(&s.mast),
+            sec(&s.hoop),
+            sec(&s.feed_mast),
+            sec(&s.arm),
+            sec(&s.spoke),
+        );
+        Builder {
+            m,
+            index: HashMap::new(),
+            mast_s,
+            hoop_s,
+            feed_s,
+            arm_s,
+            spoke_s,
+        }
+    }
+
+    /// Adds grid `id` at `p`; returns its node index.
+    fn add(&mut self, id: u32, p: [f64; 3]) -> usize {
+        self.m.ids.push(id);
+        self.m.nodes.push(p);
+        self.index.insert(id, self.m.nodes.len() - 1);
+        self.m.nodes.len() - 1
+    }
+
+    fn frame(&mut self, a: usize, b: usize, section: usize, o: [f64; 3]) {
+        self.m.frames.push(Frame {
             nodes: [a, b],
             section,
             orientation: o,
         })
-    };
-    let bar = |m: &mut FeModel, a: usize, b: usize, ea: f64| {
-        m.bars.push(Bar {
+    }
+
+    fn bar(&mut self, a: usize, b: usize, ea: f64) {
+        self.m.bars.push(Bar {
             nodes: [a, b],
             ea,
             mass_per_length: 0.0,
         })
-    };
-    const X: [f64; 3] = [1.0, 0.0, 0.0];
-    const Z: [f64; 3] = [0.0, 0.0, 1.0];
-    // mast: 98, 99, 102..=127 bottom to top, equally spaced
-    let mast_ids: Vec<u32> = [98, 99].into_iter().chain(102..=127).collect();
-    let dz = (s.mast_top_z - s.mast_bottom_z) / (mast_ids.len() - 1) as f64;
-    let mast: Vec<usize> = mast_ids
-        .iter()
-        .enumerate()
-        .map(|(i, &id)| add(&mut m, id, [0.0, 0.0, s.mast_bottom_z + dz * i as f64]))
-        .collect();
-    for w in mast.windows(2) {
-        frame(&mut m, w[0], w[1], mast_s, X);
     }
-    let (bottom, top) = (mast[0], mast[mast.len() - 1]);
-    // feed mast 127 - 132 - 133 - 136 and its appendages
-    let zt = s.mast_top_z;
-    let lf = s.feed_mast_length;
-    let n132 = add(&mut m, 132, [0.0, 0.0, zt + lf / 2.0]);
-    let n133 = add(&mut m, 133, [0.0, 0.0, zt + 0.75 * lf]);
-    let n136 = add(&mut m, 136, [0.0, 0.0, zt + lf]);
-    frame(&mut m, top, n132, feed_s, X);
-    frame(&mut m, n132, n133, feed_s, X);
-    frame(&mut m, n133, n136, feed_s, X);
-    let a = s.feed_arm;
-    let mut panels = Vec::new();
-    for (id, p) in [
-        (128, [a, 0.0]),
-        (129, [0.0, a]),
-        (130, [-a, 0.0]),
-        (131, [0.0, -a]),
-    ] {
-        let n = add(&mut m, id, [p[0], p[1], zt + lf / 2.0]);
-        frame(&mut m, n132, n, arm_s, Z);
-        panels.push(n);
-    }
-    let n134 = add(&mut m, 134, [-a, 0.0, zt + 0.75 * lf]);
-    frame(&mut m, n133, n134, arm_s, Z);
-    let n135 = add(&mut m, 135, [0.0, s.solar_arm, zt]);
-    frame(&mut m, top, n135, arm_s, Z);
-    let z99 = m.nodes[mast[1]][2];
-    let n100 = add(&mut m, 100, [0.0, s.solar_arm, z99]);
-    let n101 = add(&mut m, 101, [0.0, -s.solar_arm, z99]);
-    frame(&mut m, mast[1], n100, arm_s, Z);
-    frame(&mut m, mast[1], n101, arm_s, Z);
-    // hoop and rings on the paraboloid z = z_v + r²/(4F) through the hoop
-    let f = s.focal_length;
-    let zv = s.hoop_z - s.hoop_radius * s.hoop_radius / (4.0 * f);
-    let ring = |m: &mut FeModel,
-                series: u32,
-                r: f64,
-                z: f64,
-                add: &mut dyn FnMut(&mut FeModel, u32, [f64; 3]) -> usize|
-     -> Vec<usize> {
+
+    /// Adds the 24 points `series + 1 ..= series + 24` of a ring of radius `r` at height `z`.
+    fn ring(&mut self, series: u32, r: f64, z: f64) -> Vec<usize> {
         crate::model::geometry::ring(r, z, 24, 0.0)
             .into_iter()
             .enumerate()
-            .map(|(j, p)| add(m, series + 1 + j as u32, p))
+            .map(|(j, p)| self.add(series + 1 + j as u32, p))
             .collect()
-    };
-    let hoop = ring(&mut m, 1100, s.hoop_radius, s.hoop_z, &mut add);
-    for j in 0..24 {
-        frame(&mut m, hoop[j], hoop[(j + 1) % 24], hoop_s, Z);
-        bar(&mut m, hoop[j], top, s.hoop_cable_ea);
-        bar(&mut m, hoop[j], bottom, s.hoop_cable_ea);
     }
-    let mut rings = Vec::new();
-    let mut outer = hoop.clone();
-    for (k, &r) in s.ring_radii.iter().enumerate() {
-        let series = 1200 + 100 * k as u32;
-        let this = ring(&mut m, series, r, zv + r * r / (4.0 * f), &mut add);
-        for j in 0..24 {
-            bar(&mut m, outer[j], this[j], s.cord_ea);
-            bar(&mut m, outer[j], this[(j + 1) % 24], s.cord_ea);
-            bar(&mut m, this[j], this[(j + 1) % 24], s.cord_ea);
-            bar(&mut m, this[j], bottom, s.tie_ea);
+
+    /// The mast: 98, 99, 102..=127 bottom to top, equally spaced; returns its nodes.
+    fn mast(&mut self, s: &HoopColumnSpec) -> Vec<usize> {
+        let mast_ids: Vec<u32> = [98, 99].into_iter().chain(102..=127).collect();
+        let dz = (s.mast_top_z - s.mast_bottom_z) / (mast_ids.len() - 1) as f64;
+        let mast: Vec<usize> = mast_ids
+            .iter()
+            .enumerate()
+            .map(|(i, &id)| self.add(id, [0.0, 0.0, s.mast_bottom_z + dz * i as f64]))
+            .collect();
+        for w in mast.windows(2) {
+            self.frame(w[0], w[1], self.mast_s, X);
         }
-        outer = this.clone();
-        rings.push((series, this));
+        mast
     }
-    // spokes from the innermost ring to the mast node nearest the vertex
-    let hub = *mast
-        .iter()
-        .min_by(|&&p, &&q| {
-            let (a, b) = ((m.nodes[p][2] - zv).abs(), (m.nodes[q][2] - zv).abs());
-            a.total_cmp(&b)
-        })
-        .unwrap_or(&bottom);
-    for &n in &outer {
-        frame(&mut m, n, hub, spoke_s, Z);
+
+    /// The feed mast 127 - 132 - 133 - 136 and its appendages: the feed panels, the S-band
+    /// reflector and the solar panels.
+    fn feed_mast_and_appendages(&mut self, s: &HoopColumnSpec, mast: &[usize]) -> Appendages {
+        let top = mast[mast.len() - 1];
+        let (feed_s, arm_s) = (self.feed_s, self.arm_s);
+        let zt = s.mast_top_z;
+        let lf = s.feed_mast_length;
+        let n132 = self.add(132, [0.0, 0.0, zt + lf / 2.0]);
+        let n133 = self.add(133, [0.0, 0.0, zt + 0.75 * lf]);
+        let n136 = self.add(136, [0.0, 0.0, zt + lf]);
+        self.frame(top, n132, feed_s, X);
+        self.frame(n132, n133, feed_s, X);
+        self.frame(n133, n136, feed_s, X);
+        let a = s.feed_arm;
+        let mut panels = Vec::new();
+        for (id, p) in [
+            (128, [a, 0.0]),
+            (129, [0.0, a]),
+            (130, [-a, 0.0]),
+            (131, [0.0, -a]),
+        ] {
+            let n = self.add(id, [p[0], p[1], zt + lf / 2.0]);
+            self.frame(n132, n, arm_s, Z);
+            panels.push(n);
+        }
+        let n134 = self.add(134, [-a, 0.0, zt + 0.75 * lf]);
+        self.frame(n133, n134, arm_s, Z);
+        let n135 = self.add(135, [0.0, s.solar_arm, zt]);
+        self.frame(top, n135, arm_s, Z);
+        let z99 = self.m.nodes[mast[1]][2];
+        let n100 = self.add(100, [0.0, s.solar_arm, z99]);
+        let n101 = self.add(101, [0.0, -s.solar_arm, z99]);
+        self.frame(mast[1], n100, arm_s, Z);
+        self.frame(mast[1], n101, arm_s, Z);
+        Appendages {
+            n100,
+            n101,
+            n132,
+            n133,
+            n134,
+            n135,
+            n136,
+            panels,
+        }
     }
-    // Table 6.1's masses
+
+    /// The hoop with its cables to the mast top and bottom, and the rings on the paraboloid
+    /// with vertex height `zv`, their cord net and ties; returns the hoop and `(series, ring)`s.
+    fn hoop_and_rings(
+        &mut self,
+        s: &HoopColumnSpec,
+        zv: f64,
+        top: usize,
+        bottom: usize,
+    ) -> (Vec<usize>, Vec<(u32, Vec<usize>)>) {
+        let f = s.focal_length;
+        let hoop = self.ring(1100, s.hoop_radius, s.hoop_z);
+        for j in 0..24 {
+            self.frame(hoop[j], hoop[(j + 1) % 24], self.hoop_s, Z);
+            self.bar(hoop[j], top, s.hoop_cable_ea);
+            self.bar(hoop[j], bottom, s.hoop_cable_ea);
+        }
+        let mut rings = Vec::new();
+        let mut outer = hoop.clone();
+        for (k, &r) in s.ring_radii.iter().enumerate() {
+            let series = 1200 + 100 * k as u32;
+            let this = self.ring(series, r, zv + r * r / (4.0 * f));
+            for j in 0..24 {
+                self.bar(outer[j], this[j], s.cord_ea);
+                self.bar(outer[j], this[(j + 1) % 24], s.cord_ea);
+                self.bar(this[j], this[(j + 1) % 24], s.cord_ea);
+                self.bar(this[j], bottom, s.tie_ea);
+            }
+            outer = this.clone();
+            rings.push((series, this));
+        }
+        (hoop, rings)
+    }
+
+    /// Spokes from the innermost ring `inner` to the mast node nearest the vertex height `zv`.
+    fn spokes(&mut self, mast: &[usize], zv: f64, inner: &[usize]) {
+        let bottom = mast[0];
+        let hub = *mast
+            .iter()
+            .min_by(|&&p, &&q| {
+                let (a, b) = (
+                    (self.m.nodes[p][2] - zv).abs(),
+                    (self.m.nodes[q][2] - zv).abs(),
+                );
+                a.total_cmp(&b)
+            })
+            .unwrap_or(&bottom);
+        for &n in inner {
+            self.frame(n, hub, self.spoke_s, Z);
+        }
+    }
+
+    /// Places Table 6.1's merged masses `(grid, kg)` as point masses.
+    fn place_masses(&mut self, merged: &[(u32, f64)]) -> Result<(), HoopColumnError> {
+        for &(g, kg) in merged {
+            let node = *self.index.get(&g).ok_or_else(|| HoopColumnError::Masses {
+                row: g.to_string(),
+                why: "the grid is not in the model",
+            })?;
+            self.m.point_masses.push(PointMass {
+                node,
+                mass: kg,
+                inertia: [0.0; 3],
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Table 6.1's masses as `(grid, kg)`, the ring series spread over their 24 points after the
+/// footnote's hoop points, one entry per grid (in order of first appearance).
+fn table6_1_masses() -> Result<Vec<(u32, f64)>, HoopColumnError> {
     let rows = table6_1()?;
     let mut masses: Vec<(u32, f64)> = Vec::new();
     for r in &rows {
@@ -382,21 +476,18 @@ pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnErr
             None => merged.push((g, kg)),
         }
     }
-    for &(g, kg) in &merged {
-        let node = *index.get(&g).ok_or_else(|| HoopColumnError::Masses {
-            row: g.to_string(),
-            why: "the grid is not in the model",
-        })?;
-        m.point_masses.push(PointMass {
-            node,
-            mass: kg,
-            inertia: [0.0; 3],
-        });
-    }
-    m.validate()?;
-    // energy groups: appendages with the node that carries them (so that a rotation of the mast
-    // about z reads as torsion, not as the panel's translation); the mast profile separately
-    let (n99, n127) = (mast[1], top);
+    Ok(merged)
+}
+
+/// The energy groups: appendages with the node that carries them (so that a rotation of the mast
+/// about z reads as torsion, not as the panel's translation); the mast profile separately.
+fn energy_groups(
+    mast: &[usize],
+    ap: Appendages,
+    hoop: Vec<usize>,
+    rings: Vec<(u32, Vec<usize>)>,
+) -> Vec<Group> {
+    let (n99, n127) = (mast[1], mast[mast.len() - 1]);
     let mast_axis: Vec<usize> = mast
         .iter()
         .copied()
@@ -411,12 +502,12 @@ pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnErr
         Group {
             name: "feed mast".into(),
             kind: GroupKind::Axis,
-            nodes: vec![n132, n136],
+            nodes: vec![ap.n132, ap.n136],
         },
         Group {
             name: "feed panels".into(),
             kind: GroupKind::FeedPanels,
-            nodes: panels,
+            nodes: ap.panels,
         },
         Group {
             name: "hoop".into(),
@@ -432,9 +523,12 @@ pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnErr
         });
     }
     for (name, nodes) in [
-        ("lower solar panels (99-101)", vec![n99, n100, n101]),
-        ("upper solar panel (127, 135)", vec![n127, n135]),
-        ("S-band feed and reflector (133, 134)", vec![n133, n134]),
+        ("lower solar panels (99-101)", vec![n99, ap.n100, ap.n101]),
+        ("upper solar panel (127, 135)", vec![n127, ap.n135]),
+        (
+            "S-band feed and reflector (133, 134)",
+            vec![ap.n133, ap.n134],
+        ),
     ] {
         groups.push(Group {
             name: name.into(),
@@ -442,10 +536,35 @@ pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnErr
             nodes,
         });
     }
+    groups
+}
+
+/// Builds the model of [`HoopColumnSpec`] with Table 6.1's masses.
+///
+/// # Errors
+/// [`HoopColumnError::Spec`] for a non-positive or non-finite dimension, a mast bottom above its
+/// top, rings not strictly inside the hoop; [`HoopColumnError::Masses`] for a Table 6.1 row the
+/// model cannot place; [`FeModel::validate`]'s errors.
+pub fn hoop_column_model(s: &HoopColumnSpec) -> Result<HoopColumn, HoopColumnError> {
+    validate_spec(s)?;
+    let mut b = Builder::new(s);
+    let mast = b.mast(s);
+    let (bottom, top) = (mast[0], mast[mast.len() - 1]);
+    let ap = b.feed_mast_and_appendages(s, &mast);
+    // hoop and rings on the paraboloid z = z_v + r²/(4F) through the hoop
+    let f = s.focal_length;
+    let zv = s.hoop_z - s.hoop_radius * s.hoop_radius / (4.0 * f);
+    let (hoop, rings) = b.hoop_and_rings(s, zv, top, bottom);
+    let inner = rings.last().map_or(&hoop, |(_, r)| r);
+    b.spokes(&mast, zv, inner);
+    let merged = table6_1_masses()?;
+    b.place_masses(&merged)?;
+    b.m.validate()?;
+    let groups = energy_groups(&mast, ap, hoop, rings);
     Ok(HoopColumn {
-        model: m,
+        model: b.m,
         groups,
-        mast: mast.clone(),
+        mast,
         masses: merged,
     })
 }
@@ -497,6 +616,189 @@ fn sym3_pinv_apply(j: [[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     [out[0], out[1], out[2]]
 }
 
+/// The modes' translations and the nodes' point masses, for one mode's energy fits at a time.
+struct Energies<'a> {
+    model: &'a FeModel,
+    shapes: &'a Mat<f64>,
+    mass: Vec<f64>,
+}
+
+impl Energies<'_> {
+    /// The translation of `node` in mode `c`.
+    fn u(&self, node: usize, c: usize) -> [f64; 3] {
+        [
+            self.shapes[(DOF * node, c)],
+            self.shapes[(DOF * node + 1, c)],
+            self.shapes[(DOF * node + 2, c)],
+        ]
+    }
+
+    /// The rigid fit of mode `c` on `nodes`: its energies `[tx, ty, tz, rx, ry, rz]` and the
+    /// nodes' total energy.
+    fn fit(&self, nodes: &[usize], c: usize) -> ([f64; 6], f64) {
+        let (model, mass) = (self.model, &self.mass);
+        // returns energies [tx, ty, tz, rx, ry, rz] and total
+        let mt: f64 = nodes.iter().map(|&i| mass[i]).sum();
+        if mt <= 0.0 {
+            return ([0.0; 6], 0.0);
+        }
+        let mut cm = [0.0; 3];
+        let mut t = [0.0; 3];
+        let mut total = 0.0;
+        for &i in nodes {
+            let ui = self.u(i, c);
+            for a in 0..3 {
+                cm[a] += mass[i] * model.nodes[i][a] / mt;
+                t[a] += mass[i] * ui[a] / mt;
+            }
+            total += mass[i] * (ui[0] * ui[0] + ui[1] * ui[1] + ui[2] * ui[2]);
+        }
+        let mut j = [[0.0; 3]; 3];
+        let mut h = [0.0; 3];
+        for &i in nodes {
+            let r = [
+                model.nodes[i][0] - cm[0],
+                model.nodes[i][1] - cm[1],
+                model.nodes[i][2] - cm[2],
+            ];
+            let ui = self.u(i, c);
+            let rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+            for a in 0..3 {
+                for b in 0..3 {
+                    j[a][b] += mass[i] * (if a == b { rr } else { 0.0 } - r[a] * r[b]);
+                }
+            }
+            let cr = [
+                r[1] * ui[2] - r[2] * ui[1],
+                r[2] * ui[0] - r[0] * ui[2],
+                r[0] * ui[1] - r[1] * ui[0],
+            ];
+            for a in 0..3 {
+                h[a] += mass[i] * cr[a];
+            }
+        }
+        let w = sym3_pinv_apply(j, h);
+        let mut e = [0.0; 6];
+        for a in 0..3 {
+            e[a] = mt * t[a] * t[a];
+            // the rotational energy ωᵀJω split by the diagonal; the off-diagonal part is added to
+            // the largest axis so that the parts sum to ωᵀJω
+            e[3 + a] = j[a][a] * w[a] * w[a];
+        }
+        let full: f64 = (0..3)
+            .flat_map(|a| (0..3).map(move |b| (a, b)))
+            .map(|(a, b)| w[a] * j[a][b] * w[b])
+            .sum();
+        let diag: f64 = e[3] + e[4] + e[5];
+        let big = 3
+            + (0..3)
+                .max_by(|&a, &b| e[3 + a].total_cmp(&e[3 + b]))
+                .unwrap_or(0);
+        e[big] += full - diag;
+        (e, total)
+    }
+
+    /// Mode `c`'s energy parts `[torsion, xz, yz, axial, deformation]` summed over `groups`,
+    /// and per group.
+    fn group_parts(&self, groups: &[Group], c: usize) -> ([f64; 5], Vec<[f64; 5]>) {
+        let mass = &self.mass;
+        let mut parts = [0.0; 5]; // torsion, xz, yz, axial, deformation
+        let mut by_group: Vec<[f64; 5]> = Vec::with_capacity(groups.len());
+        for g in groups {
+            let mut p = [0.0; 5];
+            match g.kind {
+                GroupKind::Axis => {
+                    for &i in &g.nodes {
+                        let ui = self.u(i, c);
+                        p[1] += mass[i] * ui[0] * ui[0];
+                        p[2] += mass[i] * ui[1] * ui[1];
+                        p[3] += mass[i] * ui[2] * ui[2];
+                    }
+                }
+                _ => {
+                    let (e, t) = self.fit(&g.nodes, c);
+                    p[0] = e[5];
+                    p[1] = e[0] + e[4];
+                    p[2] = e[1] + e[3];
+                    p[3] = e[2];
+                    p[4] = (t - e.iter().sum::<f64>()).max(0.0);
+                }
+            }
+            for k in 0..5 {
+                parts[k] += p[k];
+            }
+            by_group.push(p);
+        }
+        (parts, by_group)
+    }
+
+    /// Sign changes along the mast of mode `c`'s lateral component in the plane of motion
+    /// `kind` (y for the y–z plane, x otherwise).
+    fn mast_sign_changes(&self, mast: &[usize], c: usize, kind: usize) -> usize {
+        // mast sign changes of the lateral component of the mode's plane
+        let comp = if kind == 2 { 1 } else { 0 };
+        let vals: Vec<f64> = mast.iter().map(|&i| self.u(i, c)[comp]).collect();
+        let vmax = vals.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+        let mut signs = vals
+            .iter()
+            .filter(|v| v.abs() > 1e-3 * vmax)
+            .map(|v| v.signum());
+        let mut changes = 0;
+        if let Some(mut s0) = signs.next() {
+            for s in signs {
+                if s != s0 {
+                    changes += 1;
+                    s0 = s;
+                }
+            }
+        }
+        changes
+    }
+}
+
+/// A mode's name from its rigid fraction, its dominant motion `kind` (torsion, x–z, y–z, axial,
+/// deformation) and dominant group; `ordinal` counts the torsion and bending modes named so far.
+fn mode_label(
+    rigid_fraction: f64,
+    kind: usize,
+    dom_kind: GroupKind,
+    dominant_group: &str,
+    ordinal: &mut HashMap<&'static str, usize>,
+) -> String {
+    if rigid_fraction >= 1.0 - 1e-6 {
+        "rigid body".to_string()
+    } else {
+        match kind {
+            0 => match dom_kind {
+                GroupKind::Surface => "surface torsion".to_string(),
+                GroupKind::FeedPanels => "feed mast torsion".to_string(),
+                _ => {
+                    let k = ordinal.entry("torsion").or_insert(0);
+                    *k += 1;
+                    if *k == 1 {
+                        "yaw / first torsion".to_string()
+                    } else {
+                        format!("torsion no. {k} ({dominant_group})")
+                    }
+                }
+            },
+            1 | 2 => {
+                let key = if kind == 1 { "about y" } else { "about x" };
+                let k = ordinal.entry(key).or_insert(0);
+                *k += 1;
+                match *k {
+                    1 => format!("first bending {key}"),
+                    2 => format!("second mast bending ({key})"),
+                    3 => format!("third bending {key}"),
+                    k => format!("bending {key} no. {k}"),
+                }
+            }
+            3 => "axial (z)".to_string(),
+            _ => format!("deformation ({dominant_group})"),
+        }
+    }
+}
+
 /// Names every mode of `shapes` (6 rows per node, one column per mode, e.g.
 /// the shapes of [`HoopColumnModesOutcome`]) by where its kinetic energy goes.
 ///
@@ -544,112 +846,23 @@ pub fn classify_modes(
     for p in &model.point_masses {
         mass[p.node] += p.mass;
     }
-    let u = |node: usize, c: usize| -> [f64; 3] {
-        [
-            shapes[(DOF * node, c)],
-            shapes[(DOF * node + 1, c)],
-            shapes[(DOF * node + 2, c)],
-        ]
+    let en = Energies {
+        model,
+        shapes,
+        mass,
     };
     // whole-structure rigid fit
-    let all: Vec<usize> = (0..n).filter(|&i| mass[i] > 0.0).collect();
-    let fit = |nodes: &[usize], c: usize| -> ([f64; 6], f64) {
-        // returns energies [tx, ty, tz, rx, ry, rz] and total
-        let mt: f64 = nodes.iter().map(|&i| mass[i]).sum();
-        if mt <= 0.0 {
-            return ([0.0; 6], 0.0);
-        }
-        let mut cm = [0.0; 3];
-        let mut t = [0.0; 3];
-        let mut total = 0.0;
-        for &i in nodes {
-            let ui = u(i, c);
-            for a in 0..3 {
-                cm[a] += mass[i] * model.nodes[i][a] / mt;
-                t[a] += mass[i] * ui[a] / mt;
-            }
-            total += mass[i] * (ui[0] * ui[0] + ui[1] * ui[1] + ui[2] * ui[2]);
-        }
-        let mut j = [[0.0; 3]; 3];
-        let mut h = [0.0; 3];
-        for &i in nodes {
-            let r = [
-                model.nodes[i][0] - cm[0],
-                model.nodes[i][1] - cm[1],
-                model.nodes[i][2] - cm[2],
-            ];
-            let ui = u(i, c);
-            let rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-            for a in 0..3 {
-                for b in 0..3 {
-                    j[a][b] += mass[i] * (if a == b { rr } else { 0.0 } - r[a] * r[b]);
-                }
-            }
-            let cr = [
-                r[1] * ui[2] - r[2] * ui[1],
-                r[2] * ui[0] - r[0] * ui[2],
-                r[0] * ui[1] - r[1] * ui[0],
-            ];
-            for a in 0..3 {
-                h[a] += mass[i] * cr[a];
-            }
-        }
-        let w = sym3_pinv_apply(j, h);
-        let mut e = [0.0; 6];
-        for a in 0..3 {
-            e[a] = mt * t[a] * t[a];
-            // the rotational energy ωᵀJω split by the diagonal; the off-diagonal part is added to
-            // the largest axis so that the parts sum to ωᵀJω
-            e[3 + a] = j[a][a] * w[a] * w[a];
-        }
-        let full: f64 = (0..3)
-            .flat_map(|a| (0..3).map(move |b| (a, b)))
-            .map(|(a, b)| w[a] * j[a][b] * w[b])
-            .sum();
-        let diag: f64 = e[3] + e[4] + e[5];
-        let big = 3
-            + (0..3)
-                .max_by(|&a, &b| e[3 + a].total_cmp(&e[3 + b]))
-                .unwrap_or(0);
-        e[big] += full - diag;
-        (e, total)
-    };
+    let all: Vec<usize> = (0..n).filter(|&i| en.mass[i] > 0.0).collect();
     let mut out = Vec::with_capacity(frequencies.len());
     let mut ordinal: HashMap<&'static str, usize> = HashMap::new();
     for c in 0..frequencies.len() {
-        let (ew, tot) = fit(&all, c);
+        let (ew, tot) = en.fit(&all, c);
         let rigid_fraction = if tot > 0.0 {
             (ew.iter().sum::<f64>() / tot).min(1.0)
         } else {
             0.0
         };
-        let mut parts = [0.0; 5]; // torsion, xz, yz, axial, deformation
-        let mut by_group: Vec<[f64; 5]> = Vec::with_capacity(hc.groups.len());
-        for g in &hc.groups {
-            let mut p = [0.0; 5];
-            match g.kind {
-                GroupKind::Axis => {
-                    for &i in &g.nodes {
-                        let ui = u(i, c);
-                        p[1] += mass[i] * ui[0] * ui[0];
-                        p[2] += mass[i] * ui[1] * ui[1];
-                        p[3] += mass[i] * ui[2] * ui[2];
-                    }
-                }
-                _ => {
-                    let (e, t) = fit(&g.nodes, c);
-                    p[0] = e[5];
-                    p[1] = e[0] + e[4];
-                    p[2] = e[1] + e[3];
-                    p[3] = e[2];
-                    p[4] = (t - e.iter().sum::<f64>()).max(0.0);
-                }
-            }
-            for k in 0..5 {
-                parts[k] += p[k];
-            }
-            by_group.push(p);
-        }
+        let (parts, by_group) = en.group_parts(&hc.groups, c);
         let sum: f64 = parts.iter().sum();
         let frac = parts.map(|v| if sum > 0.0 { v / sum } else { 0.0 });
         let kind = (0..5)
@@ -659,56 +872,14 @@ pub fn classify_modes(
             .max_by(|&a, &b| by_group[a][kind].total_cmp(&by_group[b][kind]))
             .unwrap_or(0);
         let dominant_group = hc.groups[dom].name.clone();
-        // mast sign changes of the lateral component of the mode's plane
-        let mast = &hc.mast;
-        let comp = if kind == 2 { 1 } else { 0 };
-        let vals: Vec<f64> = mast.iter().map(|&i| u(i, c)[comp]).collect();
-        let vmax = vals.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
-        let mut signs = vals
-            .iter()
-            .filter(|v| v.abs() > 1e-3 * vmax)
-            .map(|v| v.signum());
-        let mut changes = 0;
-        if let Some(mut s0) = signs.next() {
-            for s in signs {
-                if s != s0 {
-                    changes += 1;
-                    s0 = s;
-                }
-            }
-        }
-        let label = if rigid_fraction >= 1.0 - 1e-6 {
-            "rigid body".to_string()
-        } else {
-            match kind {
-                0 => match hc.groups[dom].kind {
-                    GroupKind::Surface => "surface torsion".to_string(),
-                    GroupKind::FeedPanels => "feed mast torsion".to_string(),
-                    _ => {
-                        let k = ordinal.entry("torsion").or_insert(0);
-                        *k += 1;
-                        if *k == 1 {
-                            "yaw / first torsion".to_string()
-                        } else {
-                            format!("torsion no. {k} ({dominant_group})")
-                        }
-                    }
-                },
-                1 | 2 => {
-                    let key = if kind == 1 { "about y" } else { "about x" };
-                    let k = ordinal.entry(key).or_insert(0);
-                    *k += 1;
-                    match *k {
-                        1 => format!("first bending {key}"),
-                        2 => format!("second mast bending ({key})"),
-                        3 => format!("third bending {key}"),
-                        k => format!("bending {key} no. {k}"),
-                    }
-                }
-                3 => "axial (z)".to_string(),
-                _ => format!("deformation ({dominant_group})"),
-            }
-        };
+        let changes = en.mast_sign_changes(&hc.mast, c, kind);
+        let label = mode_label(
+            rigid_fraction,
+            kind,
+            hc.groups[dom].kind,
+            &dominant_group,
+            &mut ordinal,
+        );
         out.push(ModeClass {
             mode: c,
             frequency: frequencies[c],

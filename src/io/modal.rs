@@ -242,6 +242,52 @@ pub fn parse_modal_csv(
         .trim(csv::Trim::All)
         .flexible(false)
         .from_reader(text.as_bytes());
+    let header = csv_header(&mut rdr, name)?;
+    let nm = header.len() - 2;
+    let mut modes = CsvModes::default();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            err(
+                line,
+                e.to_string()
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            )
+        })?;
+        modes.add(&rec, &header, &err)?;
+    }
+    if modes.grids.is_empty() {
+        return Err(IoError::Parse {
+            source_name: name.to_string(),
+            message: "no grid-point rows (grid,dof,...) after the header".into(),
+        });
+    }
+    let shapes = modes.shapes(nm, &err)?;
+    let frequencies_given = modes.omega.is_some();
+    let (modal_masses, modal_masses_given) =
+        masses_or_unit(opts, modes.masses, nm).map_err(invalid(name))?;
+    Ok(ModalFile {
+        data: ModalData::new(
+            modes.grids,
+            shapes,
+            modes.omega.unwrap_or_else(|| vec![0.0; nm]),
+            modal_masses,
+        )
+        .map_err(invalid(name))?,
+        format: ModalFormat::Csv,
+        grid_ids_given: true,
+        frequencies_given,
+        modal_masses_given,
+        rigid_clamped: Vec::new(),
+        notes: Vec::new(),
+    })
+}
+
+/// The header of a modal CSV: `grid,dof,<one column per mode>`.
+#[cfg(feature = "formats")]
+fn csv_header(rdr: &mut csv::Reader<&[u8]>, name: &str) -> Result<csv::StringRecord, IoError> {
     let header = rdr
         .headers()
         .map_err(|e| IoError::Parse {
@@ -261,24 +307,31 @@ pub fn parse_modal_csv(
             ),
         });
     }
-    let nm = header.len() - 2;
-    let mut omega: Option<Vec<f64>> = None;
-    let mut masses: Option<Vec<f64>> = None;
-    let mut grids: Vec<u32> = Vec::new();
-    let mut index: HashMap<u32, usize> = HashMap::new();
-    let mut rows: Vec<[Option<Vec<f64>>; 6]> = Vec::new();
-    let mut first_line: Vec<u64> = Vec::new();
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            err(
-                line,
-                e.to_string()
-                    .split_whitespace()
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            )
-        })?;
+    Ok(header)
+}
+
+/// The records of a modal CSV gathered by grid (each grid's six dof rows, in the order of first
+/// appearance), with the `omega` and `modal_mass` rows.
+#[cfg(feature = "formats")]
+#[derive(Default)]
+struct CsvModes {
+    omega: Option<Vec<f64>>,
+    masses: Option<Vec<f64>>,
+    grids: Vec<u32>,
+    index: HashMap<u32, usize>,
+    rows: Vec<[Option<Vec<f64>>; 6]>,
+    first_line: Vec<u64>,
+}
+
+#[cfg(feature = "formats")]
+impl CsvModes {
+    /// One record: its values, then as an `omega`/`modal_mass` row or a (grid, dof) row.
+    fn add(
+        &mut self,
+        rec: &csv::StringRecord,
+        header: &csv::StringRecord,
+        err: &impl Fn(u64, String) -> IoError,
+    ) -> Result<(), IoError> {
         let line = rec.position().map_or(0, |p| p.line());
         let values: Vec<f64> = rec
             .iter()
@@ -301,19 +354,16 @@ pub fn parse_modal_csv(
             })
             .collect::<Result<_, _>>()?;
         let key = rec[0].to_ascii_lowercase();
-        match key.as_str() {
-            "omega" | "modal_mass" => {
-                let slot = if key == "omega" {
-                    &mut omega
-                } else {
-                    &mut masses
-                };
-                if slot.replace(values).is_some() {
-                    return Err(err(line, format!("a second '{key}' row")));
-                }
-                continue;
+        if key == "omega" || key == "modal_mass" {
+            let slot = if key == "omega" {
+                &mut self.omega
+            } else {
+                &mut self.masses
+            };
+            if slot.replace(values).is_some() {
+                return Err(err(line, format!("a second '{key}' row")));
             }
-            _ => {}
+            return Ok(());
         }
         let g: u32 = rec[0].parse().map_err(|_| {
             err(
@@ -333,61 +383,47 @@ pub fn parse_modal_csv(
                 ),
             )
         })?;
-        let p = *index.entry(g).or_insert_with(|| {
-            grids.push(g);
-            rows.push(Default::default());
-            first_line.push(line);
-            grids.len() - 1
+        let p = *self.index.entry(g).or_insert_with(|| {
+            self.grids.push(g);
+            self.rows.push(Default::default());
+            self.first_line.push(line);
+            self.grids.len() - 1
         });
-        if rows[p][d.offset()].replace(values).is_some() {
+        if self.rows[p][d.offset()].replace(values).is_some() {
             return Err(err(
                 line,
                 format!("grid {g} dof {} appears twice", d.number()),
             ));
         }
+        Ok(())
     }
-    if grids.is_empty() {
-        return Err(IoError::Parse {
-            source_name: name.to_string(),
-            message: "no grid-point rows (grid,dof,...) after the header".into(),
-        });
-    }
-    let mut shapes = Mat::<f64>::zeros(DOF_PER_POINT * grids.len(), nm);
-    for (p, r) in rows.iter().enumerate() {
-        for (d, v) in r.iter().enumerate() {
-            let v = v.as_ref().ok_or_else(|| {
-                err(
-                    first_line[p],
-                    format!(
-                        "grid {} has no row for dof {} (every grid needs all six)",
-                        grids[p],
-                        d + 1
-                    ),
-                )
-            })?;
-            for (n, &x) in v.iter().enumerate() {
-                shapes[(DOF_PER_POINT * p + d, n)] = x;
+
+    /// The mode shapes, 6 rows per grid; every grid needs all six dof.
+    fn shapes(
+        &self,
+        nm: usize,
+        err: &impl Fn(u64, String) -> IoError,
+    ) -> Result<Mat<f64>, IoError> {
+        let mut shapes = Mat::<f64>::zeros(DOF_PER_POINT * self.grids.len(), nm);
+        for (p, r) in self.rows.iter().enumerate() {
+            for (d, v) in r.iter().enumerate() {
+                let v = v.as_ref().ok_or_else(|| {
+                    err(
+                        self.first_line[p],
+                        format!(
+                            "grid {} has no row for dof {} (every grid needs all six)",
+                            self.grids[p],
+                            d + 1
+                        ),
+                    )
+                })?;
+                for (n, &x) in v.iter().enumerate() {
+                    shapes[(DOF_PER_POINT * p + d, n)] = x;
+                }
             }
         }
+        Ok(shapes)
     }
-    let frequencies_given = omega.is_some();
-    let (modal_masses, modal_masses_given) =
-        masses_or_unit(opts, masses, nm).map_err(invalid(name))?;
-    Ok(ModalFile {
-        data: ModalData::new(
-            grids,
-            shapes,
-            omega.unwrap_or_else(|| vec![0.0; nm]),
-            modal_masses,
-        )
-        .map_err(invalid(name))?,
-        format: ModalFormat::Csv,
-        grid_ids_given: true,
-        frequencies_given,
-        modal_masses_given,
-        rigid_clamped: Vec::new(),
-        notes: Vec::new(),
-    })
 }
 
 /// Numbers following `% key:` comment lines (all such lines, concatenated).

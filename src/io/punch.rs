@@ -101,8 +101,9 @@ pub fn read_punch(
     parse_punch(&text, &name, opts)
 }
 
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq, Default)]
 enum Block {
+    #[default]
     None,
     Eigenvector,
     Other,
@@ -117,182 +118,189 @@ struct ModeBuf {
     values: Vec<[f64; 6]>,
 }
 
-/// Parses punch text; `source_name` names it in error messages, with 1-based line numbers.
-///
-/// # Algorithm
-/// One pass over the lines: `$` lines set the block, the title fields and the current mode;
-/// data lines in an eigenvector block are sliced at fixed columns. O(file size) time; memory
-/// the shapes (6 values per grid per mode).
-///
-/// # Errors
-/// [`IoError::Parse`] naming the line: a data line outside any mode, a `G` record without its
-/// `-CONT-` line (or a `-CONT-` without a record), a short or non-numeric field, a repeated grid
-/// within a mode, a repeated mode number, complex output, modes with different grid lists, no
-/// real eigenvectors at all, more than [`MAX_VALUES`] values, a value that overflows to infinity.
-pub fn parse_punch(
-    text: &str,
-    source_name: &str,
-    opts: &PunchOptions,
-) -> Result<PunchEigenvectors, IoError> {
-    let err = |line: usize, message: String| IoError::Parse {
+/// A parse error at 1-based line `line` of `source_name`.
+fn line_error(source_name: &str, line: usize, message: String) -> IoError {
+    IoError::Parse {
         source_name: source_name.to_string(),
         message: format!("line {line}: {message}"),
-    };
-    let (mut title, mut subtitle, mut label) = (String::new(), String::new(), String::new());
-    let mut first_titles: Option<(String, String, String)> = None;
-    let mut subcase: Option<u32> = None;
-    let mut block = Block::None;
-    let mut skipped_blocks: Vec<String> = Vec::new();
-    let mut skipped_scalar_points = 0usize;
-    let mut modes: Vec<ModeBuf> = Vec::new();
-    let mut current: Option<ModeBuf> = None;
-    let mut seen_in_mode = std::collections::HashSet::new();
-    let mut total_values = 0usize;
+    }
+}
+
+/// The reader's state between lines: the titles, the current block, subcase and mode, the
+/// modes read so far and a grid record waiting for its `-CONT-` line.
+#[derive(Default)]
+struct PunchReader {
+    title: String,
+    subtitle: String,
+    label: String,
+    first_titles: Option<(String, String, String)>,
+    subcase: Option<u32>,
+    block: Block,
+    skipped_blocks: Vec<String>,
+    skipped_scalar_points: usize,
+    modes: Vec<ModeBuf>,
+    current: Option<ModeBuf>,
+    seen_in_mode: std::collections::HashSet<u32>,
+    total_values: usize,
     // a G record waiting for its -CONT- line: (line, grid, T1 T2 T3)
-    let mut pending: Option<(usize, u32, [f64; 3])> = None;
-    let mut pending_scalar = false;
+    pending: Option<(usize, u32, [f64; 3])>,
+    pending_scalar: bool,
+}
 
-    let finish = |m: Option<ModeBuf>, modes: &mut Vec<ModeBuf>| {
-        if let Some(m) = m {
-            modes.push(m);
+impl PunchReader {
+    /// Closes the current mode, if any.
+    fn finish(&mut self) {
+        if let Some(m) = self.current.take() {
+            self.modes.push(m);
         }
-    };
+    }
 
-    for (i, raw) in text.lines().enumerate() {
-        let ln = i + 1;
-        let line: std::borrow::Cow<'_, str> = if raw.is_ascii() {
-            std::borrow::Cow::Borrowed(&raw[..raw.len().min(DATA_COLUMNS)])
-        } else {
-            std::borrow::Cow::Owned(raw.chars().take(DATA_COLUMNS).collect())
+    /// A `$` header line (`rest` without the `$`): a title field, the subcase, an eigenvalue
+    /// opening a mode, or the start of a block.
+    fn header_line(
+        &mut self,
+        rest: &str,
+        ln: usize,
+        source_name: &str,
+        opts: &PunchOptions,
+    ) -> Result<(), IoError> {
+        let err = |line: usize, message: String| line_error(source_name, line, message);
+        self.pending_scalar = false;
+        let upper = rest.trim_end().to_ascii_uppercase();
+        let (key, value) = match upper.split_once('=') {
+            Some((k, _)) => {
+                let v = rest.split_once('=').map_or("", |(_, v)| v).trim();
+                (k.trim().to_string(), Some(v.to_string()))
+            }
+            None => (upper.trim().to_string(), None),
         };
-        if line.trim().is_empty() {
-            continue;
-        }
-        let is_cont = line.starts_with("-CONT-");
-        if pending.is_some() && !is_cont {
-            let (pl, g, _) = pending.take().unwrap_or((0, 0, [0.0; 3]));
-            return Err(err(
-                pl,
-                format!("grid {g}: the record has no '-CONT-' line with R1 R2 R3 after it"),
-            ));
-        }
-        if let Some(rest) = line.strip_prefix('$') {
-            pending_scalar = false;
-            let upper = rest.trim_end().to_ascii_uppercase();
-            let (key, value) = match upper.split_once('=') {
-                Some((k, _)) => {
-                    let v = rest.split_once('=').map_or("", |(_, v)| v).trim();
-                    (k.trim().to_string(), Some(v.to_string()))
-                }
-                None => (upper.trim().to_string(), None),
-            };
-            match (key.as_str(), value) {
-                ("TITLE", Some(v)) => title = v,
-                ("SUBTITLE", Some(v)) => subtitle = v,
-                ("LABEL", Some(v)) => label = v,
-                ("SUBCASE ID", Some(v)) => {
-                    subcase = Some(v.trim().parse::<u32>().map_err(|_| {
+        match (key.as_str(), value) {
+            ("TITLE", Some(v)) => self.title = v,
+            ("SUBTITLE", Some(v)) => self.subtitle = v,
+            ("LABEL", Some(v)) => self.label = v,
+            ("SUBCASE ID", Some(v)) => {
+                self.subcase =
+                    Some(v.trim().parse::<u32>().map_err(|_| {
                         err(ln, format!("'$SUBCASE ID = {v}': not a subcase number"))
                     })?);
+            }
+            ("EIGENVALUE", Some(_)) => {
+                if self.block != Block::Eigenvector {
+                    // an eigenvalue header of another block (e.g. $DISPLACEMENTS of a
+                    // modal run) belongs to the skipped block
+                    return Ok(());
                 }
-                ("EIGENVALUE", Some(_)) => {
-                    if block != Block::Eigenvector {
-                        // an eigenvalue header of another block (e.g. $DISPLACEMENTS of a
-                        // modal run) belongs to the skipped block
-                        continue;
-                    }
-                    finish(current.take(), &mut modes);
-                    seen_in_mode.clear();
-                    if opts.subcase.is_some() && subcase != opts.subcase {
-                        continue;
-                    }
-                    let (lambda, mode) = parse_eigenvalue_line(&upper).ok_or_else(|| {
-                        err(
-                            ln,
-                            format!(
-                                "'${}': expected '$EIGENVALUE = <number>  MODE = <integer>'",
-                                super::excerpt(rest)
-                            ),
-                        )
-                    })?;
-                    if !lambda.is_finite() {
-                        return Err(err(
-                            ln,
-                            format!("eigenvalue {lambda}: values must be finite"),
-                        ));
-                    }
-                    if first_titles.is_none() {
-                        first_titles = Some((title.clone(), subtitle.clone(), label.clone()));
-                    }
-                    current = Some(ModeBuf {
-                        line: ln,
-                        subcase,
-                        mode,
-                        eigenvalue: lambda,
-                        grids: Vec::new(),
-                        values: Vec::new(),
-                    });
+                self.finish();
+                self.seen_in_mode.clear();
+                if opts.subcase.is_some() && self.subcase != opts.subcase {
+                    return Ok(());
                 }
-                ("REAL OUTPUT", None) => {}
-                ("REAL-IMAGINARY OUTPUT", None) | ("MAGNITUDE-PHASE OUTPUT", None) => {
-                    if block == Block::Eigenvector {
-                        return Err(err(
-                            ln,
-                            format!("'${}': complex eigenvectors are not supported (the modal models here are real)", super::excerpt(rest)),
-                        ));
-                    }
-                }
-                (k, None) if k == "EIGENVECTOR" || k == "REAL EIGENVECTOR" => {
-                    finish(current.take(), &mut modes);
-                    block = Block::Eigenvector;
-                }
-                // other header keys ($ELEMENT TYPE =, $FREQUENCY =, $POINT ID =, …) belong to
-                // the block they appear in
-                (_, Some(_)) => {}
-                (k, None) => {
-                    finish(current.take(), &mut modes);
-                    block = Block::Other;
-                    if !skipped_blocks.iter().any(|s| s == k) {
-                        skipped_blocks.push(k.to_string());
-                    }
+                self.open_mode(rest, &upper, ln, source_name)?;
+            }
+            ("REAL OUTPUT", None) => {}
+            ("REAL-IMAGINARY OUTPUT", None) | ("MAGNITUDE-PHASE OUTPUT", None) => {
+                if self.block == Block::Eigenvector {
+                    return Err(err(
+                        ln,
+                        format!("'${}': complex eigenvectors are not supported (the modal models here are real)", super::excerpt(rest)),
+                    ));
                 }
             }
-            continue;
-        }
-        if block != Block::Eigenvector {
-            continue;
-        }
-        if opts.subcase.is_some() && subcase != opts.subcase {
-            continue;
-        }
-        if !line.is_ascii() {
-            return Err(err(ln, "non-ASCII characters in a data line".into()));
-        }
-        if is_cont {
-            if pending_scalar {
-                pending_scalar = false;
-                continue;
+            (k, None) if k == "EIGENVECTOR" || k == "REAL EIGENVECTOR" => {
+                self.finish();
+                self.block = Block::Eigenvector;
             }
-            let (pl, g, t) = pending
-                .take()
-                .ok_or_else(|| err(ln, "'-CONT-' line without a grid record before it".into()))?;
-            let r = fields(&line, ln, source_name)?;
-            let m = current
-                .as_mut()
-                .ok_or_else(|| err(pl, "grid record before any '$EIGENVALUE' line".into()))?;
-            total_values += 6;
-            if total_values > MAX_VALUES {
-                return Err(err(ln, format!("more than {MAX_VALUES} values")));
+            // other header keys ($ELEMENT TYPE =, $FREQUENCY =, $POINT ID =, …) belong to
+            // the block they appear in
+            (_, Some(_)) => {}
+            (k, None) => {
+                self.finish();
+                self.block = Block::Other;
+                if !self.skipped_blocks.iter().any(|s| s == k) {
+                    self.skipped_blocks.push(k.to_string());
+                }
             }
-            m.grids.push(g);
-            m.values.push([t[0], t[1], t[2], r[0], r[1], r[2]]);
-            continue;
         }
-        pending_scalar = false;
-        if current.is_none() {
+        Ok(())
+    }
+
+    /// Opens a mode from its `$EIGENVALUE = <λ>  MODE = <n>` line (`upper` upper-cased).
+    fn open_mode(
+        &mut self,
+        rest: &str,
+        upper: &str,
+        ln: usize,
+        source_name: &str,
+    ) -> Result<(), IoError> {
+        let err = |line: usize, message: String| line_error(source_name, line, message);
+        let (lambda, mode) = parse_eigenvalue_line(upper).ok_or_else(|| {
+            err(
+                ln,
+                format!(
+                    "'${}': expected '$EIGENVALUE = <number>  MODE = <integer>'",
+                    super::excerpt(rest)
+                ),
+            )
+        })?;
+        if !lambda.is_finite() {
+            return Err(err(
+                ln,
+                format!("eigenvalue {lambda}: values must be finite"),
+            ));
+        }
+        if self.first_titles.is_none() {
+            self.first_titles = Some((
+                self.title.clone(),
+                self.subtitle.clone(),
+                self.label.clone(),
+            ));
+        }
+        self.current = Some(ModeBuf {
+            line: ln,
+            subcase: self.subcase,
+            mode,
+            eigenvalue: lambda,
+            grids: Vec::new(),
+            values: Vec::new(),
+        });
+        Ok(())
+    }
+
+    /// A `-CONT-` line: R1 R2 R3 completing the pending grid record (or the end of a skipped
+    /// scalar point).
+    fn cont_line(&mut self, line: &str, ln: usize, source_name: &str) -> Result<(), IoError> {
+        let err = |line: usize, message: String| line_error(source_name, line, message);
+        if self.pending_scalar {
+            self.pending_scalar = false;
+            return Ok(());
+        }
+        let (pl, g, t) = self
+            .pending
+            .take()
+            .ok_or_else(|| err(ln, "'-CONT-' line without a grid record before it".into()))?;
+        let r = fields(line, ln, source_name)?;
+        let m = self
+            .current
+            .as_mut()
+            .ok_or_else(|| err(pl, "grid record before any '$EIGENVALUE' line".into()))?;
+        self.total_values += 6;
+        if self.total_values > MAX_VALUES {
+            return Err(err(ln, format!("more than {MAX_VALUES} values")));
+        }
+        m.grids.push(g);
+        m.values.push([t[0], t[1], t[2], r[0], r[1], r[2]]);
+        Ok(())
+    }
+
+    /// A grid-point record: the grid id, its point type and (`G`) T1 T2 T3, left pending until
+    /// its `-CONT-` line.
+    fn record_line(&mut self, line: &str, ln: usize, source_name: &str) -> Result<(), IoError> {
+        let err = |line: usize, message: String| line_error(source_name, line, message);
+        self.pending_scalar = false;
+        if self.current.is_none() {
             return Err(err(ln, "data line before any '$EIGENVALUE' line".into()));
         }
-        let id = line.get(..10).unwrap_or(&line).trim();
+        let id = line.get(..10).unwrap_or(line).trim();
         let grid: u32 = id.parse().map_err(|_| {
             err(
                 ln,
@@ -305,15 +313,15 @@ pub fn parse_punch(
         let kind = line.get(10..FIELD).unwrap_or("").trim();
         match kind {
             "G" => {
-                if !seen_in_mode.insert(grid) {
+                if !self.seen_in_mode.insert(grid) {
                     return Err(err(ln, format!("grid {grid} appears twice in one mode")));
                 }
-                let t = fields(&line, ln, source_name)?;
-                pending = Some((ln, grid, t));
+                let t = fields(line, ln, source_name)?;
+                self.pending = Some((ln, grid, t));
             }
             "S" => {
-                skipped_scalar_points += 1;
-                pending_scalar = true;
+                self.skipped_scalar_points += 1;
+                self.pending_scalar = true;
             }
             other => {
                 return Err(err(
@@ -325,31 +333,65 @@ pub fn parse_punch(
                 ))
             }
         }
+        Ok(())
     }
-    if let Some((pl, g, _)) = pending {
-        return Err(err(
-            pl,
-            format!("grid {g}: the record has no '-CONT-' line with R1 R2 R3 after it"),
-        ));
+
+    /// After the last line: checks that modes were read, on one grid list with distinct mode
+    /// numbers, and assembles the shapes.
+    fn assemble(
+        mut self,
+        source_name: &str,
+        opts: &PunchOptions,
+    ) -> Result<PunchEigenvectors, IoError> {
+        if let Some((pl, g, _)) = self.pending {
+            return Err(line_error(
+                source_name,
+                pl,
+                format!("grid {g}: the record has no '-CONT-' line with R1 R2 R3 after it"),
+            ));
+        }
+        self.finish();
+        let modes = self.modes;
+        if modes.is_empty() {
+            return Err(IoError::Parse {
+                source_name: source_name.to_string(),
+                message: format!(
+                    "no real eigenvectors ($EIGENVECTOR blocks with $EIGENVALUE headers){}{}",
+                    match opts.subcase {
+                        Some(s) => format!(" for subcase {s}"),
+                        None => String::new(),
+                    },
+                    if self.skipped_blocks.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; blocks found: {}", self.skipped_blocks.join(", "))
+                    }
+                ),
+            });
+        }
+        let grids = common_grids(&modes, source_name)?;
+        let n = grids.len();
+        let shapes = Mat::<f64>::from_fn(6 * n, modes.len(), |r, c| modes[c].values[r / 6][r % 6]);
+        let (title, subtitle, label) = self.first_titles.unwrap_or_default();
+        Ok(PunchEigenvectors {
+            title,
+            subtitle,
+            label,
+            subcases: modes.iter().map(|m| m.subcase).collect(),
+            modes: modes.iter().map(|m| m.mode).collect(),
+            eigenvalues: modes.iter().map(|m| m.eigenvalue).collect(),
+            grids,
+            shapes,
+            skipped_blocks: self.skipped_blocks,
+            skipped_scalar_points: self.skipped_scalar_points,
+        })
     }
-    finish(current.take(), &mut modes);
-    if modes.is_empty() {
-        return Err(IoError::Parse {
-            source_name: source_name.to_string(),
-            message: format!(
-                "no real eigenvectors ($EIGENVECTOR blocks with $EIGENVALUE headers){}{}",
-                match opts.subcase {
-                    Some(s) => format!(" for subcase {s}"),
-                    None => String::new(),
-                },
-                if skipped_blocks.is_empty() {
-                    String::new()
-                } else {
-                    format!("; blocks found: {}", skipped_blocks.join(", "))
-                }
-            ),
-        });
-    }
+}
+
+/// The grid list of the first of `modes` (non-empty), after checking that every mode lists the
+/// same grids and that the mode numbers are distinct.
+fn common_grids(modes: &[ModeBuf], source_name: &str) -> Result<Vec<u32>, IoError> {
+    let err = |line: usize, message: String| line_error(source_name, line, message);
     // every mode on the same grid list; mode numbers distinct
     let grids = modes[0].grids.clone();
     if grids.is_empty() {
@@ -359,7 +401,7 @@ pub fn parse_punch(
         ));
     }
     let mut numbers = std::collections::HashMap::new();
-    for m in &modes {
+    for m in modes {
         if let Some(first) = numbers.insert(m.mode, m.line) {
             return Err(err(
                 m.line,
@@ -389,21 +431,70 @@ pub fn parse_punch(
             ));
         }
     }
-    let n = grids.len();
-    let shapes = Mat::<f64>::from_fn(6 * n, modes.len(), |r, c| modes[c].values[r / 6][r % 6]);
-    let (title, subtitle, label) = first_titles.unwrap_or_default();
-    Ok(PunchEigenvectors {
-        title,
-        subtitle,
-        label,
-        subcases: modes.iter().map(|m| m.subcase).collect(),
-        modes: modes.iter().map(|m| m.mode).collect(),
-        eigenvalues: modes.iter().map(|m| m.eigenvalue).collect(),
-        grids,
-        shapes,
-        skipped_blocks,
-        skipped_scalar_points,
-    })
+    Ok(grids)
+}
+
+/// Parses punch text; `source_name` names it in error messages, with 1-based line numbers.
+///
+/// # Algorithm
+/// One pass over the lines: `$` lines set the block, the title fields and the current mode;
+/// data lines in an eigenvector block are sliced at fixed columns. O(file size) time; memory
+/// the shapes (6 values per grid per mode).
+///
+/// # Errors
+/// [`IoError::Parse`] naming the line: a data line outside any mode, a `G` record without its
+/// `-CONT-` line (or a `-CONT-` without a record), a short or non-numeric field, a repeated grid
+/// within a mode, a repeated mode number, complex output, modes with different grid lists, no
+/// real eigenvectors at all, more than [`MAX_VALUES`] values, a value that overflows to infinity.
+pub fn parse_punch(
+    text: &str,
+    source_name: &str,
+    opts: &PunchOptions,
+) -> Result<PunchEigenvectors, IoError> {
+    let mut rd = PunchReader::default();
+    for (i, raw) in text.lines().enumerate() {
+        let ln = i + 1;
+        let line: std::borrow::Cow<'_, str> = if raw.is_ascii() {
+            std::borrow::Cow::Borrowed(&raw[..raw.len().min(DATA_COLUMNS)])
+        } else {
+            std::borrow::Cow::Owned(raw.chars().take(DATA_COLUMNS).collect())
+        };
+        if line.trim().is_empty() {
+            continue;
+        }
+        let is_cont = line.starts_with("-CONT-");
+        if rd.pending.is_some() && !is_cont {
+            let (pl, g, _) = rd.pending.take().unwrap_or((0, 0, [0.0; 3]));
+            return Err(line_error(
+                source_name,
+                pl,
+                format!("grid {g}: the record has no '-CONT-' line with R1 R2 R3 after it"),
+            ));
+        }
+        if let Some(rest) = line.strip_prefix('$') {
+            rd.header_line(rest, ln, source_name, opts)?;
+            continue;
+        }
+        if rd.block != Block::Eigenvector {
+            continue;
+        }
+        if opts.subcase.is_some() && rd.subcase != opts.subcase {
+            continue;
+        }
+        if !line.is_ascii() {
+            return Err(line_error(
+                source_name,
+                ln,
+                "non-ASCII characters in a data line".into(),
+            ));
+        }
+        if is_cont {
+            rd.cont_line(&line, ln, source_name)?;
+        } else {
+            rd.record_line(&line, ln, source_name)?;
+        }
+    }
+    rd.assemble(source_name, opts)
 }
 
 /// `$EIGENVALUE = <λ>  MODE = <n>` (already upper-cased, without the `$`).

@@ -342,8 +342,58 @@ pub fn integrate_events<S: OdeSystem>(
     events: &mut [Event<'_>],
     observer: &mut dyn FnMut(f64),
 ) -> Result<(OdeOutcome, Vec<EventHit>), OdeError> {
-    let method = opts.method;
     let n = sys.dim();
+    validate(n, t0, y0, t_end, t_eval, opts)?;
+    let (mut out, mut next_out) = initial_outputs(n, t0, y0, t_eval);
+    let mut hits: Vec<EventHit> = Vec::new();
+    let mut g_prev = initial_event_values(events, t0, y0)?;
+    let mut st = Stepper::new(sys, t0, y0, t_end, opts)?;
+    let mut steps = 0usize;
+    while st.t < t_end {
+        if steps >= opts.max_steps {
+            return Err(OdeError::TooManySteps { t: st.t, steps });
+        }
+        let span = st.step(t_end, opts, &mut out.stats)?;
+        steps += 1;
+        let mut dense: Option<Dense> = None;
+        // events in (t, t_new]
+        let stop: Option<(f64, Vec<f64>)> = if events.is_empty() {
+            None
+        } else {
+            st.locate_events(events, &mut g_prev, &mut hits, &mut dense, span)?
+        };
+        st.emit_outputs(
+            &mut out,
+            t_eval,
+            &mut next_out,
+            &mut dense,
+            stop.as_ref(),
+            span,
+        );
+        if stop.is_some() {
+            steps_done(&mut out, steps, st.cnt.n);
+            return Ok((out, hits));
+        }
+        st.t = span.t_new;
+        observer(st.t);
+        std::mem::swap(&mut st.y, &mut st.y_new);
+        std::mem::swap(&mut st.f, &mut st.f_new);
+    }
+    steps_done(&mut out, steps, st.cnt.n);
+    Ok((out, hits))
+}
+
+/// Checks the dimension of y0, the interval, the options and the output times of
+/// [`integrate_events`].
+fn validate(
+    n: usize,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    t_eval: &[f64],
+    opts: &OdeOptions,
+) -> Result<(), OdeError> {
+    let method = opts.method;
     if y0.len() != n {
         return Err(OdeError::Dimension {
             expected: n,
@@ -387,6 +437,11 @@ pub fn integrate_events<S: OdeSystem>(
         }
         last = t;
     }
+    Ok(())
+}
+
+/// The outcome holding the outputs at t0, and the index of the next output time.
+fn initial_outputs(n: usize, t0: f64, y0: &[f64], t_eval: &[f64]) -> (OdeOutcome, usize) {
     let mut out = OdeOutcome {
         dim: n,
         t: Vec::new(),
@@ -405,7 +460,15 @@ pub fn integrate_events<S: OdeSystem>(
             next_out += 1;
         }
     }
-    let mut hits: Vec<EventHit> = Vec::new();
+    (out, next_out)
+}
+
+/// Every event function's value at `(t0, y0)`.
+fn initial_event_values(
+    events: &mut [Event<'_>],
+    t0: f64,
+    y0: &[f64],
+) -> Result<Vec<f64>, OdeError> {
     let mut g_prev = Vec::with_capacity(events.len());
     for (i, e) in events.iter_mut().enumerate() {
         let g = (e.g)(t0, y0);
@@ -414,85 +477,115 @@ pub fn integrate_events<S: OdeSystem>(
         }
         g_prev.push(g);
     }
-    let mut cnt = Counter { sys, n: 0 };
-    let (stages, q) = match method {
-        OdeMethod::Dopri5 => (6, 4),
-        OdeMethod::Dop853 => (DOP853_STAGES, 7),
-        OdeMethod::Rk4 => (4, 3),
-    };
-    let ext = if method == OdeMethod::Dop853 {
-        DOP853_STAGES_EXTENDED
-    } else {
-        stages + 1
-    };
-    let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; ext];
-    let mut y = y0.to_vec();
-    let mut t = t0;
-    let mut f = vec![0.0; n];
-    cnt.f(t, &y, &mut f);
-    if let Some(i) = first_nonfinite(&f) {
-        return Err(OdeError::NonFinite { t, index: i });
-    }
-    let mut h_abs = match opts.step {
-        Some(h) => h,
-        None => initial_step(&mut cnt, t, &y, &f, t_end - t0, opts, q),
-    }
-    .min(opts.max_step);
-    let mut y_new = vec![0.0; n];
-    let mut f_new = vec![0.0; n];
-    let mut tmp = vec![0.0; n];
-    let exponent = -1.0 / (q as f64 + 1.0);
-    let mut steps = 0usize;
-    while t < t_end {
-        if steps >= opts.max_steps {
-            return Err(OdeError::TooManySteps { t, steps });
+    Ok(g_prev)
+}
+
+/// One accepted step: from t to `t_new = t + h`.
+#[derive(Clone, Copy)]
+struct StepSpan {
+    t: f64,
+    h: f64,
+    t_new: f64,
+}
+
+/// The integration state: the method's stages, the current point `(t, y, f)`, the step being
+/// tried `(y_new, f_new)` and the controller's next step size.
+struct Stepper<'a, S: OdeSystem> {
+    method: OdeMethod,
+    stages: usize,
+    cnt: Counter<'a, S>,
+    k: Vec<Vec<f64>>,
+    t: f64,
+    y: Vec<f64>,
+    f: Vec<f64>,
+    y_new: Vec<f64>,
+    f_new: Vec<f64>,
+    tmp: Vec<f64>,
+    h_abs: f64,
+    exponent: f64,
+}
+
+impl<'a, S: OdeSystem> Stepper<'a, S> {
+    /// The stage buffers, f(t0, y0) and the first step size.
+    fn new(
+        sys: &'a mut S,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+        opts: &OdeOptions,
+    ) -> Result<Self, OdeError> {
+        let method = opts.method;
+        let n = y0.len();
+        let mut cnt = Counter { sys, n: 0 };
+        let (stages, q) = match method {
+            OdeMethod::Dopri5 => (6, 4),
+            OdeMethod::Dop853 => (DOP853_STAGES, 7),
+            OdeMethod::Rk4 => (4, 3),
+        };
+        let ext = if method == OdeMethod::Dop853 {
+            DOP853_STAGES_EXTENDED
+        } else {
+            stages + 1
+        };
+        let k: Vec<Vec<f64>> = vec![vec![0.0; n]; ext];
+        let y = y0.to_vec();
+        let t = t0;
+        let mut f = vec![0.0; n];
+        cnt.f(t, &y, &mut f);
+        if let Some(i) = first_nonfinite(&f) {
+            return Err(OdeError::NonFinite { t, index: i });
         }
+        let h_abs = match opts.step {
+            Some(h) => h,
+            None => initial_step(&mut cnt, t, &y, &f, t_end - t0, opts, q),
+        }
+        .min(opts.max_step);
+        Ok(Stepper {
+            method,
+            stages,
+            cnt,
+            k,
+            t,
+            y,
+            f,
+            y_new: vec![0.0; n],
+            f_new: vec![0.0; n],
+            tmp: vec![0.0; n],
+            h_abs,
+            exponent: -1.0 / (q as f64 + 1.0),
+        })
+    }
+
+    /// One accepted step from t: tries steps, shrinking the rejected ones, until the error
+    /// test passes (or the step is fixed); returns the step and sets the next step size.
+    fn step(
+        &mut self,
+        t_end: f64,
+        opts: &OdeOptions,
+        stats: &mut Stats,
+    ) -> Result<StepSpan, OdeError> {
+        let t = self.t;
+        let n = self.y.len();
         let min_step = 10.0 * ulp(t);
         let mut rejected = false;
-        let (h, t_new) = loop {
-            if h_abs < min_step {
-                return Err(OdeError::StepTooSmall { t, h: h_abs });
+        loop {
+            if self.h_abs < min_step {
+                return Err(OdeError::StepTooSmall { t, h: self.h_abs });
             }
-            let t_new = if t + h_abs >= t_end { t_end } else { t + h_abs };
+            let t_new = if t + self.h_abs >= t_end {
+                t_end
+            } else {
+                t + self.h_abs
+            };
             let h = t_new - t;
-            // stages
-            k[0].copy_from_slice(&f);
-            for s in 1..stages {
-                for i in 0..n {
-                    let mut acc = 0.0;
-                    for (j, kj) in k.iter().enumerate().take(s) {
-                        let a = coef_a(method, s, j);
-                        if a != 0.0 {
-                            acc += a * kj[i];
-                        }
-                    }
-                    tmp[i] = y[i] + h * acc;
-                }
-                let ts = t + coef_c(method, s) * h;
-                cnt.f(ts, &tmp, &mut k[s]);
-            }
-            for i in 0..n {
-                let mut acc = 0.0;
-                for (j, kj) in k.iter().enumerate().take(stages) {
-                    acc += coef_b(method, j) * kj[i];
-                }
-                y_new[i] = y[i] + h * acc;
-            }
-            if let Some(i) = first_nonfinite(&y_new) {
-                return Err(OdeError::NonFinite { t: t_new, index: i });
-            }
-            cnt.f(t_new, &y_new, &mut f_new);
-            if let Some(i) = first_nonfinite(&f_new) {
-                return Err(OdeError::NonFinite { t: t_new, index: i });
-            }
-            k[stages].copy_from_slice(&f_new);
+            self.attempt(h, t_new)?;
             if opts.step.is_some() {
-                break (h, t_new);
+                return Ok(StepSpan { t, h, t_new });
             }
             let scale: Vec<f64> = (0..n)
-                .map(|i| opts.atol + opts.rtol * y[i].abs().max(y_new[i].abs()))
+                .map(|i| opts.atol + opts.rtol * self.y[i].abs().max(self.y_new[i].abs()))
                 .collect();
-            let err = error_norm(method, &k, h, &scale);
+            let err = error_norm(self.method, &self.k, h, &scale);
             if !err.is_finite() {
                 return Err(OdeError::NonFinite { t: t_new, index: 0 });
             }
@@ -500,125 +593,205 @@ pub fn integrate_events<S: OdeSystem>(
                 let mut factor = if err == 0.0 {
                     MAX_FACTOR
                 } else {
-                    MAX_FACTOR.min(SAFETY * err.powf(exponent))
+                    MAX_FACTOR.min(SAFETY * err.powf(self.exponent))
                 };
                 if rejected {
                     factor = factor.min(1.0);
                 }
-                h_abs = (h_abs * factor).min(opts.max_step);
-                break (h, t_new);
+                self.h_abs = (self.h_abs * factor).min(opts.max_step);
+                return Ok(StepSpan { t, h, t_new });
             }
-            h_abs *= MIN_FACTOR.max(SAFETY * err.powf(exponent));
+            self.h_abs *= MIN_FACTOR.max(SAFETY * err.powf(self.exponent));
             rejected = true;
-            out.stats.rejected += 1;
-        };
-        steps += 1;
-        let mut dense: Option<Dense> = None;
-        // events in (t, t_new]
-        let mut stop: Option<(f64, Vec<f64>)> = None;
-        if !events.is_empty() {
-            let first = hits.len();
-            for (i, e) in events.iter_mut().enumerate() {
-                let g1 = (e.g)(t_new, &y_new);
-                if !g1.is_finite() {
-                    return Err(OdeError::NonFinite { t: t_new, index: i });
-                }
-                let g0 = g_prev[i];
-                g_prev[i] = g1;
-                let rises = g0 < 0.0 && g1 >= 0.0;
-                let falls = g0 > 0.0 && g1 <= 0.0;
-                if !((rises && e.direction >= 0.0) || (falls && e.direction <= 0.0)) {
-                    continue;
-                }
-                let d = dense.get_or_insert_with(|| {
-                    Dense::new(method, &mut cnt, &mut k, t, h, &y, &y_new, &f, &f_new)
-                });
-                // Illinois regula falsi on theta in [0, 1]
-                let (mut a, mut b, mut ga, mut gb) = (0.0_f64, 1.0_f64, g0, g1);
-                let mut side = 0i8;
-                for _ in 0..200 {
-                    if (b - a) * h.abs() <= 4.0 * ulp(t_new) || gb == 0.0 {
-                        break;
-                    }
-                    let mut c = (a * gb - b * ga) / (gb - ga);
-                    if !(c > a && c < b) {
-                        c = 0.5 * (a + b);
-                    }
-                    let gc = (e.g)(t + c * h, &d.eval(c));
-                    if !gc.is_finite() {
-                        return Err(OdeError::NonFinite {
-                            t: t + c * h,
-                            index: i,
-                        });
-                    }
-                    if (gc < 0.0) == (ga < 0.0) && gc != 0.0 {
-                        a = c;
-                        ga = gc;
-                        if side == -1 {
-                            gb *= 0.5;
-                        }
-                        side = -1;
-                    } else {
-                        b = c;
-                        gb = gc;
-                        if side == 1 {
-                            ga *= 0.5;
-                        }
-                        side = 1;
-                    }
-                }
-                let th = b;
-                let te = if th >= 1.0 { t_new } else { t + th * h };
-                let ye = if th >= 1.0 { y_new.clone() } else { d.eval(th) };
-                hits.push(EventHit {
-                    event: i,
-                    t: te,
-                    y: ye,
-                });
-            }
-            hits[first..].sort_by(|p, q| p.t.total_cmp(&q.t));
-            if let Some(pos) = hits[first..]
-                .iter()
-                .position(|hit| events[hit.event].terminal)
-            {
-                hits.truncate(first + pos + 1);
-                let last = &hits[first + pos];
-                stop = Some((last.t, last.y.clone()));
-            }
+            stats.rejected += 1;
         }
-        let t_cut = stop.as_ref().map_or(t_new, |s| s.0);
+    }
+
+    /// The stages of a step of size h to `t_new`, the new state `y_new` and `f_new = f(t_new,
+    /// y_new)` (kept as the last stage).
+    fn attempt(&mut self, h: f64, t_new: f64) -> Result<(), OdeError> {
+        let (method, stages, n, t) = (self.method, self.stages, self.y.len(), self.t);
+        let (k, y, tmp) = (&mut self.k, &self.y, &mut self.tmp);
+        // stages
+        k[0].copy_from_slice(&self.f);
+        for s in 1..stages {
+            for i in 0..n {
+                let mut acc = 0.0;
+                for (j, kj) in k.iter().enumerate().take(s) {
+                    let a = coef_a(method, s, j);
+                    if a != 0.0 {
+                        acc += a * kj[i];
+                    }
+                }
+                tmp[i] = y[i] + h * acc;
+            }
+            let ts = t + coef_c(method, s) * h;
+            self.cnt.f(ts, tmp, &mut k[s]);
+        }
+        for i in 0..n {
+            let mut acc = 0.0;
+            for (j, kj) in k.iter().enumerate().take(stages) {
+                acc += coef_b(method, j) * kj[i];
+            }
+            self.y_new[i] = y[i] + h * acc;
+        }
+        if let Some(i) = first_nonfinite(&self.y_new) {
+            return Err(OdeError::NonFinite { t: t_new, index: i });
+        }
+        self.cnt.f(t_new, &self.y_new, &mut self.f_new);
+        if let Some(i) = first_nonfinite(&self.f_new) {
+            return Err(OdeError::NonFinite { t: t_new, index: i });
+        }
+        k[stages].copy_from_slice(&self.f_new);
+        Ok(())
+    }
+
+    /// The dense output of the step of size h just taken.
+    fn dense(&mut self, h: f64) -> Dense {
+        Dense::new(
+            self.method,
+            &mut self.cnt,
+            &mut self.k,
+            self.t,
+            h,
+            &self.y,
+            &self.y_new,
+            &self.f,
+            &self.f_new,
+        )
+    }
+
+    /// The event crossings in the step's `(t, t_new]`, recorded in `hits` in time order; returns the
+    /// time and state of the first terminal one, if any.
+    fn locate_events(
+        &mut self,
+        events: &mut [Event<'_>],
+        g_prev: &mut [f64],
+        hits: &mut Vec<EventHit>,
+        dense: &mut Option<Dense>,
+        span: StepSpan,
+    ) -> Result<Option<(f64, Vec<f64>)>, OdeError> {
+        let StepSpan { t, h, t_new } = span;
+        let first = hits.len();
+        for (i, e) in events.iter_mut().enumerate() {
+            let g1 = (e.g)(t_new, &self.y_new);
+            if !g1.is_finite() {
+                return Err(OdeError::NonFinite { t: t_new, index: i });
+            }
+            let g0 = g_prev[i];
+            g_prev[i] = g1;
+            let rises = g0 < 0.0 && g1 >= 0.0;
+            let falls = g0 > 0.0 && g1 <= 0.0;
+            if !((rises && e.direction >= 0.0) || (falls && e.direction <= 0.0)) {
+                continue;
+            }
+            let d = dense.get_or_insert_with(|| self.dense(h));
+            let th = illinois(e, d, i, span, g0, g1)?;
+            let te = if th >= 1.0 { t_new } else { t + th * h };
+            let ye = if th >= 1.0 {
+                self.y_new.clone()
+            } else {
+                d.eval(th)
+            };
+            hits.push(EventHit {
+                event: i,
+                t: te,
+                y: ye,
+            });
+        }
+        hits[first..].sort_by(|p, q| p.t.total_cmp(&q.t));
+        if let Some(pos) = hits[first..]
+            .iter()
+            .position(|hit| events[hit.event].terminal)
+        {
+            hits.truncate(first + pos + 1);
+            let last = &hits[first + pos];
+            return Ok(Some((last.t, last.y.clone())));
+        }
+        Ok(None)
+    }
+
+    /// Appends the outputs in `(t, t_cut]`, `t_cut` the step's end or the terminal event: that
+    /// point when `t_eval` is empty, else the output times there, from the dense output.
+    fn emit_outputs(
+        &mut self,
+        out: &mut OdeOutcome,
+        t_eval: &[f64],
+        next_out: &mut usize,
+        dense: &mut Option<Dense>,
+        stop: Option<&(f64, Vec<f64>)>,
+        span: StepSpan,
+    ) {
+        let StepSpan { t, h, t_new } = span;
+        let t_cut = stop.map_or(t_new, |s| s.0);
         // outputs in (t, t_cut]
         if t_eval.is_empty() {
             out.t.push(t_cut);
             out.y
-                .extend_from_slice(stop.as_ref().map_or(&y_new[..], |s| &s.1[..]));
-        } else if next_out < t_eval.len() && t_eval[next_out] <= t_cut {
-            let d = dense.get_or_insert_with(|| {
-                Dense::new(method, &mut cnt, &mut k, t, h, &y, &y_new, &f, &f_new)
-            });
-            while next_out < t_eval.len() && t_eval[next_out] <= t_cut {
-                let te = t_eval[next_out];
+                .extend_from_slice(stop.map_or(&self.y_new[..], |s| &s.1[..]));
+        } else if *next_out < t_eval.len() && t_eval[*next_out] <= t_cut {
+            let d = dense.get_or_insert_with(|| self.dense(h));
+            while *next_out < t_eval.len() && t_eval[*next_out] <= t_cut {
+                let te = t_eval[*next_out];
                 out.t.push(te);
                 if te == t_new {
-                    out.y.extend_from_slice(&y_new);
+                    out.y.extend_from_slice(&self.y_new);
                 } else {
                     let theta = (te - t) / h;
                     out.y.extend(d.eval(theta));
                 }
-                next_out += 1;
+                *next_out += 1;
             }
         }
-        if stop.is_some() {
-            steps_done(&mut out, steps, cnt.n);
-            return Ok((out, hits));
-        }
-        t = t_new;
-        observer(t);
-        std::mem::swap(&mut y, &mut y_new);
-        std::mem::swap(&mut f, &mut f_new);
     }
-    steps_done(&mut out, steps, cnt.n);
-    Ok((out, hits))
+}
+
+/// The zero of event `e` (number `index`) on the step, as θ in [0, 1] of its dense output `d`,
+/// from `g0` at θ = 0 and `g1` at θ = 1.
+fn illinois(
+    e: &mut Event<'_>,
+    d: &Dense,
+    index: usize,
+    span: StepSpan,
+    g0: f64,
+    g1: f64,
+) -> Result<f64, OdeError> {
+    let StepSpan { t, h, t_new } = span;
+    // Illinois regula falsi on theta in [0, 1]
+    let (mut a, mut b, mut ga, mut gb) = (0.0_f64, 1.0_f64, g0, g1);
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if (b - a) * h.abs() <= 4.0 * ulp(t_new) || gb == 0.0 {
+            break;
+        }
+        let mut c = (a * gb - b * ga) / (gb - ga);
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        let gc = (e.g)(t + c * h, &d.eval(c));
+        if !gc.is_finite() {
+            return Err(OdeError::NonFinite {
+                t: t + c * h,
+                index,
+            });
+        }
+        if (gc < 0.0) == (ga < 0.0) && gc != 0.0 {
+            a = c;
+            ga = gc;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = c;
+            gb = gc;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Ok(b)
 }
 
 fn steps_done(out: &mut OdeOutcome, steps: usize, evaluations: usize) {

@@ -250,6 +250,188 @@ fn check_modal_coefficients(c: &[f64; 2]) -> Result<(), OrbitError> {
     Ok(())
 }
 
+/// The model's parameters, by kind: frequencies, coefficients and (dumbbell) hinge values.
+fn check_model(model: &ModelSpec) -> Result<(), OrbitError> {
+    match model {
+        ModelSpec::LocalVertical {
+            pitch_coefficient,
+            omega1,
+            omega2,
+            modal_coefficients,
+        } => {
+            range(
+                "model.pitch_coefficient",
+                *pitch_coefficient,
+                true,
+                "must be finite",
+            )?;
+            check_frequencies(*omega1, *omega2)?;
+            check_modal_coefficients(modal_coefficients)?;
+        }
+        ModelSpec::Dumbbell {
+            omega1,
+            omega2,
+            hinge_stiffness,
+            hinge_damping,
+            inertia_ratio,
+            beam_inertia,
+            slopes,
+            pitch_coefficient,
+            modal_coefficients,
+            large_amplitude: _,
+        } => {
+            check_frequencies(*omega1, *omega2)?;
+            check_dumbbell_hinge(
+                *hinge_stiffness,
+                *hinge_damping,
+                *inertia_ratio,
+                *beam_inertia,
+                slopes,
+            )?;
+            range(
+                "model.pitch_coefficient",
+                *pitch_coefficient,
+                true,
+                "must be finite",
+            )?;
+            check_modal_coefficients(modal_coefficients)?;
+        }
+        ModelSpec::Eq426 {
+            coefficient,
+            eps0,
+            omega1,
+        } => {
+            range("model.coefficient", *coefficient, true, "must be finite")?;
+            range(
+                "model.eps0",
+                *eps0,
+                eps0.abs() <= 1.0,
+                "must be in [-1, 1] (A/l)",
+            )?;
+            check_frequencies(*omega1, None)?;
+        }
+    }
+    Ok(())
+}
+
+/// The dumbbell's hinge stiffness and damping, inertia ratio, beam inertia and hinge slopes.
+fn check_dumbbell_hinge(
+    hinge_stiffness: f64,
+    hinge_damping: f64,
+    inertia_ratio: f64,
+    beam_inertia: f64,
+    slopes: &Option<[f64; 2]>,
+) -> Result<(), OrbitError> {
+    range(
+        "model.hinge_stiffness",
+        hinge_stiffness,
+        hinge_stiffness >= 0.0,
+        "must be >= 0",
+    )?;
+    range(
+        "model.hinge_damping",
+        hinge_damping,
+        hinge_damping >= 0.0,
+        "must be >= 0",
+    )?;
+    range(
+        "model.inertia_ratio",
+        inertia_ratio,
+        inertia_ratio > 0.0,
+        "must be > 0",
+    )?;
+    range(
+        "model.beam_inertia",
+        beam_inertia,
+        beam_inertia > 0.0,
+        "must be > 0",
+    )?;
+    if let Some(sl) = slopes {
+        for (i, v) in sl.iter().enumerate() {
+            range(&format!("model.slopes[{i}]"), *v, true, "must be finite")?;
+        }
+    }
+    Ok(())
+}
+
+/// The initial angles within ±π, the modal amplitudes within ±1, the rates finite.
+fn check_initial(i: &Initial) -> Result<(), OrbitError> {
+    range(
+        "initial.alpha",
+        i.alpha,
+        i.alpha.abs() <= std::f64::consts::PI,
+        "must be in [-pi, pi] rad",
+    )?;
+    range("initial.dalpha", i.dalpha, true, "must be finite")?;
+    range(
+        "initial.theta",
+        i.theta,
+        i.theta.abs() <= std::f64::consts::PI,
+        "must be in [-pi, pi] rad",
+    )?;
+    range("initial.dtheta", i.dtheta, true, "must be finite")?;
+    for k in 0..2 {
+        range(
+            &format!("initial.eps[{k}]"),
+            i.eps[k],
+            i.eps[k].abs() <= 1.0,
+            "must be in [-1, 1] (A/l)",
+        )?;
+        range(
+            &format!("initial.deps[{k}]"),
+            i.deps[k],
+            true,
+            "must be finite",
+        )?;
+    }
+    Ok(())
+}
+
+/// The run's duration, output count, tolerances and (RK4: required) step.
+fn check_run(r: &RunSpec) -> Result<(), OrbitError> {
+    range(
+        "run.orbits",
+        r.orbits,
+        r.orbits > 0.0 && r.orbits <= 1e5,
+        "must be in (0, 1e5]",
+    )?;
+    range(
+        "run.outputs_per_orbit",
+        r.outputs_per_orbit as f64,
+        r.outputs_per_orbit >= 1 && (r.outputs_per_orbit as f64) * r.orbits <= MAX_OUTPUTS,
+        "must be >= 1, with at most 1e7 outputs in all",
+    )?;
+    range(
+        "run.rtol",
+        r.rtol,
+        r.rtol >= 1e-15 && r.rtol < 1.0,
+        "must be in [1e-15, 1)",
+    )?;
+    range(
+        "run.atol",
+        r.atol,
+        r.atol > 0.0 && r.atol < 1.0,
+        "must be in (0, 1)",
+    )?;
+    match (r.method, r.step) {
+        (MethodSpec::Rk4, None) => {
+            return Err(OrbitError::Scenario {
+                field: "run.step".into(),
+                value: f64::NAN,
+                why: "RK4 needs a fixed step",
+            })
+        }
+        (_, Some(h)) => range(
+            "run.step",
+            h,
+            h > 0.0 && h <= 1.0,
+            "must be in (0, 1] (tau)",
+        )?,
+        _ => {}
+    }
+    Ok(())
+}
+
 impl Scenario {
     /// The same run without the solar forcing: every solar coefficient of the model (c_θ, cₙ,
     /// or eq 4.26's coefficient) set to zero — the report's solid lines beside its dashed ones.
@@ -279,157 +461,9 @@ impl Scenario {
     /// # Errors
     /// [`OrbitError::Scenario`] naming the dotted field and the rule.
     pub fn validate(&self) -> Result<(), OrbitError> {
-        match &self.model {
-            ModelSpec::LocalVertical {
-                pitch_coefficient,
-                omega1,
-                omega2,
-                modal_coefficients,
-            } => {
-                range(
-                    "model.pitch_coefficient",
-                    *pitch_coefficient,
-                    true,
-                    "must be finite",
-                )?;
-                check_frequencies(*omega1, *omega2)?;
-                check_modal_coefficients(modal_coefficients)?;
-            }
-            ModelSpec::Dumbbell {
-                omega1,
-                omega2,
-                hinge_stiffness,
-                hinge_damping,
-                inertia_ratio,
-                beam_inertia,
-                slopes,
-                pitch_coefficient,
-                modal_coefficients,
-                large_amplitude: _,
-            } => {
-                check_frequencies(*omega1, *omega2)?;
-                range(
-                    "model.hinge_stiffness",
-                    *hinge_stiffness,
-                    *hinge_stiffness >= 0.0,
-                    "must be >= 0",
-                )?;
-                range(
-                    "model.hinge_damping",
-                    *hinge_damping,
-                    *hinge_damping >= 0.0,
-                    "must be >= 0",
-                )?;
-                range(
-                    "model.inertia_ratio",
-                    *inertia_ratio,
-                    *inertia_ratio > 0.0,
-                    "must be > 0",
-                )?;
-                range(
-                    "model.beam_inertia",
-                    *beam_inertia,
-                    *beam_inertia > 0.0,
-                    "must be > 0",
-                )?;
-                if let Some(sl) = slopes {
-                    for (i, v) in sl.iter().enumerate() {
-                        range(&format!("model.slopes[{i}]"), *v, true, "must be finite")?;
-                    }
-                }
-                range(
-                    "model.pitch_coefficient",
-                    *pitch_coefficient,
-                    true,
-                    "must be finite",
-                )?;
-                check_modal_coefficients(modal_coefficients)?;
-            }
-            ModelSpec::Eq426 {
-                coefficient,
-                eps0,
-                omega1,
-            } => {
-                range("model.coefficient", *coefficient, true, "must be finite")?;
-                range(
-                    "model.eps0",
-                    *eps0,
-                    eps0.abs() <= 1.0,
-                    "must be in [-1, 1] (A/l)",
-                )?;
-                check_frequencies(*omega1, None)?;
-            }
-        }
-        let i = &self.initial;
-        range(
-            "initial.alpha",
-            i.alpha,
-            i.alpha.abs() <= std::f64::consts::PI,
-            "must be in [-pi, pi] rad",
-        )?;
-        range("initial.dalpha", i.dalpha, true, "must be finite")?;
-        range(
-            "initial.theta",
-            i.theta,
-            i.theta.abs() <= std::f64::consts::PI,
-            "must be in [-pi, pi] rad",
-        )?;
-        range("initial.dtheta", i.dtheta, true, "must be finite")?;
-        for k in 0..2 {
-            range(
-                &format!("initial.eps[{k}]"),
-                i.eps[k],
-                i.eps[k].abs() <= 1.0,
-                "must be in [-1, 1] (A/l)",
-            )?;
-            range(
-                &format!("initial.deps[{k}]"),
-                i.deps[k],
-                true,
-                "must be finite",
-            )?;
-        }
-        let r = &self.run;
-        range(
-            "run.orbits",
-            r.orbits,
-            r.orbits > 0.0 && r.orbits <= 1e5,
-            "must be in (0, 1e5]",
-        )?;
-        range(
-            "run.outputs_per_orbit",
-            r.outputs_per_orbit as f64,
-            r.outputs_per_orbit >= 1 && (r.outputs_per_orbit as f64) * r.orbits <= MAX_OUTPUTS,
-            "must be >= 1, with at most 1e7 outputs in all",
-        )?;
-        range(
-            "run.rtol",
-            r.rtol,
-            r.rtol >= 1e-15 && r.rtol < 1.0,
-            "must be in [1e-15, 1)",
-        )?;
-        range(
-            "run.atol",
-            r.atol,
-            r.atol > 0.0 && r.atol < 1.0,
-            "must be in (0, 1)",
-        )?;
-        match (r.method, r.step) {
-            (MethodSpec::Rk4, None) => {
-                return Err(OrbitError::Scenario {
-                    field: "run.step".into(),
-                    value: f64::NAN,
-                    why: "RK4 needs a fixed step",
-                })
-            }
-            (_, Some(h)) => range(
-                "run.step",
-                h,
-                h > 0.0 && h <= 1.0,
-                "must be in (0, 1] (tau)",
-            )?,
-            _ => {}
-        }
+        check_model(&self.model)?;
+        check_initial(&self.initial)?;
+        check_run(&self.run)?;
         if let Some(o) = &self.orbit {
             range(
                 "orbit.altitude_km",

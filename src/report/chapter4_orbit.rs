@@ -71,14 +71,70 @@ pub fn eq_4_27() -> Result<ForcedOscillator, crate::orbit::OrbitError> {
     )
 }
 
-pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
-    const FILE: &str = "chapter4_orbit.csv";
-    let kerr = |e: crate::orbit::OrbitError| ReportError::Kernel {
+/// The golden rows' computed values, by id.
+type Rows = BTreeMap<String, Computed>;
+
+/// A closed-form (eq 4.27) kernel error.
+fn eq427_err(e: crate::orbit::OrbitError) -> ReportError {
+    ReportError::Kernel {
         what: "Chapter IV eq 4.27",
         message: e.to_string(),
-    };
-    let golden = golden_rows(FILE, golden::CHAPTER4_ORBIT)?;
-    let s = eq_4_27().map_err(kerr)?;
+    }
+}
+
+/// An integration error of eqs 4.24/4.26 or the dumbbell model.
+fn ode_err(e: crate::ode::OdeError) -> ReportError {
+    ReportError::Kernel {
+        what: "Chapter IV eq 4.24/4.26 integration",
+        message: e.to_string(),
+    }
+}
+
+/// An orbit-rate error.
+fn solar_err(e: crate::solar::SolarError) -> ReportError {
+    ReportError::Kernel {
+        what: "Chapter IV orbit rates",
+        message: e.to_string(),
+    }
+}
+
+/// A shipped scenario, parsed.
+fn scenario(text: &str) -> Result<crate::orbit::scenario::Scenario, ReportError> {
+    crate::io::parse_orbit_scenario(text, "shipped scenario").map_err(|e| ReportError::Kernel {
+        what: "Chapter IV dumbbell scenarios",
+        message: e.to_string(),
+    })
+}
+
+/// Runs a scenario without progress reports.
+fn simulate(
+    sc: &crate::orbit::scenario::Scenario,
+) -> Result<crate::orbit::scenario::SimulationOutcome, ReportError> {
+    sc.run(&mut |_, _| {}).map_err(|e| ReportError::Kernel {
+        what: "Chapter IV dumbbell scenarios",
+        message: e.to_string(),
+    })
+}
+
+/// The output grid over [`ORBITS`] orbits and the tolerances the numerical runs share.
+struct Grid {
+    t_end: f64,
+    grid: Vec<f64>,
+    opts: OdeOptions,
+}
+
+impl Grid {
+    /// 4001 points over [`ORBITS`] orbits; SciPy's tolerances.
+    fn new() -> Self {
+        let t_end = ORBITS * std::f64::consts::TAU;
+        let grid: Vec<f64> = (0..=4000).map(|i| t_end * i as f64 / 4000.0).collect();
+        let opts = OdeOptions::tolerances(1e-10, 1e-12);
+        Grid { t_end, grid, opts }
+    }
+}
+
+/// The closed form's coefficients, its largest pitch over [`ORBITS`] orbits and its bound.
+fn eq427_rows(c: &mut Rows, s: &ForcedOscillator) -> Result<(), ReportError> {
     let coef = |om: f64| {
         s.terms
             .iter()
@@ -87,7 +143,6 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             .map(|t| t.1 * t.0.signum())
             .unwrap_or(f64::NAN)
     };
-    let mut c = BTreeMap::new();
     c.insert("C4.eq427.sin_sqrt3".to_string(), Computed::num(s.c_sin));
     c.insert(
         "C4.eq427.cos_sqrt3".to_string(),
@@ -95,8 +150,10 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     );
     c.insert("C4.eq427.sin_12".to_string(), Computed::num(coef(12.0)));
     c.insert("C4.eq427.sin_8".to_string(), Computed::num(coef(8.0)));
-    let (m, at) = s.max_abs(ORBITS * std::f64::consts::TAU).map_err(kerr)?;
-    let (m1, _) = s.max_abs(std::f64::consts::TAU).map_err(kerr)?;
+    let (m, at) = s
+        .max_abs(ORBITS * std::f64::consts::TAU)
+        .map_err(eq427_err)?;
+    let (m1, _) = s.max_abs(std::f64::consts::TAU).map_err(eq427_err)?;
     c.insert(
         "C4.eq427.max_pitch_deg".to_string(),
         Computed::num(m.to_degrees()).with_note(format!(
@@ -109,15 +166,12 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         "C4.eq427.bound_deg".to_string(),
         Computed::num(s.amplitude_bound().to_degrees()),
     );
-    // numerical: eq 4.26 by DOP853 (SciPy's tolerances) against the closed form, and the full
-    // eq 4.24 (ε₁ from its own equation, with the parametric term) against eq 4.27
-    let t_end = ORBITS * std::f64::consts::TAU;
-    let grid: Vec<f64> = (0..=4000).map(|i| t_end * i as f64 / 4000.0).collect();
-    let oerr = |e: crate::ode::OdeError| ReportError::Kernel {
-        what: "Chapter IV eq 4.24/4.26 integration",
-        message: e.to_string(),
-    };
-    let opts = OdeOptions::tolerances(1e-10, 1e-12);
+    Ok(())
+}
+
+/// Eq 4.26's DOP853 error against the closed form, and Fig. 4.11's rows (the full eq 4.24).
+fn numerical_rows(c: &mut Rows, s: &ForcedOscillator, g: &Grid) -> Result<(), ReportError> {
+    let (t_end, grid, opts) = (g.t_end, &g.grid, &g.opts);
     let mut sys = Eq426 {
         amplitude: PITCH_COEFFICIENT * EPS0,
         omega1: OMEGA1,
@@ -130,7 +184,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         &[],
         &opts.clone().with_method(OdeMethod::Dop853),
     )
-    .map_err(oerr)?;
+    .map_err(ode_err)?;
     let err = (0..num.t.len())
         .map(|i| (num.state(i)[0] - s.theta(num.t[i])).abs())
         .fold(0.0, f64::max);
@@ -147,10 +201,10 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         0.0,
         &[0.0, 0.0, EPS0, 0.0, 0.0, 0.0],
         t_end,
-        &grid,
+        grid,
         &opts.clone().with_method(OdeMethod::Dop853),
     )
-    .map_err(oerr)?;
+    .map_err(ode_err)?;
     let theta = full.component(0);
     let max_full = full.max_abs(0);
     let one_orbit = grid.len() / ORBITS as usize;
@@ -172,23 +226,15 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         "C4.fig411.vs_eq427_20_orbits".to_string(),
         Computed::num(diff(grid.len())),
     );
-    // Figs 4.12–4.13: the dumbbell-stabilised beam, assumed hinge parameters (qualitative)
+    Ok(())
+}
+
+/// Figs 4.12–4.13 and the C₂ = 0 run; returns Fig. 4.12's largest pitch and the note naming
+/// the assumed parameters.
+fn dumbbell_rows(c: &mut Rows, g: &Grid) -> Result<(f64, String), ReportError> {
     let berr = |e: crate::beam::BeamError| ReportError::Kernel {
         what: "Chapter IV dumbbell model",
         message: e.to_string(),
-    };
-    // the shipped scenarios behind Figs 4.12–4.16 are the single source of these runs' parameters
-    let scenario = |text: &str| -> Result<crate::orbit::scenario::Scenario, ReportError> {
-        crate::io::parse_orbit_scenario(text, "shipped scenario").map_err(|e| ReportError::Kernel {
-            what: "Chapter IV dumbbell scenarios",
-            message: e.to_string(),
-        })
-    };
-    let simulate = |sc: &crate::orbit::scenario::Scenario| {
-        sc.run(&mut |_, _| {}).map_err(|e| ReportError::Kernel {
-            what: "Chapter IV dumbbell scenarios",
-            message: e.to_string(),
-        })
     };
     let y0 = [0.0, 0.0, 0.0, 0.0, DUMBBELL_EPS1, 0.0, 0.0, 0.0];
     let mut peaks = Vec::new();
@@ -202,11 +248,11 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         &mut cut,
         0.0,
         &y0,
-        t_end,
-        &grid,
-        &opts.clone().with_method(OdeMethod::Dop853),
+        g.t_end,
+        &g.grid,
+        &g.opts.clone().with_method(OdeMethod::Dop853),
     )
-    .map_err(oerr)?;
+    .map_err(ode_err)?;
     let e2_cut = tr.max_abs(6);
     let assumed = format!(
         "assumed k = {ASSUMED_HINGE_STIFFNESS}, c = {ASSUMED_HINGE_DAMPING}, c1 = {ASSUMED_INERTIA_RATIO}, eps1(0) = {DUMBBELL_EPS1}"
@@ -227,12 +273,24 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         "C4.fig413.pitch_ratio".to_string(),
         Computed::num(peaks[0].0 / peaks[1].0),
     );
-    // Fig. 4.14: 30 orbits with and without the annual drift of the incidence (GEO)
-    let serr = |e: crate::solar::SolarError| ReportError::Kernel {
-        what: "Chapter IV orbit rates",
-        message: e.to_string(),
-    };
-    let wc_geo = crate::solar::orbit_rate(GEO_ALTITUDE_KM * 1e3).map_err(serr)?;
+    c.insert(
+        "C4.fig412.eps2_via_dumbbell".to_string(),
+        Computed::text(if e2_cut == 0.0 && peaks[0].1 > 0.0 {
+            "yes"
+        } else {
+            "no"
+        })
+        .with_note(format!(
+            "max |eps2| {:.2e} coupled, {e2_cut:.1e} with C2 = 0",
+            peaks[0].1
+        )),
+    );
+    Ok((peaks[0].0, assumed))
+}
+
+/// Fig. 4.14's rows; returns the GEO orbit rate.
+fn fig414_rows(c: &mut Rows) -> Result<f64, ReportError> {
+    let wc_geo = crate::solar::orbit_rate(GEO_ALTITUDE_KM * 1e3).map_err(solar_err)?;
     let drift_sc = scenario(scenarios::FIG4_14)?;
     let mut fixed_sc = drift_sc.clone();
     fixed_sc.sun.annual_drift = false;
@@ -257,8 +315,12 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         "C4.fig414.amplitude_change".to_string(),
         Computed::num((amax(&drifting) - amax(&fixed)) / amax(&fixed)),
     );
-    // Fig. 4.16: 250 n.mi. (463 km): the solar forcing scaled by (omega_GEO/omega_LEO)^2
-    let wc_leo = crate::solar::orbit_rate(LOW_ORBIT_KM * 1e3).map_err(serr)?;
+    Ok(wc_geo)
+}
+
+/// Fig. 4.16's rows, against Fig. 4.12's largest pitch `geo_peak`.
+fn fig416_rows(c: &mut Rows, wc_geo: f64, geo_peak: f64, assumed: &str) -> Result<(), ReportError> {
+    let wc_leo = crate::solar::orbit_rate(LOW_ORBIT_KM * 1e3).map_err(solar_err)?;
     let r2 = (wc_geo / wc_leo).powi(2);
     let leo_max = simulate(&scenario(scenarios::FIG4_16)?)?.max_abs(0);
     c.insert(
@@ -269,10 +331,14 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     );
     c.insert(
         "C4.fig416.ratio_to_geo".to_string(),
-        Computed::num(leo_max / peaks[0].0),
+        Computed::num(leo_max / geo_peak),
     );
-    // Fig. 4.15: the large-amplitude equations from eps1(0) = eps2(0) = 0.005, with and without
-    // the solar forcing, and the linear equations on the same run
+    Ok(())
+}
+
+/// Fig. 4.15: the large-amplitude equations from eps1(0) = eps2(0) = 0.005, with and without
+/// the solar forcing, and the linear equations on the same run.
+fn fig415_rows(c: &mut Rows, assumed: &str) -> Result<(), ReportError> {
     let sc15 = scenario(scenarios::FIG4_15)?;
     let with15 = simulate(&sc15)?.max_abs(0);
     let without15 = simulate(&sc15.without_solar())?.max_abs(0);
@@ -301,17 +367,26 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         "C4.fig415.linear_no_solar_deg".to_string(),
         Computed::num(lin15.to_degrees()),
     );
-    c.insert(
-        "C4.fig412.eps2_via_dumbbell".to_string(),
-        Computed::text(if e2_cut == 0.0 && peaks[0].1 > 0.0 {
-            "yes"
-        } else {
-            "no"
-        })
-        .with_note(format!(
-            "max |eps2| {:.2e} coupled, {e2_cut:.1e} with C2 = 0",
-            peaks[0].1
-        )),
-    );
+    Ok(())
+}
+
+pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
+    const FILE: &str = "chapter4_orbit.csv";
+    let golden = golden_rows(FILE, golden::CHAPTER4_ORBIT)?;
+    let s = eq_4_27().map_err(eq427_err)?;
+    let mut c = BTreeMap::new();
+    eq427_rows(&mut c, &s)?;
+    // numerical: eq 4.26 by DOP853 (SciPy's tolerances) against the closed form, and the full
+    // eq 4.24 (ε₁ from its own equation, with the parametric term) against eq 4.27
+    let g = Grid::new();
+    numerical_rows(&mut c, &s, &g)?;
+    // Figs 4.12–4.13: the dumbbell-stabilised beam, assumed hinge parameters (qualitative); the
+    // shipped scenarios behind Figs 4.12–4.16 are the single source of these runs' parameters
+    let (geo_peak, assumed) = dumbbell_rows(&mut c, &g)?;
+    // Fig. 4.14: 30 orbits with and without the annual drift of the incidence (GEO)
+    let wc_geo = fig414_rows(&mut c)?;
+    // Fig. 4.16: 250 n.mi. (463 km): the solar forcing scaled by (omega_GEO/omega_LEO)^2
+    fig416_rows(&mut c, wc_geo, geo_peak, &assumed)?;
+    fig415_rows(&mut c, &assumed)?;
     compare(FILE, &golden, c)
 }

@@ -119,17 +119,22 @@ struct Examples {
     spill_unstable: usize,
 }
 
-fn examples() -> Result<Examples, ReportError> {
-    let kerr = |what: &'static str| {
-        move |e: crate::Error| ReportError::Kernel {
-            what,
-            message: e.to_string(),
-        }
-    };
-    let (w, bm) = beam_modes(BEAM_ELASTIC_MODES, &BEAM_ACTUATORS)?;
-    let (a, b) = modal_state_space(&w, &bm);
+/// A kernel error of the example `what`, as a report error.
+fn kerr(what: &'static str) -> impl Fn(crate::Error) -> ReportError {
+    move |e: crate::Error| ReportError::Kernel {
+        what,
+        message: e.to_string(),
+    }
+}
+
+/// Pole clustering on the beam `(a, b)` with open-loop eigenvalues `open`: its pole map and the
+/// spread and mean of the clusters' real parts (both in units of α).
+fn pole_clustering_beam(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    open: &[c64],
+) -> Result<(PoleMap, f64, f64), ReportError> {
     let n = a.nrows();
-    let open = dense_eigenvalues(a.as_ref()).map_err(|e| kerr("beam eigenvalues")(e.into()))?;
     // pole clustering: Q = 0, R = I
     let q0 = Mat::<f64>::zeros(n, n);
     let r = Mat::<f64>::identity(b.ncols(), b.ncols());
@@ -151,14 +156,25 @@ fn examples() -> Result<Examples, ReportError> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
             (l.min(x), h.max(x))
         });
-    let mut maps = vec![PoleMap {
+    let map = PoleMap {
         id: "pole_clustering_beam",
         title: format!(
             "free-free beam (2 rigid + {BEAM_ELASTIC_MODES} elastic modes, 3 force actuators), prescribed stability alpha = {CLUSTER_ALPHA}, Q = 0"
         ),
-        open_loop: open.clone(),
+        open_loop: open.to_vec(),
         closed_loop: cl.closed_loop_eigenvalues.clone(),
-    }];
+    };
+    Ok((
+        map,
+        (hi - lo) / CLUSTER_ALPHA,
+        0.5 * (hi + lo) / CLUSTER_ALPHA,
+    ))
+}
+
+/// The LQR design on the beam `(a, b)` with R = I: its pole map.
+fn lqr_beam(a: &Mat<f64>, b: &Mat<f64>, open: &[c64]) -> Result<PoleMap, ReportError> {
+    let n = a.nrows();
+    let r = Mat::<f64>::identity(b.ncols(), b.ncols());
     // LQR on the same beam, Q = I: off the line
     let qi = Mat::<f64>::identity(n, n);
     let lq = care(
@@ -170,13 +186,17 @@ fn examples() -> Result<Examples, ReportError> {
         &CareOptions::default(),
     )
     .map_err(|e| kerr("LQR on the beam")(e.into()))?;
-    maps.push(PoleMap {
+    Ok(PoleMap {
         id: "lqr_beam",
         title: "free-free beam, LQR with Q = I, R = I".into(),
-        open_loop: open.clone(),
+        open_loop: open.to_vec(),
         closed_loop: lq.closed_loop_eigenvalues.clone(),
-    });
-    // plate-like decoupling
+    })
+}
+
+/// The plate-like decoupling design: its pole map and the achieved damping ratios farthest
+/// from 20 % (rigid and fundamental modes) and from 10 % (second and third).
+fn modal_decoupling_plate() -> Result<(PoleMap, f64, f64), ReportError> {
     let (pm, pk, pe, targets) = plate_like();
     let dec = modal_decoupling(pm.as_ref(), pk.as_ref(), pe.as_ref(), &targets)
         .map_err(|e| kerr("plate-like modal decoupling")(e.into()))?;
@@ -192,7 +212,7 @@ fn examples() -> Result<Examples, ReportError> {
         let (pa, _) = modal_state_space(&[0.0, 0.0, 0.0, 1.0, 19.6 / 13.5, 24.3 / 13.5], &pe);
         dense_eigenvalues(pa.as_ref()).map_err(|e| kerr("plate eigenvalues")(e.into()))?
     };
-    maps.push(PoleMap {
+    let map = PoleMap {
         id: "modal_decoupling_plate",
         title: "plate-like model (3 rigid + 3 elastic modes, 6 actuators), 20 % / 10 % damping"
             .into(),
@@ -202,8 +222,12 @@ fn examples() -> Result<Examples, ReportError> {
             .iter()
             .map(|z| c64::new(z[0], z[1]))
             .collect(),
-    });
-    // KNV §4 Example 1
+    };
+    Ok((map, zeta20, zeta10))
+}
+
+/// KNV §4 Example 1: its pole map.
+fn knv_example_1() -> Result<PoleMap, ReportError> {
     let ka = faer::mat![
         [1.380, -0.2077, 6.715, -5.676],
         [-0.5814, -4.290, 0.0, 0.6750],
@@ -217,7 +241,7 @@ fn examples() -> Result<Examples, ReportError> {
         .collect();
     let pl = place(ka.as_ref(), kb.as_ref(), &kp, &PlaceOptions::default())
         .map_err(|e| kerr("KNV example 1")(e.into()))?;
-    maps.push(PoleMap {
+    Ok(PoleMap {
         id: "knv_example_1",
         title: format!(
             "KNV (1985) section 4 example 1, eigenvector condition {:.3}",
@@ -225,7 +249,12 @@ fn examples() -> Result<Examples, ReportError> {
         ),
         open_loop: dense_eigenvalues(ka.as_ref()).map_err(|e| kerr("KNV example")(e.into()))?,
         closed_loop: pl.achieved.clone(),
-    });
+    })
+}
+
+/// The spillover example: its pole map, the largest real part of the residual modes' closed-loop
+/// eigenvalues and the number of unstable ones.
+fn spillover_beam() -> Result<(PoleMap, f64, usize), ReportError> {
     // spillover: LQR on the rigid modes and the first elastic mode of the beam (r = 3), two
     // actuators (ξ = 0, 0.35) and three displacement sensors (ξ = 0.1, 0.5, 0.8), applied to
     // all six modes
@@ -256,7 +285,7 @@ fn examples() -> Result<Examples, ReportError> {
     let sp = spillover(&model, rmodes, design.k.as_ref())
         .map_err(|e| kerr("spillover on the beam")(e.into()))?;
     let (fa, _) = modal_state_space(&wf, &bf);
-    maps.push(PoleMap {
+    let map = PoleMap {
         id: "spillover_beam",
         title: format!(
             "LQR on {rmodes} beam modes applied to {} (sensors at xi = 0.1, 0.5, 0.8): {} unstable",
@@ -269,15 +298,28 @@ fn examples() -> Result<Examples, ReportError> {
             .iter()
             .map(|p| c64::new(p.eigenvalue[0], p.eigenvalue[1]))
             .collect(),
-    });
+    };
+    Ok((map, sp.residual_max_real_part, sp.unstable.len()))
+}
+
+fn examples() -> Result<Examples, ReportError> {
+    let (w, bm) = beam_modes(BEAM_ELASTIC_MODES, &BEAM_ACTUATORS)?;
+    let (a, b) = modal_state_space(&w, &bm);
+    let open = dense_eigenvalues(a.as_ref()).map_err(|e| kerr("beam eigenvalues")(e.into()))?;
+    let (cluster, cluster_spread, cluster_real) = pole_clustering_beam(&a, &b, &open)?;
+    let lqr = lqr_beam(&a, &b, &open)?;
+    // plate-like decoupling
+    let (plate, zeta20, zeta10) = modal_decoupling_plate()?;
+    let knv = knv_example_1()?;
+    let (spill, spill_max_re, spill_unstable) = spillover_beam()?;
     Ok(Examples {
-        maps,
-        cluster_spread: (hi - lo) / CLUSTER_ALPHA,
-        cluster_real: 0.5 * (hi + lo) / CLUSTER_ALPHA,
+        maps: vec![cluster, lqr, plate, knv, spill],
+        cluster_spread,
+        cluster_real,
         zeta20,
         zeta10,
-        spill_max_re: sp.residual_max_real_part,
-        spill_unstable: sp.unstable.len(),
+        spill_max_re,
+        spill_unstable,
     })
 }
 

@@ -57,28 +57,24 @@ impl Matching {
 ///    one that failed because it met such a tree) has explored a closed alternating region
 ///    without a free vertex; everything in it is marked dead **for good** and its source
 ///    hopeless (augmenting elsewhere never changes such a region: an augmenting path through it
-///    would extend to one from that source). Until session 7 only augmenting searches counted
-///    as blockers, which is unsound: a search meeting only a blocked search's targets could
-///    mark a live row hopeless (regression test
-///    `a_search_blocked_by_a_blocked_search_proves_nothing`; never seen with the rows-first
-///    order, on 5 of 15 000 random patterns with the first phase from the columns).
+///    would extend to one from that source). Counting only augmenting searches as blockers
+///    would be unsound: a search meeting only a blocked search's targets could mark a live row
+///    hopeless (regression test `a_search_blocked_by_a_blocked_search_proves_nothing`).
 /// 3. The first phase runs from the side (rows, or columns on the transpose) with more lines
 ///    of at most one entry; the driver stays on a side while its phases at least halve in
 ///    cost, else tries the other side once and then takes whichever side's last phase was
 ///    cheaper. The side matters: the alternating regions of the two sides are the horizontal
 ///    and vertical parts of the Dulmage–Mendelsohn decomposition, and one can be the whole
-///    matrix while the other is tiny. Measured on a random n = 10⁶ pattern with 5 nonzeros a
-///    row (structurally empty columns, no short rows): from the rows, phase 1 alone costs
-///    6.3 · 10⁶ edge scans; from the columns, 3 phases cost 3.3 · 10⁶ in all (0.34 s against
-///    0.54–0.70 s for the whole matching, same binary).
+///    matrix while the other is tiny (on a random square pattern with 5 nonzeros a row the
+///    columns' side needs about half the edge scans of the rows').
 /// 4. A phase that augments nothing proves the matching maximum. After a work budget of
 ///    `8 (nnz + rows + cols)` edge scans, Hopcroft–Karp phases finish from the current matching
 ///    (dead columns excluded), which keeps the worst case at Hopcroft–Karp's bound.
 ///
 /// # Complexity
 /// O(nnz · √(rows + cols)) worst case (Hopcroft–Karp), O(nnz) for steps 1–2 within their
-/// budget. Memory O(rows + cols). Measured (benches/structure.rs, random n = 10⁶, 5 nonzeros a
-/// row): see the README's performance table.
+/// budget. Memory O(rows + cols). Timings: `cargo bench --bench structure`, and BENCHMARKS.md
+/// beside SciPy.
 ///
 /// # References
 /// J. Hopcroft, R. Karp, "An n^{5/2} algorithm for maximum matchings in bipartite graphs",
