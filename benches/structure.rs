@@ -12,7 +12,6 @@ use flexspace::structure::{
     input_reachable_states, maximum_matching, min_dedicated_inputs, strongly_connected_components,
     Pattern, SccMethod, SccOptions,
 };
-use nalgebra_sparse::{CooMatrix, CsrMatrix};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -132,14 +131,17 @@ fn structure(c: &mut Criterion) {
 
 /// Reducible n × n matrix: `blocks` dense diagonal blocks, sparse couplings below them, then a
 /// random symmetric permutation.
-fn reducible(n: usize, blocks: usize, seed: u64) -> (CsrMatrix<f64>, faer::Mat<f64>) {
+fn reducible(
+    n: usize,
+    blocks: usize,
+    seed: u64,
+) -> (faer::sparse::SparseColMat<usize, f64>, faer::Mat<f64>) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let bs = n / blocks;
     let mut perm: Vec<usize> = (0..n).collect();
     for i in (1..n).rev() {
         perm.swap(i, rng.random_range(0..=i));
     }
-    let mut coo = CooMatrix::new(n, n);
     let mut dense = faer::Mat::<f64>::zeros(n, n);
     for i in 0..n {
         let bi = i / bs;
@@ -148,12 +150,11 @@ fn reducible(n: usize, blocks: usize, seed: u64) -> (CsrMatrix<f64>, faer::Mat<f
             let keep = bi == bj || (bi > bj && rng.random_bool(0.002));
             if keep {
                 let v: f64 = rng.random_range(-1.0..1.0);
-                coo.push(perm[i], perm[j], v);
                 dense[(perm[i], perm[j])] = v;
             }
         }
     }
-    (CsrMatrix::from(&coo), dense)
+    (flexspace::linalg::sparse_from_dense(dense.as_ref()), dense)
 }
 
 fn eig_blocks(c: &mut Criterion) {
@@ -162,7 +163,7 @@ fn eig_blocks(c: &mut Criterion) {
     let (csr, dense) = reducible(2000, 40, 7);
     // Same accuracy: pair every block eigenvalue with the nearest dense one, and measure both
     // by their backward error on the diagonal block they belong to, sigma_min(A_kk - lambda I).
-    let be = eigenvalues_by_blocks(&csr, &EigOptions::default()).unwrap();
+    let be = eigenvalues_by_blocks(csr.as_ref(), &EigOptions::default()).unwrap();
     let mut full = dense_eigenvalues(dense.as_ref()).unwrap();
     let norm = (0..2000)
         .map(|i| (0..2000).map(|j| dense[(i, j)].abs()).sum::<f64>())
@@ -200,7 +201,7 @@ fn eig_blocks(c: &mut Criterion) {
         "eig_blocks n=2000: max |l_blocks - l_dense| / ||A|| = {worst_pair:.2e}; backward error on the blocks / ||A||: by blocks {worst_blocks:.2e}, faer dense {worst_dense:.2e}"
     );
     g.bench_function("by_blocks_n2000_40_blocks", |b| {
-        b.iter(|| eigenvalues_by_blocks(&csr, &EigOptions::default()).unwrap())
+        b.iter(|| eigenvalues_by_blocks(csr.as_ref(), &EigOptions::default()).unwrap())
     });
     g.bench_function("faer_dense_n2000", |b| {
         b.iter(|| dense_eigenvalues(dense.as_ref()).unwrap())

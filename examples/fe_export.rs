@@ -14,16 +14,8 @@ fn main() {
         .assemble()
         .expect("assembly");
     for (name, mat) in [("K", &a.k), ("M", &a.m)] {
-        let mut coo = nalgebra_sparse::CooMatrix::<f64>::new(mat.nrows(), mat.ncols());
-        let rows = mat.as_ref().symbolic().row_idx();
-        for j in 0..mat.ncols() {
-            for p in mat.as_ref().col_range(j) {
-                coo.push(rows[p], j, mat.as_ref().val()[p]);
-            }
-        }
-        let csr = nalgebra_sparse::CsrMatrix::from(&coo);
         let path = dir.join(format!("lattice_{name}.mtx"));
-        flexspace::io::write_matrix_market(&path, &csr).expect("write");
+        std::fs::write(&path, flexspace::io::matrix_market_text(mat.as_ref())).expect("write");
         println!("wrote {}", path.display());
     }
 }

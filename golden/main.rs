@@ -57,7 +57,7 @@ fn table2_submatrix_column_is_reproduced_to_every_printed_digit() {
 fn table1_correction_evidence() {
     let k = table1_k().unwrap();
     // (1) with K(6,6) the matrix is symmetric
-    let t: Vec<(usize, usize, f64)> = k.triplet_iter().map(|(i, j, &v)| (i, j, v)).collect();
+    let t = flexspace::io::triplets(k.as_ref());
     for &(i, j, v) in &t {
         assert!(
             t.iter().any(|&(a, b, w)| a == j && b == i && w == v),
@@ -69,7 +69,7 @@ fn table1_correction_evidence() {
     // (2) the printed text (K(5,6) = 13.3938, no K(6,6)) does not reproduce S_6 of Table II
     let printed = flexspace::data::golden::TABLE1_K.replace("\n6 6 13.3938\n", "\n5 6 13.3938\n");
     assert_ne!(printed, flexspace::data::golden::TABLE1_K);
-    let kp = parse_matrix_market(&printed, "printed").unwrap().csr;
+    let kp = parse_matrix_market(&printed, "printed").unwrap().matrix;
     let ev = s6_eigenvalues(&kp);
     assert!(
         (ev[0] - 12.21269086).abs() > 1.0,
@@ -81,8 +81,8 @@ fn table1_correction_evidence() {
 }
 
 /// The sorted eigenvalues of the block {6, 8, 14, 16} (S_6, 1-based) of a Table I variant.
-fn s6_eigenvalues(k: &nalgebra_sparse::CsrMatrix<f64>) -> Vec<f64> {
-    let e = eigenvalues_by_blocks(k, &EigOptions::default()).unwrap();
+fn s6_eigenvalues(k: &faer::sparse::SparseColMat<usize, f64>) -> Vec<f64> {
+    let e = eigenvalues_by_blocks(k.as_ref(), &EigOptions::default()).unwrap();
     let s6 = e
         .blocks
         .iter()
@@ -209,10 +209,7 @@ fn table5_2_golden_tokens_match_the_transcript() {
 fn table1_characteristic_polynomial_by_every_method() {
     use flexspace::linalg::{charpoly, CharpolyMethod};
     let k = table1_k().unwrap();
-    let mut a = faer::Mat::<f64>::zeros(16, 16);
-    for (i, j, &v) in k.triplet_iter() {
-        a[(i, j)] = v;
-    }
+    let a = k.to_dense();
     let h = charpoly(a.as_ref(), &CharpolyMethod::Hessenberg.into()).unwrap();
     let scale = h.coefficients.iter().map(|c| c.abs()).fold(0.0, f64::max);
     let eig = charpoly(a.as_ref(), &CharpolyMethod::Eig.into()).unwrap();
@@ -242,7 +239,7 @@ fn table1_characteristic_polynomial_by_every_method() {
     for c in &h.coefficients[14..] {
         assert!(c.abs() <= 1e-12 * scale, "{c:e}");
     }
-    let e = eigenvalues_by_blocks(&k, &EigOptions::default()).unwrap();
+    let e = eigenvalues_by_blocks(k.as_ref(), &EigOptions::default()).unwrap();
     for z in e.all() {
         let (v, terms) = h.eval(z);
         assert!(

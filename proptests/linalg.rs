@@ -4,22 +4,9 @@
 use faer::c64;
 use flexspace::linalg::*;
 use flexspace::structure::Pattern;
-use nalgebra_sparse::{CooMatrix, CsrMatrix};
 use proptest::prelude::*;
 
 use crate::common::*;
-
-fn to_csr(m: &faer::Mat<f64>) -> CsrMatrix<f64> {
-    let mut coo = CooMatrix::new(m.nrows(), m.ncols());
-    for i in 0..m.nrows() {
-        for j in 0..m.ncols() {
-            if m[(i, j)] != 0.0 {
-                coo.push(i, j, m[(i, j)]);
-            }
-        }
-    }
-    CsrMatrix::from(&coo)
-}
 
 /// A power of two near 1/x, to keep complex SVDs of tiny or huge matrices in range.
 fn flexspace_pow2(x: f64) -> f64 {
@@ -88,7 +75,7 @@ proptest! {
     #[test]
     fn eigenvalues_by_blocks_equal_dense_eigenvalues((m, _scale) in reducible(6, 5)) {
         let n = m.nrows();
-        let by_blocks = eigenvalues_by_blocks(&to_csr(&m), &EigOptions::default()).unwrap();
+        let by_blocks = eigenvalues_by_blocks(sparse_from_dense(m.as_ref()).as_ref(), &EigOptions::default()).unwrap();
         let dense = dense_eigenvalues(m.as_ref()).unwrap();
         let all = by_blocks.all();
         prop_assert_eq!(all.len(), n);
@@ -110,7 +97,7 @@ proptest! {
         let d = multiset_distance(&all, &dense);
         prop_assert!(d <= 1e-6 * norm, "distance {:e} > 1e-6 ‖A‖ = {:e}; blocks {:?}, dense {:?}", d, 1e-6 * norm, all, dense);
         // The blocks are a block-lower-triangular decomposition of the pattern.
-        let p = Pattern::from_faer(m.as_ref(), 0.0).unwrap();
+        let p = Pattern::from_dense(m.as_ref(), 0.0).unwrap();
         let scc = flexspace::structure::strongly_connected_components(&p, &Default::default()).unwrap();
         prop_assert_eq!(scc.to_vecs(), by_blocks.blocks);
     }
@@ -164,15 +151,18 @@ fn bad_input_is_an_error() {
         dense_eigenvalues(rect.as_ref()),
         Err(LinalgError::NotSquare { .. })
     ));
-    let csr = to_csr(&faer::mat![[1.0, 2.0]]);
+    let rect = sparse_from_dense(faer::mat![[1.0, 2.0]].as_ref());
     assert!(matches!(
-        eigenvalues_by_blocks(&csr, &EigOptions::default()),
+        eigenvalues_by_blocks(rect.as_ref(), &EigOptions::default()),
         Err(LinalgError::NotSquare { .. })
     ));
-    let mut coo = CooMatrix::new(2, 2);
-    coo.push(1, 0, f64::INFINITY);
+    let mut inf = faer::Mat::<f64>::zeros(2, 2);
+    inf[(1, 0)] = f64::INFINITY;
     assert!(matches!(
-        eigenvalues_by_blocks(&CsrMatrix::from(&coo), &EigOptions::default()),
+        eigenvalues_by_blocks(
+            sparse_from_dense(inf.as_ref()).as_ref(),
+            &EigOptions::default()
+        ),
         Err(LinalgError::NonFinite { row: 1, col: 0, .. })
     ));
     assert_eq!(

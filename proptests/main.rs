@@ -17,6 +17,7 @@ mod coupling;
 mod fe;
 mod layers;
 mod linalg;
+mod matrix_market;
 mod modal;
 mod modal_files;
 mod model;

@@ -312,10 +312,6 @@ fn bad_shapes_are_errors() {
         Pattern::from_triplets(2, 2, &[(0, 0, 1.0)], -1.0),
         Err(StructureError::BadZeroTolerance(_))
     ));
-    assert!(matches!(
-        Pattern::from_dense(&[vec![1.0, 2.0], vec![1.0]], 0.0),
-        Err(StructureError::Ragged { .. })
-    ));
     // all candidates insufficient
     let a = Pattern::empty(2, 2);
     let b = Pattern::from_entries(2, 1, [(0, 0)]).unwrap();

@@ -2,7 +2,7 @@
 //! a panic; on `Ok`, the structural invariants must hold.
 #![no_main]
 
-use flexspace::io::parse_matrix_market;
+use flexspace::io::parse_matrix_market_bytes;
 use flexspace::structure::{
     check_block_lower_triangular, input_reachable_states, maximum_matching, min_dedicated_inputs,
     strongly_connected_components, structural_controllability, Pattern,
@@ -10,13 +10,18 @@ use flexspace::structure::{
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
+    let m = match parse_matrix_market_bytes(data, "fuzz") {
+        Ok(m) => m,
+        Err(e) => {
+            assert!(!e.to_string().contains('\n'), "{e}");
+            return;
+        }
     };
-    let Ok(m) = parse_matrix_market(text, "fuzz") else {
-        return;
-    };
-    let (r, c) = (m.csr.nrows(), m.csr.ncols());
+    let (r, c) = (m.matrix.nrows(), m.matrix.ncols());
+    // the matrix is what the file says: every stored entry finite, in range, rows sorted
+    for (i, j, v) in m.triplets() {
+        assert!(i < r && j < c && v.is_finite());
+    }
     if r.max(c) > 100_000 {
         return; // keep each run fast; sizes are validated by the reader
     }

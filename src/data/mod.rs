@@ -114,9 +114,9 @@ fn records(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
 ///
 /// # Errors
 /// [`DataError`] if the embedded file does not parse.
-pub fn table1_k() -> Result<nalgebra_sparse::CsrMatrix<f64>, DataError> {
+pub fn table1_k() -> Result<faer::sparse::SparseColMat<usize, f64>, DataError> {
     crate::io::parse_matrix_market(golden::TABLE1_K, "table1_K.mtx")
-        .map(|m| m.csr)
+        .map(|m| m.matrix)
         .map_err(|e| DataError {
             file: "table1_K.mtx",
             line: 0,

@@ -69,7 +69,7 @@ pub fn modal_pattern(
 ) -> Result<(Pattern, Pattern), HoopColumnError> {
     let m = phi_t_bc.nrows();
     let k = Pattern::from_entries(m, m, (rigid.min(m)..m).map(|i| (i, i)))?;
-    let b = Pattern::from_faer(phi_t_bc.as_ref(), zero_tol)?;
+    let b = Pattern::from_dense(phi_t_bc.as_ref(), zero_tol)?;
     Ok(second_order_pattern(&k, &Pattern::empty(m, m), &b)?)
 }
 

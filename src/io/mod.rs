@@ -1,4 +1,4 @@
-//! File formats: Matrix Market (through nalgebra-sparse's reader and writer), NASTRAN punch
+//! File formats: Matrix Market, NASTRAN punch
 //! eigenvectors, modal data files, and the Fortran-style numbers of the report's tables.
 
 #[cfg(feature = "formats")]
@@ -17,8 +17,8 @@ pub use fortran::parse_fortran_lost_d;
 #[cfg(feature = "formats")]
 pub use masses::{parse_grid_masses, GridMasses};
 pub use mtx::{
-    matrix_market_text, parse_matrix_market, read_matrix_market, write_matrix_market, MtxField,
-    MtxMatrix, MAX_DIMENSION,
+    matrix_market_text, parse_matrix_market, parse_matrix_market_bytes, read_matrix_market,
+    triplets, MtxField, MtxFormat, MtxMatrix, MtxSymmetry, MAX_DIMENSION, MAX_ENTRIES,
 };
 pub use poles::parse_poles;
 pub use punch::{

@@ -463,7 +463,7 @@ pub fn parse_modal_mtx(
         message,
     };
     let m = parse_matrix_market(text, name)?;
-    let (r, nm) = (m.csr.nrows(), m.csr.ncols());
+    let (r, nm) = (m.matrix.nrows(), m.matrix.ncols());
     if r % DOF_PER_POINT != 0 || r == 0 {
         return Err(ferr(format!(
             "{r} rows: modal data needs 6 rows per grid point (T1 T2 T3 R1 R2 R3)"
@@ -533,7 +533,7 @@ pub fn parse_modal_mtx(
     let omega = numbers("omega", nm)?;
     let masses = numbers("modal_mass", nm)?;
     let mut shapes = Mat::<f64>::zeros(r, nm);
-    for (i, j, &v) in m.csr.triplet_iter() {
+    for (i, j, v) in m.triplets() {
         shapes[(i, j)] = v;
     }
     let grid_ids_given = grids.is_some();

@@ -1,7 +1,7 @@
 //! Eigenvalues of reducible matrices by their diagonal blocks.
 
 use faer::c64;
-use nalgebra_sparse::CsrMatrix;
+use faer::sparse::SparseColMatRef;
 use serde::Serialize;
 
 use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
@@ -75,15 +75,16 @@ fn ser_complex_blocks<S: serde::Serializer>(v: &[Vec<c64>], s: S) -> Result<S::O
 ///
 /// # Examples
 /// ```
+/// use faer::sparse::{SparseColMat, Triplet};
 /// use flexspace::linalg::{eigenvalues_by_blocks, EigOptions};
-/// use nalgebra_sparse::{CooMatrix, CsrMatrix};
-/// let coo = CooMatrix::try_from_triplets(2, 2, vec![0, 1, 1], vec![0, 0, 1], vec![2.0, 5.0, 3.0]).unwrap();
-/// let e = eigenvalues_by_blocks(&CsrMatrix::from(&coo), &EigOptions::default()).unwrap();
+/// let t = [Triplet::new(0, 0, 2.0), Triplet::new(1, 0, 5.0), Triplet::new(1, 1, 3.0)];
+/// let a = SparseColMat::<usize, f64>::try_new_from_triplets(2, 2, &t).unwrap();
+/// let e = eigenvalues_by_blocks(a.as_ref(), &EigOptions::default()).unwrap();
 /// assert_eq!(e.blocks, vec![vec![0], vec![1]]);
 /// assert_eq!(e.all().iter().map(|z| z.re).collect::<Vec<_>>(), vec![2.0, 3.0]);
 /// ```
 pub fn eigenvalues_by_blocks(
-    a: &CsrMatrix<f64>,
+    a: SparseColMatRef<'_, usize, f64>,
     opts: &EigOptions,
 ) -> Result<BlockEigenOutcome, LinalgError> {
     let n = a.nrows();
@@ -100,9 +101,9 @@ pub fn eigenvalues_by_blocks(
             value: opts.zero_tol,
         });
     }
-    let (offsets, cols, vals) = (a.row_offsets(), a.col_indices(), a.values());
+    let (offsets, rows, vals) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
     // one pass validates and builds the pattern; a NaN stays a linear-algebra error naming the entry
-    let pattern = Pattern::from_csr(a, opts.zero_tol).map_err(|e| match e {
+    let pattern = Pattern::from_sparse(a, opts.zero_tol).map_err(|e| match e {
         StructureError::NonFinite { row, col, value } => LinalgError::NonFinite {
             what: "matrix",
             row,
@@ -120,10 +121,10 @@ pub fn eigenvalues_by_blocks(
             local[s] = k;
         }
         let mut block = faer::Mat::<f64>::zeros(m, m);
-        for (r, &i) in members.iter().enumerate() {
-            for k in offsets[i]..offsets[i + 1] {
-                let c = local[cols[k]];
-                if c != usize::MAX {
+        for (c, &j) in members.iter().enumerate() {
+            for k in offsets[j]..offsets[j + 1] {
+                let r = local[rows[k]];
+                if r != usize::MAX {
                     block[(r, c)] += vals[k];
                 }
             }

@@ -153,6 +153,27 @@ pub(crate) fn scaled_by_pow2(a: faer::MatRef<'_, f64>, k: i32) -> faer::Mat<f64>
     out
 }
 
+/// The nonzero entries of a dense matrix as a compressed-column sparse matrix (the one sparse
+/// type of the API; the other way is faer's `to_dense`). O(rows · cols).
+pub fn sparse_from_dense(a: faer::MatRef<'_, f64>) -> faer::sparse::SparseColMat<usize, f64> {
+    let mut col_ptr = Vec::with_capacity(a.ncols() + 1);
+    let (mut rows, mut vals) = (Vec::new(), Vec::new());
+    col_ptr.push(0);
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            let v = a[(i, j)];
+            if v != 0.0 {
+                rows.push(i);
+                vals.push(v);
+            }
+        }
+        col_ptr.push(rows.len());
+    }
+    let symbolic =
+        faer::sparse::SymbolicSparseColMat::new_checked(a.nrows(), a.ncols(), col_ptr, None, rows);
+    faer::sparse::SparseColMat::new(symbolic, vals)
+}
+
 /// A matrix as row-major nested vectors (the JSON summaries).
 pub(crate) fn rows(m: &faer::Mat<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows())

@@ -18,11 +18,12 @@ fn members_text(states: &[usize]) -> String {
 pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     const FILE: &str = "table2.csv";
     let k = table1_k()?;
-    let e =
-        eigenvalues_by_blocks(&k, &EigOptions::default()).map_err(|err| ReportError::Kernel {
+    let e = eigenvalues_by_blocks(k.as_ref(), &EigOptions::default()).map_err(|err| {
+        ReportError::Kernel {
             what: "Table II eigenvalues by blocks",
             message: err.to_string(),
-        })?;
+        }
+    })?;
     let scale = e.all().iter().map(|z| z.norm()).fold(0.0, f64::max);
     let rows = golden_rows(FILE, golden::TABLE2)?;
     let mut computed = BTreeMap::new();

@@ -70,16 +70,6 @@ pub enum StructureError {
         /// Columns.
         ncols: usize,
     },
-    /// A dense matrix with rows of different lengths.
-    #[error("row {row} has {len} entries but row 0 has {expected}")]
-    Ragged {
-        /// 0-based row.
-        row: usize,
-        /// Its length.
-        len: usize,
-        /// The length of row 0.
-        expected: usize,
-    },
     /// The zero threshold is negative, NaN or infinite.
     #[error("zero tolerance {0} is invalid: it must be finite and >= 0")]
     BadZeroTolerance(f64),

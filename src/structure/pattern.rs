@@ -13,7 +13,8 @@ use super::StructureError;
 /// * [`Pattern::from_triplets`] — from numeric `(row, col, value)` triplets with a zero threshold:
 ///   duplicates are **summed first** (the usual COO convention, as nalgebra-sparse and SciPy do),
 ///   then `|a| ≤ zero_tol` counts as zero. NaN and ±Inf are rejected with their position.
-/// * [`Pattern::from_dense`] — from a dense row-major matrix with a zero threshold.
+/// * [`Pattern::from_sparse`] — from a faer compressed-column matrix with a zero threshold.
+/// * [`Pattern::from_dense`] — from a dense faer matrix with a zero threshold.
 ///
 /// # Complexity
 /// Construction is a counting sort: O(nnz + nrows) time and memory; no dense `nrows × ncols`
@@ -184,21 +185,19 @@ impl Pattern {
         Self::from_values(nrows, ncols, merged, zero_tol)
     }
 
-    /// Builds a pattern from a nalgebra-sparse CSR matrix, with `|a| ≤ zero_tol` counting as zero
-    /// (a CSR matrix has no duplicate positions; explicit zeros are dropped).
+    /// Builds a pattern from a faer compressed-column matrix, with `|a| ≤ zero_tol` counting as
+    /// zero (a compressed matrix has no duplicate positions; explicit zeros are dropped).
     ///
     /// # Errors
     /// [`StructureError::NonFinite`] for NaN/±Inf, [`StructureError::BadZeroTolerance`].
-    pub fn from_csr(
-        a: &nalgebra_sparse::CsrMatrix<f64>,
+    pub fn from_sparse(
+        a: faer::sparse::SparseColMatRef<'_, usize, f64>,
         zero_tol: f64,
     ) -> Result<Self, StructureError> {
-        Self::from_values(
-            a.nrows(),
-            a.ncols(),
-            a.triplet_iter().map(|(i, j, &v)| (i, j, v)),
-            zero_tol,
-        )
+        let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        let values =
+            (0..a.ncols()).flat_map(move |j| (cp[j]..cp[j + 1]).map(move |p| (ri[p], j, v[p])));
+        Self::from_values(a.nrows(), a.ncols(), values, zero_tol)
     }
 
     /// The shared tail of the numeric constructors: rejects NaN/±Inf (naming the entry), drops
@@ -230,34 +229,11 @@ impl Pattern {
         Ok(Self::from_valid_entries(nrows, ncols, &entries))
     }
 
-    /// Builds a pattern from a dense row-major matrix (`rows[i][j]`), with `|a| ≤ zero_tol`
-    /// counting as zero.
-    ///
-    /// # Errors
-    /// [`StructureError::Ragged`] when rows differ in length, [`StructureError::NonFinite`] for
-    /// NaN/±Inf.
-    pub fn from_dense(rows: &[Vec<f64>], zero_tol: f64) -> Result<Self, StructureError> {
-        let nrows = rows.len();
-        let ncols = rows.first().map_or(0, |r| r.len());
-        if let Some((i, r)) = rows.iter().enumerate().find(|(_, r)| r.len() != ncols) {
-            return Err(StructureError::Ragged {
-                row: i,
-                len: r.len(),
-                expected: ncols,
-            });
-        }
-        let values = rows
-            .iter()
-            .enumerate()
-            .flat_map(|(i, r)| r.iter().enumerate().map(move |(j, &v)| (i, j, v)));
-        Self::from_values(nrows, ncols, values, zero_tol)
-    }
-
-    /// Builds a pattern from a faer matrix, with `|a| ≤ zero_tol` counting as zero.
+    /// Builds a pattern from a dense faer matrix, with `|a| ≤ zero_tol` counting as zero.
     ///
     /// # Errors
     /// [`StructureError::NonFinite`] for NaN/±Inf.
-    pub fn from_faer(a: faer::MatRef<'_, f64>, zero_tol: f64) -> Result<Self, StructureError> {
+    pub fn from_dense(a: faer::MatRef<'_, f64>, zero_tol: f64) -> Result<Self, StructureError> {
         let values = (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| (i, j, a[(i, j)])));
         Self::from_values(a.nrows(), a.ncols(), values, zero_tol)
     }

@@ -25,7 +25,7 @@ pub fn name(path: &Path) -> String {
 /// A Matrix Market file as a pattern with the zero threshold.
 pub fn read_pattern(path: &Path, zero_tol: f64) -> Result<(MtxMatrix, Pattern), CliError> {
     let m = read_matrix_market(path)?;
-    let p = Pattern::from_csr(&m.csr, zero_tol)
+    let p = Pattern::from_sparse(m.matrix.as_ref(), zero_tol)
         .map_err(|e| usage(format!("{}: {e}", path.display())))?;
     Ok((m, p))
 }
@@ -40,18 +40,14 @@ pub fn read_dense(path: &Path) -> Result<faer::Mat<f64>, CliError> {
             path.display()
         )));
     }
-    let (r, c) = (m.csr.nrows(), m.csr.ncols());
+    let (r, c) = (m.matrix.nrows(), m.matrix.ncols());
     if r > MAX_DENSE_ORDER || c > MAX_DENSE_ORDER {
         return Err(usage(format!(
             "{}: {r} x {c} exceeds the dense limit {MAX_DENSE_ORDER}",
             path.display()
         )));
     }
-    let mut a = faer::Mat::<f64>::zeros(r, c);
-    for (i, j, &v) in m.csr.triplet_iter() {
-        a[(i, j)] = v;
-    }
-    Ok(a)
+    Ok(m.to_dense())
 }
 
 /// As [`read_dense`], square.

@@ -90,7 +90,7 @@ pub fn log_report_digraphs(
         .save(path)
         .map_err(rr)?;
     let k = table1_k()?;
-    let trip: Vec<(usize, usize, f64)> = k.triplet_iter().map(|(i, j, &v)| (i, j, v)).collect();
+    let trip = flexspace::io::triplets(k.as_ref());
     let kp = Pattern::from_triplets(16, 16, &trip, 0.0)?;
     let circle: Vec<(f32, f32)> = (0..16)
         .map(|i| {

@@ -157,16 +157,9 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     // X goes to the file (written whole: a failure leaves no partial file) or into the output
     let x_file = match &args.out {
         Some(p) => {
-            let n = sol.x.nrows();
-            let mut coo = nalgebra_sparse::CooMatrix::<f64>::new(n, n);
-            for i in 0..n {
-                for j in 0..n {
-                    if sol.x[(i, j)] != 0.0 {
-                        coo.push(i, j, sol.x[(i, j)]);
-                    }
-                }
-            }
-            let text = flexspace::io::matrix_market_text(&nalgebra_sparse::CsrMatrix::from(&coo));
+            let text = flexspace::io::matrix_market_text(
+                flexspace::linalg::sparse_from_dense(sol.x.as_ref()).as_ref(),
+            );
             write_atomic(p, &text)?;
             Some(p.display().to_string())
         }

@@ -65,10 +65,10 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
     let t = Instant::now();
     let mut opts = EigOptions::default();
     opts.zero_tol = args.zero_tol;
-    let by_block = eigenvalues_by_blocks(&m.csr, &opts)?;
+    let by_block = eigenvalues_by_blocks(m.matrix.as_ref(), &opts)?;
     let eig = ms(t);
     Ok(Summary {
-        n: m.csr.nrows(),
+        n: m.matrix.nrows(),
         eigenvalues: pairs(&by_block.all()),
         block_eigenvalues: by_block.eigenvalues.iter().map(|b| pairs(b)).collect(),
         blocks: by_block.blocks,
