@@ -670,7 +670,7 @@ pub struct ClosedLoopMatrices {
 
 /// Control and observation spillover (NASA CR-169360 Chapter II §IV): a controller designed on
 /// the first r modes — full modal-state feedback `u = −K[q̂; q̂̇]` (K is m × 2r, e.g. from
-/// [`lqr`](super::lqr) or [`place`](super::place) on the truncated model) with the modal states
+/// [`care`](super::care) or [`place`](super::place) on the truncated model) with the modal states
 /// estimated from the sensors by the least-squares modal filter `q̂ = (CΦᵣ)⁺ y` — is applied to
 /// the full N-mode model. The residual modes are driven through `Φ_resᵀE` (control spillover)
 /// and leak into the estimate through `(CΦᵣ)⁺CΦ_res` (observation spillover); with both present
