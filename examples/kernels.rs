@@ -59,7 +59,10 @@ fn main() -> Result<(), flexspace::Error> {
 
     // the closed loop's eigenvalues by its strongly connected blocks (one block here)
     let acl = &a - &b * &lqr.k;
-    let e = eigenvalues_by_blocks(sparse_from_dense(acl.as_ref()).as_ref(), &EigOptions::default())?;
+    let e = eigenvalues_by_blocks(
+        sparse_from_dense(acl.as_ref()).as_ref(),
+        &EigOptions::default(),
+    )?;
     println!(
         "closed loop: {} blocks, {} eigenvalues, all with Re < 0: {}",
         e.blocks.len(),

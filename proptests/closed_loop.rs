@@ -194,7 +194,7 @@ fn ideal_sensing_leaves_residual_modes_alone() {
             m.closed_loop_damping
         );
         let w = st.frequencies[m.mode];
-        assert!((m.closed_loop[1].abs() - w * (1.0 - 0.005f64.powi(2)).sqrt()).abs() < 1e-9 * w);
+        assert!((m.closed_loop.im.abs() - w * (1.0 - 0.005f64.powi(2)).sqrt()).abs() < 1e-9 * w);
     }
 }
 

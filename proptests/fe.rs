@@ -382,7 +382,7 @@ fn bad_models_are_errors() {
     o.dense_below = 0;
     assert!(matches!(
         lowest_modes(&a.k, &a.m, 2, &o),
-        Err(FeError::NotPositiveDefinite(_))
+        Err(FeError::NotPositiveDefinite { .. })
     ));
     // a bar-only node's rotations are inactive and reported, not a singular factorisation
     let mut m = good.clone();

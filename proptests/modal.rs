@@ -66,13 +66,13 @@ proptest! {
         for i in 0..r {
             let want = targets[i].damping_ratio;
             prop_assert!((d.achieved_damping[i] - want).abs() < 1e-8, "mode {i}: {} vs {want}", d.achieved_damping[i]);
-            let lam = c64::new(d.achieved[i][0], d.achieved[i][1]);
+            let lam = d.achieved[i];
             let wc = targets[i].frequency.unwrap_or(w[i]);
             prop_assert!((lam.norm() - wc).abs() < 1e-8 * wc.max(1.0), "mode {i}: |λ| {} vs ω {wc}", lam.norm());
         }
         // unretained modes: open loop ±iω (undamped), found among the closed-loop eigenvalues
         for i in r..n {
-            let hit = d.closed_loop_eigenvalues.iter().any(|z| z[0].abs() < 1e-8 && (z[1] - w[i]).abs() < 1e-8 * w[i]);
+            let hit = d.closed_loop_eigenvalues.iter().any(|z| z.re.abs() < 1e-8 && (z.im - w[i]).abs() < 1e-8 * w[i]);
             prop_assert!(hit, "mode {i} (ω = {}) moved: {:?}", w[i], d.closed_loop_eigenvalues);
         }
     }
@@ -95,7 +95,7 @@ proptest! {
         for t in &targets {
             let (z, w) = (t.damping_ratio, t.frequency.unwrap());
             let root = c64::new(-z * w, w * (1.0 - z * z).sqrt());
-            let hit = out.closed_loop_eigenvalues.iter().any(|p| (c64::new(p[0], p[1]) - root).norm() < 1e-6 * w);
+            let hit = out.closed_loop_eigenvalues.iter().any(|p| (p - root).norm() < 1e-6 * w);
             prop_assert!(hit, "root {root} missing");
         }
     }
@@ -128,11 +128,11 @@ proptest! {
         let s = spillover(&model, r, sol.k.as_ref()).unwrap();
         for i in r..nm {
             let open = c64::new(-z[i] * w[i], w[i] * (1.0 - z[i] * z[i]).sqrt());
-            let hit = s.closed_loop.iter().any(|p| (c64::new(p.eigenvalue[0], p.eigenvalue[1]) - open).norm() < 1e-8 * w[i]);
+            let hit = s.closed_loop.iter().any(|p| (p.eigenvalue - open).norm() < 1e-8 * w[i]);
             prop_assert!(hit, "residual mode {i} moved");
         }
         for d in &s.design_eigenvalues {
-            let hit = s.closed_loop.iter().any(|p| (c64::new(p.eigenvalue[0], p.eigenvalue[1]) - c64::new(d[0], d[1])).norm() < 1e-7 * (1.0 + d[0].hypot(d[1])));
+            let hit = s.closed_loop.iter().any(|p| (p.eigenvalue - d).norm() < 1e-7 * (1.0 + d.norm()));
             prop_assert!(hit, "design eigenvalue {d:?} missing");
         }
         prop_assert!(s.unstable.is_empty());
@@ -187,11 +187,11 @@ fn observation_spillover_destabilises_with_the_wrong_sign() {
         for &i in &s.unstable {
             let p = &s.closed_loop[i];
             assert!(p.residual && p.mode == 1, "{p:?}");
-            assert!((p.eigenvalue[1].abs() - 5.0).abs() < 0.3);
+            assert!((p.eigenvalue.im.abs() - 5.0).abs() < 0.3);
         }
         // the design closed loop: s² + 0.4 s + 2 (ω² + k_p)
         let d = &s.design_eigenvalues;
-        assert!(d.iter().all(|e| (e[0] + 0.2).abs() < 1e-12));
+        assert!(d.iter().all(|e| (e.re + 0.2).abs() < 1e-12));
     }
 }
 
@@ -235,7 +235,7 @@ fn plate_like_damping_ratios() {
     }
     // all 12 closed-loop eigenvalues have one of the two ratios
     for z in &d.closed_loop_eigenvalues {
-        let r = damping_ratio(c64::new(z[0], z[1]));
+        let r = damping_ratio(*z);
         assert!((r - 0.2).abs() < 1e-9 || (r - 0.1).abs() < 1e-9, "{r}");
     }
     assert!((d.target_frequencies[3] - w[3]).abs() < 1e-9);

@@ -52,12 +52,12 @@ fn singular_or_indefinite_mass_is_an_error() {
     let singular = faer::mat![[1.0, 1.0], [1.0, 1.0]];
     assert!(matches!(
         second_order_to_state_space(singular.as_ref(), z.as_ref(), z.as_ref(), b.as_ref()),
-        Err(ModelError::MassNotPositiveDefinite(_))
+        Err(ModelError::MassNotPositiveDefinite { .. })
     ));
     let unsym = faer::mat![[2.0, 1.0], [0.0, 2.0]];
     assert!(matches!(
         second_order_to_state_space(unsym.as_ref(), z.as_ref(), z.as_ref(), b.as_ref()),
-        Err(ModelError::MassNotPositiveDefinite(_))
+        Err(ModelError::MassNotPositiveDefinite { .. })
     ));
     let i = faer::mat![[1.0, 0.0], [0.0, 1.0]];
     let b3 = faer::Mat::<f64>::zeros(3, 1);

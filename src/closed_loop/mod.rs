@@ -201,8 +201,9 @@ pub struct ResidualMode {
     pub mode: usize,
     /// Open-loop damping ratio.
     pub open_loop_damping: f64,
-    /// The least damped closed-loop pole labelled with this mode, `[re, im]`.
-    pub closed_loop: [f64; 2],
+    /// The least damped closed-loop pole labelled with this mode.
+    #[serde(serialize_with = "crate::linalg::serialize_pair")]
+    pub closed_loop: faer::c64,
     /// Its damping ratio (negative: unstable).
     pub closed_loop_damping: f64,
 }
@@ -224,8 +225,9 @@ pub struct ClosedLoopOutcome {
     pub sensing: Sensing,
     /// The CARE's relative residual.
     pub care_residual: f64,
-    /// The design model's closed-loop poles `[re, im]`.
-    pub design_poles: Vec<[f64; 2]>,
+    /// The design model's closed-loop poles.
+    #[serde(serialize_with = "crate::linalg::serialize_pairs")]
+    pub design_poles: Vec<faer::c64>,
     /// Every pole of the full closed loop, labelled (see [`crate::control::SpilloverPole`]).
     pub closed_loop: Vec<SpilloverPole>,
     /// The residual modes: open- and closed-loop damping.
@@ -670,14 +672,14 @@ fn residual_modes(
                 .iter()
                 .filter(|p| p.mode == k)
                 .min_by(|a, b| {
-                    zeta(a.eigenvalue[0], a.eigenvalue[1])
-                        .total_cmp(&zeta(b.eigenvalue[0], b.eigenvalue[1]))
+                    zeta(a.eigenvalue.re, a.eigenvalue.im)
+                        .total_cmp(&zeta(b.eigenvalue.re, b.eigenvalue.im))
                 })
                 .map(|p| ResidualMode {
                     mode: k,
                     open_loop_damping: open,
                     closed_loop: p.eigenvalue,
-                    closed_loop_damping: zeta(p.eigenvalue[0], p.eigenvalue[1]),
+                    closed_loop_damping: zeta(p.eigenvalue.re, p.eigenvalue.im),
                 })
         })
         .collect()
@@ -763,7 +765,7 @@ pub fn run(sc: &ClosedLoopScenario, st: &Structure) -> Result<ClosedLoopOutcome,
     let residual_modes = residual_modes(&sp, r, nm, c.damping);
     let destabilised = residual_modes
         .iter()
-        .filter(|m| m.closed_loop[0] > sp.tolerance)
+        .filter(|m| m.closed_loop.re > sp.tolerance)
         .map(|m| m.mode)
         .collect();
     let less_damped = residual_modes

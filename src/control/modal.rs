@@ -10,7 +10,7 @@ use faer::{c64, Mat, MatRef, Side};
 use serde::Serialize;
 
 use super::{pseudo_inverse, ControlError};
-use crate::linalg::{check_finite, dense_eigenvalues, first_asymmetry, max_abs, rows, LinalgError};
+use crate::linalg::{check_finite, dense_eigenvalues, first_asymmetry, max_abs, LinalgError};
 
 /// The closed-loop behaviour requested of one mode (or coordinate):
 /// `q̈ + 2ζω q̇ + ω² q = 0`.
@@ -176,18 +176,22 @@ pub struct ModalDecouplingOutcome {
     pub modal_position_gains: Vec<f64>,
     /// Modal rate gains hᵢ = 2ζᵢωᵢ,c (modal force −hᵢq̇ᵢ).
     pub modal_rate_gains: Vec<f64>,
-    /// u = −G_p Z − G_v Ż: G_p (m × n), row-major.
-    pub position_gain: Vec<Vec<f64>>,
-    /// G_v (m × n), row-major.
-    pub rate_gain: Vec<Vec<f64>>,
+    /// u = −G_p Z − G_v Ż: G_p (m × n).
+    #[serde(serialize_with = "crate::linalg::serialize_rows")]
+    pub position_gain: Mat<f64>,
+    /// G_v (m × n).
+    #[serde(serialize_with = "crate::linalg::serialize_rows")]
+    pub rate_gain: Mat<f64>,
     /// Whether the actuators realise the modal forces exactly (φᵀE of full row rank r).
     pub exact: bool,
     /// Rank of the modal input matrix φᵣᵀE.
     pub modal_input_rank: usize,
-    /// Eigenvalues of the whole closed loop `M Z̈ + K Z = −E(G_p Z + G_v Ż)` (2n), `[re, im]`.
-    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// Eigenvalues of the whole closed loop `M Z̈ + K Z = −E(G_p Z + G_v Ż)` (2n).
+    #[serde(serialize_with = "crate::linalg::serialize_pairs")]
+    pub closed_loop_eigenvalues: Vec<c64>,
     /// Per retained mode, the closed-loop eigenvalue nearest its target (upper half plane).
-    pub achieved: Vec<[f64; 2]>,
+    #[serde(serialize_with = "crate::linalg::serialize_pairs")]
+    pub achieved: Vec<c64>,
     /// Damping ratio of `achieved`.
     pub achieved_damping: Vec<f64>,
     /// |achieved − target| per retained mode.
@@ -325,13 +329,13 @@ pub fn modal_decoupling(
         target_damping: targets.iter().map(|t| t.damping_ratio).collect(),
         modal_position_gains: g,
         modal_rate_gains: h,
-        position_gain: rows(&gp),
-        rate_gain: rows(&gv),
+        position_gain: gp,
+        rate_gain: gv,
         exact: rank == r,
         modal_input_rank: rank,
-        closed_loop_eigenvalues: ev.iter().map(|z| [z.re, z.im]).collect(),
         achieved_damping: achieved.iter().map(|z| damping_ratio(*z)).collect(),
-        achieved: achieved.iter().map(|z| [z.re, z.im]).collect(),
+        closed_loop_eigenvalues: ev,
+        achieved,
         target_errors: errors,
     })
 }
@@ -370,16 +374,19 @@ fn same_shape(
 /// The coordinate decoupling of eqs 1–2 and its evidence.
 #[derive(Clone, Debug, Serialize)]
 pub struct CoordinateDecouplingOutcome {
-    /// K_r (m × c) of `U = K_r Ż + K_p Z`, row-major.
-    pub rate_gain: Vec<Vec<f64>>,
-    /// K_p (m × c), row-major.
-    pub position_gain: Vec<Vec<f64>>,
+    /// K_r (m × c) of `U = K_r Ż + K_p Z`.
+    #[serde(serialize_with = "crate::linalg::serialize_rows")]
+    pub rate_gain: Mat<f64>,
+    /// K_p (m × c).
+    #[serde(serialize_with = "crate::linalg::serialize_rows")]
+    pub position_gain: Mat<f64>,
     /// Whether `B` realises the decoupled closed loop exactly (rank B = c).
     pub exact: bool,
     /// Rank of B.
     pub input_rank: usize,
-    /// Eigenvalues of the closed loop (2c), `[re, im]`.
-    pub closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// Eigenvalues of the closed loop (2c).
+    #[serde(serialize_with = "crate::linalg::serialize_pairs")]
+    pub closed_loop_eigenvalues: Vec<c64>,
     /// `‖(D + BK_r) + 2ZΩ‖_F + ‖(E + BK_p) + Ω²‖_F`: zero when the closed loop is the
     /// requested diagonal one.
     pub decoupling_residual: f64,
@@ -476,11 +483,11 @@ pub fn state_feedback_decoupling(
     });
     let ev = dense_eigenvalues(acl.as_ref())?;
     Ok(CoordinateDecouplingOutcome {
-        rate_gain: rows(&kr),
-        position_gain: rows(&kp),
+        rate_gain: kr,
+        position_gain: kp,
         exact: rank == c,
         input_rank: rank,
-        closed_loop_eigenvalues: ev.iter().map(|z| [z.re, z.im]).collect(),
+        closed_loop_eigenvalues: ev,
         decoupling_residual: res_d + res_e,
     })
 }
@@ -502,16 +509,18 @@ pub struct ModalModel<'a> {
 /// One closed-loop eigenvalue of a spillover analysis.
 #[derive(Clone, Debug, Serialize)]
 pub struct SpilloverPole {
-    /// `[re, im]`.
-    pub eigenvalue: [f64; 2],
+    /// The eigenvalue.
+    #[serde(serialize_with = "crate::linalg::serialize_pair")]
+    pub eigenvalue: c64,
     /// The mode (0-based) with the largest share of the eigenvector's modal displacements.
     pub mode: usize,
     /// That share, `|qₘₒ𝒹ₑ| / ‖q‖` (1: a pure mode).
     pub participation: f64,
     /// Whether that mode is a residual (unmodelled) one.
     pub residual: bool,
-    /// The mode's open-loop eigenvalue (upper half plane), `[re, im]`.
-    pub open_loop: [f64; 2],
+    /// The mode's open-loop eigenvalue (upper half plane).
+    #[serde(serialize_with = "crate::linalg::serialize_pair")]
+    pub open_loop: c64,
     /// `"stable"`, `"marginal"` (|Re λ| ≤ tolerance) or `"unstable"`.
     pub stability: &'static str,
 }
@@ -523,8 +532,9 @@ pub struct SpilloverOutcome {
     pub retained: usize,
     /// Modes in the full model.
     pub modes: usize,
-    /// Eigenvalues of the design model's closed loop (the first r modes only), `[re, im]`.
-    pub design_eigenvalues: Vec<[f64; 2]>,
+    /// Eigenvalues of the design model's closed loop (the first r modes only).
+    #[serde(serialize_with = "crate::linalg::serialize_pairs")]
+    pub design_eigenvalues: Vec<c64>,
     /// Every eigenvalue of the full closed loop, labelled by mode.
     pub closed_loop: Vec<SpilloverPole>,
     /// Largest real part of the full closed loop.
@@ -738,11 +748,11 @@ pub fn spillover(
             .unwrap_or((0, 0.0));
         let ol = target_roots(z[mode], w[mode])[0];
         poles.push(SpilloverPole {
-            eigenvalue: [lam.re, lam.im],
+            eigenvalue: lam,
             mode,
             participation: if total > 0.0 { big / total } else { 0.0 },
             residual: mode >= r,
-            open_loop: [ol.re, ol.im],
+            open_loop: ol,
             stability: if lam.re > tolerance {
                 "unstable"
             } else if lam.re >= -tolerance {
@@ -755,16 +765,16 @@ pub fn spillover(
     poles.sort_by(|a, b| {
         a.mode
             .cmp(&b.mode)
-            .then(b.eigenvalue[1].total_cmp(&a.eigenvalue[1]))
+            .then(b.eigenvalue.im.total_cmp(&a.eigenvalue.im))
     });
     let max_real_part = poles
         .iter()
-        .map(|p| p.eigenvalue[0])
+        .map(|p| p.eigenvalue.re)
         .fold(f64::NEG_INFINITY, f64::max);
     let residual_max_real_part = poles
         .iter()
         .filter(|p| p.residual)
-        .map(|p| p.eigenvalue[0])
+        .map(|p| p.eigenvalue.re)
         .fold(f64::NEG_INFINITY, f64::max);
     let unstable = poles
         .iter()
@@ -775,7 +785,7 @@ pub fn spillover(
     Ok(SpilloverOutcome {
         retained: r,
         modes: nm,
-        design_eigenvalues: design.iter().map(|z| [z.re, z.im]).collect(),
+        design_eigenvalues: design.clone(),
         closed_loop: poles,
         max_real_part,
         residual_max_real_part,

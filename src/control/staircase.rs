@@ -155,7 +155,7 @@ pub struct ControllabilityOutcome {
     pub stairs: Vec<usize>,
     /// Eigenvalues of the uncontrollable part `Ã₂₂`, then those of the modes the modal check
     /// certified, as `[re, im]`.
-    #[serde(serialize_with = "ser_c64")]
+    #[serde(serialize_with = "crate::linalg::serialize_pairs")]
     pub uncontrollable_eigenvalues: Vec<c64>,
     /// Every rank decision, with its margins.
     pub decisions: Vec<RankDecision>,
@@ -178,15 +178,6 @@ impl ControllabilityOutcome {
     pub fn any_close(&self) -> bool {
         self.decisions.iter().any(|d| d.close)
     }
-}
-
-pub(crate) fn ser_c64<S: serde::Serializer>(v: &[c64], s: S) -> Result<S::Ok, S::Error> {
-    use serde::ser::SerializeSeq;
-    let mut seq = s.serialize_seq(Some(v.len()))?;
-    for z in v {
-        seq.serialize_element(&[z.re, z.im])?;
-    }
-    seq.end()
 }
 
 /// Euclidean norm, scaled against underflow and overflow.

@@ -307,8 +307,9 @@ pub struct CouplingOutcome {
     pub inertia: [[f64; 3]; 3],
     /// H⁽ⁿ⁾ per mode, `h[n][α][β]` (eq 6.12), coordinates as given.
     pub h: Vec<[[f64; 3]; 3]>,
-    /// trace L⁽ᵐⁿ⁾ = Σ mᵢ φ⁽ᵐ⁾·φ⁽ⁿ⁾ (the modal mass matrix of the translational part), row-major.
-    pub l_trace: Vec<Vec<f64>>,
+    /// trace L⁽ᵐⁿ⁾ = Σ mᵢ φ⁽ᵐ⁾·φ⁽ⁿ⁾ (the modal mass matrix of the translational part).
+    #[serde(serialize_with = "crate::linalg::serialize_rows")]
+    pub l_trace: Mat<f64>,
     /// The largest |L_αβ⁽ᵐⁿ⁾| with m ≠ n (up to 10): the strongest intra-modal couplings.
     pub largest_intermodal: Vec<CouplingEntry>,
 }
@@ -324,7 +325,6 @@ pub fn coefficients(
 ) -> Result<CouplingOutcome, CouplingError> {
     let h = first_moment_coefficients(points, shapes)?;
     let l = modal_coupling_coefficients(points, shapes)?;
-    let t = l.trace();
     Ok(CouplingOutcome {
         points: points.coords.len(),
         modes: shapes.count(),
@@ -332,9 +332,7 @@ pub fn coefficients(
         center: points.center(),
         inertia: points.inertia(),
         h,
-        l_trace: (0..t.nrows())
-            .map(|i| (0..t.ncols()).map(|j| t[(i, j)]).collect())
-            .collect(),
+        l_trace: l.trace(),
         largest_intermodal: l.largest_intermodal(10),
     })
 }

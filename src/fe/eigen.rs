@@ -197,9 +197,10 @@ pub fn dense_modes(
     }
     let tol = n as f64 * f64::EPSILON * mu_max;
     if let Some(&neg) = mu.iter().find(|&&x| x < -tol) {
-        return Err(FeError::NotPositiveDefinite(format!(
-            "the mass matrix has the negative eigenvalue {neg:e}"
-        )));
+        return Err(FeError::NotPositiveDefinite {
+            what: "the mass matrix".into(),
+            why: format!("it has the negative eigenvalue {neg:e}"),
+        });
     }
     let r: Vec<usize> = (0..n).filter(|&i| mu[i] > tol).collect();
     let sidx: Vec<usize> = (0..n).filter(|&i| mu[i] <= tol).collect();
@@ -212,12 +213,12 @@ pub fn dense_modes(
     } else {
         let kss = us.transpose() * k * &us;
         let ksr = us.transpose() * k * &ur;
-        let llt = kss.llt(Side::Lower).map_err(|e| {
-            FeError::NotPositiveDefinite(format!(
-                "the stiffness on the {} massless motions is not positive definite ({e:?}): a massless mechanism",
-                sidx.len()
-            ))
-        })?;
+        let llt = kss
+            .llt(Side::Lower)
+            .map_err(|e| FeError::NotPositiveDefinite {
+                what: "the stiffness on the massless motions".into(),
+                why: format!("{} motions, {e:?}: a massless mechanism", sidx.len()),
+            })?;
         let x = llt.solve(&ksr); // K̃_ss⁻¹ K̃_sr
         let kc = &krr - ksr.transpose() * &x;
         (kc, Some(x))
@@ -261,11 +262,12 @@ pub fn dense_shift_invert(
     let a = Mat::<f64>::from_fn(n, n, |i, j| {
         0.5 * (k[(i, j)] + k[(j, i)]) - sigma * 0.5 * (m[(i, j)] + m[(j, i)])
     });
-    let llt = a.llt(Side::Lower).map_err(|e| {
-        FeError::NotPositiveDefinite(format!(
-            "K - sigma M with sigma = {sigma:e} is not positive definite ({e:?})"
-        ))
-    })?;
+    let llt = a
+        .llt(Side::Lower)
+        .map_err(|e| FeError::NotPositiveDefinite {
+            what: format!("K - sigma M with sigma = {sigma:e}"),
+            why: format!("{e:?}"),
+        })?;
     let l = llt.L().to_owned();
     let lu = l.as_ref().partial_piv_lu();
     let x = lu.solve(m); // L⁻¹ M
@@ -330,24 +332,31 @@ pub fn lowest_modes(
 ) -> Result<ModesOutcome, FeError> {
     let n = k.nrows();
     if k.ncols() != n || m.nrows() != n || m.ncols() != n {
-        return Err(FeError::Request(format!(
-            "K is {} x {}, M {} x {}: both must be square of one order",
-            k.nrows(),
-            k.ncols(),
-            m.nrows(),
-            m.ncols()
-        )));
+        return Err(FeError::Request {
+            what: "K and M",
+            why: format!(
+                "K is {} x {}, M {} x {}: both must be square of one order",
+                k.nrows(),
+                k.ncols(),
+                m.nrows(),
+                m.ncols()
+            ),
+        });
     }
     if count == 0 || count > n {
-        return Err(FeError::Request(format!(
-            "{count} modes requested of a model with {n} dof"
-        )));
+        return Err(FeError::Request {
+            what: "mode count",
+            why: format!("{count} modes requested of a model with {n} dof"),
+        });
     }
     if !(opts.tol > 0.0 && opts.tol < 1.0) || opts.block == 0 {
-        return Err(FeError::Request(format!(
-            "tolerance {} must be in (0, 1) and the block size {} positive",
-            opts.tol, opts.block
-        )));
+        return Err(FeError::Request {
+            what: "mode options",
+            why: format!(
+                "tolerance {} must be in (0, 1) and the block size {} positive",
+                opts.tol, opts.block
+            ),
+        });
     }
     if let Some(v) = k
         .as_ref()
@@ -356,9 +365,10 @@ pub fn lowest_modes(
         .chain(m.as_ref().val())
         .find(|v| !v.is_finite())
     {
-        return Err(FeError::Request(format!(
-            "K or M holds the non-finite value {v}"
-        )));
+        return Err(FeError::Request {
+            what: "K and M",
+            why: format!("they hold the non-finite value {v}"),
+        });
     }
     let trace = |a: &SparseColMat<usize, f64>| -> f64 {
         let rows = a.as_ref().symbolic().row_idx();
@@ -380,15 +390,23 @@ pub fn lowest_modes(
         }
         let sigma = match opts.shift {
             Some(s) if s.is_finite() => s,
-            Some(s) => return Err(FeError::Request(format!("shift {s} is not finite"))),
+            Some(s) => {
+                return Err(FeError::Request {
+                    what: "shift",
+                    why: format!("{s} is not finite"),
+                })
+            }
             None => -1e-8 * trace(k) / tm,
         };
         let (lam, phi) = dense_shift_invert(to_dense(k).as_ref(), to_dense(m).as_ref(), sigma)?;
         if count > lam.len() {
-            return Err(FeError::Request(format!(
-                "{count} modes requested, but only {} dof carry mass",
-                lam.len()
-            )));
+            return Err(FeError::Request {
+                what: "mode count",
+                why: format!(
+                    "{count} modes requested, but only {} dof carry mass",
+                    lam.len()
+                ),
+            });
         }
         let lam: Vec<f64> = lam[..count].to_vec();
         let phi = phi.subcols(0, count).to_owned();
@@ -405,7 +423,10 @@ pub fn lowest_modes(
     }
     match opts.shift {
         Some(s) if s.is_finite() => krylov(k, m, count, s, opts),
-        Some(s) => Err(FeError::Request(format!("shift {s} is not finite"))),
+        Some(s) => Err(FeError::Request {
+            what: "shift",
+            why: format!("{s} is not finite"),
+        }),
         None => {
             // Never σ = 0: a free-free K is singular, yet its Cholesky factorisation may
             // "succeed" on rounding-level pivots and return a useless factor. A first pass with
@@ -555,8 +576,10 @@ fn shifted_matrix(
             }
         }
     }
-    SparseColMat::try_new_from_triplets(n, n, &t)
-        .map_err(|e| FeError::Request(format!("K - sigma M: {e:?}")))
+    SparseColMat::try_new_from_triplets(n, n, &t).map_err(|e| FeError::Request {
+        what: "K - sigma M",
+        why: format!("{e:?}"),
+    })
 }
 
 /// `K − σM` and its sparse Cholesky factor; an indefinite `K − σM` is an error.
@@ -566,11 +589,12 @@ fn factor_shifted(
     sigma: f64,
 ) -> Result<Shifted, FeError> {
     let a = shifted_matrix(k, m, sigma)?;
-    let llt = a.sp_cholesky(Side::Lower).map_err(|e| {
-        FeError::NotPositiveDefinite(format!(
-            "K - sigma M with sigma = {sigma:e} is not positive definite ({e:?})"
-        ))
-    })?;
+    let llt = a
+        .sp_cholesky(Side::Lower)
+        .map_err(|e| FeError::NotPositiveDefinite {
+            what: format!("K - sigma M with sigma = {sigma:e}"),
+            why: format!("{e:?}"),
+        })?;
     Ok((a, llt))
 }
 

@@ -34,16 +34,36 @@ pub const DOF: usize = 6;
 /// Errors of the finite-element kernels.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FeError {
-    /// A node, element or property that cannot be used; the message names it.
-    #[error("{0}")]
-    Model(String),
+    /// A node, element, section, point mass or support that cannot be used.
+    #[error("{item}: {why}")]
+    Item {
+        /// The item, as the model numbers it ("frame 3 (0-based)", "node 1101").
+        item: String,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// A property outside its range.
+    #[error("{what} = {value}: {why}")]
+    Value {
+        /// The property, with its item ("section 0 (0-based): E").
+        what: String,
+        /// The value.
+        value: f64,
+        /// The rule.
+        why: &'static str,
+    },
     /// The model has no free dof with mass.
     #[error("the model has no free degree of freedom with mass: nothing vibrates")]
     Empty,
     /// A factorisation failed: K − σM is not positive definite (a mechanism with mass, a
     /// negative stiffness, or a shift above an eigenvalue).
-    #[error("{0}")]
-    NotPositiveDefinite(String),
+    #[error("{what} is not positive definite: {why}")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: String,
+        /// What the factorisation or the eigenvalues showed.
+        why: String,
+    },
     /// The eigensolver did not converge.
     #[error("{what}: {detail}")]
     NoConvergence {
@@ -52,9 +72,14 @@ pub enum FeError {
         /// Iterations and residuals.
         detail: String,
     },
-    /// Bad options or requests.
-    #[error("{0}")]
-    Request(String),
+    /// A request the solver cannot serve: shapes, counts, options.
+    #[error("{what}: {why}")]
+    Request {
+        /// What was asked.
+        what: &'static str,
+        /// Why it cannot be served.
+        why: String,
+    },
 }
 
 /// Cross-section and material of a frame element (SI: Pa, m², m⁴, kg/m³). As a serde record
@@ -193,20 +218,31 @@ impl Assembled {
     }
 }
 
-fn bad(m: String) -> FeError {
-    FeError::Model(m)
+fn item(item: impl Into<String>, why: impl Into<String>) -> FeError {
+    FeError::Item {
+        item: item.into(),
+        why: why.into(),
+    }
 }
 
 fn positive(what: &str, v: f64) -> Result<(), FeError> {
     if !(v.is_finite() && v > 0.0) {
-        return Err(bad(format!("{what} = {v}: must be finite and > 0")));
+        return Err(FeError::Value {
+            what: what.to_string(),
+            value: v,
+            why: "must be finite and > 0",
+        });
     }
     Ok(())
 }
 
 fn non_negative(what: &str, v: f64) -> Result<(), FeError> {
     if !(v.is_finite() && v >= 0.0) {
-        return Err(bad(format!("{what} = {v}: must be finite and >= 0")));
+        return Err(FeError::Value {
+            what: what.to_string(),
+            value: v,
+            why: "must be finite and >= 0",
+        });
     }
     Ok(())
 }
@@ -242,16 +278,17 @@ fn local_frame(
     let d = sub(b, a);
     let l = norm(d);
     if !(l > 0.0 && l.is_finite()) {
-        return Err(bad(format!("{what}: its nodes coincide (length {l})")));
+        return Err(item(what, format!("its nodes coincide (length {l})")));
     }
     let ex = scale(d, 1.0 / l);
     let z = cross(ex, v);
     let nz = norm(z);
     // the orientation must make an angle of more than ~1e-6 rad with the element
     if !(nz > 1e-6 * norm(v)) || !nz.is_finite() {
-        return Err(bad(format!(
-            "{what}: the orientation vector {v:?} is parallel to the element (or zero)"
-        )));
+        return Err(item(
+            what,
+            format!("the orientation vector {v:?} is parallel to the element (or zero)"),
+        ));
     }
     let ez = scale(z, 1.0 / nz);
     let ey = cross(ez, ex);
@@ -372,24 +409,29 @@ impl FeModel {
     /// nodes with usable orientation, positive properties, supports in range.
     ///
     /// # Errors
-    /// [`FeError::Model`] naming the node, element or property.
+    /// [`FeError::Item`] naming the node, element, section, point mass or support;
+    /// [`FeError::Value`] naming the property out of range.
     pub fn validate(&self) -> Result<(), FeError> {
         let n = self.nodes.len();
         if self.ids.len() != n {
-            return Err(bad(format!(
-                "{} node ids for {n} nodes: one id per node",
-                self.ids.len()
-            )));
+            return Err(item(
+                "node ids",
+                format!("{} ids for {n} nodes: one id per node", self.ids.len()),
+            ));
         }
         let mut seen = HashMap::with_capacity(n);
         for (i, (&id, x)) in self.ids.iter().zip(&self.nodes).enumerate() {
             if let Some(j) = seen.insert(id, i) {
-                return Err(bad(format!(
-                    "node id {id} is used by nodes {j} and {i} (0-based)"
-                )));
+                return Err(item(
+                    format!("node id {id}"),
+                    format!("is used by nodes {j} and {i} (0-based)"),
+                ));
             }
             if x.iter().any(|c| !c.is_finite()) {
-                return Err(bad(format!("node {id}: coordinates {x:?} are not finite")));
+                return Err(item(
+                    format!("node {id}"),
+                    format!("coordinates {x:?} are not finite"),
+                ));
             }
         }
         for (k, s) in self.sections.iter().enumerate() {
@@ -404,15 +446,13 @@ impl FeModel {
         }
         let node_ok = |e: &str, nodes: [usize; 2]| -> Result<(), FeError> {
             if nodes[0] >= n || nodes[1] >= n {
-                return Err(bad(format!(
-                    "{e}: node index {nodes:?} out of range ({n} nodes)"
-                )));
+                return Err(item(
+                    e,
+                    format!("node index {nodes:?} out of range ({n} nodes)"),
+                ));
             }
             if nodes[0] == nodes[1] {
-                return Err(bad(format!(
-                    "{e}: both ends on node {}",
-                    self.ids[nodes[0]]
-                )));
+                return Err(item(e, format!("both ends on node {}", self.ids[nodes[0]])));
             }
             Ok(())
         };
@@ -420,7 +460,7 @@ impl FeModel {
             let e = format!("frame {k} (0-based)");
             node_ok(&e, f.nodes)?;
             if f.section >= self.sections.len() {
-                return Err(bad(format!("{e}: section {} does not exist", f.section)));
+                return Err(item(e, format!("section {} does not exist", f.section)));
             }
             local_frame(
                 self.nodes[f.nodes[0]],
@@ -435,12 +475,15 @@ impl FeModel {
             positive(&format!("{e}: EA"), b.ea)?;
             non_negative(&format!("{e}: mass per length"), b.mass_per_length)?;
             if norm(sub(self.nodes[b.nodes[1]], self.nodes[b.nodes[0]])) == 0.0 {
-                return Err(bad(format!("{e}: its nodes coincide")));
+                return Err(item(e, "its nodes coincide"));
             }
         }
         for (k, p) in self.point_masses.iter().enumerate() {
             if p.node >= n {
-                return Err(bad(format!("point mass {k}: node {} out of range", p.node)));
+                return Err(item(
+                    format!("point mass {k}"),
+                    format!("node {} out of range", p.node),
+                ));
             }
             non_negative(&format!("point mass {k}: mass"), p.mass)?;
             for (a, &v) in p.inertia.iter().enumerate() {
@@ -449,9 +492,10 @@ impl FeModel {
         }
         for &(node, d) in &self.supports {
             if node >= n || d >= DOF {
-                return Err(bad(format!(
-                    "support (node {node}, dof {d}) out of range ({n} nodes, dof 0-5)"
-                )));
+                return Err(item(
+                    format!("support (node {node}, dof {d})"),
+                    format!("out of range ({n} nodes, dof 0-5)"),
+                ));
             }
         }
         Ok(())
@@ -582,8 +626,10 @@ impl FeModel {
                 .filter(|&&(i, j, _)| index[i] != usize::MAX && index[j] != usize::MAX)
                 .map(|&(i, j, v)| Triplet::new(index[i], index[j], v))
                 .collect();
-            SparseColMat::try_new_from_triplets(na, na, &trip)
-                .map_err(|e| bad(format!("sparse assembly failed: {e:?}")))
+            SparseColMat::try_new_from_triplets(na, na, &trip).map_err(|e| FeError::Request {
+                what: "sparse assembly",
+                why: format!("{e:?}"),
+            })
         };
         Ok(Assembled {
             k: build(&kt)?,

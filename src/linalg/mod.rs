@@ -174,13 +174,6 @@ pub fn sparse_from_dense(a: faer::MatRef<'_, f64>) -> faer::sparse::SparseColMat
     faer::sparse::SparseColMat::new(symbolic, vals)
 }
 
-/// A matrix as row-major nested vectors (the JSON summaries).
-pub(crate) fn rows(m: &faer::Mat<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows())
-        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-        .collect()
-}
-
 /// Serialises a matrix as row-major nested sequences, for `#[serde(serialize_with = …)]` on
 /// outcome fields that hold a matrix (JSON output).
 ///
@@ -197,6 +190,31 @@ pub(crate) fn serialize_rows<S: serde::Serializer>(
         seq.serialize_element(&row)?;
     }
     seq.end()
+}
+
+/// Serialises complex numbers as `[re, im]` pairs, for `#[serde(serialize_with = …)]` (JSON
+/// output).
+///
+/// # Errors
+/// The serializer's.
+pub(crate) fn serialize_pairs<S: serde::Serializer>(
+    v: &[faer::c64],
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(v.len()))?;
+    for z in v {
+        seq.serialize_element(&[z.re, z.im])?;
+    }
+    seq.end()
+}
+
+/// Serialises one complex number as an `[re, im]` pair.
+///
+/// # Errors
+/// The serializer's.
+pub(crate) fn serialize_pair<S: serde::Serializer>(z: &faer::c64, s: S) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&[z.re, z.im], s)
 }
 
 /// Largest absolute entry.

@@ -27,8 +27,11 @@ pub enum ModelError {
     #[error(transparent)]
     Linalg(#[from] crate::linalg::LinalgError),
     /// The mass matrix cannot be inverted as a mass matrix must be.
-    #[error("mass matrix is not symmetric positive definite: {0}")]
-    MassNotPositiveDefinite(String),
+    #[error("mass matrix is not symmetric positive definite: {why}")]
+    MassNotPositiveDefinite {
+        /// What the check or the factorisation found.
+        why: String,
+    },
     /// A grid point's degree of freedom that does not parse (`GRID:DOF`, dof 1–6 or T1…R3).
     #[error("'{text}': {why}")]
     BadGridDof {
@@ -124,11 +127,13 @@ pub fn second_order_to_state_space(
     for i in 0..n {
         for j in 0..i {
             if (m[(i, j)] - m[(j, i)]).abs() > sym_tol {
-                return Err(ModelError::MassNotPositiveDefinite(format!(
-                    "M({i},{j}) = {} but M({j},{i}) = {} (0-based)",
-                    m[(i, j)],
-                    m[(j, i)]
-                )));
+                return Err(ModelError::MassNotPositiveDefinite {
+                    why: format!(
+                        "M({i},{j}) = {} but M({j},{i}) = {} (0-based)",
+                        m[(i, j)],
+                        m[(j, i)]
+                    ),
+                });
             }
         }
     }
@@ -138,7 +143,9 @@ pub fn second_order_to_state_space(
     if n > 0 {
         let llt = m
             .llt(Side::Lower)
-            .map_err(|e| ModelError::MassNotPositiveDefinite(format!("Cholesky failed: {e:?}")))?;
+            .map_err(|e| ModelError::MassNotPositiveDefinite {
+                why: format!("Cholesky failed: {e:?}"),
+            })?;
         use faer::linalg::solvers::Solve;
         let mk = llt.solve(k);
         let md = llt.solve(d);

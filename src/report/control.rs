@@ -217,11 +217,7 @@ fn modal_decoupling_plate() -> Result<(PoleMap, f64, f64), ReportError> {
         title: "plate-like model (3 rigid + 3 elastic modes, 6 actuators), 20 % / 10 % damping"
             .into(),
         open_loop: plate_open,
-        closed_loop: dec
-            .closed_loop_eigenvalues
-            .iter()
-            .map(|z| c64::new(z[0], z[1]))
-            .collect(),
+        closed_loop: dec.closed_loop_eigenvalues.clone(),
     };
     Ok((map, zeta20, zeta10))
 }
@@ -293,11 +289,7 @@ fn spillover_beam() -> Result<(PoleMap, f64, usize), ReportError> {
             sp.unstable.len()
         ),
         open_loop: dense_eigenvalues(fa.as_ref()).map_err(|e| kerr("beam")(e.into()))?,
-        closed_loop: sp
-            .closed_loop
-            .iter()
-            .map(|p| c64::new(p.eigenvalue[0], p.eigenvalue[1]))
-            .collect(),
+        closed_loop: sp.closed_loop.iter().map(|p| p.eigenvalue).collect(),
     };
     Ok((map, sp.residual_max_real_part, sp.unstable.len()))
 }

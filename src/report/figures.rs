@@ -488,7 +488,7 @@ pub fn hoop_column_figures() -> Result<Vec<Figure>, ReportError> {
             [(re, im), (re, -im)]
         })
         .collect();
-    let pts = |v: &[[f64; 2]]| v.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>();
+    let pts = |v: &[faer::c64]| v.iter().map(|p| (p.re, p.im)).collect::<Vec<_>>();
     let poles = Figure {
         id: "hoop_column_poles".into(),
         title: "Hoop/Column-like model: closed-loop poles, LQR on the first 13 of 34 modes with Table 5.1's 13 actuators".into(),
@@ -513,11 +513,11 @@ pub fn hoop_column_figures() -> Result<Vec<Figure>, ReportError> {
                 },
                 Series {
                     label: "full loop, ideal sensing".into(),
-                    points: ideal.closed_loop.iter().map(|p| (p.eigenvalue[0], p.eigenvalue[1])).collect(),
+                    points: ideal.closed_loop.iter().map(|p| (p.eigenvalue.re, p.eigenvalue.im)).collect(),
                 },
                 Series {
                     label: "full loop, collocated sensors".into(),
-                    points: coll.closed_loop.iter().map(|p| (p.eigenvalue[0], p.eigenvalue[1])).collect(),
+                    points: coll.closed_loop.iter().map(|p| (p.eigenvalue.re, p.eigenvalue.im)).collect(),
                 },
             ],
         }],

@@ -70,6 +70,19 @@ pub enum StructureError {
         /// Columns.
         ncols: usize,
     },
+    /// An entry above the block diagonal of a block-lower-triangular order: the order is not
+    /// the one the blocks claim.
+    #[error("entry ({row}, {col}) (0-based) couples block {row_block} to the later block {col_block}: the order is not block lower triangular")]
+    AboveTheBlocks {
+        /// 0-based row.
+        row: usize,
+        /// 0-based column.
+        col: usize,
+        /// The row's block.
+        row_block: usize,
+        /// The column's block.
+        col_block: usize,
+    },
     /// The zero threshold is negative, NaN or infinite.
     #[error("zero tolerance {0} is invalid: it must be finite and >= 0")]
     BadZeroTolerance(f64),

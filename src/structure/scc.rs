@@ -692,12 +692,20 @@ fn pearce<S: Succ>(g: &S, size: usize, starts: impl Iterator<Item = usize>) -> V
 }
 
 /// Checks that `scc` is a valid block-lower-triangular decomposition of `a`: every state in
-/// exactly one block, and `block_of[i] ≥ block_of[j]` for every nonzero `a_ij`. Returns the first
-/// offending entry. (Strong connectivity inside each block is checked separately in the tests.)
-pub fn check_block_lower_triangular(a: &Pattern, scc: &Scc) -> Result<(), (usize, usize)> {
-    for (i, j) in a.entries() {
-        if scc.block_of[i] < scc.block_of[j] {
-            return Err((i, j));
+/// exactly one block, and `block_of[i] ≥ block_of[j]` for every nonzero `a_ij`.
+/// (Strong connectivity inside each block is checked separately in the tests.)
+///
+/// # Errors
+/// [`StructureError::AboveTheBlocks`] naming the first offending entry.
+pub fn check_block_lower_triangular(a: &Pattern, scc: &Scc) -> Result<(), StructureError> {
+    for (row, col) in a.entries() {
+        if scc.block_of[row] < scc.block_of[col] {
+            return Err(StructureError::AboveTheBlocks {
+                row,
+                col,
+                row_block: scc.block_of[row],
+                col_block: scc.block_of[col],
+            });
         }
     }
     Ok(())

@@ -110,8 +110,8 @@ fn print(out: &mut String, r: &ClosedLoopOutcome) {
             "  mode {:>2}: open-loop zeta {:.4}, closed-loop least damped pole {:.4e} {:+.4e}i, zeta {:.4}",
             m.mode,
             m.open_loop_damping,
-            m.closed_loop[0],
-            m.closed_loop[1],
+            m.closed_loop.re,
+            m.closed_loop.im,
             m.closed_loop_damping
         );
     }
