@@ -1470,3 +1470,79 @@ fn closed_loop_cli_scenarios_and_bad_files() {
     );
     assert!(!bad_csv.exists());
 }
+
+/// Work that cannot finish in reasonable time is refused up front, naming the reason; a long run
+/// stops at once on Ctrl-C with exit code 130, no output and no partial file.
+#[test]
+fn unbounded_work_is_refused_and_ctrl_c_stops_cleanly() {
+    // 401 decoupled states, an input each: the staircase runs, the O(n^4) PBH margins are
+    // refused by default
+    let n = 401;
+    let mut a = format!("%%MatrixMarket matrix coordinate real general\n{n} {n} {n}\n");
+    let mut b = format!("%%MatrixMarket matrix coordinate real general\n{n} {n} {n}\n");
+    for i in 1..=n {
+        a.push_str(&format!("{i} {i} -{}\n", 1.0 + i as f64 / n as f64));
+        b.push_str(&format!("{i} {i} 1\n"));
+    }
+    let a = tmp("diag401.mtx", a.as_bytes());
+    let b = tmp("b401.mtx", b.as_bytes());
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    assert_clean_error(&["controllability", "--a", a, "--b", b], "--no-pbh");
+    let (code, out, err) = run(&["controllability", "--a", a, "--b", b, "--no-pbh"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("controllable"), "{out}");
+    // a matrix beyond the dense limit
+    let big = tmp(
+        "big.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n4001 4001 1\n1 1 1\n",
+    );
+    assert_clean_error(&["charpoly", big.to_str().unwrap()], "dense limit");
+    // Leverrier beyond its order
+    let mid = tmp(
+        "mid.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n300 300 1\n1 1 1\n",
+    );
+    assert_clean_error(
+        &["charpoly", mid.to_str().unwrap(), "--method", "leverrier"],
+        "256",
+    );
+    // Ctrl-C in the middle of a 400-state PBH run (minutes of work)
+    let n = 400;
+    let mut a4 = format!("%%MatrixMarket matrix array real general\n{n} {n}\n");
+    for k in 0..n * n {
+        a4.push_str(&format!("{}\n", ((k * 7919) % 1000) as f64 / 1000.0 - 0.5));
+    }
+    let a4 = tmp("a400.mtx", a4.as_bytes());
+    let mut b4 = format!("%%MatrixMarket matrix array real general\n{n} 1\n");
+    for k in 0..n {
+        b4.push_str(&format!("{}\n", ((k * 104729) % 997) as f64 / 997.0));
+    }
+    let b4 = tmp("b400.mtx", b4.as_bytes());
+    let child = bin()
+        .args([
+            "controllability",
+            "--a",
+            a4.to_str().unwrap(),
+            "--b",
+            b4.to_str().unwrap(),
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let started = std::time::Instant::now();
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        started.elapsed().as_secs_f64() < 5.0,
+        "did not stop at once"
+    );
+    assert_eq!(out.status.code(), Some(130), "{out:?}");
+    assert!(out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
+}

@@ -351,6 +351,15 @@ fn refinement_never_raises_the_lowest_frequency() {
 
 #[test]
 fn bad_models_are_errors() {
+    // a Krylov basis beyond its limit is refused before it is allocated
+    let lat = flexspace::fe::lattice_model(4, 4, 200, 1.0, flexspace::fe::LATTICE_SECTION);
+    let a = lat.assemble().unwrap();
+    let n = a.dofs.len();
+    assert!(n * n > flexspace::fe::eigen::MAX_BASIS_VALUES);
+    let mut o = flexspace::fe::eigen::ModeOptions::default();
+    o.max_dim = Some(n);
+    let e = flexspace::fe::eigen::lowest_modes(&a.k, &a.m, 10, &o).unwrap_err();
+    assert!(e.to_string().contains("Krylov basis"), "{e}");
     let s = tube();
     let good = line_model([0.0; 3], [1.0, 0.0, 0.0], 2, s, [0.0, 1.0, 0.0], 1);
     let mut m = good.clone();

@@ -136,6 +136,22 @@ fn normal_equations_lose_the_rank_that_the_svd_keeps() {
 
 #[test]
 fn bad_input_is_an_error() {
+    // a block beyond the limit is refused before its dense storage is allocated
+    let mut opts = EigOptions::default();
+    opts.max_block = 2;
+    let ring = faer::mat![[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]];
+    assert!(matches!(
+        eigenvalues_by_blocks(sparse_from_dense(ring.as_ref()).as_ref(), &opts),
+        Err(LinalgError::TooLarge { n: 3, limit: 2, .. })
+    ));
+    opts.max_block = 3;
+    assert!(eigenvalues_by_blocks(sparse_from_dense(ring.as_ref()).as_ref(), &opts).is_ok());
+    // Leverrier beyond its order
+    let big = faer::Mat::<f64>::identity(LEVERRIER_MAX_ORDER + 1, LEVERRIER_MAX_ORDER + 1);
+    assert!(matches!(
+        charpoly(big.as_ref(), &CharpolyMethod::Leverrier.into()),
+        Err(LinalgError::TooLarge { .. })
+    ));
     let nan = faer::mat![[1.0, f64::NAN]];
     assert!(matches!(
         numerical_rank(nan.as_ref(), RankTolerance::Default),

@@ -329,6 +329,10 @@ pub enum ClosedLoopError {
     HoopColumn(#[from] crate::hoop_column::HoopColumnError),
 }
 
+/// Most modes of a scenario's structure (the propagator `e^{A_cl Δt}` is a dense 2N × 2N matrix:
+/// 4000² values and O(N³) work).
+pub const MAX_MODES: usize = 2000;
+
 fn spec(field: &'static str, value: impl ToString, why: impl Into<String>) -> ClosedLoopError {
     ClosedLoopError::Spec {
         field,
@@ -354,10 +358,18 @@ pub fn parse_scenario(
 /// node; rigid-body modes (ω at most 10⁻⁶ of the largest) exactly 0.
 ///
 /// # Errors
-/// [`ClosedLoopError::Spec`] for `modes = 0`; the model's and the eigensolver's errors.
+/// [`ClosedLoopError::Spec`] for `modes = 0` or above [`MAX_MODES`]; the model's and the
+/// eigensolver's errors.
 pub fn structure(source: &StructureSource, modes: usize) -> Result<Structure, ClosedLoopError> {
     if modes == 0 {
         return Err(spec("model.modes", 0, "at least one mode is needed"));
+    }
+    if modes > MAX_MODES {
+        return Err(spec(
+            "model.modes",
+            modes,
+            format!("at most {MAX_MODES}: the closed loop is propagated by a dense 2N x 2N matrix"),
+        ));
     }
     match source {
         StructureSource::HoopColumn(hc) => {

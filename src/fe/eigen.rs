@@ -9,6 +9,10 @@ use serde::Serialize;
 
 use super::FeError;
 
+/// Largest number of values of the Krylov basis of [`lowest_modes`] (2²⁸: 2 GiB for the basis,
+/// as much again for its image): a request beyond it is refused before anything is allocated.
+pub const MAX_BASIS_VALUES: usize = 1 << 28;
+
 /// Options of [`lowest_modes`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -321,7 +325,8 @@ pub fn dense_shift_invert(
 /// finer mesh converges more slowly (pass a shift).
 ///
 /// # Errors
-/// [`FeError::Request`] (count 0 or more than the dof with mass, bad options),
+/// [`FeError::Request`] (count 0 or more than the dof with mass, a Krylov basis beyond
+/// [`MAX_BASIS_VALUES`], bad options),
 /// [`FeError::NotPositiveDefinite`] (K − σM not positive definite: σ above an eigenvalue, a
 /// massless mechanism), [`FeError::NoConvergence`] (the largest residual at `max_dim`).
 pub fn lowest_modes(
@@ -490,6 +495,16 @@ fn krylov(
         .unwrap_or_else(|| (20 * count).max(400))
         .min(n)
         .max(count.min(n));
+    // Q and AQ hold n × max_dim values each, refused before they are allocated
+    if (n as u128) * (max_dim as u128) > MAX_BASIS_VALUES as u128 {
+        return Err(FeError::Request {
+            what: "mode count",
+            why: format!(
+                "{count} modes requested of a model with {n} dof: the Krylov basis of dimension {max_dim} would hold {} values, beyond the limit {MAX_BASIS_VALUES}",
+                n as u128 * max_dim as u128
+            ),
+        });
+    }
     let mut rng = SplitMix64 { state: opts.seed };
     // The basis Q is orthonormal in the A-inner product, A = K − σM positive definite: the
     // operator (K − σM)⁻¹M is self-adjoint in it, and — unlike the M-inner product — it is

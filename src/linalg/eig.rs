@@ -8,7 +8,7 @@ use super::{check_finite, ldexp, max_abs, pow2_exponent, LinalgError};
 use crate::structure::{strongly_connected_components, Pattern, StructureError};
 
 /// Options for [`eigenvalues_by_blocks`].
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct EigOptions {
     /// Entries with `|a| ≤ zero_tol` are dropped from the *pattern* that decides the blocks
@@ -16,6 +16,18 @@ pub struct EigOptions {
     /// its size divided by the separation of the blocks' spectra; inside a block the exact values
     /// are used.
     pub zero_tol: f64,
+    /// Largest order of a strongly connected block (default 10 000: 800 MB of dense storage
+    /// and O(b³) work): a larger block is refused before it is allocated.
+    pub max_block: usize,
+}
+
+impl Default for EigOptions {
+    fn default() -> Self {
+        EigOptions {
+            zero_tol: 0.0,
+            max_block: 10_000,
+        }
+    }
 }
 
 /// The eigenvalues of a matrix as the union of those of its diagonal blocks.
@@ -71,7 +83,8 @@ fn ser_complex_blocks<S: serde::Serializer>(v: &[Vec<c64>], s: S) -> Result<S::O
 ///
 /// # Errors
 /// [`LinalgError::NotSquare`], [`LinalgError::NonFinite`] (naming the entry),
-/// [`LinalgError::BadTolerance`], [`LinalgError::NoConvergence`] (naming the block).
+/// [`LinalgError::BadTolerance`], [`LinalgError::NoConvergence`] (naming the block),
+/// [`LinalgError::TooLarge`] for a block beyond [`EigOptions::max_block`].
 ///
 /// # Examples
 /// ```
@@ -117,6 +130,14 @@ pub fn eigenvalues_by_blocks(
     let mut eigenvalues = Vec::with_capacity(scc.len());
     for (b, members) in scc.blocks().enumerate() {
         let m = members.len();
+        if m > opts.max_block {
+            return Err(LinalgError::TooLarge {
+                what: "the dense eigenvalue solve of one strongly connected block",
+                n: m,
+                limit: opts.max_block,
+                why: "O(b^3) time and O(b^2) memory for a block of order b (EigOptions::max_block)",
+            });
+        }
         for (k, &s) in members.iter().enumerate() {
             local[s] = k;
         }

@@ -9,8 +9,10 @@ use flexspace::structure::Pattern;
 
 use crate::output::{usage, CliError};
 
-/// Largest order accepted for dense kernels from a file (a 10⁴ × 10⁴ dense matrix is 800 MB).
-pub const MAX_DENSE_ORDER: usize = 10_000;
+/// Largest order accepted for the dense O(n³) commands (charpoly, controllability, care, lqr,
+/// place, eig's blocks, actuators' modes): beyond it a solve no longer finishes in minutes on
+/// one core, so the request is refused up front.
+pub const MAX_DENSE_ORDER: usize = 4000;
 
 /// The whole text of a file.
 pub fn read_text(path: &Path) -> Result<String, CliError> {
@@ -43,7 +45,7 @@ pub fn read_dense(path: &Path) -> Result<faer::Mat<f64>, CliError> {
     let (r, c) = (m.matrix.nrows(), m.matrix.ncols());
     if r > MAX_DENSE_ORDER || c > MAX_DENSE_ORDER {
         return Err(usage(format!(
-            "{}: {r} x {c} exceeds the dense limit {MAX_DENSE_ORDER}",
+            "{}: {r} x {c} exceeds the dense limit {MAX_DENSE_ORDER} (O(n^3) work)",
             path.display()
         )));
     }

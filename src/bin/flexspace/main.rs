@@ -125,6 +125,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    output::stop_cleanly_on_interrupt();
     // Output is assembled first and written once: an error leaves stdout empty (no partial
     // output), and a closed pipe (`| head`) ends the program quietly instead of panicking.
     let mut out = String::new();

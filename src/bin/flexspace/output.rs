@@ -69,6 +69,15 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
     write_atomic_with(path, |w| w.write_all(text.as_bytes()))
 }
 
+/// The `.partial` files being written: an interrupt removes them before the program exits.
+static PARTIAL: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn partial_files() -> std::sync::MutexGuard<'static, Vec<std::path::PathBuf>> {
+    PARTIAL
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
 /// As [`write_atomic`], the content streamed by `fill` into a buffered writer.
 pub fn write_atomic_with(
     path: &Path,
@@ -77,17 +86,33 @@ pub fn write_atomic_with(
     use std::io::Write as _;
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     let tmp = path.with_extension(format!("{ext}.partial"));
+    partial_files().push(tmp.clone());
     let written = std::fs::File::create(&tmp).and_then(|f| {
         let mut w = std::io::BufWriter::new(f);
         fill(&mut w)?;
         w.flush()
     });
-    written
+    let result = written
         .and_then(|()| std::fs::rename(&tmp, path))
         .map_err(|e| {
             let _ = std::fs::remove_file(&tmp);
             usage(format!("{}: {e}", path.display()))
-        })
+        });
+    partial_files().retain(|p| p != &tmp);
+    result
+}
+
+/// On Ctrl-C (SIGINT): remove the `.partial` files being written, say so, exit with 130. Work
+/// stops at once and no partial output is left behind; stdout, written only at the end, stays
+/// empty.
+pub fn stop_cleanly_on_interrupt() {
+    let _ = ctrlc::set_handler(|| {
+        for p in partial_files().iter() {
+            let _ = std::fs::remove_file(p);
+        }
+        eprintln!("interrupted");
+        std::process::exit(130);
+    });
 }
 
 /// Writes the assembled output to stdout once; a closed pipe ends quietly.

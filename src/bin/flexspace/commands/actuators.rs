@@ -174,6 +174,14 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
             args.modes.display()
         )));
     }
+    if f.data.modes() > crate::input::MAX_DENSE_ORDER {
+        return Err(usage(format!(
+            "{}: {} modes exceed the dense limit {} (the staircase check is O(modes^3))",
+            args.modes.display(),
+            f.data.modes(),
+            crate::input::MAX_DENSE_ORDER
+        )));
+    }
     let mut mo = ModalActuatorsOptions::default();
     mo.zero_tol = args.zero_tol;
     let o = modal_actuators(&f.data, &acts, &mo)?;

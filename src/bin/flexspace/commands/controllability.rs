@@ -38,6 +38,9 @@ pub struct Args {
     json: bool,
 }
 
+/// Largest order for which the PBH margins and the distance estimate (O(n⁴)) run by default.
+const PBH_MAX_ORDER: usize = 400;
+
 /// The output of `flexspace controllability`.
 #[derive(Clone, Debug, Serialize)]
 struct Summary {
@@ -119,6 +122,13 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
         )));
     }
     let read = ms(t0);
+    if !args.no_pbh && a.nrows() > PBH_MAX_ORDER {
+        return Err(usage(format!(
+            "{}: n = {} > {PBH_MAX_ORDER}: the PBH margins and the distance estimate take O(n^4) work, beyond reasonable time; give --no-pbh for the staircase verdict alone",
+            args.a.display(),
+            a.nrows()
+        )));
+    }
     let staircase = if args.time_staircase {
         Some(time_staircase(&a, &b)?)
     } else {

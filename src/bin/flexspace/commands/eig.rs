@@ -65,6 +65,7 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
     let t = Instant::now();
     let mut opts = EigOptions::default();
     opts.zero_tol = args.zero_tol;
+    opts.max_block = crate::input::MAX_DENSE_ORDER;
     let by_block = eigenvalues_by_blocks(m.matrix.as_ref(), &opts)?;
     let eig = ms(t);
     Ok(Summary {
