@@ -398,6 +398,38 @@ fn header(lines: &mut Lines<'_>, name: &str) -> Result<Header, IoError> {
     })
 }
 
+/// The value of entry (i, j) (0-based) on a line: a number of the field, finite.
+fn checked_value(
+    tok: &[u8],
+    field: MtxField,
+    name: &str,
+    line: usize,
+    i: usize,
+    j: usize,
+) -> Result<f64, IoError> {
+    let v = value(tok, field).ok_or_else(|| {
+        at(
+            name,
+            line,
+            format!(
+                "entry ({}, {}): '{}' is not {} number",
+                i + 1,
+                j + 1,
+                shown(tok),
+                if field == MtxField::Integer {
+                    "an integer"
+                } else {
+                    "a real"
+                }
+            ),
+        )
+    })?;
+    if !v.is_finite() {
+        return Err(not_finite(name, line, i, j, tok));
+    }
+    Ok(v)
+}
+
 /// The error for a NaN or infinite value at (i, j) (0-based) on a line.
 fn not_finite(name: &str, line: usize, i: usize, j: usize, tok: &[u8]) -> IoError {
     at(
@@ -517,27 +549,9 @@ fn coordinate_entries(lines: &mut Lines<'_>, h: &Header, name: &str) -> Result<T
         t.rows.push(i);
         t.cols.push(j);
         if per == 3 {
-            let v = value(fields[2], h.field).ok_or_else(|| {
-                at(
-                    name,
-                    ln,
-                    format!(
-                        "entry ({}, {}): '{}' is not {} number",
-                        i + 1,
-                        j + 1,
-                        shown(fields[2]),
-                        if h.field == MtxField::Integer {
-                            "an integer"
-                        } else {
-                            "a real"
-                        }
-                    ),
-                )
-            })?;
-            if !v.is_finite() {
-                return Err(not_finite(name, ln, i as usize, j as usize, fields[2]));
-            }
-            t.vals.push(v);
+            t.vals.push(checked_value(
+                fields[2], h.field, name, ln, i as usize, j as usize,
+            )?);
         }
     }
     if t.rows.len() < h.entries {
@@ -592,26 +606,7 @@ fn array_entries(lines: &mut Lines<'_>, h: &Header, name: &str) -> Result<Triple
                     format!("more values than the {} the size line declares", h.entries),
                 ));
             }
-            let v = value(tok, h.field).ok_or_else(|| {
-                at(
-                    name,
-                    ln,
-                    format!(
-                        "entry ({}, {}): '{}' is not {} number",
-                        i + 1,
-                        j + 1,
-                        shown(tok),
-                        if h.field == MtxField::Integer {
-                            "an integer"
-                        } else {
-                            "a real"
-                        }
-                    ),
-                )
-            })?;
-            if !v.is_finite() {
-                return Err(not_finite(name, ln, i, j, tok));
-            }
+            let v = checked_value(tok, h.field, name, ln, i, j)?;
             t.rows.push(i as u32);
             t.cols.push(j as u32);
             t.vals.push(v);

@@ -63,6 +63,21 @@ pub fn json<T: serde::Serialize>(v: &T) -> Result<String, CliError> {
     serde_json::to_string_pretty(v).map_err(|e| usage(format!("JSON output failed: {e}")))
 }
 
+/// The end of a subcommand: the summary as JSON, or printed by `print`; success.
+pub fn emit<T: serde::Serialize>(
+    out: &mut String,
+    as_json: bool,
+    s: &T,
+    print: impl FnOnce(&mut String, &T),
+) -> Result<ExitCode, CliError> {
+    if as_json {
+        crate::outln!(out, "{}", json(s)?);
+    } else {
+        print(out, s);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Writes `text` to `path` through a temporary `<name>.<ext>.partial` renamed into place, so that
 /// a failure leaves no partial output file behind (removed on error).
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {

@@ -14,7 +14,7 @@ use flexspace::model::{GridDof, ModalData};
 use serde::Serialize;
 
 use crate::outln;
-use crate::output::{json, rows, usage, CliError};
+use crate::output::{rows, usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -195,10 +195,5 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let s = summary(&args)?;
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-    } else {
-        print(out, &s);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::output::emit(out, args.json, &s, print)
 }

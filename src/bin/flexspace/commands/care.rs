@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::input::RiccatiFiles;
 use crate::outln;
-use crate::output::{json, pairs, rows, write_atomic, CliError};
+use crate::output::{pairs, rows, write_atomic, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -180,10 +180,5 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         x_file,
         k: rows(&sol.k),
     };
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-    } else {
-        print(out, &s);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::output::emit(out, args.json, &s, print)
 }

@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::input::read_dense_square;
 use crate::outln;
-use crate::output::{json, ms, pairs, usage, CliError};
+use crate::output::{ms, pairs, usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -243,10 +243,5 @@ fn print(out: &mut String, s: &Summary) {
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let s = summary(&args)?;
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-    } else {
-        print(out, &s);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::output::emit(out, args.json, &s, print)
 }

@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::input::read_fe_model;
 use crate::outln;
-use crate::output::{json, ms, write_atomic, CliError};
+use crate::output::{ms, write_atomic, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -137,12 +137,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         timings_ms: [ta, tm],
         punch,
     };
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-    } else {
-        print(out, &s);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::output::emit(out, args.json, &s, print)
 }
 
 /// Logs the structure and its modes to a rerun recording (shared with `flexspace hoop-column`).

@@ -17,7 +17,7 @@ use serde::Serialize;
 use super::{actuators, coupling};
 use crate::input::read_hoop_column_spec;
 use crate::outln;
-use crate::output::{json, usage, write_atomic, CliError};
+use crate::output::{usage, write_atomic, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -275,10 +275,5 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         super::fe::log_fe_modes(path, &r.hc.model, &r.shapes, &r.frequencies)?;
     }
     let s = summary(spec, &study, files);
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-    } else {
-        print(out, &s);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::output::emit(out, args.json, &s, print)
 }

@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::lqr::Timings;
 use crate::input::{read_pair, read_poles};
 use crate::outln;
-use crate::output::{json, ms, pairs, rows, CliError};
+use crate::output::{ms, pairs, rows, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -139,10 +139,5 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         placement: PlacementJson::from(&pl),
         timings_ms: Timings { read, solve },
     };
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-    } else {
-        print(out, &s);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::output::emit(out, args.json, &s, print)
 }

@@ -8,7 +8,7 @@ use flexspace::solar::{DeflectedBeam, DisturbanceModel, Load, ModalDeflection, H
 use serde::Serialize;
 
 use crate::outln;
-use crate::output::{json, usage, CliError};
+use crate::output::{usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -196,10 +196,5 @@ fn print(out: &mut String, s: &Summary) {
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let s = summary(&args)?;
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-    } else {
-        print(out, &s);
-    }
-    Ok(ExitCode::SUCCESS)
+    crate::output::emit(out, args.json, &s, print)
 }
