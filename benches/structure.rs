@@ -85,7 +85,7 @@ fn structure(c: &mut Criterion) {
             })
         });
         g.bench_with_input(BenchmarkId::new("term_rank", n), &a, |bch, a| {
-            bch.iter(|| maximum_matching(a).size)
+            bch.iter(|| maximum_matching(a, &Default::default()).size)
         });
         g.bench_with_input(
             BenchmarkId::new("reachability", n),
@@ -97,7 +97,7 @@ fn structure(c: &mut Criterion) {
         });
         let chain = adversarial_chain(n);
         g.bench_with_input(BenchmarkId::new("term_rank_chain", n), &chain, |bch, p| {
-            bch.iter(|| maximum_matching(p).size)
+            bch.iter(|| maximum_matching(p, &Default::default()).size)
         });
         // SCC on structured patterns, the default search beside the plain depth-first one:
         // the cycle of the chain, a lower bidiagonal pattern (n singletons, no core to find)

@@ -6,7 +6,7 @@
 
 use faer::{c64, mat, Mat};
 use flexspace::control::{place, ControlError, PlaceMethod, PlaceOptions, PlaceOutcome};
-use flexspace::linalg::hessenberg_charpoly;
+use flexspace::linalg::{charpoly, CharpolyMethod};
 use proptest::prelude::*;
 
 use crate::common::{cases, gaussian};
@@ -63,7 +63,9 @@ fn random_poles(n: usize, seed: u64, max_mult: usize) -> Vec<c64> {
 /// coefficient by coefficient relative to the largest.
 fn charpoly_error(a: &Mat<f64>, b: &Mat<f64>, p: &PlaceOutcome) -> f64 {
     let acl = a - b * &p.k;
-    let got = hessenberg_charpoly(acl.as_ref()).unwrap();
+    let got = charpoly(acl.as_ref(), &CharpolyMethod::Hessenberg.into())
+        .unwrap()
+        .coefficients;
     let want = poly_of(&p.requested);
     let scale = want.iter().chain(&got).fold(1.0f64, |m, v| m.max(v.abs()));
     got.iter()

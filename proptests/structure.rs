@@ -36,11 +36,11 @@ proptest! {
 
     #[test]
     fn matching_is_valid_and_maximum(p in pattern(14, 14)) {
-        let m = maximum_matching(&p);
+        let m = maximum_matching(&p, &Default::default());
         prop_assert!(m.is_valid_for(&p));
         prop_assert_eq!(m.size, kuhn_matching_size(&p));
         // the pruned searches, the Hopcroft-Karp fallback and plain Hopcroft-Karp agree
-        for other in [maximum_matching_hopcroft_karp(&p), maximum_matching_with_budget(&p, 0)] {
+        for other in [maximum_matching(&p, &MatchingOptions::default().with_method(MatchingMethod::HopcroftKarp)), maximum_matching(&p, &MatchingOptions::default().with_budget(0))] {
             prop_assert!(other.is_valid_for(&p));
             prop_assert_eq!(other.size, m.size);
         }
@@ -280,11 +280,21 @@ fn a_search_blocked_by_a_blocked_search_proves_nothing() {
         }
     }
     let p = Pattern::from_entries(n, n, e).unwrap();
-    let m = maximum_matching(&p);
+    let m = maximum_matching(&p, &Default::default());
     assert!(m.is_valid_for(&p));
-    assert_eq!(m.size, maximum_matching_hopcroft_karp(&p).size);
+    assert_eq!(
+        m.size,
+        maximum_matching(
+            &p,
+            &MatchingOptions::default().with_method(MatchingMethod::HopcroftKarp)
+        )
+        .size
+    );
     assert_eq!(m.size, 98);
-    assert_eq!(maximum_matching(&p.transpose()).size, 98);
+    assert_eq!(
+        maximum_matching(&p.transpose(), &Default::default()).size,
+        98
+    );
 }
 
 #[test]

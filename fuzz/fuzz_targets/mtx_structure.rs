@@ -28,7 +28,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(p) = Pattern::from_triplets(r, c, &m.triplets(), 0.0) else {
         return;
     };
-    let mm = maximum_matching(&p);
+    let mm = maximum_matching(&p, &Default::default());
     assert!(mm.is_valid_for(&p));
     assert!(mm.size <= r.min(c));
     if p.is_square() {

@@ -25,7 +25,7 @@ fuzz_target!(|inp: Input| {
     let Ok(p) = Pattern::from_entries(r, c, e) else {
         return;
     };
-    let m = maximum_matching(&p);
+    let m = maximum_matching(&p, &Default::default());
     assert!(m.is_valid_for(&p));
     assert!(m.size <= r.min(c));
     if let Some(d) = dilation_witness(&p, &m) {

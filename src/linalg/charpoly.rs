@@ -178,7 +178,7 @@ pub fn leverrier(a: MatRef<'_, f64>) -> Result<LeverrierOutcome, LinalgError> {
 ///
 /// # Errors
 /// As [`charpoly`].
-pub fn hessenberg_charpoly(a: MatRef<'_, f64>) -> Result<Vec<f64>, LinalgError> {
+pub(crate) fn hessenberg_charpoly(a: MatRef<'_, f64>) -> Result<Vec<f64>, LinalgError> {
     check_square(a)?;
     check_finite(a, "matrix")?;
     let n = a.nrows();
@@ -247,7 +247,7 @@ pub fn hessenberg_charpoly(a: MatRef<'_, f64>) -> Result<Vec<f64>, LinalgError> 
 ///
 /// # Errors
 /// As [`charpoly`].
-pub fn eig_charpoly(a: MatRef<'_, f64>) -> Result<Vec<f64>, LinalgError> {
+pub(crate) fn eig_charpoly(a: MatRef<'_, f64>) -> Result<Vec<f64>, LinalgError> {
     check_square(a)?;
     let ev = dense_eigenvalues(a)?;
     // ascending powers

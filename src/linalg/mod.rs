@@ -11,8 +11,8 @@ mod rank;
 mod sylvester;
 
 pub use charpoly::{
-    charpoly, eig_charpoly, hessenberg_charpoly, leverrier, CharpolyMethod, CharpolyOptions,
-    CharpolyOutcome, LeverrierOutcome, LEVERRIER_MAX_ORDER,
+    charpoly, leverrier, CharpolyMethod, CharpolyOptions, CharpolyOutcome, LeverrierOutcome,
+    LEVERRIER_MAX_ORDER,
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};

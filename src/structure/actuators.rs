@@ -48,7 +48,7 @@ pub fn min_driver_inputs(a: &Pattern) -> Result<DriverInputsOutcome, StructureEr
             driver_states: vec![],
         });
     }
-    let m = maximum_matching(a);
+    let m = maximum_matching(a, &Default::default());
     let mut driver_states = m.unmatched_rows();
     if driver_states.is_empty() {
         driver_states.push(0);
@@ -120,8 +120,8 @@ pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputsOutcome, Struc
     }
     let c = Pattern::from_entries(n, sources.len(), extra)?;
     let aug = a.hcat(&c)?;
-    let m = maximum_matching(&aug);
-    let deficiency = n - maximum_matching(a).size;
+    let m = maximum_matching(&aug, &Default::default());
+    let deficiency = n - maximum_matching(a, &Default::default()).size;
     let mut chosen = vec![false; n];
     for (c, r) in chosen.iter_mut().zip(&m.row_to_col) {
         // unmatched, or matched to a source-component column: needs its own input
@@ -256,7 +256,7 @@ pub fn minimum_actuator_sets(
             suffix[c][k] += 1;
         }
     }
-    let lower_bound = (n - maximum_matching(a).size).max(1);
+    let lower_bound = (n - maximum_matching(a, &Default::default()).size).max(1);
     let mut search = Search {
         a,
         candidates,
@@ -307,7 +307,7 @@ struct Search<'a> {
 impl Search<'_> {
     fn term_rank_with(&self, cols: &[usize]) -> Result<usize, StructureError> {
         let b = self.candidates.select_columns(cols)?;
-        Ok(maximum_matching(&self.a.hcat(&b)?).size)
+        Ok(maximum_matching(&self.a.hcat(&b)?, &Default::default()).size)
     }
 
     fn dfs(&mut self, start: usize) -> Result<(), StructureError> {

@@ -68,7 +68,7 @@ pub fn structural_controllability(
     let reach = input_reachable_states(a, b)?;
     let unreachable_states: Vec<usize> = (0..n).filter(|&i| !reach[i]).collect();
     let ab = a.hcat(b)?;
-    let m = maximum_matching(&ab);
+    let m = maximum_matching(&ab, &Default::default());
     let dilation = dilation_witness(&ab, &m);
     Ok(StructuralControllabilityOutcome {
         n,

@@ -86,23 +86,64 @@ impl Matching {
 /// ```
 /// use flexspace::structure::{Pattern, maximum_matching};
 /// let p = Pattern::from_entries(2, 2, [(0, 0), (0, 1), (1, 0)]).unwrap();
-/// let m = maximum_matching(&p);
+/// let m = maximum_matching(&p, &Default::default());
 /// assert_eq!(m.size, 2);
 /// assert!(m.is_valid_for(&p));
 /// ```
-pub fn maximum_matching(p: &Pattern) -> Matching {
-    maximum_matching_with_budget(p, 8 * (p.nnz() + p.nrows() + p.ncols()))
+pub fn maximum_matching(p: &Pattern, opts: &MatchingOptions) -> Matching {
+    match opts.method {
+        MatchingMethod::PothenFan => pothen_fan(
+            p,
+            opts.budget.unwrap_or(8 * (p.nnz() + p.nrows() + p.ncols())),
+        ),
+        MatchingMethod::HopcroftKarp => hopcroft_karp_alone(p),
+    }
 }
 
-/// [`maximum_matching`] with an explicit work budget (edge scans) for the Pothen–Fan phases
-/// before the Hopcroft–Karp fallback takes over; `0` hands everything after the first phase to
-/// Hopcroft–Karp. For tests of both paths.
-#[doc(hidden)]
-pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
+/// How [`maximum_matching`] searches. Both return a maximum matching (the same size; the
+/// matched pairs may differ).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MatchingMethod {
+    /// Pothen–Fan phases with lookahead, the side chosen per phase, Hopcroft–Karp after the work
+    /// budget (the algorithm above).
+    #[default]
+    PothenFan,
+    /// Hopcroft–Karp alone (greedy start, then phases): the textbook algorithm, kept as the
+    /// second implementation the property tests check the default against.
+    HopcroftKarp,
+}
+
+/// Options of [`maximum_matching`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct MatchingOptions {
+    /// The search (default Pothen–Fan).
+    pub method: MatchingMethod,
+    /// Edge scans of the Pothen–Fan phases before Hopcroft–Karp takes over (default
+    /// `8 (nnz + rows + cols)`; `Some(0)` hands everything after the first phase to
+    /// Hopcroft–Karp, for tests of both paths).
+    pub budget: Option<usize>,
+}
+
+impl MatchingOptions {
+    /// With another search.
+    pub fn with_method(mut self, method: MatchingMethod) -> Self {
+        self.method = method;
+        self
+    }
+    /// With another work budget.
+    pub fn with_budget(mut self, budget: usize) -> Self {
+        self.budget = Some(budget);
+        self
+    }
+}
+
+/// [`maximum_matching`] by Pothen–Fan with the given work budget.
+fn pothen_fan(p: &Pattern, budget: usize) -> Matching {
     let (nr, nc) = (p.nrows(), p.ncols());
     if p.nnz() >= u32::MAX as usize {
         // the Pothen–Fan state keeps adjacency positions in u32
-        return maximum_matching_hopcroft_karp(p);
+        return hopcroft_karp_alone(p);
     }
     let mut row_match = vec![NIL; nr];
     let mut col_match = vec![NIL; nc];
@@ -174,10 +215,8 @@ pub fn maximum_matching_with_budget(p: &Pattern, budget: usize) -> Matching {
     finish(row_match, col_match, size)
 }
 
-/// Hopcroft–Karp alone (greedy start, then phases): kept as a second implementation for the
-/// property tests and the benches, so the searches of [`maximum_matching`] are checked against
-/// the textbook algorithm.
-pub fn maximum_matching_hopcroft_karp(p: &Pattern) -> Matching {
+/// Hopcroft–Karp alone (greedy start, then phases): [`MatchingMethod::HopcroftKarp`].
+fn hopcroft_karp_alone(p: &Pattern) -> Matching {
     let (nr, nc) = (p.nrows(), p.ncols());
     let mut row_match = vec![NIL; nr];
     let mut col_match = vec![NIL; nc];
@@ -503,7 +542,7 @@ fn hopcroft_karp(
 /// The term rank bounds the numerical rank from above for every choice of values on the pattern,
 /// and equals it for generic values. O(nnz · √(nrows + ncols)).
 pub fn term_rank(p: &Pattern) -> usize {
-    maximum_matching(p).size
+    maximum_matching(p, &MatchingOptions::default()).size
 }
 
 /// A König–Hall witness of a row deficiency: the rows reachable by alternating paths from the

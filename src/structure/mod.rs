@@ -24,8 +24,8 @@ pub use actuators::{
 pub use controllability::{structural_controllability, StructuralControllabilityOutcome};
 pub use digraph::Digraph;
 pub use matching::{
-    dilation_witness, maximum_matching, maximum_matching_hopcroft_karp,
-    maximum_matching_with_budget, term_rank, DilationOutcome, Matching,
+    dilation_witness, maximum_matching, term_rank, DilationOutcome, Matching, MatchingMethod,
+    MatchingOptions,
 };
 pub use pattern::{inverse_permutation, Pattern, MAX_PATTERN_DIM};
 pub use reach::input_reachable_states;

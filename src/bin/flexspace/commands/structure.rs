@@ -114,7 +114,7 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
     let scc = strongly_connected_components(&a, &Default::default())?;
     timings.scc = ms(t);
     let t = Instant::now();
-    let tr = maximum_matching(&a).size;
+    let tr = maximum_matching(&a, &Default::default()).size;
     timings.term_rank = ms(t);
     let n = a.nrows();
     let (mut unreachable_states, mut structurally_controllable, mut dilation_deficiency) =
