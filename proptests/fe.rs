@@ -241,10 +241,17 @@ proptest! {
         let ptmp = phi.transpose() * &md * &phi;
         let ptkp = phi.transpose() * &kd * &phi;
         // to 1e-8 for the wanted modes; the highest modes (tiny torsional inertias of lumped
-        // elements) carry the rounding of the M^{-1/2} scaling, ε · cond(M), to 1e-6
+        // elements) carry the rounding of the M^{-1/2} scaling: n ε cond(M) on the part of M
+        // the oracle keeps (eigenvalues above n ε ‖M‖, as dense_modes splits them), with a
+        // margin of 64, and never below 1e-6
+        let mev = md.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
+        let mmax = mev.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let kept = mev.len() as f64 * f64::EPSILON * mmax;
+        let mmin = mev.iter().filter(|&&v| v > kept).fold(f64::INFINITY, |a, &b| a.min(b));
+        let high = (64.0 * lam.len() as f64 * f64::EPSILON * mmax / mmin).max(1e-6);
         for i in 0..lam.len() {
             for j in 0..lam.len() {
-                let t = if i < count && j < count { 1e-8 } else { 1e-6 };
+                let t = if i < count && j < count { 1e-8 } else { high };
                 let id = if i == j { 1.0 } else { 0.0 };
                 prop_assert!((ptmp[(i, j)] - id).abs() < t, "M-orthonormality {} {}: {}", i, j, ptmp[(i, j)]);
                 let d = if i == j { lam[i] } else { 0.0 };
