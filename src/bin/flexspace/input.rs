@@ -81,15 +81,30 @@ pub fn read_pair(a: &Path, b: &Path) -> Result<(faer::Mat<f64>, faer::Mat<f64>),
     Ok((am, bm))
 }
 
-/// The data files of `flexspace care` and `flexspace lqr` (one set of options for both).
+/// The pair (A, B) of `controllability`, `place`, `care` and `lqr`.
 #[derive(Clone, Debug, clap::Args)]
-pub struct RiccatiFiles {
+pub struct PairFiles {
     /// The state matrix A (Matrix Market, n x n).
     #[arg(long)]
     pub a: PathBuf,
     /// The input matrix B (Matrix Market, n x m).
     #[arg(long)]
     pub b: PathBuf,
+}
+
+impl PairFiles {
+    /// Reads A (square) and B (n rows).
+    pub fn read(&self) -> Result<(faer::Mat<f64>, faer::Mat<f64>), CliError> {
+        read_pair(&self.a, &self.b)
+    }
+}
+
+/// The data files of `flexspace care` and `flexspace lqr` (one set of options for both).
+#[derive(Clone, Debug, clap::Args)]
+pub struct RiccatiFiles {
+    /// A and B.
+    #[command(flatten)]
+    pub pair: PairFiles,
     /// State weight Q (n x n, symmetric); the identity by default.
     #[arg(long)]
     pub q: Option<PathBuf>,
@@ -113,7 +128,7 @@ pub struct Riccati {
 impl RiccatiFiles {
     /// Reads the files; Q and R default to identities.
     pub fn read(&self) -> Result<Riccati, CliError> {
-        let (a, b) = read_pair(&self.a, &self.b)?;
+        let (a, b) = self.pair.read()?;
         let (n, m) = (a.nrows(), b.ncols());
         let q = match &self.q {
             Some(p) => read_dense_square(p)?,

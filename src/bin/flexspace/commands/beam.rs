@@ -6,7 +6,7 @@ use flexspace::beam::{FreeFreeMode, Mode, Normalisation, Symmetry};
 use serde::Serialize;
 
 use crate::outln;
-use crate::output::{json, usage, CliError};
+use crate::output::{usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -75,10 +75,10 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let s = summary(&args)?;
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-        return Ok(ExitCode::SUCCESS);
-    }
+    crate::output::emit(out, args.json, &s, print)
+}
+
+fn print(out: &mut String, s: &Summary) {
     outln!(
         out,
         "free-free beam, elastic mode {} (1-based): beta L = {:.15}, {:?}, tip deflection {}",
@@ -105,5 +105,4 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
             p[3]
         );
     }
-    Ok(ExitCode::SUCCESS)
 }

@@ -1,7 +1,6 @@
 //! `flexspace controllability --a A.mtx --b B.mtx`: the staircase verdict, the Kalman rank, PBH
 //! margins and a distance-to-uncontrollability estimate.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -11,18 +10,14 @@ use flexspace::control::{
 };
 use serde::Serialize;
 
-use crate::input::read_dense_square;
+use crate::input::PairFiles;
 use crate::outln;
 use crate::output::{ms, pairs, usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The state matrix A (Matrix Market, n x n).
-    #[arg(long)]
-    a: PathBuf,
-    /// The input matrix B (Matrix Market, n x m).
-    #[arg(long)]
-    b: PathBuf,
+    #[command(flatten)]
+    pair: PairFiles,
     /// Skip the O(n^4) PBH margins and distance estimate.
     #[arg(long)]
     no_pbh: bool,
@@ -109,23 +104,12 @@ fn time_staircase(a: &faer::Mat<f64>, b: &faer::Mat<f64>) -> Result<f64, CliErro
 
 fn summary(args: &Args) -> Result<Summary, CliError> {
     let t0 = Instant::now();
-    let a = read_dense_square(&args.a)?;
-    let b = crate::input::read_dense(&args.b)?;
-    if b.nrows() != a.nrows() {
-        return Err(usage(format!(
-            "{}: B has {} rows, but A ({}) is {} x {}",
-            args.b.display(),
-            b.nrows(),
-            args.a.display(),
-            a.nrows(),
-            a.ncols()
-        )));
-    }
+    let (a, b) = args.pair.read()?;
     let read = ms(t0);
     if !args.no_pbh && a.nrows() > PBH_MAX_ORDER {
         return Err(usage(format!(
             "{}: n = {} > {PBH_MAX_ORDER}: the PBH margins and the distance estimate take O(n^4) work, beyond reasonable time; give --no-pbh for the staircase verdict alone",
-            args.a.display(),
+            args.pair.a.display(),
             a.nrows()
         )));
     }

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::input::coupling_inputs;
 use crate::outln;
-use crate::output::{json, usage, CliError};
+use crate::output::{usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -69,10 +69,10 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     if let Some(path) = &args.rerun {
         log_modal_model(path, &c)?;
     }
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-        return Ok(ExitCode::SUCCESS);
-    }
+    crate::output::emit(out, args.json, &s, print)
+}
+
+fn print(out: &mut String, s: &Summary) {
     let o = &s.outcome;
     outln!(
         out,
@@ -108,7 +108,6 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
             e.value
         );
     }
-    Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(feature = "rerun")]

@@ -9,7 +9,7 @@ use flexspace::linalg::{eigenvalues_by_blocks, EigOptions};
 use serde::Serialize;
 
 use crate::outln;
-use crate::output::{json, ms, pairs, usage, CliError};
+use crate::output::{ms, pairs, usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -79,10 +79,10 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let s = summary(&args)?;
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-        return Ok(ExitCode::SUCCESS);
-    }
+    crate::output::emit(out, args.json, &s, print)
+}
+
+fn print(out: &mut String, s: &Summary) {
     outln!(
         out,
         "n = {}, {} blocks (states 0-based)",
@@ -102,5 +102,4 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
             .collect();
         outln!(out, "  {b:?}: {}", evs.join(", "));
     }
-    Ok(ExitCode::SUCCESS)
 }

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::care::{MethodArg, SolutionJson};
 use crate::input::RiccatiFiles;
 use crate::outln;
-use crate::output::{json, ms, usage, CliError};
+use crate::output::{ms, usage, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -106,10 +106,10 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         max_real_part,
         timings_ms: Timings { read, solve },
     };
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-        return Ok(ExitCode::SUCCESS);
-    }
+    crate::output::emit(out, args.json, &s, print)
+}
+
+fn print(out: &mut String, s: &Summary) {
     outln!(
         out,
         "n = {}, m = {}, method {}, alpha = {}: relative residual {:.2e}, {} sign iterations, {} Newton steps",
@@ -128,5 +128,4 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         let r: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
         outln!(out, "  {}", r.join(" "));
     }
-    Ok(ExitCode::SUCCESS)
 }

@@ -9,18 +9,14 @@ use flexspace::control::{PlaceMethod, PlaceOptions, PlaceOutcome};
 use serde::Serialize;
 
 use super::lqr::Timings;
-use crate::input::{read_pair, read_poles};
+use crate::input::{read_poles, PairFiles};
 use crate::outln;
 use crate::output::{ms, pairs, rows, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The state matrix A (Matrix Market, n x n).
-    #[arg(long)]
-    a: PathBuf,
-    /// The input matrix B (Matrix Market, n x m).
-    #[arg(long)]
-    b: PathBuf,
+    #[command(flatten)]
+    pair: PairFiles,
     /// The poles: one `re im` pair a line (`re` alone for a real pole; `#` comments).
     #[arg(long)]
     poles: PathBuf,
@@ -121,7 +117,7 @@ fn print(out: &mut String, s: &Summary) {
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let t0 = Instant::now();
-    let (a, b) = read_pair(&args.a, &args.b)?;
+    let (a, b) = args.pair.read()?;
     let poles = read_poles(&args.poles)?;
     let read = ms(t0);
     let t1 = Instant::now();

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::input::{name, read_text};
 use crate::outln;
-use crate::output::{json, CliError};
+use crate::output::CliError;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -166,10 +166,10 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     if let Some(path) = &args.rerun {
         log_simulation(path, &s.name, &sim)?;
     }
-    if args.json {
-        outln!(out, "{}", json(&s)?);
-        return Ok(ExitCode::SUCCESS);
-    }
+    crate::output::emit(out, args.json, &s, print)
+}
+
+fn print(out: &mut String, s: &Summary) {
     outln!(
         out,
         "{} ({}): {} outputs, {} evaluations, {} steps ({} rejected), {:.1} ms",
@@ -195,7 +195,6 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     if let Some(f) = &s.csv {
         outln!(out, "series written to {f}");
     }
-    Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(feature = "rerun")]
