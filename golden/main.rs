@@ -10,24 +10,89 @@ mod carex;
 use flexspace::data::{table1_k, table5_2_matrix};
 use flexspace::io::{parse_fortran_lost_d, parse_matrix_market};
 use flexspace::linalg::{eigenvalues_by_blocks, EigOptions};
-use flexspace::report::{reproduce_all, Status, Value};
+use flexspace::report::{golden_entries, reproduce_all, Kind, Status, Value};
 
 #[test]
-fn every_reproduced_row_is_ok_or_explained() {
+fn no_row_fails_and_every_explained_row_has_its_witness() {
     let records = reproduce_all().expect("reproduce runs");
     let failed: Vec<_> = records
         .iter()
         .filter(|r| r.status == Status::Fail)
         .collect();
     assert!(failed.is_empty(), "failing rows: {failed:#?}");
-    assert!(records.len() >= 47, "rows lost: {}", records.len());
-    // 'differs, explained' is only for rows whose golden file records the expected difference
-    for r in records
-        .iter()
-        .filter(|r| r.status == Status::DiffersExplained)
-    {
-        assert!(!r.note.is_empty(), "{} differs without a note", r.id);
+    assert!(records.len() >= 140, "rows lost: {}", records.len());
+    let named: std::collections::BTreeMap<String, String> = golden_witness_columns();
+    for r in &records {
+        let column = named.get(&r.id).map(String::as_str).unwrap_or("");
+        match r.status {
+            Status::DiffersExplained => {
+                // the witness was computed, is the one the golden row names, and gives the
+                // reproduced value (the judge's rule, checked once more from the record)
+                let w = r
+                    .witness
+                    .as_ref()
+                    .unwrap_or_else(|| panic!("{} explained without a witness", r.id));
+                assert!(
+                    !column.is_empty() && w.name == column,
+                    "{}: witness {} vs column '{column}'",
+                    r.id,
+                    w.name
+                );
+                assert_eq!(r.kind, Kind::Reproduction, "{}", r.id);
+                match (&w.value, &r.reproduced, &r.published) {
+                    (Value::Num(w), Value::Num(x), Value::Num(p)) => {
+                        assert!((w - x).abs() < (p - x).abs(), "{}: the witness is not nearer the reproduced value than the published one", r.id);
+                    }
+                    (w, x, p) => {
+                        assert_eq!(w, x, "{}", r.id);
+                        assert_ne!(w, p, "{}", r.id);
+                    }
+                }
+            }
+            Status::Ok => assert_eq!(r.kind, Kind::Reproduction, "{}", r.id),
+            _ => assert!(
+                r.witness.is_none() || r.kind == Kind::Reproduction,
+                "{}",
+                r.id
+            ),
+        }
+        // every row names no witness or a computed one
+        if !column.is_empty() {
+            assert!(
+                r.witness.is_some() || r.status == Status::Ok,
+                "{}: witness '{column}' named but not computed",
+                r.id
+            );
+        }
     }
+}
+
+/// The golden files' `witness` columns, by row id.
+fn golden_witness_columns() -> std::collections::BTreeMap<String, String> {
+    let mut out = std::collections::BTreeMap::new();
+    for f in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/golden/data")).unwrap() {
+        let path = f.unwrap().path();
+        if path.extension().is_none_or(|e| e != "csv") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut rdr = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .trim(csv::Trim::All)
+            .from_reader(text.as_bytes());
+        let headers = rdr.headers().unwrap().clone();
+        let (Some(id), Some(w)) = (
+            headers.iter().position(|h| h == "id"),
+            headers.iter().position(|h| h == "witness"),
+        ) else {
+            continue;
+        };
+        for rec in rdr.records() {
+            let rec = rec.unwrap();
+            out.insert(rec[id].to_string(), rec[w].to_string());
+        }
+    }
+    out
 }
 
 #[test]
@@ -36,12 +101,13 @@ fn table2_submatrix_column_is_reproduced_to_every_printed_digit() {
     let worst_sub = records
         .iter()
         .filter(|r| r.id.ends_with(".sub"))
-        .filter_map(|r| r.rel_diff)
+        .map(|r| r.rel_diff.or(r.abs_diff).unwrap())
         .fold(0.0, f64::max);
+    // the whole-matrix column, normwise
     let worst_orig = records
         .iter()
         .filter(|r| r.id.ends_with(".orig"))
-        .filter_map(|r| r.rel_diff)
+        .map(|r| r.abs_diff.unwrap() / r.normwise.expect("normwise tolerance"))
         .fold(0.0, f64::max);
     // 10 significant digits printed: rounding alone leaves up to 5e-10 relative.
     assert!(worst_sub <= 5e-10, "submatrix column worst {worst_sub:e}");
@@ -110,7 +176,13 @@ fn table5_2_parses_completely() {
         .count();
     let (_, b) = flexspace::hoop_column::v3::modal_pattern(&m, 6, 1e-5).unwrap();
     assert_eq!(b.nnz(), above);
-    assert!(b.row(13 + 7).is_empty() || (0..13).any(|j| m[(7, j)].abs() > 1e-5));
+    // mode 8 (0-based 7) has entries above the threshold in some columns, and its rate state
+    // (13 + 7) has exactly those inputs
+    let above8: Vec<u32> = (0..13u32)
+        .filter(|&j| m[(7, j as usize)].abs() > 1e-5)
+        .collect();
+    assert!(!above8.is_empty());
+    assert_eq!(b.row(13 + 7), above8.as_slice());
     assert!(
         parse_fortran_lost_d("0.4490O30-12").is_err(),
         "an OCR 'O' must not parse"
@@ -118,27 +190,23 @@ fn table5_2_parses_completely() {
 }
 
 /// The report's transcript: ../shared/seed beside the clone (as in CI), or `FLEXSPACE_SEED`.
-/// `None` (with a notice) where it is absent, e.g. in a lone checkout.
-fn transcript() -> Option<String> {
+/// Its absence is a failure: the coverage checks below are not optional.
+fn transcript() -> String {
     let path = std::env::var("FLEXSPACE_SEED").unwrap_or_else(|_| {
         format!(
             "{}/../shared/seed/NASA-CR-169360.txt",
             env!("CARGO_MANIFEST_DIR")
         )
     });
-    let text = std::fs::read_to_string(&path);
-    if text.is_err() {
-        eprintln!("transcript not found at {path}: coverage against the transcript skipped");
-    }
-    text.ok()
+    std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!("the report's transcript is needed at {path} (or FLEXSPACE_SEED): {e}")
+    })
 }
 
 /// Coverage against the transcript: every number printed in Table II must have a golden row.
 #[test]
 fn golden_rows_cover_every_number_printed_in_table_ii() {
-    let Some(text) = transcript() else {
-        return;
-    };
+    let text = transcript();
     let start = text
         .find("Eigenvalues of the K matrix")
         .expect("Table II in transcript");
@@ -174,9 +242,7 @@ fn golden_rows_cover_every_number_printed_in_table_ii() {
 /// Coverage against the transcript for Table 5.2: the golden file holds exactly the printed tokens.
 #[test]
 fn table5_2_golden_tokens_match_the_transcript() {
-    let Some(text) = transcript() else {
-        return;
-    };
+    let text = transcript();
     let start = text.find("128,2\t129,1").expect("Table 5.2 header");
     let end = start + text[start..].find("Table 5.2").expect("Table 5.2 caption");
     let tokens: Vec<String> = text[start..end]
@@ -190,16 +256,193 @@ fn table5_2_golden_tokens_match_the_transcript() {
         .filter(|t| !t.is_empty())
         .collect();
     assert_eq!(tokens.len(), 169);
-    let golden: Vec<String> = flexspace::data::golden::TABLE5_2
+    // by position: the print's two halves (actuators 1-7, then 8-13), 13 mode rows each
+    let rows: Vec<Vec<&str>> = text[start..end]
+        .lines()
+        .filter(|l| !l.contains(',') && !l.trim().is_empty())
+        .map(|l| {
+            l.split('\t')
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 26, "two halves of 13 rows");
+    let golden_rows: Vec<Vec<&str>> = flexspace::data::golden::TABLE5_2
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("mode"))
-        .flat_map(|l| l.split(',').skip(1).map(str::to_string).collect::<Vec<_>>())
+        .map(|l| l.split(',').skip(1).collect())
         .collect();
-    let mut a = tokens.clone();
-    let mut b = golden.clone();
-    a.sort();
-    b.sort();
-    assert_eq!(a, b);
+    assert_eq!(golden_rows.len(), 13);
+    for (mode, g) in golden_rows.iter().enumerate() {
+        let printed: Vec<&str> = rows[mode].iter().chain(&rows[13 + mode]).copied().collect();
+        assert_eq!(g, &printed, "Table 5.2 mode {} (1-based)", mode + 1);
+    }
+}
+
+/// Table I entry by entry: every `K(i,j) = v` the transcript prints is the golden matrix's
+/// entry, but for the one recorded correction (printed K(5,6) = 13.3938 is K(6,6), see
+/// `table1_correction_evidence`), and the golden matrix has no other entry.
+#[test]
+fn table1_entries_match_the_transcript() {
+    let text = transcript();
+    let start = text.find("TABLE I").expect("Table I");
+    let end = start
+        + text[start..]
+            .find("TABLE II")
+            .expect("Table II after Table I");
+    let mut printed = Vec::new();
+    for tok in text[start..end].split('\t').flat_map(|t| t.split('\n')) {
+        let t = tok.trim();
+        let Some(rest) = t.strip_prefix("K(") else {
+            continue;
+        };
+        let (ij, v) = rest.split_once(") =").expect("K(i,j) = v");
+        let (i, j) = ij.split_once(',').unwrap();
+        let (i, j): (usize, usize) = (i.trim().parse().unwrap(), j.trim().parse().unwrap());
+        let v: f64 = v.trim().parse().unwrap();
+        printed.push(if (i, j, v) == (5, 6, 13.3938) {
+            (6, 6, v)
+        } else {
+            (i, j, v)
+        });
+    }
+    let k = table1_k().unwrap();
+    let mut golden: Vec<(usize, usize, f64)> = flexspace::io::triplets(k.as_ref())
+        .into_iter()
+        .map(|(i, j, v)| (i + 1, j + 1, v))
+        .collect();
+    let key = |a: &(usize, usize, f64), b: &(usize, usize, f64)| (a.0, a.1).cmp(&(b.0, b.1));
+    printed.sort_by(key);
+    golden.sort_by(key);
+    assert!(
+        printed.len() >= 30,
+        "Table I has {} printed entries",
+        printed.len()
+    );
+    assert_eq!(printed, golden);
+}
+
+/// Every published value of every golden row is printed in the transcript where the row says:
+/// the row's `quote` is verbatim transcript text, its `printed` token is in the quote, and the
+/// token's value is the row's published value; Table II entries by block, line and column.
+#[test]
+fn every_published_value_is_at_its_place_in_the_transcript() {
+    let text = transcript();
+    let fold = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+    let folded = fold(&text);
+    let table2 = table2_cells(&text);
+    let mut checked = 0;
+    for e in golden_entries().unwrap() {
+        if e.published == "-" {
+            assert_eq!(e.kind, Kind::Computed, "{}", e.id);
+            continue;
+        }
+        assert!(!e.printed.is_empty(), "{}: no printed token", e.id);
+        if e.quote.is_empty() {
+            // a Table II entry: T2.S_k.i.{sub,orig}
+            let parts: Vec<&str> = e.id.split('.').collect();
+            let cell = match parts.as_slice() {
+                ["T2", block, line, col] => {
+                    let line: usize = line.parse().unwrap();
+                    let col = if *col == "sub" { 0 } else { 1 };
+                    table2
+                        .get(&(block.to_string(), line))
+                        .map(|c| c[col].clone())
+                }
+                _ => None,
+            };
+            let cell = cell.unwrap_or_else(|| panic!("{}: no quote and not a Table II cell", e.id));
+            assert_eq!(cell, e.printed, "{}", e.id);
+        } else {
+            assert!(
+                folded.contains(&fold(&e.quote)),
+                "{}: quote not in the transcript: {}",
+                e.id,
+                e.quote
+            );
+            if e.printed != "(absent)" {
+                assert!(
+                    e.quote.contains(&e.printed),
+                    "{}: '{}' not in its quote",
+                    e.id,
+                    e.printed
+                );
+            }
+        }
+        if let Ok(p) = e.published.parse::<f64>() {
+            let v = printed_value(&e.printed)
+                .unwrap_or_else(|| panic!("{}: '{}' has no value", e.id, e.printed));
+            let ok = v
+                .iter()
+                .any(|&x| x == p || (x - p).abs() <= 1e-12 * p.abs());
+            assert!(
+                ok,
+                "{}: published {p} but the transcript prints '{}' ({v:?})",
+                e.id, e.printed
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 90, "only {checked} rows checked");
+}
+
+/// Table II's cells: (block label, 1-based line within the block) → [Submatrices, Original].
+fn table2_cells(text: &str) -> std::collections::BTreeMap<(String, usize), [String; 2]> {
+    let start = text.find("Submatrices\t").expect("Table II header");
+    let mut out = std::collections::BTreeMap::new();
+    let (mut block, mut line) = (String::new(), 0);
+    for l in text[start..].lines().skip(1) {
+        let f: Vec<&str> = l.split('\t').collect();
+        if f.len() != 3 {
+            break;
+        }
+        if !f[0].is_empty() {
+            (block, line) = (f[0].to_string(), 0);
+        }
+        line += 1;
+        out.insert((block.clone(), line), [f[1].to_string(), f[2].to_string()]);
+    }
+    assert_eq!(out.len(), 16);
+    out
+}
+
+/// The values a printed token can stand for: a decimal, `a \times 10^{b}`, `\sqrt{n}`, a
+/// percentage (as printed and as a fraction), a number word, `(absent)` (zero), or the first
+/// number of `4x4`, `2°`.
+fn printed_value(t: &str) -> Option<Vec<f64>> {
+    let t = t.trim();
+    if t == "(absent)" {
+        return Some(vec![0.0]);
+    }
+    let words = [
+        "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine",
+    ];
+    if let Some(k) = words.iter().position(|w| *w == t) {
+        return Some(vec![k as f64]);
+    }
+    if let Some(n) = t.strip_prefix("$\\sqrt{").or(t.strip_prefix("\\sqrt{")) {
+        let n: f64 = n.trim_end_matches(['}', '$']).parse().ok()?;
+        return Some(vec![n.sqrt()]);
+    }
+    let compact: String = t.chars().filter(|c| !c.is_whitespace()).collect();
+    let sign = if compact.starts_with('-') { -1.0 } else { 1.0 };
+    let body = compact.trim_start_matches(['+', '-']);
+    let end = body
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(body.len());
+    let mantissa: f64 = body[..end].parse().ok()?;
+    let rest = &body[end..];
+    let mut x = sign * mantissa;
+    if let Some(e) = rest.strip_prefix("\\times10^{") {
+        let e: i32 = e.split('}').next()?.parse().ok()?;
+        x *= 10f64.powi(e);
+    }
+    Some(if rest.starts_with('%') {
+        vec![x, x / 100.0]
+    } else {
+        vec![x]
+    })
 }
 
 /// Table I's K through the three characteristic-polynomial routes (Chapter II §III: "an
@@ -308,9 +551,7 @@ fn table5_1_actuators_match_the_transcript() {
     assert_eq!(acts.len(), 13);
     assert_eq!(acts[0].to_string(), "128:2");
     assert_eq!(acts[7].to_string(), "98:6");
-    let Some(text) = transcript() else {
-        return;
-    };
+    let text = transcript();
     let end = text
         .find("Table 5.1 Location of Actuators.")
         .expect("Table 5.1 caption");

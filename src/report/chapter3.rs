@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, witness, Computed, Record, ReportError, Witness};
 use crate::data::golden;
 use crate::linalg::{dense_eigenvalues, numerical_rank, RankTolerance};
 
@@ -44,11 +44,15 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             ata[(1, 1)]
         )),
     );
-    c.insert("C3.approx_lambda1".to_string(), Computed::num(ev[0]));
+    // the witness: fl(AᵀA) formed entry by entry, its larger eigenvalue in closed form; the
+    // printed √2 is that eigenvalue's square root
+    let (d, off) = (1.0 + U * U, 1.0 + U * 0.0);
+    let w = witness::sym2x2_largest_eigenvalue(d, off, d);
     c.insert(
-        "C3.approx_lambda2".to_string(),
-        Computed::num(ev[1]).with_scale(1.0),
+        "C3.approx_lambda1".to_string(),
+        Computed::num(ev[0]).with_witness(Witness::num("eig2x2_closed_form", w).reading(w.sqrt())),
     );
+    c.insert("C3.approx_lambda2".to_string(), Computed::num(ev[1]));
     c.insert(
         "C3.precise_1".to_string(),
         Computed::num(svd.singular_values[0]),

@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, witness, Computed, Record, ReportError, Witness};
 use crate::data::golden;
 use crate::data::scenarios;
 use crate::ode::{integrate, OdeMethod, OdeOptions};
@@ -143,13 +143,33 @@ fn eq427_rows(c: &mut Rows, s: &ForcedOscillator) -> Result<(), ReportError> {
             .map(|t| t.1 * t.0.signum())
             .unwrap_or(f64::NAN)
     };
-    c.insert("C4.eq427.sin_sqrt3".to_string(), Computed::num(s.c_sin));
+    // the witness: eq 4.26 solved by undetermined coefficients, forcing 0.9 ε₀ {sin 12τ +
+    // sin(−8τ)}; eq 4.27's printed coefficients read as the solution with the opposite sign
+    let f = 0.5 * PITCH_COEFFICIENT * EPS0;
+    let (p, q) = (2.0 + OMEGA1, 2.0 - OMEGA1);
+    let (b, a) = witness::forced_oscillator(&[(f, p), (f, q)]);
+    // the printed general solution, '+ 0.9ε₀/(3 − p²) sin pτ − 0.9ε₀/(3 − q²) sin qτ', with the
+    // initial conditions
+    let (b_printed, _) = witness::forced_oscillator(&[(f, p), (-f, q)]);
+    let flip = |name: &'static str, w: f64| Witness::num(name, w).reading(-w);
     c.insert(
-        "C4.eq427.cos_sqrt3".to_string(),
-        Computed::num(s.c_cos).with_scale(1.0),
+        "C4.eq427.sin_sqrt3".to_string(),
+        Computed::num(s.c_sin)
+            .with_witness(flip("undetermined_coefficients", b))
+            .with_note(format!(
+                "the printed general solution's signs with theta(0) = theta'(0) = 0 give {b_printed:.6} sin(sqrt(3) tau)"
+            )),
     );
-    c.insert("C4.eq427.sin_12".to_string(), Computed::num(coef(12.0)));
-    c.insert("C4.eq427.sin_8".to_string(), Computed::num(coef(8.0)));
+    c.insert("C4.eq427.cos_sqrt3".to_string(), Computed::num(s.c_cos));
+    c.insert(
+        "C4.eq427.sin_12".to_string(),
+        Computed::num(coef(12.0)).with_witness(flip("undetermined_coefficients", a[0])),
+    );
+    // sin(qτ) = −sin(8τ)
+    c.insert(
+        "C4.eq427.sin_8".to_string(),
+        Computed::num(coef(8.0)).with_witness(flip("undetermined_coefficients", -a[1])),
+    );
     let (m, at) = s
         .max_abs(ORBITS * std::f64::consts::TAU)
         .map_err(eq427_err)?;

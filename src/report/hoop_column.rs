@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, witness, Computed, Record, ReportError, Witness};
 use crate::data::{
     golden, table5_2_matrix, HOOP_COLUMN_RIGID_MODES, V3_SET_INSUFFICIENT as SET_B,
     V3_SET_POSSIBLE as SET_A, V3_ZERO_TOL,
@@ -17,6 +17,27 @@ fn one_based(v: &[usize]) -> String {
         .map(|s| (s + 1).to_string())
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The witness for the unreachable states: eq 5.4's digraph written out from Table 5.2 — q̇ᵢ →
+/// qᵢ for every mode, qᵢ → q̇ᵢ for the elastic modes (ωᵢ² ≠ 0), uₖ → q̇ᵢ where |φᵀB_c| exceeds
+/// the report's threshold — and closed by Warshall's algorithm (1-based states).
+fn unreachable_witness(phi: &faer::Mat<f64>, cols: &[usize]) -> Witness {
+    let m = phi.nrows();
+    let mut a = Vec::new();
+    for i in 0..m {
+        a.push((i, m + i));
+        if i >= HOOP_COLUMN_RIGID_MODES {
+            a.push((m + i, i));
+        }
+    }
+    let b: Vec<(usize, usize)> = (0..m)
+        .flat_map(|i| cols.iter().enumerate().map(move |(k, &j)| (i, k, j)))
+        .filter(|&(i, _, j)| phi[(i, j)].abs() > V3_ZERO_TOL)
+        .map(|(i, k, _)| (m + i, k))
+        .collect();
+    let un = witness::unreachable_by_closure(2 * m, cols.len(), &a, &b);
+    Witness::text("reachability_by_closure", one_based(&un))
 }
 
 pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
@@ -64,7 +85,8 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         if key == "set_B" {
             computed.insert(
                 "V3.set_B.unreachable".to_string(),
-                Computed::text(one_based(&v.unreachable_states)),
+                Computed::text(one_based(&v.unreachable_states))
+                    .with_witness(unreachable_witness(&phi, &cols)),
             );
         }
     }

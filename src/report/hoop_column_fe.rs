@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, golden_rows, Computed, Record, ReportError};
+use super::{compare, golden_rows, witness, Computed, Record, ReportError, Witness};
 use crate::data::golden;
 use crate::data::LB_TO_KG;
 
@@ -55,10 +55,24 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             s.v3.best.first().map_or(f64::NAN, |b| b.margin)
         )),
     );
-    for (key, set) in ["HCFE.set_A", "HCFE.set_B"].iter().zip(&s.v3.report_sets) {
+    let acts = crate::data::table5_1_actuators()?;
+    let named = [
+        crate::data::V3_SET_POSSIBLE,
+        crate::data::V3_SET_INSUFFICIENT,
+    ];
+    for ((key, set), cols) in ["HCFE.set_A", "HCFE.set_B"]
+        .iter()
+        .zip(&s.v3.report_sets)
+        .zip(named)
+    {
+        let grid_dofs: Vec<_> = cols.iter().map(|&j| acts[j]).collect();
+        let mut v = Computed::text(if set.structural { "yes" } else { "no" });
+        if let Some(w) = witness::z_translation_uncontrollable(&grid_dofs) {
+            v = v.with_witness(Witness::text("z_force_of_the_set", w));
+        }
         c.insert(
             key.to_string(),
-            Computed::text(if set.structural { "yes" } else { "no" }).with_note(format!(
+            v.with_note(format!(
                 "numerical: {} (margin {:.2e})",
                 if set.numerical {
                     "controllable"

@@ -40,8 +40,9 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             .trim_start_matches("T2.")
             .trim_end_matches(".members")
             .to_string();
+        // the hand reading of Table I's blocks, pinned (Fig. 3 is not transcribed)
         let wanted: Vec<usize> = row
-            .published
+            .pinned
             .split_whitespace()
             .map(|t| t.parse::<usize>().map(|s| s - 1))
             .collect::<Result<_, _>>()
@@ -79,13 +80,8 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
                 ev.sort_by(|x, y| x.re.total_cmp(&y.re));
                 match ev.get(idx - 1) {
                     Some(z) => {
-                        // Submatrix rows: relative to the value; whole-matrix rows: normwise (see table2.csv).
-                        let sc = if row.id.ends_with(".orig") {
-                            scale
-                        } else {
-                            0.0
-                        };
-                        let c = Computed::num(z.re).with_scale(sc);
+                        // the whole-matrix rows' tolerance is normwise (see table2.csv)
+                        let c = Computed::num(z.re).with_norm(scale);
                         if z.im != 0.0 {
                             c.with_note(format!("imaginary part {:.1e}", z.im))
                         } else {
