@@ -3,6 +3,7 @@
 # fuzz target for T seconds through fuzz/campaign.sh), written as a dated log into campaigns/
 # with the commit, the command, the counts and the failures. Run from anywhere:
 #   campaigns/run.sh [--cases N] [--fuzz-seconds T] [--filter NAME] [--threads K]
+# (--cases 0 runs the fuzz targets only.)
 # The log is campaigns/YYYY-MM-DD-<commit>-proptest<N>[-fuzz<T>].md; commit it beside the
 # change it covers. Claims about campaigns in the docs cite these files.
 set -euo pipefail
@@ -24,10 +25,18 @@ export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-${HOME:-/root}/.cache/flexspace-tar
 commit=$(git rev-parse --short=12 HEAD)
 dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
 day=$(date -u +%Y-%m-%d)
-name="campaigns/${day}-${commit}-proptest${cases}"
+name="campaigns/${day}-${commit}"
+[[ "$cases" != 0 ]] && name="${name}-proptest${cases}"
 [[ "$fuzz" != 0 ]] && name="${name}-fuzz${fuzz}"
 log="${name}.md"
 raw=$(mktemp)
+rc=0
+{
+  echo "# Campaign ${day}, commit ${commit}${dirty}"
+  echo
+  echo "- machine: $(nproc) cores, $(rustc --version)"
+} >"$log"
+if [[ "$cases" != 0 ]]; then
 cargo test --release --test proptests --no-run >/dev/null 2>&1
 start=$(date +%s)
 set +e
@@ -40,10 +49,7 @@ passed=$(echo "$result" | grep -o '[0-9]* passed' | grep -o '[0-9]*' || echo 0)
 failed=$(echo "$result" | grep -o '[0-9]* failed' | grep -o '[0-9]*' || echo 0)
 ignored=$(echo "$result" | grep -o '[0-9]* ignored' | grep -o '[0-9]*' || echo 0)
 {
-  echo "# Campaign ${day}, commit ${commit}${dirty}"
-  echo
   echo "- command: \`PROPTEST_CASES=${cases} cargo test --release --test proptests -- --test-threads=${threads} ${filter}\`"
-  echo "- machine: $(nproc) cores, $(rustc --version)"
   echo "- wall time: ${secs} s; exit code ${rc}"
   echo "- property and command-line tests: ${passed} passed, ${failed} failed, ${ignored} ignored"
   echo
@@ -62,10 +68,11 @@ ignored=$(echo "$result" | grep -o '[0-9]* ignored' | grep -o '[0-9]*' || echo 0
   echo "## Slowest tests (over 60 s, as cargo reports them)"
   echo
   grep -E 'has been running for over 60 seconds' "$raw" | sed 's/^/- /' || echo "none"
-} >"$log"
+} >>"$log"
+fi
 if [[ "$fuzz" != 0 ]]; then
   fuzz_rc=0
-  fuzz/campaign.sh --seconds "$fuzz" || fuzz_rc=$?
+  env -u CARGO_TARGET_DIR fuzz/campaign.sh --seconds "$fuzz" || fuzz_rc=$?
   {
     echo
     echo "## Fuzzing (fuzz/campaign.sh --seconds ${fuzz}; exit code ${fuzz_rc})"

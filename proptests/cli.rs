@@ -126,15 +126,28 @@ fn reproduce_json_records_have_the_documented_fields() {
         "source",
         "quantity",
         "published",
+        "kind",
         "reproduced",
         "rel_diff",
+        "abs_diff",
+        "ratio",
         "tolerance",
+        "normwise",
+        "pinned",
+        "witness",
         "status",
         "note",
     ] {
         assert!(rows[0].get(key).is_some(), "missing {key}");
     }
     assert!(rows.iter().all(|r| r["status"] != "FAIL"));
+    // an explained row carries its witness
+    let explained: Vec<_> = rows
+        .iter()
+        .filter(|r| r["status"] == "differs, explained")
+        .collect();
+    assert!(!explained.is_empty());
+    assert!(explained.iter().all(|r| r["witness"]["name"].is_string()));
 }
 
 #[test]

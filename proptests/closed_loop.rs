@@ -1,5 +1,6 @@
 //! The closed-loop chain (src/closed_loop.rs): the simulated response against the closed form
-//! `x(t) = V e^{Λt} V⁻¹ x₀` of the same closed loop, momentum conservation (the actuators' net
+//! `x(t) = V e^{Λt} V⁻¹ x₀` of the closed loop assembled in the test from the model's definition
+//! (and the kernel's closed-loop matrices against that assembly), momentum conservation (the actuators' net
 //! impulse cancels the disturbance's once the free-free structure is at rest), residual modes
 //! keeping their open-loop poles under ideal sensing, and typed errors for bad scenarios.
 
@@ -13,7 +14,7 @@ use flexspace::closed_loop::{
 use proptest::prelude::*;
 use std::sync::OnceLock;
 
-use crate::common::cases;
+use crate::common::{cases_skipping_at_most_half, max_abs, max_abs_diff, skip};
 
 fn hoop16() -> &'static Structure {
     static S: OnceLock<Structure> = OnceLock::new();
@@ -60,8 +61,10 @@ fn impulse(at: &str, value: f64) -> DisturbanceSpec {
 }
 
 proptest! {
-    #![proptest_config(cases(6))]
-    /// The DOP853 trajectory equals the eigen-decomposition solution of the same closed loop.
+    #![proptest_config(cases_skipping_at_most_half(6))]
+    /// The simulated trajectory equals the eigen-decomposition solution `V e^{Λt} V⁻¹ x₀` of
+    /// the closed loop assembled here from the model's definition, and the kernel's closed-loop
+    /// matrices equal that assembly.
     #[test]
     fn simulation_matches_the_closed_form(
         retained in 6usize..14,
@@ -80,47 +83,102 @@ proptest! {
         let r = match run(&sc, st) {
             Ok(r) => r,
             // the collocated modal filter needs rank(C Phi_r) = r: a typed error otherwise
-            Err(e) => { prop_assert!(!ideal, "{}", e); return Ok(()); }
+            Err(e) => { prop_assert!(!ideal, "{}", e); return Err(skip("collocated sensors rank-deficient on the retained modes")); }
         };
-        // rebuild A_cl from the public kernel and solve exactly
-        let data = flexspace::model::ModalData::new(
-            st.model.ids.clone(), st.shapes.clone(), st.frequencies.clone(), vec![1.0; 16]).unwrap();
-        let acts: Vec<flexspace::model::GridDof> = sc.controller.actuators.iter()
-            .map(|a| a.parse().unwrap()).collect();
-        let bm = data.modal_input(&acts).unwrap();
-        let damping = vec![0.005; 16];
-        let out = if ideal {
-            Mat::<f64>::from_fn(retained, 16, |i, k| f64::from(u8::from(i == k)))
+        // A_cl assembled here from the model of the module doc, not by closed_loop_matrices:
+        // state x = [q; q̇] of all N modes, q̈ + 2ζΩq̇ + Ω²q = ΦᵀE u, u = −K [q̂; q̂̇] with the
+        // retained modal states q̂ (ideal: q̂ = q₁..ᵣ; collocated: displacement and rate sensors
+        // at the actuators, y = EᵀΦq, and the least-squares modal filter q̂ = (CΦᵣ)⁺y).
+        let nm = 16;
+        let acts: Vec<(u32, usize)> = sc.controller.actuators.iter().map(|a| {
+            let (g, d) = a.split_once(':').unwrap();
+            (g.parse().unwrap(), d.parse::<usize>().unwrap() - 1)
+        }).collect();
+        let m = acts.len();
+        // ΦᵀE: row (grid, dof) of the mass-normalised shapes, 6 rows per node
+        let bm = Mat::<f64>::from_fn(nm, m, |k, j| {
+            let node = st.model.ids.iter().position(|&id| id == acts[j].0).unwrap();
+            st.shapes[(6 * node + acts[j].1, k)]
+        });
+        // the modal filter F (r × N): q̂ = F q
+        let f = if ideal {
+            Mat::<f64>::from_fn(retained, nm, |i, k| f64::from(u8::from(i == k)))
         } else {
-            Mat::<f64>::from_fn(acts.len(), 16, |i, k| bm[(k, i)])
+            use faer::linalg::solvers::SolveLstsq;
+            // CΦ = (ΦᵀE)ᵀ; F = (CΦᵣ)⁺ CΦ by least squares (CΦᵣ has full column rank here)
+            let cphi = bm.transpose().to_owned();
+            let cphi_r = Mat::<f64>::from_fn(m, retained, |i, k| cphi[(i, k)]);
+            cphi_r.qr().solve_lstsq(&cphi)
         };
-        let mm = flexspace::control::ModalModel {
-            frequencies: &st.frequencies, damping: &damping,
-            modal_input: bm.as_ref(), modal_output: out.as_ref(),
-        };
-        // the gain from the result's design: recompute through the same public path
+        // the gain of the documented LQR design on the first r modes
         let x0 = r.states[0].clone();
         let scale = x0.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+        let w = &st.frequencies;
+        let zeta = 0.005;
         let gain = {
-            let w = &st.frequencies;
             let rr = retained;
             let we = w.iter().copied().find(|&x| x > 0.0).unwrap();
             let ar = Mat::<f64>::from_fn(2 * rr, 2 * rr, |p, q| match (p < rr, q < rr) {
                 (true, true) => 0.0,
                 (true, false) => f64::from(u8::from(q - rr == p)),
                 (false, true) => if p - rr == q { -w[q] * w[q] } else { 0.0 },
-                (false, false) => if p == q { -0.01 * w[q - rr] } else { 0.0 },
+                (false, false) => if p == q { -2.0 * zeta * w[q - rr] } else { 0.0 },
             });
-            let br = Mat::<f64>::from_fn(2 * rr, acts.len(), |p, j| if p < rr { 0.0 } else { bm[(p - rr, j)] });
+            let br = Mat::<f64>::from_fn(2 * rr, m, |p, j| if p < rr { 0.0 } else { bm[(p - rr, j)] });
             let q = Mat::<f64>::from_fn(2 * rr, 2 * rr, |p, qq| if p != qq { 0.0 } else if p < rr { (w[p] * w[p]).max(we * we) } else { 1.0 });
-            let rm = Mat::<f64>::from_fn(acts.len(), acts.len(), |i, j| if i == j { 1e-3 } else { 0.0 });
+            let rm = Mat::<f64>::from_fn(m, m, |i, j| if i == j { 1e-3 } else { 0.0 });
             flexspace::control::care(ar.as_ref(), br.as_ref(), q.as_ref(), rm.as_ref(), None, &Default::default()).unwrap().k
         };
+        let n = 2 * nm;
+        // K_F = K blockdiag(F, F) (m × 2N); A_cl = [[0, I], [−Ω², −2ZΩ]] − [0; ΦᵀE] K_F
+        let kf = Mat::<f64>::from_fn(m, n, |j, c| {
+            let (off, col) = if c < nm { (0, c) } else { (retained, c - nm) };
+            (0..retained).map(|t| gain[(j, off + t)] * f[(t, col)]).sum()
+        });
+        let bkf = &bm * &kf;
+        let acl = Mat::<f64>::from_fn(n, n, |p, q| {
+            let open = match (p < nm, q < nm) {
+                (true, true) => 0.0,
+                (true, false) => f64::from(u8::from(q - nm == p)),
+                (false, true) => if p - nm == q { -w[q] * w[q] } else { 0.0 },
+                (false, false) => if p == q { -2.0 * zeta * w[q - nm] } else { 0.0 },
+            };
+            if p < nm { open } else { open - bkf[(p - nm, q)] }
+        });
+        // the kernel's matrices agree with the definition to the rounding of two pseudo-inverse
+        // algorithms: F errs by ≈ ε cond(CΦᵣ) |F| (the kernel's SVD route and the QR least
+        // squares here alike), so K_F by ε cond(CΦᵣ) |K||F| and A_cl by |ΦᵀE| times that
+        // (64× for the sums; measured, collocated with r = m = 13: 3.5e-5 on entries of 3.3e4)
+        let data = flexspace::model::ModalData::new(
+            st.model.ids.clone(), st.shapes.clone(), st.frequencies.clone(), vec![1.0; 16]).unwrap();
+        let grid_dofs: Vec<flexspace::model::GridDof> = sc.controller.actuators.iter().map(|a| a.parse().unwrap()).collect();
+        prop_assert_eq!(data.modal_input(&grid_dofs).unwrap(), bm.clone());
+        let damping = vec![zeta; 16];
+        let out = if ideal { f.clone() } else { bm.transpose().to_owned() };
+        let mm = flexspace::control::ModalModel {
+            frequencies: &st.frequencies, damping: &damping,
+            modal_input: bm.as_ref(), modal_output: out.as_ref(),
+        };
         let cl = flexspace::control::closed_loop_matrices(&mm, retained, gain.as_ref()).unwrap();
-        let eig = cl.a.eigen().unwrap();
+        let cond = if ideal { 1.0 } else {
+            let sv = Mat::<f64>::from_fn(m, retained, |i, k| bm[(k, i)]).singular_values().unwrap();
+            sv[0] / sv[retained - 1]
+        };
+        let abs = |x: &Mat<f64>| Mat::<f64>::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)].abs());
+        let fabs = abs(&f);
+        let kf_mag = Mat::<f64>::from_fn(m, n, |j, c| {
+            let (off, col) = if c < nm { (0, c) } else { (retained, c - nm) };
+            (0..retained).map(|t| gain[(j, off + t)].abs() * fabs[(t, col)]).sum()
+        });
+        let a_mag = abs(&bm) * &kf_mag;
+        let tol = 64.0 * f64::EPSILON * (1.0 + cond);
+        let d_k = max_abs_diff(&cl.feedback, &kf);
+        prop_assert!(d_k <= tol * max_abs(&kf_mag), "K_F differs from the definition by {:e} (bound {:e})", d_k, tol * max_abs(&kf_mag));
+        let d_a = max_abs_diff(&cl.a, &acl);
+        prop_assert!(d_a <= tol * max_abs(&a_mag), "A_cl differs from the definition by {:e} (bound {:e})", d_a, tol * max_abs(&a_mag));
+        let eig = acl.eigen().unwrap();
         let v = eig.U();
         let s = eig.S();
-        let n = 32;
         let vinv = {
             let lu = v.partial_piv_lu();
             let id = Mat::<c64>::from_fn(n, n, |i, j| if i == j { c64::new(1.0, 0.0) } else { c64::new(0.0, 0.0) });

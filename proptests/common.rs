@@ -15,6 +15,43 @@ pub fn cases(default: u32) -> ProptestConfig {
     }
 }
 
+/// [`cases`] with proptest's global reject limit set to the number of cases: a property that
+/// skips more of its generated inputs than it runs (rejects them by `prop_assume!` or
+/// [`skip`]) fails with "Too many global rejects" instead of passing on the few it ran. Proptest
+/// draws inputs until `cases` have run, so the limit `cases` is a skip rate of one half.
+pub fn cases_skipping_at_most_half(default: u32) -> ProptestConfig {
+    let c = cases(default);
+    ProptestConfig {
+        max_global_rejects: c.cases,
+        ..c
+    }
+}
+
+/// Skips the current case (a rejection, counted against `max_global_rejects`): the one way the
+/// properties configured by [`cases_skipping_at_most_half`] leave a case early without checking
+/// it.
+pub fn skip(why: impl Into<String>) -> TestCaseError {
+    TestCaseError::reject(why.into())
+}
+
+/// Runs `test` on `config.cases` inputs drawn from `strategy` with shrinking on failure (what
+/// `proptest!` does), for properties that count their cases and check the counts afterwards.
+pub fn run_cases<S: Strategy>(
+    config: ProptestConfig,
+    strategy: S,
+    test: impl Fn(S::Value) -> Result<(), TestCaseError>,
+) {
+    // no regression file: a manual runner has no source file to name one after
+    let config = ProptestConfig {
+        failure_persistence: None,
+        ..config
+    };
+    let mut runner = proptest::test_runner::TestRunner::new(config);
+    if let Err(e) = runner.run(&strategy, test) {
+        panic!("{e}");
+    }
+}
+
 /// An `r × c` pattern whose entries are each present with probability `d` (at least 1 %).
 fn random_bits(r: usize, c: usize, d: f64) -> impl Strategy<Value = Pattern> {
     proptest::collection::vec(proptest::bool::weighted(d.max(0.01)), r * c).prop_map(move |bits| {

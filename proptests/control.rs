@@ -59,7 +59,7 @@ fn default() -> ControllabilityOptions {
 }
 
 proptest! {
-    #![proptest_config(cases(128))]
+    #![proptest_config(cases_skipping_at_most_half(128))]
 
     /// The basis-invariance requirement, with A and B scaled by 10^±100 as well.
     #[test]
@@ -136,7 +136,7 @@ proptest! {
     #[test]
     fn structural_and_numerical_controllability_agree_on_generic_values((ap, bp) in pair(9, 3), seed in any::<u64>()) {
         if ap.nrows() == 0 {
-            return Ok(()); // an empty A is an error, tested in bad_input_is_an_error
+            return Err(skip("an empty A is an error, tested in bad_input_is_an_error"));
         }
         let v = structural_controllability(&ap, &bp).unwrap();
         let a = fill(&ap, seed);
@@ -220,8 +220,14 @@ proptest! {
         prop_assert_eq!(s.controllable_dim, 2 * (rank + flex - dead));
     }
 
-    /// The distance estimate is a local minimum: no small step in λ lowers σ_min (beyond
-    /// rounding), it never exceeds the PBH minimum, and it is exact for n = 1 (d = ‖b‖).
+    /// The distance estimate is a local minimum: no small step in λ lowers σ_min[A − λI, B]
+    /// (beyond rounding), it never exceeds the PBH minimum, and it is exact for n = 1 (d = ‖b‖).
+    /// The neighbourhood is probed where the kernel's own polish does not look (it tries the 8
+    /// compass directions at σ/8 and σ/64): 64 directions of random angle at radii spread
+    /// log-uniformly over [1e-4, 1e-1], plus a polar grid of 24 angles × 6 radii, with σ_min
+    /// from faer's SVD of [A − λI, B] formed here. Allowed decrease: 1e-3 h at distance h (a
+    /// minimum along a kink's valley is flat to first order only inside the valley; a descent
+    /// direction would lower σ_min by ≈ h |∇σ|, and |∇σ| ≤ 1 is the Lipschitz constant).
     #[test]
     fn distance_estimate_is_a_local_minimum(n in 1usize..6, m in 1usize..3, seed in any::<u64>()) {
         let a = gaussian(n, n, seed);
@@ -234,14 +240,33 @@ proptest! {
             let nb = (0..m).map(|j| b[(0, j)].powi(2)).sum::<f64>().sqrt();
             prop_assert!((d.distance - nb).abs() <= 1e-14 * nb.max(1.0));
         }
-        // stationarity: compare with 8 neighbours at distance h
-        for &h in &[1e-3, 1e-2] {
-            for k in 0..8 {
-                let ang = std::f64::consts::TAU * k as f64 / 8.0;
-                let z = d.lambda + c64::new(h * ang.cos(), h * ang.sin());
-                let (s, _) = pbh_margin_at(a.as_ref(), b.as_ref(), z).unwrap();
-                prop_assert!(s >= d.distance - 1e-3 * h, "h {} dir {}: {} < {}", h, k, s, d.distance);
+        let smin = |z: c64| {
+            let mat = Mat::<c64>::from_fn(n, n + m, |i, j| {
+                if j < n {
+                    c64::new(a[(i, j)], 0.0) - if i == j { z } else { c64::new(0.0, 0.0) }
+                } else {
+                    c64::new(b[(i, j - n)], 0.0)
+                }
+            });
+            *mat.singular_values().unwrap().last().unwrap()
+        };
+        // the reported distance is σ_min at the reported λ
+        prop_assert!((smin(d.lambda) - d.distance).abs() <= 1e-12 * (1.0 + d.distance), "sigma_min at lambda {:e}, reported {:e}", smin(d.lambda), d.distance);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xd15);
+        let mut probes: Vec<c64> = (0..64).map(|_| {
+            let h = 10f64.powf(rng.random_range(-4.0..-1.0));
+            let t = rng.random_range(0.0..std::f64::consts::TAU);
+            c64::new(h * t.cos(), h * t.sin())
+        }).collect();
+        for k in 0..24 {
+            let t = std::f64::consts::TAU * (k as f64 + 0.5) / 24.0;
+            for h in [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2] {
+                probes.push(c64::new(h * t.cos(), h * t.sin()));
             }
+        }
+        for dz in probes {
+            let s = smin(d.lambda + dz);
+            prop_assert!(s >= d.distance - 1e-3 * dz.norm(), "step {}: sigma_min {} < {} at lambda {}", dz, s, d.distance, d.lambda);
         }
     }
 }

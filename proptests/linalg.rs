@@ -96,10 +96,48 @@ proptest! {
         // random eigenvalues allow (their error grows like sqrt(eps ‖A‖ · gap)).
         let d = multiset_distance(&all, &dense);
         prop_assert!(d <= 1e-6 * norm, "distance {:e} > 1e-6 ‖A‖ = {:e}; blocks {:?}, dense {:?}", d, 1e-6 * norm, all, dense);
-        // The blocks are a block-lower-triangular decomposition of the pattern.
+        // The blocks against the definition, not the kernel's SCC routine: the classes of
+        // mutual reachability in Warshall's transitive closure of the pattern's digraph.
         let p = Pattern::from_dense(m.as_ref(), 0.0).unwrap();
-        let scc = flexspace::structure::strongly_connected_components(&p, &Default::default()).unwrap();
-        prop_assert_eq!(scc.to_vecs(), by_blocks.blocks);
+        let reach = closure(&p);
+        let mut class_of = vec![usize::MAX; n];
+        let mut classes: Vec<Vec<usize>> = Vec::new();
+        for i in 0..n {
+            if class_of[i] == usize::MAX {
+                let members: Vec<usize> = (0..n).filter(|&j| reach[i][j] && reach[j][i]).collect();
+                for &j in &members {
+                    class_of[j] = classes.len();
+                }
+                classes.push(members);
+            }
+        }
+        let mut got = by_blocks.blocks.clone();
+        got.sort();
+        classes.sort();
+        prop_assert_eq!(&got, &classes, "blocks against the mutual-reachability classes");
+        // their order is block lower triangular: an entry a_ij ≠ 0 never lies above the block
+        // diagonal (block of i at or after the block of j)
+        let mut pos = vec![0usize; n];
+        for (k, blk) in by_blocks.blocks.iter().enumerate() {
+            for &i in blk {
+                pos[i] = k;
+            }
+        }
+        for (i, j) in p.entries() {
+            prop_assert!(pos[i] >= pos[j], "entry ({}, {}) above the block diagonal", i, j);
+        }
+        // each block's eigenvalues are those of its own principal submatrix (faer on the
+        // submatrix the test extracts, equilibrated by a power of two as faer needs at 1e±250)
+        for (k, blk) in by_blocks.blocks.iter().enumerate() {
+            let sub = faer::Mat::<f64>::from_fn(blk.len(), blk.len(), |a, b| m[(blk[a], blk[b])]);
+            let big = (0..blk.len()).flat_map(|a| (0..blk.len()).map(move |b| (a, b))).map(|(a, b)| sub[(a, b)].abs()).fold(0.0, f64::max);
+            let k2 = flexspace_pow2(big);
+            let scaled = faer::Mat::<f64>::from_fn(blk.len(), blk.len(), |a, b| sub[(a, b)] * k2);
+            let want: Vec<c64> = scaled.eigenvalues().unwrap().into_iter().map(|z| z / k2).collect();
+            let d = multiset_distance(&by_blocks.eigenvalues[k], &want);
+            let bnorm = blk.len() as f64 * big;
+            prop_assert!(d <= 1e-6 * bnorm.max(f64::MIN_POSITIVE), "block {}: eigenvalues off by {:e}", k, d);
+        }
     }
 
     #[test]

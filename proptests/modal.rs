@@ -11,7 +11,7 @@ use flexspace::control::{
 };
 use proptest::prelude::*;
 
-use crate::common::{cases, gaussian};
+use crate::common::{cases_skipping_at_most_half, gaussian, skip};
 
 /// A structure with `rigid` rigid-body modes: M SPD, K = M Φ diag(0…0, ω²) Φᵀ M for a random
 /// M-orthonormal Φ, so the modes are known exactly.
@@ -48,7 +48,7 @@ fn structure(n: usize, rigid: usize, seed: u64) -> (Mat<f64>, Mat<f64>, Vec<f64>
 use faer::linalg::solvers::Solve;
 
 proptest! {
-    #![proptest_config(cases(48))]
+    #![proptest_config(cases_skipping_at_most_half(48))]
 
     /// At least as many actuators as retained modes: each retained mode closes at exactly the
     /// requested damping ratio and frequency; the other modes keep theirs (±iω).
@@ -122,7 +122,7 @@ proptest! {
         let q = Mat::<f64>::identity(2 * r, 2 * r);
         let rr = Mat::<f64>::identity(2, 2);
         let Ok(sol) = care(ar.as_ref(), br.as_ref(), q.as_ref(), rr.as_ref(), None, &CareOptions::default()) else {
-            return Ok(());
+            return Err(skip("no LQR design for the truncated model"));
         };
         let model = ModalModel { frequencies: &w, damping: &z, modal_input: bm.as_ref(), modal_output: cm.as_ref() };
         let s = spillover(&model, r, sol.k.as_ref()).unwrap();
@@ -157,7 +157,7 @@ proptest! {
         let gc = &g * &cr;
         let k = Mat::from_fn(r, 2 * r, |i, j| if j < r { 0.0 } else { gc[(i, j - r)] });
         let model = ModalModel { frequencies: &w, damping: &z, modal_input: bm.as_ref(), modal_output: cm.as_ref() };
-        let Ok(s) = spillover(&model, r, k.as_ref()) else { return Ok(()); };
+        let Ok(s) = spillover(&model, r, k.as_ref()) else { return Err(skip("sensors rank-deficient on the retained modes")); };
         prop_assert!(s.max_real_part <= s.tolerance, "max Re {} > tol {}", s.max_real_part, s.tolerance);
         prop_assert!(s.unstable.is_empty());
     }

@@ -9,7 +9,7 @@ use flexspace::control::{place, ControlError, PlaceMethod, PlaceOptions, PlaceOu
 use flexspace::linalg::{charpoly, CharpolyMethod};
 use proptest::prelude::*;
 
-use crate::common::{cases, gaussian};
+use crate::common::{cases_skipping_at_most_half, gaussian, skip};
 
 /// Coefficients of ∏(s − pᵢ), highest first (the oracle's polynomial).
 fn poly_of(poles: &[c64]) -> Vec<f64> {
@@ -102,7 +102,7 @@ fn check_evidence(p: &PlaceOutcome) {
 }
 
 proptest! {
-    #![proptest_config(cases(64))]
+    #![proptest_config(cases_skipping_at_most_half(64))]
 
     /// Random controllable pairs and poles (real, complex pairs, a pole repeated up to rank B
     /// times): the closed loop's characteristic polynomial is the requested one.
@@ -117,7 +117,7 @@ proptest! {
             // a random pair can be near-uncontrollable; the error must then say why
             Err(ControlError::Inaccurate { sensitivity, .. }) => {
                 prop_assert!(sensitivity > 1e5, "inaccurate at sensitivity {sensitivity}");
-                return Ok(());
+                return Err(skip("a near-uncontrollable pair"));
             }
             Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
         };
@@ -138,7 +138,7 @@ proptest! {
             place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()),
             place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default().with_method(PlaceMethod::Ackermann)),
         ) else {
-            return Ok(());
+            return Err(skip("a placement refused"));
         };
         prop_assert_eq!(p.sweeps, 0);
         let scale = p.k.norm_l2().max(1.0);
@@ -161,7 +161,7 @@ proptest! {
             place(a.as_ref(), b.as_ref(), &poles, &PlaceOptions::default()),
             place(as_.as_ref(), b.as_ref(), &ps, &PlaceOptions::default()),
         ) else {
-            return Ok(());
+            return Err(skip("a placement refused"));
         };
         let ks = Mat::from_fn(p.k.nrows(), n, |i, j| s * p.k[(i, j)]);
         let diff = (&q.k - &ks).norm_l2() / ks.norm_l2();

@@ -4,11 +4,12 @@
 //! equivalent problem without it; scaling X(αQ, αR) = αX; and every documented failure.
 
 use faer::Mat;
-use flexspace::control::{care, CareOptions, ControlError};
+use flexspace::control::{care, CareOptions, CareOutcome, ControlError};
 use flexspace::linalg::lyapunov;
 use proptest::prelude::*;
 
-use crate::common::{cases, gaussian};
+use crate::common::{cases, cases_skipping_at_most_half, gaussian, skip};
+use crate::dd::DdMat;
 
 fn spd(n: usize, seed: u64, shift: f64) -> Mat<f64> {
     let g = gaussian(n, n, seed);
@@ -23,8 +24,121 @@ fn rel(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
     (x - y).norm_l2() / y.norm_l2().max(f64::MIN_POSITIVE)
 }
 
+/// The CARE residual of a returned X recomputed from its definition,
+/// `R(X) = AᵀX + XA − (XB + N) R⁻¹ (BᵀX + Nᵀ) + Q`, in double-double arithmetic (R⁻¹ applied by
+/// Gaussian elimination in double-double), from the data and X exactly as f64 holds them. Every
+/// product of two doubles is exact in double-double and each sum of the at most 2n + m terms of
+/// an entry errs by ≈ (2n + m) u² of their magnitudes, so this is the residual of the returned
+/// X itself to about 30 digits: the rounding of an f64 evaluation (≈ nε of the terms, the size
+/// of the residuals being judged) is not in it.
+struct DdResidual {
+    /// `‖R(X)‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖(XB + N)R⁻¹(BᵀX + Nᵀ)‖_F)`
+    rel: f64,
+    /// the same residual over the solver's documented denominator
+    /// `‖Q‖_F + 2‖A‖_F‖X‖_F + ‖XB + N‖_F‖K‖_F`, K = R⁻¹(BᵀX + Nᵀ)
+    rel_solver_scale: f64,
+    /// that denominator
+    den_solver: f64,
+}
+
+fn dd_residual(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+    nn: Option<&Mat<f64>>,
+    x: &Mat<f64>,
+) -> DdResidual {
+    let (ad, bd, qd, rd, xd) = (
+        DdMat::from_mat(a.as_ref()),
+        DdMat::from_mat(b.as_ref()),
+        DdMat::from_mat(q.as_ref()),
+        DdMat::from_mat(r.as_ref()),
+        DdMat::from_mat(x.as_ref()),
+    );
+    let mut xb_n = xd.mul(&bd);
+    if let Some(nn) = nn {
+        xb_n = xb_n.add(&DdMat::from_mat(nn.as_ref()));
+    }
+    let k = rd.solve(&xb_n.transpose()); // R⁻¹(BᵀX + Nᵀ), m × n
+    let quad = xb_n.mul(&k);
+    let atx = ad.transpose().mul(&xd);
+    let res = atx.add(&xd.mul(&ad)).sub(&quad).add(&qd);
+    let (nq, na, nx) = (qd.norm_fro(), ad.norm_fro(), xd.norm_fro());
+    let num = res.norm_fro();
+    let den = nq + 2.0 * na * nx + quad.norm_fro();
+    let den_solver = nq + 2.0 * na * nx + xb_n.norm_fro() * k.norm_fro();
+    let ratio = |d: f64| if d == 0.0 { num } else { num / d };
+    DdResidual {
+        rel: ratio(den),
+        rel_solver_scale: ratio(den_solver),
+        den_solver,
+    }
+}
+
+/// The residual check of every CARE property: the double-double residual of the returned X
+/// within `100 n ε κ`, κ = max(‖X‖_F/‖Q‖_F, 1) — n·ε times the Lyapunov operator's
+/// amplification, estimated by ‖X‖/‖Q‖ (1 for well-conditioned problems; 10⁷ for a 7-state
+/// single-input pair with A ~ 10⁻³, whose closed-loop poles sit near 10⁻³). The solver's own
+/// `relative_residual` (an f64 evaluation over its own denominator) is then only compared with
+/// the independent value: they may differ by the rounding of an f64 evaluation, γ =
+/// (2n + m + 2)ε of the magnitudes of its terms, `2|Aᵀ||X| + |Q| + |XB + N| |K|` with
+/// `|K| ≤ |R⁻¹|(|Bᵀ||X| + |Nᵀ|)` — K = (R⁻¹Bᵀ)X + R⁻¹Nᵀ rounds at ε of those magnitudes, not
+/// of K, when BᵀX cancels (large X) — and by cond(R) ε for R⁻¹, all taken 8×.
+fn check_residual(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+    nn: Option<&Mat<f64>>,
+    sol: &CareOutcome,
+    what: &str,
+) -> Result<(), TestCaseError> {
+    let (x, solver) = (&sol.x, sol.relative_residual);
+    let n = a.nrows();
+    let m = b.ncols();
+    let d = dd_residual(a, b, q, r, nn, x);
+    let kappa = (x.norm_l2() / q.norm_l2()).max(1.0);
+    let bound = 100.0 * n as f64 * f64::EPSILON * kappa;
+    prop_assert!(
+        d.rel <= bound,
+        "{}: double-double residual {:e} above {:e}",
+        what,
+        d.rel,
+        bound
+    );
+    let sv = r.singular_values().unwrap();
+    let cond_r = sv[0] / sv[sv.len() - 1];
+    let abs = |x: &Mat<f64>| Mat::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)].abs());
+    let rinv =
+        DdMat::from_mat(r.as_ref()).solve(&DdMat::from_mat(Mat::<f64>::identity(m, m).as_ref()));
+    let rinv = Mat::from_fn(m, m, |i, j| rinv.at(i, j).to_f64().abs());
+    let xb_n = match nn {
+        Some(nn) => x * b + nn,
+        None => x * b,
+    };
+    let mut kmag = &rinv * abs(b).transpose() * abs(x);
+    if let Some(nn) = nn {
+        kmag += &rinv * abs(nn).transpose();
+    }
+    let terms = 2.0 * (abs(a).transpose() * abs(x)).norm_l2()
+        + q.norm_l2()
+        + (abs(&xb_n) * &kmag).norm_l2();
+    let slack = 8.0 * (2 * n + m + 2) as f64 * f64::EPSILON * (1.0 + cond_r) * terms
+        / d.den_solver.max(f64::MIN_POSITIVE);
+    prop_assert!(
+        (solver - d.rel_solver_scale).abs() <= slack,
+        "{}: the solver reports residual {:e}, the definition gives {:e} (slack {:e})",
+        what,
+        solver,
+        d.rel_solver_scale,
+        slack
+    );
+    Ok(())
+}
+
 proptest! {
-    #![proptest_config(cases(48))]
+    #![proptest_config(cases_skipping_at_most_half(48))]
 
     /// Scalar CARE 2ax − gx² + q = 0: the stabilizing root x = (a + √(a² + gq))/g.
     #[test]
@@ -57,7 +171,7 @@ proptest! {
                 let c = flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default()).unwrap();
                 let cert = c.min_modal_certificate.unwrap_or(0.0);
                 prop_assert!(cert < 1e-3, "{e} on a pair whose weakest mode has certificate {cert:e}");
-                return Ok(());
+                return Err(skip("a pair within 1e-3 of losing a mode"));
             }
             Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
         };
@@ -65,8 +179,7 @@ proptest! {
         // (1 for well-conditioned problems; 10⁷ for a 7-state single-input pair with A ~ 10⁻³,
         // whose closed-loop poles sit near 10⁻³)
         let kappa = (sol.x.norm_l2() / q.norm_l2()).max(1.0);
-        let bound = 100.0 * n as f64 * f64::EPSILON * kappa;
-        prop_assert!(sol.relative_residual <= bound, "residual {:e} above {:e}", sol.relative_residual, bound);
+        check_residual(&a, &b, &q, &r, None, &sol, "sign")?;
         prop_assert!(sol.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
         prop_assert!(sol.x.llt(faer::Side::Lower).is_ok(), "X not positive definite");
         // closed-loop identity: X solves (A − BK)ᵀX + X(A − BK) + Q + KᵀRK = 0
@@ -78,12 +191,13 @@ proptest! {
         let fwd = (1e4 * n as f64 * f64::EPSILON * kappa).max(1e-11);
         prop_assert!(rel(&sol.x, &xl) <= fwd, "Lyapunov identity off by {:e} (bound {:e})", rel(&sol.x, &xl), fwd);
         let nk = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::newton_kleinman(None)).unwrap();
+        check_residual(&a, &b, &q, &r, None, &nk, "Newton-Kleinman")?;
         prop_assert!(rel(&sol.x, &nk.x) <= fwd, "methods differ by {:e} (bound {:e})", rel(&sol.x, &nk.x), fwd);
         // Laub's ordered-Schur method: the same X
         let mut so = CareOptions::default();
         so.method = flexspace::control::CareMethod::Schur;
         let sc = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &so).unwrap();
-        prop_assert!(sc.relative_residual <= bound, "Schur residual {:e} above {:e}", sc.relative_residual, bound);
+        check_residual(&a, &b, &q, &r, None, &sc, "Schur")?;
         prop_assert!(rel(&sol.x, &sc.x) <= fwd, "sign and Schur differ by {:e} (bound {:e})", rel(&sol.x, &sc.x), fwd);
     }
 
@@ -101,7 +215,19 @@ proptest! {
         let rn = rinv_nt.solve(nn.transpose().to_owned());
         let mut q = &nn * &rn + spd(n, seed ^ 2, 0.1);
         q = Mat::from_fn(n, n, |i, j| 0.5 * (q[(i, j)] + q[(j, i)]));
-        let with = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), Some(nn.as_ref()), &CareOptions::default()).unwrap();
+        let with = match care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), Some(nn.as_ref()), &CareOptions::default()) {
+            Ok(s) => s,
+            // refused as in `random_problems_satisfy_the_definition`, on pairs within 1e-3 of
+            // losing a mode (seed 12343183400642561807, n = 6, single input: PBH certificate
+            // 4.1e-7, SignStalled by the sign and Schur methods alike)
+            Err(e @ (ControlError::SignStalled { .. } | ControlError::NoConvergence { .. })) => {
+                let c = flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default()).unwrap();
+                let cert = c.min_modal_certificate.unwrap_or(0.0);
+                prop_assert!(cert < 1e-3, "{e} on a pair whose weakest mode has certificate {cert:e}");
+                return Err(skip("a pair within 1e-3 of losing a mode"));
+            }
+            Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
+        };
         let a2 = &a - &b * &rn;
         let q2 = &q - &nn * &rn;
         let q2 = Mat::from_fn(n, n, |i, j| 0.5 * (q2[(i, j)] + q2[(j, i)]));
@@ -112,9 +238,8 @@ proptest! {
         // the bound of `random_problems_satisfy_the_definition`: 100 n ε κ, κ = ‖X‖/‖Q‖ (a fixed
         // 1e-12 failed in the PROPTEST_CASES=10000 campaign on a 7-state pair with ‖X‖ = 1.3e10:
         // residual 1.4e-12 against a κ-bound of about 1e-3)
-        let kappa = (with.x.norm_l2() / q.norm_l2()).max(1.0);
-        let bound = 100.0 * n as f64 * f64::EPSILON * kappa;
-        prop_assert!(with.relative_residual <= bound, "residual {:e}, bound {:e}", with.relative_residual, bound);
+        check_residual(&a, &b, &q, &r, Some(&nn), &with, "with N")?;
+        check_residual(&a2, &b, &q2, &r, None, &without, "reduced")?;
     }
 
     /// X(αQ, αR) = αX (K unchanged).
@@ -130,6 +255,8 @@ proptest! {
         let ra = Mat::from_fn(2, 2, |i, j| alpha * r[(i, j)]);
         let s2 = care(a.as_ref(), b.as_ref(), qa.as_ref(), ra.as_ref(), None, &CareOptions::default()).unwrap();
         let xs = Mat::from_fn(n, n, |i, j| alpha * s1.x[(i, j)]);
+        check_residual(&a, &b, &q, &r, None, &s1, "unscaled")?;
+        check_residual(&a, &b, &qa, &ra, None, &s2, "scaled")?;
         prop_assert!(rel(&s2.x, &xs) <= 1e-10, "{:e}", rel(&s2.x, &xs));
         prop_assert!(rel(&s2.k, &s1.k) <= 1e-10);
     }
@@ -145,7 +272,11 @@ proptest! {
         // K0 = (‖A‖ + big) I makes A − BK0 stable
         let k0 = Mat::from_fn(n, n, |i, j| if i == j { a.norm_l2() + big } else { 0.0 });
         let s = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::newton_kleinman(Some(k0))).unwrap();
-        prop_assert!(s.relative_residual <= 1e-12);
+        // the solver's stopping test is 10 n ε on its own residual: the definition's value must
+        // be as small (1e-12 is 64 × that at n = 7)
+        let d = dd_residual(&a, &b, &q, &r, None, &s.x);
+        prop_assert!(d.rel <= 1e-12, "double-double residual {:e}", d.rel);
+        check_residual(&a, &b, &q, &r, None, &s, "from a poor gain")?;
         prop_assert!(s.newton_steps.len() <= 40, "{} steps", s.newton_steps.len());
         let sign = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::default()).unwrap();
         prop_assert!(rel(&s.x, &sign.x) <= 1e-9);

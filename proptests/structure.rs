@@ -419,3 +419,326 @@ fn planted_components(max_n: usize) -> impl Strategy<Value = (Pattern, Vec<Vec<u
         (a, planted)
     })
 }
+
+/// How a large sparse pattern of [`large_sparse`] is built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Planting {
+    /// Independent random entries only.
+    Random,
+    /// Plus a random transversal of min(r, c) entries: full term rank.
+    Transversal,
+    /// A transversal, then a block of rows confined to fewer columns than rows (a Hall
+    /// violator): structurally rank-deficient although every row and column is non-empty.
+    HallViolator,
+}
+
+/// A random sparse pattern of up to `max_rows` rows: square, tall, wide or arbitrary shapes,
+/// each row with a random number of entries (mean `per_row` ∈ [1, 4]) at random columns,
+/// planted as [`Planting`] says. Built from a seed (the pattern is O(nnz), not a bit per
+/// position as `common::pattern` draws).
+fn large_sparse(max_rows: usize) -> impl Strategy<Value = (Pattern, Planting)> {
+    (
+        1..=max_rows,
+        0usize..4,
+        1.0f64..4.0,
+        0usize..3,
+        any::<u64>(),
+    )
+        .prop_map(move |(r, shape, per_row, plant, seed)| {
+            use rand::{Rng, SeedableRng};
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let c = match shape {
+                0 => r,
+                1 => (r / 2).max(1) + rng.random_range(0..=r / 2),
+                2 => r + rng.random_range(0..=r),
+                _ => rng.random_range(1..=max_rows),
+            };
+            let plant = [
+                Planting::Random,
+                Planting::Transversal,
+                Planting::HallViolator,
+            ][plant];
+            let mut entries = Vec::new();
+            for i in 0..r {
+                // 0 ..= 2·per_row entries, mean per_row
+                let k = rng.random_range(0..=(2.0 * per_row).round() as usize);
+                for _ in 0..k {
+                    entries.push((i, rng.random_range(0..c)));
+                }
+            }
+            if plant != Planting::Random {
+                let mut cols: Vec<usize> = (0..c).collect();
+                let mut rows: Vec<usize> = (0..r).collect();
+                for v in [&mut cols, &mut rows] {
+                    for i in (1..v.len()).rev() {
+                        let j = rng.random_range(0..=i);
+                        v.swap(i, j);
+                    }
+                }
+                for t in 0..r.min(c) {
+                    entries.push((rows[t], cols[t]));
+                }
+                if plant == Planting::HallViolator && r >= 2 && c >= 1 {
+                    // s rows (s ≥ 2) keep only entries in s − d columns (d ≥ 1): the term rank
+                    // drops by at least d below min(r, c) when those s rows would all be needed
+                    let s = rng.random_range(2..=r.clamp(2, 40));
+                    let d = rng.random_range(1..s.min(c + 1).max(2));
+                    let keep: Vec<usize> = cols[..s.saturating_sub(d).max(1).min(c)].to_vec();
+                    let block: Vec<usize> = rows[..s].to_vec();
+                    entries.retain(|&(i, j)| !block.contains(&i) || keep.contains(&j));
+                    for &i in &block {
+                        entries.push((i, keep[rng.random_range(0..keep.len())]));
+                    }
+                }
+            }
+            (Pattern::from_entries(r, c, entries).unwrap(), plant)
+        })
+}
+
+/// The numerical rank of `m` by nalgebra's SVD (one-sided Jacobi-free Golub–Kahan, a code
+/// independent of faer's) at `threshold`: the second opinion where `numerical_rank` (faer)
+/// disagrees with the term rank.
+fn nalgebra_rank(m: &faer::Mat<f64>, threshold: f64) -> usize {
+    let nm = nalgebra::DMatrix::<f64>::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)]);
+    nm.svd(false, false)
+        .singular_values
+        .iter()
+        .filter(|&&s| s > threshold)
+        .count()
+}
+
+/// `numerical_rank(m)` against the rank `want` it must have. faer 0.24's SVD returns a
+/// spurious singular value on about 2 % of random sparse 300 × 300 matrices (measured; see
+/// [`numerical_rank_of_a_sparse_matrix_with_a_spurious_singular_value`]), so a disagreement
+/// is accepted only as that defect — the kernel's rank above `want` while nalgebra's SVD
+/// finds exactly `want` — and counted in `defects`.
+fn check_svd_rank(
+    m: &faer::Mat<f64>,
+    want: usize,
+    defects: &std::sync::atomic::AtomicUsize,
+    what: &str,
+) -> Result<(), TestCaseError> {
+    let out = numerical_rank(m.as_ref(), RankTolerance::Default).unwrap();
+    if out.rank != want {
+        let other = nalgebra_rank(m, out.threshold);
+        prop_assert_eq!(
+            other,
+            want,
+            "{}: nalgebra's SVD rank against the expected rank; numerical_rank gave {} (gap {:e})",
+            what,
+            out.rank,
+            out.gap
+        );
+        prop_assert!(
+            out.rank > want,
+            "{}: numerical_rank {} below {} with nalgebra agreeing with {}",
+            what,
+            out.rank,
+            want,
+            want
+        );
+        defects.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+    Ok(())
+}
+
+/// Term rank equals the numerical (SVD) rank of generic values on random sparse patterns of up
+/// to 300 rows, rectangular and square, mean 1–4 entries a row, a third with a planted
+/// transversal and a third with a planted Hall violator. The SVD is an oracle independent of
+/// the matching: generic values attain the term rank (the determinant of a matched square
+/// submatrix is a nonzero polynomial in the values), and the values of `fill` (magnitudes in
+/// [0.5, 2], random signs) keep the smallest nonzero singular value far above the rank
+/// threshold max(m, n) ε σ₁. Both outcomes must be common: at least a fifth of the cases
+/// structurally rank-deficient (term rank < min(r, c)), a fifth of full term rank, and a
+/// quarter with 100 rows or more. The faer SVD defect (see [`check_svd_rank`]) may account for
+/// at most an eighth of the cases.
+#[test]
+fn term_rank_equals_svd_rank_on_large_sparse_patterns() {
+    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+    let (total, deficient, full, large, defects) = (
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+    );
+    run_cases(
+        cases(48),
+        (large_sparse(300), any::<u64>()),
+        |((p, plant), seed)| {
+            let tr = term_rank(&p);
+            let (r, c) = (p.nrows(), p.ncols());
+            let m = fill(&p, seed);
+            check_svd_rank(
+                &m,
+                tr,
+                &defects,
+                &format!("{r} x {c}, {} entries ({plant:?})", p.nnz()),
+            )?;
+            // and the matching oracles: Kuhn's augmenting paths, the planted transversal
+            prop_assert_eq!(tr, kuhn_matching_size(&p));
+            if plant == Planting::Transversal {
+                prop_assert_eq!(tr, r.min(c));
+            }
+            total.fetch_add(1, Relaxed);
+            if tr < r.min(c) {
+                deficient.fetch_add(1, Relaxed);
+            } else {
+                full.fetch_add(1, Relaxed);
+            }
+            if r >= 100 {
+                large.fetch_add(1, Relaxed);
+            }
+            Ok(())
+        },
+    );
+    let (t, d, f, l, x) = (
+        total.load(Relaxed),
+        deficient.load(Relaxed),
+        full.load(Relaxed),
+        large.load(Relaxed),
+        defects.load(Relaxed),
+    );
+    eprintln!("{t} cases: {d} structurally rank-deficient, {f} of full term rank, {l} with >= 100 rows; faer SVD defect in {x}");
+    // the counts include shrinking's reruns only on failure, which has panicked already
+    if t >= 20 {
+        assert!(
+            5 * d >= t,
+            "only {d} of {t} cases structurally rank-deficient"
+        );
+        assert!(5 * f >= t, "only {f} of {t} cases of full term rank");
+        assert!(4 * l >= t, "only {l} of {t} cases with 100 rows or more");
+        assert!(8 * x <= t, "numerical_rank wrong in {x} of {t} cases");
+    }
+}
+
+/// Structured cancellation: values that are not generic can only lower the rank, never raise
+/// it above the term rank. Rows and columns of a generic matrix M₀ on a random sparse pattern
+/// P₀ are duplicated (scaled copies, same pattern): the numerical rank stays rank(M₀) =
+/// term rank(P₀) (exact: a scaled copy adds no direction), while the term rank of the enlarged
+/// pattern can grow — and must grow strictly in at least a quarter of the cases, so the
+/// inequality is exercised, not only equality. Also D_u S D_v on the enlarged pattern (S the
+/// 0/1 pattern matrix, the "rank-one values" u_i v_j on the pattern) has rank(S) ≤ term rank.
+#[test]
+fn term_rank_bounds_the_rank_of_cancelling_values_on_large_patterns() {
+    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+    let (total, strict, defects) = (
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+        AtomicUsize::new(0),
+    );
+    run_cases(
+        cases(32),
+        (large_sparse(200), any::<u64>(), 1usize..20, 0usize..20),
+        |((p0, _), seed, dup_rows, dup_cols)| {
+            use rand::{Rng, SeedableRng};
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+            let m0 = fill(&p0, seed);
+            let (r0, c0) = (p0.nrows(), p0.ncols());
+            // rows first, then columns of the row-enlarged matrix
+            let mut rows: Vec<Vec<f64>> = (0..r0)
+                .map(|i| (0..c0).map(|j| m0[(i, j)]).collect())
+                .collect();
+            for _ in 0..dup_rows {
+                let src = rng.random_range(0..rows.len());
+                let f = rng.random_range(0.5..2.0) * if rng.random::<bool>() { -1.0 } else { 1.0 };
+                let copy: Vec<f64> = rows[src].iter().map(|v| v * f).collect();
+                rows.push(copy);
+            }
+            for _ in 0..dup_cols {
+                let src = rng.random_range(0..rows[0].len());
+                let f = rng.random_range(0.5..2.0) * if rng.random::<bool>() { -1.0 } else { 1.0 };
+                for row in rows.iter_mut() {
+                    let v = row[src] * f;
+                    row.push(v);
+                }
+            }
+            let (r, c) = (rows.len(), rows[0].len());
+            let m = faer::Mat::<f64>::from_fn(r, c, |i, j| rows[i][j]);
+            let p = Pattern::from_dense(m.as_ref(), 0.0).unwrap();
+            let tr0 = term_rank(&p0);
+            let tr = term_rank(&p);
+            check_svd_rank(&m, tr0, &defects, "duplicated rows and columns")?;
+            prop_assert!(
+                tr >= tr0,
+                "term rank {} below the rank {} of its values",
+                tr,
+                tr0
+            );
+            // D_u S D_v on the enlarged pattern
+            let u: Vec<f64> = (0..r).map(|_| rng.random_range(0.5..2.0)).collect();
+            let v: Vec<f64> = (0..c).map(|_| rng.random_range(0.5..2.0)).collect();
+            let s =
+                faer::Mat::<f64>::from_fn(
+                    r,
+                    c,
+                    |i, j| if p.contains(i, j) { u[i] * v[j] } else { 0.0 },
+                );
+            let out = numerical_rank(s.as_ref(), RankTolerance::Default).unwrap();
+            let rs = if out.rank > tr {
+                nalgebra_rank(&s, out.threshold)
+            } else {
+                out.rank
+            };
+            prop_assert!(
+                tr >= rs,
+                "term rank {} below rank(D_u S D_v) = {} (numerical_rank {})",
+                tr,
+                rs,
+                out.rank
+            );
+            total.fetch_add(1, Relaxed);
+            if tr > tr0 {
+                strict.fetch_add(1, Relaxed);
+            }
+            Ok(())
+        },
+    );
+    let (t, s, x) = (
+        total.load(Relaxed),
+        strict.load(Relaxed),
+        defects.load(Relaxed),
+    );
+    eprintln!(
+        "{t} cases: term rank strictly above the numerical rank in {s}; faer SVD defect in {x}"
+    );
+    if t >= 16 {
+        assert!(
+            4 * s >= t,
+            "term rank strictly above the numerical rank in only {s} of {t} cases"
+        );
+        assert!(8 * x <= t, "numerical_rank wrong in {x} of {t} cases");
+    }
+}
+
+/// `numerical_rank` returns 225 for a 300 × 300 sparse matrix of rank 224 (term rank 224, exact
+/// rank over GF(2⁶¹ − 1) 224, nalgebra's SVD 224 with σ₂₂₅ = 1.2e-15): faer 0.24's SVD
+/// returns σ₂₂₅ = 9.6e-5, 10¹¹ times the rank threshold 6.7e-14 σ₁. The pattern: 0–4 entries a
+/// row at random columns (ChaCha8, seed 8219), values `fill(p, 1)`. The same matrix with its
+/// rows reversed, or without its empty rows and columns, gets 224. Ignored until the kernel
+/// works around it (`cargo test --release --test proptests -- --ignored` runs it).
+#[test]
+#[ignore = "numerical_rank (faer 0.24's SVD) reports rank 225 for a matrix of rank 224"]
+fn numerical_rank_of_a_sparse_matrix_with_a_spurious_singular_value() {
+    use rand::{Rng, SeedableRng};
+    let n = 300;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8219);
+    let mut e = Vec::new();
+    for i in 0..n {
+        for _ in 0..rng.random_range(0..=4) {
+            e.push((i, rng.random_range(0..n)));
+        }
+    }
+    let p = Pattern::from_entries(n, n, e).unwrap();
+    let m = fill(&p, 1);
+    assert_eq!(term_rank(&p), 224);
+    assert_eq!(rank_mod_p(fill_mod_p(&p, 1)), 224);
+    let out = numerical_rank(m.as_ref(), RankTolerance::Default).unwrap();
+    assert_eq!(nalgebra_rank(&m, out.threshold), 224);
+    assert_eq!(
+        out.rank,
+        224,
+        "singular values at the rank: {:?}",
+        &out.singular_values[222..227]
+    );
+}

@@ -224,12 +224,11 @@ pub(crate) fn unreachable_by_closure(
         r[n + k][i] = true;
     }
     for k in 0..size {
-        for j in 0..size {
-            if r[j][k] {
-                for i in 0..size {
-                    if r[k][i] {
-                        r[j][i] = true;
-                    }
+        let via = r[k].clone();
+        for row in r.iter_mut() {
+            if row[k] {
+                for (x, &y) in row.iter_mut().zip(&via) {
+                    *x |= y;
                 }
             }
         }
