@@ -507,38 +507,19 @@ fn nalgebra_rank(m: &faer::Mat<f64>, threshold: f64) -> usize {
         .count()
 }
 
-/// `numerical_rank(m)` against the rank `want` it must have. faer 0.24's SVD returns a
-/// spurious singular value on about 2 % of random sparse 300 × 300 matrices (measured; see
-/// [`numerical_rank_of_a_sparse_matrix_with_a_spurious_singular_value`]), so a disagreement
-/// is accepted only as that defect — the kernel's rank above `want` while nalgebra's SVD
-/// finds exactly `want` — and counted in `defects`.
-fn check_svd_rank(
-    m: &faer::Mat<f64>,
-    want: usize,
-    defects: &std::sync::atomic::AtomicUsize,
-    what: &str,
-) -> Result<(), TestCaseError> {
+/// `numerical_rank(m)` against the rank `want` it must have; on a disagreement the message
+/// carries nalgebra's SVD rank at the same threshold and the kernel's SVD check.
+fn check_svd_rank(m: &faer::Mat<f64>, want: usize, what: &str) -> Result<(), TestCaseError> {
     let out = numerical_rank(m.as_ref(), RankTolerance::Default).unwrap();
-    if out.rank != want {
-        let other = nalgebra_rank(m, out.threshold);
-        prop_assert_eq!(
-            other,
-            want,
-            "{}: nalgebra's SVD rank against the expected rank; numerical_rank gave {} (gap {:e})",
-            what,
-            out.rank,
-            out.gap
-        );
-        prop_assert!(
-            out.rank > want,
-            "{}: numerical_rank {} below {} with nalgebra agreeing with {}",
-            what,
-            out.rank,
-            want,
-            want
-        );
-        defects.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    }
+    prop_assert_eq!(
+        out.rank,
+        want,
+        "{}: numerical_rank against the expected rank (nalgebra's SVD: {}; gap {:e}; check {:?})",
+        what,
+        nalgebra_rank(m, out.threshold),
+        out.gap,
+        out.svd_check
+    );
     Ok(())
 }
 
@@ -550,13 +531,13 @@ fn check_svd_rank(
 /// [0.5, 2], random signs) keep the smallest nonzero singular value far above the rank
 /// threshold max(m, n) ε σ₁. Both outcomes must be common: at least a fifth of the cases
 /// structurally rank-deficient (term rank < min(r, c)), a fifth of full term rank, and a
-/// quarter with 100 rows or more. The faer SVD defect (see [`check_svd_rank`]) may account for
-/// at most an eighth of the cases.
+/// quarter with 100 rows or more. The kernel's SVD check must catch faer's defective SVDs
+/// (see [`numerical_rank_of_a_sparse_matrix_with_a_spurious_singular_value`]): no disagreement
+/// is accepted.
 #[test]
 fn term_rank_equals_svd_rank_on_large_sparse_patterns() {
     use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
-    let (total, deficient, full, large, defects) = (
-        AtomicUsize::new(0),
+    let (total, deficient, full, large) = (
         AtomicUsize::new(0),
         AtomicUsize::new(0),
         AtomicUsize::new(0),
@@ -572,7 +553,6 @@ fn term_rank_equals_svd_rank_on_large_sparse_patterns() {
             check_svd_rank(
                 &m,
                 tr,
-                &defects,
                 &format!("{r} x {c}, {} entries ({plant:?})", p.nnz()),
             )?;
             // and the matching oracles: Kuhn's augmenting paths, the planted transversal
@@ -592,14 +572,15 @@ fn term_rank_equals_svd_rank_on_large_sparse_patterns() {
             Ok(())
         },
     );
-    let (t, d, f, l, x) = (
+    let (t, d, f, l) = (
         total.load(Relaxed),
         deficient.load(Relaxed),
         full.load(Relaxed),
         large.load(Relaxed),
-        defects.load(Relaxed),
     );
-    eprintln!("{t} cases: {d} structurally rank-deficient, {f} of full term rank, {l} with >= 100 rows; faer SVD defect in {x}");
+    eprintln!(
+        "{t} cases: {d} structurally rank-deficient, {f} of full term rank, {l} with >= 100 rows"
+    );
     // the counts include shrinking's reruns only on failure, which has panicked already
     if t >= 20 {
         assert!(
@@ -608,7 +589,6 @@ fn term_rank_equals_svd_rank_on_large_sparse_patterns() {
         );
         assert!(5 * f >= t, "only {f} of {t} cases of full term rank");
         assert!(4 * l >= t, "only {l} of {t} cases with 100 rows or more");
-        assert!(8 * x <= t, "numerical_rank wrong in {x} of {t} cases");
     }
 }
 
@@ -622,11 +602,7 @@ fn term_rank_equals_svd_rank_on_large_sparse_patterns() {
 #[test]
 fn term_rank_bounds_the_rank_of_cancelling_values_on_large_patterns() {
     use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
-    let (total, strict, defects) = (
-        AtomicUsize::new(0),
-        AtomicUsize::new(0),
-        AtomicUsize::new(0),
-    );
+    let (total, strict) = (AtomicUsize::new(0), AtomicUsize::new(0));
     run_cases(
         cases(32),
         (large_sparse(200), any::<u64>(), 1usize..20, 0usize..20),
@@ -658,7 +634,7 @@ fn term_rank_bounds_the_rank_of_cancelling_values_on_large_patterns() {
             let p = Pattern::from_dense(m.as_ref(), 0.0).unwrap();
             let tr0 = term_rank(&p0);
             let tr = term_rank(&p);
-            check_svd_rank(&m, tr0, &defects, "duplicated rows and columns")?;
+            check_svd_rank(&m, tr0, "duplicated rows and columns")?;
             prop_assert!(
                 tr >= tr0,
                 "term rank {} below the rank {} of its values",
@@ -675,17 +651,12 @@ fn term_rank_bounds_the_rank_of_cancelling_values_on_large_patterns() {
                     |i, j| if p.contains(i, j) { u[i] * v[j] } else { 0.0 },
                 );
             let out = numerical_rank(s.as_ref(), RankTolerance::Default).unwrap();
-            let rs = if out.rank > tr {
-                nalgebra_rank(&s, out.threshold)
-            } else {
-                out.rank
-            };
             prop_assert!(
-                tr >= rs,
-                "term rank {} below rank(D_u S D_v) = {} (numerical_rank {})",
+                tr >= out.rank,
+                "term rank {} below rank(D_u S D_v) = {} (nalgebra's SVD: {})",
                 tr,
-                rs,
-                out.rank
+                out.rank,
+                nalgebra_rank(&s, out.threshold)
             );
             total.fetch_add(1, Relaxed);
             if tr > tr0 {
@@ -694,31 +665,21 @@ fn term_rank_bounds_the_rank_of_cancelling_values_on_large_patterns() {
             Ok(())
         },
     );
-    let (t, s, x) = (
-        total.load(Relaxed),
-        strict.load(Relaxed),
-        defects.load(Relaxed),
-    );
-    eprintln!(
-        "{t} cases: term rank strictly above the numerical rank in {s}; faer SVD defect in {x}"
-    );
+    let (t, s) = (total.load(Relaxed), strict.load(Relaxed));
+    eprintln!("{t} cases: term rank strictly above the numerical rank in {s}");
     if t >= 16 {
         assert!(
             4 * s >= t,
             "term rank strictly above the numerical rank in only {s} of {t} cases"
         );
-        assert!(8 * x <= t, "numerical_rank wrong in {x} of {t} cases");
     }
 }
 
-/// `numerical_rank` returns 225 for a 300 × 300 sparse matrix of rank 224 (term rank 224, exact
-/// rank over GF(2⁶¹ − 1) 224, nalgebra's SVD 224 with σ₂₂₅ = 1.2e-15): faer 0.24's SVD
-/// returns σ₂₂₅ = 9.6e-5, 10¹¹ times the rank threshold 6.7e-14 σ₁. The pattern: 0–4 entries a
-/// row at random columns (ChaCha8, seed 8219), values `fill(p, 1)`. The same matrix with its
-/// rows reversed, or without its empty rows and columns, gets 224. Ignored until the kernel
-/// works around it (`cargo test --release --test proptests -- --ignored` runs it).
+/// A 300 × 300 sparse matrix of rank 224 (term rank 224, exact rank over GF(2⁶¹ − 1) 224,
+/// nalgebra's SVD 224 with σ₂₂₅ = 1.2e-15) on which faer 0.24's SVD returns σ₂₂₅ = 9.6e-5,
+/// 10¹¹ times the rank threshold: the kernel's SVD check must reject that SVD and give 224.
+/// The pattern: 0–4 entries a row at random columns (ChaCha8, seed 8219), values `fill(p, 1)`.
 #[test]
-#[ignore = "numerical_rank (faer 0.24's SVD) reports rank 225 for a matrix of rank 224"]
 fn numerical_rank_of_a_sparse_matrix_with_a_spurious_singular_value() {
     use rand::{Rng, SeedableRng};
     let n = 300;
@@ -741,4 +702,7 @@ fn numerical_rank_of_a_sparse_matrix_with_a_spurious_singular_value() {
         "singular values at the rank: {:?}",
         &out.singular_values[222..227]
     );
+    // the check caught faer's SVD: far above its bound, and the fallback taken
+    assert!(out.svd_check.fallback, "{:?}", out.svd_check);
+    assert!(out.svd_check.backward_error > 1e3 * out.svd_check.bound);
 }

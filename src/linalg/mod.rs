@@ -15,7 +15,7 @@ pub use charpoly::{
     LEVERRIER_MAX_ORDER,
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
-pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub use rank::{numerical_rank, RankOutcome, RankTolerance, SvdCheck};
 pub(crate) use sylvester::schur;
 pub use sylvester::{lyapunov, sylvester, MatrixEquationOutcome};
 
