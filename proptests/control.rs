@@ -455,3 +455,17 @@ fn modal_controllability_rejects_bad_input() {
     let v = modal_controllability(&[2.0, 2.0], b.as_ref(), &o).unwrap();
     assert!(!v.controllable && v.margin == 0.0);
 }
+
+/// A 401-state nilpotent chain (lower shift) driven at its head is controllable: its modal
+/// check works on the 401-fold zero eigenvalue's eigenvector basis, whose faer SVD did not
+/// converge; the checked SVD takes another route and the verdict is the staircase's.
+#[test]
+fn long_nilpotent_chain_is_controllable() {
+    let n = 401;
+    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| if i == j + 1 { 1.0 } else { 0.0 });
+    let b = faer::Mat::<f64>::from_fn(n, 1, |i, _| if i == 0 { 1.0 } else { 0.0 });
+    let c = flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default())
+        .expect("a verdict, not an error");
+    assert!(c.controllable, "{c:?}");
+    assert_eq!(c.controllable_dim, n);
+}

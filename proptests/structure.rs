@@ -702,7 +702,12 @@ fn numerical_rank_of_a_sparse_matrix_with_a_spurious_singular_value() {
         "singular values at the rank: {:?}",
         &out.singular_values[222..227]
     );
-    // the check caught faer's SVD: far above its bound, and the fallback taken
-    assert!(out.svd_check.fallback, "{:?}", out.svd_check);
-    assert!(out.svd_check.backward_error > 1e3 * out.svd_check.bound);
+    // the check rejected faer's SVD of the matrix and took another route
+    assert_ne!(
+        out.svd_check.route,
+        flexspace::linalg::SvdRoute::Faer,
+        "{:?}",
+        out.svd_check
+    );
+    assert!(out.svd_check.backward_error <= out.svd_check.bound);
 }

@@ -351,11 +351,9 @@ pub(crate) fn pseudo_inverse(
     if r == 0 || c == 0 {
         return Ok((faer::Mat::zeros(c, r), 0));
     }
-    let svd = a.thin_svd().map_err(|_| LinalgError::NoConvergence {
-        what: "pseudo-inverse singular value decomposition",
-        block: None,
-    })?;
-    let (u, s, v) = (svd.U(), svd.S(), svd.V());
+    let svd =
+        crate::linalg::svd::thin_svd_checked(a, "pseudo-inverse singular value decomposition")?;
+    let (u, s, v) = (&svd.u, &svd.s, &svd.v);
     let k = r.min(c);
     let rank = rank.map(|q| q.min(k)).unwrap_or_else(|| {
         let tol = r.max(c) as f64 * f64::EPSILON * s[0];

@@ -125,16 +125,14 @@ pub(crate) fn margin_and_slope(
             c64::new(ldexp(b[(i, j - n)], e), 0.0)
         }
     });
-    let svd = mat.thin_svd().map_err(|_| LinalgError::NoConvergence {
-        what: "PBH singular value decomposition",
-        block: None,
-    })?;
+    let svd =
+        crate::linalg::svd::thin_svd_checked(mat.as_ref(), "PBH singular value decomposition")?;
     // thin SVD of an n × (n + m) matrix: n singular values, non-increasing
-    let smin = svd.S()[n - 1].re;
-    let u: Vec<c64> = (0..n).map(|i| svd.U()[(i, n - 1)]).collect();
+    let smin = svd.s[n - 1];
+    let u: Vec<c64> = (0..n).map(|i| svd.u[(i, n - 1)]).collect();
     let mut g = c64::new(0.0, 0.0);
     for (i, ui) in u.iter().enumerate() {
-        g += ui.conj() * svd.V()[(i, n - 1)];
+        g += ui.conj() * svd.v[(i, n - 1)];
     }
     Ok((ldexp(smin, -e), u, g))
 }

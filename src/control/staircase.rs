@@ -896,19 +896,17 @@ fn modal_check(
             continue;
         }
         let xc = Mat::<c64>::from_fn(k, members.len(), |p, j| x[(p, members[j])]);
-        let svd = xc.thin_svd().map_err(|_| LinalgError::NoConvergence {
-            what: "modal check: basis of a cluster's eigenvectors",
-            block: None,
-        })?;
-        let s0 = svd.S()[0].re;
-        let rank = (0..members.len())
-            .filter(|&j| svd.S()[j].re > 1e-6 * s0)
-            .count();
+        let svd = crate::linalg::svd::thin_svd_checked(
+            xc.as_ref(),
+            "modal check: basis of a cluster's eigenvectors",
+        )?;
+        let s0 = svd.s[0];
+        let rank = (0..members.len()).filter(|&j| svd.s[j] > 1e-6 * s0).count();
         let lc = members.iter().map(|&i| lam[i]).sum::<c64>() / members.len() as f64;
         let wm = Mat::<c64>::from_fn(rank, k + m, |i, j| {
             let mut z = c64::new(0.0, 0.0);
             for p in 0..k {
-                let w = svd.U()[(p, i)];
+                let w = svd.u[(p, i)];
                 let mpj = if j < k {
                     let d = if p == j { lc } else { c64::new(0.0, 0.0) };
                     c64::new(at[(p, j)], 0.0) - d
@@ -919,12 +917,9 @@ fn modal_check(
             }
             z
         });
-        let sv = wm
-            .singular_values()
-            .map_err(|_| LinalgError::NoConvergence {
-                what: "modal check: cluster certificate",
-                block: None,
-            })?;
+        let sv =
+            crate::linalg::svd::thin_svd_checked(wm.as_ref(), "modal check: cluster certificate")?
+                .s;
         for &c in &sv {
             note(c, &mut smallest);
             if c <= tol {

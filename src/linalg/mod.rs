@@ -8,6 +8,7 @@
 mod charpoly;
 mod eig;
 mod rank;
+pub(crate) mod svd;
 mod sylvester;
 
 pub use charpoly::{
@@ -15,7 +16,8 @@ pub use charpoly::{
     LEVERRIER_MAX_ORDER,
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
-pub use rank::{numerical_rank, RankOutcome, RankTolerance, SvdCheck};
+pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub use svd::{SvdCheck, SvdRoute};
 pub(crate) use sylvester::schur;
 pub use sylvester::{lyapunov, sylvester, MatrixEquationOutcome};
 
