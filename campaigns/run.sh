@@ -23,7 +23,9 @@ while [[ $# -gt 0 ]]; do
 done
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-${HOME:-/root}/.cache/flexspace-target}"
 commit=$(git rev-parse --short=12 HEAD)
-dirty=$(git status --porcelain --untracked-files=no | grep -q . && echo " (with uncommitted changes)" || true)
+changes=$(git status --porcelain --untracked-files=no | wc -l)
+dirty=""
+[[ "$changes" != 0 ]] && dirty=" (with ${changes} uncommitted changes)"
 day=$(date -u +%Y-%m-%d)
 name="campaigns/${day}-${commit}"
 [[ "$cases" != 0 ]] && name="${name}-proptest${cases}"
