@@ -29,11 +29,11 @@ for t in "${targets[@]}"; do
   mkdir -p "corpus/$t" "seeds/$t"
   # Start from the committed minimised seeds as well as any local corpus.
   cp -n seeds/"$t"/* "corpus/$t/" 2>/dev/null || true
-  before=$(ls "artifacts/$t" 2>/dev/null | wc -l || echo 0)
+  before=$( (ls "artifacts/$t" 2>/dev/null || true) | wc -l)
   log="logs/$t.log"
   # shellcheck disable=SC2046
   cargo fuzz run "$t" "corpus/$t" -- -max_total_time="$secs" -print_final_stats=1 $(opts_for "$t") >"$log" 2>&1 || true
-  after=$(ls "artifacts/$t" 2>/dev/null | wc -l || echo 0)
+  after=$( (ls "artifacts/$t" 2>/dev/null || true) | wc -l)
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   last=$(grep -E '^#[0-9]+' "$log" | tail -1)
   cov=$(echo "$last" | grep -o 'cov: [0-9]*' | grep -o '[0-9]*')
