@@ -72,7 +72,8 @@ fn no_row_fails_and_every_explained_row_has_its_witness() {
 fn the_readme_quotes_the_current_summary() {
     let summary = flexspace::report::format_table(&reproduce_all().unwrap());
     let line = summary.lines().last().unwrap();
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     assert!(
         readme.lines().any(|l| l == line),
         "README.md should quote the summary line: {line}"
