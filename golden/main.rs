@@ -21,7 +21,11 @@ fn no_row_fails_and_every_explained_row_has_its_witness() {
         .collect();
     assert!(failed.is_empty(), "failing rows: {failed:#?}");
     assert!(records.len() >= 140, "rows lost: {}", records.len());
-    let named: std::collections::BTreeMap<String, String> = golden_witness_columns();
+    let named: std::collections::BTreeMap<String, String> = golden_entries()
+        .unwrap()
+        .into_iter()
+        .map(|e| (e.id, e.witness))
+        .collect();
     for r in &records {
         let column = named.get(&r.id).map(String::as_str).unwrap_or("");
         match r.status {
@@ -78,34 +82,6 @@ fn the_readme_quotes_the_current_summary() {
         readme.lines().any(|l| l == line),
         "README.md should quote the summary line: {line}"
     );
-}
-
-/// The golden files' `witness` columns, by row id.
-fn golden_witness_columns() -> std::collections::BTreeMap<String, String> {
-    let mut out = std::collections::BTreeMap::new();
-    for f in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/golden/data")).unwrap() {
-        let path = f.unwrap().path();
-        if path.extension().is_none_or(|e| e != "csv") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
-        let mut rdr = csv::ReaderBuilder::new()
-            .comment(Some(b'#'))
-            .trim(csv::Trim::All)
-            .from_reader(text.as_bytes());
-        let headers = rdr.headers().unwrap().clone();
-        let (Some(id), Some(w)) = (
-            headers.iter().position(|h| h == "id"),
-            headers.iter().position(|h| h == "witness"),
-        ) else {
-            continue;
-        };
-        for rec in rdr.records() {
-            let rec = rec.unwrap();
-            out.insert(rec[id].to_string(), rec[w].to_string());
-        }
-    }
-    out
 }
 
 #[test]

@@ -355,6 +355,8 @@ pub struct GoldenEntry {
     pub printed: String,
     /// The transcript's words around it, verbatim; empty for table entries.
     pub quote: String,
+    /// The witness computation the row names (empty when none).
+    pub witness: String,
 }
 
 /// Every row of every golden file of `reproduce`.
@@ -374,6 +376,7 @@ pub fn golden_entries() -> Result<Vec<GoldenEntry>, ReportError> {
                 published: row.published,
                 printed: row.printed,
                 quote: row.quote,
+                witness: row.witness,
             });
         }
     }
