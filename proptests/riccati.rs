@@ -137,6 +137,40 @@ fn check_residual(
     Ok(())
 }
 
+/// The default CARE, or a counted skip when it is refused on a pair within 1e-3 of losing a
+/// mode (its weakest modal certificate, by `controllability`, below 1e-3): there is no
+/// accurate X to return there. Any other error fails the case.
+fn care_or_skip(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    q: &Mat<f64>,
+    r: &Mat<f64>,
+    n: Option<&Mat<f64>>,
+) -> Result<flexspace::control::CareOutcome, TestCaseError> {
+    match care(
+        a.as_ref(),
+        b.as_ref(),
+        q.as_ref(),
+        r.as_ref(),
+        n.map(|n| n.as_ref()),
+        &CareOptions::default(),
+    ) {
+        Ok(s) => Ok(s),
+        Err(e @ (ControlError::SignStalled { .. } | ControlError::NoConvergence { .. })) => {
+            let c =
+                flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default())
+                    .unwrap();
+            let cert = c.min_modal_certificate.unwrap_or(0.0);
+            prop_assert!(
+                cert < 1e-3,
+                "{e} on a pair whose weakest mode has certificate {cert:e}"
+            );
+            Err(skip("a pair within 1e-3 of losing a mode"))
+        }
+        Err(e) => Err(TestCaseError::fail(format!("{e}"))),
+    }
+}
+
 proptest! {
     #![proptest_config(cases_skipping_at_most_half(48))]
 
@@ -161,20 +195,11 @@ proptest! {
         let b = gaussian(n, m, seed ^ 1);
         let q = spd(n, seed ^ 2, 0.1);
         let r = spd(m, seed ^ 3, 0.5);
-        let sol = match care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &CareOptions::default()) {
-            Ok(s) => s,
-            // refused only when the pair is within 1e-3 of losing a mode (the solution's norm
-            // explodes: seed 8327394951473333806, n = 10, single input, has an unstable mode with
-            // PBH certificate 4e-5 and ‖X‖ ≈ 1e15, where SciPy's residual is 9e-3 and SLICOT's
-            // 4.5e-2 — there is no accurate X to return)
-            Err(e @ (ControlError::SignStalled { .. } | ControlError::NoConvergence { .. })) => {
-                let c = flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default()).unwrap();
-                let cert = c.min_modal_certificate.unwrap_or(0.0);
-                prop_assert!(cert < 1e-3, "{e} on a pair whose weakest mode has certificate {cert:e}");
-                return Err(skip("a pair within 1e-3 of losing a mode"));
-            }
-            Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
-        };
+        // refused only when the pair is within 1e-3 of losing a mode (the solution's norm
+        // explodes: seed 8327394951473333806, n = 10, single input, has an unstable mode with
+        // PBH certificate 4e-5 and ‖X‖ ≈ 1e15, where SciPy's residual is 9e-3 and SLICOT's
+        // 4.5e-2 — there is no accurate X to return)
+        let sol = care_or_skip(&a, &b, &q, &r, None)?;
         // attainable: n·ε times the Lyapunov operator's amplification, estimated by ‖X‖/‖Q‖
         // (1 for well-conditioned problems; 10⁷ for a 7-state single-input pair with A ~ 10⁻³,
         // whose closed-loop poles sit near 10⁻³)
@@ -215,19 +240,10 @@ proptest! {
         let rn = rinv_nt.solve(nn.transpose().to_owned());
         let mut q = &nn * &rn + spd(n, seed ^ 2, 0.1);
         q = Mat::from_fn(n, n, |i, j| 0.5 * (q[(i, j)] + q[(j, i)]));
-        let with = match care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), Some(nn.as_ref()), &CareOptions::default()) {
-            Ok(s) => s,
-            // refused as in `random_problems_satisfy_the_definition`, on pairs within 1e-3 of
-            // losing a mode (seed 12343183400642561807, n = 6, single input: PBH certificate
-            // 4.1e-7, SignStalled by the sign and Schur methods alike)
-            Err(e @ (ControlError::SignStalled { .. } | ControlError::NoConvergence { .. })) => {
-                let c = flexspace::control::controllability(a.as_ref(), b.as_ref(), &Default::default()).unwrap();
-                let cert = c.min_modal_certificate.unwrap_or(0.0);
-                prop_assert!(cert < 1e-3, "{e} on a pair whose weakest mode has certificate {cert:e}");
-                return Err(skip("a pair within 1e-3 of losing a mode"));
-            }
-            Err(e) => return Err(TestCaseError::fail(format!("{e}"))),
-        };
+        // refused as in `random_problems_satisfy_the_definition`, on pairs within 1e-3 of
+        // losing a mode (seed 12343183400642561807, n = 6, single input: PBH certificate
+        // 4.1e-7, SignStalled by the sign and Schur methods alike)
+        let with = care_or_skip(&a, &b, &q, &r, Some(&nn))?;
         let a2 = &a - &b * &rn;
         let q2 = &q - &nn * &rn;
         let q2 = Mat::from_fn(n, n, |i, j| 0.5 * (q2[(i, j)] + q2[(j, i)]));
