@@ -234,17 +234,6 @@ fn table5_2_golden_tokens_match_the_transcript() {
     let text = transcript();
     let start = text.find("128,2\t129,1").expect("Table 5.2 header");
     let end = start + text[start..].find("Table 5.2").expect("Table 5.2 caption");
-    let tokens: Vec<String> = text[start..end]
-        .lines()
-        .filter(|l| !l.contains(','))
-        .flat_map(|l| {
-            l.split('\t')
-                .map(|t| t.trim().to_string())
-                .collect::<Vec<_>>()
-        })
-        .filter(|t| !t.is_empty())
-        .collect();
-    assert_eq!(tokens.len(), 169);
     // by position: the print's two halves (actuators 1-7, then 8-13), 13 mode rows each
     let rows: Vec<Vec<&str>> = text[start..end]
         .lines()
@@ -257,6 +246,7 @@ fn table5_2_golden_tokens_match_the_transcript() {
         })
         .collect();
     assert_eq!(rows.len(), 26, "two halves of 13 rows");
+    assert_eq!(rows.iter().map(Vec::len).sum::<usize>(), 169);
     let golden_rows: Vec<Vec<&str>> = flexspace::data::golden::TABLE5_2
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("mode"))

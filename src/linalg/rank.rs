@@ -41,8 +41,8 @@ pub struct RankOutcome {
 /// — checked, not assumed: faer's SVD is accepted only when its backward error and the
 /// orthonormality of its vectors are within `32 max(m, n) ε`, and otherwise the singular values
 /// come from faer's SVD of the transpose, checked too, or nalgebra's QR iteration (`svd_check`
-/// says which) — so a rank decision is only meaningful at thresholds above `max(m, n) · ε · σ₁`. Unlike the
-/// normal-equations route (eigenvalues of `AᵀA`), which squares the condition number and loses
+/// says which) — so a rank decision is only meaningful at thresholds above
+/// `max(m, n) · ε · σ₁`. Unlike the normal-equations route (eigenvalues of `AᵀA`), which squares the condition number and loses
 /// every singular value below `√ε · σ₁`, this keeps singular values down to `ε · σ₁`
 /// (NASA CR-169360 Chapter III eqs 6–7).
 ///

@@ -44,9 +44,9 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
             ata[(1, 1)]
         )),
     );
-    // the witness: fl(AᵀA) formed entry by entry, its larger eigenvalue in closed form; the
-    // printed √2 is that eigenvalue's square root
-    let (d, off) = (1.0 + U * U, 1.0 + U * 0.0);
+    // the witness: fl(AᵀA) formed entry by entry from A's columns (1, u, 0) and (1, 0, u), its
+    // larger eigenvalue in closed form; the printed √2 is that eigenvalue's square root
+    let (d, off) = (1.0 * 1.0 + U * U + 0.0 * 0.0, 1.0 * 1.0 + U * 0.0 + 0.0 * U);
     let w = witness::sym2x2_largest_eigenvalue(d, off, d);
     c.insert(
         "C3.approx_lambda1".to_string(),

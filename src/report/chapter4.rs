@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use super::witness::{self, Surface};
-use super::{compare, golden_rows, Computed, Record, ReportError, Witness};
+use super::{compare, golden_rows, published_number, Computed, Record, ReportError, Witness};
 use crate::beam::Mode;
 use crate::data::golden;
 use crate::solar::{
@@ -33,16 +33,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
         message: e.to_string(),
     };
     let golden = golden_rows(FILE, golden::CHAPTER4)?;
-    let published = |id: &str| -> Result<f64, ReportError> {
-        golden
-            .iter()
-            .find(|r| r.id == id)
-            .and_then(|r| r.published.parse::<f64>().ok())
-            .ok_or_else(|| ReportError::Golden {
-                file: FILE,
-                message: format!("row '{id}' missing or not a number"),
-            })
-    };
+    let published = |id: &str| published_number(FILE, &golden, id);
     let mut c = BTreeMap::new();
     c.insert(
         "C4.h0".to_string(),

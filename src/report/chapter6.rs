@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use super::{compare, golden_rows, Computed, Record, ReportError, Witness};
+use super::{compare, golden_rows, published_number, Computed, Record, ReportError, Witness};
 use crate::data::golden;
 use crate::data::{table6_1, totals, COMPONENTS, HOOP_POINTS, HOOP_POINT_LB, STATED_WEIGHT_LB};
 
@@ -29,14 +29,7 @@ pub(crate) fn reproduce() -> Result<Vec<Record>, ReportError> {
     );
     // the witness: the text's own numbers, stated weight and printed total, redone; the text's
     // '2%' reads as that percentage truncated to its first digit
-    let printed_total = golden
-        .iter()
-        .find(|r| r.id == "C6.total_lb")
-        .and_then(|r| r.published.parse::<f64>().ok())
-        .ok_or_else(|| ReportError::Golden {
-            file: FILE,
-            message: "row 'C6.total_lb' missing or not a number".into(),
-        })?;
+    let printed_total = published_number(FILE, &golden, "C6.total_lb")?;
     let w = 100.0 * (STATED_WEIGHT_LB - printed_total) / STATED_WEIGHT_LB;
     c.insert(
         "C6.discrepancy_pct".to_string(),

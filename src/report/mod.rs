@@ -399,6 +399,22 @@ pub(crate) fn golden_rows(file: &'static str, text: &str) -> Result<Vec<GoldenRo
     Ok(rows)
 }
 
+/// The published number of row `id` of a golden file: the report's own numbers, where a row
+/// redoes its arithmetic.
+pub(crate) fn published_number(
+    file: &'static str,
+    rows: &[GoldenRow],
+    id: &str,
+) -> Result<f64, ReportError> {
+    rows.iter()
+        .find(|r| r.id == id)
+        .and_then(|r| r.published.parse::<f64>().ok())
+        .ok_or_else(|| ReportError::Golden {
+            file,
+            message: format!("row '{id}' missing or not a number"),
+        })
+}
+
 /// A pinned value: equal within the row's tolerance, or a bound on the magnitude.
 enum Pin {
     Equal(Value),
