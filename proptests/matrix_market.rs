@@ -387,3 +387,229 @@ fn the_oracle_judges_most_files() {
         "the oracle judged {judged} of {total} files"
     );
 }
+
+/// The positions of the dense matrix a file stands for whose magnitude exceeds `tol`.
+fn positions_of(s: &Spec, tol: f64) -> Vec<(usize, usize)> {
+    let a = dense_of(s);
+    let mut out = Vec::new();
+    for (i, row) in a.iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            if v.abs() > tol {
+                out.push((i, j));
+            }
+        }
+    }
+    out
+}
+
+/// The positions of a pattern, row by row.
+fn positions(p: &flexspace::structure::Pattern) -> Vec<(usize, usize)> {
+    (0..p.nrows())
+        .flat_map(|i| p.row(i).iter().map(move |&j| (i, j as usize)))
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(cases(256))]
+
+    /// The pattern reader gives the positions of the file's matrix (its definition, summed in the
+    /// test) above the threshold, and counts the duplicates like the matrix reader; the
+    /// thresholds tried include the magnitude of an entry itself (which is then dropped).
+    #[test]
+    fn patterns_read_as_their_definition(s in spec(), pick in 0usize..64, kind in 0usize..3) {
+        let text = text_of(&s);
+        let dense = dense_of(&s);
+        let values: Vec<f64> = dense.iter().flatten().map(|v| v.abs()).filter(|&v| v > 0.0).collect();
+        let tol = match kind {
+            0 => 0.0,
+            1 if !values.is_empty() => values[pick % values.len()],
+            _ => 0.5,
+        };
+        let p = flexspace::io::parse_matrix_market_pattern(text.as_bytes(), "t.mtx", tol)
+            .map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
+        prop_assert_eq!(positions(&p.pattern), positions_of(&s, tol), "tol {}\n{}", tol, text);
+        prop_assert_eq!((p.pattern.nrows(), p.pattern.ncols()), (s.nrows, s.ncols));
+        let m = parse_matrix_market(&text, "t.mtx").unwrap();
+        prop_assert_eq!(p.duplicates, m.duplicates);
+        prop_assert_eq!(p.dropped, m.matrix.val().len() - p.pattern.nnz());
+    }
+
+    /// Decimal tokens in every spelling read bit for bit as the standard library reads them
+    /// (the reader's quick path for short decimals and its fallback for the rest).
+    #[test]
+    fn values_read_bit_for_bit(bits in any::<u64>(), style in 0usize..8, digits in 0usize..20, small in -99_999i64..99_999, e in -30i32..30) {
+        let x = f64::from_bits(bits);
+        let tok = match style {
+            0 if x.is_finite() => format!("{x:e}"),
+            1 if x.is_finite() => format!("{x}"),
+            2 if x.is_finite() => format!("{x:.digits$e}"),
+            3 => format!("{small}e{e}"),
+            4 => format!("{}.{:0>5}E{:+}", small / 1000, small.unsigned_abs() % 100_000, e),
+            5 => format!("+{}.{}", small.unsigned_abs(), digits),
+            6 => format!("-0.{:0>digits$}{}", 0, small.unsigned_abs()),
+            _ => format!("{}.", small),
+        };
+        let want: f64 = tok.parse().unwrap();
+        prop_assume!(want.is_finite());
+        let text = format!("%%MatrixMarket matrix coordinate real general\n1 1 1\n1 1 {tok}\n");
+        let m = parse_matrix_market(&text, "t.mtx").map_err(|e| TestCaseError::fail(format!("{e}: {tok}")))?;
+        prop_assert_eq!(m.matrix.val()[0].to_bits(), want.to_bits(), "{}", tok);
+        let arr = format!("%%MatrixMarket matrix array real general\n1 1\n{tok}\n");
+        let m = parse_matrix_market(&arr, "t.mtx").unwrap();
+        prop_assert_eq!(m.matrix.val()[0].to_bits(), want.to_bits(), "{}", tok);
+    }
+}
+
+/// A coordinate file of several blocks and parts (tens of megabytes of text), every spelling
+/// of an entry line mixed with comments.
+fn big_file(seed: u64, entries: usize, symmetric: bool) -> Vec<u8> {
+    use rand::{Rng, SeedableRng};
+    use std::fmt::Write as _;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let n = 50_000;
+    let sym = if symmetric { "symmetric" } else { "general" };
+    let mut s =
+        format!("%%MatrixMarket matrix coordinate real {sym}\n% a comment\n{n} {n} {entries}\n");
+    for k in 0..entries {
+        let (mut i, mut j) = (rng.random_range(1..=n), rng.random_range(1..=n));
+        if symmetric && i < j {
+            std::mem::swap(&mut i, &mut j);
+        }
+        let v: f64 = rng.random_range(-1e3..1e3);
+        match k % 5 {
+            0 => writeln!(s, "{i} {j} {v:e}"),
+            1 => writeln!(s, "{i}\t{j}  {v}"),
+            2 => writeln!(s, "{i} {j} {:.3}", v),
+            3 => writeln!(s, "{i} {j} {}\r", v.round()),
+            _ => writeln!(s, "% comment {k}\n{i} {j} {v:.17e}"),
+        }
+        .unwrap();
+    }
+    s.into_bytes()
+}
+
+/// A matrix read: column pointers, row indices, the values' bits, the duplicates.
+type ReadBack = (Vec<usize>, Vec<usize>, Vec<u64>, usize);
+
+/// Reads a text from a file with `threads` threads: the matrix's arrays or the error's words.
+fn read_threaded(path: &std::path::Path, threads: usize) -> Result<ReadBack, String> {
+    let o = flexspace::io::MtxReadOptions {
+        threads: flexspace::Threads::new(threads),
+    };
+    let m = flexspace::io::read_matrix_market_with(path, &o).map_err(|e| e.to_string())?;
+    let s = m.matrix.symbolic();
+    Ok((
+        s.col_ptr().to_vec(),
+        s.row_idx().to_vec(),
+        m.matrix.val().iter().map(|v| v.to_bits()).collect(),
+        m.duplicates,
+    ))
+}
+
+/// The reader's threads change nothing: on a file of several blocks, each split between
+/// threads, the matrix is the same bit for bit with 1, 2 and 3 threads, and so is the error on
+/// every damaged copy — a malformed line, a NaN, an entry too many, a line too few, a byte that
+/// is not UTF-8 — whose line (and offset) the test knows from where it did the damage.
+#[test]
+fn threads_change_nothing_not_even_the_errors() {
+    let dir = std::env::temp_dir().join(format!("flexspace-mtx-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("big.mtx");
+    for symmetric in [false, true] {
+        let text = big_file(7 + u64::from(symmetric), 700_000, symmetric);
+        assert!(
+            text.len() > 20 << 20,
+            "{} bytes: too few for several blocks",
+            text.len()
+        );
+        std::fs::write(&path, &text).unwrap();
+        let one = read_threaded(&path, 1).unwrap();
+        for t in [2, 3] {
+            assert!(
+                read_threaded(&path, t).unwrap() == one,
+                "{t} threads read another matrix"
+            );
+        }
+        // the bytes from the start of each line, 1-based lines
+        let starts: Vec<usize> = std::iter::once(0)
+            .chain(
+                text.iter()
+                    .enumerate()
+                    .filter(|(_, &b)| b == b'\n')
+                    .map(|(k, _)| k + 1),
+            )
+            .filter(|&k| k < text.len())
+            .collect();
+        let lines = starts.len();
+        let mut damaged: Vec<(Vec<u8>, String)> = Vec::new();
+        for (k, line) in [
+            (0usize, lines / 3),
+            (1, lines / 2 + 1),
+            (2, lines - 7),
+            (3, 10),
+            (4, 2 * lines / 3),
+        ] {
+            // the line to damage must be an entry line
+            let line = (line..lines)
+                .find(|&l| text[starts[l - 1]] != b'%')
+                .unwrap();
+            let (a, b) = (
+                starts[line - 1],
+                starts.get(line).copied().unwrap_or(text.len()),
+            );
+            let mut t = text.clone();
+            let want = match k {
+                0 => {
+                    t.splice(a..b - 1, b"1 2 x".iter().copied());
+                    format!("line {line}: entry (1, 2): 'x' is not a real number")
+                }
+                1 => {
+                    t.splice(a..b - 1, b"3 3 nan".iter().copied());
+                    format!("line {line}: entry (3, 3) = 'nan' is not finite")
+                }
+                2 => {
+                    // the declared count one less: the last entry is one too many
+                    let last = (1..=lines)
+                        .rev()
+                        .find(|&l| text[starts[l - 1]] != b'%')
+                        .unwrap();
+                    let sz = starts[2]; // the size line is line 3
+                    let line3 = String::from_utf8(text[sz..starts[3]].to_vec()).unwrap();
+                    let nums: Vec<usize> = line3
+                        .split_whitespace()
+                        .map(|x| x.parse().unwrap())
+                        .collect();
+                    let new = format!("{} {} {}\n", nums[0], nums[1], nums[2] - 1);
+                    t.splice(sz..starts[3], new.bytes());
+                    format!(
+                        "line {last}: more entries than the {} the size line declares",
+                        nums[2] - 1
+                    )
+                }
+                3 => {
+                    t.splice(a..b, std::iter::empty());
+                    "entries found, the size line declares".to_string()
+                }
+                _ => {
+                    t[a + 1] = 0xff;
+                    format!("not UTF-8 text (invalid byte at offset {})", a + 1)
+                }
+            };
+            damaged.push((t, want));
+        }
+        for (t, want) in &damaged {
+            std::fs::write(&path, t).unwrap();
+            let e1 = read_threaded(&path, 1).unwrap_err();
+            assert!(e1.contains(want.as_str()), "'{want}' not in '{e1}'");
+            for th in [2, 3] {
+                assert_eq!(read_threaded(&path, th).unwrap_err(), e1, "{th} threads");
+            }
+            let ep =
+                flexspace::io::parse_matrix_market_pattern(t, &path.display().to_string(), 0.0)
+                    .unwrap_err()
+                    .to_string();
+            assert_eq!(ep, e1, "the pattern reader");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -63,6 +63,9 @@ pub mod quad;
 pub mod solar;
 pub mod structure;
 mod text;
+pub mod threads;
+
+pub use threads::Threads;
 
 // the report's data
 pub mod data;

@@ -1,8 +1,10 @@
 //! Bytes → Matrix Market → structure analysis. Any input must give `Ok` or a typed error, never
-//! a panic; on `Ok`, the structural invariants must hold.
+//! a panic; on `Ok`, the structural invariants must hold. The pattern reader must give the same
+//! error, or the pattern the matrix reader's matrix makes (two routes: arrays to rows, and the
+//! compressed columns transposed).
 #![no_main]
 
-use flexspace::io::parse_matrix_market_bytes;
+use flexspace::io::{parse_matrix_market_bytes, parse_matrix_market_pattern};
 use flexspace::structure::{
     check_block_lower_triangular, input_reachable_states, maximum_matching, min_dedicated_inputs,
     strongly_connected_components, structural_controllability, Pattern,
@@ -10,13 +12,19 @@ use flexspace::structure::{
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
+    let direct = parse_matrix_market_pattern(data, "fuzz", 0.0);
     let m = match parse_matrix_market_bytes(data, "fuzz") {
         Ok(m) => m,
         Err(e) => {
             assert!(!e.to_string().contains('\n'), "{e}");
+            assert_eq!(direct.unwrap_err().to_string(), e.to_string());
             return;
         }
     };
+    let direct = direct.expect("the pattern reader refuses what the matrix reader reads");
+    let via = Pattern::from_sparse(m.matrix.as_ref(), 0.0).unwrap();
+    assert_eq!(direct.pattern, via);
+    assert_eq!(direct.duplicates, m.duplicates);
     let (r, c) = (m.matrix.nrows(), m.matrix.ncols());
     // the matrix is what the file says: every stored entry finite, in range, rows sorted
     for (i, j, v) in m.triplets() {

@@ -17,8 +17,10 @@ pub use fortran::parse_fortran_lost_d;
 #[cfg(feature = "formats")]
 pub use masses::{parse_grid_masses, GridMasses};
 pub use mtx::{
-    matrix_market_text, parse_matrix_market, parse_matrix_market_bytes, read_matrix_market,
-    triplets, MtxField, MtxFormat, MtxMatrix, MtxSymmetry, MAX_DIMENSION, MAX_ENTRIES,
+    matrix_market_text, parse_matrix_market, parse_matrix_market_bytes,
+    parse_matrix_market_pattern, read_matrix_market, read_matrix_market_pattern,
+    read_matrix_market_with, triplets, MtxField, MtxFormat, MtxMatrix, MtxPattern, MtxReadOptions,
+    MtxSymmetry, MAX_DIMENSION, MAX_ENTRIES,
 };
 pub use poles::parse_poles;
 pub use punch::{
@@ -136,6 +138,14 @@ pub enum IoError {
         source_name: String,
         /// What is wrong with the points.
         source: crate::coupling::CouplingError,
+    },
+    /// A pattern that cannot be made as asked (a bad zero threshold).
+    #[error("{source_name}: {source}")]
+    Structure {
+        /// Which file or source.
+        source_name: String,
+        /// What is wrong.
+        source: crate::structure::StructureError,
     },
     /// A NaN or infinite value.
     #[error("{source_name}: entry ({row}, {col}) (1-based, as in the file) is {value}: values must be finite")]

@@ -26,6 +26,7 @@
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 
 use super::IoError;
+use crate::structure::{CooArrays, CooSummary, Pattern, StructureError};
 
 /// Largest number of rows or columns accepted from a file (2²⁶ ≈ 6.7 · 10⁷: the column pointers
 /// and the O(n) work arrays of the graph kernels then stay below about 2 GiB). Declared sizes are
@@ -100,6 +101,23 @@ impl MtxMatrix {
     }
 }
 
+/// A Matrix Market file read as a sparsity pattern ([`read_matrix_market_pattern`]).
+#[derive(Clone, Debug)]
+pub struct MtxPattern {
+    /// The positions whose summed value exceeds the zero threshold.
+    pub pattern: Pattern,
+    /// The storage of the file.
+    pub format: MtxFormat,
+    /// The field of the file.
+    pub field: MtxField,
+    /// The symmetry of the file.
+    pub symmetry: MtxSymmetry,
+    /// Number of duplicate `(row, col)` entries summed into an earlier one.
+    pub duplicates: usize,
+    /// Positions dropped because their value is within the zero threshold.
+    pub dropped: usize,
+}
+
 /// The entries of a compressed-column matrix as 0-based `(row, col, value)`, column by column.
 pub fn triplets(a: SparseColMatRef<'_, usize, f64>) -> Vec<(usize, usize, f64)> {
     let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
@@ -112,17 +130,78 @@ pub fn triplets(a: SparseColMatRef<'_, usize, f64>) -> Vec<(usize, usize, f64)> 
     out
 }
 
-/// Reads a Matrix Market file (see the module documentation for what is accepted).
+/// Reads a Matrix Market file (see the module documentation for what is accepted), on one
+/// thread.
 ///
 /// # Errors
 /// [`IoError::Io`] when the file cannot be read; otherwise as [`parse_matrix_market`].
 pub fn read_matrix_market(path: &std::path::Path) -> Result<MtxMatrix, IoError> {
+    read_matrix_market_with(path, &MtxReadOptions::default())
+}
+
+/// Reads a Matrix Market file with options (the threads that read the text).
+///
+/// # Errors
+/// As [`read_matrix_market`]; the same error whatever the number of threads.
+pub fn read_matrix_market_with(
+    path: &std::path::Path,
+    options: &MtxReadOptions,
+) -> Result<MtxMatrix, IoError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| IoError::Io {
+    let io_err = |e: std::io::Error| IoError::Io {
         path: name.clone(),
         source: e,
-    })?;
-    parse_matrix_market_bytes(&bytes, &name)
+    };
+    let file = std::fs::File::open(path).map_err(io_err)?;
+    let size = file
+        .metadata()
+        .map(|m| usize::try_from(m.len()).unwrap_or(usize::MAX))
+        .unwrap_or(0);
+    read_stream(file, size, &name, options, &io_err)
+}
+
+/// Reads a Matrix Market file as a sparsity pattern: duplicates summed, then positions with
+/// `|a| ≤ zero_tol` dropped — the pattern [`Pattern::from_sparse`] makes of
+/// [`read_matrix_market`]'s matrix, without holding that matrix: the peak memory is the
+/// entries' arrays (16 bytes an entry, 8 for a pattern file) plus 12 (4) bytes an entry while
+/// the rows are built.
+///
+/// # Errors
+/// As [`read_matrix_market_with`]; [`IoError::Structure`] for a negative, NaN or infinite
+/// `zero_tol` (before the file is read).
+pub fn read_matrix_market_pattern(
+    path: &std::path::Path,
+    zero_tol: f64,
+    options: &MtxReadOptions,
+) -> Result<MtxPattern, IoError> {
+    let name = path.display().to_string();
+    let io_err = |e: std::io::Error| IoError::Io {
+        path: name.clone(),
+        source: e,
+    };
+    let file = std::fs::File::open(path).map_err(io_err)?;
+    let size = file
+        .metadata()
+        .map(|m| usize::try_from(m.len()).unwrap_or(usize::MAX))
+        .unwrap_or(0);
+    read_pattern_stream(file, size, &name, zero_tol, options, &io_err)
+}
+
+/// Parses Matrix Market bytes as a sparsity pattern (see [`read_matrix_market_pattern`]).
+///
+/// # Errors
+/// As [`read_matrix_market_pattern`].
+pub fn parse_matrix_market_pattern(
+    bytes: &[u8],
+    source_name: &str,
+    zero_tol: f64,
+) -> Result<MtxPattern, IoError> {
+    let io_err = |e: std::io::Error| IoError::Io {
+        path: source_name.to_string(),
+        source: e,
+    };
+    let options = MtxReadOptions::default();
+    read_pattern_stream(bytes, bytes.len(), source_name, zero_tol, &options, &io_err)
 }
 
 /// Parses Matrix Market text. `source_name` names the input in error messages.
@@ -398,50 +477,31 @@ fn header(lines: &mut Lines<'_>, name: &str) -> Result<Header, IoError> {
     })
 }
 
-/// The value of entry (i, j) (0-based) on a line: a number of the field, finite.
-fn checked_value(
-    tok: &[u8],
-    field: MtxField,
-    name: &str,
-    line: usize,
-    i: usize,
-    j: usize,
-) -> Result<f64, IoError> {
+/// The value of entry (i, j) (0-based) on a line: a number of the field, finite; the message
+/// (without the line) otherwise.
+fn checked_value(tok: &[u8], field: MtxField, i: usize, j: usize) -> Result<f64, String> {
     let v = value(tok, field).ok_or_else(|| {
-        at(
-            name,
-            line,
-            format!(
-                "entry ({}, {}): '{}' is not {} number",
-                i + 1,
-                j + 1,
-                shown(tok),
-                if field == MtxField::Integer {
-                    "an integer"
-                } else {
-                    "a real"
-                }
-            ),
+        format!(
+            "entry ({}, {}): '{}' is not {} number",
+            i + 1,
+            j + 1,
+            shown(tok),
+            if field == MtxField::Integer {
+                "an integer"
+            } else {
+                "a real"
+            }
         )
     })?;
     if !v.is_finite() {
-        return Err(not_finite(name, line, i, j, tok));
-    }
-    Ok(v)
-}
-
-/// The error for a NaN or infinite value at (i, j) (0-based) on a line.
-fn not_finite(name: &str, line: usize, i: usize, j: usize, tok: &[u8]) -> IoError {
-    at(
-        name,
-        line,
-        format!(
+        return Err(format!(
             "entry ({}, {}) = '{}' is not finite (NaN and Inf are not data)",
             i + 1,
             j + 1,
             shown(tok)
-        ),
-    )
+        ));
+    }
+    Ok(v)
 }
 
 /// A value token of the field; `None` when it is not a number of the field.
@@ -463,202 +523,790 @@ fn value(t: &[u8], field: MtxField) -> Option<f64> {
     }
 }
 
+/// Powers of ten exact in binary64 (10²² is the last).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// A finite value token of the field read the quick way, or `None` (the caller then reads the
+/// token with [`checked_value`], which also words the error). Decimal tokens with at most 19
+/// significant digits whose integer mantissa w ≤ 2⁵³ and decimal exponent |e| ≤ 22 are
+/// `w · 10^e` or `w / 10^−e`: both operands are exact, so the one rounding is the correctly
+/// rounded value (Clinger's fast path, the first step of every correct decimal reader); every
+/// other real token goes to the standard library's correctly rounded reader. The two readers
+/// therefore agree bit for bit.
+fn quick_value(t: &[u8], field: MtxField) -> Option<f64> {
+    let (neg, body) = match t.first()? {
+        b'-' => (true, &t[1..]),
+        b'+' => (false, &t[1..]),
+        _ => (false, t),
+    };
+    let mut p = 0;
+    let mut w: u64 = 0;
+    let mut digits = 0usize;
+    while p < body.len() && body[p].is_ascii_digit() {
+        w = w.wrapping_mul(10).wrapping_add(u64::from(body[p] - b'0'));
+        p += 1;
+        digits += 1;
+    }
+    let mut exp10: i64 = 0;
+    if field == MtxField::Integer {
+        if digits == 0 || p != body.len() || digits > 15 {
+            return None;
+        }
+    } else {
+        if p < body.len() && body[p] == b'.' {
+            p += 1;
+            while p < body.len() && body[p].is_ascii_digit() {
+                w = w.wrapping_mul(10).wrapping_add(u64::from(body[p] - b'0'));
+                p += 1;
+                digits += 1;
+                exp10 -= 1;
+            }
+        }
+        if digits == 0 {
+            return None;
+        }
+        if p < body.len() && (body[p] == b'e' || body[p] == b'E') {
+            p += 1;
+            let eneg = match body.get(p) {
+                Some(b'-') => {
+                    p += 1;
+                    true
+                }
+                Some(b'+') => {
+                    p += 1;
+                    false
+                }
+                _ => false,
+            };
+            let start = p;
+            let mut e: i64 = 0;
+            while p < body.len() && body[p].is_ascii_digit() && p - start < 6 {
+                e = e * 10 + i64::from(body[p] - b'0');
+                p += 1;
+            }
+            if p == start {
+                return None;
+            }
+            exp10 += if eneg { -e } else { e };
+        }
+        if p != body.len() {
+            return None;
+        }
+    }
+    let v = if digits > 19 || w > (1u64 << 53) || !(-22..=22).contains(&exp10) {
+        // the standard library's reader (the token is ASCII here: it was all digits and signs
+        // up to its end)
+        let s = std::str::from_utf8(t).ok()?;
+        let v: f64 = s.parse().ok()?;
+        return v.is_finite().then_some(v);
+    } else if exp10 >= 0 {
+        w as f64 * POW10[exp10 as usize]
+    } else {
+        w as f64 / POW10[(-exp10) as usize]
+    };
+    Some(if neg { -v } else { v })
+}
+
+/// A 1-based index token of the quick path: 1 to 10 digits, within `1..=bound`, as 0-based.
+fn quick_index(t: &[u8], bound: usize) -> Option<u32> {
+    if t.is_empty() || t.len() > 10 {
+        return None;
+    }
+    let mut v: u64 = 0;
+    for &d in t {
+        if !d.is_ascii_digit() {
+            return None;
+        }
+        v = v * 10 + u64::from(d - b'0');
+    }
+    (v >= 1 && v <= bound as u64).then(|| (v - 1) as u32)
+}
+
+/// The separators between the numbers of a line.
+fn is_separator(b: u8) -> bool {
+    b == b' ' || b == b'\t' || b == b'\x0b' || b == b'\x0c'
+}
+
 /// The (row, col, value) triplets of a file, 0-based, in file order (symmetric storage not yet
-/// expanded).
+/// expanded). `vals` stays empty for a pattern file.
+#[derive(Default)]
 struct Triplets {
     rows: Vec<u32>,
     cols: Vec<u32>,
     vals: Vec<f64>,
 }
 
-/// The entries of a coordinate file.
-fn coordinate_entries(lines: &mut Lines<'_>, h: &Header, name: &str) -> Result<Triplets, IoError> {
-    // a declared count is not trusted with memory: each entry takes at least 4 bytes of text
-    let cap = h.entries.min(lines.rest.len() / 4 + 1);
-    let mut t = Triplets {
-        rows: Vec::with_capacity(cap),
-        cols: Vec::with_capacity(cap),
-        vals: Vec::with_capacity(if h.field == MtxField::Pattern { 0 } else { cap }),
+/// The quick reading of a well-formed coordinate line — `i j [v]`, single separators or runs of
+/// them, nothing before the first number, an optional `\r` at the end; in range; not on the
+/// diagonal of a skew-symmetric matrix — or `None`, and [`coordinate_line`] reads it.
+fn quick_coordinate(line: &[u8], h: &Header) -> Option<(u32, u32, f64)> {
+    let line = match line {
+        [head @ .., b'\r'] => head,
+        _ => line,
     };
-    let per = if h.field == MtxField::Pattern { 2 } else { 3 };
-    let mut last = 0;
-    for (ln, line) in lines.by_ref() {
-        if skipped(line) {
-            continue;
-        }
-        last = ln;
-        if t.rows.len() == h.entries {
-            return Err(at(
-                name,
-                ln,
-                format!("more entries than the {} the size line declares", h.entries),
-            ));
-        }
-        let mut tok = tokens(line);
-        let mut fields: [&[u8]; 3] = [&[], &[], &[]];
-        let mut count = 0;
-        for x in tok.by_ref() {
-            if count < 3 {
-                fields[count] = x;
-            }
-            count += 1;
-        }
-        if count != per {
-            return Err(at(
-                name,
-                ln,
-                format!(
-                    "expected {per} fields (row, column{}), found {count} in '{}'",
-                    if per == 3 { ", value" } else { "" },
-                    shown(line)
-                ),
-            ));
-        }
-        let index = |k: usize, what: &str, bound: usize| -> Result<u32, IoError> {
-            match unsigned(fields[k]) {
-                Some(i) if i >= 1 && i <= bound as u64 => Ok((i - 1) as u32),
-                Some(i) => Err(at(
-                    name,
-                    ln,
-                    format!(
-                        "{what} index {i} outside 1..={bound} (Matrix Market indices are 1-based)"
-                    ),
-                )),
-                None => Err(at(
-                    name,
-                    ln,
-                    format!(
-                        "{what} index '{}' is not a positive integer",
-                        shown(fields[k])
-                    ),
-                )),
-            }
-        };
-        let (i, j) = (index(0, "row", h.nrows)?, index(1, "column", h.ncols)?);
-        if h.symmetry == MtxSymmetry::SkewSymmetric && i == j {
-            return Err(at(
-                name,
-                ln,
-                format!(
-                    "entry ({}, {}) is on the diagonal of a skew-symmetric matrix, which is zero",
-                    i + 1,
-                    j + 1
-                ),
-            ));
-        }
-        t.rows.push(i);
-        t.cols.push(j);
-        if per == 3 {
-            t.vals.push(checked_value(
-                fields[2], h.field, name, ln, i as usize, j as usize,
-            )?);
-        }
+    let mut it = line.split(|&b| is_separator(b)).filter(|t| !t.is_empty());
+    let i = quick_index(it.next()?, h.nrows)?;
+    let j = quick_index(it.next()?, h.ncols)?;
+    let v = if h.field == MtxField::Pattern {
+        1.0
+    } else {
+        quick_value(it.next()?, h.field)?
+    };
+    if it.next().is_some()
+        || !line.first().is_some_and(u8::is_ascii_digit)
+        || (h.symmetry == MtxSymmetry::SkewSymmetric && i == j)
+    {
+        return None;
     }
-    if t.rows.len() < h.entries {
-        return Err(at(
-            name,
-            last.max(1),
-            format!(
-                "{} entries found, the size line declares {}",
-                t.rows.len(),
-                h.entries
-            ),
-        ));
-    }
-    if h.field == MtxField::Pattern {
-        t.vals = vec![1.0; t.rows.len()];
-    }
-    Ok(t)
+    Some((i, j, v))
 }
 
-/// The values of an array file, column by column (the stored triangle for symmetric storage).
-fn array_entries(lines: &mut Lines<'_>, h: &Header, name: &str) -> Result<Triplets, IoError> {
-    let n = h.nrows;
-    // the next stored position after (i, j), column-major over the stored part
-    let first_row = |j: usize| match h.symmetry {
-        MtxSymmetry::General => 0,
-        MtxSymmetry::Symmetric => j,
-        MtxSymmetry::SkewSymmetric => j + 1,
+/// A coordinate entry line read with every check: the entry, or the message (without the line
+/// number) saying what is wrong.
+fn coordinate_line(line: &[u8], h: &Header) -> Result<(u32, u32, f64), String> {
+    let line = match line {
+        [head @ .., b'\r'] => head,
+        _ => line,
     };
-    // each value takes at least 2 bytes of text
-    let cap = h.entries.min(lines.rest.len() / 2 + 1);
-    let mut t = Triplets {
-        rows: Vec::with_capacity(cap),
-        cols: Vec::with_capacity(cap),
-        vals: Vec::with_capacity(cap),
-    };
-    let (mut i, mut j) = (first_row(0), 0usize);
-    while j < h.ncols && i >= n {
-        j += 1;
-        i = first_row(j);
+    let per = if h.field == MtxField::Pattern { 2 } else { 3 };
+    let mut fields: [&[u8]; 3] = [&[], &[], &[]];
+    let mut count = 0;
+    for x in tokens(line) {
+        if count < 3 {
+            fields[count] = x;
+        }
+        count += 1;
     }
-    let mut last = 0;
-    for (ln, line) in lines.by_ref() {
+    if count != per {
+        return Err(format!(
+            "expected {per} fields (row, column{}), found {count} in '{}'",
+            if per == 3 { ", value" } else { "" },
+            shown(line)
+        ));
+    }
+    let index = |k: usize, what: &str, bound: usize| -> Result<u32, String> {
+        match unsigned(fields[k]) {
+            Some(i) if i >= 1 && i <= bound as u64 => Ok((i - 1) as u32),
+            Some(i) => Err(format!(
+                "{what} index {i} outside 1..={bound} (Matrix Market indices are 1-based)"
+            )),
+            None => Err(format!(
+                "{what} index '{}' is not a positive integer",
+                shown(fields[k])
+            )),
+        }
+    };
+    let (i, j) = (index(0, "row", h.nrows)?, index(1, "column", h.ncols)?);
+    if h.symmetry == MtxSymmetry::SkewSymmetric && i == j {
+        return Err(format!(
+            "entry ({}, {}) is on the diagonal of a skew-symmetric matrix, which is zero",
+            i + 1,
+            j + 1
+        ));
+    }
+    let v = if per == 3 {
+        checked_value(fields[2], h.field, i as usize, j as usize)?
+    } else {
+        1.0
+    };
+    Ok((i, j, v))
+}
+
+/// What a part of the body (whole lines) held.
+#[derive(Default)]
+struct Part {
+    /// Lines in the part.
+    lines: usize,
+    /// Entry lines (coordinate) or values (array) read before the end or the first error.
+    entries: usize,
+    /// The part's line (1-based) of its last entry line, 0 if none.
+    last: usize,
+    /// The first malformed line (1-based in the part), the 0-based index of the value it was
+    /// reading (array files), and the message.
+    error: Option<(usize, usize, String)>,
+}
+
+/// The lines of a part: `(1-based number in the part, content without the `\n`)`.
+fn part_lines(text: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
+    let mut rest = text;
+    let mut number = 0;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let end = memchr::memchr(b'\n', rest).unwrap_or(rest.len());
+        let line = &rest[..end];
+        rest = rest.get(end + 1..).unwrap_or(&[]);
+        number += 1;
+        Some((number, line))
+    })
+}
+
+/// Reads the coordinate entries of a part into `t`.
+fn coordinate_part(text: &[u8], h: &Header, t: &mut Triplets) -> Part {
+    let mut part = Part::default();
+    let values = h.field != MtxField::Pattern;
+    for (ln, line) in part_lines(text) {
+        part.lines = ln;
+        let entry = match quick_coordinate(line, h) {
+            Some(e) => e,
+            None if skipped(line) => continue,
+            None => match coordinate_line(line, h) {
+                Ok(e) => e,
+                Err(m) => {
+                    part.error = Some((ln, part.entries, m));
+                    // the lines after it are not read: count them for nothing
+                    return part;
+                }
+            },
+        };
+        t.rows.push(entry.0);
+        t.cols.push(entry.1);
+        if values {
+            t.vals.push(entry.2);
+        }
+        part.entries += 1;
+        part.last = ln;
+    }
+    part
+}
+
+/// Reads the values of a part of an array file into `vals`. A malformed value's message is
+/// worded by the caller, who knows its position in the file.
+fn array_part(text: &[u8], h: &Header, vals: &mut Vec<f64>) -> Part {
+    let mut part = Part::default();
+    for (ln, line) in part_lines(text) {
+        part.lines = ln;
         if skipped(line) {
             continue;
         }
-        last = ln;
+        part.last = ln;
+        let line = match line {
+            [head @ .., b'\r'] => head,
+            _ => line,
+        };
         for tok in tokens(line) {
-            if t.vals.len() == h.entries {
-                return Err(at(
-                    name,
-                    ln,
-                    format!("more values than the {} the size line declares", h.entries),
-                ));
+            let v = match quick_value(tok, h.field) {
+                Some(v) => v,
+                None => match checked_value(tok, h.field, 0, 0) {
+                    Ok(v) => v,
+                    Err(_) => {
+                        part.error = Some((ln, part.entries, String::new()));
+                        return part;
+                    }
+                },
+            };
+            vals.push(v);
+            part.entries += 1;
+        }
+    }
+    part
+}
+
+/// The part's line (1-based) holding its `k`-th entry (0-based): entry lines for a coordinate
+/// file, values for an array file.
+fn line_of_entry(text: &[u8], format: MtxFormat, k: usize) -> usize {
+    let mut seen = 0;
+    for (ln, line) in part_lines(text) {
+        if skipped(line) {
+            continue;
+        }
+        seen += match format {
+            MtxFormat::Coordinate => 1,
+            MtxFormat::Array => tokens(line).count(),
+        };
+        if seen > k {
+            return ln;
+        }
+    }
+    0
+}
+
+/// Bytes read from a file at a time, and the smallest part worth a thread of its own.
+const BLOCK: usize = 8 << 20;
+const MIN_PART: usize = 1 << 20;
+
+/// Options of the Matrix Market reader.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct MtxReadOptions {
+    /// Threads that read the entries' text (each a part of every block of lines); the result
+    /// and the errors do not depend on it. Default one.
+    pub threads: crate::Threads,
+}
+
+/// The reading of a body: the header, the blocks read so far, the entries.
+struct Body<'h> {
+    h: &'h Header,
+    name: &'h str,
+    threads: usize,
+    /// Lines before the current block.
+    line: usize,
+    /// Bytes before the current block.
+    offset: usize,
+    /// Entries (coordinate) or values (array) read.
+    count: usize,
+    /// The line of the last entry.
+    last: usize,
+    t: Triplets,
+}
+
+impl Body<'_> {
+    /// Reads one block of whole lines.
+    fn block(&mut self, text: &[u8]) -> Result<(), IoError> {
+        if let Err(e) = std::str::from_utf8(text) {
+            return Err(IoError::Parse {
+                source_name: self.name.to_string(),
+                message: format!(
+                    "not UTF-8 text (invalid byte at offset {})",
+                    self.offset + e.valid_up_to()
+                ),
+            });
+        }
+        let parts = split_lines(text, self.threads);
+        let results: Vec<(Part, Triplets)> = if parts.len() == 1 {
+            // read straight into the file's arrays
+            let mut t = std::mem::take(&mut self.t);
+            let p = self.part(text, &mut t);
+            self.t = t;
+            vec![(p, Triplets::default())]
+        } else {
+            let this = &*self;
+            std::thread::scope(|s| {
+                let handles: Vec<_> = parts
+                    .iter()
+                    .map(|&(a, b)| {
+                        s.spawn(move || {
+                            let mut t = Triplets::default();
+                            let p = this.part(&text[a..b], &mut t);
+                            (p, t)
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                    .collect()
+            })
+        };
+        let single = results.len() == 1;
+        for (&(a, b), (part, t)) in parts.iter().zip(results) {
+            self.settle(&text[a..b], &part)?;
+            if !single {
+                self.t.rows.extend_from_slice(&t.rows);
+                self.t.cols.extend_from_slice(&t.cols);
+                self.t.vals.extend_from_slice(&t.vals);
             }
-            let v = checked_value(tok, h.field, name, ln, i, j)?;
-            t.rows.push(i as u32);
-            t.cols.push(j as u32);
-            t.vals.push(v);
-            i += 1;
-            while j < h.ncols && i >= n {
+            self.line += part.lines;
+            self.count += part.entries;
+        }
+        self.offset += text.len();
+        Ok(())
+    }
+
+    /// Reads a part.
+    fn part(&self, text: &[u8], t: &mut Triplets) -> Part {
+        match self.h.format {
+            MtxFormat::Coordinate => coordinate_part(text, self.h, t),
+            MtxFormat::Array => array_part(text, self.h, &mut t.vals),
+        }
+    }
+
+    /// Checks a part against the declared count and turns its error into the file's.
+    fn settle(&mut self, text: &[u8], part: &Part) -> Result<(), IoError> {
+        let room = self.h.entries - self.count.min(self.h.entries);
+        // entries past the declared count: the first of them is the error, before any later one
+        let overflow = part.entries > room || (part.error.is_some() && part.entries == room);
+        if overflow {
+            let ln = match &part.error {
+                Some((ln, _, _)) if part.entries == room => *ln,
+                _ => line_of_entry(text, self.h.format, room),
+            };
+            let what = match self.h.format {
+                MtxFormat::Coordinate => "entries",
+                MtxFormat::Array => "values",
+            };
+            return Err(at(
+                self.name,
+                self.line + ln,
+                format!(
+                    "more {what} than the {} the size line declares",
+                    self.h.entries
+                ),
+            ));
+        }
+        if let Some((ln, k, m)) = &part.error {
+            // an array value's position depends on the values before it in the file
+            let m = match self.h.format {
+                MtxFormat::Array => {
+                    let (i, j) = array_position(self.h, self.count + k);
+                    let line = text_line(text, *ln);
+                    let tok = tokens(line).nth(value_on_line(text, *ln, *k));
+                    tok.and_then(|t| checked_value(t, self.h.field, i, j).err())
+                        .unwrap_or_else(|| m.clone())
+                }
+                MtxFormat::Coordinate => m.clone(),
+            };
+            return Err(at(self.name, self.line + ln, m));
+        }
+        if part.last > 0 {
+            self.last = self.line + part.last;
+        }
+        Ok(())
+    }
+}
+
+/// The content of a part's line (1-based), without its `\r`.
+fn text_line(text: &[u8], ln: usize) -> &[u8] {
+    let line = part_lines(text).nth(ln - 1).map(|(_, l)| l).unwrap_or(&[]);
+    match line {
+        [head @ .., b'\r'] => head,
+        _ => line,
+    }
+}
+
+/// Which token of line `ln` of a part holds its `k`-th value (0-based, array files).
+fn value_on_line(text: &[u8], ln: usize, k: usize) -> usize {
+    let mut before = 0;
+    for (l, line) in part_lines(text) {
+        if l == ln {
+            break;
+        }
+        if !skipped(line) {
+            before += tokens(line).count();
+        }
+    }
+    k - before
+}
+
+/// The 0-based (row, column) of an array file's `k`-th stored value (column-major over the
+/// stored part: all of it, the lower triangle, or the strictly lower triangle).
+fn array_position(h: &Header, k: usize) -> (usize, usize) {
+    let n = h.nrows;
+    match h.symmetry {
+        MtxSymmetry::General => (k % n, k / n),
+        MtxSymmetry::Symmetric | MtxSymmetry::SkewSymmetric => {
+            let skip = usize::from(h.symmetry == MtxSymmetry::SkewSymmetric);
+            // column j stores n − j − skip values
+            let (mut j, mut k) = (0, k);
+            while j < n && k >= n - j - skip {
+                k -= n - j - skip;
                 j += 1;
-                i = first_row(j);
+            }
+            (j + skip + k, j)
+        }
+    }
+}
+
+/// Splits whole lines into at most `parts` ranges of whole lines, each at least [`MIN_PART`]
+/// bytes (one range when the text is short).
+fn split_lines(text: &[u8], parts: usize) -> Vec<(usize, usize)> {
+    let parts = parts.clamp(1, (text.len() / MIN_PART).max(1));
+    let mut out = Vec::with_capacity(parts);
+    let mut a = 0;
+    for k in 1..parts {
+        let target = (text.len() * k / parts).max(a);
+        let b = match memchr::memchr(b'\n', &text[target..]) {
+            Some(p) => target + p + 1,
+            None => text.len(),
+        };
+        out.push((a, b));
+        a = b;
+    }
+    out.push((a, text.len()));
+    out.retain(|&(a, b)| b > a || text.is_empty());
+    out
+}
+
+/// Reads whole buffers from `src`: fills `buf` from `len` to its end, or to the end of the input
+/// (`eof`).
+fn fill<R: std::io::Read>(
+    src: &mut R,
+    buf: &mut [u8],
+    len: &mut usize,
+    eof: &mut bool,
+    io_err: &dyn Fn(std::io::Error) -> IoError,
+) -> Result<(), IoError> {
+    while !*eof && *len < buf.len() {
+        match src.read(&mut buf[*len..]) {
+            Ok(0) => *eof = true,
+            Ok(k) => *len += k,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(io_err(e)),
+        }
+    }
+    Ok(())
+}
+
+/// The whole lines at the start of `buf[..len]` (all of it at the end of the input).
+fn whole_lines(buf: &[u8], eof: bool) -> usize {
+    if eof {
+        buf.len()
+    } else {
+        memchr::memrchr(b'\n', buf).map_or(0, |p| p + 1)
+    }
+}
+
+/// Reads the entries of a Matrix Market text from a stream, a block of lines at a time;
+/// `size_hint` (the input's length, when known) bounds the first buffer and the arrays
+/// reserved up front.
+fn read_entries<R: std::io::Read>(
+    mut src: R,
+    size_hint: usize,
+    name: &str,
+    options: &MtxReadOptions,
+    io_err: &dyn Fn(std::io::Error) -> IoError,
+) -> Result<(Header, Triplets), IoError> {
+    let mut buf = vec![0u8; BLOCK.min(size_hint.saturating_add(1)).max(256)];
+    let (mut len, mut eof) = (0, false);
+    let utf8 = |text: &[u8], offset: usize| {
+        std::str::from_utf8(text)
+            .map(|_| ())
+            .map_err(|e| IoError::Parse {
+                source_name: name.to_string(),
+                message: format!(
+                    "not UTF-8 text (invalid byte at offset {})",
+                    offset + e.valid_up_to()
+                ),
+            })
+    };
+    let (h, used, lines) = loop {
+        fill(&mut src, &mut buf, &mut len, &mut eof, io_err)?;
+        let region = &buf[..whole_lines(&buf[..len], eof)];
+        utf8(region, 0)?;
+        let mut ls = Lines {
+            rest: region,
+            number: 0,
+        };
+        match header(&mut ls, name) {
+            Ok(h) => break (h, region.len() - ls.rest.len(), ls.number),
+            // the header ran out of lines: read more, unless there are no more
+            Err(_) if !eof && ls.rest.is_empty() => {
+                let grown = buf.len() * 2;
+                buf.resize(grown, 0);
+            }
+            Err(e) => return Err(e),
+        }
+    };
+    buf.copy_within(used..len, 0);
+    len -= used;
+    // a declared count is not trusted with memory: each entry takes at least 4 bytes of text
+    // (an array value 2)
+    let cap = match h.format {
+        MtxFormat::Coordinate => h.entries.min(size_hint / 4 + 1),
+        MtxFormat::Array => h.entries.min(size_hint / 2 + 1),
+    };
+    let coordinate = h.format == MtxFormat::Coordinate;
+    let mut body = Body {
+        h: &h,
+        name,
+        threads: options.threads.get(),
+        line: lines,
+        offset: used,
+        count: 0,
+        last: 0,
+        t: Triplets {
+            rows: Vec::with_capacity(if coordinate { cap } else { 0 }),
+            cols: Vec::with_capacity(if coordinate { cap } else { 0 }),
+            vals: Vec::with_capacity(if h.field == MtxField::Pattern { 0 } else { cap }),
+        },
+    };
+    loop {
+        fill(&mut src, &mut buf, &mut len, &mut eof, io_err)?;
+        let cut = whole_lines(&buf[..len], eof);
+        if cut == 0 && !eof {
+            // a line longer than the buffer
+            let grown = buf.len() * 2;
+            buf.resize(grown, 0);
+            continue;
+        }
+        body.block(&buf[..cut])?;
+        buf.copy_within(cut..len, 0);
+        len -= cut;
+        if eof && len == 0 {
+            break;
+        }
+    }
+    drop(buf);
+    if body.count < h.entries {
+        let message = match h.format {
+            MtxFormat::Coordinate => format!(
+                "{} entries found, the size line declares {}",
+                body.count, h.entries
+            ),
+            MtxFormat::Array => format!(
+                "{} values found, the size line declares {} x {} ({} stored)",
+                body.count, h.nrows, h.ncols, h.entries
+            ),
+        };
+        return Err(at(name, body.last.max(1), message));
+    }
+    let t = body.t;
+    Ok((h, t))
+}
+
+/// Reads a Matrix Market text from a stream (see [`read_entries`]) as a matrix.
+fn read_stream<R: std::io::Read>(
+    src: R,
+    size_hint: usize,
+    name: &str,
+    options: &MtxReadOptions,
+    io_err: &dyn Fn(std::io::Error) -> IoError,
+) -> Result<MtxMatrix, IoError> {
+    let (h, t) = read_entries(src, size_hint, name, options, io_err)?;
+    let (matrix, duplicates) = assemble(&h, t);
+    Ok(MtxMatrix {
+        matrix,
+        format: h.format,
+        field: h.field,
+        symmetry: h.symmetry,
+        duplicates,
+    })
+}
+
+/// Reads a Matrix Market text from a stream (see [`read_entries`]) as a pattern: coordinate
+/// entries go from their arrays to the row lists without a compressed-column matrix between.
+fn read_pattern_stream<R: std::io::Read>(
+    src: R,
+    size_hint: usize,
+    name: &str,
+    zero_tol: f64,
+    options: &MtxReadOptions,
+    io_err: &dyn Fn(std::io::Error) -> IoError,
+) -> Result<MtxPattern, IoError> {
+    let structure = |source: StructureError| IoError::Structure {
+        source_name: name.to_string(),
+        source,
+    };
+    if !(zero_tol.is_finite() && zero_tol >= 0.0) {
+        return Err(structure(StructureError::BadZeroTolerance(zero_tol)));
+    }
+    let (h, mut t) = read_entries(src, size_hint, name, options, io_err)?;
+    let (pattern, summary) = if h.format == MtxFormat::Coordinate {
+        expand_symmetric(&h, &mut t);
+        let coo = CooArrays {
+            rows: t.rows,
+            cols: t.cols,
+            vals: t.vals,
+        };
+        Pattern::from_coo(h.nrows, h.ncols, coo, zero_tol).map_err(structure)?
+    } else {
+        let (m, duplicates) = assemble(&h, t);
+        let p = Pattern::from_sparse(m.as_ref(), zero_tol).map_err(structure)?;
+        let dropped = m.val().len() - p.nnz();
+        (
+            p,
+            CooSummary {
+                duplicates,
+                dropped,
+            },
+        )
+    };
+    Ok(MtxPattern {
+        pattern,
+        format: h.format,
+        field: h.field,
+        symmetry: h.symmetry,
+        duplicates: summary.duplicates,
+        dropped: summary.dropped,
+    })
+}
+
+/// The compressed-column matrix of the entries read (symmetric storage expanded; an array
+/// file's positions from its storage order).
+fn assemble(h: &Header, mut t: Triplets) -> (SparseColMat<usize, f64>, usize) {
+    let (nrows, ncols) = (h.nrows, h.ncols);
+    if h.format == MtxFormat::Array {
+        if h.symmetry == MtxSymmetry::General {
+            // every column whole, in order
+            let ptr: Vec<usize> = (0..=ncols).map(|j| j * nrows).collect();
+            let rows: Vec<usize> = (0..nrows * ncols).map(|k| k % nrows).collect();
+            let symbolic = SymbolicSparseColMat::new_checked(nrows, ncols, ptr, None, rows);
+            return (SparseColMat::new(symbolic, t.vals), 0);
+        }
+        let skip = usize::from(h.symmetry == MtxSymmetry::SkewSymmetric);
+        for j in 0..ncols {
+            for i in j + skip..nrows {
+                t.rows.push(i as u32);
+                t.cols.push(j as u32);
             }
         }
     }
-    if t.vals.len() < h.entries {
-        return Err(at(
-            name,
-            last.max(1),
-            format!(
-                "{} values found, the size line declares {} x {} ({} stored)",
-                t.vals.len(),
-                h.nrows,
-                h.ncols,
-                h.entries
-            ),
-        ));
+    expand_symmetric(h, &mut t);
+    compress(nrows, ncols, t)
+}
+
+/// Symmetric and skew-symmetric storage expanded: the mirror of every off-diagonal entry
+/// appended.
+fn expand_symmetric(h: &Header, t: &mut Triplets) {
+    if h.symmetry == MtxSymmetry::General {
+        return;
     }
-    Ok(t)
+    let sign = if h.symmetry == MtxSymmetry::SkewSymmetric {
+        -1.0
+    } else {
+        1.0
+    };
+    let stored = t.rows.len();
+    let values = !t.vals.is_empty();
+    for k in 0..stored {
+        if t.rows[k] != t.cols[k] {
+            t.rows.push(t.cols[k]);
+            t.cols.push(t.rows[k]);
+            if values {
+                t.vals.push(sign * t.vals[k]);
+            }
+        }
+    }
 }
 
 /// Compressed columns from triplets: a counting sort by column, each column sorted by row
 /// (stably: duplicates keep their file order), duplicates summed in place. One array of column
 /// pointers. Returns the matrix and the number of duplicates.
-fn compress(nrows: usize, ncols: usize, t: &Triplets) -> (SparseColMat<usize, f64>, usize) {
-    let nnz = t.rows.len();
+fn compress(nrows: usize, ncols: usize, t: Triplets) -> (SparseColMat<usize, f64>, usize) {
+    let Triplets {
+        rows: trows,
+        cols: tcols,
+        vals: tvals,
+    } = t;
+    let nnz = trows.len();
     let mut ptr = vec![0usize; ncols + 1];
-    for &j in &t.cols {
+    for &j in &tcols {
         ptr[j as usize + 1] += 1;
     }
     for j in 0..ncols {
         ptr[j + 1] += ptr[j];
     }
+    // scatter: ptr[j] walks to the end of column j, and is then moved back to its start. The
+    // rows first and their triplet array dropped, then the values (a pattern's are ones): the
+    // peak is 28 bytes an entry, not 32.
+    let unshift = |ptr: &mut Vec<usize>| {
+        for j in (1..=ncols).rev() {
+            ptr[j] = ptr[j - 1];
+        }
+        ptr[0] = 0;
+    };
     let mut rows = vec![0usize; nnz];
-    let mut vals = vec![0.0f64; nnz];
-    // scatter: ptr[j] walks to the end of column j …
-    for k in 0..nnz {
-        let j = t.cols[k] as usize;
-        rows[ptr[j]] = t.rows[k] as usize;
-        vals[ptr[j]] = t.vals[k];
-        ptr[j] += 1;
+    for (&i, &j) in trows.iter().zip(&tcols) {
+        rows[ptr[j as usize]] = i as usize;
+        ptr[j as usize] += 1;
     }
-    // … so that ptr[j] is now where column j + 1 starts
-    for j in (1..=ncols).rev() {
-        ptr[j] = ptr[j - 1];
-    }
-    ptr[0] = 0;
+    unshift(&mut ptr);
+    drop(trows);
+    let mut vals = if tvals.is_empty() {
+        vec![1.0f64; nnz]
+    } else {
+        let mut vals = vec![0.0f64; nnz];
+        for (&v, &j) in tvals.iter().zip(&tcols) {
+            vals[ptr[j as usize]] = v;
+            ptr[j as usize] += 1;
+        }
+        unshift(&mut ptr);
+        vals
+    };
+    drop((tcols, tvals));
     let mut w = 0;
     let mut duplicates = 0;
     let mut seg: Vec<(usize, f64)> = Vec::new();
@@ -697,47 +1345,17 @@ fn compress(nrows: usize, ncols: usize, t: &Triplets) -> (SparseColMat<usize, f6
 /// # Errors
 /// As [`parse_matrix_market`].
 pub fn parse_matrix_market_bytes(bytes: &[u8], source_name: &str) -> Result<MtxMatrix, IoError> {
-    if let Err(e) = std::str::from_utf8(bytes) {
-        return Err(IoError::Parse {
-            source_name: source_name.to_string(),
-            message: format!(
-                "not UTF-8 text (invalid byte at offset {})",
-                e.valid_up_to()
-            ),
-        });
-    }
-    let mut lines = Lines {
-        rest: bytes,
-        number: 0,
+    let io_err = |e: std::io::Error| IoError::Io {
+        path: source_name.to_string(),
+        source: e,
     };
-    let h = header(&mut lines, source_name)?;
-    let mut t = match h.format {
-        MtxFormat::Coordinate => coordinate_entries(&mut lines, &h, source_name)?,
-        MtxFormat::Array => array_entries(&mut lines, &h, source_name)?,
-    };
-    if h.symmetry != MtxSymmetry::General {
-        let sign = if h.symmetry == MtxSymmetry::SkewSymmetric {
-            -1.0
-        } else {
-            1.0
-        };
-        let stored = t.rows.len();
-        for k in 0..stored {
-            if t.rows[k] != t.cols[k] {
-                t.rows.push(t.cols[k]);
-                t.cols.push(t.rows[k]);
-                t.vals.push(sign * t.vals[k]);
-            }
-        }
-    }
-    let (matrix, duplicates) = compress(h.nrows, h.ncols, &t);
-    Ok(MtxMatrix {
-        matrix,
-        format: h.format,
-        field: h.field,
-        symmetry: h.symmetry,
-        duplicates,
-    })
+    read_stream(
+        bytes,
+        bytes.len(),
+        source_name,
+        &MtxReadOptions::default(),
+        &io_err,
+    )
 }
 
 /// The Matrix Market text of `a`: `coordinate real general`, every stored entry (1-based

@@ -111,6 +111,8 @@ pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputsOutcome, Struc
             source_components: 0,
         });
     }
+    // the deficiency first: one matching's work arrays alive at a time
+    let deficiency = n - maximum_matching(a, &Default::default()).size;
     let sources = scc.source_blocks(a);
     let mut extra = Vec::new();
     for (k, &b) in sources.iter().enumerate() {
@@ -120,8 +122,9 @@ pub fn min_dedicated_inputs(a: &Pattern) -> Result<DedicatedInputsOutcome, Struc
     }
     let c = Pattern::from_entries(n, sources.len(), extra)?;
     let aug = a.hcat(&c)?;
+    drop(c);
     let m = maximum_matching(&aug, &Default::default());
-    let deficiency = n - maximum_matching(a, &Default::default()).size;
+    drop(aug);
     let mut chosen = vec![false; n];
     for (c, r) in chosen.iter_mut().zip(&m.row_to_col) {
         // unmatched, or matched to a source-component column: needs its own input

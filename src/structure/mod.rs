@@ -27,7 +27,7 @@ pub use matching::{
     dilation_witness, maximum_matching, term_rank, DilationOutcome, Matching, MatchingMethod,
     MatchingOptions,
 };
-pub use pattern::{inverse_permutation, Pattern, MAX_PATTERN_DIM};
+pub use pattern::{inverse_permutation, CooArrays, CooSummary, Pattern, MAX_PATTERN_DIM};
 pub use reach::input_reachable_states;
 pub use scc::{
     check_block_lower_triangular, strongly_connected_components, Scc, SccMethod, SccOptions,

@@ -188,16 +188,54 @@ impl Pattern {
     /// Builds a pattern from a faer compressed-column matrix, with `|a| ≤ zero_tol` counting as
     /// zero (a compressed matrix has no duplicate positions; explicit zeros are dropped).
     ///
+    /// Algorithm: the transpose by a counting sort by row, the columns visited in order so each
+    /// row comes out sorted. O(nnz + nrows + ncols); 4 bytes an entry beside the matrix.
+    ///
     /// # Errors
-    /// [`StructureError::NonFinite`] for NaN/±Inf, [`StructureError::BadZeroTolerance`].
+    /// [`StructureError::NonFinite`] for NaN/±Inf, [`StructureError::BadZeroTolerance`],
+    /// [`StructureError::TooLarge`].
     pub fn from_sparse(
         a: faer::sparse::SparseColMatRef<'_, usize, f64>,
         zero_tol: f64,
     ) -> Result<Self, StructureError> {
+        check_zero_tol(zero_tol)?;
+        let (nrows, ncols) = (a.nrows(), a.ncols());
+        check_dims(nrows, ncols)?;
         let (cp, ri, v) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-        let values =
-            (0..a.ncols()).flat_map(move |j| (cp[j]..cp[j + 1]).map(move |p| (ri[p], j, v[p])));
-        Self::from_values(a.nrows(), a.ncols(), values, zero_tol)
+        let mut row_ptr = vec![0usize; nrows + 1];
+        for j in 0..ncols {
+            for p in cp[j]..cp[j + 1] {
+                if !v[p].is_finite() {
+                    return Err(StructureError::NonFinite {
+                        row: ri[p],
+                        col: j,
+                        value: v[p],
+                    });
+                }
+                if v[p].abs() > zero_tol {
+                    row_ptr[ri[p] + 1] += 1;
+                }
+            }
+        }
+        for i in 0..nrows {
+            row_ptr[i + 1] += row_ptr[i];
+        }
+        let mut next = row_ptr.clone();
+        let mut col_idx = vec![0u32; row_ptr[nrows]];
+        for j in 0..ncols {
+            for p in cp[j]..cp[j + 1] {
+                if v[p].abs() > zero_tol {
+                    col_idx[next[ri[p]]] = j as u32;
+                    next[ri[p]] += 1;
+                }
+            }
+        }
+        Ok(Pattern {
+            nrows,
+            ncols,
+            row_ptr,
+            col_idx,
+        })
     }
 
     /// The shared tail of the numeric constructors: rejects NaN/±Inf (naming the entry), drops
@@ -415,6 +453,180 @@ pub fn inverse_permutation(
         inv[old] = new;
     }
     Ok(inv)
+}
+/// Coordinate (COO) arrays of a sparse matrix: entry k at (`rows[k]`, `cols[k]`) (0-based) with
+/// value `vals[k]`, or 1 for every entry when `vals` is empty (a pattern); duplicates allowed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CooArrays {
+    /// Rows (0-based).
+    pub rows: Vec<u32>,
+    /// Columns (0-based).
+    pub cols: Vec<u32>,
+    /// Values: one per entry, or none.
+    pub vals: Vec<f64>,
+}
+
+/// What [`Pattern::from_coo`] did with the entries.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct CooSummary {
+    /// Entries summed into an earlier entry at the same position.
+    pub duplicates: usize,
+    /// Positions dropped because their (summed) value is within the zero threshold.
+    pub dropped: usize,
+}
+
+impl Pattern {
+    /// The pattern of coordinate arrays, consuming them: duplicates summed, then positions with
+    /// `|sum| ≤ zero_tol` dropped (the same pattern as [`Pattern::from_sparse`] of the summed
+    /// matrix).
+    ///
+    /// Algorithm: a counting sort by row (two scatters, the columns' and then the values', each
+    /// array freed once read), each row sorted by column only when it is not already increasing
+    /// (a file written row by row needs no sort), duplicates merged in place. O(nnz + nrows)
+    /// for rows already in order, O(nnz log d) for d entries in the densest row. Peak memory: the
+    /// arrays given (16 bytes an entry with values, 8 without) plus 12 bytes an entry with
+    /// values (4 without); the pattern keeps 4 bytes an entry.
+    ///
+    /// # Errors
+    /// [`StructureError::ShapeMismatch`] when the arrays' lengths differ,
+    /// [`StructureError::IndexOutOfRange`], [`StructureError::NonFinite`] (the first such
+    /// entry in the arrays' order), [`StructureError::BadZeroTolerance`],
+    /// [`StructureError::TooLarge`].
+    pub fn from_coo(
+        nrows: usize,
+        ncols: usize,
+        coo: CooArrays,
+        zero_tol: f64,
+    ) -> Result<(Self, CooSummary), StructureError> {
+        check_zero_tol(zero_tol)?;
+        check_dims(nrows, ncols)?;
+        let CooArrays { rows, cols, vals } = coo;
+        let nnz = rows.len();
+        if cols.len() != nnz || !(vals.is_empty() || vals.len() == nnz) {
+            return Err(StructureError::ShapeMismatch {
+                what: "coordinate arrays",
+                expected: format!("{nnz} columns and {nnz} or no values"),
+                found: format!("{} columns and {} values", cols.len(), vals.len()),
+            });
+        }
+        let mut ptr = vec![0usize; nrows + 1];
+        for (k, (&i, &j)) in rows.iter().zip(&cols).enumerate() {
+            if i as usize >= nrows || j as usize >= ncols {
+                return Err(StructureError::IndexOutOfRange {
+                    row: i as usize,
+                    col: j as usize,
+                    nrows,
+                    ncols,
+                });
+            }
+            if let Some(&v) = vals.get(k) {
+                if !v.is_finite() {
+                    return Err(StructureError::NonFinite {
+                        row: i as usize,
+                        col: j as usize,
+                        value: v,
+                    });
+                }
+            }
+            ptr[i as usize + 1] += 1;
+        }
+        for i in 0..nrows {
+            ptr[i + 1] += ptr[i];
+        }
+        // scatter: ptr[i] walks to the end of row i, then is moved back to its start
+        let unshift = |ptr: &mut Vec<usize>| {
+            for i in (1..=nrows).rev() {
+                ptr[i] = ptr[i - 1];
+            }
+            ptr[0] = 0;
+        };
+        let mut col_idx = vec![0u32; nnz];
+        for (&i, &j) in rows.iter().zip(&cols) {
+            col_idx[ptr[i as usize]] = j;
+            ptr[i as usize] += 1;
+        }
+        unshift(&mut ptr);
+        drop(cols);
+        let mut v = Vec::new();
+        if !vals.is_empty() {
+            v = vec![0.0f64; nnz];
+            for (&i, &x) in rows.iter().zip(&vals) {
+                v[ptr[i as usize]] = x;
+                ptr[i as usize] += 1;
+            }
+            unshift(&mut ptr);
+        }
+        drop((rows, vals));
+        let summary = merge_rows(&mut ptr, &mut col_idx, &mut v, zero_tol);
+        Ok((
+            Pattern {
+                nrows,
+                ncols,
+                row_ptr: ptr,
+                col_idx,
+            },
+            summary,
+        ))
+    }
+}
+
+/// Sorts each row of a row-compressed array by column (only rows not already increasing), sums
+/// the values of equal columns, keeps the positions whose sum exceeds `zero_tol` in magnitude
+/// (every position when `v` is empty), compacting `ptr` and `col` in place.
+fn merge_rows(
+    ptr: &mut [usize],
+    col: &mut Vec<u32>,
+    v: &mut Vec<f64>,
+    zero_tol: f64,
+) -> CooSummary {
+    let values = !v.is_empty();
+    let mut summary = CooSummary::default();
+    let mut seg: Vec<(u32, f64)> = Vec::new();
+    let mut w = 0;
+    let nrows = ptr.len() - 1;
+    for i in 0..nrows {
+        let (a, b) = (ptr[i], ptr[i + 1]);
+        ptr[i] = w;
+        if !col[a..b].windows(2).all(|x| x[0] < x[1]) {
+            seg.clear();
+            if values {
+                seg.extend(col[a..b].iter().copied().zip(v[a..b].iter().copied()));
+            } else {
+                seg.extend(col[a..b].iter().map(|&c| (c, 1.0)));
+            }
+            // stable: duplicates are summed in the arrays' order
+            seg.sort_by_key(|e| e.0);
+            for (k, &(c, x)) in seg.iter().enumerate() {
+                col[a + k] = c;
+                if values {
+                    v[a + k] = x;
+                }
+            }
+        }
+        let mut p = a;
+        while p < b {
+            let c = col[p];
+            let mut sum = if values { v[p] } else { 1.0 };
+            p += 1;
+            while p < b && col[p] == c {
+                // a pattern's entries are ones: duplicates count
+                sum += if values { v[p] } else { 1.0 };
+                summary.duplicates += 1;
+                p += 1;
+            }
+            if sum.abs() <= zero_tol {
+                summary.dropped += 1;
+            } else {
+                col[w] = c;
+                w += 1;
+            }
+        }
+    }
+    ptr[nrows] = w;
+    col.truncate(w);
+    col.shrink_to_fit();
+    *v = Vec::new();
+    summary
 }
 
 fn check_zero_tol(zero_tol: f64) -> Result<(), StructureError> {

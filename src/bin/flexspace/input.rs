@@ -4,8 +4,11 @@ use std::path::{Path, PathBuf};
 
 use flexspace::coupling::ModeShapes;
 use flexspace::io::modal::ModalReadOptions;
-use flexspace::io::{read_matrix_market, GridMasses, MtxField, MtxMatrix};
-use flexspace::structure::Pattern;
+use flexspace::io::{
+    read_matrix_market_pattern, read_matrix_market_with, GridMasses, MtxField, MtxPattern,
+    MtxReadOptions,
+};
+use flexspace::Threads;
 
 use crate::output::{usage, CliError};
 
@@ -24,18 +27,29 @@ pub fn name(path: &Path) -> String {
     path.display().to_string()
 }
 
+/// The threads of `--threads`, set once by `main` before a command runs.
+static THREADS: std::sync::OnceLock<Threads> = std::sync::OnceLock::new();
+
+/// Sets the threads of `--threads` (0: every core).
+pub fn set_threads(n: usize) {
+    let _ = THREADS.set(Threads::new(n));
+}
+
+/// The threads of `--threads` (one when unset).
+pub fn threads() -> Threads {
+    THREADS.get().copied().unwrap_or_default()
+}
+
 /// A Matrix Market file as a pattern with the zero threshold.
-pub fn read_pattern(path: &Path, zero_tol: f64) -> Result<(MtxMatrix, Pattern), CliError> {
-    let m = read_matrix_market(path)?;
-    let p = Pattern::from_sparse(m.matrix.as_ref(), zero_tol)
-        .map_err(|e| usage(format!("{}: {e}", path.display())))?;
-    Ok((m, p))
+pub fn read_pattern(path: &Path, zero_tol: f64) -> Result<MtxPattern, CliError> {
+    let options = MtxReadOptions { threads: threads() };
+    Ok(read_matrix_market_pattern(path, zero_tol, &options)?)
 }
 
 /// A real matrix from a Matrix Market file, dense; a pattern file or more than
 /// [`MAX_DENSE_ORDER`] rows or columns is refused.
 pub fn read_dense(path: &Path) -> Result<faer::Mat<f64>, CliError> {
-    let m = read_matrix_market(path)?;
+    let m = read_matrix_market_with(path, &MtxReadOptions { threads: threads() })?;
     if m.field == MtxField::Pattern {
         return Err(usage(format!(
             "{}: a pattern file has no values; this needs a real or integer matrix",

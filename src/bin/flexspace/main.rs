@@ -23,6 +23,10 @@ use commands::*;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Threads the kernels may use (0: every core the machine offers). So far the Matrix Market
+    /// reader's number parsing uses them; results do not depend on the number.
+    #[arg(long, global = true, default_value_t = 1, value_name = "N")]
+    threads: usize,
 }
 
 #[derive(Subcommand)]
@@ -129,6 +133,7 @@ fn main() -> ExitCode {
     // Output is assembled first and written once: an error leaves stdout empty (no partial
     // output), and a closed pipe (`| head`) ends the program quietly instead of panicking.
     let mut out = String::new();
+    input::set_threads(cli.threads);
     match run(cli.command, &mut out) {
         Ok(code) => output::write_stdout(&out, code),
         Err(e) => {

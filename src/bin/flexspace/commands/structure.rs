@@ -81,7 +81,7 @@ struct Summary {
 
 fn summary(args: &Args) -> Result<Summary, CliError> {
     let t = Instant::now();
-    let (_, a) = read_pattern(&args.a, args.zero_tol)?;
+    let a = read_pattern(&args.a, args.zero_tol)?.pattern;
     if !a.is_square() {
         return Err(usage(format!(
             "{}: A must be square, but it is {} x {}",
@@ -92,7 +92,7 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
     }
     let b = match &args.inputs {
         Some(p) => {
-            let (_, b) = read_pattern(p, args.zero_tol)?;
+            let b = read_pattern(p, args.zero_tol)?.pattern;
             if b.nrows() != a.nrows() {
                 return Err(usage(format!(
                     "{}: B has {} rows but A is {} x {}: B needs one row per state",
@@ -111,7 +111,7 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
         ..Timings::default()
     };
     let t = Instant::now();
-    let scc = strongly_connected_components(&a, &Default::default())?;
+    let blocks = strongly_connected_components(&a, &Default::default())?.to_vecs();
     timings.scc = ms(t);
     let t = Instant::now();
     let tr = maximum_matching(&a, &Default::default()).size;
@@ -135,7 +135,7 @@ fn summary(args: &Args) -> Result<Summary, CliError> {
         n,
         nnz: a.nnz(),
         term_rank: tr,
-        blocks: scc.to_vecs(),
+        blocks,
         unreachable_states,
         structurally_controllable,
         dilation_deficiency,
