@@ -493,9 +493,8 @@ type ReadBack = (Vec<usize>, Vec<usize>, Vec<u64>, usize);
 
 /// Reads a text from a file with `threads` threads: the matrix's arrays or the error's words.
 fn read_threaded(path: &std::path::Path, threads: usize) -> Result<ReadBack, String> {
-    let o = flexspace::io::MtxReadOptions {
-        threads: flexspace::Threads::new(threads),
-    };
+    let mut o = flexspace::io::MtxReadOptions::default();
+    o.threads = flexspace::Threads::new(threads);
     let m = flexspace::io::read_matrix_market_with(path, &o).map_err(|e| e.to_string())?;
     let s = m.matrix.symbolic();
     Ok((

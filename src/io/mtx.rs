@@ -14,11 +14,19 @@
 //! dimension of 0 or beyond [`MAX_DIMENSION`], and text that is not ASCII where numbers stand.
 //!
 //! # Algorithm
-//! One pass over the bytes: the header, then each entry line tokenised in place (no allocation
-//! per entry), the entries stored as (row, col, value) in three arrays; then a counting sort by
-//! column and a sort of each column by row, duplicates summed (their count is reported). Memory:
-//! 16 bytes per entry for the triplets plus the compressed-column matrix. O(nnz log d) for d
-//! entries in the densest column.
+//! The file is read in blocks of whole lines (8 MiB), never whole: each block is checked to be
+//! UTF-8 and its lines are scanned in place, one pass a line — a quick path for the common
+//! spelling (`i j v`, short decimals read exactly by Clinger's fast path), the careful
+//! tokeniser of every rule for anything else, which also words every error, so both agree on
+//! what they accept. With [`MtxReadOptions::threads`] above one, each block is cut at line ends
+//! into parts read by scoped threads and joined in file order: the matrix and the error (its
+//! line, its offset) are the same for any number of threads. The entries go to three arrays
+//! (row, column as `u32`, value; 16 bytes an entry, 8 for a pattern); then
+//! [`read_matrix_market`] builds the compressed columns by a counting sort by column (rows
+//! sorted within a column, duplicates summed in file order; at most 28 bytes an entry at the
+//! peak), and [`read_matrix_market_pattern`] the row lists of a [`Pattern`] straight from the
+//! arrays ([`Pattern::from_coo`]). O(bytes + nnz log d) for d entries in the densest column
+//! or row, O(bytes + nnz) when the file's order already sorts them.
 //!
 //! Written by hand: nalgebra-sparse's reader (pest) needs the whole text as a string and its
 //! messages name no line; the property tests keep it as the oracle.
@@ -610,26 +618,6 @@ fn quick_value(t: &[u8], field: MtxField) -> Option<f64> {
     Some(if neg { -v } else { v })
 }
 
-/// A 1-based index token of the quick path: 1 to 10 digits, within `1..=bound`, as 0-based.
-fn quick_index(t: &[u8], bound: usize) -> Option<u32> {
-    if t.is_empty() || t.len() > 10 {
-        return None;
-    }
-    let mut v: u64 = 0;
-    for &d in t {
-        if !d.is_ascii_digit() {
-            return None;
-        }
-        v = v * 10 + u64::from(d - b'0');
-    }
-    (v >= 1 && v <= bound as u64).then(|| (v - 1) as u32)
-}
-
-/// The separators between the numbers of a line.
-fn is_separator(b: u8) -> bool {
-    b == b' ' || b == b'\t' || b == b'\x0b' || b == b'\x0c'
-}
-
 /// The (row, col, value) triplets of a file, 0-based, in file order (symmetric storage not yet
 /// expanded). `vals` stays empty for a pattern file.
 #[derive(Default)]
@@ -637,31 +625,6 @@ struct Triplets {
     rows: Vec<u32>,
     cols: Vec<u32>,
     vals: Vec<f64>,
-}
-
-/// The quick reading of a well-formed coordinate line — `i j [v]`, single separators or runs of
-/// them, nothing before the first number, an optional `\r` at the end; in range; not on the
-/// diagonal of a skew-symmetric matrix — or `None`, and [`coordinate_line`] reads it.
-fn quick_coordinate(line: &[u8], h: &Header) -> Option<(u32, u32, f64)> {
-    let line = match line {
-        [head @ .., b'\r'] => head,
-        _ => line,
-    };
-    let mut it = line.split(|&b| is_separator(b)).filter(|t| !t.is_empty());
-    let i = quick_index(it.next()?, h.nrows)?;
-    let j = quick_index(it.next()?, h.ncols)?;
-    let v = if h.field == MtxField::Pattern {
-        1.0
-    } else {
-        quick_value(it.next()?, h.field)?
-    };
-    if it.next().is_some()
-        || !line.first().is_some_and(u8::is_ascii_digit)
-        || (h.symmetry == MtxSymmetry::SkewSymmetric && i == j)
-    {
-        return None;
-    }
-    Some((i, j, v))
 }
 
 /// A coordinate entry line read with every check: the entry, or the message (without the line
@@ -745,23 +708,92 @@ fn part_lines(text: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
     })
 }
 
+/// The quick reading of a well-formed coordinate line starting at `p` — `i j [v]`, numbers
+/// separated by runs of spaces or tabs, nothing before the first, an optional `\r` before the
+/// line end; in range; not on the diagonal of a skew-symmetric matrix — scanned in place: the
+/// entry and where the next line starts; `None` sends the line to [`coordinate_line`].
+#[inline]
+fn quick_line(text: &[u8], mut p: usize, h: &Header) -> Option<((u32, u32, f64), usize)> {
+    let n = text.len();
+    let index = |p: &mut usize, bound: usize| -> Option<u32> {
+        let s = *p;
+        let mut v: u64 = 0;
+        while *p < n && text[*p].is_ascii_digit() && *p - s < 10 {
+            v = v * 10 + u64::from(text[*p] - b'0');
+            *p += 1;
+        }
+        let more = *p < n && text[*p].is_ascii_digit();
+        (*p > s && !more && v >= 1 && v <= bound as u64).then(|| (v - 1) as u32)
+    };
+    let separators = |p: &mut usize| -> bool {
+        let s = *p;
+        while *p < n && (text[*p] == b' ' || text[*p] == b'\t') {
+            *p += 1;
+        }
+        *p > s
+    };
+    let i = index(&mut p, h.nrows)?;
+    if !separators(&mut p) {
+        return None;
+    }
+    let j = index(&mut p, h.ncols)?;
+    let v = if h.field == MtxField::Pattern {
+        1.0
+    } else {
+        if !separators(&mut p) {
+            return None;
+        }
+        let s = p;
+        while p < n && text[p] > b' ' {
+            p += 1;
+        }
+        quick_value(&text[s..p], h.field)?
+    };
+    separators(&mut p);
+    if p < n && text[p] == b'\r' {
+        p += 1;
+    }
+    if p < n {
+        if text[p] != b'\n' {
+            return None;
+        }
+        p += 1;
+    }
+    if h.symmetry == MtxSymmetry::SkewSymmetric && i == j {
+        return None;
+    }
+    Some(((i, j, v), p))
+}
+
 /// Reads the coordinate entries of a part into `t`.
 fn coordinate_part(text: &[u8], h: &Header, t: &mut Triplets) -> Part {
     let mut part = Part::default();
     let values = h.field != MtxField::Pattern;
-    for (ln, line) in part_lines(text) {
-        part.lines = ln;
-        let entry = match quick_coordinate(line, h) {
-            Some(e) => e,
-            None if skipped(line) => continue,
-            None => match coordinate_line(line, h) {
-                Ok(e) => e,
-                Err(m) => {
-                    part.error = Some((ln, part.entries, m));
-                    // the lines after it are not read: count them for nothing
-                    return part;
+    let (mut p, mut ln) = (0, 0);
+    while p < text.len() {
+        ln += 1;
+        let entry = match quick_line(text, p, h) {
+            Some((e, next)) => {
+                p = next;
+                e
+            }
+            None => {
+                let end = memchr::memchr(b'\n', &text[p..]).map_or(text.len(), |k| p + k);
+                let line = &text[p..end];
+                p = (end + 1).min(text.len());
+                if skipped(line) {
+                    continue;
                 }
-            },
+                match coordinate_line(line, h) {
+                    Ok(e) => e,
+                    Err(m) => {
+                        part.lines = ln;
+                        part.error = Some((ln, part.entries, m));
+                        // the lines after it are not read
+                        return part;
+                    }
+                }
+            }
         };
         t.rows.push(entry.0);
         t.cols.push(entry.1);
@@ -771,6 +803,7 @@ fn coordinate_part(text: &[u8], h: &Header, t: &mut Triplets) -> Part {
         part.entries += 1;
         part.last = ln;
     }
+    part.lines = ln;
     part
 }
 
@@ -831,6 +864,7 @@ const MIN_PART: usize = 1 << 20;
 
 /// Options of the Matrix Market reader.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub struct MtxReadOptions {
     /// Threads that read the entries' text (each a part of every block of lines); the result
     /// and the errors do not depend on it. Default one.

@@ -40,16 +40,22 @@ pub fn threads() -> Threads {
     THREADS.get().copied().unwrap_or_default()
 }
 
+/// The Matrix Market reader's options: the threads of `--threads`.
+fn read_options() -> MtxReadOptions {
+    let mut o = MtxReadOptions::default();
+    o.threads = threads();
+    o
+}
+
 /// A Matrix Market file as a pattern with the zero threshold.
 pub fn read_pattern(path: &Path, zero_tol: f64) -> Result<MtxPattern, CliError> {
-    let options = MtxReadOptions { threads: threads() };
-    Ok(read_matrix_market_pattern(path, zero_tol, &options)?)
+    Ok(read_matrix_market_pattern(path, zero_tol, &read_options())?)
 }
 
 /// A real matrix from a Matrix Market file, dense; a pattern file or more than
 /// [`MAX_DENSE_ORDER`] rows or columns is refused.
 pub fn read_dense(path: &Path) -> Result<faer::Mat<f64>, CliError> {
-    let m = read_matrix_market_with(path, &MtxReadOptions { threads: threads() })?;
+    let m = read_matrix_market_with(path, &read_options())?;
     if m.field == MtxField::Pattern {
         return Err(usage(format!(
             "{}: a pattern file has no values; this needs a real or integer matrix",
