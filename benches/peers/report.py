@@ -28,6 +28,7 @@ cargo bench --bench linalg                    # characteristic polynomials, cont
 cargo bench --bench beam                      # free-free beam roots and shapes
 cargo bench --bench solar                     # solar loads: 91-angle curves for 4 modes
 benches/peers/run.sh --sizes 100000 1000000   # side by side with SciPy on identical inputs
+benches/peers/.venv/bin/python benches/peers/whole_peers.py --flexspace FLEXSPACE --out DIR   # whole processes
 benches/peers/run_control.sh                  # controllability beside NumPy and SLICOT
 benches/peers/run_care.sh                     # CARE beside SciPy and SLICOT SB02MD
 benches/peers/run_place.sh [--complex]        # pole placement beside SciPy place_poles
@@ -335,6 +336,9 @@ def main():
         ("Structure: term rank and strongly connected components (SciPy csgraph)",
          "Seeded random patterns (5 nonzeros a row) and an adversarial chain; SciPy's `structural_rank` and `connected_components(connection='strong')` on the loaded matrix against `flexspace structure --json` kernel timings on the same file; best of 3; answers compared (term rank; for SCC the partition itself, block by block against SciPy's labels).",
          [py, f"{here}/peers.py", "--flexspace", fx, "--out", a.out, "--sizes"] + (["10000", "100000"] if q else ["10000", "100000", "1000000"])),
+        ("Whole processes: `flexspace structure` against a SciPy script (time and peak memory)",
+         "The user's wall clock: each side a process of its own on the same file under `/usr/bin/time` (wall clock, peak resident memory), at 1 and 2 threads; SciPy reads with `mmread` (fast_matrix_market), converts with `tocsr` and runs `structural_rank` and `connected_components`; flexspace reads with `--threads` and also computes the minimum dedicated inputs. Read: the reading alone as each process reports it (flexspace's includes building the row lists, SciPy's is the COO arrays). Best of 3.",
+         [py, f"{here}/whole_peers.py", "--flexspace", fx, "--out", f"{a.out}/whole", "--sizes"] + (["100000"] if q else ["1000000"])),
         ("Eigenvalues by blocks and characteristic polynomials (NumPy)",
          "Reducible matrices with hidden 50 x 50 blocks of known eigenvalues (NumPy `eigvals` on the whole matrix against `flexspace eig`), and Q diag(1..n) Q^T against the exact integer coefficients (NumPy `poly` against `flexspace charpoly --method hessenberg`).",
          [py, f"{here}/linalg_peers.py", "--flexspace", fx, "--out", f"{a.out}/linalg"] + (["--eig-sizes", "500", "1000"] if q else [])),
