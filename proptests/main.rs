@@ -14,6 +14,7 @@ mod closed_loop;
 mod common;
 mod control;
 mod coupling;
+mod dare;
 mod dd;
 mod fe;
 mod layers;

@@ -13,6 +13,8 @@
 
 mod actuators;
 pub mod carex;
+mod dare;
+pub mod darex;
 mod lqr;
 mod modal;
 mod pbh;
@@ -25,6 +27,7 @@ pub use actuators::{
     modal_actuators, ActuatorsNumerical, ActuatorsStructural, ModalActuatorsOptions,
     ModalActuatorsOutcome,
 };
+pub use dare::{dare, DareOptions, DareOutcome};
 pub use lqr::prescribed_stability;
 pub(crate) use modal::modal_open_loop;
 pub use modal::{
@@ -139,7 +142,8 @@ pub enum ControlError {
         /// Found.
         found: String,
     },
-    /// An eigenvalue of A with Re λ ≥ 0 is not controllable: no gain stabilizes the closed loop.
+    /// An eigenvalue of A with Re λ ≥ 0 (continuous time) or |λ| ≥ 1 (discrete time) is not
+    /// controllable: no gain stabilizes the closed loop.
     #[error("(A, B) is not stabilizable: the eigenvalue {re} {im:+}i of A has PBH margin {margin:e} (<= {tol:e}), so no feedback moves it")]
     NotStabilizable {
         /// Re λ.
@@ -173,6 +177,24 @@ pub enum ControlError {
         im: f64,
         /// The threshold.
         tol: f64,
+    },
+    /// The symplectic pencil of a discrete Riccati equation has an eigenvalue on (or
+    /// numerically on) the unit circle: no stabilizing solution exists, or none is computable.
+    #[error("the symplectic pencil has the eigenvalue {re:e} {im:+e}i on the unit circle (||lambda| - 1| <= {tol:e}): no stabilizing solution (an undamped or marginal mode with no cost on it?)")]
+    UnitCircle {
+        /// Re λ.
+        re: f64,
+        /// Im λ.
+        im: f64,
+        /// The threshold on `||λ| − 1|`.
+        tol: f64,
+    },
+    /// The computed solution of a discrete Riccati equation leaves an eigenvalue of A − BK on
+    /// or outside the unit circle: refused rather than returned.
+    #[error("the computed solution does not stabilize A - B K (an eigenvalue has modulus {max_abs:e} >= 1): the problem is too ill-conditioned for double precision")]
+    NotSchurStable {
+        /// The largest closed-loop modulus.
+        max_abs: f64,
     },
     /// The sign iteration stalled: the Hamiltonian has an eigenvalue numerically on the axis
     /// (typically a defective one, which the eigenvalue solver places √ε off the axis).

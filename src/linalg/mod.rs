@@ -1,5 +1,5 @@
 //! Dense and block-structured linear algebra: numerical rank by SVD, eigenvalues by blocks,
-//! characteristic polynomials, Sylvester and Lyapunov equations.
+//! characteristic polynomials, Sylvester, Lyapunov and Stein equations.
 //!
 //! Dense decompositions come from faer; this module adds validation (typed errors instead of
 //! NaN), audit trails (singular values and tolerances returned) and the graph-theoretic block
@@ -8,6 +8,7 @@
 mod charpoly;
 mod eig;
 mod rank;
+mod stein;
 pub(crate) mod svd;
 mod sylvester;
 
@@ -17,6 +18,7 @@ pub use charpoly::{
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub use stein::{stein, SteinOutcome, SteinRoute};
 pub use svd::{SvdCheck, SvdRoute};
 pub(crate) use sylvester::schur;
 pub use sylvester::{lyapunov, sylvester, MatrixEquationOutcome};

@@ -40,6 +40,9 @@ enum Command {
     Beam(beam::Args),
     /// The stabilizing solution X of the continuous algebraic Riccati equation (Ch. II section IV).
     Care(care::Args),
+    /// The stabilizing solution X of the discrete algebraic Riccati equation (sampled-data
+    /// regulator), by structured doubling with Newton-Hewer refinement.
+    Dare(dare::Args),
     /// LQR gain from the continuous Riccati equation, or gains with a prescribed degree of
     /// stability (Ch. II section IV eq 7, ORACLS pole clustering).
     Lqr(lqr::Args),
@@ -79,6 +82,7 @@ fn run(command: Command, out: &mut String) -> Result<ExitCode, output::CliError>
         Command::Controllability(a) => controllability::run(a, out),
         Command::Beam(a) => beam::run(a, out),
         Command::Care(a) => care::run(a, out),
+        Command::Dare(a) => dare::run(a, out),
         Command::Lqr(a) => lqr::run(a, out),
         Command::Place(a) => place::run(a, out),
         Command::Coupling(a) => coupling::run(a, out),

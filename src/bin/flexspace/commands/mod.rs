@@ -7,6 +7,7 @@ pub mod charpoly;
 pub mod closed_loop;
 pub mod controllability;
 pub mod coupling;
+pub mod dare;
 pub mod eig;
 pub mod fe;
 pub mod hoop_column;

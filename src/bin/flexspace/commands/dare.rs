@@ -1,0 +1,141 @@
+//! `flexspace dare --a A --b B [--q Q] [--r R] [--n N] [--method sda] [--out X.mtx]`: the
+//! stabilizing solution of the discrete algebraic Riccati equation.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use flexspace::control::{DareOptions, NewtonStep};
+use serde::Serialize;
+
+use crate::input::RiccatiFiles;
+use crate::outln;
+use crate::output::{pairs, rows, write_atomic, CliError};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    files: RiccatiFiles,
+    /// sda (structured doubling + Newton-Hewer refinement).
+    #[arg(long, value_enum, default_value_t = MethodArg::Sda)]
+    method: MethodArg,
+    /// Write X to this Matrix Market file instead of printing it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// JSON output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The DARE method of `flexspace dare`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Structured doubling + Newton–Hewer refinement.
+    Sda,
+}
+
+impl MethodArg {
+    /// The name printed and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            MethodArg::Sda => "sda",
+        }
+    }
+
+    /// The library's options for this method.
+    pub fn options(self) -> DareOptions {
+        match self {
+            MethodArg::Sda => DareOptions::default(),
+        }
+    }
+}
+
+/// The output of `flexspace dare`.
+#[derive(Clone, Debug, Serialize)]
+struct Summary {
+    /// `sda`.
+    method: &'static str,
+    /// Doubling steps plus Newton steps.
+    iterations: usize,
+    /// Doubling steps.
+    doubling_iterations: usize,
+    /// Newton–Hewer steps (residual and step length of each).
+    newton_steps: Vec<NewtonStep>,
+    /// The relative residual by the definition.
+    residual_rel: f64,
+    /// Eigenvalues of A − BK, `[re, im]`.
+    closed_loop_eigenvalues: Vec<[f64; 2]>,
+    /// X row-major (absent with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x: Option<Vec<Vec<f64>>>,
+    /// Where X was written (with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x_file: Option<String>,
+    /// K = (R + BᵀXB)⁻¹(BᵀXA + Nᵀ), row per input.
+    k: Vec<Vec<f64>>,
+}
+
+fn print(out: &mut String, s: &Summary) {
+    outln!(
+        out,
+        "DARE by {}: relative residual {:.2e}, {} iterations ({} doubling, {} Newton)",
+        s.method,
+        s.residual_rel,
+        s.iterations,
+        s.doubling_iterations,
+        s.newton_steps.len()
+    );
+    match (&s.x, &s.x_file) {
+        (Some(x), _) => {
+            outln!(out, "X:");
+            for row in x {
+                let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
+                outln!(out, "  {}", r.join(" "));
+            }
+        }
+        (None, Some(f)) => outln!(out, "X written to {f}"),
+        _ => {}
+    }
+    outln!(out, "closed-loop eigenvalues:");
+    for z in &s.closed_loop_eigenvalues {
+        outln!(out, "  {:.10e} {:+.10e}i", z[0], z[1]);
+    }
+}
+
+pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
+    let d = args.files.read()?;
+    let sol = flexspace::control::dare(
+        d.a.as_ref(),
+        d.b.as_ref(),
+        d.q.as_ref(),
+        d.r.as_ref(),
+        d.n.as_ref().map(|x| x.as_ref()),
+        &args.method.options(),
+    )?;
+    // X goes to the file (written whole: a failure leaves no partial file) or into the output
+    let x_file = match &args.out {
+        Some(p) => {
+            let text = flexspace::io::matrix_market_text(
+                flexspace::linalg::sparse_from_dense(sol.x.as_ref()).as_ref(),
+            );
+            write_atomic(p, &text)?;
+            Some(p.display().to_string())
+        }
+        None => None,
+    };
+    let s = Summary {
+        method: args.method.name(),
+        iterations: sol.iterations + sol.newton_steps.len(),
+        doubling_iterations: sol.iterations,
+        newton_steps: sol.newton_steps.clone(),
+        residual_rel: sol.relative_residual,
+        closed_loop_eigenvalues: pairs(&sol.closed_loop_eigenvalues),
+        x: if x_file.is_some() {
+            None
+        } else {
+            Some(rows(&sol.x))
+        },
+        x_file,
+        k: rows(&sol.k),
+    };
+    crate::output::emit(out, args.json, &s, print)
+}
