@@ -2,7 +2,7 @@
 //! others O(n³): the growth shows in the report), and the controllability tests, n = 50 … 400:
 //! the bare staircase (the figure to set beside SLICOT AB01ND, see
 //! `benches/peers/control_peers.py`), the full verdict (arbiter + modal check), Kalman, and PBH
-//! (O(n⁴), to n = 200); Sylvester and Lyapunov equations, n = 10 … 200; CARE; pole placement,
+//! (O(n⁴), to n = 200); Sylvester and Lyapunov equations, n = 10 … 200; CARE; DARE; pole placement,
 //! modal decoupling and spillover.
 //!
 //! `cargo bench --bench linalg`.
@@ -159,6 +159,51 @@ fn riccati(c: &mut Criterion) {
     g.finish();
 }
 
+/// The discrete Riccati equation by structured doubling + Newton–Hewer refinement on the
+/// inputs of `benches/peers/dare_peers.py` (seeded standard normal A scaled to spectral radius
+/// about 1, m = n/10 inputs, Q = I, R = I), n = 50 … 400; and DAREX 4.1 with n = 100.
+fn discrete_riccati(c: &mut Criterion) {
+    use flexspace::control::{dare, DareOptions};
+    let mut g = c.benchmark_group("dare");
+    g.sample_size(10);
+    for n in [50usize, 100, 200, 400] {
+        let a0 = gaussian(n, n, 8000 + n as u64);
+        let a = faer::Mat::from_fn(n, n, |i, j| a0[(i, j)] / (n as f64).sqrt());
+        let m = (n / 10).max(1);
+        let b = gaussian(n, m, 9000 + n as u64);
+        let q = faer::Mat::<f64>::identity(n, n);
+        let r = faer::Mat::<f64>::identity(m, m);
+        g.bench_with_input(BenchmarkId::new("sda", n), &n, |bch, _| {
+            bch.iter(|| {
+                dare(
+                    a.as_ref(),
+                    b.as_ref(),
+                    q.as_ref(),
+                    r.as_ref(),
+                    None,
+                    &DareOptions::default(),
+                )
+                .unwrap()
+            })
+        });
+    }
+    let ex = flexspace::control::darex::example_4_1(100, 1.0).unwrap();
+    g.bench_function("sda_darex_4_1_n100", |bch| {
+        bch.iter(|| {
+            dare(
+                ex.a.as_ref(),
+                ex.b.as_ref(),
+                ex.q.as_ref(),
+                ex.r.as_ref(),
+                None,
+                &DareOptions::default(),
+            )
+            .unwrap()
+        })
+    });
+    g.finish();
+}
+
 /// Pole placement, n = 10 … 200 with m = max(n/10, 2) (the inputs of
 /// `benches/peers/place_peers.py`: A's spectrum mirrored into the left half plane): KNV
 /// (O(n³ r) subspaces + O(n³) sweeps), and Ackermann for one input to n = 20 (O(n³); beyond,
@@ -242,6 +287,7 @@ criterion_group!(
     controllability_tests,
     matrix_equations,
     riccati,
+    discrete_riccati,
     placement
 );
 criterion_main!(benches);

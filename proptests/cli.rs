@@ -797,6 +797,141 @@ fn care_cli_json_out_file_and_errors() {
 }
 
 #[test]
+fn dare_cli_json_out_file_and_errors() {
+    // DAREX 1.3: A = [[0, 1], [0, 0]], B = e2, Q = [[1, 2], [2, 4]], X = [[1, 2], [2, 2 + sqrt 5]]
+    let a = tmp(
+        "dare_a.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n0\n1\n0\n",
+    );
+    let b = tmp(
+        "dare_b.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n0\n1\n",
+    );
+    let q = tmp(
+        "dare_q.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n1\n2\n2\n4\n",
+    );
+    let (code, out, err) = run(&[
+        "dare",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--q",
+        q.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in [
+        "method",
+        "iterations",
+        "doubling_iterations",
+        "newton_steps",
+        "residual_rel",
+        "closed_loop_eigenvalues",
+        "x",
+        "k",
+    ] {
+        assert!(v.get(k).is_some(), "key {k} missing");
+    }
+    assert_eq!(v["method"], "sda");
+    for (i, j, want) in [
+        (0, 0, 1.0),
+        (0, 1, 2.0),
+        (1, 0, 2.0),
+        (1, 1, 2.0 + 5f64.sqrt()),
+    ] {
+        assert!(
+            (v["x"][i][j].as_f64().unwrap() - want).abs() < 1e-13,
+            "{}",
+            v["x"]
+        );
+    }
+    // the text output names the method and prints X
+    let (code, out, _) = run(&[
+        "dare",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--q",
+        q.to_str().unwrap(),
+    ]);
+    assert!(
+        code == 0 && out.contains("DARE by sda") && out.contains("X:"),
+        "{out}"
+    );
+    // --out writes X and leaves it out of the JSON
+    let dir = std::env::temp_dir().join(format!("flexspace-dare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let xf = dir.join("x.mtx");
+    let (code, out, err) = run(&[
+        "dare",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--q",
+        q.to_str().unwrap(),
+        "--out",
+        xf.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v.get("x").is_none());
+    let x = flexspace::io::read_matrix_market(&xf).unwrap();
+    assert!(
+        x.triplets()
+            .iter()
+            .any(|&(i, j, v)| i == 0 && j == 1 && (v - 2.0).abs() < 1e-12),
+        "{:?}",
+        x.triplets()
+    );
+    // a rotation with no cost on it: no stabilizing solution, an error and no output file
+    let rot = tmp(
+        "dare_rot.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0.6\n0.8\n-0.8\n0.6\n",
+    );
+    let zero = tmp(
+        "dare_zero.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n0\n0\n0\n",
+    );
+    let xf2 = dir.join("x2.mtx");
+    assert_clean_error(
+        &[
+            "dare",
+            "--a",
+            rot.to_str().unwrap(),
+            "--b",
+            b.to_str().unwrap(),
+            "--q",
+            zero.to_str().unwrap(),
+            "--out",
+            xf2.to_str().unwrap(),
+        ],
+        "unit circle",
+    );
+    assert!(!xf2.exists() && !dir.join("x2.mtx.partial").exists());
+    // clap names the methods that exist
+    let (code, out, err) = run(&[
+        "dare",
+        "--a",
+        a.to_str().unwrap(),
+        "--b",
+        b.to_str().unwrap(),
+        "--method",
+        "sign",
+    ]);
+    assert!(
+        code == 2 && out.is_empty() && err.contains("possible values: sda"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn place_cli_json_and_bad_input() {
     // double integrator, poles -1 ± i: K = [2, 2]
     let a = tmp(

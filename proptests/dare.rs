@@ -473,8 +473,8 @@ fn darex_exact_solutions() {
             1e-13,
         ),
         ("2.1 r=1".into(), darex::example_2_1(1.0).unwrap(), 1e-13),
-        // cond grows like r: SciPy's forward error at the default r = 1e6 is 3e-10
-        ("2.1 r=1e6".into(), darex::example_2_1(1e6).unwrap(), 1e-9),
+        // cond grows like r: measured 5.4e-14 here (SciPy 3.2e-10, SB02OD 2.6e-12)
+        ("2.1 r=1e6".into(), darex::example_2_1(1e6).unwrap(), 1e-12),
         (
             "2.3 eps=1e-6".into(),
             darex::example_2_3(1e-6).unwrap(),
