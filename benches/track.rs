@@ -23,7 +23,10 @@ fn gaussian(r: usize, c: usize, seed: u64) -> faer::Mat<f64> {
 fn pattern_text(n: usize, seed: u64) -> String {
     use std::fmt::Write as _;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut s = format!("%%MatrixMarket matrix coordinate real general\n{n} {n} {}\n", 5 * n);
+    let mut s = format!(
+        "%%MatrixMarket matrix coordinate real general\n{n} {n} {}\n",
+        5 * n
+    );
     for i in 1..=n {
         for _ in 0..5 {
             let _ = writeln!(s, "{i} {} 1", rng.random_range(1..=n));
@@ -68,9 +71,8 @@ fn tracked(c: &mut Criterion) {
         b.iter(|| flexspace::linalg::charpoly(a.as_ref(), &m.into()).unwrap())
     });
     let nrm = a.norm_l2();
-    let stable = faer::Mat::<f64>::from_fn(100, 100, |i, j| {
-        a[(i, j)] - if i == j { nrm } else { 0.0 }
-    });
+    let stable =
+        faer::Mat::<f64>::from_fn(100, 100, |i, j| a[(i, j)] - if i == j { nrm } else { 0.0 });
     let q = faer::Mat::<f64>::identity(100, 100);
     g.bench_function("lyapunov_100", |b| {
         b.iter(|| flexspace::linalg::lyapunov(stable.as_ref(), q.as_ref()).unwrap())

@@ -372,7 +372,15 @@ proptest! {
         let sol = dare_or_skip(&a, &b, &q, &r, nn.as_ref())?;
         check_residual(&a, &b, &q, &r, nn.as_ref(), &sol, "SDA")?;
         check_closed_loop(&a, &b, &q, &r, nn.as_ref(), &sol)?;
-        prop_assert!(sol.x.llt(faer::Side::Lower).is_ok(), "X not positive definite");
+        // X ≻ 0 (Q ≻ 0): its least eigenvalue positive, to the forward-error bound of
+        // `check_closed_loop` (with ‖X‖ = 1e11 and Q of order 1e-3 an error of 1e-9 ‖X‖, which
+        // the conditioning allows, is larger than X's least eigenvalue)
+        let ev = sol.x.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
+        let acl = &a - &b * &sol.k;
+        let rho = flexspace::linalg::dense_eigenvalues(acl.as_ref()).unwrap().iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let kappa = (sol.x.norm_l2() / q.norm_l2()).max(1.0) / (1.0 - rho).max(1e-3);
+        let floor = -(1e4 * n as f64 * f64::EPSILON * kappa).max(1e-11) * sol.x.norm_l2();
+        prop_assert!(ev[0] > floor, "X not positive definite: least eigenvalue {:e} (rounding {:e})", ev[0], floor);
     }
 
     /// The Cayley transform: the CARE of the bilinearly transformed problem (derivation at
@@ -395,6 +403,10 @@ proptest! {
             return Err(skip("A + I near singular"));
         }
         let d = dare_or_skip(&a, &b, &q, &r, nn.as_ref())?;
+        if d.route != flexspace::control::DareRoute::Doubling {
+            // X came from this very transform: comparing would check the code with itself
+            return Err(skip("the DARE took its Cayley route"));
+        }
         let c = cayley_care(&a, &b, &q, &r, nn.as_ref());
         let cs = match care(c.a.as_ref(), c.b.as_ref(), c.q.as_ref(), c.r.as_ref(), Some(c.n.as_ref()), &CareOptions::default()) {
             Ok(s) => s,
@@ -676,5 +688,30 @@ fn documented_failures_are_typed_errors() {
             "{a}: {}",
             s.x[(0, 0)]
         );
+    }
+}
+
+proptest! {
+    #![proptest_config(cases_skipping_at_most_half(48))]
+
+    /// A prescribed stability radius ρ: the closed-loop eigenvalues of A − BK, computed by the
+    /// test from the returned K, all lie inside |λ| < ρ, and K is optimal for the weighted cost
+    /// — its X solves the scaled DARE, whose residual the test recomputes in double-double.
+    #[test]
+    fn a_prescribed_radius_holds_every_closed_loop_eigenvalue(n in 1usize..9, m in 1usize..3, seed in any::<u64>(), radius in 0.2f64..1.5) {
+        let a = gaussian(n, n, seed);
+        let b = gaussian(n, m, seed ^ 1);
+        let q = spd(n, seed ^ 2, 0.1);
+        let r = spd(m, seed ^ 3, 0.5);
+        let (sa, sb) = (&a / radius, &b / radius);
+        // the refusals of the scaled problem are judged like any other DARE's
+        dare_or_skip(&sa, &sb, &q, &r, None)?;
+        let sol = flexspace::control::prescribed_stability_discrete(
+            a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), radius, &DareOptions::default(),
+        ).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+        let ev = flexspace::linalg::dense_eigenvalues((&a - &b * &sol.k).as_ref()).unwrap();
+        let worst = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        prop_assert!(worst < radius, "closed-loop |λ| {worst} not below ρ = {radius}");
+        check_residual(&sa, &sb, &q, &r, None, &sol, "scaled DARE")?;
     }
 }

@@ -28,6 +28,12 @@
 //! tolerance, at `refine_steps`, or after two steps without a new lowest residual, and the
 //! best iterate is kept.
 //!
+//! When that leaves a relative residual above √ε (measured: strongly unstable single-input
+//! problems, ‖X‖ of 10¹² and more, where the doubling stalls near 10⁻⁴ and the Stein solves of
+//! the refinement cannot recover), X is taken from the CARE the Cayley transform makes of the
+//! problem (A + I invertible to 1/√ε), solved by [`care`], and kept when its DARE residual
+//! reaches √ε ([`DareRoute::CayleyCare`]; the outcome says which route gave X).
+//!
 //! # Evidence returned
 //! X (symmetric), K, the closed-loop eigenvalues, the doubling steps, the Newton steps, and the
 //! relative residual
@@ -49,7 +55,7 @@
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, MatRef, Side};
 
-use super::{ControlError, NewtonStep};
+use super::{care, CareOptions, ControlError, NewtonStep};
 use crate::linalg::{
     check_finite, dense_eigenvalues, first_asymmetry, max_abs, stein, LinalgError,
 };
@@ -95,6 +101,18 @@ pub struct DareOutcome {
     pub newton_steps: Vec<NewtonStep>,
     /// The relative residual by the definition (module doc).
     pub relative_residual: f64,
+    /// Which route gave X.
+    pub route: DareRoute,
+}
+
+/// The route that gave a DARE solution (module doc, Method).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DareRoute {
+    /// The structured doubling and Newton–Hewer refinement.
+    Doubling,
+    /// The Cayley-transformed CARE, solved by [`care`], when the doubling stops short of √ε.
+    CayleyCare,
 }
 
 fn sym(x: &Mat<f64>) -> Mat<f64> {
@@ -233,7 +251,12 @@ fn reduce<'a>(
     })
 }
 
-fn solve(p: &Problem<'_>, opts: &DareOptions) -> Result<DareOutcome, ControlError> {
+/// X by the doubling and Newton–Hewer refinement: X, the doubling steps, the Newton steps
+/// kept, the relative residual.
+fn doubling_route(
+    p: &Problem<'_>,
+    opts: &DareOptions,
+) -> Result<(Mat<f64>, usize, Vec<NewtonStep>, f64), ControlError> {
     let n = p.a.nrows();
     let tol = opts
         .tol
@@ -273,20 +296,78 @@ fn solve(p: &Problem<'_>, opts: &DareOptions) -> Result<DareOutcome, ControlErro
     }
     let (x, res, taken) = best;
     steps.truncate(taken);
-    if !res.is_finite() {
-        return Err(LinalgError::Overflow {
-            what: "DARE solution or residual (rescale the data)",
-            index: 0,
-        }
-        .into());
+    Ok((x, iterations, steps, res))
+}
+
+/// X as the stabilizing solution of the equivalent CARE (the Cayley transform; derivation in
+/// `proptests/dare.rs`): with `T = (A + I)⁻¹`, `Â = T(A − I)`, `B̂ = 2TB`, `U = −TB`,
+/// `Q̂ = 2TᵀQT`, `N̂ = 2Tᵀ(QU + N)`, `R̂ = 2(R + UᵀQU + UᵀN + NᵀU)`, solved by [`care`]. `None`
+/// when A + I is too near singular for the transform to keep digits (condition beyond 1/√ε)
+/// or the CARE fails. X and its DARE relative residual.
+fn cayley_route(p: &Problem<'_>) -> Option<(Mat<f64>, f64)> {
+    let n = p.a.nrows();
+    let eye = Mat::<f64>::identity(n, n);
+    let ap = p.a + &eye;
+    let lu = ap.partial_piv_lu();
+    let t = lu.solve(&eye);
+    let cond = ap.norm_l2() * t.norm_l2();
+    if !(cond.is_finite() && cond < 1.0 / f64::EPSILON.sqrt()) {
+        return None;
     }
-    if res > f64::EPSILON.sqrt() {
-        return Err(ControlError::NoConvergence {
-            what: "structured doubling with Newton-Hewer refinement",
-            iterations,
-            last: res,
-        });
+    let ahat = &t * (p.a - &eye);
+    let tb = &t * p.b;
+    let bhat = &tb * 2.0;
+    let u = &tb * -1.0;
+    let mut qu_n = p.q * &u;
+    let mut un = Mat::<f64>::zeros(u.ncols(), u.ncols());
+    if let Some(nn) = p.cross {
+        qu_n += nn;
+        un = u.transpose() * nn;
     }
+    let qhat = sym(&(t.transpose() * p.q * &t * 2.0));
+    let nhat = t.transpose() * &qu_n * 2.0;
+    let rhat = sym(&((p.r + u.transpose() * p.q * &u + &un + un.transpose()) * 2.0));
+    let sol = care(
+        ahat.as_ref(),
+        bhat.as_ref(),
+        qhat.as_ref(),
+        rhat.as_ref(),
+        Some(nhat.as_ref()),
+        &CareOptions::default(),
+    )
+    .ok()?;
+    let x = sym(&sol.x);
+    let res = relative_residual(p, &x).ok()?;
+    res.is_finite().then_some((x, res))
+}
+
+fn solve(p: &Problem<'_>, opts: &DareOptions) -> Result<DareOutcome, ControlError> {
+    let n = p.a.nrows();
+    let doubling = doubling_route(p, opts);
+    let good = |r: f64| r <= f64::EPSILON.sqrt();
+    let (x, iterations, steps, res, route) = match doubling {
+        Ok((x, it, st, res)) if good(res) => (x, it, st, res, DareRoute::Doubling),
+        // the doubling (or its refinement) short of √ε, or failed: the Cayley route, kept when
+        // it reaches √ε
+        other => match (cayley_route(p), other) {
+            (Some((x, res)), _) if good(res) => (x, 0, Vec::new(), res, DareRoute::CayleyCare),
+            (_, Ok((_, iterations, _, res))) => {
+                if !res.is_finite() {
+                    return Err(LinalgError::Overflow {
+                        what: "DARE solution or residual (rescale the data)",
+                        index: 0,
+                    }
+                    .into());
+                }
+                return Err(ControlError::NoConvergence {
+                    what: "structured doubling with Newton-Hewer refinement (and the Cayley-transformed CARE)",
+                    iterations,
+                    last: res,
+                });
+            }
+            (_, Err(e)) => return Err(e),
+        },
+    };
     let k = gain(p, &x)?;
     let acl = p.a - p.b * &k;
     let ev = dense_eigenvalues(acl.as_ref())?;
@@ -321,6 +402,7 @@ fn solve(p: &Problem<'_>, opts: &DareOptions) -> Result<DareOutcome, ControlErro
         iterations,
         newton_steps: steps,
         relative_residual: res,
+        route,
     })
 }
 

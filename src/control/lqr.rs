@@ -1,9 +1,10 @@
 //! ORACLS's "pole clustering": the linear regulator (NASA CR-169360 Chapter II §IV eq 7) with a
-//! prescribed degree of stability. The plain regulator's gain is [`care`]'s `k`.
+//! prescribed degree of stability, and its discrete-time twin (a prescribed stability radius).
+//! The plain regulators' gains are [`care`]'s and [`dare`]'s `k`.
 
 use faer::{c64, Mat, MatRef};
 
-use super::{care, CareOptions, CareOutcome, ControlError};
+use super::{care, dare, CareOptions, CareOutcome, ControlError, DareOptions, DareOutcome};
 use crate::linalg::dense_eigenvalues;
 
 /// Gains that place every closed-loop eigenvalue left of `−α` (ORACLS's pole clustering, the
@@ -50,5 +51,40 @@ pub fn prescribed_stability(
     let acl = a - b * &sol.k;
     let ev: Vec<c64> = dense_eigenvalues(acl.as_ref())?;
     sol.closed_loop_eigenvalues = ev;
+    Ok(sol)
+}
+
+/// The discrete-time twin of [`prescribed_stability`]: gains that place every closed-loop
+/// eigenvalue of `x⁺ = Ax + Bu` inside the circle `|λ| < ρ` — the regulator of the scaled
+/// system `(A/ρ, B/ρ)`, which minimises `Σ ρ^{−2k}(xₖᵀQxₖ + uₖᵀRuₖ)`: with `x̃ₖ = ρ^{−k}xₖ`,
+/// `ũₖ = ρ^{−k}uₖ` the scaled system is `x̃⁺ = (A/ρ)x̃ + (B/ρ)ũ`, its [`dare`] closed loop
+/// `(A − BK)/ρ` is Schur stable, so every eigenvalue of `A − BK` has `|λ| < ρ`. ρ = 1 is the
+/// plain discrete LQR ([`dare`]'s `k`); ρ < 1 a prescribed decay rate per step.
+///
+/// The returned `closed_loop_eigenvalues` are those of `A − BK` (unscaled); the residual is
+/// that of the scaled equation.
+///
+/// # Errors
+/// [`ControlError::Linalg`] for a radius that is not finite and positive, and as [`dare`] (a
+/// mode of A on `|λ| = ρ` that the weights do not see is a pencil eigenvalue on the circle).
+pub fn prescribed_stability_discrete(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    radius: f64,
+    opts: &DareOptions,
+) -> Result<DareOutcome, ControlError> {
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(crate::linalg::LinalgError::BadTolerance {
+            what: "stability radius rho",
+            value: radius,
+        }
+        .into());
+    }
+    let (sa, sb) = (a / radius, b / radius);
+    let mut sol = dare(sa.as_ref(), sb.as_ref(), q, r, None, opts)?;
+    let acl = a - b * &sol.k;
+    sol.closed_loop_eigenvalues = dense_eigenvalues(acl.as_ref())?;
     Ok(sol)
 }

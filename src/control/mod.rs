@@ -27,8 +27,8 @@ pub use actuators::{
     modal_actuators, ActuatorsNumerical, ActuatorsStructural, ModalActuatorsOptions,
     ModalActuatorsOutcome,
 };
-pub use dare::{dare, DareOptions, DareOutcome};
-pub use lqr::prescribed_stability;
+pub use dare::{dare, DareOptions, DareOutcome, DareRoute};
+pub use lqr::{prescribed_stability, prescribed_stability_discrete};
 pub(crate) use modal::modal_open_loop;
 pub use modal::{
     closed_loop_matrices, damping_ratio, modal_controllability, modal_decoupling, spillover,

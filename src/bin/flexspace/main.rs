@@ -45,7 +45,9 @@ enum Command {
     /// The stabilizing solution X of the continuous algebraic Riccati equation (Ch. II section IV).
     Care(care::Args),
     /// The stabilizing solution X of the discrete algebraic Riccati equation (sampled-data
-    /// regulator), by structured doubling with Newton-Hewer refinement.
+    /// regulator) by structured doubling with Newton-Hewer refinement, and the discrete LQR
+    /// gain (also `dlqr`), optionally with a prescribed stability radius.
+    #[command(alias = "dlqr")]
     Dare(dare::Args),
     /// LQR gain from the continuous Riccati equation, or gains with a prescribed degree of
     /// stability (Ch. II section IV eq 7, ORACLS pole clustering).

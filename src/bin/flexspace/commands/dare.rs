@@ -1,5 +1,6 @@
-//! `flexspace dare --a A --b B [--q Q] [--r R] [--n N] [--method sda] [--out X.mtx]`: the
-//! stabilizing solution of the discrete algebraic Riccati equation.
+//! `flexspace dare --a A --b B [--q Q] [--r R] [--n N] [--radius ρ] [--method sda] [--out X.mtx]`
+//! (also `flexspace dlqr`): the stabilizing solution of the discrete algebraic Riccati equation
+//! and the discrete LQR gain, or gains with a prescribed stability radius.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -18,6 +19,10 @@ pub struct Args {
     /// sda (structured doubling + Newton-Hewer refinement).
     #[arg(long, value_enum, default_value_t = MethodArg::Sda)]
     method: MethodArg,
+    /// Prescribed stability radius: every closed-loop eigenvalue inside |lambda| < rho (the
+    /// regulator of (A/rho, B/rho); 1 is the plain discrete LQR).
+    #[arg(long, default_value_t = 1.0, value_name = "RHO")]
+    radius: f64,
     /// Write X to this Matrix Market file instead of printing it.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -54,6 +59,10 @@ impl MethodArg {
 struct Summary {
     /// `sda`.
     method: &'static str,
+    /// The prescribed stability radius ρ (1: plain discrete LQR).
+    radius: f64,
+    /// Largest closed-loop eigenvalue modulus (< ρ).
+    max_abs_eigenvalue: f64,
     /// Doubling steps plus Newton steps.
     iterations: usize,
     /// Doubling steps.
@@ -95,22 +104,53 @@ fn print(out: &mut String, s: &Summary) {
         (None, Some(f)) => outln!(out, "X written to {f}"),
         _ => {}
     }
-    outln!(out, "closed-loop eigenvalues:");
+    outln!(
+        out,
+        "closed-loop eigenvalues (radius {}, largest modulus {:.6e}):",
+        s.radius,
+        s.max_abs_eigenvalue
+    );
     for z in &s.closed_loop_eigenvalues {
         outln!(out, "  {:.10e} {:+.10e}i", z[0], z[1]);
+    }
+    outln!(out, "K (row per input, 0-based):");
+    for row in &s.k {
+        let r: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
+        outln!(out, "  {}", r.join(" "));
     }
 }
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let d = args.files.read()?;
-    let sol = flexspace::control::dare(
-        d.a.as_ref(),
-        d.b.as_ref(),
-        d.q.as_ref(),
-        d.r.as_ref(),
-        d.n.as_ref().map(|x| x.as_ref()),
-        &args.method.options(),
-    )?;
+    let sol = if args.radius != 1.0 {
+        if d.n.is_some() {
+            return Err(crate::output::usage(
+                "--n (cross term) and --radius together are not supported: give one",
+            ));
+        }
+        flexspace::control::prescribed_stability_discrete(
+            d.a.as_ref(),
+            d.b.as_ref(),
+            d.q.as_ref(),
+            d.r.as_ref(),
+            args.radius,
+            &args.method.options(),
+        )?
+    } else {
+        flexspace::control::dare(
+            d.a.as_ref(),
+            d.b.as_ref(),
+            d.q.as_ref(),
+            d.r.as_ref(),
+            d.n.as_ref().map(|x| x.as_ref()),
+            &args.method.options(),
+        )?
+    };
+    let max_abs_eigenvalue = sol
+        .closed_loop_eigenvalues
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
     // X goes to the file (written whole: a failure leaves no partial file) or into the output
     let x_file = match &args.out {
         Some(p) => {
@@ -124,6 +164,8 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     };
     let s = Summary {
         method: args.method.name(),
+        radius: args.radius,
+        max_abs_eigenvalue,
         iterations: sol.iterations + sol.newton_steps.len(),
         doubling_iterations: sol.iterations,
         newton_steps: sol.newton_steps.clone(),
