@@ -31,6 +31,8 @@ benches/peers/run.sh --sizes 100000 1000000   # side by side with SciPy on ident
 benches/peers/.venv/bin/python benches/peers/whole_peers.py --flexspace FLEXSPACE --out DIR   # whole processes
 benches/peers/run_control.sh                  # controllability beside NumPy and SLICOT
 benches/peers/run_care.sh                     # CARE beside SciPy and SLICOT SB02MD
+benches/peers/run_dare.sh                     # DARE beside SciPy and SLICOT SB02OD, DAREX
+benches/track.sh [--full] [--check]           # criterion baselines normalised by a reference matmul; benches/history.csv
 benches/peers/run_place.sh [--complex]        # pole placement beside SciPy place_poles
 cargo bench --bench orbit                     # ODE integrators on eqs 4.24/4.26
 cargo bench --bench coupling                  # coupling coefficients H, L; punch files; cluster test
@@ -313,9 +315,13 @@ TAIL = (
     "hidden blocks at its default tolerance).\n"
 )
 
+# The peers' BLAS on one thread, as flexspace's dense kernels run (like for like).
+ONE_THREAD = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
 def run(cmd, cwd=root):
     t = time.perf_counter()
-    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=ONE_THREAD)
     dt = time.perf_counter() - t
     out = r.stdout.strip()
     if r.returncode != 0:
@@ -348,6 +354,9 @@ def main():
         ("CARE (SciPy solve_continuous_are, SLICOT SB02MD via slycot)",
          "Random A, m = max(n/10, 1), Q = R = I; medians of the solve alone; residuals by one NumPy definition.",
          [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care", "--sizes"] + (["10", "50", "100"] if q else ["10", "50", "100", "200"])),
+        ("DARE (SciPy solve_discrete_are, SLICOT SB02OD via slycot) and the DAREX forward errors",
+         "Random A (standard normal over sqrt(n)), m = n/10, Q = R = I; medians; flexspace's time is the whole `flexspace dare --json` process (start-up and file reading included), the peers' the call alone; residuals by one NumPy definition; then the DAREX examples with a closed-form X (Abels–Benner), forward errors.",
+         [py, f"{here}/dare_peers.py", "--flexspace", fx, "--out", f"{a.out}/dare", "--sizes"] + (["50", "100"] if q else ["50", "100", "200", "400"])),
         ("Pole placement (SciPy place_poles)",
          "Random A, m = max(n/10, 2); poles = A's spectrum mirrored into the left half plane and shifted; medians; eigenvector conditioning and pole errors measured in NumPy for both.",
          [py, f"{here}/place_peers.py", "--flexspace", fx, "--out", f"{a.out}/place", "--sizes"] + (["10", "20"] if q else ["10", "20", "50"])),
@@ -384,7 +393,8 @@ def main():
     head = (f"# Benchmarks: flexspace beside its peers\n\nWritten by `benches/peers/all.sh{' --quick' if q else ''}` on "
             f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC; {platform.machine()}, {os.cpu_count()} cores, {cpu}; "
             f"{vers}; {subprocess.run([fx, '--version'], capture_output=True, text=True).stdout.strip()}.\n\n"
-            "Run with nothing else on the machine. These machines are noisy (repeat runs vary by about "
+            "Every peer's BLAS runs on one thread (`OPENBLAS_NUM_THREADS=1`), as flexspace's dense "
+            "kernels do. Run with nothing else on the machine. These machines are noisy (repeat runs vary by about "
             "±20 %): compare the columns of one run, "
             "not runs with each other. The last section (flexspace alone, and recorded side-by-side "
             "runs) holds the criterion figures (`cargo bench`), runs recorded with the individual "
