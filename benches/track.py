@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
-"""Reads the criterion estimates of one baseline, divides every median by the reference
-kernel's (track/reference_matmul_256, measured in the same run) so the machine's speed cancels,
+"""Reads the criterion samples of one baseline, divides every bench's fastest sample (time per
+iteration) by the reference kernel's (track/reference_matmul_256, measured in the same run) so
+the machine's speed cancels — the fastest, not the median: on these VMs the samples of one
+bench can step from 9 to 18 ms within a run as the host's load changes, and such noise only
+ever slows a sample down —
 prints each figure beside the last one recorded in benches/history.csv, and appends the new
 figures (unless --no-append). --check fails (exit 1) when a normalised figure is more than
 --limit times the last recorded one: a slowdown beyond what noise reaches. Stdlib only.
@@ -16,19 +19,22 @@ import subprocess
 import sys
 
 REFERENCE = "track/reference_matmul_256"
-FIELDS = ["commit", "date", "mode", "bench", "median_ns", "normalised"]
+FIELDS = ["commit", "date", "mode", "bench", "median_ns", "fastest_ns", "normalised"]
 
 
 def estimates(criterion_dir, baseline):
-    """{bench id: median ns} of every benchmark saved under the baseline."""
+    """{bench id: (median ns, fastest sample ns)} of every benchmark saved under the baseline."""
     out = {}
     for dirpath, _, files in os.walk(criterion_dir):
         if os.path.basename(dirpath) != baseline or "estimates.json" not in files:
             continue
         with open(os.path.join(dirpath, "estimates.json")) as f:
             median = json.load(f)["median"]["point_estimate"]
+        with open(os.path.join(dirpath, "sample.json")) as f:
+            s = json.load(f)
+        fastest = min(t / i for t, i in zip(s["times"], s["iters"]))
         bench = os.path.relpath(os.path.dirname(dirpath), criterion_dir)
-        out[bench] = median
+        out[bench] = (median, fastest)
     return out
 
 
@@ -55,7 +61,7 @@ def main():
     est = estimates(a.criterion, a.baseline)
     if REFERENCE not in est:
         sys.exit(f"no {REFERENCE} in baseline {a.baseline} under {a.criterion}")
-    ref = est[REFERENCE]
+    ref = est[REFERENCE][1]
     last = last_recorded(a.history)
     commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
                             text=True).stdout.strip() or "unknown"
@@ -64,18 +70,21 @@ def main():
     if dirty:
         commit += "+dirty"
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M")
-    print(f"baseline {a.baseline}, {commit}; reference {REFERENCE} = {ref / 1e3:.1f} us; "
-          "normalised = median / reference median")
-    print(f"{'bench':<44} {'median':>12} {'normalised':>11} {'last':>11} {'change':>8}")
+    print(f"baseline {a.baseline}, {commit}; reference {REFERENCE} = {ref / 1e3:.1f} us "
+          "(fastest sample); normalised = fastest sample / the reference's")
+    print(f"{'bench':<44} {'median':>12} {'fastest':>12} {'normalised':>11} {'last':>11} {'change':>8}")
     rows, slow = [], []
     for bench in sorted(est):
-        med, norm = est[bench], est[bench] / ref
+        med, fast = est[bench]
+        norm = fast / ref
         prev = last.get(bench)
         change = f"{norm / prev:7.2f}x" if prev else "     new"
-        unit = f"{med / 1e6:9.3f} ms" if med >= 1e5 else f"{med / 1e3:9.1f} us"
-        print(f"{bench:<44} {unit:>12} {norm:>11.4g} {prev if prev else float('nan'):>11.4g} {change:>8}")
+        unit = lambda t: f"{t / 1e6:9.3f} ms" if t >= 1e5 else f"{t / 1e3:9.1f} us"
+        print(f"{bench:<44} {unit(med):>12} {unit(fast):>12} {norm:>11.4g} "
+              f"{prev if prev else float('nan'):>11.4g} {change:>8}")
         rows.append({"commit": commit, "date": date, "mode": a.mode, "bench": bench,
-                     "median_ns": f"{med:.1f}", "normalised": f"{norm:.6g}"})
+                     "median_ns": f"{med:.1f}", "fastest_ns": f"{fast:.1f}",
+                     "normalised": f"{norm:.6g}"})
         if prev and norm > a.limit * prev and bench != REFERENCE:
             slow.append(f"{bench}: {norm / prev:.2f}x the last recorded figure")
     if not a.no_append:

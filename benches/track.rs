@@ -66,9 +66,10 @@ fn tracked(c: &mut Criterion) {
         b.iter(|| flexspace::structure::maximum_matching(&p, &Default::default()).size)
     });
     let a = gaussian(100, 100, 4);
-    g.bench_function("charpoly_hessenberg_100", |b| {
+    let a3 = gaussian(300, 300, 8);
+    g.bench_function("charpoly_hessenberg_300", |b| {
         let m = flexspace::linalg::CharpolyMethod::Hessenberg;
-        b.iter(|| flexspace::linalg::charpoly(a.as_ref(), &m.into()).unwrap())
+        b.iter(|| flexspace::linalg::charpoly(a3.as_ref(), &m.into()).unwrap())
     });
     let nrm = a.norm_l2();
     let stable =
