@@ -885,6 +885,8 @@ struct Body<'h> {
     /// The line of the last entry.
     last: usize,
     t: Triplets,
+    /// The other threads' buffers, kept from block to block.
+    scratch: Vec<Triplets>,
 }
 
 impl Body<'_> {
@@ -900,42 +902,46 @@ impl Body<'_> {
             });
         }
         let parts = split_lines(text, self.threads);
-        let results: Vec<(Part, Triplets)> = if parts.len() == 1 {
-            // read straight into the file's arrays
-            let mut t = std::mem::take(&mut self.t);
-            let p = self.part(text, &mut t);
-            self.t = t;
-            vec![(p, Triplets::default())]
-        } else {
-            let this = &*self;
-            std::thread::scope(|s| {
-                let handles: Vec<_> = parts
-                    .iter()
-                    .map(|&(a, b)| {
-                        s.spawn(move || {
-                            let mut t = Triplets::default();
-                            let p = this.part(&text[a..b], &mut t);
-                            (p, t)
-                        })
+        // the first part is read by this thread straight into the file's arrays, the others by
+        // scoped threads into buffers kept from block to block (no fresh pages a block)
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.resize_with(parts.len() - 1, Triplets::default);
+        let mut first = std::mem::take(&mut self.t);
+        let this = &*self;
+        let (p0, rest): (Part, Vec<Part>) = std::thread::scope(|s| {
+            let handles: Vec<_> = parts[1..]
+                .iter()
+                .zip(scratch.iter_mut())
+                .map(|(&(a, b), t)| {
+                    s.spawn(move || {
+                        t.rows.clear();
+                        t.cols.clear();
+                        t.vals.clear();
+                        this.part(&text[a..b], t)
                     })
-                    .collect();
-                handles
-                    .into_iter()
-                    .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-                    .collect()
-            })
-        };
-        let single = results.len() == 1;
-        for (&(a, b), (part, t)) in parts.iter().zip(results) {
+                })
+                .collect();
+            let p0 = this.part(&text[parts[0].0..parts[0].1], &mut first);
+            let rest = handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect();
+            (p0, rest)
+        });
+        self.t = first;
+        let (a0, b0) = parts[0];
+        self.settle(&text[a0..b0], &p0)?;
+        self.line += p0.lines;
+        self.count += p0.entries;
+        for ((&(a, b), part), t) in parts[1..].iter().zip(rest).zip(&scratch) {
             self.settle(&text[a..b], &part)?;
-            if !single {
-                self.t.rows.extend_from_slice(&t.rows);
-                self.t.cols.extend_from_slice(&t.cols);
-                self.t.vals.extend_from_slice(&t.vals);
-            }
+            self.t.rows.extend_from_slice(&t.rows);
+            self.t.cols.extend_from_slice(&t.cols);
+            self.t.vals.extend_from_slice(&t.vals);
             self.line += part.lines;
             self.count += part.entries;
         }
+        self.scratch = scratch;
         self.offset += text.len();
         Ok(())
     }
@@ -1146,6 +1152,7 @@ fn read_entries<R: std::io::Read>(
             cols: Vec::with_capacity(if coordinate { cap } else { 0 }),
             vals: Vec::with_capacity(if h.field == MtxField::Pattern { 0 } else { cap }),
         },
+        scratch: Vec::new(),
     };
     loop {
         fill(&mut src, &mut buf, &mut len, &mut eof, io_err)?;
