@@ -55,10 +55,9 @@
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, MatRef, Side};
 
+use super::riccati::{check_data, sym};
 use super::{care, CareOptions, ControlError, NewtonStep};
-use crate::linalg::{
-    check_finite, dense_eigenvalues, first_asymmetry, max_abs, stein, LinalgError,
-};
+use crate::linalg::{dense_eigenvalues, stein, LinalgError};
 
 /// Options of [`dare`].
 #[derive(Clone, Debug, PartialEq)]
@@ -115,36 +114,6 @@ pub enum DareRoute {
     CayleyCare,
 }
 
-fn sym(x: &Mat<f64>) -> Mat<f64> {
-    Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]))
-}
-
-fn shape(what: &'static str, m: MatRef<'_, f64>, r: usize, c: usize) -> Result<(), ControlError> {
-    if m.nrows() != r || m.ncols() != c {
-        return Err(LinalgError::ShapeMismatch {
-            what,
-            expected: format!("{r} x {c}"),
-            found: format!("{} x {}", m.nrows(), m.ncols()),
-        }
-        .into());
-    }
-    check_finite(m, what)?;
-    Ok(())
-}
-
-fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), ControlError> {
-    match first_asymmetry(m, 100.0 * f64::EPSILON * max_abs(m)) {
-        Some((row, col)) => Err(ControlError::NotSymmetric {
-            what,
-            row,
-            col,
-            a: m[(row, col)],
-            b: m[(col, row)],
-        }),
-        None => Ok(()),
-    }
-}
-
 /// The data of the problem as given, with the reduction of the module doc.
 struct Problem<'a> {
     a: MatRef<'a, f64>,
@@ -173,31 +142,14 @@ pub fn dare(
     cross: Option<MatRef<'_, f64>>,
     opts: &DareOptions,
 ) -> Result<DareOutcome, ControlError> {
-    let n = a.nrows();
-    if a.ncols() != n {
-        return Err(LinalgError::NotSquare {
-            what: "DARE A",
-            nrows: n,
-            ncols: a.ncols(),
-        }
-        .into());
-    }
-    if n == 0 {
-        return Err(LinalgError::Empty { what: "DARE A" }.into());
-    }
-    check_finite(a, "DARE A")?;
-    let m = b.ncols();
-    if m == 0 {
-        return Err(LinalgError::Empty { what: "DARE B" }.into());
-    }
-    shape("DARE B", b, n, m)?;
-    shape("DARE Q", q, n, n)?;
-    shape("DARE R", r, m, m)?;
-    if let Some(nn) = cross {
-        shape("DARE N", nn, n, m)?;
-    }
-    check_symmetric(q, "Q")?;
-    check_symmetric(r, "R")?;
+    check_data(
+        ["DARE A", "DARE B", "DARE Q", "DARE R", "DARE N"],
+        a,
+        b,
+        q,
+        r,
+        cross,
+    )?;
     let p = reduce(a, b, q, r, cross)?;
     // stabilizability and the pencil's spectrum are examined only on failure (as `care` does):
     // a verified stabilizing solution proves them

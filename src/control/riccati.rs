@@ -140,8 +140,46 @@ fn frob(a: MatRef<'_, f64>) -> f64 {
     a.norm_l2()
 }
 
-fn sym(x: &Mat<f64>) -> Mat<f64> {
+pub(super) fn sym(x: &Mat<f64>) -> Mat<f64> {
     Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]))
+}
+
+/// The checks a Riccati solver makes of its data: A square, not empty, finite; B, Q, R (and N)
+/// of the shapes A and B imply, finite; Q and R symmetric. `labels` name A, B, Q, R and N in
+/// the messages ("CARE A", …).
+pub(super) fn check_data(
+    labels: [&'static str; 5],
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+) -> Result<(), ControlError> {
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(LinalgError::NotSquare {
+            what: labels[0],
+            nrows: n,
+            ncols: a.ncols(),
+        }
+        .into());
+    }
+    if n == 0 {
+        return Err(LinalgError::Empty { what: labels[0] }.into());
+    }
+    check_finite(a, labels[0])?;
+    let m = b.ncols();
+    if m == 0 {
+        return Err(LinalgError::Empty { what: labels[1] }.into());
+    }
+    shape(labels[1], b, n, m)?;
+    shape(labels[2], q, n, n)?;
+    shape(labels[3], r, m, m)?;
+    if let Some(nn) = cross {
+        shape(labels[4], nn, n, m)?;
+    }
+    check_symmetric(q, "Q")?;
+    check_symmetric(r, "R")
 }
 
 fn check_symmetric(m: MatRef<'_, f64>, what: &'static str) -> Result<(), ControlError> {
@@ -201,31 +239,14 @@ pub fn care(
     cross: Option<MatRef<'_, f64>>,
     opts: &CareOptions,
 ) -> Result<CareOutcome, ControlError> {
-    let n = a.nrows();
-    if a.ncols() != n {
-        return Err(LinalgError::NotSquare {
-            what: "CARE A",
-            nrows: n,
-            ncols: a.ncols(),
-        }
-        .into());
-    }
-    if n == 0 {
-        return Err(LinalgError::Empty { what: "CARE A" }.into());
-    }
-    check_finite(a, "CARE A")?;
-    let m = b.ncols();
-    if m == 0 {
-        return Err(LinalgError::Empty { what: "CARE B" }.into());
-    }
-    shape("CARE B", b, n, m)?;
-    shape("CARE Q", q, n, n)?;
-    shape("CARE R", r, m, m)?;
-    if let Some(nn) = cross {
-        shape("CARE N", nn, n, m)?;
-    }
-    check_symmetric(q, "Q")?;
-    check_symmetric(r, "R")?;
+    check_data(
+        ["CARE A", "CARE B", "CARE Q", "CARE R", "CARE N"],
+        a,
+        b,
+        q,
+        r,
+        cross,
+    )?;
     let red = reduce(a, b, q, r, cross)?;
     // stabilizability, detectability and the Hamiltonian's spectrum are not tested up front
     // (O(n⁴) PBH and a 2n eigenvalue problem, 3× the whole solve at n = 200): a stabilizing
