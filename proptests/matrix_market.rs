@@ -416,7 +416,12 @@ proptest! {
     /// test) above the threshold, and counts the duplicates like the matrix reader; the
     /// thresholds tried include the magnitude of an entry itself (which is then dropped).
     #[test]
-    fn patterns_read_as_their_definition(s in spec(), pick in 0usize..64, kind in 0usize..3) {
+    fn patterns_read_as_their_definition(s in spec(), pick in 0usize..64, kind in 0usize..3, by_rows in any::<bool>()) {
+        let mut s = s;
+        if by_rows && !s.array {
+            // a file written row by row (the arrays' order then is the rows' order)
+            s.entries.sort_by_key(|e| e.0);
+        }
         let text = text_of(&s);
         let dense = dense_of(&s);
         let values: Vec<f64> = dense.iter().flatten().map(|v| v.abs()).filter(|&v| v > 0.0).collect();

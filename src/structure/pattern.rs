@@ -481,8 +481,9 @@ impl Pattern {
     /// matrix).
     ///
     /// Algorithm: a counting sort by row (two scatters, the columns' and then the values', each
-    /// array freed once read), each row sorted by column only when it is not already increasing
-    /// (a file written row by row needs no sort), duplicates merged in place. O(nnz + nrows)
+    /// array freed once read) — none when the arrays already run row by row, as a file written
+    /// by rows does: the arrays are then the row lists — each row sorted by column only when it
+    /// is not already increasing, duplicates merged in place. O(nnz + nrows)
     /// for rows already in order, O(nnz log d) for d entries in the densest row. Peak memory: the
     /// arrays given (16 bytes an entry with values, 8 without) plus 12 bytes an entry with
     /// values (4 without); the pattern keeps 4 bytes an entry.
@@ -510,7 +511,11 @@ impl Pattern {
             });
         }
         let mut ptr = vec![0usize; nrows + 1];
+        let mut in_row_order = true;
+        let mut last_row = 0u32;
         for (k, (&i, &j)) in rows.iter().zip(&cols).enumerate() {
+            in_row_order &= i >= last_row;
+            last_row = i;
             if i as usize >= nrows || j as usize >= ncols {
                 return Err(StructureError::IndexOutOfRange {
                     row: i as usize,
@@ -532,6 +537,22 @@ impl Pattern {
         }
         for i in 0..nrows {
             ptr[i + 1] += ptr[i];
+        }
+        if in_row_order {
+            // the arrays already list the entries row by row (a file written by rows): the
+            // columns and values are the row lists as they stand
+            drop(rows);
+            let (mut col_idx, mut v) = (cols, vals);
+            let summary = merge_rows(&mut ptr, &mut col_idx, &mut v, zero_tol);
+            return Ok((
+                Pattern {
+                    nrows,
+                    ncols,
+                    row_ptr: ptr,
+                    col_idx,
+                },
+                summary,
+            ));
         }
         // scatter: ptr[i] walks to the end of row i, then is moved back to its start
         let unshift = |ptr: &mut Vec<usize>| {
