@@ -160,12 +160,21 @@ pub fn read_matrix_market_with(
         path: name.clone(),
         source: e,
     };
+    let (file, size) = open_sized(path, &io_err)?;
+    read_stream(file, size, &name, options, &io_err)
+}
+
+/// A file opened for reading and its length (0 when unknown: only a hint).
+fn open_sized(
+    path: &std::path::Path,
+    io_err: &dyn Fn(std::io::Error) -> IoError,
+) -> Result<(std::fs::File, usize), IoError> {
     let file = std::fs::File::open(path).map_err(io_err)?;
     let size = file
         .metadata()
         .map(|m| usize::try_from(m.len()).unwrap_or(usize::MAX))
         .unwrap_or(0);
-    read_stream(file, size, &name, options, &io_err)
+    Ok((file, size))
 }
 
 /// Reads a Matrix Market file as a sparsity pattern: duplicates summed, then positions with
@@ -187,11 +196,7 @@ pub fn read_matrix_market_pattern(
         path: name.clone(),
         source: e,
     };
-    let file = std::fs::File::open(path).map_err(io_err)?;
-    let size = file
-        .metadata()
-        .map(|m| usize::try_from(m.len()).unwrap_or(usize::MAX))
-        .unwrap_or(0);
+    let (file, size) = open_sized(path, &io_err)?;
     read_pattern_stream(file, size, &name, zero_tol, options, &io_err)
 }
 
