@@ -321,3 +321,18 @@ pub fn multiset_distance(a: &[faer::c64], b: &[faer::c64]) -> f64 {
     }
     worst
 }
+
+/// A symmetric positive definite matrix `GᵀG + shift·I` (G Gaussian from the seed).
+pub fn spd(n: usize, seed: u64, shift: f64) -> faer::Mat<f64> {
+    let g = gaussian(n, n, seed);
+    let mut s = g.transpose() * &g;
+    for i in 0..n {
+        s[(i, i)] += shift;
+    }
+    s
+}
+
+/// `‖X − Y‖₂ / ‖Y‖₂` (Y = 0 counts as the smallest positive norm).
+pub fn rel(x: &faer::Mat<f64>, y: &faer::Mat<f64>) -> f64 {
+    (x - y).norm_l2() / y.norm_l2().max(f64::MIN_POSITIVE)
+}

@@ -11,24 +11,11 @@ use flexspace::control::{care, dare, CareOptions, ControlError, DareOptions, Dar
 use flexspace::linalg::{stein, LinalgError, SteinRoute};
 use proptest::prelude::*;
 
-use crate::common::{cases_skipping_at_most_half, gaussian, skip};
+use crate::common::{cases_skipping_at_most_half, gaussian, rel, skip, spd};
 use crate::dd::DdMat;
-
-fn spd(n: usize, seed: u64, shift: f64) -> Mat<f64> {
-    let g = gaussian(n, n, seed);
-    let mut s = g.transpose() * &g;
-    for i in 0..n {
-        s[(i, i)] += shift;
-    }
-    s
-}
 
 fn sym(x: &Mat<f64>) -> Mat<f64> {
     Mat::from_fn(x.nrows(), x.ncols(), |i, j| 0.5 * (x[(i, j)] + x[(j, i)]))
-}
-
-fn rel(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
-    (x - y).norm_l2() / y.norm_l2().max(f64::MIN_POSITIVE)
 }
 
 fn abs(x: &Mat<f64>) -> Mat<f64> {

@@ -8,21 +8,8 @@ use flexspace::control::{care, CareOptions, CareOutcome, ControlError};
 use flexspace::linalg::lyapunov;
 use proptest::prelude::*;
 
-use crate::common::{cases, cases_skipping_at_most_half, gaussian, skip};
+use crate::common::{cases, cases_skipping_at_most_half, gaussian, rel, skip, spd};
 use crate::dd::DdMat;
-
-fn spd(n: usize, seed: u64, shift: f64) -> Mat<f64> {
-    let g = gaussian(n, n, seed);
-    let mut s = g.transpose() * &g;
-    for i in 0..n {
-        s[(i, i)] += shift;
-    }
-    s
-}
-
-fn rel(x: &Mat<f64>, y: &Mat<f64>) -> f64 {
-    (x - y).norm_l2() / y.norm_l2().max(f64::MIN_POSITIVE)
-}
 
 /// The CARE residual of a returned X recomputed from its definition,
 /// `R(X) = AᵀX + XA − (XB + N) R⁻¹ (BᵀX + Nᵀ) + Q`, in double-double arithmetic (R⁻¹ applied by

@@ -156,6 +156,8 @@ pub fn dare(
     solve(&p, opts).map_err(|e| diagnose(&p, e))
 }
 
+/// The problem with the reduction of the module doc (the continuous equation's: the same Ã,
+/// G, Q̃ and the same test of R).
 fn reduce<'a>(
     a: MatRef<'a, f64>,
     b: MatRef<'a, f64>,
@@ -163,43 +165,16 @@ fn reduce<'a>(
     r: MatRef<'a, f64>,
     cross: Option<MatRef<'a, f64>>,
 ) -> Result<Problem<'a>, ControlError> {
-    let m = b.ncols();
-    let llt = r
-        .llt(Side::Lower)
-        .map_err(|e| ControlError::NotPositiveDefinite {
-            what: "R",
-            why: format!("Cholesky failed ({e:?})"),
-        })?;
-    let l = llt.L();
-    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-    for i in 0..m {
-        lo = lo.min(l[(i, i)].abs());
-        hi = hi.max(l[(i, i)].abs());
-    }
-    if lo <= f64::EPSILON.sqrt() * 1e-4 * hi {
-        return Err(ControlError::NotPositiveDefinite {
-            what: "R",
-            why: format!("numerically singular (Cholesky pivots from {lo:e} to {hi:e})"),
-        });
-    }
-    let rinv_bt = llt.solve(b.transpose().to_owned());
-    let g = sym(&(b * &rinv_bt));
-    let (a_t, q_t) = match cross {
-        Some(nn) => {
-            let rinv_nt = llt.solve(nn.transpose().to_owned());
-            (a - b * &rinv_nt, sym(&(q - nn * &rinv_nt)))
-        }
-        None => (a.to_owned(), q.to_owned()),
-    };
+    let red = super::riccati::reduce(a, b, q, r, cross)?;
     Ok(Problem {
         a,
         b,
         q,
         r,
         cross,
-        a_t,
-        g,
-        q_t,
+        a_t: red.a_t,
+        g: red.g,
+        q_t: red.q_t,
     })
 }
 

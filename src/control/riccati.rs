@@ -208,12 +208,13 @@ fn shape(what: &'static str, m: MatRef<'_, f64>, r: usize, c: usize) -> Result<(
     Ok(())
 }
 
-/// The data of a CARE after the reduction (module doc).
-struct Reduced {
+/// The data of a CARE after the reduction (module doc); the discrete equation's reduction is
+/// the same (`Ã`, `G`, `Q̃`).
+pub(super) struct Reduced {
     n: usize,
-    a_t: Mat<f64>,
-    g: Mat<f64>,
-    q_t: Mat<f64>,
+    pub(super) a_t: Mat<f64>,
+    pub(super) g: Mat<f64>,
+    pub(super) q_t: Mat<f64>,
     /// R⁻¹Bᵀ (m × n) and R⁻¹Nᵀ (m × n, zero without N)
     rinv_bt: Mat<f64>,
     rinv_nt: Mat<f64>,
@@ -501,7 +502,10 @@ fn finish(
     })
 }
 
-fn reduce(
+/// The reduction of the module doc: R's Cholesky factor (R not symmetric positive definite, or
+/// with a pivot below √ε · 10⁻⁴ of the largest, is [`ControlError::NotPositiveDefinite`]),
+/// `Ã = A − BR⁻¹Nᵀ`, `G = BR⁻¹Bᵀ`, `Q̃ = Q − NR⁻¹Nᵀ`.
+pub(super) fn reduce(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
