@@ -348,6 +348,11 @@ fn what_the_format_does_not_allow_is_refused() {
             "%%MatrixMarket matrix array real general\n1 1\n1\n2\n".into(),
             "line 4: more values",
         ),
+        (
+            // CRLF after a trailing space: the extra value is counted on its own line
+            "%%MatrixMarket matrix array real general\r\n1 1\r\n1 \r\n2 \r\n".into(),
+            "line 4: more values",
+        ),
         (format!("{h}100000000 1 0\n"), "100000000"),
     ];
     for (text, needle) in &cases {

@@ -240,11 +240,7 @@ impl<'a> Iterator for Lines<'a> {
         if self.rest.is_empty() {
             return None;
         }
-        let end = self
-            .rest
-            .iter()
-            .position(|&b| b == b'\n')
-            .unwrap_or(self.rest.len());
+        let end = memchr::memchr(b'\n', self.rest).unwrap_or(self.rest.len());
         let mut line = &self.rest[..end];
         self.rest = self.rest.get(end + 1..).unwrap_or(&[]);
         if let [head @ .., b'\r'] = line {
@@ -697,20 +693,12 @@ struct Part {
     error: Option<(usize, usize, String)>,
 }
 
-/// The lines of a part: `(1-based number in the part, content without the `\n`)`.
-fn part_lines(text: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
-    let mut rest = text;
-    let mut number = 0;
-    std::iter::from_fn(move || {
-        if rest.is_empty() {
-            return None;
-        }
-        let end = memchr::memchr(b'\n', rest).unwrap_or(rest.len());
-        let line = &rest[..end];
-        rest = rest.get(end + 1..).unwrap_or(&[]);
-        number += 1;
-        Some((number, line))
-    })
+/// The lines of a part: `(1-based number in the part, content without its line end)`.
+fn part_lines(text: &[u8]) -> Lines<'_> {
+    Lines {
+        rest: text,
+        number: 0,
+    }
 }
 
 /// The quick reading of a well-formed coordinate line starting at `p` — `i j [v]`, numbers
@@ -822,10 +810,6 @@ fn array_part(text: &[u8], h: &Header, vals: &mut Vec<f64>) -> Part {
             continue;
         }
         part.last = ln;
-        let line = match line {
-            [head @ .., b'\r'] => head,
-            _ => line,
-        };
         for tok in tokens(line) {
             let v = match quick_value(tok, h.field) {
                 Some(v) => v,
@@ -1003,13 +987,9 @@ impl Body<'_> {
     }
 }
 
-/// The content of a part's line (1-based), without its `\r`.
+/// The content of a part's line (1-based), without its line end.
 fn text_line(text: &[u8], ln: usize) -> &[u8] {
-    let line = part_lines(text).nth(ln - 1).map(|(_, l)| l).unwrap_or(&[]);
-    match line {
-        [head @ .., b'\r'] => head,
-        _ => line,
-    }
+    part_lines(text).nth(ln - 1).map_or(&[], |(_, l)| l)
 }
 
 /// Which token of line `ln` of a part holds its `k`-th value (0-based, array files).
