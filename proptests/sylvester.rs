@@ -1,10 +1,14 @@
 //! Sylvester and Lyapunov equations against the Kronecker form solved by faer's LU (an
-//! independent route), the residual by definition, symmetry, the stable-Lyapunov Gramian
-//! (positive definite), and the singular case.
+//! independent route), the residual by definition (computed here), symmetry, the
+//! stable-Lyapunov Gramian (positive definite), the Lyapunov solver's two routes against each
+//! other, and the singular and unstable cases.
 
 use faer::linalg::solvers::Solve;
 use faer::Mat;
-use flexspace::linalg::{lyapunov, sylvester, LinalgError};
+use flexspace::linalg::{
+    lyapunov, lyapunov_with, sylvester, LinalgError, LyapunovMethod, LyapunovOptions,
+    MatrixEquationRoute, SIGN_ACCEPT, SIGN_MIN_ORDER,
+};
 use proptest::prelude::*;
 
 use crate::common::{cases, gaussian, max_abs};
@@ -44,8 +48,8 @@ proptest! {
         let k = kronecker_solve(&a, &b, &c);
         let diff = &out.x - &k;
         // forward error: both routes are backward stable; compare relative to the pivot
-        let tol = 1e-10 * max_abs(&k).max(1e-300) / out.min_pivot.max(1e-6);
-        prop_assert!(max_abs(&diff) <= tol, "diff {} tol {} pivot {}", max_abs(&diff), tol, out.min_pivot);
+        let tol = 1e-10 * max_abs(&k).max(1e-300) / out.min_pivot().unwrap().max(1e-6);
+        prop_assert!(max_abs(&diff) <= tol, "diff {} tol {} pivot {:?}", max_abs(&diff), tol, out.min_pivot());
     }
 
     #[test]
@@ -67,6 +71,153 @@ proptest! {
         let ev = out.x.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
         prop_assert!(ev.iter().all(|&v| v > 0.0), "{:?}", ev);
     }
+}
+
+/// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)`, computed here.
+fn lyapunov_residual(a: &Mat<f64>, q: &Mat<f64>, x: &Mat<f64>) -> f64 {
+    let r = a.transpose() * x + x * a + q;
+    r.norm_l2() / (2.0 * a.norm_l2() * x.norm_l2() + q.norm_l2())
+}
+
+/// A stable A of order n whose non-normality grows with `skew`: a stable diagonal (the
+/// eigenvalues), the strict upper triangle of a Gaussian matrix times `skew`, then an orthogonal
+/// similarity (a Householder reflector) so that no route sees a triangular matrix.
+fn stable_nonnormal(n: usize, seed: u64, skew: f64) -> Mat<f64> {
+    let g = gaussian(n, n, seed);
+    let t = Mat::<f64>::from_fn(n, n, |i, j| {
+        if i == j {
+            -0.2 - 2.0 * (i as f64) / (n as f64)
+        } else if j > i {
+            skew * g[(i, j)] / (n as f64).sqrt()
+        } else {
+            0.0
+        }
+    });
+    let v = gaussian(n, 1, seed ^ 9);
+    let h = Mat::<f64>::identity(n, n)
+        - &v * v.transpose() * faer::Scale(2.0 / (v.norm_l2() * v.norm_l2()));
+    &h * t * &h
+}
+
+proptest! {
+    #![proptest_config(cases(64))]
+
+    #[test]
+    fn lyapunov_routes_match_the_kronecker_solution(n in 1usize..8, seed in any::<u64>(), shift in 0.1f64..3.0, e in -100i32..100, route in 0usize..3) {
+        let method = [LyapunovMethod::Auto, LyapunovMethod::BartelsStewart, LyapunovMethod::Sign][route];
+        let s = 10f64.powi(e);
+        let g = gaussian(n, n, seed);
+        let nrm = g.norm_l2();
+        // stable: G − (‖G‖ + shift) I
+        let a = Mat::<f64>::from_fn(n, n, |i, j| s * (g[(i, j)] - if i == j { nrm + shift } else { 0.0 }));
+        let l = gaussian(n, n, seed ^ 3);
+        let q = &l * l.transpose();
+        let out = lyapunov_with(a.as_ref(), q.as_ref(), &LyapunovOptions::with_method(method)).unwrap();
+        let res = lyapunov_residual(&a, &q, &out.x);
+        prop_assert!(res <= 1e-13, "{method:?}: residual {res:e}");
+        let mq = Mat::<f64>::from_fn(n, n, |i, j| -q[(i, j)]);
+        let k = kronecker_solve(&a.transpose().to_owned(), &a, &mq);
+        let err = max_abs(&(&out.x - &k)) / max_abs(&k).max(1e-300);
+        prop_assert!(err <= 1e-9, "{method:?} ({:?}): relative difference from the Kronecker solution {err:e}", out.route);
+    }
+}
+
+#[test]
+fn lyapunov_sign_route_agrees_with_bartels_stewart() {
+    // orders from the sign route's threshold up, non-normality from none to strong
+    let mut sign_cases = 0;
+    let mut cases = 0;
+    for (k, skew) in [0.0, 0.5, 1.0, 2.0, 6.0, 12.0, 50.0]
+        .into_iter()
+        .enumerate()
+    {
+        for seed in 0..2u64 {
+            let n = SIGN_MIN_ORDER + 17 * (k + seed as usize) % 60;
+            let a = stable_nonnormal(n, 100 * k as u64 + seed, skew);
+            let l = gaussian(n, n, seed ^ 5);
+            let q = &l * l.transpose() + Mat::<f64>::identity(n, n);
+            let auto = lyapunov(a.as_ref(), q.as_ref()).unwrap();
+            let bs = lyapunov_with(
+                a.as_ref(),
+                q.as_ref(),
+                &LyapunovOptions::with_method(LyapunovMethod::BartelsStewart),
+            )
+            .unwrap();
+            let (ra, rb) = (
+                lyapunov_residual(&a, &q, &auto.x),
+                lyapunov_residual(&a, &q, &bs.x),
+            );
+            // the sign answer is kept only at the size of Bartels–Stewart's residuals
+            assert!(rb <= 1e-13, "n {n} skew {skew}: Bartels–Stewart {rb:e}");
+            match auto.route {
+                MatrixEquationRoute::Sign { .. } => assert!(
+                    ra <= SIGN_ACCEPT,
+                    "n {n} skew {skew}: sign route kept at {ra:e}"
+                ),
+                MatrixEquationRoute::BartelsStewart { .. } => assert_eq!(ra, rb),
+            }
+            cases += 1;
+            if let MatrixEquationRoute::Sign { .. } = auto.route {
+                sign_cases += 1;
+                let d = (&auto.x - &bs.x).norm_l2() / bs.x.norm_l2();
+                let pivot = bs.min_pivot().unwrap();
+                assert!(
+                    d <= 1e-12 / pivot.max(1e-4),
+                    "n {n} skew {skew}: routes differ by {d:e} (pivot {pivot:e})"
+                );
+            } else {
+                // the fast route must be the one taken on mildly non-normal data
+                assert!(skew > 2.0, "n {n} skew {skew}: Bartels–Stewart taken");
+            }
+        }
+    }
+    assert!(
+        sign_cases >= 8 && sign_cases < cases,
+        "the sign route was taken in {sign_cases} of {cases} cases"
+    );
+}
+
+#[test]
+fn lyapunov_on_an_unstable_a_takes_bartels_stewart_and_the_sign_route_refuses() {
+    let n = SIGN_MIN_ORDER + 6;
+    // eigenvalues ±(1 … 2)-ish in both half planes, none with λᵢ + λⱼ = 0
+    let a = Mat::<f64>::from_fn(n, n, |i, j| {
+        if i == j {
+            if i % 2 == 0 {
+                1.0 + 0.01 * i as f64
+            } else {
+                -1.5 - 0.01 * i as f64
+            }
+        } else if j > i {
+            0.3 * gaussian(n, n, 7)[(i, j)] / (n as f64).sqrt()
+        } else {
+            0.0
+        }
+    });
+    let q = Mat::<f64>::identity(n, n);
+    let out = lyapunov(a.as_ref(), q.as_ref()).unwrap();
+    assert!(
+        matches!(out.route, MatrixEquationRoute::BartelsStewart { .. }),
+        "{:?}",
+        out.route
+    );
+    assert!(lyapunov_residual(&a, &q, &out.x) <= 1e-13);
+    let err = lyapunov_with(
+        a.as_ref(),
+        q.as_ref(),
+        &LyapunovOptions::with_method(LyapunovMethod::Sign),
+    )
+    .unwrap_err();
+    assert!(matches!(err, LinalgError::NoConvergence { .. }), "{err}");
+    // a strongly non-normal stable A: the sign answer fails the check and Bartels–Stewart is
+    // taken, or it passes at Bartels–Stewart's residual size
+    let a = stable_nonnormal(n, 11, 60.0);
+    let out = lyapunov(a.as_ref(), q.as_ref()).unwrap();
+    assert!(
+        lyapunov_residual(&a, &q, &out.x) <= 1e-13,
+        "{:?}",
+        out.route
+    );
 }
 
 #[test]

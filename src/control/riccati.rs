@@ -51,12 +51,13 @@
 //! computed from the data as given. A solution whose closed loop is not stable is never
 //! returned: [`ControlError::NotStabilizing`].
 
-use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsq};
+use faer::linalg::solvers::{Solve, SolveLstsq};
 use faer::{c64, Mat, MatRef, Side};
 use serde::Serialize;
 
 use super::ControlError;
-use crate::linalg::{check_finite, dense_eigenvalues, lyapunov, LinalgError};
+use crate::linalg::lyapunov::lyapunov_direction;
+use crate::linalg::{check_finite, dense_eigenvalues, lyapunov, LinalgError, SymmetricInverse};
 
 /// How to solve.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -871,24 +872,43 @@ fn eigenvector_solution(h: &Mat<f64>, n: usize, c: f64) -> Result<Mat<f64>, Cont
 fn sign_solution(red: &Reduced, max_iter: usize) -> Result<(Mat<f64>, usize), ControlError> {
     let n = red.n;
     let c = symplectic_scale(red);
-    let (y, it) = stable_subspace_solution(hamiltonian(red, c), n, max_iter)?;
+    let (y, it) = stable_subspace_solution(red, c, max_iter)?;
     Ok((Mat::from_fn(n, n, |i, j| c * y[(i, j)]), it))
 }
 
-/// The Y with `[I; Y]` spanning the stable invariant subspace of the 2n × 2n Hamiltonian `h`,
-/// by the sign iteration: (Y, iterations).
+/// `W = J·H = [[−Q̃/c, −Ãᵀ], [−Ã, cG]]` (J = [[0, I], [−I, 0]]) for the Hamiltonian of
+/// [`hamiltonian`]: symmetric, so the sign iteration can run on it with symmetric inverses.
+fn hamiltonian_times_j(red: &Reduced, c: f64) -> Mat<f64> {
+    let n = red.n;
+    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => -red.q_t[(i, j)] / c,
+        (true, false) => -red.a_t[(j - n, i)],
+        (false, true) => -red.a_t[(i - n, j)],
+        (false, false) => red.g[(i - n, j - n)] * c,
+    })
+}
+
+/// The Y with `[I; Y]` spanning the stable invariant subspace of the Hamiltonian of
+/// [`hamiltonian`] (scaled by `c`), by the sign iteration: (Y, iterations).
+///
+/// Newton's iteration `Z ← (Z/s + sZ⁻¹)/2` keeps Z Hamiltonian, so it runs on the symmetric
+/// `W = JZ` as `W ← (W/s + s·J W⁻¹ J)/2` (Byers 1987), each inverse a symmetric indefinite
+/// one (Bunch–Kaufman, half the flops of LU and its inverse); `det Z = det W` gives the
+/// determinant scaling, and the limit is `sign(H) = −J W`.
 fn stable_subspace_solution(
-    h: Mat<f64>,
-    n: usize,
+    red: &Reduced,
+    c: f64,
     max_iter: usize,
 ) -> Result<(Mat<f64>, usize), ControlError> {
+    let n = red.n;
     // the Hamiltonian eigenvalue nearest the axis is filled in by `diagnose`
     let stalled = |iterations: usize| ControlError::SignStalled {
         re: f64::NAN,
         im: f64::NAN,
         iterations,
     };
-    let mut z = h;
+    let mut w = hamiltonian_times_j(red, c);
+    let mut inv = SymmetricInverse::new(2 * n);
     let mut it = 0;
     let mut scaling = true;
     let mut last = f64::INFINITY;
@@ -897,30 +917,33 @@ fn stable_subspace_solution(
             return Err(stalled(it));
         }
         it += 1;
-        let lu = z.partial_piv_lu();
-        let u = lu.U();
-        let mut logdet = 0.0;
-        for i in 0..2 * n {
-            let d = u[(i, i)].abs();
-            if d == 0.0 || !d.is_finite() {
-                return Err(stalled(it));
-            }
-            logdet += d.ln();
-        }
-        let zinv = lu.inverse();
-        let c = if scaling {
+        let (v, logdet) = inv.invert(w.as_ref()).ok_or_else(|| stalled(it))?;
+        let s = if scaling {
             (logdet / (2 * n) as f64).exp()
         } else {
             1.0
         };
-        let znew = Mat::from_fn(2 * n, 2 * n, |i, j| {
-            0.5 * (z[(i, j)] / c + c * zinv[(i, j)])
-        });
-        let diff = frob((&znew - &z).as_ref()) / frob(znew.as_ref());
+        // W ← (W/s + s·J V J)/2 in place, J V J = [[−V₂₂, V₂₁], [V₁₂, −V₁₁]]
+        let (mut dd, mut nn) = (0.0, 0.0);
+        for j in 0..2 * n {
+            for i in 0..2 * n {
+                let jvj = match (i < n, j < n) {
+                    (true, true) => -v[(i + n, j + n)],
+                    (true, false) => v[(i + n, j - n)],
+                    (false, true) => v[(i - n, j + n)],
+                    (false, false) => -v[(i - n, j - n)],
+                };
+                let old = w[(i, j)];
+                let new = 0.5 * (old / s + s * jvj);
+                w[(i, j)] = new;
+                dd += (new - old) * (new - old);
+                nn += new * new;
+            }
+        }
+        let diff = (dd / nn).sqrt();
         if !diff.is_finite() {
             return Err(stalled(it));
         }
-        z = znew;
         if diff < 1e-2 {
             // near convergence scaling only slows the quadratic phase
             scaling = false;
@@ -934,6 +957,14 @@ fn stable_subspace_solution(
         }
         last = diff;
     }
+    // S = sign(H) = −J W = [[−W₂₁, −W₂₂], [W₁₁, W₁₂]]
+    let z = Mat::from_fn(2 * n, 2 * n, |i, j| {
+        if i < n {
+            -w[(i + n, j)]
+        } else {
+            w[(i - n, j)]
+        }
+    });
     // [S12; S22 + I] X = −[S11 + I; S21]
     let lhs = Mat::from_fn(2 * n, n, |i, j| {
         let v = z[(i, n + j)];
@@ -968,7 +999,7 @@ fn newton_step(
 ) -> Result<(Mat<f64>, f64), ControlError> {
     let ak = &red.a_t - g_times(red, x);
     // (Ã − GX)ᵀ N + N (Ã − GX) + R(X) = 0
-    let nstep = lyapunov(ak.as_ref(), rx.as_ref())?.x;
+    let nstep = lyapunov_direction(ak.as_ref(), rx.as_ref())?.x;
     let v = sym(&(&nstep * &red.g * &nstep));
     // f(t) = ‖(1 − t)R − t²V‖²: α(1 − t)² − 2β t²(1 − t) + γ t⁴
     let dot = |p: &Mat<f64>, q: &Mat<f64>| -> f64 {

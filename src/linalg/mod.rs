@@ -7,21 +7,27 @@
 
 mod charpoly;
 mod eig;
+pub(crate) mod lyapunov;
 mod rank;
 mod stein;
 pub(crate) mod svd;
 mod sylvester;
+mod sym_inverse;
 
 pub use charpoly::{
     charpoly, leverrier, CharpolyMethod, CharpolyOptions, CharpolyOutcome, LeverrierOutcome,
     LEVERRIER_MAX_ORDER,
 };
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
+pub use lyapunov::{
+    lyapunov, lyapunov_with, LyapunovMethod, LyapunovOptions, SIGN_ACCEPT, SIGN_MIN_ORDER,
+};
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
 pub use stein::{stein, SteinOutcome, SteinRoute};
 pub use svd::{SvdCheck, SvdRoute};
 pub(crate) use sylvester::schur;
-pub use sylvester::{lyapunov, sylvester, MatrixEquationOutcome};
+pub use sylvester::{sylvester, MatrixEquationOutcome, MatrixEquationRoute};
+pub(crate) use sym_inverse::SymmetricInverse;
 
 /// Errors of the linear-algebra kernels.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

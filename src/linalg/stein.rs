@@ -22,11 +22,10 @@ pub enum SteinRoute {
         /// Doubling steps taken.
         iterations: usize,
     },
-    /// Cayley transform to a continuous Lyapunov equation solved by Bartels–Stewart.
+    /// Cayley transform to a continuous Lyapunov equation (solved by [`lyapunov`](super::lyapunov)).
     Cayley {
-        /// The smallest pivot of the Bartels–Stewart solve (see
-        /// [`MatrixEquationOutcome::min_pivot`](super::MatrixEquationOutcome)).
-        min_pivot: f64,
+        /// How the continuous Lyapunov equation was solved.
+        lyapunov: super::MatrixEquationRoute,
     },
 }
 
@@ -140,7 +139,7 @@ pub fn stein(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<SteinOutcome, Lin
             }
         }
     }
-    let (x, min_pivot) = cayley(a, &qs)?;
+    let (x, lyapunov) = cayley(a, &qs)?;
     for j in 0..n {
         if (0..n).any(|i| !x[(i, j)].is_finite()) {
             return Err(LinalgError::Overflow {
@@ -154,7 +153,7 @@ pub fn stein(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<SteinOutcome, Lin
         x,
         relative_residual: res,
         spectral_radius: rho,
-        route: SteinRoute::Cayley { min_pivot },
+        route: SteinRoute::Cayley { lyapunov },
     })
 }
 
@@ -179,8 +178,11 @@ fn smith(a: MatRef<'_, f64>, q: &Mat<f64>) -> Option<(Mat<f64>, usize)> {
     None
 }
 
-/// The Cayley route (see [`stein`]): (X, the Lyapunov solve's smallest pivot).
-fn cayley(a: MatRef<'_, f64>, q: &Mat<f64>) -> Result<(Mat<f64>, f64), LinalgError> {
+/// The Cayley route (see [`stein`]): (X, the Lyapunov solve's route).
+fn cayley(
+    a: MatRef<'_, f64>,
+    q: &Mat<f64>,
+) -> Result<(Mat<f64>, super::MatrixEquationRoute), LinalgError> {
     let n = a.nrows();
     let ap = Mat::from_fn(n, n, |i, j| a[(i, j)] + if i == j { 1.0 } else { 0.0 });
     let am = Mat::from_fn(n, n, |i, j| a[(i, j)] - if i == j { 1.0 } else { 0.0 });
@@ -191,7 +193,7 @@ fn cayley(a: MatRef<'_, f64>, q: &Mat<f64>) -> Result<(Mat<f64>, f64), LinalgErr
     let qh = t.transpose() * q * &t;
     let qhat = Mat::from_fn(n, n, |i, j| qh[(i, j)] + qh[(j, i)]);
     let out = lyapunov(ahat.as_ref(), qhat.as_ref())?;
-    Ok((out.x, out.min_pivot))
+    Ok((out.x, out.route))
 }
 
 /// `‖AᵀXA − X + Q‖_F / (‖A‖_F²‖X‖_F + ‖X‖_F + ‖Q‖_F)`.

@@ -1,11 +1,28 @@
-//! Sylvester `AX + XB = C` and continuous Lyapunov `AᵀX + XA + Q = 0` equations by
-//! Bartels–Stewart (the linear matrix equations of NASA CR-169360 Chapter II §IV's regulator
-//! design, the building block of the Riccati solvers).
+//! The Sylvester equation `AX + XB = C` by Bartels–Stewart (the linear matrix equations of
+//! NASA CR-169360 Chapter II §IV's regulator design), and the real Schur form and
+//! quasi-triangular solve the Lyapunov solver shares.
 
 use faer::{Mat, MatRef};
 use nalgebra::DMatrix;
+use serde::Serialize;
 
-use super::{check_finite, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
+use super::{check_finite, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
+
+/// How a Sylvester or Lyapunov equation was solved.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub enum MatrixEquationRoute {
+    /// Bartels–Stewart on the real Schur forms.
+    BartelsStewart {
+        /// The smallest pivot met in the quasi-triangular solve, relative to `‖S‖_F + ‖T‖_F`:
+        /// an (optimistic) indicator of `sep(A, −B)`; near ε the solution is ill-conditioned.
+        min_pivot: f64,
+    },
+    /// The matrix sign function (Lyapunov equations with a stable A).
+    Sign {
+        /// Newton steps of the sign iteration.
+        iterations: usize,
+    },
+}
 
 /// The solution of a matrix equation and the evidence that it is one.
 #[derive(Clone, Debug)]
@@ -15,9 +32,19 @@ pub struct MatrixEquationOutcome {
     /// `‖residual‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)`, the residual by the equation's
     /// definition, computed from the data as given (not from the Schur forms).
     pub relative_residual: f64,
-    /// The smallest pivot met in the quasi-triangular solve, relative to `‖S‖_F + ‖T‖_F`: an
-    /// (optimistic) indicator of `sep(A, −B)`; near ε the solution is ill-conditioned.
-    pub min_pivot: f64,
+    /// The route taken, with its own evidence.
+    pub route: MatrixEquationRoute,
+}
+
+impl MatrixEquationOutcome {
+    /// The Bartels–Stewart solve's smallest relative pivot (see
+    /// [`MatrixEquationRoute::BartelsStewart`]), `None` on the sign route.
+    pub fn min_pivot(&self) -> Option<f64> {
+        match self.route {
+            MatrixEquationRoute::BartelsStewart { min_pivot } => Some(min_pivot),
+            MatrixEquationRoute::Sign { .. } => None,
+        }
+    }
 }
 
 fn frob(a: &DMatrix<f64>) -> f64 {
@@ -146,7 +173,7 @@ fn small_solve(m: &mut [[f64; 4]; 4], r: &mut [f64; 4], k: usize) -> Option<f64>
 
 /// Solves `S Y + Y T = F` for upper quasi-triangular S (m × m) and T (n × n), in place in F.
 /// Returns the smallest pivot, or an error when `S` and `−T` share an eigenvalue exactly.
-fn quasi_triangular_sylvester(
+pub(super) fn quasi_triangular_sylvester(
     s: &DMatrix<f64>,
     t: &DMatrix<f64>,
     f: &mut DMatrix<f64>,
@@ -280,56 +307,8 @@ pub fn sylvester(
     Ok(MatrixEquationOutcome {
         x,
         relative_residual,
-        min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
+        route: MatrixEquationRoute::BartelsStewart {
+            min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
+        },
     })
-}
-
-/// Solves the continuous Lyapunov equation `AᵀX + XA + Q = 0` (A n × n, Q n × n symmetric),
-/// the Gramian / cost equation of the regulator problems (`X` is the cost-to-go of `ẋ = Ax`
-/// with running cost `xᵀQx` when A is stable).
-///
-/// # Algorithm
-/// [`sylvester`] with `(Aᵀ, A, −Q)`, then `X ← (X + Xᵀ)/2` (the exact solution is symmetric;
-/// the symmetrisation removes the rounding asymmetry and cannot increase the residual's
-/// symmetric part). Costs two Schur forms where one would do (Aᵀ's is the transpose of A's);
-/// simplicity over a factor < 2.
-///
-/// # Errors
-/// As [`sylvester`]; Q not square, not of A's order, or not symmetric to `n ε ‖Q‖_max`.
-pub fn lyapunov(
-    a: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-) -> Result<MatrixEquationOutcome, LinalgError> {
-    if q.nrows() != a.nrows() || q.ncols() != a.nrows() {
-        return Err(LinalgError::ShapeMismatch {
-            what: "Lyapunov Q",
-            expected: format!("{0} x {0} (the order of A)", a.nrows()),
-            found: format!("{} x {}", q.nrows(), q.ncols()),
-        });
-    }
-    check_finite(q, "Lyapunov Q")?;
-    let n = q.nrows();
-    if let Some((i, j)) = first_asymmetry(q, n as f64 * f64::EPSILON * max_abs(q)) {
-        return Err(LinalgError::ShapeMismatch {
-            what: "Lyapunov Q",
-            expected: "a symmetric matrix".into(),
-            found: format!(
-                "Q({i}, {j}) = {} but Q({j}, {i}) = {} (0-based)",
-                q[(i, j)],
-                q[(j, i)]
-            ),
-        });
-    }
-    let at = a.transpose().to_owned();
-    let mq = Mat::<f64>::from_fn(n, n, |i, j| -q[(i, j)]);
-    let mut out = sylvester(at.as_ref(), a, mq.as_ref())?;
-    let x = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (out.x[(i, j)] + out.x[(j, i)]));
-    // residual of the symmetrised X, by the definition
-    let xa = &x * a;
-    let res = Mat::<f64>::from_fn(n, n, |i, j| xa[(j, i)] + xa[(i, j)] + q[(i, j)]);
-    let fro = |m: &Mat<f64>| m.norm_l2();
-    let den = 2.0 * a.norm_l2() * fro(&x) + q.norm_l2();
-    out.relative_residual = if den == 0.0 { 0.0 } else { fro(&res) / den };
-    out.x = x;
-    Ok(out)
 }

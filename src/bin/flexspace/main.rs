@@ -52,6 +52,9 @@ enum Command {
     /// LQR gain from the continuous Riccati equation, or gains with a prescribed degree of
     /// stability (Ch. II section IV eq 7, ORACLS pole clustering).
     Lqr(lqr::Args),
+    /// The solution X of the continuous Lyapunov equation A^T X + X A + Q = 0 (the cost and
+    /// Gramian equation of Ch. II section IV), by the sign function or Bartels-Stewart.
+    Lyapunov(lyapunov::Args),
     /// State feedback K placing the eigenvalues of A - BK (robust KNV method, or Ackermann's
     /// formula for one input).
     Place(place::Args),
@@ -90,6 +93,7 @@ fn run(command: Command, out: &mut String) -> Result<ExitCode, output::CliError>
         Command::Care(a) => care::run(a, out),
         Command::Dare(a) => dare::run(a, out),
         Command::Lqr(a) => lqr::run(a, out),
+        Command::Lyapunov(a) => lyapunov::run(a, out),
         Command::Place(a) => place::run(a, out),
         Command::Coupling(a) => coupling::run(a, out),
         Command::Fe(a) => fe::run(a, out),

@@ -12,6 +12,7 @@ pub mod eig;
 pub mod fe;
 pub mod hoop_column;
 pub mod lqr;
+pub mod lyapunov;
 pub mod place;
 pub mod reproduce;
 pub mod simulate;

@@ -1,0 +1,138 @@
+//! `flexspace lyapunov --a A --q Q [--method auto|schur|sign] [--out X.mtx]`: the solution of
+//! the continuous Lyapunov equation `AᵀX + XA + Q = 0`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use flexspace::linalg::{LyapunovMethod, LyapunovOptions, MatrixEquationRoute};
+use serde::Serialize;
+
+use super::lqr::Timings;
+use crate::input::{read_dense, read_dense_square};
+use crate::outln;
+use crate::output::{ms, rows, write_atomic, CliError};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The state matrix A (Matrix Market, n x n).
+    #[arg(long)]
+    a: PathBuf,
+    /// The symmetric Q (Matrix Market, n x n).
+    #[arg(long)]
+    q: PathBuf,
+    /// auto (sign function for a stable A, checked, else Bartels-Stewart), schur
+    /// (Bartels-Stewart only) or sign (sign function only).
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    method: MethodArg,
+    /// Write X to this Matrix Market file instead of printing it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// JSON output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The Lyapunov method of `flexspace lyapunov`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Sign function when it applies and passes its check, else Bartels–Stewart.
+    Auto,
+    /// Bartels–Stewart on the real Schur form.
+    Schur,
+    /// The sign function only (A stable).
+    Sign,
+}
+
+impl MethodArg {
+    fn library(self) -> LyapunovMethod {
+        match self {
+            MethodArg::Auto => LyapunovMethod::Auto,
+            MethodArg::Schur => LyapunovMethod::BartelsStewart,
+            MethodArg::Sign => LyapunovMethod::Sign,
+        }
+    }
+}
+
+/// The output of `flexspace lyapunov`.
+#[derive(Clone, Debug, Serialize)]
+struct Summary {
+    /// Order of A.
+    n: usize,
+    /// The route taken, with its evidence (smallest pivot, or sign steps).
+    route: MatrixEquationRoute,
+    /// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)` from the data as read.
+    residual_rel: f64,
+    /// X row-major (absent with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x: Option<Vec<Vec<f64>>>,
+    /// Where X was written (with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x_file: Option<String>,
+    /// Milliseconds: reading the files, solving.
+    timings_ms: Timings,
+}
+
+fn print(out: &mut String, s: &Summary) {
+    let route = match s.route {
+        MatrixEquationRoute::BartelsStewart { min_pivot } => {
+            format!("Bartels-Stewart (smallest relative pivot {min_pivot:.2e})")
+        }
+        MatrixEquationRoute::Sign { iterations } => format!("sign function ({iterations} steps)"),
+    };
+    outln!(
+        out,
+        "Lyapunov equation of order {} by {route}: relative residual {:.2e}",
+        s.n,
+        s.residual_rel
+    );
+    match (&s.x, &s.x_file) {
+        (Some(x), _) => {
+            outln!(out, "X:");
+            for row in x {
+                let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
+                outln!(out, "  {}", r.join(" "));
+            }
+        }
+        (None, Some(f)) => outln!(out, "X written to {f}"),
+        _ => {}
+    }
+}
+
+pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
+    let t0 = Instant::now();
+    let a = read_dense_square(&args.a)?;
+    let q = read_dense(&args.q)?;
+    let read = ms(t0);
+    let t1 = Instant::now();
+    let sol = flexspace::linalg::lyapunov_with(
+        a.as_ref(),
+        q.as_ref(),
+        &LyapunovOptions::with_method(args.method.library()),
+    )?;
+    let solve = ms(t1);
+    // X goes to the file (written whole: a failure leaves no partial file) or into the output
+    let x_file = match &args.out {
+        Some(p) => {
+            let text = flexspace::io::matrix_market_text(
+                flexspace::linalg::sparse_from_dense(sol.x.as_ref()).as_ref(),
+            );
+            write_atomic(p, &text)?;
+            Some(p.display().to_string())
+        }
+        None => None,
+    };
+    let s = Summary {
+        n: a.nrows(),
+        route: sol.route,
+        residual_rel: sol.relative_residual,
+        x: if x_file.is_some() {
+            None
+        } else {
+            Some(rows(&sol.x))
+        },
+        x_file,
+        timings_ms: Timings { read, solve },
+    };
+    crate::output::emit(out, args.json, &s, print)
+}

@@ -1,0 +1,343 @@
+//! The continuous Lyapunov equation `AᵀX + XA + Q = 0`: the Gramian / cost equation of the
+//! regulator problems (X is the cost-to-go of `ẋ = Ax` with running cost `xᵀQx` when A is
+//! stable) and the linear equation of every Newton step of the Riccati solvers (NASA
+//! CR-169360 Chapter II §IV).
+//!
+//! # Routes
+//! * **Sign function** (A stable): Newton's iteration for `sign([[Aᵀ, Q], [0, −A]])` written on
+//!   the blocks (Roberts 1980), `A₀ = A`, `Q₀ = Q`,
+//!   `Aₖ₊₁ = (Aₖ/c + cAₖ⁻¹)/2`, `Qₖ₊₁ = (Qₖ/c + cAₖ⁻ᵀQₖAₖ⁻¹)/2` with determinant scaling
+//!   `c = |det Aₖ|^{1/n}`; `Aₖ → −I` and `X = Q∞/2`. About 5n³ flops a step (an LU and its
+//!   inverse, one product and the lower half of another), all at matrix-multiply rate;
+//!   6–8 steps for a well-conditioned A, more as eigenvalues approach the axis. Its accuracy
+//!   degrades with the non-normality of A (measured in `proptests/sylvester.rs` on orders
+//!   64–124: a triangular A with eigenvalues in [−2.2, −0.2] under an orthogonal similarity
+//!   gives residuals of 10⁻¹⁷–10⁻¹⁶ when its upper entries are of size 2/√n, 10⁻⁴–10⁻³ at
+//!   6/√n, and from 12/√n the iterates no longer reach −I), so its answer is checked.
+//! * **Bartels–Stewart**: one real Schur form `A = U S Uᵀ` (nalgebra's; faer 0.24 keeps its
+//!   own crate-private), which also gives `Aᵀ = (UP)(P SᵀP)(UP)ᵀ` with P the reversal (P SᵀP is
+//!   upper quasi-triangular), then the quasi-triangular Sylvester solve. Backward stable in the
+//!   Schur form; any A with no eigenvalue pair `λᵢ + λⱼ = 0`. O(n³), at the unblocked Schur
+//!   form's rate.
+//!
+//! [`LyapunovMethod::Auto`] takes the sign route for n ≥ [`SIGN_MIN_ORDER`] and keeps its
+//! answer when the iteration reaches −I and the relative residual is at most
+//! [`SIGN_ACCEPT`]; otherwise (A not stable, or too non-normal) it solves by Bartels–Stewart.
+
+use faer::linalg::matmul::triangular::BlockStructure;
+use faer::linalg::solvers::DenseSolveCore;
+use faer::{Accum, Mat, MatRef, Par};
+use nalgebra::DMatrix;
+
+use super::sylvester::{quasi_triangular_sylvester, schur};
+use super::{
+    check_finite, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2, LinalgError,
+    MatrixEquationOutcome, MatrixEquationRoute,
+};
+
+/// How to solve a Lyapunov equation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LyapunovMethod {
+    /// The sign function when it applies and its answer passes the check, else
+    /// Bartels–Stewart (module doc).
+    #[default]
+    Auto,
+    /// Bartels–Stewart only.
+    BartelsStewart,
+    /// The sign function only (A must be stable).
+    Sign,
+}
+
+/// Options of [`lyapunov_with`].
+#[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
+pub struct LyapunovOptions {
+    /// The route.
+    pub method: LyapunovMethod,
+}
+
+impl LyapunovOptions {
+    /// Options with the given method.
+    pub fn with_method(method: LyapunovMethod) -> Self {
+        LyapunovOptions { method }
+    }
+}
+
+/// The order from which [`LyapunovMethod::Auto`] tries the sign function (below it the Schur
+/// form is cheap and its solve the more accurate).
+pub const SIGN_MIN_ORDER: usize = 64;
+
+/// The largest relative residual at which [`LyapunovMethod::Auto`] keeps the sign route's
+/// answer: 16ε, the size of Bartels–Stewart's residuals on data of order 10²–10³ (measured in
+/// `proptests/sylvester.rs`: 10⁻¹⁷–10⁻¹⁵).
+pub const SIGN_ACCEPT: f64 = 16.0 * f64::EPSILON;
+
+/// Steps of the sign iteration at most.
+const SIGN_CAP: usize = 100;
+
+/// Solves the continuous Lyapunov equation `AᵀX + XA + Q = 0` (A n × n, Q n × n symmetric) by
+/// [`LyapunovMethod::Auto`]; see [`lyapunov_with`].
+pub fn lyapunov(
+    a: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> Result<MatrixEquationOutcome, LinalgError> {
+    lyapunov_with(a, q, &LyapunovOptions::default())
+}
+
+/// Solves the continuous Lyapunov equation `AᵀX + XA + Q = 0` (A n × n, Q n × n symmetric).
+///
+/// # Algorithm
+/// The data are scaled by one exact power of two (A and Q alike: X is unchanged), then solved
+/// by the route of the module doc; X is symmetrised (the exact solution is symmetric), and the
+/// relative residual `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)` is computed from the data as
+/// given.
+///
+/// # Errors
+/// A not square or empty, Q not of A's order or not symmetric to `n ε ‖Q‖_max`, NaN/Inf,
+/// Schur non-convergence, [`LinalgError::Singular`] (A and −A share an eigenvalue),
+/// [`LinalgError::NoConvergence`] for [`LyapunovMethod::Sign`] when the iteration does not
+/// reach −I (A not stable, or so far from normal that rounding keeps it away),
+/// [`LinalgError::Overflow`].
+pub fn lyapunov_with(
+    a: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &LyapunovOptions,
+) -> Result<MatrixEquationOutcome, LinalgError> {
+    check(a, q)?;
+    solve(a, q, opts.method, SIGN_ACCEPT)
+}
+
+/// [`lyapunov`] for the direction of a Newton step, whose sign-route answer is kept up to a
+/// relative residual of √ε (a direction that accurate still gives Newton's quadratic
+/// convergence; the step's own residual is recomputed by the caller).
+pub(crate) fn lyapunov_direction(
+    a: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> Result<MatrixEquationOutcome, LinalgError> {
+    check(a, q)?;
+    solve(a, q, LyapunovMethod::Auto, f64::EPSILON.sqrt())
+}
+
+/// The checks of [`lyapunov_with`].
+fn check(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(), LinalgError> {
+    if a.nrows() != a.ncols() {
+        return Err(LinalgError::NotSquare {
+            what: "Lyapunov A",
+            nrows: a.nrows(),
+            ncols: a.ncols(),
+        });
+    }
+    if a.nrows() == 0 {
+        return Err(LinalgError::Empty { what: "Lyapunov A" });
+    }
+    if q.nrows() != a.nrows() || q.ncols() != a.nrows() {
+        return Err(LinalgError::ShapeMismatch {
+            what: "Lyapunov Q",
+            expected: format!("{0} x {0} (the order of A)", a.nrows()),
+            found: format!("{} x {}", q.nrows(), q.ncols()),
+        });
+    }
+    check_finite(a, "Lyapunov A")?;
+    check_finite(q, "Lyapunov Q")?;
+    let n = q.nrows();
+    if let Some((i, j)) = first_asymmetry(q, n as f64 * f64::EPSILON * max_abs(q)) {
+        return Err(LinalgError::ShapeMismatch {
+            what: "Lyapunov Q",
+            expected: "a symmetric matrix".into(),
+            found: format!(
+                "Q({i}, {j}) = {} but Q({j}, {i}) = {} (0-based)",
+                q[(i, j)],
+                q[(j, i)]
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The solve on checked data; `accept` is the largest relative residual at which the automatic
+/// route keeps the sign function's answer.
+fn solve(
+    a: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    method: LyapunovMethod,
+    accept: f64,
+) -> Result<MatrixEquationOutcome, LinalgError> {
+    let n = a.nrows();
+    let e = pow2_exponent(max_abs(a));
+    let (an, qn) = (scaled_by_pow2(a, e), scaled_by_pow2(q, e));
+    let try_sign = match method {
+        LyapunovMethod::Auto => n >= SIGN_MIN_ORDER,
+        LyapunovMethod::Sign => true,
+        LyapunovMethod::BartelsStewart => false,
+    };
+    if try_sign {
+        match sign(an.as_ref(), qn.as_ref()) {
+            Some((x, iterations)) => {
+                let relative_residual = residual(a, q, &x);
+                if method == LyapunovMethod::Sign
+                    || (relative_residual.is_finite() && relative_residual <= accept)
+                {
+                    finite(&x)?;
+                    return Ok(MatrixEquationOutcome {
+                        x,
+                        relative_residual,
+                        route: MatrixEquationRoute::Sign { iterations },
+                    });
+                }
+            }
+            None if method == LyapunovMethod::Sign => {
+                return Err(LinalgError::NoConvergence {
+                    what: "sign-function Lyapunov iteration (it reaches -I only for a stable A not too far from normal)",
+                    block: None,
+                })
+            }
+            None => {}
+        }
+    }
+    let (x, min_pivot) = bartels_stewart(an.as_ref(), qn.as_ref())?;
+    finite(&x)?;
+    Ok(MatrixEquationOutcome {
+        relative_residual: residual(a, q, &x),
+        x,
+        route: MatrixEquationRoute::BartelsStewart { min_pivot },
+    })
+}
+
+fn finite(x: &Mat<f64>) -> Result<(), LinalgError> {
+    for j in 0..x.ncols() {
+        if (0..x.nrows()).any(|i| !x[(i, j)].is_finite()) {
+            return Err(LinalgError::Overflow {
+                what: "Lyapunov solution, column",
+                index: j,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)`.
+fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>) -> f64 {
+    let n = a.nrows();
+    let xa = x * a;
+    let res = Mat::<f64>::from_fn(n, n, |i, j| xa[(j, i)] + xa[(i, j)] + q[(i, j)]);
+    let den = 2.0 * a.norm_l2() * x.norm_l2() + q.norm_l2();
+    if den == 0.0 {
+        0.0
+    } else {
+        res.norm_l2() / den
+    }
+}
+
+/// The sign iteration of the module doc: (X, steps), or `None` when Aₖ does not reach −I (A not
+/// stable, an eigenvalue on the axis, or a singular iterate).
+fn sign(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Option<(Mat<f64>, usize)> {
+    let n = a.nrows();
+    let mut ak = a.to_owned();
+    let mut qk = q.to_owned();
+    let mut y = Mat::<f64>::zeros(n, n);
+    let mut z = Mat::<f64>::zeros(n, n);
+    let mut scaling = true;
+    let mut last = f64::INFINITY;
+    for it in 1..=SIGN_CAP {
+        let lu = ak.partial_piv_lu();
+        let u = lu.U();
+        let mut logdet = 0.0;
+        for i in 0..n {
+            let d = u[(i, i)].abs();
+            if d == 0.0 || !d.is_finite() {
+                return None;
+            }
+            logdet += d.ln();
+        }
+        let inv = lu.inverse();
+        let c = if scaling {
+            (logdet / n as f64).exp()
+        } else {
+            1.0
+        };
+        // Qₖ₊₁ = (Qₖ/c + c Aₖ⁻ᵀ Qₖ Aₖ⁻¹)/2: Y = QₖAₖ⁻¹, then the lower half of Aₖ⁻ᵀY
+        faer::linalg::matmul::matmul(
+            y.as_mut(),
+            Accum::Replace,
+            qk.as_ref(),
+            inv.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        faer::linalg::matmul::triangular::matmul(
+            z.as_mut(),
+            BlockStructure::TriangularLower,
+            Accum::Replace,
+            inv.transpose(),
+            BlockStructure::Rectangular,
+            y.as_ref(),
+            BlockStructure::Rectangular,
+            1.0,
+            Par::Seq,
+        );
+        for j in 0..n {
+            for i in j..n {
+                let v = 0.5 * (qk[(i, j)] / c + c * z[(i, j)]);
+                qk[(i, j)] = v;
+                qk[(j, i)] = v;
+            }
+        }
+        let (mut dd, mut nn) = (0.0, 0.0);
+        for j in 0..n {
+            for i in 0..n {
+                let old = ak[(i, j)];
+                let new = 0.5 * (old / c + c * inv[(i, j)]);
+                ak[(i, j)] = new;
+                dd += (new - old) * (new - old);
+                nn += new * new;
+            }
+        }
+        let diff = (dd / nn).sqrt();
+        if !diff.is_finite() {
+            return None;
+        }
+        if diff < 1e-2 {
+            // near convergence scaling only slows the quadratic phase
+            scaling = false;
+        }
+        // converged, or (unscaled, so converging quadratically) no longer gaining
+        if diff <= 10.0 * n as f64 * f64::EPSILON || (!scaling && diff < 1e-4 && diff > 0.5 * last)
+        {
+            // the limit is sign(A): −I exactly when A is stable
+            let mut off = 0.0;
+            for j in 0..n {
+                for i in 0..n {
+                    let d = ak[(i, j)] + if i == j { 1.0 } else { 0.0 };
+                    off += d * d;
+                }
+            }
+            if off.sqrt() > 1e-6 * (n as f64).sqrt() {
+                return None;
+            }
+            return Some((Mat::from_fn(n, n, |i, j| 0.5 * qk[(i, j)]), it));
+        }
+        last = diff;
+    }
+    None
+}
+
+/// Bartels–Stewart on one Schur form (module doc): (X, the smallest relative pivot).
+fn bartels_stewart(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(Mat<f64>, f64), LinalgError> {
+    let n = a.nrows();
+    let ad = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+    let (u, s) = schur(ad, "Schur form of the Lyapunov A")?;
+    // Aᵀ = (UP) Ŝ (UP)ᵀ with Ŝ = P Sᵀ P upper quasi-triangular; Y = Uᵀ X U solves
+    // Sᵀ Y + Y S = F = −Uᵀ Q U, and Ỹ = P Y solves Ŝ Ỹ + Ỹ S = P F
+    let s_hat = DMatrix::from_fn(n, n, |i, j| s[(n - 1 - j, n - 1 - i)]);
+    let qd = DMatrix::from_fn(n, n, |i, j| -q[(i, j)]);
+    let f = u.transpose() * qd * &u;
+    let mut pf = DMatrix::from_fn(n, n, |i, j| f[(n - 1 - i, j)]);
+    let piv = quasi_triangular_sylvester(&s_hat, &s, &mut pf)?;
+    let y = DMatrix::from_fn(n, n, |i, j| pf[(n - 1 - i, j)]);
+    let x = &u * y * u.transpose();
+    let scale = s.norm() * 2.0;
+    Ok((
+        Mat::from_fn(n, n, |i, j| 0.5 * (x[(i, j)] + x[(j, i)])),
+        piv / scale.max(f64::MIN_POSITIVE),
+    ))
+}
