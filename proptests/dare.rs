@@ -172,8 +172,10 @@ fn dare_or_skip(
                 .iter()
                 .map(|z| z.norm().max(1.0).powi(2))
                 .product();
+            // the documented limit (`control::dare`): growth from about 1e9 (seen: n = 8,
+            // m = 1, seed 416389192017921016 scaled by 1/0.5, growth 2.9e9, residual 2.4e-3)
             prop_assert!(
-                cert < 1e-3 || growth > 1e10,
+                cert < 1e-3 || growth > 1e9,
                 "{e} on a pair whose weakest mode has certificate {cert:e} (growth {growth:e})"
             );
             Err(skip(

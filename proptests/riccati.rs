@@ -286,6 +286,37 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(cases_skipping_at_most_half(8))]
+
+    /// Orders where the structured routes run (the sign iteration on J·H with Bunch–Kaufman
+    /// inverses, the Newton step's Lyapunov equation by the sign function), with and without a
+    /// cross term: the double-double residual, the closed loop stable by eigenvalues computed
+    /// here, and Laub's ordered-Schur method (another algorithm) giving the same X.
+    #[test]
+    fn larger_problems_satisfy_the_definition(n in 64usize..100, wide in any::<bool>(), cross in any::<bool>(), seed in any::<u64>()) {
+        let m = if wide { n / 4 } else { n / 10 };
+        let a = gaussian(n, n, seed);
+        let b = gaussian(n, m, seed ^ 1);
+        let q = spd(n, seed ^ 2, 0.1);
+        let r = spd(m, seed ^ 3, 0.5);
+        // a cross term small enough to keep Q − NR⁻¹Nᵀ ⪰ 0 in the main
+        let nn = cross.then(|| Mat::from_fn(n, m, |i, j| 0.05 * gaussian(n, m, seed ^ 4)[(i, j)]));
+        let sol = care_or_skip(&a, &b, &q, &r, nn.as_ref())?;
+        check_residual(&a, &b, &q, &r, nn.as_ref(), &sol, "sign")?;
+        let acl = &a - &b * &sol.k;
+        let ev = acl.eigenvalues().unwrap();
+        prop_assert!(ev.iter().all(|z| z.re < 0.0), "closed loop not stable");
+        let mut so = CareOptions::default();
+        so.method = flexspace::control::CareMethod::Schur;
+        let sc = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), nn.as_ref().map(|x| x.as_ref()), &so).unwrap();
+        check_residual(&a, &b, &q, &r, nn.as_ref(), &sc, "Schur")?;
+        let kappa = (sol.x.norm_l2() / q.norm_l2()).max(1.0);
+        let fwd = (1e4 * n as f64 * f64::EPSILON * kappa).max(1e-11);
+        prop_assert!(rel(&sol.x, &sc.x) <= fwd, "sign and Schur differ by {:e} (bound {:e})", rel(&sol.x, &sc.x), fwd);
+    }
+}
+
 #[test]
 fn documented_failures_are_typed_errors() {
     let i2 = Mat::<f64>::identity(2, 2);

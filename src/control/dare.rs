@@ -43,7 +43,11 @@
 //!
 //! # Accuracy and limits
 //! The attainable residual is about n·ε times the conditioning of the equation; a result with
-//! relative residual above √ε is [`ControlError::NoConvergence`]. R must be positive definite
+//! relative residual above √ε is [`ControlError::NoConvergence`]. Measured limit: a
+//! single-input pair whose unstable eigenvalues' squared moduli multiply to about 10⁹ or more
+//! (the growth the optimal cost must undo) can leave both routes above √ε and be refused (an
+//! 8-state Gaussian A scaled by 1/0.5, growth 2.9·10⁹, stops at a relative residual of
+//! 2.4·10⁻³). R must be positive definite
 //! (SDA needs R⁻¹; SciPy and SLICOT also accept a singular R with R + BᵀXB nonsingular).
 //!
 //! # References

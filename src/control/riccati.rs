@@ -82,7 +82,7 @@ pub enum CareMethod {
 pub struct CareOptions {
     /// The method.
     pub method: CareMethod,
-    /// Newton steps stop at this relative residual (default 10·n·ε).
+    /// Newton steps stop at this relative residual (default n·ε).
     pub tol: Option<f64>,
     /// Iteration cap for the sign function and for Newton (default 100).
     pub max_iter: usize,
@@ -316,7 +316,7 @@ fn solve(
     let m = b.ncols();
     let tol = opts
         .tol
-        .unwrap_or(10.0 * n as f64 * f64::EPSILON)
+        .unwrap_or(n as f64 * f64::EPSILON)
         .max(f64::EPSILON);
     let (x0, sign_iterations, newton_limit) = match &opts.method {
         CareMethod::Sign | CareMethod::Schur => {
@@ -415,8 +415,12 @@ fn finish(
     let patience = if newton { 5 } else { 1 };
     let mut k = 0;
     // Newton from a non-stabilizing X may converge to another solution; from a stabilizing one
-    // every step (t ∈ [½, 2], Benner–Byers; t = 1, Kleinman) stays stabilizing, so once suffices
-    let may_refine = res > tol && newton_limit > 0 && stabilizing(red, &x)?;
+    // every step (t ∈ [½, 2], Benner–Byers; t = 1, Kleinman) stays stabilizing, so once suffices.
+    // Newton–Kleinman's start is checked here (an eigenvalue problem of order n); the sign and
+    // Schur methods' X spans the computed stable subspace, and if rounding had left it
+    // non-stabilizing the closed loop checked below refuses the result
+    // (`ControlError::NotStabilizing`), refined or not
+    let may_refine = res > tol && newton_limit > 0 && (!newton || stabilizing(red, &x)?);
     while may_refine && res > tol && k < newton_limit {
         let (xn, t) = newton_step(red, &x, &rx)?;
         let rn = relative_residual(a, b, q, cross, red, &xn);
@@ -949,7 +953,9 @@ fn stable_subspace_solution(
             scaling = false;
         }
         // converged, or (unscaled, so the iteration should converge quadratically) no longer
-        // gaining: the attainable accuracy κ·ε is reached, and Newton refinement takes over
+        // gaining: the attainable accuracy κ·ε is reached, and Newton refinement takes over.
+        // (No earlier stop at δ ≤ √(20nε): the error after a step is about κ·δ², not δ², and
+        // on an ill-conditioned W that start leads Newton astray.)
         if diff <= 10.0 * (2 * n) as f64 * f64::EPSILON
             || (!scaling && diff < 1e-4 && diff > 0.5 * last)
         {

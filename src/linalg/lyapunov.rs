@@ -104,19 +104,28 @@ pub fn lyapunov_with(
     opts: &LyapunovOptions,
 ) -> Result<MatrixEquationOutcome, LinalgError> {
     check(a, q)?;
-    solve(a, q, opts.method, SIGN_ACCEPT)
+    solve(a, q, opts.method, None)
 }
 
-/// [`lyapunov`] for the direction of a Newton step, whose sign-route answer is kept up to a
-/// relative residual of √ε (a direction that accurate still gives Newton's quadratic
-/// convergence; the step's own residual is recomputed by the caller).
+/// [`lyapunov`] for the direction of a Newton step: the sign iteration stops once its
+/// quadratic phase has changed the iterate by at most 10⁻⁴ (error about 10⁻⁸ after that step),
+/// and its answer is kept up to a relative residual of 10⁻⁶. Newton with a direction of
+/// relative error δ contracts the error to about δ·e + e² (inexact Newton), so the refinement's
+/// last steps, where e ≲ 10⁻¹⁰, lose nothing; the step's own residual is recomputed by the
+/// caller.
 pub(crate) fn lyapunov_direction(
     a: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
 ) -> Result<MatrixEquationOutcome, LinalgError> {
     check(a, q)?;
-    solve(a, q, LyapunovMethod::Auto, f64::EPSILON.sqrt())
+    solve(a, q, LyapunovMethod::Auto, Some(DIRECTION_STOP))
 }
+
+/// The sign iteration's stop for a Newton direction (see [`lyapunov_direction`]).
+const DIRECTION_STOP: f64 = 1e-4;
+
+/// The largest relative residual of a Newton direction from the sign route.
+const DIRECTION_ACCEPT: f64 = 1e-6;
 
 /// The checks of [`lyapunov_with`].
 fn check(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(), LinalgError> {
@@ -154,14 +163,19 @@ fn check(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(), LinalgError> {
     Ok(())
 }
 
-/// The solve on checked data; `accept` is the largest relative residual at which the automatic
-/// route keeps the sign function's answer.
+/// The solve on checked data; `direction`: the sign iteration's early stop for a Newton
+/// direction (and the looser acceptance that goes with it), `None` for full accuracy.
 fn solve(
     a: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
     method: LyapunovMethod,
-    accept: f64,
+    direction: Option<f64>,
 ) -> Result<MatrixEquationOutcome, LinalgError> {
+    let accept = if direction.is_some() {
+        DIRECTION_ACCEPT
+    } else {
+        SIGN_ACCEPT
+    };
     let n = a.nrows();
     let e = pow2_exponent(max_abs(a));
     let (an, qn) = (scaled_by_pow2(a, e), scaled_by_pow2(q, e));
@@ -171,7 +185,7 @@ fn solve(
         LyapunovMethod::BartelsStewart => false,
     };
     if try_sign {
-        match sign(an.as_ref(), qn.as_ref()) {
+        match sign(an.as_ref(), qn.as_ref(), direction) {
             Some((x, iterations)) => {
                 let relative_residual = residual(a, q, &x);
                 if method == LyapunovMethod::Sign
@@ -229,8 +243,9 @@ fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>) -> f64 {
 }
 
 /// The sign iteration of the module doc: (X, steps), or `None` when Aₖ does not reach −I (A not
-/// stable, an eigenvalue on the axis, or a singular iterate).
-fn sign(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Option<(Mat<f64>, usize)> {
+/// stable, an eigenvalue on the axis, or a singular iterate). `early`: stop in the quadratic
+/// phase at a change of at most this size.
+fn sign(a: MatRef<'_, f64>, q: MatRef<'_, f64>, early: Option<f64>) -> Option<(Mat<f64>, usize)> {
     let n = a.nrows();
     let mut ak = a.to_owned();
     let mut qk = q.to_owned();
@@ -300,8 +315,11 @@ fn sign(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Option<(Mat<f64>, usize)> {
             // near convergence scaling only slows the quadratic phase
             scaling = false;
         }
-        // converged, or (unscaled, so converging quadratically) no longer gaining
-        if diff <= 10.0 * n as f64 * f64::EPSILON || (!scaling && diff < 1e-4 && diff > 0.5 * last)
+        // converged, or (unscaled, so converging quadratically) no longer gaining, or the
+        // early stop of a Newton direction
+        let quadratic = !scaling && diff < 1e-4;
+        if diff <= 10.0 * n as f64 * f64::EPSILON
+            || (quadratic && (diff > 0.5 * last || early.is_some_and(|e| diff <= e)))
         {
             // the limit is sign(A): −I exactly when A is stable
             let mut off = 0.0;
