@@ -314,6 +314,12 @@ proptest! {
         let kappa = (sol.x.norm_l2() / q.norm_l2()).max(1.0);
         let fwd = (1e4 * n as f64 * f64::EPSILON * kappa).max(1e-11);
         prop_assert!(rel(&sol.x, &sc.x) <= fwd, "sign and Schur differ by {:e} (bound {:e})", rel(&sol.x, &sc.x), fwd);
+        // on two threads: the same solution to rounding, its own residual by the definition
+        let mut two = CareOptions::default();
+        two.threads = flexspace::Threads::new(2);
+        let par = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), nn.as_ref().map(|x| x.as_ref()), &two).unwrap();
+        check_residual(&a, &b, &q, &r, nn.as_ref(), &par, "sign, two threads")?;
+        prop_assert!(rel(&sol.x, &par.x) <= fwd, "one and two threads differ by {:e} (bound {:e})", rel(&sol.x, &par.x), fwd);
     }
 }
 

@@ -137,6 +137,21 @@ fn lyapunov_sign_route_agrees_with_bartels_stewart() {
             let l = gaussian(n, n, seed ^ 5);
             let q = &l * l.transpose() + Mat::<f64>::identity(n, n);
             let auto = lyapunov(a.as_ref(), q.as_ref()).unwrap();
+            // two threads: the same route, its residual recomputed here, X equal to rounding
+            let mut two = LyapunovOptions::default();
+            two.threads = flexspace::Threads::new(2);
+            let par = lyapunov_with(a.as_ref(), q.as_ref(), &two).unwrap();
+            assert_eq!(
+                std::mem::discriminant(&par.route),
+                std::mem::discriminant(&auto.route),
+                "n {n} skew {skew}: routes on one and two threads"
+            );
+            let rp = lyapunov_residual(&a, &q, &par.x);
+            let dp = (&par.x - &auto.x).norm_l2() / auto.x.norm_l2();
+            assert!(
+                rp <= 1e-13 && dp <= 1e-10,
+                "n {n} skew {skew}: two threads residual {rp:e}, difference {dp:e}"
+            );
             let bs = lyapunov_with(
                 a.as_ref(),
                 q.as_ref(),

@@ -31,7 +31,9 @@ def main():
     p.add_argument("--newton-max-n", type=int, default=200, help="skip Newton-Kleinman above this n (seconds a solve)")
     p.add_argument("--m-div", type=int, default=10, help="m = max(n / m_div, 1) inputs")
     p.add_argument("--scipy-max-n", type=int, default=400, help="skip SciPy above this n (tens of seconds a solve)")
+    p.add_argument("--sb02od-max-n", type=int, default=400, help="skip SB02OD above this n (over a minute a solve at n = 800)")
     p.add_argument("--min-time", type=float, default=0.3)
+    p.add_argument("--threads", type=int, default=1, help="flexspace --threads (the peers' BLAS threads: OPENBLAS_NUM_THREADS of the environment)")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     try:
@@ -53,7 +55,7 @@ def main():
                 continue
             ts, x = [], None
             for _ in range(5 if n <= 100 else 3):
-                out = subprocess.run([args.flexspace, "lqr", "--a", fa, "--b", fb, "--json"] + extra,
+                out = subprocess.run([args.flexspace, "lqr", "--a", fa, "--b", fb, "--json", "--threads", str(args.threads)] + extra,
                                      check=True, capture_output=True, text=True).stdout
                 v = json.loads(out); ts.append(v["timings_ms"]["solve"]); x = np.array(v["x"])
             row[f"flexspace_{method}_ms"] = float(np.median(ts))
@@ -69,8 +71,11 @@ def main():
                 return slycot.sb02md(n, a.copy(), g.copy(), q.copy(), 'C')[0]
             x, t = best_of(sb02md, args.min_time)
             row["slicot_ms"] = t; row["slicot_res"] = residual(a, b, q, r, x)
-            x, t = best_of(lambda: slycot.sb02od(n, m, a.copy(), b.copy(), q.copy(), r.copy(), 'C')[0], args.min_time)
-            row["sb02od_ms"] = t; row["sb02od_res"] = residual(a, b, q, r, x)
+            if n <= args.sb02od_max_n:
+                x, t = best_of(lambda: slycot.sb02od(n, m, a.copy(), b.copy(), q.copy(), r.copy(), 'C')[0], args.min_time)
+                row["sb02od_ms"] = t; row["sb02od_res"] = residual(a, b, q, r, x)
+            else:
+                row["sb02od_ms"] = float("nan"); row["sb02od_res"] = float("nan")
         rows.append(row)
         print(json.dumps(row))
     nan = float("nan")

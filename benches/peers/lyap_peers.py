@@ -27,6 +27,7 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--sizes", type=int, nargs="+", default=[100, 200, 400, 800])
     p.add_argument("--min-time", type=float, default=0.3)
+    p.add_argument("--threads", type=int, default=1, help="flexspace --threads (the peers' BLAS threads: OPENBLAS_NUM_THREADS of the environment)")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     try:
@@ -46,7 +47,7 @@ def main():
         for method in ["auto", "schur"]:
             ts, x, route = [], None, None
             for _ in range(5 if n <= 200 else 3):
-                out = subprocess.run([args.flexspace, "lyapunov", "--a", fa, "--q", fq, "--method", method, "--json"],
+                out = subprocess.run([args.flexspace, "lyapunov", "--a", fa, "--q", fq, "--method", method, "--json", "--threads", str(args.threads)],
                                      check=True, capture_output=True, text=True).stdout
                 v = json.loads(out); ts.append(v["timings_ms"]["solve"]); x = np.array(v["x"]); route = v["route"]
             row[f"flexspace_{method}_ms"] = float(np.median(ts))

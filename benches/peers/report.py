@@ -319,9 +319,12 @@ TAIL = (
 ONE_THREAD = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
-def run(cmd, cwd=root):
+TWO_THREADS = {**os.environ, "OPENBLAS_NUM_THREADS": "2", "OMP_NUM_THREADS": "2", "MKL_NUM_THREADS": "2"}
+
+
+def run(cmd, cwd=root, env=ONE_THREAD):
     t = time.perf_counter()
-    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=ONE_THREAD)
+    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env)
     dt = time.perf_counter() - t
     out = r.stdout.strip()
     if r.returncode != 0:
@@ -351,9 +354,22 @@ def main():
         ("Numerical controllability (NumPy Kalman rank, SLICOT AB01ND via slycot)",
          "Seeded pairs (random, hidden uncontrollable blocks under a random orthogonal similarity, timing family); the controllable dimension each finds and its time (flexspace: its bare staircase).",
          [py, f"{here}/control_peers.py", "--flexspace", fx, "--out", f"{a.out}/control", "--json-out", f"{a.out}/control/results.json"] + (["--min-time", "0.05"] if q else [])),
-        ("CARE (SciPy solve_continuous_are, SLICOT SB02MD via slycot)",
-         "Random A, m = max(n/10, 1), Q = R = I; medians of the solve alone; residuals by one NumPy definition.",
-         [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care", "--sizes"] + (["10", "50", "100"] if q else ["10", "50", "100", "200"])),
+        ("CARE (SciPy solve_continuous_are, SLICOT SB02MD and SB02OD via slycot), m = n/10",
+         "Random A, m = max(n/10, 1), Q = R = I; medians of the solve alone; residuals by one NumPy definition. Newton–Kleinman from n = 200, SciPy and SB02OD above n = 400 left out (seconds to minutes a solve).",
+         [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care", "--newton-max-n", "100", "--sizes"] + (["10", "50", "100"] if q else ["10", "50", "100", "200", "400", "800"])),
+        ("CARE, m = n/4",
+         "As above with m = n/4.",
+         [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care4", "--m-div", "4", "--newton-max-n", "100", "--sizes"] + (["100"] if q else ["100", "200", "400"])),
+        ("Lyapunov (SciPy solve_continuous_lyapunov, SLICOT SB03MD via slycot)",
+         "Stable random A (spectrum about -1.5), Q = LL^T + I; medians of the solve alone; flexspace's automatic route and its Bartels-Stewart route; residuals by one NumPy definition.",
+         [py, f"{here}/lyap_peers.py", "--flexspace", fx, "--out", f"{a.out}/lyap", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
+        ("CAREX forward errors (SciPy, SLICOT SB02MD and SB02OD)",
+         "The CAREX examples with a closed-form solution (Abels & Benner 1999, SLICOT BB01AD) over their parameter ranges; the reference X is the stabilizing solution of the data as written (every digit), computed in 60-digit arithmetic (mpmath) by Newton from the closed form.",
+         [py, f"{here}/carex_peers.py", "--flexspace", fx, "--out", f"{a.out}/carex"]),
+        ("Two threads: CARE (m = n/10) and Lyapunov",
+         "The same problems with `flexspace --threads 2` and the peers' BLAS on two threads (`OPENBLAS_NUM_THREADS=2`); compare with the one-thread sections above.",
+         [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care2", "--threads", "2", "--newton-max-n", "0", "--sizes"] + (["100"] if q else ["200", "400", "800"]),
+         [py, f"{here}/lyap_peers.py", "--flexspace", fx, "--out", f"{a.out}/lyap2", "--threads", "2", "--sizes"] + (["200"] if q else ["400", "800"])),
         ("DARE (SciPy solve_discrete_are, SLICOT SB02OD via slycot) and the DAREX forward errors",
          "Random A (standard normal over sqrt(n)), m = n/10, Q = R = I; medians; flexspace's time is the whole `flexspace dare --json` process (start-up and file reading included), the peers' the call alone; residuals by one NumPy definition; then the DAREX examples with a closed-form X (Abels–Benner), forward errors.",
          [py, f"{here}/dare_peers.py", "--flexspace", fx, "--out", f"{a.out}/dare", "--sizes"] + (["50", "100"] if q else ["50", "100", "200", "400"])),
@@ -365,9 +381,13 @@ def main():
          [py, f"{here}/orbit_peers.py"]),
     ]
     parts = []
-    for title, what, cmd in sections:
+    for title, what, cmd, *more in sections:
         print(f"== {title}", file=sys.stderr)
-        out, dt = run(cmd)
+        if title.startswith("Two threads"):
+            outs = [run(c, env=TWO_THREADS) for c in [cmd] + more]
+            out, dt = "\n\n".join(o for o, _ in outs), sum(d for _, d in outs)
+        else:
+            out, dt = run(cmd)
         if title.startswith("ODE"):
             r = subprocess.run([fx, "simulate", "scenarios/eq4_26.toml", "--json"], cwd=root, capture_output=True, text=True)
             if r.returncode == 0:
@@ -381,7 +401,7 @@ def main():
             if c == py:
                 return "python"
             return os.path.relpath(c, root) if os.path.isabs(c) else c
-        shown = " ".join(show(c) for c in cmd)
+        shown = "`; `".join(" ".join(show(c) for c in c2) for c2 in [cmd] + more)
         parts.append(f"## {title}\n\n{what}\n\n`{shown}` ({dt:.0f} s)\n\n```\n{out}\n```\n")
     cpu = ""
     try:
@@ -389,12 +409,14 @@ def main():
             cpu = next((l.split(":", 1)[1].strip() for l in f if l.startswith("model name")), "")
     except OSError:
         pass
-    vers = subprocess.run([py, "-c", "import numpy, scipy; import importlib.metadata as m; print('numpy', numpy.__version__, 'scipy', scipy.__version__, 'control', m.version('control'), 'slycot', m.version('slycot'))"], capture_output=True, text=True).stdout.strip()
+    vers = subprocess.run([py, "-c", "import numpy, scipy; import importlib.metadata as m; print('numpy', numpy.__version__, 'scipy', scipy.__version__, 'control', m.version('control'), 'slycot', m.version('slycot'), 'mpmath', m.version('mpmath'))"], capture_output=True, text=True).stdout.strip()
     head = (f"# Benchmarks: flexspace beside its peers\n\nWritten by `benches/peers/all.sh{' --quick' if q else ''}` on "
             f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC; {platform.machine()}, {os.cpu_count()} cores, {cpu}; "
             f"{vers}; {subprocess.run([fx, '--version'], capture_output=True, text=True).stdout.strip()}.\n\n"
             "Every peer's BLAS runs on one thread (`OPENBLAS_NUM_THREADS=1`), as flexspace's dense "
-            "kernels do. Run with nothing else on the machine. These machines are noisy (repeat runs vary by about "
+            "kernels do by default, except in the two-thread section, where both sides run on two "
+            "(`--threads 2`, `OPENBLAS_NUM_THREADS=2`), and the whole-process section, which says its own. "
+            "Run with nothing else on the machine. These machines are noisy (repeat runs vary by about "
             "±20 %): compare the columns of one run, "
             "not runs with each other. The last section (flexspace alone, and recorded side-by-side "
             "runs) holds the criterion figures (`cargo bench`), runs recorded with the individual "

@@ -51,13 +51,16 @@
 //! computed from the data as given. A solution whose closed loop is not stable is never
 //! returned: [`ControlError::NotStabilizing`].
 
-use faer::linalg::solvers::{Solve, SolveLstsq};
-use faer::{c64, Mat, MatRef, Side};
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat, MatRef, Par, Side};
 use serde::Serialize;
 
 use super::ControlError;
 use crate::linalg::lyapunov::lyapunov_direction;
-use crate::linalg::{check_finite, dense_eigenvalues, lyapunov, LinalgError, SymmetricInverse};
+use crate::linalg::{
+    check_finite, dense_eigenvalues, dense_eigenvalues_par, lstsq, lyapunov, mul, LinalgError,
+    SymmetricInverse,
+};
 
 /// How to solve.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -88,6 +91,10 @@ pub struct CareOptions {
     pub max_iter: usize,
     /// Newton refinement steps after the sign method (default 2; 0 for none).
     pub refine_steps: usize,
+    /// Threads for the sign iteration's inverses, the Newton steps' Lyapunov solves, the
+    /// residuals and the closed-loop eigenvalues (default one; see [`crate::threads`]). The
+    /// Schur method's Schur form and its reordering run on one.
+    pub threads: crate::Threads,
 }
 
 impl Default for CareOptions {
@@ -97,6 +104,7 @@ impl Default for CareOptions {
             tol: None,
             max_iter: 100,
             refine_steps: 2,
+            threads: crate::Threads::default(),
         }
     }
 }
@@ -223,6 +231,8 @@ pub(super) struct Reduced {
     r: Mat<f64>,
     /// B (for GX = B(R⁻¹BᵀX), which keeps the cancellation inside the small factor)
     b: Mat<f64>,
+    /// faer's parallelism for the O(n³) work on these data (one thread from `reduce`)
+    pub(super) par: Par,
 }
 
 /// Solves the CARE `AᵀX + XA − (XB + N)R⁻¹(BᵀX + Nᵀ) + Q = 0` for its stabilizing solution.
@@ -249,7 +259,8 @@ pub fn care(
         r,
         cross,
     )?;
-    let red = reduce(a, b, q, r, cross)?;
+    let mut red = reduce(a, b, q, r, cross)?;
+    red.par = opts.threads.par();
     // stabilizability, detectability and the Hamiltonian's spectrum are not tested up front
     // (O(n⁴) PBH and a 2n eigenvalue problem, 3× the whole solve at n = 200): a stabilizing
     // solution found and verified (residual, stable closed loop off the axis) proves them; on
@@ -474,7 +485,7 @@ fn finish(
     }
     let kk = gain(red, &x);
     let acl = a - b * &kk;
-    let ev = dense_eigenvalues(acl.as_ref())?;
+    let ev = dense_eigenvalues_par(acl.as_ref(), red.par)?;
     let worst = ev
         .iter()
         .copied()
@@ -557,6 +568,7 @@ pub(super) fn reduce(
         rinv_nt,
         r: r.to_owned(),
         b: b.to_owned(),
+        par: Par::Seq,
     })
 }
 
@@ -575,7 +587,7 @@ fn g_times(red: &Reduced, x: &Mat<f64>) -> Mat<f64> {
 
 /// The residual of the reduced equation, `ÃᵀX + XÃ − XGX + Q̃`.
 fn reduced_residual(red: &Reduced, x: &Mat<f64>) -> Mat<f64> {
-    let ax = red.a_t.transpose() * x;
+    let ax = mul(red.a_t.transpose(), x.as_ref(), red.par);
     let xb = x * &red.b;
     let xgx = &xb * (&red.rinv_bt * x);
     sym(&(&ax + ax.transpose() - &xgx + &red.q_t))
@@ -595,7 +607,7 @@ fn relative_residual(
         Some(nn) => x * b + nn,
         None => x * b,
     };
-    let ax = a.transpose() * x;
+    let ax = mul(a.transpose(), x.as_ref(), red.par);
     let res = &ax + ax.transpose() - &xb_n * &k + q;
     let den = frob(q) + 2.0 * frob(a) * frob(x.as_ref()) + frob(xb_n.as_ref()) * frob(k.as_ref());
     if den == 0.0 {
@@ -912,7 +924,7 @@ fn stable_subspace_solution(
         iterations,
     };
     let mut w = hamiltonian_times_j(red, c);
-    let mut inv = SymmetricInverse::new(2 * n);
+    let mut inv = SymmetricInverse::new(2 * n, red.par);
     let mut it = 0;
     let mut scaling = true;
     let mut last = f64::INFINITY;
@@ -984,8 +996,7 @@ fn stable_subspace_solution(
         let v = z[(i, j)];
         -(if i == j { v + 1.0 } else { v })
     });
-    let x = lhs.qr().solve_lstsq(rhs);
-    let x = Mat::from_fn(n, n, |i, j| x[(i, j)]);
+    let x = lstsq(lhs, rhs, red.par);
     check_finite(x.as_ref(), "CARE solution")?;
     Ok((sym(&x), it))
 }
@@ -993,7 +1004,9 @@ fn stable_subspace_solution(
 /// Whether Ã − GX is stable.
 fn stabilizing(red: &Reduced, x: &Mat<f64>) -> Result<bool, ControlError> {
     let ak = &red.a_t - g_times(red, x);
-    Ok(dense_eigenvalues(ak.as_ref())?.iter().all(|z| z.re < 0.0))
+    Ok(dense_eigenvalues_par(ak.as_ref(), red.par)?
+        .iter()
+        .all(|z| z.re < 0.0))
 }
 
 /// One Newton step from X with exact line search: (X + tN, t).
@@ -1005,8 +1018,9 @@ fn newton_step(
 ) -> Result<(Mat<f64>, f64), ControlError> {
     let ak = &red.a_t - g_times(red, x);
     // (Ã − GX)ᵀ N + N (Ã − GX) + R(X) = 0
-    let nstep = lyapunov_direction(ak.as_ref(), rx.as_ref())?.x;
-    let v = sym(&(&nstep * &red.g * &nstep));
+    let nstep = lyapunov_direction(ak.as_ref(), rx.as_ref(), red.par)?.x;
+    let ng = mul(nstep.as_ref(), red.g.as_ref(), red.par);
+    let v = sym(&mul(ng.as_ref(), nstep.as_ref(), red.par));
     // f(t) = ‖(1 − t)R − t²V‖²: α(1 − t)² − 2β t²(1 − t) + γ t⁴
     let dot = |p: &Mat<f64>, q: &Mat<f64>| -> f64 {
         let mut s = 0.0;

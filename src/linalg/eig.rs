@@ -156,9 +156,11 @@ pub fn eigenvalues_by_blocks(
         let ev = if m == 1 {
             vec![c64::new(block[(0, 0)], 0.0)]
         } else {
-            scaled_eigenvalues(block.as_ref()).map_err(|_| LinalgError::NoConvergence {
-                what: "eigenvalue iteration",
-                block: Some(b),
+            scaled_eigenvalues(block.as_ref(), faer::Par::Seq).map_err(|_| {
+                LinalgError::NoConvergence {
+                    what: "eigenvalue iteration",
+                    block: Some(b),
+                }
             })?
         };
         eigenvalues.push(ev);
@@ -175,6 +177,14 @@ pub fn eigenvalues_by_blocks(
 /// # Errors
 /// [`LinalgError::NotSquare`], [`LinalgError::NonFinite`], [`LinalgError::NoConvergence`].
 pub fn dense_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, LinalgError> {
+    dense_eigenvalues_par(a, faer::Par::Seq)
+}
+
+/// [`dense_eigenvalues`] at faer parallelism `par`.
+pub(crate) fn dense_eigenvalues_par(
+    a: faer::MatRef<'_, f64>,
+    par: faer::Par,
+) -> Result<Vec<c64>, LinalgError> {
     if a.nrows() != a.ncols() {
         return Err(LinalgError::NotSquare {
             what: "matrix",
@@ -186,7 +196,7 @@ pub fn dense_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, LinalgErr
     if a.nrows() == 0 {
         return Ok(Vec::new());
     }
-    scaled_eigenvalues(a).map_err(|_| LinalgError::NoConvergence {
+    scaled_eigenvalues(a, par).map_err(|_| LinalgError::NoConvergence {
         what: "eigenvalue iteration",
         block: None,
     })
@@ -194,12 +204,36 @@ pub fn dense_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, LinalgErr
 
 /// faer's eigenvalues of `a` scaled by an exact power of two into `[0.5, 1)` and scaled back
 /// (see `pow2_exponent`: the same equilibration as the SVD).
-fn scaled_eigenvalues(a: faer::MatRef<'_, f64>) -> Result<Vec<c64>, faer::linalg::evd::EvdError> {
+fn scaled_eigenvalues(
+    a: faer::MatRef<'_, f64>,
+    par: faer::Par,
+) -> Result<Vec<c64>, faer::linalg::evd::EvdError> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::{evd_real, evd_scratch, ComputeEigenvectors};
     let k = pow2_exponent(max_abs(a));
     let scaled = super::scaled_by_pow2(a, k);
-    Ok(scaled
-        .eigenvalues()?
-        .into_iter()
-        .map(|z| c64::new(ldexp(z.re, -k), ldexp(z.im, -k)))
+    let n = a.nrows();
+    let mut re = faer::diag::Diag::<f64>::zeros(n);
+    let mut im = faer::diag::Diag::<f64>::zeros(n);
+    let mut mem = MemBuffer::new(evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::No,
+        ComputeEigenvectors::No,
+        par,
+        Default::default(),
+    ));
+    evd_real(
+        scaled.as_ref(),
+        re.as_mut(),
+        im.as_mut(),
+        None,
+        None,
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )?;
+    let (re, im) = (re.column_vector(), im.column_vector());
+    Ok((0..n)
+        .map(|i| c64::new(ldexp(re[i], -k), ldexp(im[i], -k)))
         .collect())
 }

@@ -25,7 +25,6 @@
 //! [`SIGN_ACCEPT`]; otherwise (A not stable, or too non-normal) it solves by Bartels–Stewart.
 
 use faer::linalg::matmul::triangular::BlockStructure;
-use faer::linalg::solvers::DenseSolveCore;
 use faer::{Accum, Mat, MatRef, Par};
 use nalgebra::DMatrix;
 
@@ -54,12 +53,18 @@ pub enum LyapunovMethod {
 pub struct LyapunovOptions {
     /// The route.
     pub method: LyapunovMethod,
+    /// Threads for the sign route's inverses and products (default one; see
+    /// [`crate::threads`]). Bartels–Stewart runs on one.
+    pub threads: crate::Threads,
 }
 
 impl LyapunovOptions {
     /// Options with the given method.
     pub fn with_method(method: LyapunovMethod) -> Self {
-        LyapunovOptions { method }
+        LyapunovOptions {
+            method,
+            ..Default::default()
+        }
     }
 }
 
@@ -104,7 +109,7 @@ pub fn lyapunov_with(
     opts: &LyapunovOptions,
 ) -> Result<MatrixEquationOutcome, LinalgError> {
     check(a, q)?;
-    solve(a, q, opts.method, None)
+    solve(a, q, opts.method, None, opts.threads.par())
 }
 
 /// [`lyapunov`] for the direction of a Newton step: the sign iteration stops once its
@@ -116,9 +121,10 @@ pub fn lyapunov_with(
 pub(crate) fn lyapunov_direction(
     a: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
+    par: Par,
 ) -> Result<MatrixEquationOutcome, LinalgError> {
     check(a, q)?;
-    solve(a, q, LyapunovMethod::Auto, Some(DIRECTION_STOP))
+    solve(a, q, LyapunovMethod::Auto, Some(DIRECTION_STOP), par)
 }
 
 /// The sign iteration's stop for a Newton direction (see [`lyapunov_direction`]).
@@ -164,12 +170,14 @@ fn check(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(), LinalgError> {
 }
 
 /// The solve on checked data; `direction`: the sign iteration's early stop for a Newton
-/// direction (and the looser acceptance that goes with it), `None` for full accuracy.
+/// direction (and the looser acceptance that goes with it), `None` for full accuracy; `par`:
+/// the sign route's parallelism.
 fn solve(
     a: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
     method: LyapunovMethod,
     direction: Option<f64>,
+    par: Par,
 ) -> Result<MatrixEquationOutcome, LinalgError> {
     let accept = if direction.is_some() {
         DIRECTION_ACCEPT
@@ -185,9 +193,9 @@ fn solve(
         LyapunovMethod::BartelsStewart => false,
     };
     if try_sign {
-        match sign(an.as_ref(), qn.as_ref(), direction) {
+        match sign(an.as_ref(), qn.as_ref(), direction, par) {
             Some((x, iterations)) => {
-                let relative_residual = residual(a, q, &x);
+                let relative_residual = residual(a, q, &x, par);
                 if method == LyapunovMethod::Sign
                     || (relative_residual.is_finite() && relative_residual <= accept)
                 {
@@ -211,7 +219,7 @@ fn solve(
     let (x, min_pivot) = bartels_stewart(an.as_ref(), qn.as_ref())?;
     finite(&x)?;
     Ok(MatrixEquationOutcome {
-        relative_residual: residual(a, q, &x),
+        relative_residual: residual(a, q, &x, Par::Seq),
         x,
         route: MatrixEquationRoute::BartelsStewart { min_pivot },
     })
@@ -230,9 +238,9 @@ fn finite(x: &Mat<f64>) -> Result<(), LinalgError> {
 }
 
 /// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)`.
-fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>) -> f64 {
+fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>, par: Par) -> f64 {
     let n = a.nrows();
-    let xa = x * a;
+    let xa = super::mul(x.as_ref(), a, par);
     let res = Mat::<f64>::from_fn(n, n, |i, j| xa[(j, i)] + xa[(i, j)] + q[(i, j)]);
     let den = 2.0 * a.norm_l2() * x.norm_l2() + q.norm_l2();
     if den == 0.0 {
@@ -244,27 +252,58 @@ fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>) -> f64 {
 
 /// The sign iteration of the module doc: (X, steps), or `None` when Aₖ does not reach −I (A not
 /// stable, an eigenvalue on the axis, or a singular iterate). `early`: stop in the quadratic
-/// phase at a change of at most this size.
-fn sign(a: MatRef<'_, f64>, q: MatRef<'_, f64>, early: Option<f64>) -> Option<(Mat<f64>, usize)> {
+/// phase at a change of at most this size; `par`: the parallelism of the LU, the inverse and
+/// the products.
+fn sign(
+    a: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    early: Option<f64>,
+    par: Par,
+) -> Option<(Mat<f64>, usize)> {
+    use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+    use faer::linalg::lu::partial_pivoting::{factor, inverse};
     let n = a.nrows();
     let mut ak = a.to_owned();
     let mut qk = q.to_owned();
     let mut y = Mat::<f64>::zeros(n, n);
     let mut z = Mat::<f64>::zeros(n, n);
+    // the LU in place, its permutation and the inverse: kept across steps
+    let mut lu = Mat::<f64>::zeros(n, n);
+    let mut inv = Mat::<f64>::zeros(n, n);
+    let (mut perm, mut perm_inv) = (vec![0usize; n], vec![0usize; n]);
+    let mut mem = MemBuffer::new(StackReq::any_of(&[
+        factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()),
+        inverse::inverse_scratch::<usize, f64>(n, par),
+    ]));
     let mut scaling = true;
     let mut last = f64::INFINITY;
     for it in 1..=SIGN_CAP {
-        let lu = ak.partial_piv_lu();
-        let u = lu.U();
+        lu.copy_from(&ak);
+        let (_, p) = factor::lu_in_place(
+            lu.as_mut(),
+            &mut perm,
+            &mut perm_inv,
+            par,
+            MemStack::new(&mut mem),
+            Default::default(),
+        );
         let mut logdet = 0.0;
         for i in 0..n {
-            let d = u[(i, i)].abs();
+            let d = lu[(i, i)].abs();
             if d == 0.0 || !d.is_finite() {
                 return None;
             }
             logdet += d.ln();
         }
-        let inv = lu.inverse();
+        // L (unit lower) and U share the in-place factor; each inverse reads its own triangle
+        inverse::inverse(
+            inv.as_mut(),
+            lu.as_ref(),
+            lu.as_ref(),
+            p,
+            par,
+            MemStack::new(&mut mem),
+        );
         let c = if scaling {
             (logdet / n as f64).exp()
         } else {
@@ -277,7 +316,7 @@ fn sign(a: MatRef<'_, f64>, q: MatRef<'_, f64>, early: Option<f64>) -> Option<(M
             qk.as_ref(),
             inv.as_ref(),
             1.0,
-            Par::Seq,
+            par,
         );
         faer::linalg::matmul::triangular::matmul(
             z.as_mut(),
@@ -288,7 +327,7 @@ fn sign(a: MatRef<'_, f64>, q: MatRef<'_, f64>, early: Option<f64>) -> Option<(M
             y.as_ref(),
             BlockStructure::Rectangular,
             1.0,
-            Par::Seq,
+            par,
         );
         for j in 0..n {
             for i in j..n {

@@ -18,6 +18,7 @@ pub use charpoly::{
     charpoly, leverrier, CharpolyMethod, CharpolyOptions, CharpolyOutcome, LeverrierOutcome,
     LEVERRIER_MAX_ORDER,
 };
+pub(crate) use eig::dense_eigenvalues_par;
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
 pub use lyapunov::{
     lyapunov, lyapunov_with, LyapunovMethod, LyapunovOptions, SIGN_ACCEPT, SIGN_MIN_ORDER,
@@ -225,6 +226,60 @@ pub(crate) fn serialize_pairs<S: serde::Serializer>(
 /// The serializer's.
 pub(crate) fn serialize_pair<S: serde::Serializer>(z: &faer::c64, s: S) -> Result<S::Ok, S::Error> {
     serde::Serialize::serialize(&[z.re, z.im], s)
+}
+
+/// `a · b` by faer's matmul at parallelism `par`.
+pub(crate) fn mul(
+    a: faer::MatRef<'_, f64>,
+    b: faer::MatRef<'_, f64>,
+    par: faer::Par,
+) -> faer::Mat<f64> {
+    let mut c = faer::Mat::zeros(a.nrows(), b.ncols());
+    faer::linalg::matmul::matmul(c.as_mut(), faer::Accum::Replace, a, b, 1.0, par);
+    c
+}
+
+/// The least-squares solution of `a x = rhs` (a tall, full column rank) by faer's Householder
+/// QR (no pivoting) at parallelism `par`: `a.ncols() × rhs.ncols()`.
+pub(crate) fn lstsq(
+    mut a: faer::Mat<f64>,
+    mut rhs: faer::Mat<f64>,
+    par: faer::Par,
+) -> faer::Mat<f64> {
+    use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+    use faer::linalg::qr::no_pivoting::{factor, solve};
+    let (m, n, k) = (a.nrows(), a.ncols(), rhs.ncols());
+    let bs = factor::recommended_block_size::<f64>(m, n);
+    let mut coeff = faer::Mat::<f64>::zeros(bs, m.min(n));
+    let mut mem = MemBuffer::new(StackReq::any_of(&[
+        factor::qr_in_place_scratch::<f64>(m, n, bs, par, Default::default()),
+        solve::solve_lstsq_in_place_scratch::<f64>(m, n, bs, k, par),
+    ]));
+    factor::qr_in_place(
+        a.as_mut(),
+        coeff.as_mut(),
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    );
+    // the Householder basis (unit lower trapezoidal) and R apart, as faer's `Qr` keeps them
+    let size = m.min(n);
+    let r = faer::Mat::<f64>::from_fn(size, n, |i, j| if i <= j { a[(i, j)] } else { 0.0 });
+    for j in 0..n {
+        for i in 0..=j.min(m - 1) {
+            a[(i, j)] = if i == j { 1.0 } else { 0.0 };
+        }
+    }
+    solve::solve_lstsq_in_place_with_conj(
+        a.as_ref(),
+        coeff.as_ref(),
+        r.as_ref(),
+        faer::Conj::No,
+        rhs.as_mut(),
+        par,
+        MemStack::new(&mut mem),
+    );
+    faer::Mat::from_fn(n, k, |i, j| rhs[(i, j)])
 }
 
 /// Largest absolute entry.

@@ -16,6 +16,7 @@ pub(crate) struct SymmetricInverse {
     fwd: Vec<usize>,
     bwd: Vec<usize>,
     mem: MemBuffer,
+    par: Par,
     li: Mat<f64>,
     m: Mat<f64>,
     v: Mat<f64>,
@@ -23,8 +24,8 @@ pub(crate) struct SymmetricInverse {
 }
 
 impl SymmetricInverse {
-    /// Work arrays for order n.
-    pub(crate) fn new(n: usize) -> Self {
+    /// Work arrays for order n; the factorization and products run at faer parallelism `par`.
+    pub(crate) fn new(n: usize, par: Par) -> Self {
         let z = || Mat::<f64>::zeros(n, n);
         SymmetricInverse {
             factor: z(),
@@ -33,9 +34,10 @@ impl SymmetricInverse {
             bwd: vec![0; n],
             mem: MemBuffer::new(cholesky_in_place_scratch::<usize, f64>(
                 n,
-                Par::Seq,
+                par,
                 Default::default(),
             )),
+            par,
             li: z(),
             m: z(),
             v: z(),
@@ -74,7 +76,7 @@ impl SymmetricInverse {
             self.subdiag.as_mut(),
             &mut self.fwd,
             &mut self.bwd,
-            Par::Seq,
+            self.par,
             stack,
             Default::default(),
         );
@@ -109,7 +111,7 @@ impl SymmetricInverse {
         faer::linalg::triangular_inverse::invert_unit_lower_triangular(
             self.li.as_mut(),
             f.as_ref(),
-            Par::Seq,
+            self.par,
         );
         let li = &mut self.li;
         for i in 0..n {
@@ -149,7 +151,7 @@ impl SymmetricInverse {
             m.as_ref(),
             BlockStructure::TriangularLower,
             1.0,
-            Par::Seq,
+            self.par,
         );
         // mirror the lower triangle and undo the permutation: W⁻¹ = Pᵀ V' P
         let (v, out, fwd) = (&self.v, &mut self.out, &self.fwd);
@@ -180,14 +182,22 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
-        for n in [1usize, 2, 3, 7, 40, 129] {
+        // one thread, and (with the `parallel` feature) two on an order where faer splits work
+        let pars = [Par::Seq, crate::Threads::new(2).par()];
+        for (n, par) in [1usize, 2, 3, 7, 40, 129, 300]
+            .into_iter()
+            .flat_map(|n| pars.map(|p| (n, p)))
+        {
             let a = Mat::<f64>::from_fn(n, n, |_, _| rnd());
             let w = &a + a.transpose();
-            let mut inv = SymmetricInverse::new(n);
+            let mut inv = SymmetricInverse::new(n, par);
             let (v, logdet) = inv.invert(w.as_ref()).unwrap();
             let v = v.to_owned();
             let res = (&w * &v - Mat::<f64>::identity(n, n)).norm_l2();
-            assert!(res < 1e-10 * (n as f64), "n = {n}: ‖WV − I‖ = {res:e}");
+            assert!(
+                res < 1e-10 * (n as f64),
+                "n = {n} ({par:?}): ‖WV − I‖ = {res:e}"
+            );
             let lu = w.partial_piv_lu();
             let u = lu.U();
             let ld: f64 = (0..n).map(|i| u[(i, i)].abs().ln()).sum();
@@ -198,7 +208,7 @@ mod tests {
         }
         // one workspace for a sequence: a matrix with 2 × 2 pivots, then a diagonal one
         // (nothing of the first factorization may leak into the second)
-        let mut inv = SymmetricInverse::new(4);
+        let mut inv = SymmetricInverse::new(4, Par::Seq);
         let two = Mat::<f64>::from_fn(4, 4, |i, j| if i + j == 3 { 1.0 } else { 0.0 });
         let diag = Mat::<f64>::from_fn(4, 4, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 });
         for w in [&two, &diag, &two, &diag] {
@@ -209,10 +219,10 @@ mod tests {
         // a matrix Bunch–Kaufman must pivot in 2 × 2 blocks: zero diagonal
         let w = Mat::<f64>::from_fn(4, 4, |i, j| if i + j == 3 { 1.0 + i as f64 } else { 0.0 });
         let w = &w + w.transpose();
-        let mut inv = SymmetricInverse::new(4);
+        let mut inv = SymmetricInverse::new(4, Par::Seq);
         let v = inv.invert(w.as_ref()).unwrap().0.to_owned();
         assert!((&w * &v - Mat::<f64>::identity(4, 4)).norm_l2() < 1e-14);
-        assert!(SymmetricInverse::new(3)
+        assert!(SymmetricInverse::new(3, Par::Seq)
             .invert(Mat::<f64>::zeros(3, 3).as_ref())
             .is_none());
     }

@@ -23,8 +23,9 @@ use commands::*;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Threads the kernels may use (0: every core the machine offers). So far the Matrix Market
-    /// reader's number parsing uses them; results do not depend on the number.
+    /// Threads the kernels may use (0: every core the machine offers): the Matrix Market
+    /// reader's number parsing (results do not depend on the number) and the dense work of
+    /// care, lqr, lyapunov and dare (results agree to rounding).
     #[arg(long, global = true, default_value_t = 1, value_name = "N")]
     threads: usize,
 }
@@ -144,6 +145,9 @@ fn main() -> ExitCode {
     // output), and a closed pipe (`| head`) ends the program quietly instead of panicking.
     let mut out = String::new();
     input::set_threads(cli.threads);
+    // what the kernels leave to faer's defaults follows `--threads` too (faer's own default with
+    // its rayon feature would be every core)
+    faer::set_global_parallelism(input::threads().par());
     match run(cli.command, &mut out) {
         Ok(code) => output::write_stdout(&out, code),
         Err(e) => {

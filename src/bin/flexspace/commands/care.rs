@@ -50,7 +50,7 @@ impl MethodArg {
 
     /// The library's options for this method.
     pub fn options(self) -> CareOptions {
-        match self {
+        let mut o = match self {
             MethodArg::Newton => CareOptions::newton_kleinman(None),
             MethodArg::Sign => CareOptions::default(),
             MethodArg::Schur => {
@@ -58,7 +58,9 @@ impl MethodArg {
                 o.method = CareMethod::Schur;
                 o
             }
-        }
+        };
+        o.threads = crate::input::threads();
+        o
     }
 }
 

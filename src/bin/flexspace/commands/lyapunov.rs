@@ -105,11 +105,9 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let q = read_dense(&args.q)?;
     let read = ms(t0);
     let t1 = Instant::now();
-    let sol = flexspace::linalg::lyapunov_with(
-        a.as_ref(),
-        q.as_ref(),
-        &LyapunovOptions::with_method(args.method.library()),
-    )?;
+    let mut opts = LyapunovOptions::with_method(args.method.library());
+    opts.threads = crate::input::threads();
+    let sol = flexspace::linalg::lyapunov_with(a.as_ref(), q.as_ref(), &opts)?;
     let solve = ms(t1);
     // X goes to the file (written whole: a failure leaves no partial file) or into the output
     let x_file = match &args.out {
