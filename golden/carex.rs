@@ -160,8 +160,10 @@ fn carex_2_4_over_its_range() {
             &m(2, 2, &[x1, x2, x2, x1]),
         );
         println!("CAREX 2.4 eps = {d:e}: error {e:.1e}, residual {r:.1e}");
+        // with the double-double refinement (the default at this order) at working accuracy
+        // over the whole range; a working-precision residual alone leaves 10⁻⁹ at ε = 10⁻⁷
         assert!(
-            e <= 100.0 * f64::EPSILON / d && r <= 1e-14,
+            e <= 8.0 * f64::EPSILON && r <= 1e-14,
             "2.4 eps {d:e}: {e:e} {r:e}"
         );
     }

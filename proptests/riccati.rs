@@ -548,3 +548,179 @@ fn overflowing_data_is_refused_not_returned_with_nan() {
         Err(e) => assert!(!e.to_string().is_empty()),
     }
 }
+
+/// A CAREX example whose data are exact in double (the parameter a power of two) with its
+/// closed-form solution (Abels & Benner 1999; the formulas of SLICOT BB01AD) evaluated here:
+/// (A, B, Q, R, X).
+type CarexCase = (Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>, Mat<f64>);
+
+fn carex_exact(family: u8, j: i32) -> CarexCase {
+    let m2 = |v: [[f64; 2]; 2]| Mat::from_fn(2, 2, |i, k| v[i][k]);
+    let col = |v: [f64; 2]| Mat::from_fn(2, 1, |i, _| v[i]);
+    match family {
+        // 2.1: A = diag(1, −2), B = [ε; 0], Q = [1 1; 1 1], R = 1
+        1 => {
+            let e = 2f64.powi(-j);
+            let s = (1.0 + e * e).sqrt();
+            let x12 = 1.0 / (2.0 + s);
+            let x = m2([
+                [(1.0 + s) / e / e, x12],
+                [x12, (1.0 - e * x12) * (1.0 + e * x12) / 4.0],
+            ]);
+            (
+                m2([[1.0, 0.0], [0.0, -2.0]]),
+                col([e, 0.0]),
+                m2([[1.0, 1.0], [1.0, 1.0]]),
+                Mat::identity(1, 1),
+                x,
+            )
+        }
+        // 2.3: A = [0 ε; 0 0], B = [0; 1], Q = I, R = 1
+        3 => {
+            let e = 2f64.powi(j);
+            let s = (1.0 + 2.0 * e).sqrt();
+            (
+                m2([[0.0, e], [0.0, 0.0]]),
+                col([0.0, 1.0]),
+                Mat::identity(2, 2),
+                Mat::identity(1, 1),
+                m2([[s / e, 1.0], [1.0, s]]),
+            )
+        }
+        // 2.4: A = [1+ε 1; 1 1+ε], B = R = I, Q = ε²I: an ill-conditioned Hamiltonian as ε → 0
+        4 => {
+            let e = 2f64.powi(-j);
+            let t = 1.0 + e;
+            let x11 = (2.0 * t + 2f64.sqrt() * ((t * t + 1.0).sqrt() + e)) / 2.0;
+            let x12 = x11 / (x11 - t);
+            (
+                m2([[t, 1.0], [1.0, t]]),
+                Mat::identity(2, 2),
+                Mat::from_fn(2, 2, |i, k| if i == k { e * e } else { 0.0 }),
+                Mat::identity(2, 2),
+                m2([[x11, x12], [x12, x11]]),
+            )
+        }
+        // 2.5: Hamiltonian eigenvalues ±ε ± i; X = [2 1; 1 1] for every ε
+        _ => {
+            let e = 2f64.powi(-j);
+            let q = m2([
+                [4.0 * e - 11.0, 2.0 * e - 5.0],
+                [2.0 * e - 5.0, 2.0 * e - 2.0],
+            ]);
+            (
+                m2([[3.0 - e, 1.0], [4.0, 2.0 - e]]),
+                col([1.0, 1.0]),
+                q,
+                Mat::identity(1, 1),
+                m2([[2.0, 1.0], [1.0, 1.0]]),
+            )
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(cases(64))]
+
+    /// The extended-precision refinement (double-double residuals, the default at these
+    /// orders) takes every method to the closed-form solution at working precision on the
+    /// CAREX examples over their parameter ranges — including the ill-conditioned ends, where
+    /// a working-precision residual leaves errors of 10⁻¹¹ (2.4) to 10⁻⁹ (2.5). Bound: 16ε,
+    /// the closed form's own evaluation error (a few ε) and X's rounding.
+    #[test]
+    fn carex_closed_forms_to_working_precision(family in prop::sample::select(vec![1u8, 3, 4, 5]), j in 0i32..24, method in 0usize..3) {
+        let j = match family { 3 => j, 4 => j.min(23), _ => j.min(20) };
+        let (a, b, q, r, x) = carex_exact(family, j);
+        let mut o = match method {
+            0 => CareOptions::default(),
+            1 => { let mut o = CareOptions::default(); o.method = flexspace::control::CareMethod::Schur; o }
+            _ => CareOptions::newton_kleinman(None),
+        };
+        o.residual = flexspace::control::ResidualPrecision::Auto;
+        let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &o).unwrap();
+        let err = rel(&sol.x, &x);
+        prop_assert!(err <= 16.0 * f64::EPSILON, "CAREX 2.{family}, parameter 2^{j}, method {method}: forward error {err:e} ({} extended steps)", sol.extended_steps);
+        prop_assert!(sol.extended_steps <= flexspace::control::EXTENDED_STEPS);
+    }
+}
+
+#[test]
+fn extended_refinement_is_what_makes_the_ill_conditioned_case_accurate() {
+    use flexspace::control::ResidualPrecision;
+    // CAREX 2.4 at ε = 2⁻²⁰: working precision alone leaves a forward error far above ε
+    let (a, b, q, r, x) = carex_exact(4, 20);
+    let mut o = CareOptions::default();
+    o.residual = ResidualPrecision::Working;
+    let plain = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &o).unwrap();
+    o.residual = ResidualPrecision::DoubleDouble;
+    let dd = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &o).unwrap();
+    let (ep, ed) = (rel(&plain.x, &x), rel(&dd.x, &x));
+    assert_eq!(plain.extended_steps, 0);
+    assert!(
+        ep > 1e3 * f64::EPSILON,
+        "working precision already accurate ({ep:e}): the case no longer tests the refinement"
+    );
+    assert!(
+        ed <= 16.0 * f64::EPSILON && dd.extended_steps >= 1,
+        "double-double: {ed:e}, {} steps",
+        dd.extended_steps
+    );
+
+    // CAREX 3.2 (a ring of n = 40: A circulant −2, 1, 1; B = Q = R = I) above the automatic
+    // order, double-double by request; X circulant with eigenvalues λ + √(λ² + 1) at
+    // λ = −2 + 2cos(2πk/n), evaluated here by its cosine sums
+    let n = 40;
+    let a = Mat::<f64>::from_fn(n, n, |i, j| {
+        let d = (i + n - j) % n;
+        if d == 0 {
+            -2.0
+        } else if d == 1 || d == n - 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let th = 2.0 * std::f64::consts::PI / n as f64;
+    let c: Vec<f64> = (0..n)
+        .map(|d| {
+            (0..n)
+                .map(|k| {
+                    let l = -2.0 + 2.0 * (th * k as f64).cos();
+                    (l + (l * l + 1.0).sqrt()) * (th * (k * d) as f64).cos()
+                })
+                .sum::<f64>()
+                / n as f64
+        })
+        .collect();
+    let x = Mat::<f64>::from_fn(n, n, |i, j| c[(i + n - j) % n]);
+    let eye = Mat::<f64>::identity(n, n);
+    let dd = care(
+        a.as_ref(),
+        eye.as_ref(),
+        eye.as_ref(),
+        eye.as_ref(),
+        None,
+        &o,
+    )
+    .unwrap();
+    let err = rel(&dd.x, &x);
+    assert!(
+        err <= 64.0 * f64::EPSILON,
+        "CAREX 3.2, n = 40: forward error {err:e}"
+    );
+    o.residual = ResidualPrecision::Auto;
+    assert_eq!(
+        care(
+            a.as_ref(),
+            eye.as_ref(),
+            eye.as_ref(),
+            eye.as_ref(),
+            None,
+            &o
+        )
+        .unwrap()
+        .extended_steps,
+        0,
+        "n = 40 is above the automatic order"
+    );
+}

@@ -41,7 +41,10 @@ pub use pbh::{
     DistanceOutcome, PbhOutcome,
 };
 pub use place::{place, PlaceMethod, PlaceOptions, PlaceOutcome};
-pub use riccati::{care, CareMethod, CareOptions, CareOutcome, NewtonStep};
+pub use riccati::{
+    care, CareMethod, CareOptions, CareOutcome, NewtonStep, ResidualPrecision, DD_AUTO_MAX_ORDER,
+    EXTENDED_STEPS,
+};
 pub use second_order::{second_order_controllability, second_order_pair, SecondOrderOutcome};
 pub use staircase::{
     controllability, Arbiter, ControllabilityOptions, ControllabilityOutcome, RankDecision,

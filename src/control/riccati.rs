@@ -50,12 +50,26 @@
 //! terms as computed)
 //! computed from the data as given. A solution whose closed loop is not stable is never
 //! returned: [`ControlError::NotStabilizing`].
+//!
+//! # Extended-precision refinement
+//! A residual at working precision does not make X accurate: the error left is about the
+//! CARE's condition times ε (CAREX 2.4 at ε = 10⁻⁷, an ill-conditioned Hamiltonian, leaves
+//! 10⁻⁹ with every residual at 10⁻¹⁶). With [`ResidualPrecision::DoubleDouble`] (the default
+//! [`ResidualPrecision::Auto`] takes it for n ≤ [`DD_AUTO_MAX_ORDER`]) the solution of every
+//! method then gets Newton steps whose residual `AᵀX + XA − (XB + N)K + Q` is evaluated in
+//! double-double from the data as given (K = R⁻¹(BᵀX + Nᵀ) by one step of iterative refinement
+//! on R's Cholesky factor), the direction solved in double: the error contracts by about
+//! condition × ε a step, so where that is below one X becomes accurate to working precision.
+//! Steps stop when the double-double residual no longer halves, at most
+//! [`EXTENDED_STEPS`]; their number is [`CareOutcome::extended_steps`]. Cost: a residual is
+//! O(n³) at about 20× the flops of a double product, unvectorised.
 
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, MatRef, Par, Side};
 use serde::Serialize;
 
 use super::ControlError;
+use crate::linalg::dd;
 use crate::linalg::lyapunov::lyapunov_direction;
 use crate::linalg::{
     check_finite, dense_eigenvalues, dense_eigenvalues_par, lstsq, lyapunov, mul, LinalgError,
@@ -95,7 +109,30 @@ pub struct CareOptions {
     /// residuals and the closed-loop eigenvalues (default one; see [`crate::threads`]). The
     /// Schur method's Schur form and its reordering run on one.
     pub threads: crate::Threads,
+    /// The precision of the residual of the final Newton steps (module doc, Extended-precision
+    /// refinement).
+    pub residual: ResidualPrecision,
 }
+
+/// The precision in which the final Newton steps evaluate the residual.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ResidualPrecision {
+    /// [`ResidualPrecision::DoubleDouble`] for n ≤ [`DD_AUTO_MAX_ORDER`], else
+    /// [`ResidualPrecision::Working`].
+    #[default]
+    Auto,
+    /// Double precision only: the refinement stops at a residual of working precision.
+    Working,
+    /// Then Newton steps on the double-double residual (module doc).
+    DoubleDouble,
+}
+
+/// The largest order at which [`ResidualPrecision::Auto`] refines with double-double
+/// residuals (each then costs well under the solve itself).
+pub const DD_AUTO_MAX_ORDER: usize = 32;
+
+/// Newton steps on the double-double residual at most.
+pub const EXTENDED_STEPS: usize = 3;
 
 impl Default for CareOptions {
     fn default() -> Self {
@@ -105,6 +142,7 @@ impl Default for CareOptions {
             max_iter: 100,
             refine_steps: 2,
             threads: crate::Threads::default(),
+            residual: ResidualPrecision::Auto,
         }
     }
 }
@@ -143,6 +181,8 @@ pub struct CareOutcome {
     pub newton_steps: Vec<NewtonStep>,
     /// The relative residual by the definition (module doc).
     pub relative_residual: f64,
+    /// Newton steps taken on the double-double residual (module doc) and kept.
+    pub extended_steps: usize,
 }
 
 fn frob(a: MatRef<'_, f64>) -> f64 {
@@ -233,6 +273,8 @@ pub(super) struct Reduced {
     b: Mat<f64>,
     /// faer's parallelism for the O(n³) work on these data (one thread from `reduce`)
     pub(super) par: Par,
+    /// final Newton steps on double-double residuals (off from `reduce`)
+    pub(super) extended: bool,
 }
 
 /// Solves the CARE `AᵀX + XA − (XB + N)R⁻¹(BᵀX + Nᵀ) + Q = 0` for its stabilizing solution.
@@ -261,6 +303,11 @@ pub fn care(
     )?;
     let mut red = reduce(a, b, q, r, cross)?;
     red.par = opts.threads.par();
+    red.extended = match opts.residual {
+        ResidualPrecision::Auto => red.n <= DD_AUTO_MAX_ORDER,
+        ResidualPrecision::Working => false,
+        ResidualPrecision::DoubleDouble => true,
+    };
     // stabilizability, detectability and the Hamiltonian's spectrum are not tested up front
     // (O(n⁴) PBH and a 2n eigenvalue problem, 3× the whole solve at n = 200): a stabilizing
     // solution found and verified (residual, stable closed loop off the axis) proves them; on
@@ -483,6 +530,11 @@ fn finish(
             last: res,
         });
     }
+    let (x, res, extended_steps) = if red.extended {
+        refine_extended(a, b, q, cross, red, x, res)?
+    } else {
+        (x, res, 0)
+    };
     let kk = gain(red, &x);
     let acl = a - b * &kk;
     let ev = dense_eigenvalues_par(acl.as_ref(), red.par)?;
@@ -515,7 +567,117 @@ fn finish(
         sign_iterations,
         newton_steps: steps,
         relative_residual: res,
+        extended_steps,
     })
+}
+
+/// The Newton steps of the module doc's extended-precision refinement from `x` (relative
+/// residual `res`): (X, its relative residual, the steps kept).
+fn refine_extended(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    red: &Reduced,
+    x: Mat<f64>,
+    res: f64,
+) -> Result<(Mat<f64>, f64, usize), ControlError> {
+    let (mut x, mut res) = (x, res);
+    let Some(mut rd) = dd_residual(a, b, q, cross, red, &x) else {
+        return Ok((x, res, 0));
+    };
+    let mut size = frob(rd.as_ref());
+    let mut kept = 0;
+    let mut last_step = f64::INFINITY;
+    // iterative refinement's rule: corrections must keep shrinking (by half a step; at the
+    // accuracy of X's rounding they stop), and a correction that blows the residual up is
+    // refused. The residual alone cannot be the judge: near X's rounding it no longer falls
+    // while X still approaches the solution (CAREX 2.4, ε = 10⁻⁴: residual 1.4·10⁻¹⁶ before and
+    // 1.2·10⁻¹⁶ after a step that took the forward error from 5·10⁻¹⁴ to 3·10⁻¹⁷)
+    while kept < EXTENDED_STEPS && size > 0.0 {
+        // a failed step (a Lyapunov solve refused) ends the refinement, X as it stands
+        let Ok((xn, _)) = newton_step(red, &x, &rd) else {
+            break;
+        };
+        let dx = frob((&xn - &x).as_ref());
+        if !(dx > 0.0 && dx <= 0.5 * last_step) {
+            break;
+        }
+        let Some(rn) = dd_residual(a, b, q, cross, red, &xn) else {
+            break;
+        };
+        let sn = frob(rn.as_ref());
+        // (a residual below what X's rounding alone leaves, ε times the terms' size, may rise
+        // to that level: CAREX 2.4 at ε = 2⁻²² goes from 1.4·10⁻¹⁸ to 10⁻¹⁶ on the step that
+        // takes the forward error from 5·10⁻¹³ to 10⁻¹⁷)
+        let floor = f64::EPSILON * residual_scale(a, b, q, cross, red, &xn);
+        if sn.is_nan() || sn > 4.0 * size.max(floor) {
+            break;
+        }
+        x = xn;
+        rd = rn;
+        size = sn;
+        last_step = dx;
+        kept += 1;
+        if dx <= f64::EPSILON * frob(x.as_ref()) {
+            break;
+        }
+    }
+    if kept > 0 {
+        res = relative_residual(a, b, q, cross, red, &x);
+    }
+    Ok((x, res, kept))
+}
+
+/// `AᵀX + XA − (XB + N)K + Q` with `K = R⁻¹(BᵀX + Nᵀ)` for a symmetric X, evaluated in
+/// double-double from the data as given and rounded to doubles; `None` if R's Cholesky
+/// factorization fails here (it succeeded in `reduce`) or a value is not finite.
+fn dd_residual(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    red: &Reduced,
+    x: &Mat<f64>,
+) -> Option<Mat<f64>> {
+    let (n, m) = (a.nrows(), b.ncols());
+    // AᵀX; XA is its transpose (X symmetric); XB = XᵀB
+    let atx = dd::mul_tn(a, x.as_ref());
+    let mut xbn = dd::mul_tn(x.as_ref(), b);
+    if let Some(nn) = cross {
+        xbn = xbn.add(&dd::DdMat::from_mat(nn));
+    }
+    // K = R⁻¹F, F = (XB + N)ᵀ: K₀ from F rounded, then K₁ from F − RK₀ (in double-double)
+    let llt = red.r.llt(Side::Lower).ok()?;
+    let f = Mat::from_fn(m, n, |i, j| xbn.get(j, i).to_f64());
+    let k0 = llt.solve(&f);
+    let mut e = Mat::<f64>::zeros(m, n);
+    for j in 0..n {
+        for i in 0..m {
+            let mut s = xbn.get(j, i).neg();
+            for l in 0..m {
+                s = s.add_prod(red.r[(i, l)], k0[(l, j)]);
+            }
+            e[(i, j)] = -s.to_f64();
+        }
+    }
+    let k1 = llt.solve(&e);
+    let mut kd = dd::DdMat::zeros(m, n);
+    for j in 0..n {
+        for i in 0..m {
+            kd.set(i, j, dd::Dd::from(k0[(i, j)]).add(dd::Dd::from(k1[(i, j)])));
+        }
+    }
+    let quad = xbn.mul(&kd);
+    let out = Mat::from_fn(n, n, |i, j| {
+        atx.get(i, j)
+            .add(atx.get(j, i))
+            .add(quad.get(i, j).neg())
+            .add(dd::Dd::from(q[(i, j)]))
+            .to_f64()
+    });
+    let finite = out.col_iter().all(|c| c.iter().all(|v| v.is_finite()));
+    finite.then(|| sym(&out))
 }
 
 /// The reduction of the module doc: R's Cholesky factor (R not symmetric positive definite, or
@@ -569,6 +731,7 @@ pub(super) fn reduce(
         r: r.to_owned(),
         b: b.to_owned(),
         par: Par::Seq,
+        extended: false,
     })
 }
 
@@ -591,6 +754,24 @@ fn reduced_residual(red: &Reduced, x: &Mat<f64>) -> Mat<f64> {
     let xb = x * &red.b;
     let xgx = &xb * (&red.rinv_bt * x);
     sym(&(&ax + ax.transpose() - &xgx + &red.q_t))
+}
+
+/// The size of the residual's terms, `‖Q‖_F + 2‖A‖_F‖X‖_F + ‖XB + N‖_F‖K‖_F` (the
+/// denominator of the relative residual).
+fn residual_scale(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    red: &Reduced,
+    x: &Mat<f64>,
+) -> f64 {
+    let k = gain(red, x);
+    let xb_n = match cross {
+        Some(nn) => x * b + nn,
+        None => x * b,
+    };
+    frob(q) + 2.0 * frob(a) * frob(x.as_ref()) + frob(xb_n.as_ref()) * frob(k.as_ref())
 }
 
 fn relative_residual(

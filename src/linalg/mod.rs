@@ -6,6 +6,7 @@
 //! decomposition of NASA CR-169360 Chapter II §III.
 
 mod charpoly;
+pub(crate) mod dd;
 mod eig;
 pub(crate) mod lyapunov;
 mod rank;

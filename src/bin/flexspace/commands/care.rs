@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use flexspace::control::{CareMethod, CareOptions, CareOutcome, NewtonStep};
+use flexspace::control::{CareMethod, CareOptions, CareOutcome, NewtonStep, ResidualPrecision};
 use serde::Serialize;
 
 use crate::input::RiccatiFiles;
@@ -19,12 +19,37 @@ pub struct Args {
     /// (Laub's ordered Schur form + Newton refinement).
     #[arg(long, value_enum, default_value_t = MethodArg::Sign)]
     method: MethodArg,
+    /// The residual of the final Newton steps: auto (double-double up to order 32), working
+    /// (double only) or double-double (any order; O(n^3) at about 20x a double product).
+    #[arg(long, value_enum, default_value_t = ResidualArg::Auto)]
+    residual: ResidualArg,
     /// Write X to this Matrix Market file instead of printing it.
     #[arg(long)]
     out: Option<PathBuf>,
     /// JSON output.
     #[arg(long)]
     json: bool,
+}
+
+/// The residual precision of `flexspace care`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ResidualArg {
+    /// Double-double up to order 32, else double.
+    Auto,
+    /// Double only.
+    Working,
+    /// Double-double at any order.
+    DoubleDouble,
+}
+
+impl ResidualArg {
+    fn library(self) -> ResidualPrecision {
+        match self {
+            ResidualArg::Auto => ResidualPrecision::Auto,
+            ResidualArg::Working => ResidualPrecision::Working,
+            ResidualArg::DoubleDouble => ResidualPrecision::DoubleDouble,
+        }
+    }
 }
 
 /// The CARE method of `flexspace care` (and `lqr`).
@@ -79,6 +104,8 @@ pub struct SolutionJson {
     pub newton_steps: Vec<NewtonStep>,
     /// Relative residual.
     pub relative_residual: f64,
+    /// Newton steps on the double-double residual.
+    pub extended_steps: usize,
 }
 
 impl From<&CareOutcome> for SolutionJson {
@@ -90,6 +117,7 @@ impl From<&CareOutcome> for SolutionJson {
             sign_iterations: s.sign_iterations,
             newton_steps: s.newton_steps.clone(),
             relative_residual: s.relative_residual,
+            extended_steps: s.extended_steps,
         }
     }
 }
@@ -99,12 +127,14 @@ impl From<&CareOutcome> for SolutionJson {
 struct Summary {
     /// `sign`, `newton` or `schur`.
     method: &'static str,
-    /// Sign iterations plus Newton steps.
+    /// Sign iterations plus Newton steps (both kinds).
     iterations: usize,
     /// Sign-function iterations.
     sign_iterations: usize,
     /// Newton steps (residual and step length of each).
     newton_steps: Vec<NewtonStep>,
+    /// Newton steps on the double-double residual.
+    extended_steps: usize,
     /// The relative residual by the definition.
     residual_rel: f64,
     /// Eigenvalues of A − BK, `[re, im]`.
@@ -122,12 +152,13 @@ struct Summary {
 fn print(out: &mut String, s: &Summary) {
     outln!(
         out,
-        "CARE by {}: relative residual {:.2e}, {} iterations ({} sign, {} Newton)",
+        "CARE by {}: relative residual {:.2e}, {} iterations ({} sign, {} Newton, {} on the double-double residual)",
         s.method,
         s.residual_rel,
         s.iterations,
         s.sign_iterations,
-        s.newton_steps.len()
+        s.newton_steps.len(),
+        s.extended_steps
     );
     match (&s.x, &s.x_file) {
         (Some(x), _) => {
@@ -154,7 +185,11 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         d.q.as_ref(),
         d.r.as_ref(),
         d.n.as_ref().map(|x| x.as_ref()),
-        &args.method.options(),
+        &{
+            let mut o = args.method.options();
+            o.residual = args.residual.library();
+            o
+        },
     )?;
     // X goes to the file (written whole: a failure leaves no partial file) or into the output
     let x_file = match &args.out {
@@ -169,9 +204,10 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     };
     let s = Summary {
         method: args.method.name(),
-        iterations: sol.sign_iterations + sol.newton_steps.len(),
+        iterations: sol.sign_iterations + sol.newton_steps.len() + sol.extended_steps,
         sign_iterations: sol.sign_iterations,
         newton_steps: sol.newton_steps.clone(),
+        extended_steps: sol.extended_steps,
         residual_rel: sol.relative_residual,
         closed_loop_eigenvalues: pairs(&sol.closed_loop_eigenvalues),
         x: if x_file.is_some() {
