@@ -724,3 +724,103 @@ fn extended_refinement_is_what_makes_the_ill_conditioned_case_accurate() {
         "n = 40 is above the automatic order"
     );
 }
+
+/// ‖Ω⁻¹‖ on symmetric matrices, Ω(Z) = A_clᵀZ + ZA_cl, from the matrix of Ω in the
+/// orthonormal basis {e_ie_iᵀ, (e_ie_jᵀ + e_je_iᵀ)/√2} and its smallest singular value (faer's
+/// SVD): the definition, by another algorithm than the solver's power method.
+fn sep_inverse_exact(acl: &Mat<f64>) -> f64 {
+    let n = acl.nrows();
+    let basis: Vec<Mat<f64>> = (0..n)
+        .flat_map(|j| (j..n).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            let w = if i == j {
+                1.0
+            } else {
+                std::f64::consts::FRAC_1_SQRT_2
+            };
+            Mat::from_fn(n, n, |p, q| {
+                if (p, q) == (i, j) || (p, q) == (j, i) {
+                    w
+                } else {
+                    0.0
+                }
+            })
+        })
+        .collect();
+    let d = basis.len();
+    let images: Vec<Mat<f64>> = basis
+        .iter()
+        .map(|e| acl.transpose() * e + e * acl)
+        .collect();
+    let m = Mat::<f64>::from_fn(d, d, |p, q| {
+        let (e, f) = (&basis[p], &images[q]);
+        (0..n)
+            .map(|j| (0..n).map(|i| e[(i, j)] * f[(i, j)]).sum::<f64>())
+            .sum()
+    });
+    let s = m.singular_values().unwrap();
+    1.0 / s.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+proptest! {
+    #![proptest_config(cases_skipping_at_most_half(96))]
+
+    /// The error estimate against the truth: the forward-error estimate within a factor 2 of
+    /// the error against the closed form wherever that error is above rounding (CAREX 2.1–2.5
+    /// with exact parameters, working-precision residuals so that errors are left), and the
+    /// estimate of ‖Ω⁻¹‖ never above the operator norm computed from its definition.
+    #[test]
+    fn error_estimates_track_the_true_error(family in prop::sample::select(vec![1u8, 3, 4, 5]), j in 0i32..24, method in 0usize..3) {
+        let j = match family { 3 => j, 4 => j.min(23), _ => j.min(20) };
+        let (a, b, q, r, x) = carex_exact(family, j);
+        let mut o = match method {
+            0 => CareOptions::default(),
+            1 => { let mut o = CareOptions::default(); o.method = flexspace::control::CareMethod::Schur; o }
+            _ => CareOptions::newton_kleinman(None),
+        };
+        o.residual = flexspace::control::ResidualPrecision::Working;
+        o.error_estimate = true;
+        let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &o).unwrap();
+        let est = sol.error_estimate.clone().unwrap();
+        let err = rel(&sol.x, &x);
+        let floor = 32.0 * f64::EPSILON;
+        prop_assert!(
+            (err <= floor && est.forward_error <= floor) || (est.forward_error <= 2.0 * err && err <= 2.0 * est.forward_error),
+            "CAREX 2.{family}, 2^{j}, method {method}: error {err:e}, estimate {:e}", est.forward_error
+        );
+        let acl = &a - &b * &sol.k;
+        let exact = sep_inverse_exact(&acl);
+        prop_assert!(est.sep_inverse <= exact * (1.0 + 1e-6), "1/sep estimate {:e} above the norm {exact:e}", est.sep_inverse);
+        prop_assert!(est.condition >= est.sep_inverse * q.norm_l2() / sol.x.norm_l2() * (1.0 - 1e-12));
+    }
+
+    /// On random problems the power method's ‖Ω⁻¹‖ is a lower bound and, in most cases, within
+    /// a factor 3 of the norm computed from its definition (counted).
+    #[test]
+    fn sep_estimate_on_random_problems(n in 2usize..9, m in 1usize..3, seed in any::<u64>()) {
+        let a = gaussian(n, n, seed);
+        let b = gaussian(n, m, seed ^ 1);
+        let q = spd(n, seed ^ 2, 0.1);
+        let r = spd(m, seed ^ 3, 0.5);
+        let mut o = CareOptions::default();
+        o.error_estimate = true;
+        let Ok(sol) = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &o) else {
+            return Err(skip("a random pair without a stabilizing solution"));
+        };
+        let est = sol.error_estimate.unwrap();
+        let acl = &a - &b * &sol.k;
+        let exact = sep_inverse_exact(&acl);
+        // both sides err by about κ·ε, κ = ‖Ω‖‖Ω⁻¹‖ ≤ 2‖A_cl‖_F‖Ω⁻¹‖ (the solves behind the
+        // estimate, the smallest singular value behind the norm)
+        let kappa = 2.0 * acl.norm_l2() * exact;
+        let tol = 1e-6 + 100.0 * kappa * f64::EPSILON;
+        prop_assert!(est.sep_inverse <= exact * (1.0 + tol), "estimate {:e} above the norm {exact:e} (κ {kappa:e})", est.sep_inverse);
+        SEP_WITHIN.with(|c| { let (mut t, mut w) = c.get(); t += 1; if est.sep_inverse * 3.0 >= exact { w += 1; } c.set((t, w)); });
+        let (t, w) = SEP_WITHIN.with(|c| c.get());
+        prop_assert!(t < 20 || w * 10 >= t * 9, "within a factor 3 in only {w} of {t} cases");
+    }
+}
+
+thread_local! {
+    static SEP_WITHIN: std::cell::Cell<(u32, u32)> = const { std::cell::Cell::new((0, 0)) };
+}

@@ -42,8 +42,8 @@ pub use pbh::{
 };
 pub use place::{place, PlaceMethod, PlaceOptions, PlaceOutcome};
 pub use riccati::{
-    care, CareMethod, CareOptions, CareOutcome, NewtonStep, ResidualPrecision, DD_AUTO_MAX_ORDER,
-    EXTENDED_STEPS,
+    care, CareErrorEstimate, CareMethod, CareOptions, CareOutcome, NewtonStep, ResidualPrecision,
+    DD_AUTO_MAX_ORDER, EXTENDED_STEPS, SEP_POWER_STEPS,
 };
 pub use second_order::{second_order_controllability, second_order_pair, SecondOrderOutcome};
 pub use staircase::{

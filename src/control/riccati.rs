@@ -63,6 +63,17 @@
 //! Steps stop when the double-double residual no longer halves, at most
 //! [`EXTENDED_STEPS`]; their number is [`CareOutcome::extended_steps`]. Cost: a residual is
 //! O(n³) at about 20× the flops of a double product, unvectorised.
+//!
+//! # Error estimate
+//! With [`CareOptions::error_estimate`] the outcome carries [`CareErrorEstimate`]: the
+//! forward error of X to first order, `‖Ω⁻¹(R(X))‖_F/‖X‖_F` with `Ω(Z) = A_clᵀZ + ZA_cl`
+//! (the Newton correction X would still get: X* − X = −Ω⁻¹(R(X)) + O(‖X − X*‖²)), from the
+//! double-double residual, plus X's rounding; an estimate of `‖Ω⁻¹‖ = 1/sep` from below by
+//! [`SEP_POWER_STEPS`] steps of the power method on `Ω⁻*Ω⁻¹` (two Lyapunov solves a step, as
+//! SLICOT's SB02QD spends its norm estimator's); and the condition bound of Kenney & Hewer
+//! built on it. Estimates, not bounds: the Lyapunov solves carry their own error (relative
+//! `‖Ω⁻¹‖·ε`), and the power method may stop short of the norm. Measured against the exact
+//! operator norms in `proptests/riccati.rs`.
 
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, MatRef, Par, Side};
@@ -112,6 +123,27 @@ pub struct CareOptions {
     /// The precision of the residual of the final Newton steps (module doc, Extended-precision
     /// refinement).
     pub residual: ResidualPrecision,
+    /// Also estimate the forward error and the conditioning ([`CareErrorEstimate`]; default
+    /// off: 1 + 2·[`SEP_POWER_STEPS`] Lyapunov solves in the closed loop).
+    pub error_estimate: bool,
+}
+
+/// Power steps of the estimate of ‖Ω⁻¹‖ in [`CareErrorEstimate`].
+pub const SEP_POWER_STEPS: usize = 3;
+
+/// A posteriori accuracy of a CARE solution (module doc, Error estimate).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CareErrorEstimate {
+    /// `‖Ω⁻¹(R(X))‖_F / ‖X‖_F + ε/2`: the first-order error of X (the Newton correction it
+    /// still has, from the residual R(X) in double-double) plus its rounding.
+    pub forward_error: f64,
+    /// An estimate (from below) of `‖Ω⁻¹‖`, the inverse of sep: `Ω(Z) = A_clᵀZ + Z A_cl` on
+    /// symmetric Z, Frobenius norms.
+    pub sep_inverse: f64,
+    /// `‖Ω⁻¹‖ (‖Q̃‖_F + 2‖Ã‖_F‖X‖_F + ‖G‖_F‖X‖²_F) / ‖X‖_F`: how much a relative change of
+    /// the data's size moves X relative to its own (Kenney–Hewer's bound with the estimate of
+    /// ‖Ω⁻¹‖).
+    pub condition: f64,
 }
 
 /// The precision in which the final Newton steps evaluate the residual.
@@ -143,6 +175,7 @@ impl Default for CareOptions {
             refine_steps: 2,
             threads: crate::Threads::default(),
             residual: ResidualPrecision::Auto,
+            error_estimate: false,
         }
     }
 }
@@ -183,6 +216,8 @@ pub struct CareOutcome {
     pub relative_residual: f64,
     /// Newton steps taken on the double-double residual (module doc) and kept.
     pub extended_steps: usize,
+    /// With [`CareOptions::error_estimate`]: the forward-error and condition estimates.
+    pub error_estimate: Option<CareErrorEstimate>,
 }
 
 fn frob(a: MatRef<'_, f64>) -> f64 {
@@ -275,6 +310,8 @@ pub(super) struct Reduced {
     pub(super) par: Par,
     /// final Newton steps on double-double residuals (off from `reduce`)
     pub(super) extended: bool,
+    /// the error estimate of the outcome (off from `reduce`)
+    pub(super) estimate: bool,
 }
 
 /// Solves the CARE `AᵀX + XA − (XB + N)R⁻¹(BᵀX + Nᵀ) + Q = 0` for its stabilizing solution.
@@ -303,6 +340,7 @@ pub fn care(
     )?;
     let mut red = reduce(a, b, q, r, cross)?;
     red.par = opts.threads.par();
+    red.estimate = opts.error_estimate;
     red.extended = match opts.residual {
         ResidualPrecision::Auto => red.n <= DD_AUTO_MAX_ORDER,
         ResidualPrecision::Working => false,
@@ -560,6 +598,11 @@ fn finish(
             tol: tol_axis,
         });
     }
+    let error_estimate = if red.estimate {
+        Some(error_estimate(a, b, q, cross, red, &x, acl.as_ref())?)
+    } else {
+        None
+    };
     Ok(CareOutcome {
         x,
         k: kk,
@@ -568,6 +611,60 @@ fn finish(
         newton_steps: steps,
         relative_residual: res,
         extended_steps,
+        error_estimate,
+    })
+}
+
+/// The estimates of [`CareErrorEstimate`] for X with stable closed loop `acl`.
+fn error_estimate(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    cross: Option<MatRef<'_, f64>>,
+    red: &Reduced,
+    x: &Mat<f64>,
+    acl: MatRef<'_, f64>,
+) -> Result<CareErrorEstimate, ControlError> {
+    let nx = frob(x.as_ref());
+    let rd = dd_residual(a, b, q, cross, red, x).unwrap_or_else(|| reduced_residual(red, x));
+    // Ω(D) = −R(X): the correction Newton would still make
+    let d = lyapunov_direction(acl, rd.as_ref(), red.par)?.x;
+    let forward_error = if nx == 0.0 {
+        0.0
+    } else {
+        frob(d.as_ref()) / nx + 0.5 * f64::EPSILON
+    };
+    // ‖Ω⁻¹‖ by the power method on Ω⁻*Ω⁻¹ (Ω* has A_cl for A_clᵀ), from the correction's
+    // direction (or the identity when there is none); each ratio ‖Ω⁻¹Z‖/‖Z‖ bounds it below
+    let n = red.n;
+    let mut z = if frob(d.as_ref()) > 0.0 {
+        d
+    } else {
+        Mat::<f64>::identity(n, n)
+    };
+    let aclt = acl.transpose().to_owned();
+    let mut sep_inverse: f64 = 0.0;
+    for _ in 0..SEP_POWER_STEPS {
+        let nz = frob(z.as_ref());
+        if nz == 0.0 || !nz.is_finite() {
+            break;
+        }
+        let zn = Mat::from_fn(n, n, |i, j| z[(i, j)] / nz);
+        let w = lyapunov_direction(acl, zn.as_ref(), red.par)?.x;
+        sep_inverse = sep_inverse.max(frob(w.as_ref()));
+        z = lyapunov_direction(aclt.as_ref(), w.as_ref(), red.par)?.x;
+    }
+    let data =
+        frob(red.q_t.as_ref()) + 2.0 * frob(red.a_t.as_ref()) * nx + frob(red.g.as_ref()) * nx * nx;
+    let condition = if nx == 0.0 {
+        0.0
+    } else {
+        sep_inverse * data / nx
+    };
+    Ok(CareErrorEstimate {
+        forward_error,
+        sep_inverse,
+        condition,
     })
 }
 
@@ -732,6 +829,7 @@ pub(super) fn reduce(
         b: b.to_owned(),
         par: Par::Seq,
         extended: false,
+        estimate: false,
     })
 }
 

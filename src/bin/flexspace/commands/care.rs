@@ -4,7 +4,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use flexspace::control::{CareMethod, CareOptions, CareOutcome, NewtonStep, ResidualPrecision};
+use flexspace::control::{
+    CareErrorEstimate, CareMethod, CareOptions, CareOutcome, NewtonStep, ResidualPrecision,
+};
 use serde::Serialize;
 
 use crate::input::RiccatiFiles;
@@ -23,6 +25,10 @@ pub struct Args {
     /// (double only) or double-double (any order; O(n^3) at about 20x a double product).
     #[arg(long, value_enum, default_value_t = ResidualArg::Auto)]
     residual: ResidualArg,
+    /// Also estimate the forward error, 1/sep and the condition (1 + 2x3 Lyapunov solves in
+    /// the closed loop).
+    #[arg(long)]
+    error_estimate: bool,
     /// Write X to this Matrix Market file instead of printing it.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -137,6 +143,9 @@ struct Summary {
     extended_steps: usize,
     /// The relative residual by the definition.
     residual_rel: f64,
+    /// With `--error-estimate`: forward error, ‖Ω⁻¹‖ and condition estimates.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error_estimate: Option<CareErrorEstimate>,
     /// Eigenvalues of A − BK, `[re, im]`.
     closed_loop_eigenvalues: Vec<[f64; 2]>,
     /// X row-major (absent with `--out`).
@@ -160,6 +169,15 @@ fn print(out: &mut String, s: &Summary) {
         s.newton_steps.len(),
         s.extended_steps
     );
+    if let Some(e) = &s.error_estimate {
+        outln!(
+            out,
+            "estimates: forward error {:.1e}, 1/sep {:.2e}, condition {:.2e}",
+            e.forward_error,
+            e.sep_inverse,
+            e.condition
+        );
+    }
     match (&s.x, &s.x_file) {
         (Some(x), _) => {
             outln!(out, "X:");
@@ -188,6 +206,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         &{
             let mut o = args.method.options();
             o.residual = args.residual.library();
+            o.error_estimate = args.error_estimate;
             o
         },
     )?;
@@ -209,6 +228,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         newton_steps: sol.newton_steps.clone(),
         extended_steps: sol.extended_steps,
         residual_rel: sol.relative_residual,
+        error_estimate: sol.error_estimate.clone(),
         closed_loop_eigenvalues: pairs(&sol.closed_loop_eigenvalues),
         x: if x_file.is_some() {
             None
