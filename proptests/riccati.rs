@@ -619,6 +619,27 @@ fn carex_exact(family: u8, j: i32) -> CarexCase {
     }
 }
 
+/// A drawn CAREX case (`j` clipped to the family's exact range) and the options of method
+/// 0 (sign), 1 (Schur) or 2 (Newton–Kleinman).
+fn carex_draw(family: u8, j: i32, method: usize) -> (CarexCase, CareOptions) {
+    let j = match family {
+        3 => j,
+        4 => j.min(23),
+        _ => j.min(20),
+    };
+    let (a, b, q, r, x) = carex_exact(family, j);
+    let o = match method {
+        0 => CareOptions::default(),
+        1 => {
+            let mut o = CareOptions::default();
+            o.method = flexspace::control::CareMethod::Schur;
+            o
+        }
+        _ => CareOptions::newton_kleinman(None),
+    };
+    ((a, b, q, r, x), o)
+}
+
 proptest! {
     #![proptest_config(cases(64))]
 
@@ -629,17 +650,11 @@ proptest! {
     /// the closed form's own evaluation error (a few ε) and X's rounding.
     #[test]
     fn carex_closed_forms_to_working_precision(family in prop::sample::select(vec![1u8, 3, 4, 5]), j in 0i32..24, method in 0usize..3) {
-        let j = match family { 3 => j, 4 => j.min(23), _ => j.min(20) };
-        let (a, b, q, r, x) = carex_exact(family, j);
-        let mut o = match method {
-            0 => CareOptions::default(),
-            1 => { let mut o = CareOptions::default(); o.method = flexspace::control::CareMethod::Schur; o }
-            _ => CareOptions::newton_kleinman(None),
-        };
+        let ((a, b, q, r, x), mut o) = carex_draw(family, j, method);
         o.residual = flexspace::control::ResidualPrecision::Auto;
         let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &o).unwrap();
         let err = rel(&sol.x, &x);
-        prop_assert!(err <= 16.0 * f64::EPSILON, "CAREX 2.{family}, parameter 2^{j}, method {method}: forward error {err:e} ({} extended steps)", sol.extended_steps);
+        prop_assert!(err <= 16.0 * f64::EPSILON, "CAREX 2.{family}, drawn exponent {j}, method {method}: forward error {err:e} ({} extended steps)", sol.extended_steps);
         prop_assert!(sol.extended_steps <= flexspace::control::EXTENDED_STEPS);
     }
 }
@@ -771,13 +786,7 @@ proptest! {
     /// estimate of ‖Ω⁻¹‖ never above the operator norm computed from its definition.
     #[test]
     fn error_estimates_track_the_true_error(family in prop::sample::select(vec![1u8, 3, 4, 5]), j in 0i32..24, method in 0usize..3) {
-        let j = match family { 3 => j, 4 => j.min(23), _ => j.min(20) };
-        let (a, b, q, r, x) = carex_exact(family, j);
-        let mut o = match method {
-            0 => CareOptions::default(),
-            1 => { let mut o = CareOptions::default(); o.method = flexspace::control::CareMethod::Schur; o }
-            _ => CareOptions::newton_kleinman(None),
-        };
+        let ((a, b, q, r, x), mut o) = carex_draw(family, j, method);
         o.residual = flexspace::control::ResidualPrecision::Working;
         o.error_estimate = true;
         let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), None, &o).unwrap();
@@ -786,7 +795,7 @@ proptest! {
         let floor = 32.0 * f64::EPSILON;
         prop_assert!(
             (err <= floor && est.forward_error <= floor) || (est.forward_error <= 2.0 * err && err <= 2.0 * est.forward_error),
-            "CAREX 2.{family}, 2^{j}, method {method}: error {err:e}, estimate {:e}", est.forward_error
+            "CAREX 2.{family}, drawn exponent {j}, method {method}: error {err:e}, estimate {:e}", est.forward_error
         );
         let acl = &a - &b * &sol.k;
         let exact = sep_inverse_exact(&acl);

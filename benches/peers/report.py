@@ -30,7 +30,9 @@ cargo bench --bench solar                     # solar loads: 91-angle curves for
 benches/peers/run.sh --sizes 100000 1000000   # side by side with SciPy on identical inputs
 benches/peers/.venv/bin/python benches/peers/whole_peers.py --flexspace FLEXSPACE --out DIR   # whole processes
 benches/peers/run_control.sh                  # controllability beside NumPy and SLICOT
-benches/peers/run_care.sh                     # CARE beside SciPy and SLICOT SB02MD
+benches/peers/run_care.sh [--m-div 4] [--threads 2]   # CARE beside SciPy, SLICOT SB02MD and SB02OD
+benches/peers/run_lyap.sh [--threads 2]       # Lyapunov beside SciPy and SLICOT SB03MD
+benches/peers/.venv/bin/python benches/peers/carex_peers.py --flexspace FLEXSPACE --out DIR   # CAREX forward errors
 benches/peers/run_dare.sh                     # DARE beside SciPy and SLICOT SB02OD, DAREX
 benches/track.sh [--full] [--check]           # criterion baselines normalised by a reference matmul; benches/history.csv
 benches/peers/run_place.sh [--complex]        # pole placement beside SciPy place_poles
@@ -175,33 +177,21 @@ included, is blind: a 150-state pair with a hidden 50-state block left the coupl
 step 100 (no small number anywhere in the staircase) while each hidden mode's PBH margin was
 below 4 · 10⁻¹⁵ (`proptests/control.rs`, `hidden_blocks_of_order_40_and_80`).
 
-Sylvester / Lyapunov (`cargo bench --bench linalg -- matrix_equations`, criterion medians):
-n = 10: 25 / 28 µs; 50: 1.1 / 1.1 ms; 100: 7.0 / 7.1 ms; 200: 50 / 49 ms — dominated by
-nalgebra's Schur form.
+Sylvester / Lyapunov by Bartels–Stewart (`cargo bench --bench linalg -- matrix_equations`,
+criterion medians): n = 10: 25 / 28 µs; 50: 1.1 / 1.1 ms; 100: 7.0 / 7.1 ms; 200: 50 / 49 ms —
+dominated by nalgebra's Schur form. The Lyapunov solver's sign route (stable A, n ≥ 64) is in
+the generated Lyapunov section.
 
 ### CARE
 
-A run of `benches/peers/run_care.sh` with m = n/4 (medians in ms of the solve alone; random A,
-Q = R = I; residuals by one NumPy definition; `care_peers.py` as it stands fixes
-m = max(n/10, 1), so this run needs that line changed): n = 10: flexspace sign 0.45,
-Newton–Kleinman 0.81, SciPy `solve_continuous_are` 0.66, SLICOT SB02MD 0.076; n = 50: 2.3 / 68 /
-36 / 7.4; n = 100: 9.9 / 471 / 140 / 28; n = 200: 47 / 3471 / 656 / 145 — the sign method 3.1×
-faster than SB02MD and 14× faster than SciPy at n = 200, residuals 2 · 10⁻¹⁵ for all four.
-Newton–Kleinman (ORACLS's method) is slow from a computed start: Bass's gain is far from the
-solution and each step is a Lyapunov solve.
-
-criterion (`cargo bench --bench linalg -- care`): sign 0.17 / 2.1 / 11 / 67 ms at
-n = 10 / 50 / 100 / 200. `control::care` examines stabilizability, detectability and the
-Hamiltonian's spectrum only on failure (a verified stabilizing solution proves them): measured
-with the O(n⁴) stabilizability pre-check up front, the n = 200 solve took 1.45 s.
-
-A run with m = n/10 (`benches/peers/run_care.sh --newton-max-n 100`, its default sizes 50, 100,
-200 and 400): n = 50: sign 6.8, NK 10, SciPy 30, SB02MD 4.4; n = 100: 37 / 63 / 85 / 26; n = 200:
-252 / – / 464 / 106; n = 400: 333 / – / 4271 / 1354 — at n = 400 the sign method is 4.1× faster
-than SB02MD and 12.8× faster than SciPy; at n = 200 it is 2.4× slower than SB02MD in this run:
-that problem's sign solution gets one Newton refinement step, whose Lyapunov solve (nalgebra's
-unblocked Schur form) takes ~190 of the 255 ms. Residuals: flexspace ≤ 5.3 · 10⁻¹³, SciPy up to
-5.2 · 10⁻¹² and SB02MD up to 1.3 · 10⁻¹¹ (n = 50).
+The generated sections above hold the side-by-side runs (m = n/10 and n/4, one and two threads)
+and the CAREX forward errors. criterion (`cargo bench --bench linalg -- care`): sign 0.17 / 2.1 /
+11 / 67 ms at n = 10 / 50 / 100 / 200 in an earlier run. `control::care` examines
+stabilizability, detectability and the Hamiltonian's spectrum only on failure (a verified
+stabilizing solution proves them): measured with the O(n⁴) stabilizability pre-check up front,
+the n = 200 solve took 1.45 s. What two threads gain is in the two-thread section beside the
+one-thread sections of the same run (the sign iteration's Bunch–Kaufman factorization and
+triangular kernels on the 2n × 2n W scale less than its products and the Lyapunov solves).
 
 Laub's ordered Schur method (`flexspace care --method schur`) gives the same X and residuals as
 the sign method on the peer inputs, but is slower, nalgebra's Schur form being unblocked:
