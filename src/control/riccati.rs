@@ -707,7 +707,7 @@ fn refine_extended(
         // (a residual below what X's rounding alone leaves, ε times the terms' size, may rise
         // to that level: CAREX 2.4 at ε = 2⁻²² goes from 1.4·10⁻¹⁸ to 10⁻¹⁶ on the step that
         // takes the forward error from 5·10⁻¹³ to 10⁻¹⁷)
-        let floor = f64::EPSILON * residual_scale(a, b, q, cross, red, &xn);
+        let floor = f64::EPSILON * residual_terms(a, b, q, cross, red, &xn).2;
         if sn.is_nan() || sn > 4.0 * size.max(floor) {
             break;
         }
@@ -854,22 +854,23 @@ fn reduced_residual(red: &Reduced, x: &Mat<f64>) -> Mat<f64> {
     sym(&(&ax + ax.transpose() - &xgx + &red.q_t))
 }
 
-/// The size of the residual's terms, `‖Q‖_F + 2‖A‖_F‖X‖_F + ‖XB + N‖_F‖K‖_F` (the
-/// denominator of the relative residual).
-fn residual_scale(
+/// K = R⁻¹(BᵀX + Nᵀ), XB + N, and the size of the residual's terms
+/// `‖Q‖_F + 2‖A‖_F‖X‖_F + ‖XB + N‖_F‖K‖_F` (the denominator of the relative residual).
+fn residual_terms(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
     cross: Option<MatRef<'_, f64>>,
     red: &Reduced,
     x: &Mat<f64>,
-) -> f64 {
+) -> (Mat<f64>, Mat<f64>, f64) {
     let k = gain(red, x);
     let xb_n = match cross {
         Some(nn) => x * b + nn,
         None => x * b,
     };
-    frob(q) + 2.0 * frob(a) * frob(x.as_ref()) + frob(xb_n.as_ref()) * frob(k.as_ref())
+    let den = frob(q) + 2.0 * frob(a) * frob(x.as_ref()) + frob(xb_n.as_ref()) * frob(k.as_ref());
+    (k, xb_n, den)
 }
 
 fn relative_residual(
@@ -881,14 +882,9 @@ fn relative_residual(
     x: &Mat<f64>,
 ) -> f64 {
     // from the data as given: AᵀX + XA − (XB + N) K + Q, K = R⁻¹(BᵀX + Nᵀ)
-    let k = gain(red, x);
-    let xb_n = match cross {
-        Some(nn) => x * b + nn,
-        None => x * b,
-    };
+    let (k, xb_n, den) = residual_terms(a, b, q, cross, red, x);
     let ax = mul(a.transpose(), x.as_ref(), red.par);
     let res = &ax + ax.transpose() - &xb_n * &k + q;
-    let den = frob(q) + 2.0 * frob(a) * frob(x.as_ref()) + frob(xb_n.as_ref()) * frob(k.as_ref());
     if den == 0.0 {
         return frob(res.as_ref());
     }
