@@ -602,3 +602,110 @@ fn hoop_column_rejects_bad_specs() {
     assert!(hoop_column_model(&s).is_err());
     assert!(hoop_column_modes(&HoopColumnSpec::default(), 5).is_err());
 }
+
+/// `a` with its dof renumbered by `perm` (new index of old `i` is `perm[i]`), each column's
+/// entries stored in decreasing row order (unsorted, as faer allows).
+fn permuted_unsorted(
+    a: &faer::sparse::SparseColMat<usize, f64>,
+    perm: &[usize],
+) -> faer::sparse::SparseColMat<usize, f64> {
+    let n = a.ncols();
+    let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    let rows = a.as_ref().symbolic().row_idx();
+    let vals = a.as_ref().val();
+    for j in 0..n {
+        for p in a.as_ref().col_range(j) {
+            cols[perm[j]].push((perm[rows[p]], vals[p]));
+        }
+    }
+    let (mut ptr, mut idx, mut val) = (vec![0usize], Vec::new(), Vec::new());
+    for c in &mut cols {
+        c.sort_by(|x, y| y.0.cmp(&x.0));
+        for &(r, v) in c.iter() {
+            idx.push(r);
+            val.push(v);
+        }
+        ptr.push(idx.len());
+    }
+    let sym = faer::sparse::SymbolicSparseColMat::new_unsorted_checked(n, n, ptr, None, idx);
+    faer::sparse::SparseColMat::new(sym, val)
+}
+
+proptest! {
+    #![proptest_config(cases(16))]
+
+    /// The same model renumbered, with unsorted columns, on one or two threads: the same
+    /// eigenvalues as the dense oracle of the original numbering, and residuals recomputed here
+    /// from the renumbered K and M.
+    #[test]
+    fn block_solver_on_renumbered_unsorted_input(n in 4usize..12, extra in 0usize..3, seed in any::<u64>(), lumped in any::<bool>(), two in any::<bool>()) {
+        let kind = if lumped { MassKind::Lumped } else { MassKind::Consistent };
+        let model = random_frame(n, extra, 1, seed, kind);
+        let a = model.assemble().unwrap();
+        let (lam, _) = dense_modes(dense(&a.k).as_ref(), dense(&a.m).as_ref()).unwrap();
+        let nd = a.k.nrows();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37);
+        let mut perm: Vec<usize> = (0..nd).collect();
+        for i in (1..nd).rev() {
+            perm.swap(i, rng.random_range(0..=i));
+        }
+        let (k, m) = (permuted_unsorted(&a.k, &perm), permuted_unsorted(&a.m, &perm));
+        let count = 8.min(lam.len());
+        let mut o = ModeOptions::default();
+        o.dense_below = 0;
+        o.threads = flexspace::Threads::new(if two { 2 } else { 1 });
+        let s = lowest_modes(&k, &m, count, &o).unwrap();
+        let scale = lam[lam.len() - 1].abs().max(1.0);
+        let (kd, md) = (dense(&k), dense(&m));
+        for i in 0..count {
+            prop_assert!((s.eigenvalues[i] - lam[i]).abs() <= 1e-7 * lam[i].abs() + 1e-12 * scale,
+                "mode {}: {} vs {}", i, s.eigenvalues[i], lam[i]);
+            let phi = s.shapes.col(i);
+            let r = &kd * phi - (&md * phi) * faer::Scale(s.eigenvalues[i]);
+            let bound = 1e-8 * (s.eigenvalues[i].abs() * (&md * phi).norm_l2() + scale * phi.norm_l2());
+            prop_assert!(r.norm_l2() <= bound, "mode {}: residual {:e} > {:e}", i, r.norm_l2(), bound);
+        }
+    }
+}
+
+/// K or M stored with one triangle only, or with (i, j) ≠ (j, i): a typed error naming the
+/// entry, before anything is factored.
+#[test]
+fn unsymmetric_matrices_are_errors() {
+    let model = random_frame(6, 1, 1, 7, MassKind::Consistent);
+    let a = model.assemble().unwrap();
+    let n = a.k.nrows();
+    let mut o = ModeOptions::default();
+    o.dense_below = 0;
+    let lower = |x: &faer::sparse::SparseColMat<usize, f64>| {
+        let rows = x.as_ref().symbolic().row_idx();
+        let vals = x.as_ref().val();
+        let t: Vec<faer::sparse::Triplet<usize, usize, f64>> = (0..n)
+            .flat_map(|j| x.as_ref().col_range(j).map(move |p| (j, p)))
+            .filter(|&(j, p)| rows[p] >= j)
+            .map(|(j, p)| faer::sparse::Triplet::new(rows[p], j, vals[p]))
+            .collect();
+        faer::sparse::SparseColMat::try_new_from_triplets(n, n, &t).unwrap()
+    };
+    for dense_below in [0, usize::MAX] {
+        o.dense_below = dense_below;
+        let e = lowest_modes(&lower(&a.k), &a.m, 4, &o).unwrap_err();
+        assert!(
+            matches!(e, FeError::Request { what: "K", .. })
+                && e.to_string().contains("not symmetric"),
+            "{e}"
+        );
+        let e = lowest_modes(&a.k, &lower(&a.m), 4, &o).unwrap_err();
+        assert!(matches!(e, FeError::Request { what: "M", .. }), "{e}");
+        // one off-diagonal entry changed on one side only
+        let mut k2 = a.k.clone();
+        let (rows, j) = (k2.as_ref().symbolic().row_idx().to_vec(), 3usize);
+        let p = k2.as_ref().col_range(j).find(|&p| rows[p] != j).unwrap();
+        k2.val_mut()[p] *= 1.0 + 1e-6;
+        let e = lowest_modes(&k2, &a.m, 4, &o).unwrap_err();
+        assert!(
+            e.to_string().contains(&format!("({}, {j})", rows[p])),
+            "{e}"
+        );
+    }
+}

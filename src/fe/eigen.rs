@@ -2,6 +2,7 @@
 //! explicit Rayleigh–Ritz, and a dense solver (faer) as its oracle for small models.
 
 use faer::linalg::solvers::Solve;
+use faer::reborrow::{IntoConst, ReborrowMut};
 use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::SparseColMat;
 use faer::{Accum, Mat, MatRef, Par, Side};
@@ -9,8 +10,8 @@ use serde::Serialize;
 
 use super::FeError;
 
-/// Largest number of values of the Krylov basis of [`lowest_modes`] (2²⁸: 2 GiB for the basis,
-/// as much again for its image): a request beyond it is refused before anything is allocated.
+/// Largest number of values of the Krylov basis of [`lowest_modes`] (2²⁸: 2 GiB): a request
+/// beyond it is refused before anything is allocated.
 pub const MAX_BASIS_VALUES: usize = 1 << 28;
 
 /// Options of [`lowest_modes`].
@@ -32,6 +33,9 @@ pub struct ModeOptions {
     pub dense_below: usize,
     /// Seed of the random start block.
     pub seed: u64,
+    /// Threads for the sparse factorisation, its solves and the dense products of the Krylov
+    /// basis (default one; see [`crate::threads`]).
+    pub threads: crate::Threads,
 }
 
 impl Default for ModeOptions {
@@ -43,6 +47,7 @@ impl Default for ModeOptions {
             max_dim: None,
             dense_below: 300,
             seed: 0x5eed,
+            threads: crate::Threads::default(),
         }
     }
 }
@@ -299,33 +304,41 @@ pub fn dense_shift_invert(
 }
 
 /// The lowest `count` modes of `Kφ = λMφ` for symmetric K ⪰ 0 and M ⪰ 0 (M may be singular:
-/// lumped masses without rotary inertia).
+/// lumped masses without rotary inertia), both triangles stored, in any column order.
 ///
 /// # Algorithm
 /// Models up to `dense_below` dof: [`dense_shift_invert`] (σ as below, one pass). Larger ones:
-/// a block Krylov space of the
-/// shift-invert operator `(K − σM)⁻¹M` (faer's sparse Cholesky of `A = K − σM`, factored
-/// once), started from the operator on a random block, each new block orthonormalised in the
-/// A-inner product — in which the operator is self-adjoint and which, unlike the M-inner
-/// product, stays definite when M is singular — against all previous ones twice (classical
-/// Gram–Schmidt, then once more: full reorthogonalisation), and every few blocks a
-/// Rayleigh–Ritz step (the eigenvalues θ of QᵀMQ give λ = σ + 1/θ), whose lowest `count` Ritz
-/// pairs are accepted when their explicit residuals meet `tol`
-/// relative to the eigenvalue (see [`ModeOptions::tol`]).
+/// a block Krylov space of the shift-invert operator `(K − σM)⁻¹M` (faer's supernodal sparse
+/// Cholesky of `A = K − σM` with an AMD ordering, factored once per shift; K and M are put on
+/// the union of their patterns, so one symbolic factorization serves every shift), started
+/// from the operator on a random block. Each new block is orthonormalised in the A-inner
+/// product — in which the operator is self-adjoint and which, unlike the M-inner product,
+/// stays definite when M is singular — against the whole basis by block classical Gram–Schmidt
+/// twice (full reorthogonalisation as matrix products), within the block column by column, and
+/// columns that are rounding noise after the projection are dropped. QᵀAQ and QᵀMQ grow by the
+/// products of each new block alone. Rayleigh–Ritz steps (the eigenvalues θ of QᵀMQ give
+/// λ = σ + 1/θ) accept the lowest `count` Ritz pairs when their explicit residuals meet `tol`
+/// relative to the eigenvalue (see [`ModeOptions::tol`]); while some pairs fail, only those are
+/// checked, and all of them again before acceptance; the next check is placed where the
+/// residuals' geometric decrease between the last two checks predicts convergence.
 /// Blocks of b vectors resolve eigenvalues of multiplicity up to b (the rigid-body modes).
-/// Cost: one sparse factorisation, then per block b triangular solves and O(n · dim · b) for
-/// the orthogonalisation; memory n · dim.
+/// Cost: one sparse factorisation per shift, then per block b triangular solves, O(nnz · b)
+/// sparse products and O(n · dim · b) for the orthogonalisation; per check O(dim³ + n · dim ·
+/// count); memory n · dim. The sparse products run on one thread; the factorisation, its solves
+/// and the dense products on [`ModeOptions::threads`].
 ///
 /// # Numerical behaviour
 /// The Ritz values come from the projected pencil (QᵀKQ, QᵀMQ), not from the recurrence, so
 /// their accuracy is limited by the residual, not by the factorisation's rounding (which only
 /// slows convergence); residuals are returned. Rigid-body modes come out as λ of order
-/// `ε‖K‖/‖M‖` of either sign. The automatic shift σ = −10⁻⁸ tr K/tr M is
-/// far below the first elastic eigenvalue for meshes of up to ~10⁴ elements per member; a
-/// finer mesh converges more slowly (pass a shift).
+/// `ε‖K‖/‖M‖` of either sign. Without a given shift two passes are made: the first at
+/// σ₀ = −10⁻⁸ tr K/tr M finds the lowest `6 + block` modes to a residual of 10⁻² (enough to
+/// place the shift), the second is shifted to half the first elastic eigenvalue found, where
+/// K − σM is far better conditioned (cond ≈ λ_max/|σ| bounds the accuracy of every solve).
 ///
 /// # Errors
-/// [`FeError::Request`] (count 0 or more than the dof with mass, a Krylov basis beyond
+/// [`FeError::Request`] (K or M not square of one order, not symmetric or stored as one
+/// triangle, non-finite entries; count 0 or more than the dof with mass, a Krylov basis beyond
 /// [`MAX_BASIS_VALUES`], bad options),
 /// [`FeError::NotPositiveDefinite`] (K − σM not positive definite: σ above an eigenvalue, a
 /// massless mechanism), [`FeError::NoConvergence`] (the largest residual at `max_dim`).
@@ -388,6 +401,7 @@ pub fn lowest_modes(
             })
             .sum()
     };
+    let mut pencil = Pencil::new(k, m)?;
     if n <= opts.dense_below {
         let tm = trace(m);
         if !(tm > 0.0) {
@@ -427,7 +441,7 @@ pub fn lowest_modes(
         });
     }
     match opts.shift {
-        Some(s) if s.is_finite() => krylov(k, m, count, s, opts),
+        Some(s) if s.is_finite() => krylov(&mut pencil, count, s, opts),
         Some(s) => Err(FeError::Request {
             what: "shift",
             why: format!("{s} is not finite"),
@@ -435,7 +449,7 @@ pub fn lowest_modes(
         None => {
             // Never σ = 0: a free-free K is singular, yet its Cholesky factorisation may
             // "succeed" on rounding-level pivots and return a useless factor. A first pass with
-            // σ₀ = −10⁻⁸ tr K/tr M to 10⁻⁶ (for the lowest 6 + block modes) finds the spectrum's
+            // σ₀ = −10⁻⁸ tr K/tr M to 10⁻² (for the lowest 6 + block modes) finds the spectrum's
             // low end; the second is shifted to half the
             // first elastic eigenvalue, below it, where K − σM is far better conditioned
             // (cond ≈ λ_max/|σ| bounds the accuracy of every solve, and at σ₀ it stalled the
@@ -446,14 +460,15 @@ pub fn lowest_modes(
             }
             let s0 = -1e-8 * trace(k) / tm;
             let mut loose = *opts;
-            loose.tol = opts.tol.max(1e-6);
+            loose.tol = opts.tol.max(1e-2);
             if loose.tol <= opts.tol {
-                return krylov(k, m, count, s0, &loose);
+                return krylov(&mut pencil, count, s0, &loose);
             }
             // the first pass only has to find the first elastic eigenvalue: the rigid-body
             // modes plus a block are enough
             let probe = count.min(6 + opts.block);
-            let first = krylov(k, m, probe, s0, &loose)?;
+            // one symbolic factorization (ordering and supernodes) serves both passes
+            let first = krylov(&mut pencil, probe, s0, &loose)?;
             let top = first
                 .eigenvalues
                 .iter()
@@ -463,30 +478,102 @@ pub fn lowest_modes(
                 .iter()
                 .find(|&&l| l > 1e-8 * top)
                 .map_or(s0, |&l| (-0.5 * l).min(s0));
-            krylov(k, m, count, s1, opts)
+            krylov(&mut pencil, count, s1, opts)
         }
     }
 }
 
-/// `K − σM` and its sparse Cholesky factor.
-type Shifted = (
-    SparseColMat<usize, f64>,
-    faer::sparse::linalg::solvers::Llt<usize, f64>,
-);
+/// The sparsity pattern's symbolic Cholesky factorization (fill-reducing AMD ordering and the
+/// supernodal structure), shared by every shift: `K − σM` has one pattern for all σ ≠ 0.
+type Symbolic = faer::sparse::linalg::cholesky::SymbolicCholesky<usize>;
 
-/// The block shift-invert iteration at the shift `sigma` (see [`lowest_modes`]).
+/// The numeric Cholesky factor of `A = K − σM` on a shared symbolic factorization.
+struct ShiftedFactor<'s> {
+    symbolic: &'s Symbolic,
+    values: Vec<f64>,
+}
+
+impl ShiftedFactor<'_> {
+    /// `rhs ← A⁻¹ rhs`.
+    fn solve_in_place(&self, rhs: faer::MatMut<'_, f64>, par: Par) {
+        let llt = faer::sparse::linalg::cholesky::LltRef::new(self.symbolic, &self.values);
+        let mut buf = faer::dyn_stack::MemBuffer::new(
+            self.symbolic
+                .solve_in_place_scratch::<f64>(rhs.ncols(), par),
+        );
+        llt.solve_in_place_with_conj(
+            faer::Conj::No,
+            rhs,
+            par,
+            faer::dyn_stack::MemStack::new(&mut buf),
+        );
+    }
+}
+
+/// The symbolic factorization of the pattern of `a` (its lower triangle).
+fn symbolic_factor(a: &SparseColMat<usize, f64>) -> Result<Symbolic, FeError> {
+    faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
+        a.symbolic(),
+        Side::Lower,
+        faer::sparse::linalg::cholesky::SymmetricOrdering::Amd,
+        Default::default(),
+    )
+    .map_err(|e| FeError::Request {
+        what: "K - sigma M",
+        why: format!("its symbolic Cholesky factorization failed ({e:?})"),
+    })
+}
+
+/// The Cholesky factor of `a` on `symbolic`; an indefinite `a` is an error.
+fn numeric_factor<'s>(
+    symbolic: &'s Symbolic,
+    a: &SparseColMat<usize, f64>,
+    sigma: f64,
+    par: Par,
+) -> Result<ShiftedFactor<'s>, FeError> {
+    let mut values = vec![0.0; symbolic.len_val()];
+    let mut buf = faer::dyn_stack::MemBuffer::new(
+        symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+    );
+    symbolic
+        .factorize_numeric_llt(
+            &mut values,
+            a.as_ref(),
+            Side::Lower,
+            Default::default(),
+            par,
+            faer::dyn_stack::MemStack::new(&mut buf),
+            Default::default(),
+        )
+        .map_err(|e| FeError::NotPositiveDefinite {
+            what: format!("K - sigma M with sigma = {sigma:e}"),
+            why: format!("{e:?}"),
+        })?;
+    Ok(ShiftedFactor { symbolic, values })
+}
+
+/// The block shift-invert iteration at the shift `sigma` (see [`lowest_modes`]); `symbolic`
+/// is the symbolic factorization of `K − σM`'s pattern, computed here when `None` and kept for
+/// the next shift.
 fn krylov(
-    k: &SparseColMat<usize, f64>,
-    m: &SparseColMat<usize, f64>,
+    pencil: &mut Pencil,
     count: usize,
     sigma: f64,
     opts: &ModeOptions,
 ) -> Result<ModesOutcome, FeError> {
-    let n = k.nrows();
-    let (amat, llt) = factor_shifted(k, m, sigma)?;
+    let n = pencil.k.nrows();
+    let par = opts.threads.par();
+    let amat = pencil.shifted(sigma);
+    if pencil.symbolic.is_none() {
+        pencil.symbolic = Some(symbolic_factor(&amat)?);
+    }
+    let pencil = &*pencil;
+    let sym = pencil.symbolic.as_ref().expect("set above");
+    let llt = numeric_factor(sym, &amat, sigma, par)?;
+    let (kr, mr, ar) = (Csr::of(&pencil.k), Csr::of(&pencil.m), Csr::of(&amat));
     let op = |x: MatRef<'_, f64>| -> Mat<f64> {
-        let mut y = spmul(n, m, x);
-        llt.solve_in_place(y.as_mut());
+        let mut y = mr.mul(x);
+        llt.solve_in_place(y.as_mut(), par);
         y
     };
     let b = opts.block.min(n);
@@ -495,7 +582,7 @@ fn krylov(
         .unwrap_or_else(|| (20 * count).max(400))
         .min(n)
         .max(count.min(n));
-    // Q and AQ hold n × max_dim values each, refused before they are allocated
+    // Q holds n × max_dim values, refused before it is allocated
     if (n as u128) * (max_dim as u128) > MAX_BASIS_VALUES as u128 {
         return Err(FeError::Request {
             what: "mode count",
@@ -509,46 +596,57 @@ fn krylov(
     // The basis Q is orthonormal in the A-inner product, A = K − σM positive definite: the
     // operator (K − σM)⁻¹M is self-adjoint in it, and — unlike the M-inner product — it is
     // definite even when M is singular, so rounding in the massless directions cannot be
-    // amplified into the basis. AQ is kept beside Q.
-    let mut q = Mat::<f64>::zeros(n, 0);
-    let mut aq = Mat::<f64>::zeros(n, 0);
+    // amplified into the basis.
+    let mut basis = Basis::new(n, 4 * (count + b), max_dim);
     let mut block = op(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref());
-    let (nk, nmn) = (norm1(k), norm1(m));
+    let (nk, nmn) = (norm1(&pencil.k), norm1(&pencil.m));
     let ritz = Ritz {
-        m,
+        k: &kr,
+        m: &mr,
         count,
         sigma,
         tol: opts.tol,
         nk,
         nmn,
         floor: 64.0 * (n as f64).sqrt() * f64::EPSILON * nk,
+        par,
     };
     let mut worst = f64::INFINITY;
-    let mut check_every = 1usize;
-    let mut blocks_added = 0usize;
+    // the wanted Ritz pairs (0-based, ascending λ) that failed the last check
+    let mut pending: Vec<usize> = Vec::new();
+    // the next Rayleigh–Ritz check once the basis has this dimension, and the last failed
+    // check's (dimension, worst residual over its bound)
+    let mut next_check = count + b;
+    let mut last_failed: Option<(usize, f64)> = None;
     // after a block that adds nothing, one fresh random block is tried before the space is
     // declared invariant (a block can cancel numerically without the space being invariant)
     let mut last_was_fresh = false;
     let mut invariant_found = false;
     loop {
-        let newq = a_orthonormalise(n, &amat, &q, &aq, &block);
-        let added = newq.len();
-        if added > 0 {
-            append_columns(n, &mut q, &mut aq, &newq);
-            blocks_added += 1;
-        }
-        let dim = q.ncols();
+        let added = basis.extend(&ar, &mr, block, par)?;
+        let dim = basis.len;
         invariant_found = invariant_found || (added == 0 && last_was_fresh) || dim >= n;
         let exhausted = invariant_found || dim >= max_dim;
-        if (added > 0 && dim >= count + b && blocks_added.is_multiple_of(check_every)) || exhausted
-        {
-            let (w, converged) = ritz.check(&q, &aq, invariant_found)?;
+        if (added > 0 && dim >= next_check) || exhausted {
+            let (w, converged) = ritz.check(&basis, invariant_found, &mut pending)?;
             worst = w;
             if let Some(out) = converged {
                 return Ok(out);
             }
-            // check less often as the space grows (Rayleigh–Ritz costs O(n dim²))
-            check_every = (dim / (4 * b)).max(1);
+            // The residuals fall about geometrically with the dimension: the next check is
+            // placed at 80 % of the dimension that the rate between the last two checks
+            // predicts for the worst to reach its bound (at least one block on, at most half
+            // the dimension) — each check costs O(dim³ + n · dim · count).
+            let step = match last_failed {
+                Some((d0, w0)) if w < w0 && d0 < dim && w.is_finite() => {
+                    let rate = (w0 / w).ln() / (dim - d0) as f64;
+                    let need = w.ln() / rate;
+                    ((0.8 * need) as usize).clamp(b, (dim / 2).max(b))
+                }
+                _ => b,
+            };
+            last_failed = Some((dim, w));
+            next_check = dim + step;
         }
         if exhausted {
             return Err(FeError::NoConvergence {
@@ -560,64 +658,278 @@ fn krylov(
             });
         }
         // next block: the operator on the newest vectors, or a fresh random block
-        let d = q.ncols();
         if added == 0 {
             block = op(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref());
             last_was_fresh = true;
         } else {
-            block = op(q.subcols(d - added, added));
+            block = op(basis.q.subcols(dim - added, added));
             last_was_fresh = false;
         }
     }
 }
 
-/// `K − σM` as a sparse matrix (K itself for σ = 0).
-fn shifted_matrix(
+/// K and M on the union of their patterns (so that `K − σM` has one pattern for every σ and
+/// one symbolic factorization serves every shift), checked symmetric.
+struct Pencil {
+    k: SparseColMat<usize, f64>,
+    m: SparseColMat<usize, f64>,
+    symbolic: Option<Symbolic>,
+}
+
+impl Pencil {
+    /// K and M on their union pattern; an error when either is not symmetric (to 10⁻⁸ of its
+    /// entries: both triangles must be stored).
+    fn new(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>) -> Result<Self, FeError> {
+        let n = k.nrows();
+        let on_union = |first: &SparseColMat<usize, f64>,
+                        second: &SparseColMat<usize, f64>|
+         -> Result<SparseColMat<usize, f64>, FeError> {
+            let mut t: Vec<faer::sparse::Triplet<usize, usize, f64>> =
+                Vec::with_capacity(first.compute_nnz() + second.compute_nnz());
+            for (mat, keep) in [(first, 1.0), (second, 0.0)] {
+                let rows = mat.as_ref().symbolic().row_idx();
+                let vals = mat.as_ref().val();
+                for j in 0..n {
+                    for p in mat.as_ref().col_range(j) {
+                        t.push(faer::sparse::Triplet::new(rows[p], j, keep * vals[p]));
+                    }
+                }
+            }
+            SparseColMat::try_new_from_triplets(n, n, &t).map_err(|e| FeError::Request {
+                what: "K and M",
+                why: format!("{e:?}"),
+            })
+        };
+        let (ku, mu) = match merge_union(k, m) {
+            Some(km) => km,
+            None => (on_union(k, m)?, on_union(m, k)?),
+        };
+        for (name, a) in [("K", &ku), ("M", &mu)] {
+            check_symmetric(name, a)?;
+        }
+        Ok(Pencil {
+            k: ku,
+            m: mu,
+            symbolic: None,
+        })
+    }
+
+    /// `K − σM` on the union pattern.
+    fn shifted(&self, sigma: f64) -> SparseColMat<usize, f64> {
+        let vals: Vec<f64> = self
+            .k
+            .val()
+            .iter()
+            .zip(self.m.val())
+            .map(|(k, m)| k - sigma * m)
+            .collect();
+        SparseColMat::new(
+            self.k.symbolic().to_owned().expect("a compact pattern"),
+            vals,
+        )
+    }
+}
+
+/// K and M on the union of their patterns by merging their columns, when both store each
+/// column's rows strictly increasing (as faer's constructors leave them); `None` otherwise.
+fn merge_union(
     k: &SparseColMat<usize, f64>,
     m: &SparseColMat<usize, f64>,
-    sigma: f64,
-) -> Result<SparseColMat<usize, f64>, FeError> {
-    let n = k.nrows();
-    if sigma == 0.0 {
-        return Ok(k.clone());
+) -> Option<(SparseColMat<usize, f64>, SparseColMat<usize, f64>)> {
+    let n = k.ncols();
+    let (kr, kv, mr, mv) = (
+        k.as_ref().symbolic().row_idx(),
+        k.as_ref().val(),
+        m.as_ref().symbolic().row_idx(),
+        m.as_ref().val(),
+    );
+    let increasing = |a: &SparseColMat<usize, f64>, rows: &[usize]| {
+        (0..n).all(|j| {
+            let r = a.as_ref().col_range(j);
+            rows[r].windows(2).all(|w| w[0] < w[1])
+        })
+    };
+    if !increasing(k, kr) || !increasing(m, mr) {
+        return None;
     }
-    let mut t: Vec<faer::sparse::Triplet<usize, usize, f64>> = Vec::new();
-    for (mat, sc) in [(k, 1.0), (m, -sigma)] {
-        let rows = mat.as_ref().symbolic().row_idx();
-        let vals = mat.as_ref().val();
-        for j in 0..n {
-            for p in mat.as_ref().col_range(j) {
-                t.push(faer::sparse::Triplet::new(rows[p], j, sc * vals[p]));
+    let cap = k.compute_nnz() + m.compute_nnz();
+    let mut ptr = Vec::with_capacity(n + 1);
+    let (mut idx, mut ku, mut mu) = (
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+        Vec::with_capacity(cap),
+    );
+    ptr.push(0);
+    for j in 0..n {
+        let (mut p, pe) = (k.as_ref().col_range(j).start, k.as_ref().col_range(j).end);
+        let (mut q, qe) = (m.as_ref().col_range(j).start, m.as_ref().col_range(j).end);
+        while p < pe || q < qe {
+            let rk = if p < pe { kr[p] } else { usize::MAX };
+            let rm = if q < qe { mr[q] } else { usize::MAX };
+            let r = rk.min(rm);
+            idx.push(r);
+            ku.push(if rk == r { kv[p] } else { 0.0 });
+            mu.push(if rm == r { mv[q] } else { 0.0 });
+            if rk == r {
+                p += 1;
+            }
+            if rm == r {
+                q += 1;
+            }
+        }
+        ptr.push(idx.len());
+    }
+    let sym = faer::sparse::SymbolicSparseColMat::new_checked(n, n, ptr, None, idx);
+    Some((
+        SparseColMat::new(sym.clone(), ku),
+        SparseColMat::new(sym, mu),
+    ))
+}
+
+/// An error unless `a` (square, compact, sorted columns) equals its transpose to 10⁻⁸ of the
+/// larger of each pair of entries (plus 10⁻¹⁴ of its largest entry).
+fn check_symmetric(name: &'static str, a: &SparseColMat<usize, f64>) -> Result<(), FeError> {
+    let t = Csr::new(a);
+    let (ptr, rows, vals) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    let big = vals.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+    let n = a.ncols();
+    for j in 0..n {
+        let (lo, hi) = (ptr[j], ptr[j + 1]);
+        let (tlo, thi) = (t.ptr[j], t.ptr[j + 1]);
+        // column j of a against row j of a (column j of aᵀ): the same rows, the same values
+        if hi - lo != thi - tlo || rows[lo..hi] != t.idx[tlo..thi] {
+            let missing = rows[lo..hi]
+                .iter()
+                .find(|i| !t.idx[tlo..thi].contains(i))
+                .map(|&i| (i, j))
+                .or_else(|| {
+                    t.idx[tlo..thi]
+                        .iter()
+                        .find(|i| !rows[lo..hi].contains(i))
+                        .map(|&i| (j, i))
+                });
+            let (i, jj) = missing.unwrap_or((j, j));
+            return Err(FeError::Request {
+                what: if name == "K" { "K" } else { "M" },
+                why: format!(
+                    "not symmetric: entry ({i}, {jj}) (0-based) is stored, ({jj}, {i}) is not (both triangles must be stored)"
+                ),
+            });
+        }
+        for (p, q) in (lo..hi).zip(tlo..thi) {
+            let (x, y) = (vals[p], t.val[q]);
+            if (x - y).abs() > 1e-8 * x.abs().max(y.abs()) + 1e-14 * big {
+                return Err(FeError::Request {
+                    what: if name == "K" { "K" } else { "M" },
+                    why: format!(
+                        "not symmetric: entry ({}, {j}) = {x:e} but ({j}, {}) = {y:e} (0-based)",
+                        rows[p], rows[p]
+                    ),
+                });
             }
         }
     }
-    SparseColMat::try_new_from_triplets(n, n, &t).map_err(|e| FeError::Request {
-        what: "K - sigma M",
-        why: format!("{e:?}"),
-    })
+    Ok(())
 }
 
-/// `K − σM` and its sparse Cholesky factor; an indefinite `K − σM` is an error.
-fn factor_shifted(
-    k: &SparseColMat<usize, f64>,
-    m: &SparseColMat<usize, f64>,
-    sigma: f64,
-) -> Result<Shifted, FeError> {
-    let a = shifted_matrix(k, m, sigma)?;
-    let llt = a
-        .sp_cholesky(Side::Lower)
-        .map_err(|e| FeError::NotPositiveDefinite {
-            what: format!("K - sigma M with sigma = {sigma:e}"),
-            why: format!("{e:?}"),
-        })?;
-    Ok((a, llt))
+/// A sparse matrix by rows (compressed sparse rows), for products with blocks of vectors.
+struct Csr<'a> {
+    ptr: std::borrow::Cow<'a, [usize]>,
+    idx: std::borrow::Cow<'a, [usize]>,
+    val: std::borrow::Cow<'a, [f64]>,
 }
 
-/// The product `a x` of a sparse n × n matrix and a dense block.
-fn spmul(n: usize, a: &SparseColMat<usize, f64>, x: MatRef<'_, f64>) -> Mat<f64> {
-    let mut y = Mat::<f64>::zeros(n, x.ncols());
-    sparse_dense_matmul(y.as_mut(), Accum::Replace, a.as_ref(), x, 1.0, Par::Seq);
-    y
+impl<'a> Csr<'a> {
+    /// A symmetric matrix's columns read as its rows (compact storage).
+    fn of(a: &'a SparseColMat<usize, f64>) -> Self {
+        Csr {
+            ptr: a.symbolic().col_ptr().into(),
+            idx: a.symbolic().row_idx().into(),
+            val: a.val().into(),
+        }
+    }
+
+    /// The rows of a column-compressed matrix (a counting sort of its entries by row).
+    fn new(a: &SparseColMat<usize, f64>) -> Csr<'static> {
+        let (nr, nc) = (a.nrows(), a.ncols());
+        let rows = a.as_ref().symbolic().row_idx();
+        let vals = a.as_ref().val();
+        let mut ptr = vec![0usize; nr + 1];
+        for j in 0..nc {
+            for p in a.as_ref().col_range(j) {
+                ptr[rows[p] + 1] += 1;
+            }
+        }
+        for i in 0..nr {
+            ptr[i + 1] += ptr[i];
+        }
+        let nnz = ptr[nr];
+        let (mut idx, mut val) = (vec![0usize; nnz], vec![0.0; nnz]);
+        let mut next = ptr.clone();
+        for j in 0..nc {
+            for p in a.as_ref().col_range(j) {
+                let r = rows[p];
+                idx[next[r]] = j;
+                val[next[r]] = vals[p];
+                next[r] += 1;
+            }
+        }
+        Csr {
+            ptr: ptr.into(),
+            idx: idx.into(),
+            val: val.into(),
+        }
+    }
+
+    /// `a x` for a dense block `x`: row by row on the block transposed, eight columns at a
+    /// time (each entry of `a` read once for all eight), O(nnz · cols).
+    fn mul(&self, x: MatRef<'_, f64>) -> Mat<f64> {
+        const W: usize = 8;
+        let (n, b) = (self.ptr.len() - 1, x.ncols());
+        let mut y = Mat::<f64>::zeros(n, b);
+        let mut xt: Vec<[f64; W]> = vec![[0.0; W]; x.nrows()];
+        for c0 in (0..b).step_by(W) {
+            let w = W.min(b - c0);
+            for (i, row) in xt.iter_mut().enumerate() {
+                for j in 0..W {
+                    row[j] = if j < w { x[(i, c0 + j)] } else { 0.0 };
+                }
+            }
+            for i in 0..n {
+                let mut acc = [0.0; W];
+                let (lo, hi) = (self.ptr[i], self.ptr[i + 1]);
+                for (&a, &col) in self.val[lo..hi].iter().zip(&self.idx[lo..hi]) {
+                    let xr = &xt[col];
+                    for j in 0..W {
+                        acc[j] += a * xr[j];
+                    }
+                }
+                for j in 0..w {
+                    y[(i, c0 + j)] = acc[j];
+                }
+            }
+        }
+        y
+    }
+}
+
+/// `dst ← beta·dst + alpha·a·b` (dense, `beta` = 0 or 1).
+fn gemm(
+    dst: faer::MatMut<'_, f64>,
+    add: bool,
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    alpha: f64,
+    par: Par,
+) {
+    faer::linalg::matmul::matmul(
+        dst,
+        if add { Accum::Add } else { Accum::Replace },
+        a,
+        b,
+        alpha,
+        par,
+    );
 }
 
 // SplitMix64: a start block needs no statistical quality, only no accidental orthogonality
@@ -638,117 +950,281 @@ impl SplitMix64 {
     }
 }
 
-/// The columns of `block` A-orthonormalised against Q and each other, as `(v, Av)` pairs;
-/// columns that are rounding noise after the projection are dropped.
-fn a_orthonormalise(
-    n: usize,
-    amat: &SparseColMat<usize, f64>,
-    q: &Mat<f64>,
-    aq: &Mat<f64>,
-    block: &Mat<f64>,
-) -> Vec<(Mat<f64>, Mat<f64>)> {
-    // A-orthonormalise the block column by column: classical Gram–Schmidt against Q and the
-    // columns kept so far, twice (faer products), A v formed afresh after each pass
-    let mut newq: Vec<(Mat<f64>, Mat<f64>)> = Vec::new();
-    for c in 0..block.ncols() {
-        let mut v = block.subcols(c, 1).to_owned();
-        let mut av = spmul(n, amat, v.as_ref());
-        let norm0 = (v.transpose() * &av)[(0, 0)].max(0.0).sqrt();
-        for _pass in 0..2 {
-            if q.ncols() > 0 {
-                let h = aq.transpose() * &v;
-                v -= q * &h;
-            }
-            for (qp, aqp) in &newq {
-                let h = (aqp.transpose() * &v)[(0, 0)];
-                v -= qp * faer::Scale(h);
-            }
-            av = spmul(n, amat, v.as_ref());
-        }
-        let nv = (v.transpose() * &av)[(0, 0)].max(0.0).sqrt();
-        // below 1e-10 of its length a remainder is rounding noise
-        if nv > 1e-10 * norm0 && nv > 0.0 {
-            let inv = faer::Scale(1.0 / nv);
-            newq.push((&v * inv, &av * inv));
-        }
-    }
-    newq
+/// The Krylov basis: the first `len` columns of `q` (grown by doubling up to `limit` columns), and its
+/// projections `ga = QᵀAQ` and `gm = QᵀMQ` (leading len × len), grown block by block from the
+/// products of each new block alone.
+struct Basis {
+    q: Mat<f64>,
+    ga: Mat<f64>,
+    gm: Mat<f64>,
+    len: usize,
+    limit: usize,
 }
 
-/// Appends the new columns `(v, Av)` to Q and AQ.
-fn append_columns(n: usize, q: &mut Mat<f64>, aq: &mut Mat<f64>, newq: &[(Mat<f64>, Mat<f64>)]) {
-    let added = newq.len();
-    let d0 = q.ncols();
-    let mut q2 = Mat::<f64>::zeros(n, d0 + added);
-    let mut aq2 = Mat::<f64>::zeros(n, d0 + added);
-    q2.subcols_mut(0, d0).copy_from(&*q);
-    aq2.subcols_mut(0, d0).copy_from(&*aq);
-    for (t, (qv, av)) in newq.iter().enumerate() {
-        q2.col_mut(d0 + t).copy_from(qv.col(0));
-        aq2.col_mut(d0 + t).copy_from(av.col(0));
+impl Basis {
+    /// An empty basis with room for `capacity` columns before it grows, growing to at most
+    /// `limit`.
+    fn new(n: usize, capacity: usize, limit: usize) -> Self {
+        let c = capacity.min(limit);
+        Basis {
+            q: Mat::zeros(n, c),
+            ga: Mat::zeros(c, c),
+            gm: Mat::zeros(c, c),
+            len: 0,
+            limit,
+        }
     }
-    *q = q2;
-    *aq = aq2;
+
+    /// Room for `extra` more columns (doubling, up to the limit).
+    fn reserve(&mut self, extra: usize) {
+        let cap = self.q.ncols();
+        if self.len + extra <= cap || cap == self.limit {
+            return;
+        }
+        let c = (2 * cap).max(self.len + extra).min(self.limit);
+        let (n, d) = (self.q.nrows(), self.len);
+        let mut q = Mat::<f64>::zeros(n, c);
+        q.subcols_mut(0, d).copy_from(self.q.subcols(0, d));
+        self.q = q;
+        for g in [&mut self.ga, &mut self.gm] {
+            let mut h = Mat::<f64>::zeros(c, c);
+            h.submatrix_mut(0, 0, d, d)
+                .copy_from(g.submatrix(0, 0, d, d));
+            *g = h;
+        }
+    }
+
+    /// A-orthonormalises the columns of `block` against the basis and each other and appends
+    /// those that are not rounding noise after the projection (at most the free capacity);
+    /// returns how many were appended.
+    ///
+    /// Block classical Gram–Schmidt against Q (two matrix products), then within the block
+    /// column by column, twice, each column dropped when less than 10⁻¹⁰ of its A-norm
+    /// remains; the kept columns once more against Q, and against each other by the Cholesky
+    /// factor of their Gram matrix (block CGS2: the columns amplified by the normalisation
+    /// carry their rounding with them). `A v` is formed afresh after every pass.
+    fn extend(
+        &mut self,
+        amat: &Csr<'_>,
+        m: &Csr<'_>,
+        mut v: Mat<f64>,
+        par: Par,
+    ) -> Result<usize, FeError> {
+        self.reserve(v.ncols());
+        let (n, d) = (self.q.nrows(), self.len);
+        let free = self.q.ncols() - d;
+        let b = v.ncols();
+        let mut av = amat.mul(v.as_ref());
+        let norm0: Vec<f64> = (0..b)
+            .map(|c| dot(v.col(c), av.col(c)).max(0.0).sqrt())
+            .collect();
+        self.project(&mut v, &mut av, amat, par);
+        // within the block: modified Gram–Schmidt, twice, on the columns kept so far
+        let mut kept: Vec<usize> = Vec::new();
+        for c in 0..b {
+            if kept.len() == free {
+                break;
+            }
+            for _pass in 0..2 {
+                for &p in &kept {
+                    let h = dot(av.col(p), v.col(c));
+                    let (vp, mut vc) = two_cols(&mut v, p, c);
+                    axpy(vc.rb_mut(), -h, vp);
+                    let (avp, mut avc) = two_cols(&mut av, p, c);
+                    axpy(avc.rb_mut(), -h, avp);
+                }
+            }
+            let nv = dot(v.col(c), av.col(c)).max(0.0).sqrt();
+            // below 1e-10 of its length a remainder is rounding noise
+            if nv > 1e-10 * norm0[c] && nv > 0.0 {
+                let s = 1.0 / nv;
+                v.col_mut(c).iter_mut().for_each(|x| *x *= s);
+                av.col_mut(c).iter_mut().for_each(|x| *x *= s);
+                kept.push(c);
+            }
+        }
+        let k = kept.len();
+        if k == 0 {
+            return Ok(0);
+        }
+        let mut w = Mat::<f64>::from_fn(n, k, |i, c| v[(i, kept[c])]);
+        drop(v);
+        // once more against Q, then a Cholesky re-orthonormalisation of the block (its Gram
+        // matrix is the identity to the rounding amplified by the normalisation above)
+        let mut aw = amat.mul(w.as_ref());
+        self.project(&mut w, &mut aw, amat, par);
+        let g = Mat::<f64>::from_fn(k, k, |i, j| {
+            0.5 * (dot(w.col(i), aw.col(j)) + dot(w.col(j), aw.col(i)))
+        });
+        let l = g.llt(Side::Lower).map_err(|e| FeError::NoConvergence {
+            what: "block shift-invert eigensolver",
+            detail: format!("a new block lost its A-orthonormality ({e:?})"),
+        })?;
+        // w ← w L⁻ᵀ, solved on the transpose: wᵀ ← L⁻¹ wᵀ
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+            l.L(),
+            w.as_mut().transpose_mut(),
+            par,
+        );
+        let aw = amat.mul(w.as_ref());
+        let mw = m.mul(w.as_ref());
+        self.q.subcols_mut(d, k).copy_from(&w);
+        let all = self.q.subcols(0, d + k);
+        for (g, img) in [(&mut self.ga, &aw), (&mut self.gm, &mw)] {
+            gemm(
+                g.as_mut().submatrix_mut(0, d, d + k, k),
+                false,
+                all.transpose(),
+                img.as_ref(),
+                1.0,
+                par,
+            );
+            for i in 0..d + k {
+                for j in d..d + k {
+                    if i < j {
+                        g[(j, i)] = g[(i, j)];
+                    }
+                }
+            }
+        }
+        self.len = d + k;
+        Ok(k)
+    }
+
+    /// One round of block classical Gram–Schmidt of `v` against Q in the A-inner product,
+    /// `av = A v` formed afresh after it.
+    fn project(&self, v: &mut Mat<f64>, av: &mut Mat<f64>, amat: &Csr<'_>, par: Par) {
+        let d = self.len;
+        if d == 0 {
+            return;
+        }
+        let q = self.q.subcols(0, d);
+        let mut h = Mat::<f64>::zeros(d, v.ncols());
+        gemm(h.as_mut(), false, q.transpose(), av.as_ref(), 1.0, par);
+        gemm(v.as_mut(), true, q, h.as_ref(), -1.0, par);
+        *av = amat.mul(v.as_ref());
+    }
 }
 
-/// What the Rayleigh–Ritz check needs besides the basis: M, the request, the shift and the
-/// acceptance bound's norms and rounding floor.
+/// `xᵀy`.
+fn dot(x: faer::ColRef<'_, f64>, y: faer::ColRef<'_, f64>) -> f64 {
+    x.iter().zip(y.iter()).map(|(a, b)| a * b).sum()
+}
+
+/// `y ← y + a x`.
+fn axpy(y: faer::ColMut<'_, f64>, a: f64, x: faer::ColRef<'_, f64>) {
+    y.iter_mut().zip(x.iter()).for_each(|(y, x)| *y += a * x);
+}
+
+/// Column `p` (read) and column `c` (written) of one matrix, `p ≠ c`.
+fn two_cols(
+    a: &mut Mat<f64>,
+    p: usize,
+    c: usize,
+) -> (faer::ColRef<'_, f64>, faer::ColMut<'_, f64>) {
+    debug_assert!(p != c);
+    if p < c {
+        let (left, right) = a.as_mut().split_at_col_mut(c);
+        (left.into_const().col(p), right.col_mut(0))
+    } else {
+        let (left, right) = a.as_mut().split_at_col_mut(p);
+        (right.into_const().col(0), left.col_mut(c))
+    }
+}
+
+/// What the Rayleigh–Ritz check needs besides the basis: K, M, the request, the shift, the
+/// acceptance bound's norms and rounding floor, and the parallelism.
 struct Ritz<'a> {
-    m: &'a SparseColMat<usize, f64>,
+    k: &'a Csr<'a>,
+    m: &'a Csr<'a>,
     count: usize,
     sigma: f64,
     tol: f64,
     nk: f64,
     nmn: f64,
     floor: f64,
+    par: Par,
 }
 
 impl Ritz<'_> {
-    /// Rayleigh–Ritz on the basis Q: the worst residual relative to the acceptance bound, and
+    /// Rayleigh–Ritz on the basis: the worst residual relative to the acceptance bound, and
     /// the modes when the `count` lowest are accepted.
     fn check(
         &self,
-        q: &Mat<f64>,
-        aq: &Mat<f64>,
+        basis: &Basis,
         invariant_found: bool,
+        pending: &mut Vec<usize>,
     ) -> Result<(f64, Option<ModesOutcome>), FeError> {
         let (count, sigma) = (self.count, self.sigma);
-        let dim = q.ncols();
+        let dim = basis.len;
+        let n = basis.q.nrows();
         // Rayleigh–Ritz: with QᵀAQ = I, the Ritz values of the operator are the eigenvalues
         // θ of QᵀMQ, and λ = σ + 1/θ
-        let mq = spmul(q.nrows(), self.m, q.as_ref());
-        let (thetas, ycols) = self.levels(q, aq, &mq)?;
+        let (thetas, ycols) = self.levels(basis)?;
         // largest θ first (smallest λ)
         let mut idx: Vec<usize> = (0..thetas.len()).collect();
         idx.sort_by(|&x, &y| thetas[y].total_cmp(&thetas[x]));
         let take = count.min(idx.len());
-        let theta: Vec<f64> = idx[..take].iter().map(|&i| thetas[i]).collect();
-        let y = Mat::<f64>::from_fn(dim, take, |r, c| ycols[idx[c]][(r, 0)]);
-        // φ = Q y, Kφ = Aφ + σMφ; the eigenvalues of QᵀMQ are accurate to ε/|σ| absolute
-        // (the rigid modes' θ = 1/|σ| dominate), so each λ is the Rayleigh quotient
-        // φᵀKφ/φᵀMφ — accurate to the square of the vector's error — and φ is
-        // M-normalised explicitly
-        let phi = q * &y;
-        let mphi = &mq * &y;
-        let kphi = aq * &y + &mphi * faer::Scale(sigma);
-        let (lam, phi, kphi, mphi) = rayleigh_sorted(phi, kphi, mphi, |c| sigma + 1.0 / theta[c]);
-        let norms = residual_norms(kphi.as_ref(), mphi.as_ref(), phi.as_ref(), &lam);
-        let res: Vec<f64> = norms
-            .iter()
-            .zip(&lam)
-            .map(|(&r, &l)| relative_residual(r, l, self.nk, self.nmn))
-            .collect();
-        // relative to the eigenvalue, down to the rounding floor of the residual
-        let worst = norms
-            .iter()
-            .zip(&lam)
-            .map(|(&[r, p, mp], &l)| {
-                r / (self.tol * l.abs() * mp + self.floor * p).max(f64::MIN_POSITIVE)
-            })
-            .fold(0.0, f64::max);
+        // φ = Q y, and Kφ, Mφ from the sparse matrices; the eigenvalues of QᵀMQ are accurate
+        // to ε/|σ| absolute (the rigid modes' θ = 1/|σ| dominate), so each λ is the Rayleigh
+        // quotient φᵀKφ/φᵀMφ — accurate to the square of the vector's error — and φ is
+        // M-normalised explicitly. Returns (λ, φ, Kφ, Mφ, the residual norms, each residual
+        // over its acceptance bound).
+        let pairs = |cols: &[usize]| {
+            let theta: Vec<f64> = cols.iter().map(|&c| thetas[idx[c]]).collect();
+            let y = Mat::<f64>::from_fn(dim, cols.len(), |r, c| ycols[idx[cols[c]]][(r, 0)]);
+            let mut phi = Mat::<f64>::zeros(n, cols.len());
+            gemm(
+                phi.as_mut(),
+                false,
+                basis.q.subcols(0, dim),
+                y.as_ref(),
+                1.0,
+                self.par,
+            );
+            let mphi = self.m.mul(phi.as_ref());
+            let kphi = self.k.mul(phi.as_ref());
+            let (lam, phi, kphi, mphi) =
+                rayleigh_sorted(phi, kphi, mphi, |c| sigma + 1.0 / theta[c]);
+            let norms = residual_norms(kphi.as_ref(), mphi.as_ref(), phi.as_ref(), &lam);
+            // relative to the eigenvalue, down to the rounding floor of the residual
+            let ratios: Vec<f64> = norms
+                .iter()
+                .zip(&lam)
+                .map(|(&[r, p, mp], &l)| {
+                    r / (self.tol * l.abs() * mp + self.floor * p).max(f64::MIN_POSITIVE)
+                })
+                .collect();
+            (lam, phi, norms, ratios)
+        };
+        // While some of the wanted pairs failed the last check, only they are checked (they
+        // are the ones that converge last); once they all pass, every pair is checked again
+        // before the modes are accepted.
+        if take == count && !invariant_found && !pending.is_empty() && pending.len() < take {
+            let (_, _, _, ratios) = pairs(pending);
+            let worst = ratios.iter().copied().fold(0.0, f64::max);
+            if worst > 1.0 {
+                *pending = pending
+                    .iter()
+                    .zip(&ratios)
+                    .filter(|(_, &r)| r > 1.0)
+                    .map(|(&c, _)| c)
+                    .collect();
+                return Ok((worst, None));
+            }
+        }
+        let all: Vec<usize> = (0..take).collect();
+        let (lam, phi, norms, ratios) = pairs(&all);
+        let worst = ratios.iter().copied().fold(0.0, f64::max);
+        *pending = (0..take).filter(|&c| ratios[c] > 1.0).collect();
         // an invariant subspace (or the whole space) makes the Ritz pairs exact up to the
         // rounding of the factorisation: accepted within 10³ of the bound
         if take == count && (worst <= 1.0 || (invariant_found && worst <= 1e3)) {
+            let res: Vec<f64> = norms
+                .iter()
+                .zip(&lam)
+                .map(|(&r, &l)| relative_residual(r, l, self.nk, self.nmn))
+                .collect();
             let out = ModesOutcome {
                 frequencies: lam.iter().map(|l| l.max(0.0).sqrt()).collect(),
                 eigenvalues: lam,
@@ -765,13 +1241,8 @@ impl Ritz<'_> {
 
     /// The Ritz values θ of QᵀMQ, level by level, and their vectors in Q coordinates (until
     /// `count` are found or the space is used up).
-    fn levels(
-        &self,
-        q: &Mat<f64>,
-        aq: &Mat<f64>,
-        mq: &Mat<f64>,
-    ) -> Result<(Vec<f64>, Vec<Mat<f64>>), FeError> {
-        let dim = q.ncols();
+    fn levels(&self, basis: &Basis) -> Result<(Vec<f64>, Vec<Mat<f64>>), FeError> {
+        let dim = basis.len;
         // Levels: the eigenvalues of QᵀMQ span 1/|σ| (rigid modes) down to 1/λ_max, and an
         // eigensolver resolves the small ones only to ε · 1/|σ| absolute; so the θ within
         // 10⁶ of the largest are taken, the rest of the space (its basis Q·U_low, well
@@ -782,7 +1253,7 @@ impl Ritz<'_> {
         // the current level's basis in Q coordinates, starting from L⁻ᵀ for QᵀAQ = LLᵀ: the
         // Gram–Schmidt basis is A-orthonormal only to rounding amplified by cancellation, and
         // the Ritz problem below assumes it exactly
-        let h = q.transpose() * aq;
+        let h = basis.ga.submatrix(0, 0, dim, dim);
         let h = Mat::<f64>::from_fn(dim, dim, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
         let hl = h.llt(Side::Lower).map_err(|e| FeError::NoConvergence {
             what: "block shift-invert eigensolver",
@@ -794,10 +1265,9 @@ impl Ritz<'_> {
             .to_owned()
             .partial_piv_lu()
             .solve(Mat::<f64>::identity(dim, dim));
-        // QᵀMQ once (O(n dim²)); each level is then O(dim³)
-        let gq = q.transpose() * mq;
+        let gq = basis.gm.submatrix(0, 0, dim, dim);
         loop {
-            let g = basis_u.transpose() * &gq * &basis_u;
+            let g = basis_u.transpose() * gq * &basis_u;
             let d = g.nrows();
             if d == 0 {
                 break;
