@@ -257,6 +257,7 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
             ),
             ("care", s(&["care", "--a", &a, "--b", &b2])),
             ("lqr", s(&["lqr", "--a", &a, "--b", &b2])),
+            ("modes", s(&["modes", &a, &q2])),
         ];
         for (cmd, args) in commands {
             let mut ok = accepted(cmd, case);
@@ -265,6 +266,13 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
                 ok = None;
             }
             let needle = match (cmd, *case) {
+                // K = [[3, 0], [1, 0]] and the array [[1, 3], [2, 4]] are not symmetric; a 1 x 1
+                // K does not match the 2 x 2 M
+                ("modes", "duplicate entries" | "array format") => {
+                    ok = None;
+                    "not symmetric"
+                }
+                ("modes", "1 x 1 matrix") => "square of one order",
                 // the summed entry 1 + 2 = 3 leaves state 1 unreachable from B = e2
                 ("care" | "lqr", "duplicate entries") => {
                     ok = None;

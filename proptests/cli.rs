@@ -1694,3 +1694,80 @@ fn unbounded_work_is_refused_and_ctrl_c_stops_cleanly() {
     assert!(out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
 }
+
+/// `flexspace modes` on a fixed-fixed spring–mass chain of 400 masses (symmetric storage in the
+/// file, above the dense limit: the block solver), against the closed form
+/// λ_j = (2k/m)(1 − cos(jπ/(n+1))); the same on two threads; the shapes file read back.
+#[test]
+fn modes_cli_against_the_spring_mass_chain() {
+    let (n, k, m) = (400usize, 3.0e4_f64, 2.0_f64);
+    let mut kt = format!(
+        "%%MatrixMarket matrix coordinate real symmetric\n{n} {n} {}\n",
+        2 * n - 1
+    );
+    for i in 1..=n {
+        kt += &format!("{i} {i} {:e}\n", 2.0 * k);
+        if i < n {
+            kt += &format!("{} {i} {:e}\n", i + 1, -k);
+        }
+    }
+    let mut mt = format!("%%MatrixMarket matrix coordinate real general\n{n} {n} {n}\n");
+    for i in 1..=n {
+        mt += &format!("{i} {i} {m:e}\n");
+    }
+    let (kp, mp) = (
+        tmp("chain_k.mtx", kt.as_bytes()),
+        tmp("chain_m.mtx", mt.as_bytes()),
+    );
+    let shapes = std::env::temp_dir().join(format!("flexspace-chain-{}.mtx", std::process::id()));
+    for threads in ["1", "2"] {
+        let (code, out, err) = run(&[
+            "--threads",
+            threads,
+            "modes",
+            kp.to_str().unwrap(),
+            mp.to_str().unwrap(),
+            "--count",
+            "5",
+            "--shapes",
+            shapes.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["dof"], n);
+        assert_eq!(v["modes"]["method"], "block shift-invert");
+        for j in 0..5 {
+            let exact = 2.0 * k / m
+                * (1.0 - (((j + 1) as f64) * std::f64::consts::PI / (n + 1) as f64).cos());
+            let got = v["modes"]["eigenvalues"][j].as_f64().unwrap();
+            assert!(
+                ((got - exact) / exact).abs() < 1e-9,
+                "mode {j}: {got} vs {exact}"
+            );
+        }
+        let back = flexspace::io::read_matrix_market(&shapes).unwrap();
+        assert_eq!((back.matrix.nrows(), back.matrix.ncols()), (n, 5));
+    }
+    let _ = std::fs::remove_file(&shapes);
+    // a K that is not symmetric is refused by name, and nothing is written
+    let bad = tmp(
+        "chain_bad.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n2 2 3\n1 1 2\n2 2 2\n2 1 -1\n",
+    );
+    let m2 = tmp(
+        "chain_m2.mtx",
+        b"%%MatrixMarket matrix coordinate real general\n2 2 2\n1 1 1\n2 2 1\n",
+    );
+    assert_clean_error(
+        &[
+            "modes",
+            bad.to_str().unwrap(),
+            m2.to_str().unwrap(),
+            "--shapes",
+            shapes.to_str().unwrap(),
+        ],
+        "not symmetric",
+    );
+    assert!(!shapes.exists());
+}

@@ -33,8 +33,8 @@ pub struct ModeOptions {
     pub dense_below: usize,
     /// Seed of the random start block.
     pub seed: u64,
-    /// Threads for the sparse factorisation, its solves and the dense products of the Krylov
-    /// basis (default one; see [`crate::threads`]).
+    /// Threads for the sparse numeric factorisations (default one; see [`crate::threads`]);
+    /// the solves and the products with the Krylov basis run on the calling thread.
     pub threads: crate::Threads,
 }
 
@@ -324,8 +324,8 @@ pub fn dense_shift_invert(
 /// Blocks of b vectors resolve eigenvalues of multiplicity up to b (the rigid-body modes).
 /// Cost: one sparse factorisation per shift, then per block b triangular solves, O(nnz · b)
 /// sparse products and O(n · dim · b) for the orthogonalisation; per check O(dim³ + n · dim ·
-/// count); memory n · dim. The sparse products run on one thread; the factorisation, its solves
-/// and the dense products on [`ModeOptions::threads`].
+/// count); memory n · dim. The numeric factorisations run on [`ModeOptions::threads`], the rest
+/// on the calling thread.
 ///
 /// # Numerical behaviour
 /// The Ritz values come from the projected pencil (QᵀKQ, QᵀMQ), not from the recurrence, so
@@ -361,21 +361,6 @@ pub fn lowest_modes(
             ),
         });
     }
-    if count == 0 || count > n {
-        return Err(FeError::Request {
-            what: "mode count",
-            why: format!("{count} modes requested of a model with {n} dof"),
-        });
-    }
-    if !(opts.tol > 0.0 && opts.tol < 1.0) || opts.block == 0 {
-        return Err(FeError::Request {
-            what: "mode options",
-            why: format!(
-                "tolerance {} must be in (0, 1) and the block size {} positive",
-                opts.tol, opts.block
-            ),
-        });
-    }
     if let Some(v) = k
         .as_ref()
         .val()
@@ -402,6 +387,21 @@ pub fn lowest_modes(
             .sum()
     };
     let mut pencil = Pencil::new(k, m)?;
+    if count == 0 || count > n {
+        return Err(FeError::Request {
+            what: "mode count",
+            why: format!("{count} modes requested of a model with {n} dof"),
+        });
+    }
+    if !(opts.tol > 0.0 && opts.tol < 1.0) || opts.block == 0 {
+        return Err(FeError::Request {
+            what: "mode options",
+            why: format!(
+                "tolerance {} must be in (0, 1) and the block size {} positive",
+                opts.tol, opts.block
+            ),
+        });
+    }
     if n <= opts.dense_below {
         let tm = trace(m);
         if !(tm > 0.0) {
@@ -570,6 +570,9 @@ fn krylov(
     let pencil = &*pencil;
     let sym = pencil.symbolic.as_ref().expect("set above");
     let llt = numeric_factor(sym, &amat, sigma, par)?;
+    // the solves and the block products run on the calling thread: split over threads at a
+    // block of a few columns they lose more to synchronisation than they gain
+    let par = Par::Seq;
     let (kr, mr, ar) = (Csr::of(&pencil.k), Csr::of(&pencil.m), Csr::of(&amat));
     let op = |x: MatRef<'_, f64>| -> Mat<f64> {
         let mut y = mr.mul(x);
@@ -998,11 +1001,11 @@ impl Basis {
     /// those that are not rounding noise after the projection (at most the free capacity);
     /// returns how many were appended.
     ///
-    /// Block classical Gram–Schmidt against Q (two matrix products), then within the block
-    /// column by column, twice, each column dropped when less than 10⁻¹⁰ of its A-norm
-    /// remains; the kept columns once more against Q, and against each other by the Cholesky
-    /// factor of their Gram matrix (block CGS2: the columns amplified by the normalisation
-    /// carry their rounding with them). `A v` is formed afresh after every pass.
+    /// Block classical Gram–Schmidt against Q, twice (two matrix products each), then within
+    /// the block column by column, twice, each column dropped when less than 10⁻¹⁰ of its
+    /// A-norm remains; the kept columns once more against Q, and against each other by the
+    /// Cholesky factor of their Gram matrix (the columns amplified by the normalisation carry
+    /// their rounding with them). `A v` is formed afresh after every pass.
     fn extend(
         &mut self,
         amat: &Csr<'_>,
@@ -1018,6 +1021,9 @@ impl Basis {
         let norm0: Vec<f64> = (0..b)
             .map(|c| dot(v.col(c), av.col(c)).max(0.0).sqrt())
             .collect();
+        // twice before a remainder is judged: after one pass it still holds the rounding of
+        // the projection, which lies in span(Q)
+        self.project(&mut v, &mut av, amat, par);
         self.project(&mut v, &mut av, amat, par);
         // within the block: modified Gram–Schmidt, twice, on the columns kept so far
         let mut kept: Vec<usize> = Vec::new();

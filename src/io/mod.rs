@@ -17,7 +17,7 @@ pub use fortran::parse_fortran_lost_d;
 #[cfg(feature = "formats")]
 pub use masses::{parse_grid_masses, GridMasses};
 pub use mtx::{
-    matrix_market_text, parse_matrix_market, parse_matrix_market_bytes,
+    matrix_market_array_text, matrix_market_text, parse_matrix_market, parse_matrix_market_bytes,
     parse_matrix_market_pattern, read_matrix_market, read_matrix_market_pattern,
     read_matrix_market_with, triplets, MtxField, MtxFormat, MtxMatrix, MtxPattern, MtxReadOptions,
     MtxSymmetry, MAX_DIMENSION, MAX_ENTRIES,

@@ -1384,6 +1384,22 @@ pub fn parse_matrix_market_bytes(bytes: &[u8], source_name: &str) -> Result<MtxM
     )
 }
 
+/// The Matrix Market text of a dense `a`: `array real general`, column by column, with 17
+/// significant digits (shortest round-trip form), so that reading it back gives the same
+/// matrix.
+pub fn matrix_market_array_text(a: faer::MatRef<'_, f64>) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::with_capacity(64 + 25 * a.nrows() * a.ncols());
+    let _ = writeln!(s, "%%MatrixMarket matrix array real general");
+    let _ = writeln!(s, "{} {}", a.nrows(), a.ncols());
+    for j in 0..a.ncols() {
+        for i in 0..a.nrows() {
+            let _ = writeln!(s, "{:e}", a[(i, j)]);
+        }
+    }
+    s
+}
+
 /// The Matrix Market text of `a`: `coordinate real general`, every stored entry (1-based
 /// indices) with 17 significant digits, so that reading it back gives the same matrix.
 pub fn matrix_market_text(a: SparseColMatRef<'_, usize, f64>) -> String {

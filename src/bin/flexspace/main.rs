@@ -65,6 +65,9 @@ enum Command {
     /// The lowest modes of a 3-D frame/bar finite-element model (TOML), optionally written as a
     /// NASTRAN punch file for `actuators` and `coupling`.
     Fe(fe::Args),
+    /// The lowest modes of K phi = omega^2 M phi for a stiffness and a mass matrix from any FE
+    /// code (Matrix Market files), by the block shift-invert solver.
+    Modes(modes::Args),
     /// The Hoop/Column-like frame model (report geometry and Table 6.1 masses, assumed
     /// stiffness): its modes named as Fig. 5.3 names them, Table 5.1's actuators (as
     /// `actuators`) and the coupling coefficients (as `coupling`) on its modal model, and the
@@ -98,6 +101,7 @@ fn run(command: Command, out: &mut String) -> Result<ExitCode, output::CliError>
         Command::Place(a) => place::run(a, out),
         Command::Coupling(a) => coupling::run(a, out),
         Command::Fe(a) => fe::run(a, out),
+        Command::Modes(a) => modes::run(a, out),
         Command::HoopColumn(a) => hoop_column::run(a, out),
         Command::ClosedLoop(a) => closed_loop::run(a, out),
         Command::Actuators(a) => actuators::run(a, out),

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use flexspace::fe::eigen::{lowest_modes, ModesOutcome};
+use flexspace::fe::eigen::{lowest_modes, ModeOptions, ModesOutcome};
 use flexspace::model::ModalData;
 use serde::Serialize;
 
@@ -95,7 +95,9 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let a = m.assemble()?;
     let ta = ms(t0);
     let t1 = Instant::now();
-    let md = lowest_modes(&a.k, &a.m, args.modes, &Default::default())?;
+    let mut o = ModeOptions::default();
+    o.threads = crate::input::threads();
+    let md = lowest_modes(&a.k, &a.m, args.modes, &o)?;
     let tm = ms(t1);
     let shapes = a.nodal_shapes(&md.shapes, m.nodes.len());
     let punch = if let Some(path) = &args.pch {

@@ -13,6 +13,7 @@ pub mod fe;
 pub mod hoop_column;
 pub mod lqr;
 pub mod lyapunov;
+pub mod modes;
 pub mod place;
 pub mod reproduce;
 pub mod simulate;
