@@ -24,8 +24,10 @@ pub struct ModeOptions {
     /// Block size: repeated eigenvalues of multiplicity up to this are resolved (the 6 rigid-body
     /// modes of a free-free model need 6). Default 8.
     pub block: usize,
-    /// A mode has converged when `‖Kφ − λMφ‖ ≤ tol · |λ| ‖Mφ‖ + 64 √n ε ‖K‖₁ ‖φ‖` — relative
-    /// to the eigenvalue, down to the rounding floor of the residual itself. Default 10⁻⁹.
+    /// A mode has converged when `‖Kφ − λMφ‖ ≤ tol · |λ| ‖Mφ‖ + 64 ε ‖K‖₁ ‖φ‖` — relative
+    /// to the eigenvalue, down to the rounding floor of the residual itself; residuals that stop
+    /// falling (not halved between two checks) are accepted up to √n times that bound (the
+    /// floor at 64 √n ε ‖K‖₁ ‖φ‖). Default 10⁻⁹.
     pub tol: f64,
     /// Largest Krylov dimension before giving up; `None` means `min(n, max(20 · count, 400))`.
     pub max_dim: Option<usize>,
@@ -611,7 +613,8 @@ fn krylov(
         tol: opts.tol,
         nk,
         nmn,
-        floor: 64.0 * (n as f64).sqrt() * f64::EPSILON * nk,
+        floor: 64.0 * f64::EPSILON * nk,
+        stall_limit: (n as f64).sqrt(),
         par,
     };
     let mut worst = f64::INFINITY;
@@ -631,7 +634,8 @@ fn krylov(
         invariant_found = invariant_found || (added == 0 && last_was_fresh) || dim >= n;
         let exhausted = invariant_found || dim >= max_dim;
         if (added > 0 && dim >= next_check) || exhausted {
-            let (w, converged) = ritz.check(&basis, invariant_found, &mut pending)?;
+            let (w, converged) =
+                ritz.check(&basis, invariant_found, &mut pending, last_failed.map(|l| l.1))?;
             worst = w;
             if let Some(out) = converged {
                 return Ok(out);
@@ -1149,6 +1153,9 @@ struct Ritz<'a> {
     nk: f64,
     nmn: f64,
     floor: f64,
+    /// Residuals that stop falling are accepted up to this multiple of the bound (√n: the
+    /// bound with the floor at 64 √n ε ‖K‖₁ ‖φ‖, the worst rounding of the residual's sums).
+    stall_limit: f64,
     par: Par,
 }
 
@@ -1160,8 +1167,13 @@ impl Ritz<'_> {
         basis: &Basis,
         invariant_found: bool,
         pending: &mut Vec<usize>,
+        previous_worst: Option<f64>,
     ) -> Result<(f64, Option<ModesOutcome>), FeError> {
         let (count, sigma) = (self.count, self.sigma);
+        // at the rounding level the residuals stop falling: accepted once they did not halve
+        // since the last check and are within `stall_limit` of the bound
+        let stalled =
+            |w: f64| w <= self.stall_limit && previous_worst.is_some_and(|p| w > 0.5 * p);
         let dim = basis.len;
         let n = basis.q.nrows();
         // Rayleigh–Ritz: with QᵀAQ = I, the Ritz values of the operator are the eigenvalues
@@ -1209,7 +1221,7 @@ impl Ritz<'_> {
         if take == count && !invariant_found && !pending.is_empty() && pending.len() < take {
             let (_, _, _, ratios) = pairs(pending);
             let worst = ratios.iter().copied().fold(0.0, f64::max);
-            if worst > 1.0 {
+            if worst > 1.0 && !stalled(worst) {
                 *pending = pending
                     .iter()
                     .zip(&ratios)
@@ -1225,7 +1237,8 @@ impl Ritz<'_> {
         *pending = (0..take).filter(|&c| ratios[c] > 1.0).collect();
         // an invariant subspace (or the whole space) makes the Ritz pairs exact up to the
         // rounding of the factorisation: accepted within 10³ of the bound
-        if take == count && (worst <= 1.0 || (invariant_found && worst <= 1e3)) {
+        if take == count && (worst <= 1.0 || stalled(worst) || (invariant_found && worst <= 1e3))
+        {
             let res: Vec<f64> = norms
                 .iter()
                 .zip(&lam)
