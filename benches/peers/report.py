@@ -255,13 +255,8 @@ vs 653 ms — O(m p) against O(m³).
 
 `cargo bench --bench fe` (free-free frame lattices, criterion medians): assembly of K and M
 2.0 ms (1026 dof), 19 ms (10 050), 0.50 s (100 200); the lowest 34 modes 96 ms (1026; the dense
-shift-invert oracle of all modes 607 ms) and 1.10 s (10 050, automatic two-pass shift, the first
-pass limited to the lowest 14 modes), 18.9 s at 100 200 dof (one run of
-`cargo run --release --example fe_lattice -- 10 10 167`). Beside SciPy
-(`benches/peers/fe_peers.py`, `scipy.sparse.linalg.eigsh` shift-invert, ARPACK + SuperLU, best
-of 3) on the same 10 050-dof K and M (written by `examples/fe_export.rs`) with the same shift:
-0.76 s vs 0.84 s here (1.1× slower); the automatic shift's first pass adds about 30 %. The
-frequencies agree to 10 digits (ω₆ = 3.6011517975 rad/s, ω₃₃ = 37.1927619484 both).
+shift-invert oracle of all modes 607 ms). Beside SciPy's eigsh at 10 050 and 100 200 dof: the
+generated FE section above.
 
 The Hoop/Column-like model (`cargo bench --bench fe -- hoop_column`, criterion medians): build
 and assemble 0.92 ms (954 dof), the 34 modes with their names 62 ms (954 active dof, above the
@@ -363,6 +358,9 @@ def main():
         ("DARE (SciPy solve_discrete_are, SLICOT SB02OD via slycot) and the DAREX forward errors",
          "Random A (standard normal over sqrt(n)), m = n/10, Q = R = I; medians; flexspace's time is the whole `flexspace dare --json` process (start-up and file reading included), the peers' the call alone; residuals by one NumPy definition; then the DAREX examples with a closed-form X (Abels–Benner), forward errors.",
          [py, f"{here}/dare_peers.py", "--flexspace", fx, "--out", f"{a.out}/dare", "--sizes"] + (["50", "100"] if q else ["50", "100", "200", "400"])),
+        ("FE modes (SciPy eigsh shift-invert, ARPACK + SuperLU)",
+         "The lowest 34 modes of the free-free frame lattice mast (`examples/fe_export.rs`: 10 050 and 100 200 dof); `flexspace modes` with its automatic shift (two passes) and again at the shift it chose, eigsh at that same shift (it has no automatic one); solve times alone (best of 3, of 1 at 10^5 dof), frequencies, and the largest relative residual ||K phi - lam M phi|| / ((||K||_1 + |lam| ||M||_1) ||phi||) of each answer by one NumPy definition.",
+         [py, f"{here}/fe_peers.py", "--flexspace", fx, "--out", f"{a.out}/fe", "--lattices"] + (["3x3x19"] if q else ["5x5x67", "10x10x167"])),
         ("Pole placement (SciPy place_poles)",
          "Random A, m = max(n/10, 2); poles = A's spectrum mirrored into the left half plane and shifted; medians; eigenvector conditioning and pole errors measured in NumPy for both.",
          [py, f"{here}/place_peers.py", "--flexspace", fx, "--out", f"{a.out}/place", "--sizes"] + (["10", "20"] if q else ["10", "20", "50"])),
