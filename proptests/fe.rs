@@ -620,7 +620,7 @@ fn permuted_unsorted(
     }
     let (mut ptr, mut idx, mut val) = (vec![0usize], Vec::new(), Vec::new());
     for c in &mut cols {
-        c.sort_by(|x, y| y.0.cmp(&x.0));
+        c.sort_by_key(|x| std::cmp::Reverse(x.0));
         for &(r, v) in c.iter() {
             idx.push(r);
             val.push(v);

@@ -634,8 +634,12 @@ fn krylov(
         invariant_found = invariant_found || (added == 0 && last_was_fresh) || dim >= n;
         let exhausted = invariant_found || dim >= max_dim;
         if (added > 0 && dim >= next_check) || exhausted {
-            let (w, converged) =
-                ritz.check(&basis, invariant_found, &mut pending, last_failed.map(|l| l.1))?;
+            let (w, converged) = ritz.check(
+                &basis,
+                invariant_found,
+                &mut pending,
+                last_failed.map(|l| l.1),
+            )?;
             worst = w;
             if let Some(out) = converged {
                 return Ok(out);
@@ -1172,8 +1176,7 @@ impl Ritz<'_> {
         let (count, sigma) = (self.count, self.sigma);
         // at the rounding level the residuals stop falling: accepted once they did not halve
         // since the last check and are within `stall_limit` of the bound
-        let stalled =
-            |w: f64| w <= self.stall_limit && previous_worst.is_some_and(|p| w > 0.5 * p);
+        let stalled = |w: f64| w <= self.stall_limit && previous_worst.is_some_and(|p| w > 0.5 * p);
         let dim = basis.len;
         let n = basis.q.nrows();
         // Rayleigh–Ritz: with QᵀAQ = I, the Ritz values of the operator are the eigenvalues
@@ -1237,8 +1240,7 @@ impl Ritz<'_> {
         *pending = (0..take).filter(|&c| ratios[c] > 1.0).collect();
         // an invariant subspace (or the whole space) makes the Ritz pairs exact up to the
         // rounding of the factorisation: accepted within 10³ of the bound
-        if take == count && (worst <= 1.0 || stalled(worst) || (invariant_found && worst <= 1e3))
-        {
+        if take == count && (worst <= 1.0 || stalled(worst) || (invariant_found && worst <= 1e3)) {
             let res: Vec<f64> = norms
                 .iter()
                 .zip(&lam)

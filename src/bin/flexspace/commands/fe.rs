@@ -72,20 +72,30 @@ fn print(out: &mut String, s: &Summary) {
         s.modes.dimension,
         s.modes.shift
     );
+    print_modes(out, &s.modes, &s.frequencies_hz);
+    if let Some(p) = &s.punch {
+        outln!(out, "wrote {p}");
+    }
+}
+
+/// Frequencies in Hz from ω in rad/s.
+pub fn hertz(omega: &[f64]) -> Vec<f64> {
+    omega.iter().map(|w| w / std::f64::consts::TAU).collect()
+}
+
+/// The table of modes (0-based): ω, f and the relative residual, one line each.
+pub fn print_modes(out: &mut String, modes: &ModesOutcome, hz: &[f64]) {
     outln!(
         out,
         "mode (0-based)   omega (rad/s)      f (Hz)   relative residual"
     );
-    for (i, w) in s.modes.frequencies.iter().enumerate() {
+    for (i, w) in modes.frequencies.iter().enumerate() {
         outln!(
             out,
             "{i:>6} {w:>18.9e} {:>12.6e} {:>10.2e}",
-            s.frequencies_hz[i],
-            s.modes.residuals[i]
+            hz[i],
+            modes.residuals[i]
         );
-    }
-    if let Some(p) = &s.punch {
-        outln!(out, "wrote {p}");
     }
 }
 
@@ -130,11 +140,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         active_dof: a.dofs.len(),
         inactive_dof: a.inactive.clone(),
         total_mass: a.total_mass,
-        frequencies_hz: md
-            .frequencies
-            .iter()
-            .map(|w| w / std::f64::consts::TAU)
-            .collect(),
+        frequencies_hz: hertz(&md.frequencies),
         modes: md,
         timings_ms: [ta, tm],
         punch,

@@ -96,11 +96,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let s = Summary {
         dof: k.nrows(),
         nnz: [k.compute_nnz(), m.compute_nnz()],
-        frequencies_hz: md
-            .frequencies
-            .iter()
-            .map(|w| w / std::f64::consts::TAU)
-            .collect(),
+        frequencies_hz: super::fe::hertz(&md.frequencies),
         modes: md,
         timings_ms: [tr, te],
         shapes,
@@ -122,18 +118,7 @@ fn print(out: &mut String, s: &Summary) {
         s.modes.dimension,
         s.modes.shift
     );
-    outln!(
-        out,
-        "mode (0-based)   omega (rad/s)      f (Hz)   relative residual"
-    );
-    for (i, w) in s.modes.frequencies.iter().enumerate() {
-        outln!(
-            out,
-            "{i:>6} {w:>18.9e} {:>12.6e} {:>10.2e}",
-            s.frequencies_hz[i],
-            s.modes.residuals[i]
-        );
-    }
+    super::fe::print_modes(out, &s.modes, &s.frequencies_hz);
     if let Some(p) = &s.shapes {
         outln!(out, "wrote {p}");
     }
