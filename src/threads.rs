@@ -13,7 +13,10 @@
 //! O(n³) work — factorizations, inverses, products and eigenvalues — on rayon's global pool;
 //! this needs the `parallel` feature (on with `cli`), without which they run on one thread.
 //! Their answers on more threads agree with one thread's to rounding, not bit for bit (faer's
-//! blocked factorizations split their updates differently).
+//! blocked factorizations split their updates differently). The FE eigensolver
+//! (`fe::eigen::ModeOptions`) hands its threads to faer's sparse numeric Cholesky
+//! factorisations only; its solves and block products, a few columns wide, stay on the calling
+//! thread.
 //!
 //! What a kernel leaves to faer's defaults (operator products and convenience methods on
 //! matrices of a few hundred entries and more; all of `control::dare`'s doubling) follows
