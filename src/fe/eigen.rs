@@ -334,8 +334,8 @@ pub fn dense_shift_invert(
 /// their accuracy is limited by the residual, not by the factorisation's rounding (which only
 /// slows convergence); residuals are returned. Rigid-body modes come out as λ of order
 /// `ε‖K‖/‖M‖` of either sign. Without a given shift two passes are made: the first at
-/// σ₀ = −10⁻⁸ tr K/tr M finds the lowest `6 + block` modes to a residual of 10⁻² (enough to
-/// place the shift), the second is shifted to half the first elastic eigenvalue found, where
+/// σ₀ = −10⁻⁸ tr K/tr M finds the lowest `block` modes (`6 + block` when those are all
+/// rigid-body modes) to a residual of 10⁻¹ (Ritz values to about 1 %, enough to place the shift), the second is shifted to half the first elastic eigenvalue found, where
 /// K − σM is far better conditioned (cond ≈ λ_max/|σ| bounds the accuracy of every solve).
 ///
 /// # Errors
@@ -451,7 +451,7 @@ pub fn lowest_modes(
         None => {
             // Never σ = 0: a free-free K is singular, yet its Cholesky factorisation may
             // "succeed" on rounding-level pivots and return a useless factor. A first pass with
-            // σ₀ = −10⁻⁸ tr K/tr M to 10⁻² (for the lowest 6 + block modes) finds the spectrum's
+            // σ₀ = −10⁻⁸ tr K/tr M to 10⁻¹ (for the lowest block or 6 + block modes) finds the spectrum's
             // low end; the second is shifted to half the
             // first elastic eigenvalue, below it, where K − σM is far better conditioned
             // (cond ≈ λ_max/|σ| bounds the accuracy of every solve, and at σ₀ it stalled the
@@ -462,24 +462,28 @@ pub fn lowest_modes(
             }
             let s0 = -1e-8 * trace(k) / tm;
             let mut loose = *opts;
-            loose.tol = opts.tol.max(1e-2);
+            loose.tol = opts.tol.max(1e-1);
             if loose.tol <= opts.tol {
                 return krylov(&mut pencil, count, s0, &loose);
             }
-            // the first pass only has to find the first elastic eigenvalue: the rigid-body
-            // modes plus a block are enough
-            let probe = count.min(6 + opts.block);
-            // one symbolic factorization (ordering and supernodes) serves both passes
-            let first = krylov(&mut pencil, probe, s0, &loose)?;
-            let top = first
-                .eigenvalues
-                .iter()
-                .fold(0.0_f64, |a, l| a.max(l.abs()));
-            let s1 = first
-                .eigenvalues
-                .iter()
-                .find(|&&l| l > 1e-8 * top)
-                .map_or(s0, |&l| (-0.5 * l).min(s0));
+            // the first pass only has to find the first elastic eigenvalue: a block's worth of
+            // modes, and when those are all rigid-body modes, the 6 rigid-body modes plus a
+            // block (one symbolic factorization, ordering and supernodes, serves every pass)
+            let mut s1 = s0;
+            for probe in [count.min(opts.block), count.min(6 + opts.block)] {
+                let first = krylov(&mut pencil, probe, s0, &loose)?;
+                let top = first
+                    .eigenvalues
+                    .iter()
+                    .fold(0.0_f64, |a, l| a.max(l.abs()));
+                if let Some(&l) = first.eigenvalues.iter().find(|&&l| l > 1e-8 * top) {
+                    s1 = (-0.5 * l).min(s0);
+                    break;
+                }
+                if probe >= count.min(6 + opts.block) {
+                    break;
+                }
+            }
             krylov(&mut pencil, count, s1, opts)
         }
     }
@@ -1011,9 +1015,10 @@ impl Basis {
     ///
     /// Block classical Gram–Schmidt against Q, twice (two matrix products each), then within
     /// the block column by column, twice, each column dropped when less than 10⁻¹⁰ of its
-    /// A-norm remains; the kept columns once more against Q, and against each other by the
-    /// Cholesky factor of their Gram matrix (the columns amplified by the normalisation carry
-    /// their rounding with them). `A v` is formed afresh after every pass.
+    /// A-norm remains; the kept columns once more against Q when one of them lost more than
+    /// 10⁻³ of its length within the block (its normalisation amplifies its rounding against
+    /// Q), and against each other by the Cholesky factor of their Gram matrix. `A v` is formed
+    /// afresh after every pass.
     fn extend(
         &mut self,
         amat: &Csr<'_>,
@@ -1033,7 +1038,13 @@ impl Basis {
         // the projection, which lies in span(Q)
         self.project(&mut v, &mut av, amat, par);
         self.project(&mut v, &mut av, amat, par);
-        // within the block: modified Gram–Schmidt, twice, on the columns kept so far
+        let projected: Vec<f64> = (0..b)
+            .map(|c| dot(v.col(c), av.col(c)).max(0.0).sqrt())
+            .collect();
+        // within the block: modified Gram–Schmidt, twice, on the columns kept so far; a column
+        // that loses more than 10⁻³ of its length to the others has its rounding against Q
+        // amplified by its normalisation
+        let mut amplified = false;
         let mut kept: Vec<usize> = Vec::new();
         for c in 0..b {
             if kept.len() == free {
@@ -1051,6 +1062,7 @@ impl Basis {
             let nv = dot(v.col(c), av.col(c)).max(0.0).sqrt();
             // below 1e-10 of its length a remainder is rounding noise
             if nv > 1e-10 * norm0[c] && nv > 0.0 {
+                amplified |= nv < 1e-3 * projected[c];
                 let s = 1.0 / nv;
                 v.col_mut(c).iter_mut().for_each(|x| *x *= s);
                 av.col_mut(c).iter_mut().for_each(|x| *x *= s);
@@ -1063,10 +1075,12 @@ impl Basis {
         }
         let mut w = Mat::<f64>::from_fn(n, k, |i, c| v[(i, kept[c])]);
         drop(v);
-        // once more against Q, then a Cholesky re-orthonormalisation of the block (its Gram
-        // matrix is the identity to the rounding amplified by the normalisation above)
+        // once more against Q when the normalisation amplified the rounding, then a Cholesky
+        // re-orthonormalisation of the block (its Gram matrix is the identity to that rounding)
         let mut aw = amat.mul(w.as_ref());
-        self.project(&mut w, &mut aw, amat, par);
+        if amplified {
+            self.project(&mut w, &mut aw, amat, par);
+        }
         let g = Mat::<f64>::from_fn(k, k, |i, j| {
             0.5 * (dot(w.col(i), aw.col(j)) + dot(w.col(j), aw.col(i)))
         });
