@@ -99,6 +99,14 @@ fn tracked(c: &mut Criterion) {
     g.bench_function("staircase_200", |b| {
         b.iter(|| flexspace::control::controllability(a2.as_ref(), b1.as_ref(), &bare).unwrap())
     });
+    let lattice = flexspace::fe::lattice_model(3, 3, 19, 1.0, flexspace::fe::LATTICE_SECTION)
+        .assemble()
+        .unwrap();
+    let mut fo = flexspace::fe::eigen::ModeOptions::default();
+    fo.dense_below = 0;
+    g.bench_function("fe_modes_1026", |b| {
+        b.iter(|| flexspace::fe::eigen::lowest_modes(&lattice.k, &lattice.m, 34, &fo).unwrap())
+    });
     g.finish();
 }
 
