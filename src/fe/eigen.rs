@@ -1015,10 +1015,9 @@ impl Basis {
     ///
     /// Block classical Gram–Schmidt against Q, twice (two matrix products each), then within
     /// the block column by column, twice, each column dropped when less than 10⁻¹⁰ of its
-    /// A-norm remains; the kept columns once more against Q when one of them lost more than
-    /// 10⁻³ of its length within the block (its normalisation amplifies its rounding against
-    /// Q), and against each other by the Cholesky factor of their Gram matrix. `A v` is formed
-    /// afresh after every pass.
+    /// A-norm remains; the kept columns once more against Q, and against each other by the
+    /// Cholesky factor of their Gram matrix (the columns amplified by the normalisation carry
+    /// their rounding with them). `A v` is formed afresh after every pass.
     fn extend(
         &mut self,
         amat: &Csr<'_>,
@@ -1038,13 +1037,7 @@ impl Basis {
         // the projection, which lies in span(Q)
         self.project(&mut v, &mut av, amat, par);
         self.project(&mut v, &mut av, amat, par);
-        let projected: Vec<f64> = (0..b)
-            .map(|c| dot(v.col(c), av.col(c)).max(0.0).sqrt())
-            .collect();
-        // within the block: modified Gram–Schmidt, twice, on the columns kept so far; a column
-        // that loses more than 10⁻³ of its length to the others has its rounding against Q
-        // amplified by its normalisation
-        let mut amplified = false;
+        // within the block: modified Gram–Schmidt, twice, on the columns kept so far
         let mut kept: Vec<usize> = Vec::new();
         for c in 0..b {
             if kept.len() == free {
@@ -1062,7 +1055,6 @@ impl Basis {
             let nv = dot(v.col(c), av.col(c)).max(0.0).sqrt();
             // below 1e-10 of its length a remainder is rounding noise
             if nv > 1e-10 * norm0[c] && nv > 0.0 {
-                amplified |= nv < 1e-3 * projected[c];
                 let s = 1.0 / nv;
                 v.col_mut(c).iter_mut().for_each(|x| *x *= s);
                 av.col_mut(c).iter_mut().for_each(|x| *x *= s);
@@ -1075,12 +1067,10 @@ impl Basis {
         }
         let mut w = Mat::<f64>::from_fn(n, k, |i, c| v[(i, kept[c])]);
         drop(v);
-        // once more against Q when the normalisation amplified the rounding, then a Cholesky
-        // re-orthonormalisation of the block (its Gram matrix is the identity to that rounding)
+        // once more against Q, then a Cholesky re-orthonormalisation of the block (its Gram
+        // matrix is the identity to the rounding amplified by the normalisation above)
         let mut aw = amat.mul(w.as_ref());
-        if amplified {
-            self.project(&mut w, &mut aw, amat, par);
-        }
+        self.project(&mut w, &mut aw, amat, par);
         let g = Mat::<f64>::from_fn(k, k, |i, j| {
             0.5 * (dot(w.col(i), aw.col(j)) + dot(w.col(j), aw.col(i)))
         });
