@@ -9,7 +9,9 @@
 //!   `Aₖ₊₁ = (Aₖ/c + cAₖ⁻¹)/2`, `Qₖ₊₁ = (Qₖ/c + cAₖ⁻ᵀQₖAₖ⁻¹)/2` with determinant scaling
 //!   `c = |det Aₖ|^{1/n}`; `Aₖ → −I` and `X = Q∞/2`. About 5n³ flops a step (an LU and its
 //!   inverse, one product and the lower half of another), all at matrix-multiply rate;
-//!   6–8 steps for a well-conditioned A, more as eigenvalues approach the axis. Its accuracy
+//!   5–7 steps for a well-conditioned A, more as eigenvalues approach the axis (the step that
+//!   would only confirm convergence is left out when the answer passes the residual check,
+//!   [`SIGN_ACCEPT`]), then one product for that residual (2n³). Its accuracy
 //!   degrades with the non-normality of A (measured in `proptests/sylvester.rs` on orders
 //!   64–124: a triangular A with eigenvalues in [−2.2, −0.2] under an orthogonal similarity
 //!   gives residuals of 10⁻¹⁷–10⁻¹⁶ when its upper entries are of size 2/√n, 10⁻⁴–10⁻³ at
@@ -193,9 +195,9 @@ fn solve(
         LyapunovMethod::BartelsStewart => false,
     };
     if try_sign {
-        match sign(an.as_ref(), qn.as_ref(), direction, par) {
-            Some((x, iterations)) => {
-                let relative_residual = residual(a, q, &x, par);
+        let check = |x: &Mat<f64>| residual(a, q, x, par);
+        match sign(an.as_ref(), qn.as_ref(), direction, accept, &check, par) {
+            Some((x, iterations, relative_residual)) => {
                 if method == LyapunovMethod::Sign
                     || (relative_residual.is_finite() && relative_residual <= accept)
                 {
@@ -237,29 +239,61 @@ fn finite(x: &Mat<f64>) -> Result<(), LinalgError> {
     Ok(())
 }
 
-/// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)`.
+/// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)` (X symmetric, so AᵀX = (XA)ᵀ).
 fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>, par: Par) -> f64 {
-    let n = a.nrows();
     let xa = super::mul(x.as_ref(), a, par);
-    let res = Mat::<f64>::from_fn(n, n, |i, j| xa[(j, i)] + xa[(i, j)] + q[(i, j)]);
     let den = 2.0 * a.norm_l2() * x.norm_l2() + q.norm_l2();
     if den == 0.0 {
         0.0
     } else {
-        res.norm_l2() / den
+        symmetric_sum_norm(xa.as_ref(), q) / den
     }
 }
 
-/// The sign iteration of the module doc: (X, steps), or `None` when Aₖ does not reach −I (A not
-/// stable, an eigenvalue on the axis, or a singular iterate). `early`: stop in the quadratic
-/// phase at a change of at most this size; `par`: the parallelism of the LU, the inverse and
-/// the products.
+/// `‖M + Mᵀ + Q‖_F` for square M and Q, by tiles of the lower triangle (each pair of entries
+/// (i, j), (j, i) from one read of M's).
+pub(crate) fn symmetric_sum_norm(m: MatRef<'_, f64>, q: MatRef<'_, f64>) -> f64 {
+    const T: usize = 32;
+    let n = m.nrows();
+    let mut sum = 0.0;
+    for jb in (0..n).step_by(T) {
+        for ib in (jb..n).step_by(T) {
+            for j in jb..(jb + T).min(n) {
+                for i in ib.max(j)..(ib + T).min(n) {
+                    let s = m[(i, j)] + m[(j, i)];
+                    let r = s + q[(i, j)];
+                    if i == j {
+                        sum += r * r;
+                    } else {
+                        let t = s + q[(j, i)];
+                        sum += r * r + t * t;
+                    }
+                }
+            }
+        }
+    }
+    sum.sqrt()
+}
+
+/// The sign iteration of the module doc: (X, steps, relative residual), or `None` when Aₖ does
+/// not reach −I (A not stable, an eigenvalue on the axis, or a singular iterate). `early`: stop
+/// in the quadratic phase at a change of at most this size; `accept`: the residual at which an
+/// answer taken one step before convergence is kept; `residual`: the relative residual of a
+/// candidate X on the data as given; `par`: the parallelism of the LU, the inverse and the
+/// products.
+///
+/// In the quadratic phase the next step would change Aₖ by about the square of this one's
+/// change, so from a change of √(10nε) the iterate is at its limit to rounding and the step that
+/// would only confirm it is skipped (Higham, *Functions of Matrices*, 2008, §5.3); that answer
+/// is kept when its residual passes `accept`, else the iteration goes on to convergence.
 fn sign(
     a: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
     early: Option<f64>,
+    accept: f64,
+    residual: &dyn Fn(&Mat<f64>) -> f64,
     par: Par,
-) -> Option<(Mat<f64>, usize)> {
+) -> Option<(Mat<f64>, usize, f64)> {
     use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
     use faer::linalg::lu::partial_pivoting::{factor, inverse};
     let n = a.nrows();
@@ -275,7 +309,9 @@ fn sign(
         factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()),
         inverse::inverse_scratch::<usize, f64>(n, par),
     ]));
+    let tol = 10.0 * n as f64 * f64::EPSILON;
     let mut scaling = true;
+    let mut one_early = early.is_none();
     let mut last = f64::INFINITY;
     for it in 1..=SIGN_CAP {
         lu.copy_from(&ak);
@@ -309,6 +345,7 @@ fn sign(
         } else {
             1.0
         };
+        let rc = 1.0 / c;
         // Qₖ₊₁ = (Qₖ/c + c Aₖ⁻ᵀ Qₖ Aₖ⁻¹)/2: Y = QₖAₖ⁻¹, then the lower half of Aₖ⁻ᵀY
         faer::linalg::matmul::matmul(
             y.as_mut(),
@@ -330,23 +367,37 @@ fn sign(
             par,
         );
         for j in 0..n {
-            for i in j..n {
-                let v = 0.5 * (qk[(i, j)] / c + c * z[(i, j)]);
-                qk[(i, j)] = v;
-                qk[(j, i)] = v;
+            let zj = &z.col_as_slice(j)[j..];
+            for (x, &v) in qk.col_as_slice_mut(j)[j..].iter_mut().zip(zj) {
+                *x = 0.5 * (*x * rc + c * v);
             }
         }
-        let (mut dd, mut nn) = (0.0, 0.0);
+        mirror_lower(&mut qk);
+        // Aₖ₊₁ and the squared norms of its change and of itself, in eight lanes
+        let (mut dd, mut nn) = ([0.0f64; 8], [0.0f64; 8]);
         for j in 0..n {
-            for i in 0..n {
-                let old = ak[(i, j)];
-                let new = 0.5 * (old / c + c * inv[(i, j)]);
-                ak[(i, j)] = new;
-                dd += (new - old) * (new - old);
-                nn += new * new;
+            let ij = inv.col_as_slice(j);
+            let aj = ak.col_as_slice_mut(j);
+            let mut ac = aj.chunks_exact_mut(8);
+            let mut ic = ij.chunks_exact(8);
+            for (xs, vs) in (&mut ac).zip(&mut ic) {
+                for l in 0..8 {
+                    let new = 0.5 * (xs[l] * rc + c * vs[l]);
+                    let d = new - xs[l];
+                    dd[l] += d * d;
+                    nn[l] += new * new;
+                    xs[l] = new;
+                }
+            }
+            for (x, &v) in ac.into_remainder().iter_mut().zip(ic.remainder()) {
+                let new = 0.5 * (*x * rc + c * v);
+                let d = new - *x;
+                dd[0] += d * d;
+                nn[0] += new * new;
+                *x = new;
             }
         }
-        let diff = (dd / nn).sqrt();
+        let diff = (dd.iter().sum::<f64>() / nn.iter().sum::<f64>()).sqrt();
         if !diff.is_finite() {
             return None;
         }
@@ -357,25 +408,52 @@ fn sign(
         // converged, or (unscaled, so converging quadratically) no longer gaining, or the
         // early stop of a Newton direction
         let quadratic = !scaling && diff < 1e-4;
-        if diff <= 10.0 * n as f64 * f64::EPSILON
-            || (quadratic && (diff > 0.5 * last || early.is_some_and(|e| diff <= e)))
-        {
-            // the limit is sign(A): −I exactly when A is stable
-            let mut off = 0.0;
-            for j in 0..n {
-                for i in 0..n {
-                    let d = ak[(i, j)] + if i == j { 1.0 } else { 0.0 };
-                    off += d * d;
-                }
+        let converged =
+            diff <= tol || (quadratic && (diff > 0.5 * last || early.is_some_and(|e| diff <= e)));
+        let skip = one_early && quadratic && diff * diff <= tol;
+        last = diff;
+        if !(converged || skip) {
+            continue;
+        }
+        // the limit is sign(A): −I exactly when A is stable
+        let mut off = 0.0;
+        for j in 0..n {
+            for (i, &v) in ak.col_as_slice(j).iter().enumerate() {
+                let d = v + if i == j { 1.0 } else { 0.0 };
+                off += d * d;
             }
-            if off.sqrt() > 1e-6 * (n as f64).sqrt() {
+        }
+        if off.sqrt() > 1e-6 * (n as f64).sqrt() {
+            if converged {
                 return None;
             }
-            return Some((Mat::from_fn(n, n, |i, j| 0.5 * qk[(i, j)]), it));
+            one_early = false;
+            continue;
         }
-        last = diff;
+        let x = Mat::from_fn(n, n, |i, j| 0.5 * qk[(i, j)]);
+        let res = residual(&x);
+        if converged || (res.is_finite() && res <= accept) {
+            return Some((x, it, res));
+        }
+        one_early = false;
     }
     None
+}
+
+/// Copies the lower triangle of a square matrix onto its upper one, by tiles (the writes go
+/// along rows).
+fn mirror_lower(m: &mut Mat<f64>) {
+    const T: usize = 32;
+    let n = m.nrows();
+    for jb in (0..n).step_by(T) {
+        for ib in (jb..n).step_by(T) {
+            for j in jb..(jb + T).min(n) {
+                for i in ib.max(j + 1)..(ib + T).min(n) {
+                    m[(j, i)] = m[(i, j)];
+                }
+            }
+        }
+    }
 }
 
 /// Bartels–Stewart on one Schur form (module doc): (X, the smallest relative pivot).
