@@ -1215,20 +1215,24 @@ fn stable_subspace_solution(
             1.0
         };
         // W ← (W/s + s·J V J)/2 in place, J V J = [[−V₂₂, V₂₁], [V₁₂, −V₁₁]]
+        // column by column: column j of JVJ is column (j + n) mod 2n of V with its halves
+        // swapped, the half from V₂₂ or V₁₁ negated
+        let rs = 1.0 / s;
         let (mut dd, mut nn) = (0.0, 0.0);
         for j in 0..2 * n {
-            for i in 0..2 * n {
-                let jvj = match (i < n, j < n) {
-                    (true, true) => -v[(i + n, j + n)],
-                    (true, false) => v[(i + n, j - n)],
-                    (false, true) => v[(i - n, j + n)],
-                    (false, false) => -v[(i - n, j - n)],
-                };
-                let old = w[(i, j)];
-                let new = 0.5 * (old / s + s * jvj);
-                w[(i, j)] = new;
-                dd += (new - old) * (new - old);
-                nn += new * new;
+            let src = v.col(if j < n { j + n } else { j - n });
+            let (top, bottom) = (src.subrows(n, n), src.subrows(0, n));
+            let (st, sb) = if j < n { (-s, s) } else { (s, -s) };
+            let wc = w.col_as_slice_mut(j);
+            let (wt, wb) = wc.split_at_mut(n);
+            for (half, from, sg) in [(wt, top, st), (wb, bottom, sb)] {
+                for (x, &y) in half.iter_mut().zip(from.iter()) {
+                    let new = 0.5 * (*x * rs + sg * y);
+                    let d = new - *x;
+                    dd += d * d;
+                    nn += new * new;
+                    *x = new;
+                }
             }
         }
         let diff = (dd / nn).sqrt();

@@ -197,18 +197,18 @@ fn solve(
     if try_sign {
         let check = |x: &Mat<f64>| residual(a, q, x, par);
         match sign(an.as_ref(), qn.as_ref(), direction, accept, &check, par) {
-            Some((x, iterations, relative_residual)) => {
+            Some((x, iterations, relative_residual))
                 if method == LyapunovMethod::Sign
-                    || (relative_residual.is_finite() && relative_residual <= accept)
-                {
-                    finite(&x)?;
-                    return Ok(MatrixEquationOutcome {
-                        x,
-                        relative_residual,
-                        route: MatrixEquationRoute::Sign { iterations },
-                    });
-                }
+                    || (relative_residual.is_finite() && relative_residual <= accept) =>
+            {
+                finite(&x)?;
+                return Ok(MatrixEquationOutcome {
+                    x,
+                    relative_residual,
+                    route: MatrixEquationRoute::Sign { iterations },
+                });
             }
+            Some(_) => {}
             None if method == LyapunovMethod::Sign => {
                 return Err(LinalgError::NoConvergence {
                     what: "sign-function Lyapunov iteration (it reaches -I only for a stable A not too far from normal)",
@@ -366,38 +366,9 @@ fn sign(
             1.0,
             par,
         );
-        for j in 0..n {
-            let zj = &z.col_as_slice(j)[j..];
-            for (x, &v) in qk.col_as_slice_mut(j)[j..].iter_mut().zip(zj) {
-                *x = 0.5 * (*x * rc + c * v);
-            }
-        }
+        halve_sum_lower(&mut qk, &z, rc, c);
         mirror_lower(&mut qk);
-        // Aₖ₊₁ and the squared norms of its change and of itself, in eight lanes
-        let (mut dd, mut nn) = ([0.0f64; 8], [0.0f64; 8]);
-        for j in 0..n {
-            let ij = inv.col_as_slice(j);
-            let aj = ak.col_as_slice_mut(j);
-            let mut ac = aj.chunks_exact_mut(8);
-            let mut ic = ij.chunks_exact(8);
-            for (xs, vs) in (&mut ac).zip(&mut ic) {
-                for l in 0..8 {
-                    let new = 0.5 * (xs[l] * rc + c * vs[l]);
-                    let d = new - xs[l];
-                    dd[l] += d * d;
-                    nn[l] += new * new;
-                    xs[l] = new;
-                }
-            }
-            for (x, &v) in ac.into_remainder().iter_mut().zip(ic.remainder()) {
-                let new = 0.5 * (*x * rc + c * v);
-                let d = new - *x;
-                dd[0] += d * d;
-                nn[0] += new * new;
-                *x = new;
-            }
-        }
-        let diff = (dd.iter().sum::<f64>() / nn.iter().sum::<f64>()).sqrt();
+        let diff = halve_sum_change(&mut ak, &inv, rc, c);
         if !diff.is_finite() {
             return None;
         }
@@ -416,14 +387,7 @@ fn sign(
             continue;
         }
         // the limit is sign(A): −I exactly when A is stable
-        let mut off = 0.0;
-        for j in 0..n {
-            for (i, &v) in ak.col_as_slice(j).iter().enumerate() {
-                let d = v + if i == j { 1.0 } else { 0.0 };
-                off += d * d;
-            }
-        }
-        if off.sqrt() > 1e-6 * (n as f64).sqrt() {
+        if distance_to_minus_identity(&ak) > 1e-6 * (n as f64).sqrt() {
             if converged {
                 return None;
             }
@@ -440,9 +404,59 @@ fn sign(
     None
 }
 
+/// `Q ← (Q/c + cZ)/2` on the lower triangle (`rc` = 1/c).
+fn halve_sum_lower(q: &mut Mat<f64>, z: &Mat<f64>, rc: f64, c: f64) {
+    for j in 0..q.ncols() {
+        let zj = &z.col_as_slice(j)[j..];
+        for (x, &v) in q.col_as_slice_mut(j)[j..].iter_mut().zip(zj) {
+            *x = 0.5 * (*x * rc + c * v);
+        }
+    }
+}
+
+/// `A ← (A/c + cV)/2` (`rc` = 1/c) and the relative change `‖ΔA‖_F / ‖A_new‖_F`, the sums
+/// in eight lanes.
+fn halve_sum_change(a: &mut Mat<f64>, v: &Mat<f64>, rc: f64, c: f64) -> f64 {
+    let (mut dd, mut nn) = ([0.0f64; 8], [0.0f64; 8]);
+    for j in 0..a.ncols() {
+        let vj = v.col_as_slice(j);
+        let mut ac = a.col_as_slice_mut(j).chunks_exact_mut(8);
+        let mut vc = vj.chunks_exact(8);
+        for (xs, vs) in (&mut ac).zip(&mut vc) {
+            for l in 0..8 {
+                let new = 0.5 * (xs[l] * rc + c * vs[l]);
+                let d = new - xs[l];
+                dd[l] += d * d;
+                nn[l] += new * new;
+                xs[l] = new;
+            }
+        }
+        for (x, &y) in ac.into_remainder().iter_mut().zip(vc.remainder()) {
+            let new = 0.5 * (*x * rc + c * y);
+            let d = new - *x;
+            dd[0] += d * d;
+            nn[0] += new * new;
+            *x = new;
+        }
+    }
+    (dd.iter().sum::<f64>() / nn.iter().sum::<f64>()).sqrt()
+}
+
+/// `‖A + I‖_F`.
+fn distance_to_minus_identity(a: &Mat<f64>) -> f64 {
+    let mut off = 0.0;
+    for j in 0..a.ncols() {
+        for (i, &v) in a.col_as_slice(j).iter().enumerate() {
+            let d = v + if i == j { 1.0 } else { 0.0 };
+            off += d * d;
+        }
+    }
+    off.sqrt()
+}
+
 /// Copies the lower triangle of a square matrix onto its upper one, by tiles (the writes go
 /// along rows).
-fn mirror_lower(m: &mut Mat<f64>) {
+pub(crate) fn mirror_lower(m: &mut Mat<f64>) {
     const T: usize = 32;
     let n = m.nrows();
     for jb in (0..n).step_by(T) {

@@ -117,30 +117,38 @@ impl SymmetricInverse {
         for i in 0..n {
             li[(i, i)] = 1.0;
         }
-        // M = B⁻¹ L⁻¹, its lower triangle: a 2 × 2 block of B⁻¹ also puts one entry above the
-        // diagonal, M(k, k+1) = (B⁻¹)_{k,k+1}, whose product with L⁻ᵀ (L⁻ᵀ(i, k) = 0 for
-        // i > k) lands above the diagonal only: the lower triangle of L⁻ᵀM does not need it
-        let m = &mut self.m;
+        // M = B⁻¹ L⁻¹, its lower triangle, column by column: a 2 × 2 block of B⁻¹ also puts
+        // one entry above the diagonal, M(k, k+1) = (B⁻¹)_{k,k+1}, whose product with L⁻ᵀ
+        // (L⁻ᵀ(i, k) = 0 for i > k) lands above the diagonal only: the lower triangle of L⁻ᵀM
+        // does not need it
+        let mut starts = Vec::with_capacity(n);
+        let mut block_of = vec![0usize; n];
         let mut k = 0;
         while k < n {
-            if k + 1 < n && sub[k] != 0.0 {
-                let (p, q, r) = (binv[k][0], binv[k][1], binv[k + 1][0]);
-                for j in 0..=k + 1 {
-                    let (x, y) = (li[(k, j)], li[(k + 1, j)]);
-                    if j <= k {
-                        m[(k, j)] = p * x + q * y;
+            let size = if k + 1 < n && sub[k] != 0.0 { 2 } else { 1 };
+            block_of[k..k + size].fill(starts.len());
+            starts.push(k);
+            k += size;
+        }
+        for j in 0..n {
+            let lc = self.li.col_as_slice(j);
+            let mc = self.m.col_as_slice_mut(j);
+            for &k in &starts[block_of[j]..] {
+                if k + 1 < n && sub[k] != 0.0 {
+                    let (p, q, r) = (binv[k][0], binv[k][1], binv[k + 1][0]);
+                    // L⁻¹ is unit lower triangular: its (k, k+1) entry is zero
+                    let x = if k >= j { lc[k] } else { 0.0 };
+                    let y = lc[k + 1];
+                    if k >= j {
+                        mc[k] = p * x + q * y;
                     }
-                    m[(k + 1, j)] = q * x + r * y;
+                    mc[k + 1] = q * x + r * y;
+                } else {
+                    mc[k] = binv[k][0] * lc[k];
                 }
-                k += 2;
-            } else {
-                let p = binv[k][0];
-                for j in 0..=k {
-                    m[(k, j)] = p * li[(k, j)];
-                }
-                k += 1;
             }
         }
+        let (li, m) = (&self.li, &self.m);
         // V' = L⁻ᵀ M, lower triangle
         matmul(
             self.v.as_mut(),
@@ -153,16 +161,18 @@ impl SymmetricInverse {
             1.0,
             self.par,
         );
-        // mirror the lower triangle and undo the permutation: W⁻¹ = Pᵀ V' P
+        // mirror the lower triangle and undo the permutation, W⁻¹ = Pᵀ V' P: column j of V'
+        // goes to column fwd[j], its row i to row fwd[i]
+        super::lyapunov::mirror_lower(&mut self.v);
         let (v, out, fwd) = (&self.v, &mut self.out, &self.fwd);
         for j in 0..n {
-            for i in j..n {
-                let x = v[(i, j)];
-                if !x.is_finite() {
-                    return None;
-                }
-                out[(fwd[i], fwd[j])] = x;
-                out[(fwd[j], fwd[i])] = x;
+            let src = v.col_as_slice(j);
+            if src.iter().any(|x| !x.is_finite()) {
+                return None;
+            }
+            let dst = out.col_as_slice_mut(fwd[j]);
+            for (&x, &r) in src.iter().zip(fwd.iter()) {
+                dst[r] = x;
             }
         }
         Some((self.out.as_ref(), logdet))
