@@ -1,13 +1,14 @@
 //! Sylvester and Lyapunov equations against the Kronecker form solved by faer's LU (an
 //! independent route), the residual by definition (computed here), symmetry, the
-//! stable-Lyapunov Gramian (positive definite), the Lyapunov solver's two routes against each
-//! other, and the singular and unstable cases.
+//! stable-Lyapunov Gramian (positive definite), the Lyapunov and Sylvester solvers' two routes
+//! against each other, and the singular, unstable and mixed-spectrum cases.
 
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use flexspace::linalg::{
-    lyapunov, lyapunov_with, sylvester, LinalgError, LyapunovMethod, LyapunovOptions,
-    MatrixEquationRoute, SIGN_ACCEPT, SIGN_MIN_ORDER,
+    lyapunov, lyapunov_with, sylvester, sylvester_with, LinalgError, LyapunovMethod,
+    LyapunovOptions, MatrixEquationRoute, SylvesterMethod, SylvesterOptions, SIGN_ACCEPT,
+    SIGN_MIN_ORDER,
 };
 use proptest::prelude::*;
 
@@ -264,4 +265,134 @@ fn singular_sylvester_is_an_error_and_bad_shapes_are_rejected() {
     let q = faer::mat![[2.0, 0.0], [0.0, 2.0]];
     let x = lyapunov(a.as_ref(), q.as_ref()).unwrap().x;
     assert!((x[(0, 0)] - 1.0).abs() < 1e-15 && x[(0, 1)].abs() < 1e-15);
+}
+
+/// `‖AX + XB − C‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)`, computed here.
+fn sylvester_residual(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, x: &Mat<f64>) -> f64 {
+    let r = a * x + x * b - c;
+    r.norm_l2() / (a.norm_l2() * x.norm_l2() + x.norm_l2() * b.norm_l2() + c.norm_l2())
+}
+
+proptest! {
+    #![proptest_config(cases(64))]
+
+    #[test]
+    fn sylvester_routes_match_the_kronecker_solution(m in 1usize..8, n in 1usize..8, seed in any::<u64>(), shift in 0.1f64..3.0, e in -100i32..100, route in 0usize..3, flip in any::<bool>()) {
+        // A and B both stable (or, flipped, both anti-stable): every route applies
+        let method = [SylvesterMethod::Auto, SylvesterMethod::BartelsStewart, SylvesterMethod::Sign][route];
+        let s = 10f64.powi(e) * if flip { -1.0 } else { 1.0 };
+        let stable = |k: usize, seed: u64| {
+            let g = gaussian(k, k, seed);
+            let nrm = g.norm_l2();
+            Mat::<f64>::from_fn(k, k, |i, j| s * (g[(i, j)] - if i == j { nrm + shift } else { 0.0 }))
+        };
+        let (a, b) = (stable(m, seed), stable(n, seed ^ 1));
+        let c = gaussian(m, n, seed ^ 2);
+        let out = sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &SylvesterOptions::with_method(method)).unwrap();
+        let res = sylvester_residual(&a, &b, &c, &out.x);
+        prop_assert!(res <= 1e-13, "{method:?}: residual {res:e}");
+        let k = kronecker_solve(&a, &b, &c);
+        let err = max_abs(&(&out.x - &k)) / max_abs(&k).max(1e-300);
+        prop_assert!(err <= 1e-9, "{method:?} ({:?}): relative difference from the Kronecker solution {err:e}", out.route);
+    }
+}
+
+#[test]
+fn sylvester_sign_route_agrees_with_bartels_stewart() {
+    // orders from the sign route's threshold up, A and B of different orders, non-normality
+    // from none to strong, both stable and both anti-stable
+    let (mut sign_cases, mut cases) = (0, 0);
+    for (k, skew) in [0.0, 0.5, 1.0, 2.0, 6.0, 50.0].into_iter().enumerate() {
+        for seed in 0..2u64 {
+            let m = SIGN_MIN_ORDER + 13 * (k + seed as usize) % 50;
+            let n = SIGN_MIN_ORDER / 2 + 29 * (k + 2 * seed as usize) % 70;
+            let flip = if seed == 1 { -1.0 } else { 1.0 };
+            let a = stable_nonnormal(m, 100 * k as u64 + seed, skew) * faer::Scale(flip);
+            let b = stable_nonnormal(n, 200 * k as u64 + seed, skew) * faer::Scale(flip);
+            let c = gaussian(m, n, seed ^ 7);
+            let auto = sylvester(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
+            let bs = sylvester_with(
+                a.as_ref(),
+                b.as_ref(),
+                c.as_ref(),
+                &SylvesterOptions::with_method(SylvesterMethod::BartelsStewart),
+            )
+            .unwrap();
+            let (ra, rb) = (
+                sylvester_residual(&a, &b, &c, &auto.x),
+                sylvester_residual(&a, &b, &c, &bs.x),
+            );
+            assert!(rb <= 1e-13, "{m} x {n} skew {skew}: Bartels–Stewart {rb:e}");
+            cases += 1;
+            match auto.route {
+                MatrixEquationRoute::Sign { .. } => {
+                    sign_cases += 1;
+                    assert!(
+                        ra <= SIGN_ACCEPT,
+                        "{m} x {n} skew {skew}: sign route kept at {ra:e}"
+                    );
+                    let d = (&auto.x - &bs.x).norm_l2() / bs.x.norm_l2();
+                    let pivot = bs.min_pivot().unwrap();
+                    assert!(
+                        d <= 1e-12 / pivot.max(1e-4),
+                        "{m} x {n} skew {skew}: routes differ by {d:e} (pivot {pivot:e})"
+                    );
+                }
+                MatrixEquationRoute::BartelsStewart { .. } => {
+                    assert_eq!(ra, rb);
+                    // the fast route must be the one taken on mildly non-normal data
+                    assert!(skew > 2.0, "{m} x {n} skew {skew}: Bartels–Stewart taken");
+                }
+            }
+        }
+    }
+    assert!(
+        sign_cases >= 8 && sign_cases < cases,
+        "the sign route was taken in {sign_cases} of {cases} cases"
+    );
+}
+
+#[test]
+fn sylvester_on_a_mixed_spectrum_takes_bartels_stewart_and_the_sign_route_refuses() {
+    let n = SIGN_MIN_ORDER + 6;
+    // A stable, B with eigenvalues in both half planes (none with λ + μ = 0)
+    let a = stable_nonnormal(n, 3, 0.5);
+    let b = Mat::<f64>::from_fn(n, n, |i, j| {
+        if i == j {
+            if i % 2 == 0 {
+                3.0 + 0.01 * i as f64
+            } else {
+                -1.5 - 0.01 * i as f64
+            }
+        } else if j > i {
+            0.3 * gaussian(n, n, 8)[(i, j)] / (n as f64).sqrt()
+        } else {
+            0.0
+        }
+    });
+    let c = gaussian(n, n, 9);
+    let out = sylvester(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
+    assert!(
+        matches!(out.route, MatrixEquationRoute::BartelsStewart { .. }),
+        "{:?}",
+        out.route
+    );
+    assert!(sylvester_residual(&a, &b, &c, &out.x) <= 1e-13);
+    let err = sylvester_with(
+        a.as_ref(),
+        b.as_ref(),
+        c.as_ref(),
+        &SylvesterOptions::with_method(SylvesterMethod::Sign),
+    )
+    .unwrap_err();
+    assert!(matches!(err, LinalgError::NoConvergence { .. }), "{err}");
+    // one stable, one anti-stable matrix: the sign route must refuse, not return a wrong X
+    let bneg = stable_nonnormal(n, 4, 0.5) * faer::Scale(-1.0);
+    assert!(sylvester_with(
+        a.as_ref(),
+        bneg.as_ref(),
+        c.as_ref(),
+        &SylvesterOptions::with_method(SylvesterMethod::Sign),
+    )
+    .is_err());
 }

@@ -13,6 +13,7 @@ mod rank;
 mod stein;
 pub(crate) mod svd;
 mod sylvester;
+mod sylvester_sign;
 mod sym_inverse;
 
 pub use charpoly::{
@@ -28,7 +29,10 @@ pub use rank::{numerical_rank, RankOutcome, RankTolerance};
 pub use stein::{stein, SteinOutcome, SteinRoute};
 pub use svd::{SvdCheck, SvdRoute};
 pub(crate) use sylvester::schur;
-pub use sylvester::{sylvester, MatrixEquationOutcome, MatrixEquationRoute};
+pub use sylvester::{
+    sylvester, sylvester_with, MatrixEquationOutcome, MatrixEquationRoute, SylvesterMethod,
+    SylvesterOptions,
+};
 pub(crate) use sym_inverse::SymmetricInverse;
 
 /// Errors of the linear-algebra kernels.

@@ -17,7 +17,8 @@ pub enum MatrixEquationRoute {
         /// an (optimistic) indicator of `sep(A, −B)`; near ε the solution is ill-conditioned.
         min_pivot: f64,
     },
-    /// The matrix sign function (Lyapunov equations with a stable A).
+    /// The matrix sign function (Lyapunov equations with a stable A, Sylvester equations with
+    /// A and B both stable or both anti-stable).
     Sign {
         /// Newton steps of the sign iteration.
         iterations: usize,
@@ -231,32 +232,90 @@ pub(super) fn quasi_triangular_sylvester(
     Ok(min_piv)
 }
 
-/// Solves the Sylvester equation `AX + XB = C` (A m × m, B n × n, C m × n).
-///
-/// # Algorithm
-/// Bartels–Stewart: real Schur forms `A = U S Uᵀ`, `B = V T Vᵀ` (nalgebra), `F = Uᵀ C V`, then
-/// `S Y + Y T = F` column block by column block of T and row block by row block of S (bottom up),
-/// each 1 × 1 / 2 × 2 block pair a Kronecker system of order ≤ 4 solved by complete pivoting;
-/// `X = U Y Vᵀ`. O(m³ + n³) for the Schur forms, O(m²n + mn²) for the solve. The data are first
-/// scaled by one exact power of two (A, B, C alike: the equation is homogeneous).
-///
-/// # Numerical behaviour
-/// Backward stable in the Schur forms; the forward error is bounded by about
-/// `ε ‖C‖ / sep(A, −B)`, where `sep` can be far below the smallest `|λ_i(A) + μ_j(B)|` for
-/// non-normal data. The relative residual (by the definition, from the data as given) and the
-/// smallest pivot are returned; a pivot that is exactly zero (A and −B share an eigenvalue
-/// exactly, or to the last bit) is an error.
-///
-/// # Errors
-/// Shape errors, empty A or B, NaN/Inf, Schur non-convergence, [`LinalgError::Singular`].
-///
-/// # References
-/// R. H. Bartels and G. W. Stewart, "Solution of the matrix equation AX + XB = C", CACM 15
-/// (1972); LAPACK `dtrsyl`.
+/// Solves the Sylvester equation `AX + XB = C` (A m × m, B n × n, C m × n) by
+/// [`SylvesterMethod::Auto`]; see [`sylvester_with`].
 pub fn sylvester(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
+) -> Result<MatrixEquationOutcome, LinalgError> {
+    sylvester_with(a, b, c, &SylvesterOptions::default())
+}
+
+/// How to solve a Sylvester equation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SylvesterMethod {
+    /// The sign function from order [`super::SIGN_MIN_ORDER`] (the larger of m and n) when A
+    /// and B are both stable or both anti-stable and its answer's relative residual is at most
+    /// [`super::SIGN_ACCEPT`]; else Bartels–Stewart. On a mixed spectrum the sign iteration's
+    /// steps are spent before it declines.
+    #[default]
+    Auto,
+    /// Bartels–Stewart only.
+    BartelsStewart,
+    /// The sign function only (A and B both stable or both anti-stable).
+    Sign,
+}
+
+/// Options of [`sylvester_with`].
+#[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
+pub struct SylvesterOptions {
+    /// The route.
+    pub method: SylvesterMethod,
+    /// Threads for the sign route's inverses and products (default one; see
+    /// [`crate::threads`]). Bartels–Stewart runs on one.
+    pub threads: crate::Threads,
+}
+
+impl SylvesterOptions {
+    /// Options with the given method.
+    pub fn with_method(method: SylvesterMethod) -> Self {
+        SylvesterOptions {
+            method,
+            ..Default::default()
+        }
+    }
+}
+
+/// Solves the Sylvester equation `AX + XB = C` (A m × m, B n × n, C m × n).
+///
+/// # Algorithm
+/// The data are first scaled by one exact power of two (A, B, C alike: the equation is
+/// homogeneous), then solved by one of two routes:
+/// * **Sign function** (`sylvester_sign.rs`): Newton's iteration for
+///   `sign([[A, −C], [0, −B]])` on the blocks, with determinant scaling; about
+///   2m³ + 2n³ + 2m²n + 2mn² flops a step at matrix-multiply rate, 5–8 steps for well-separated
+///   spectra, then one residual (2m²n + 2mn²). Its accuracy degrades with the non-normality of
+///   A and B, so its answer is checked by the residual.
+/// * **Bartels–Stewart**: real Schur forms `A = U S Uᵀ`, `B = V T Vᵀ` (nalgebra), `F = Uᵀ C V`,
+///   then `S Y + Y T = F` column block by column block of T and row block by row block of S
+///   (bottom up), each 1 × 1 / 2 × 2 block pair a Kronecker system of order ≤ 4 solved by
+///   complete pivoting; `X = U Y Vᵀ`. O(m³ + n³) for the Schur forms (unblocked), O(m²n + mn²)
+///   for the solve. Any A, B with no eigenvalue pair `λᵢ(A) + μⱼ(B) = 0`.
+///
+/// # Numerical behaviour
+/// Bartels–Stewart is backward stable in the Schur forms; the forward error is bounded by about
+/// `ε ‖C‖ / sep(A, −B)`, where `sep` can be far below the smallest `|λ_i(A) + μ_j(B)|` for
+/// non-normal data. The relative residual (by the definition, from the data as given) is
+/// returned with the route: the sign route's steps, or Bartels–Stewart's smallest pivot (a
+/// pivot that is exactly zero — A and −B share an eigenvalue exactly, or to the last bit — is an
+/// error).
+///
+/// # Errors
+/// Shape errors, empty A or B, NaN/Inf, Schur non-convergence, [`LinalgError::Singular`],
+/// [`LinalgError::NoConvergence`] for [`SylvesterMethod::Sign`] when A and B do not both reach
+/// −I or both +I, [`LinalgError::Overflow`].
+///
+/// # References
+/// R. H. Bartels and G. W. Stewart, "Solution of the matrix equation AX + XB = C", CACM 15
+/// (1972); LAPACK `dtrsyl`; J. D. Roberts, "Linear model reduction and solution of the
+/// algebraic Riccati equation by use of the sign function", Int. J. Control 32 (1980).
+pub fn sylvester_with(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    opts: &SylvesterOptions,
 ) -> Result<MatrixEquationOutcome, LinalgError> {
     for (m, what) in [(a, "Sylvester A"), (b, "Sylvester B")] {
         if m.nrows() != m.ncols() {
@@ -281,6 +340,43 @@ pub fn sylvester(
     check_finite(b, "Sylvester B")?;
     check_finite(c, "Sylvester C")?;
     let e = pow2_exponent(max_abs(a).max(max_abs(b)));
+    let try_sign = match opts.method {
+        SylvesterMethod::Auto => a.nrows().max(b.nrows()) >= super::SIGN_MIN_ORDER,
+        SylvesterMethod::Sign => true,
+        SylvesterMethod::BartelsStewart => false,
+    };
+    if try_sign {
+        let par = opts.threads.par();
+        let (an, bn, cn) = (
+            scaled_by_pow2(a, e),
+            scaled_by_pow2(b, e),
+            scaled_by_pow2(c, e),
+        );
+        let check = |x: &Mat<f64>| sign_residual(a, b, c, x, par);
+        let accept = super::SIGN_ACCEPT;
+        let sol =
+            super::sylvester_sign::sign(an.as_ref(), bn.as_ref(), cn.as_ref(), accept, &check, par);
+        match sol {
+            Some((x, iterations, relative_residual))
+                if opts.method == SylvesterMethod::Sign
+                    || (relative_residual.is_finite() && relative_residual <= accept) =>
+            {
+                finite(&x)?;
+                return Ok(MatrixEquationOutcome {
+                    x,
+                    relative_residual,
+                    route: MatrixEquationRoute::Sign { iterations },
+                });
+            }
+            None if opts.method == SylvesterMethod::Sign => {
+                return Err(LinalgError::NoConvergence {
+                    what: "sign-function Sylvester iteration (it converges only when A and B are both stable or both anti-stable)",
+                    block: None,
+                })
+            }
+            _ => {}
+        }
+    }
     let scale = |m: MatRef<'_, f64>| {
         let s = scaled_by_pow2(m, e);
         DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| s[(i, j)])
@@ -296,6 +392,17 @@ pub fn sylvester(
     let relative_residual = if den == 0.0 { 0.0 } else { frob(&res) / den };
     let x = Mat::<f64>::from_fn(xn.nrows(), xn.ncols(), |i, j| xn[(i, j)]);
     // X scales like C / A: both were scaled by 2^e, so X is unscaled
+    finite(&x)?;
+    Ok(MatrixEquationOutcome {
+        x,
+        relative_residual,
+        route: MatrixEquationRoute::BartelsStewart {
+            min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
+        },
+    })
+}
+
+fn finite(x: &Mat<f64>) -> Result<(), LinalgError> {
     for j in 0..x.ncols() {
         if (0..x.nrows()).any(|i| !x[(i, j)].is_finite()) {
             return Err(LinalgError::Overflow {
@@ -304,11 +411,25 @@ pub fn sylvester(
             });
         }
     }
-    Ok(MatrixEquationOutcome {
-        x,
-        relative_residual,
-        route: MatrixEquationRoute::BartelsStewart {
-            min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
-        },
-    })
+    Ok(())
+}
+
+/// `‖AX + XB − C‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)` by faer's products.
+fn sign_residual(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    x: &Mat<f64>,
+    par: faer::Par,
+) -> f64 {
+    let mut r = c.to_owned();
+    faer::linalg::matmul::matmul(r.as_mut(), faer::Accum::Add, a, x.as_ref(), -1.0, par);
+    faer::linalg::matmul::matmul(r.as_mut(), faer::Accum::Add, x.as_ref(), b, -1.0, par);
+    let xn = x.norm_l2();
+    let den = a.norm_l2() * xn + xn * b.norm_l2() + c.norm_l2();
+    if den == 0.0 {
+        0.0
+    } else {
+        r.norm_l2() / den
+    }
 }
