@@ -74,7 +74,10 @@ fn controllability_tests(c: &mut Criterion) {
 }
 
 fn matrix_equations(c: &mut Criterion) {
-    use flexspace::linalg::{lyapunov, sylvester};
+    use flexspace::linalg::{
+        lyapunov, sylvester, sylvester_with, SylvesterMethod, SylvesterOptions,
+    };
+    let bs = SylvesterOptions::with_method(SylvesterMethod::BartelsStewart);
     let mut g = c.benchmark_group("matrix_equations");
     g.sample_size(10);
     for n in [10usize, 50, 100, 200] {
@@ -88,8 +91,14 @@ fn matrix_equations(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("lyapunov", n), &n, |bch, _| {
             bch.iter(|| lyapunov(a.as_ref(), q.as_ref()).unwrap())
         });
+        // B with a mixed spectrum: Bartels–Stewart (named, so the automatic route's sign
+        // steps are not timed); then A and the stable A as B: the sign route from n = 64
         g.bench_with_input(BenchmarkId::new("sylvester", n), &n, |bch, _| {
-            bch.iter(|| sylvester(a.as_ref(), b.as_ref(), cm.as_ref()).unwrap())
+            bch.iter(|| sylvester_with(a.as_ref(), b.as_ref(), cm.as_ref(), &bs).unwrap())
+        });
+        let bst = a.transpose().to_owned();
+        g.bench_with_input(BenchmarkId::new("sylvester_sign", n), &n, |bch, _| {
+            bch.iter(|| sylvester(a.as_ref(), bst.as_ref(), cm.as_ref()).unwrap())
         });
     }
     g.finish();

@@ -1771,3 +1771,255 @@ fn modes_cli_against_the_spring_mass_chain() {
     );
     assert!(!shapes.exists());
 }
+
+#[test]
+fn lyapunov_and_sylvester_cli_json_out_file_and_errors() {
+    // A = [[-1, 2], [0, -3]], B = [[-2, 0], [1, -4]], C = [[1, 0], [2, 1]]; X checked by the
+    // definition here, residuals recomputed from the printed X
+    let a = tmp(
+        "ls_a.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n-1\n0\n2\n-3\n",
+    );
+    let b = tmp(
+        "ls_b.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n-2\n1\n0\n-4\n",
+    );
+    let c = tmp(
+        "ls_c.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n1\n2\n0\n1\n",
+    );
+    let q = tmp(
+        "ls_q.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n2\n1\n1\n3\n",
+    );
+    let (am, bm, cm, qm) = (
+        [[-1.0, 2.0], [0.0, -3.0]],
+        [[-2.0, 0.0], [1.0, -4.0]],
+        [[1.0, 0.0], [2.0, 1.0]],
+        [[2.0, 1.0], [1.0, 3.0]],
+    );
+    let x_of = |v: &serde_json::Value| -> [[f64; 2]; 2] {
+        let mut x = [[0.0; 2]; 2];
+        for (i, row) in x.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = v["x"][i][j].as_f64().unwrap();
+            }
+        }
+        x
+    };
+    let mul = |p: [[f64; 2]; 2], r: [[f64; 2]; 2]| -> [[f64; 2]; 2] {
+        let mut o = [[0.0; 2]; 2];
+        for i in 0..2 {
+            for j in 0..2 {
+                o[i][j] = (0..2).map(|k| p[i][k] * r[k][j]).sum();
+            }
+        }
+        o
+    };
+    let tr = |p: [[f64; 2]; 2]| [[p[0][0], p[1][0]], [p[0][1], p[1][1]]];
+    let (a_s, b_s, c_s, q_s) = (
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        c.to_str().unwrap(),
+        q.to_str().unwrap(),
+    );
+    for method in ["auto", "schur", "sign"] {
+        let (code, out, err) = run(&[
+            "sylvester",
+            "--a",
+            a_s,
+            "--b",
+            b_s,
+            "--c",
+            c_s,
+            "--method",
+            method,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        for k in ["m", "n", "route", "residual_rel", "x", "timings_ms"] {
+            assert!(v.get(k).is_some(), "sylvester: key {k} missing");
+        }
+        let x = x_of(&v);
+        let (ax, xb) = (mul(am, x), mul(x, bm));
+        for i in 0..2 {
+            for j in 0..2 {
+                let r = ax[i][j] + xb[i][j] - cm[i][j];
+                assert!(
+                    r.abs() < 1e-14,
+                    "sylvester --method {method}: residual {r:e}"
+                );
+            }
+        }
+        let (code, out, err) = run(&[
+            "lyapunov", "--a", a_s, "--q", q_s, "--method", method, "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        for k in ["n", "route", "residual_rel", "x", "timings_ms"] {
+            assert!(v.get(k).is_some(), "lyapunov: key {k} missing");
+        }
+        let x = x_of(&v);
+        let (atx, xa) = (mul(tr(am), x), mul(x, am));
+        for i in 0..2 {
+            for j in 0..2 {
+                let r = atx[i][j] + xa[i][j] + qm[i][j];
+                assert!(
+                    r.abs() < 1e-14,
+                    "lyapunov --method {method}: residual {r:e}"
+                );
+            }
+        }
+    }
+    // the text output names the route and prints X; --out writes X and leaves it out of JSON
+    let (code, out, _) = run(&["sylvester", "--a", a_s, "--b", b_s, "--c", c_s]);
+    assert!(
+        code == 0 && out.contains("Sylvester equation of orders 2 and 2") && out.contains("X:"),
+        "{out}"
+    );
+    let dir = std::env::temp_dir().join(format!("flexspace-sylv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let xf = dir.join("x.mtx");
+    let xs = xf.to_str().unwrap();
+    let (code, out, err) = run(&[
+        "sylvester",
+        "--a",
+        a_s,
+        "--b",
+        b_s,
+        "--c",
+        c_s,
+        "--out",
+        xs,
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v.get("x").is_none() && v["x_file"] == xs);
+    assert!(flexspace::io::read_matrix_market(&xf).is_ok());
+    // bad inputs: one-line errors naming the operand, and no output file
+    let c3 = tmp(
+        "ls_c3.mtx",
+        b"%%MatrixMarket matrix array real general\n3 2\n1\n2\n3\n4\n5\n6\n",
+    );
+    let nan = tmp(
+        "ls_nan.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n1\nnan\n0\n1\n",
+    );
+    let rect = tmp(
+        "ls_rect.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n1\n2\n",
+    );
+    let xf2 = dir.join("x2.mtx");
+    let xs2 = xf2.to_str().unwrap();
+    let (c3s, nans, rects) = (
+        c3.to_str().unwrap(),
+        nan.to_str().unwrap(),
+        rect.to_str().unwrap(),
+    );
+    for (args, needle) in [
+        (
+            vec![
+                "sylvester",
+                "--a",
+                a_s,
+                "--b",
+                b_s,
+                "--c",
+                c3s,
+                "--out",
+                xs2,
+            ],
+            "Sylvester C",
+        ),
+        (
+            vec![
+                "sylvester",
+                "--a",
+                a_s,
+                "--b",
+                nans,
+                "--c",
+                c_s,
+                "--out",
+                xs2,
+            ],
+            "ls_nan.mtx: line 4",
+        ),
+        (
+            vec![
+                "sylvester",
+                "--a",
+                rects,
+                "--b",
+                b_s,
+                "--c",
+                c_s,
+                "--out",
+                xs2,
+            ],
+            "square",
+        ),
+        (
+            vec!["lyapunov", "--a", a_s, "--q", c_s, "--out", xs2],
+            "symmetric",
+        ),
+        (
+            vec!["lyapunov", "--a", nans, "--q", q_s, "--out", xs2],
+            "not finite",
+        ),
+    ] {
+        assert_clean_error(&args, needle);
+        assert!(!xf2.exists(), "{args:?} left an output file");
+    }
+    // A and −B share the eigenvalue 1 (A = 1, B = −1): singular, an error, not a wrong X
+    let one = tmp(
+        "ls_one.mtx",
+        b"%%MatrixMarket matrix array real general\n1 1\n1\n",
+    );
+    let mone = tmp(
+        "ls_mone.mtx",
+        b"%%MatrixMarket matrix array real general\n1 1\n-1\n",
+    );
+    let (ones, mones) = (one.to_str().unwrap(), mone.to_str().unwrap());
+    let (code, out, err) = run(&["sylvester", "--a", ones, "--b", mones, "--c", ones]);
+    assert!(
+        code == 2 && out.is_empty() && !err.contains("panicked"),
+        "{err}"
+    );
+    // the sign route on a mixed pair refuses
+    let (code, _, err) = run(&[
+        "sylvester",
+        "--a",
+        ones,
+        "--b",
+        ones,
+        "--c",
+        ones,
+        "--method",
+        "sign",
+    ]);
+    assert_eq!(code, 0, "both anti-stable: the sign route applies ({err})");
+    let (code, _, err) = run(&[
+        "sylvester",
+        "--a",
+        a_s,
+        "--b",
+        tmp(
+            "ls_pos.mtx",
+            b"%%MatrixMarket matrix array real general\n2 2\n2\n0\n0\n-1\n",
+        )
+        .to_str()
+        .unwrap(),
+        "--c",
+        c_s,
+        "--method",
+        "sign",
+    ]);
+    assert!(
+        code == 2 && err.contains("sign-function Sylvester"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -32,6 +32,7 @@ benches/peers/.venv/bin/python benches/peers/whole_peers.py --flexspace FLEXSPAC
 benches/peers/run_control.sh                  # controllability beside NumPy and SLICOT
 benches/peers/run_care.sh [--m-div 4] [--threads 2]   # CARE beside SciPy, SLICOT SB02MD and SB02OD
 benches/peers/run_lyap.sh [--threads 2]       # Lyapunov beside SciPy and SLICOT SB03MD
+benches/peers/run_sylvester.sh [--threads 2]  # Sylvester beside SciPy and SLICOT SB04MD
 benches/peers/.venv/bin/python benches/peers/carex_peers.py --flexspace FLEXSPACE --out DIR   # CAREX forward errors
 benches/peers/run_dare.sh                     # DARE beside SciPy and SLICOT SB02OD, DAREX
 benches/track.sh [--full] [--check]           # criterion baselines normalised by a reference matmul; benches/history.csv
@@ -177,10 +178,10 @@ included, is blind: a 150-state pair with a hidden 50-state block left the coupl
 step 100 (no small number anywhere in the staircase) while each hidden mode's PBH margin was
 below 4 · 10⁻¹⁵ (`proptests/control.rs`, `hidden_blocks_of_order_40_and_80`).
 
-Sylvester / Lyapunov by Bartels–Stewart (`cargo bench --bench linalg -- matrix_equations`,
-criterion medians): n = 10: 25 / 28 µs; 50: 1.1 / 1.1 ms; 100: 7.0 / 7.1 ms; 200: 50 / 49 ms —
-dominated by nalgebra's Schur form. The Lyapunov solver's sign route (stable A, n ≥ 64) is in
-the generated Lyapunov section.
+Sylvester by Bartels–Stewart (`cargo bench --bench linalg -- matrix_equations`, the
+`sylvester` rows, criterion medians): n = 10: 25 µs; 50: 1.1 ms; 100: 7.0 ms; 200: 50 ms —
+dominated by nalgebra's Schur form. The sign routes of both solvers (`sylvester_sign` and
+`lyapunov` rows from n = 64) are in the generated Lyapunov and Sylvester sections.
 
 ### CARE
 
@@ -344,10 +345,13 @@ def main():
          [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care", "--newton-max-n", "100", "--sizes"] + (["10", "50", "100"] if q else ["10", "50", "100", "200", "400", "800"])),
         ("CARE, m = n/4",
          "As above with m = n/4.",
-         [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care4", "--m-div", "4", "--newton-max-n", "100", "--sizes"] + (["100"] if q else ["100", "200", "400"])),
+         [py, f"{here}/care_peers.py", "--flexspace", fx, "--out", f"{a.out}/care4", "--m-div", "4", "--newton-max-n", "100", "--sizes"] + (["100"] if q else ["100", "200", "400", "800"])),
         ("Lyapunov (SciPy solve_continuous_lyapunov, SLICOT SB03MD via slycot)",
          "Stable random A (spectrum about -1.5), Q = LL^T + I; medians of the solve alone; flexspace's automatic route and its Bartels-Stewart route; residuals by one NumPy definition.",
          [py, f"{here}/lyap_peers.py", "--flexspace", fx, "--out", f"{a.out}/lyap", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
+        ("Sylvester (SciPy solve_sylvester, SLICOT SB04MD via slycot)",
+         "A X + X B = C with A, B of one order: both stable (spectra about -1.5, the sign route's case), then B with a mixed spectrum (flexspace's automatic route spends its sign steps, declines and solves by Bartels-Stewart; to n = 400); medians of the solve alone; residuals by one NumPy definition.",
+         [py, f"{here}/sylvester_peers.py", "--flexspace", fx, "--out", f"{a.out}/sylvester", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
         ("CAREX forward errors (SciPy, SLICOT SB02MD and SB02OD)",
          "The CAREX examples with a closed-form solution (Abels & Benner 1999, SLICOT BB01AD) over their parameter ranges; the reference X is the stabilizing solution of the data as written (every digit), computed in 60-digit arithmetic (mpmath) by Newton from the closed form.",
          [py, f"{here}/carex_peers.py", "--flexspace", fx, "--out", f"{a.out}/carex"]),

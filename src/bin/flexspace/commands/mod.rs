@@ -19,3 +19,4 @@ pub mod reproduce;
 pub mod simulate;
 pub mod solar;
 pub mod structure;
+pub mod sylvester;

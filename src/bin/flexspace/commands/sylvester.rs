@@ -1,0 +1,144 @@
+//! `flexspace sylvester --a A --b B --c C [--method auto|schur|sign] [--out X.mtx]`: the
+//! solution of the Sylvester equation `AX + XB = C`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use flexspace::linalg::{MatrixEquationRoute, SylvesterMethod, SylvesterOptions};
+use serde::Serialize;
+
+use super::lqr::Timings;
+use crate::input::{read_dense, read_dense_square};
+use crate::outln;
+use crate::output::{ms, rows, write_atomic, CliError};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A (Matrix Market, m x m).
+    #[arg(long)]
+    a: PathBuf,
+    /// B (Matrix Market, n x n).
+    #[arg(long)]
+    b: PathBuf,
+    /// C (Matrix Market, m x n).
+    #[arg(long)]
+    c: PathBuf,
+    /// auto (sign function when A and B are both stable or both anti-stable, checked, else
+    /// Bartels-Stewart), schur (Bartels-Stewart only) or sign (sign function only).
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    method: MethodArg,
+    /// Write X to this Matrix Market file instead of printing it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// JSON output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The Sylvester method of `flexspace sylvester`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Sign function when it applies and passes its check, else Bartels–Stewart.
+    Auto,
+    /// Bartels–Stewart on the real Schur forms.
+    Schur,
+    /// The sign function only (A and B both stable or both anti-stable).
+    Sign,
+}
+
+impl MethodArg {
+    fn library(self) -> SylvesterMethod {
+        match self {
+            MethodArg::Auto => SylvesterMethod::Auto,
+            MethodArg::Schur => SylvesterMethod::BartelsStewart,
+            MethodArg::Sign => SylvesterMethod::Sign,
+        }
+    }
+}
+
+/// The output of `flexspace sylvester`.
+#[derive(Clone, Debug, Serialize)]
+struct Summary {
+    /// Order of A.
+    m: usize,
+    /// Order of B.
+    n: usize,
+    /// The route taken, with its evidence (smallest pivot, or sign steps).
+    route: MatrixEquationRoute,
+    /// `‖AX + XB − C‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)` from the data as read.
+    residual_rel: f64,
+    /// X row-major (absent with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x: Option<Vec<Vec<f64>>>,
+    /// Where X was written (with `--out`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x_file: Option<String>,
+    /// Milliseconds: reading the files, solving.
+    timings_ms: Timings,
+}
+
+fn print(out: &mut String, s: &Summary) {
+    let route = match s.route {
+        MatrixEquationRoute::BartelsStewart { min_pivot } => {
+            format!("Bartels-Stewart (smallest relative pivot {min_pivot:.2e})")
+        }
+        MatrixEquationRoute::Sign { iterations } => format!("sign function ({iterations} steps)"),
+    };
+    outln!(
+        out,
+        "Sylvester equation of orders {} and {} by {route}: relative residual {:.2e}",
+        s.m,
+        s.n,
+        s.residual_rel
+    );
+    match (&s.x, &s.x_file) {
+        (Some(x), _) => {
+            outln!(out, "X:");
+            for row in x {
+                let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
+                outln!(out, "  {}", r.join(" "));
+            }
+        }
+        (None, Some(f)) => outln!(out, "X written to {f}"),
+        _ => {}
+    }
+}
+
+pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
+    let t0 = Instant::now();
+    let a = read_dense_square(&args.a)?;
+    let b = read_dense_square(&args.b)?;
+    let c = read_dense(&args.c)?;
+    let read = ms(t0);
+    let t1 = Instant::now();
+    let mut opts = SylvesterOptions::with_method(args.method.library());
+    opts.threads = crate::input::threads();
+    let sol = flexspace::linalg::sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &opts)?;
+    let solve = ms(t1);
+    // X goes to the file (written whole: a failure leaves no partial file) or into the output
+    let x_file = match &args.out {
+        Some(p) => {
+            let text = flexspace::io::matrix_market_text(
+                flexspace::linalg::sparse_from_dense(sol.x.as_ref()).as_ref(),
+            );
+            write_atomic(p, &text)?;
+            Some(p.display().to_string())
+        }
+        None => None,
+    };
+    let s = Summary {
+        m: a.nrows(),
+        n: b.nrows(),
+        route: sol.route,
+        residual_rel: sol.relative_residual,
+        x: if x_file.is_some() {
+            None
+        } else {
+            Some(rows(&sol.x))
+        },
+        x_file,
+        timings_ms: Timings { read, solve },
+    };
+    crate::output::emit(out, args.json, &s, print)
+}
