@@ -153,6 +153,40 @@ pub fn rows(m: &faer::Mat<f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// X's rows for the output (absent when X went to a file) and the file's name.
+pub type XOutput = (Option<Vec<Vec<f64>>>, Option<String>);
+
+/// A solution matrix X for the output: written whole to `path` as Matrix Market (through a
+/// temporary file renamed, so a failure leaves no partial file) and named, or kept as rows.
+/// Returns (the rows, absent with a file; the file's name).
+pub fn x_or_file(x: &faer::Mat<f64>, path: Option<&Path>) -> Result<XOutput, CliError> {
+    match path {
+        Some(p) => {
+            let text = flexspace::io::matrix_market_text(
+                flexspace::linalg::sparse_from_dense(x.as_ref()).as_ref(),
+            );
+            write_atomic(p, &text)?;
+            Ok((None, Some(p.display().to_string())))
+        }
+        None => Ok((Some(rows(x)), None)),
+    }
+}
+
+/// Prints X row by row (12 significant digits), or the file it was written to.
+pub fn print_x(out: &mut String, x: &Option<Vec<Vec<f64>>>, file: &Option<String>) {
+    match (x, file) {
+        (Some(x), _) => {
+            crate::outln!(out, "X:");
+            for row in x {
+                let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
+                crate::outln!(out, "  {}", r.join(" "));
+            }
+        }
+        (None, Some(f)) => crate::outln!(out, "X written to {f}"),
+        _ => {}
+    }
+}
+
 /// Complex numbers as `[re, im]` pairs (JSON summaries).
 pub fn pairs(v: &[faer::c64]) -> Vec<[f64; 2]> {
     v.iter().map(|z| [z.re, z.im]).collect()

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::input::RiccatiFiles;
 use crate::outln;
-use crate::output::{pairs, rows, write_atomic, CliError};
+use crate::output::{pairs, print_x, rows, x_or_file, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -178,17 +178,7 @@ fn print(out: &mut String, s: &Summary) {
             e.condition
         );
     }
-    match (&s.x, &s.x_file) {
-        (Some(x), _) => {
-            outln!(out, "X:");
-            for row in x {
-                let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
-                outln!(out, "  {}", r.join(" "));
-            }
-        }
-        (None, Some(f)) => outln!(out, "X written to {f}"),
-        _ => {}
-    }
+    print_x(out, &s.x, &s.x_file);
     outln!(out, "closed-loop eigenvalues:");
     for z in &s.closed_loop_eigenvalues {
         outln!(out, "  {:.10e} {:+.10e}i", z[0], z[1]);
@@ -211,16 +201,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         },
     )?;
     // X goes to the file (written whole: a failure leaves no partial file) or into the output
-    let x_file = match &args.out {
-        Some(p) => {
-            let text = flexspace::io::matrix_market_text(
-                flexspace::linalg::sparse_from_dense(sol.x.as_ref()).as_ref(),
-            );
-            write_atomic(p, &text)?;
-            Some(p.display().to_string())
-        }
-        None => None,
-    };
+    let (x, x_file) = x_or_file(&sol.x, args.out.as_deref())?;
     let s = Summary {
         method: args.method.name(),
         iterations: sol.sign_iterations + sol.newton_steps.len() + sol.extended_steps,
@@ -230,11 +211,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         residual_rel: sol.relative_residual,
         error_estimate: sol.error_estimate.clone(),
         closed_loop_eigenvalues: pairs(&sol.closed_loop_eigenvalues),
-        x: if x_file.is_some() {
-            None
-        } else {
-            Some(rows(&sol.x))
-        },
+        x,
         x_file,
         k: rows(&sol.k),
     };

@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::lqr::Timings;
 use crate::input::{read_dense, read_dense_square};
 use crate::outln;
-use crate::output::{ms, rows, write_atomic, CliError};
+use crate::output::{ms, print_x, x_or_file, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -92,17 +92,7 @@ fn print(out: &mut String, s: &Summary) {
         s.n,
         s.residual_rel
     );
-    match (&s.x, &s.x_file) {
-        (Some(x), _) => {
-            outln!(out, "X:");
-            for row in x {
-                let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
-                outln!(out, "  {}", r.join(" "));
-            }
-        }
-        (None, Some(f)) => outln!(out, "X written to {f}"),
-        _ => {}
-    }
+    print_x(out, &s.x, &s.x_file);
 }
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
@@ -117,26 +107,13 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let sol = flexspace::linalg::sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &opts)?;
     let solve = ms(t1);
     // X goes to the file (written whole: a failure leaves no partial file) or into the output
-    let x_file = match &args.out {
-        Some(p) => {
-            let text = flexspace::io::matrix_market_text(
-                flexspace::linalg::sparse_from_dense(sol.x.as_ref()).as_ref(),
-            );
-            write_atomic(p, &text)?;
-            Some(p.display().to_string())
-        }
-        None => None,
-    };
+    let (x, x_file) = x_or_file(&sol.x, args.out.as_deref())?;
     let s = Summary {
         m: a.nrows(),
         n: b.nrows(),
         route: sol.route,
         residual_rel: sol.relative_residual,
-        x: if x_file.is_some() {
-            None
-        } else {
-            Some(rows(&sol.x))
-        },
+        x,
         x_file,
         timings_ms: Timings { read, solve },
     };
