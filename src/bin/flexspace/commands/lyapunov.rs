@@ -73,13 +73,18 @@ struct Summary {
     timings_ms: Timings,
 }
 
-fn print(out: &mut String, s: &Summary) {
-    let route = match s.route {
+/// The route of a matrix-equation solve with its evidence, for the text output.
+pub(crate) fn route_text(route: MatrixEquationRoute) -> String {
+    match route {
         MatrixEquationRoute::BartelsStewart { min_pivot } => {
             format!("Bartels-Stewart (smallest relative pivot {min_pivot:.2e})")
         }
         MatrixEquationRoute::Sign { iterations } => format!("sign function ({iterations} steps)"),
-    };
+    }
+}
+
+fn print(out: &mut String, s: &Summary) {
+    let route = route_text(s.route);
     outln!(
         out,
         "Lyapunov equation of order {} by {route}: relative residual {:.2e}",

@@ -79,12 +79,7 @@ struct Summary {
 }
 
 fn print(out: &mut String, s: &Summary) {
-    let route = match s.route {
-        MatrixEquationRoute::BartelsStewart { min_pivot } => {
-            format!("Bartels-Stewart (smallest relative pivot {min_pivot:.2e})")
-        }
-        MatrixEquationRoute::Sign { iterations } => format!("sign function ({iterations} steps)"),
-    };
+    let route = super::lyapunov::route_text(s.route);
     outln!(
         out,
         "Sylvester equation of orders {} and {} by {route}: relative residual {:.2e}",
