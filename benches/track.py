@@ -6,7 +6,10 @@ bench can step from 9 to 18 ms within a run as the host's load changes, and such
 ever slows a sample down —
 prints each figure beside the last one recorded in benches/history.csv, and appends the new
 figures (unless --no-append). --check fails (exit 1) when a normalised figure is more than
---limit times the last recorded one: a slowdown beyond what noise reaches. Stdlib only.
+--limit times the last one recorded on the same machine class (CPU model and widest vector
+unit: the reference matrix product gains 4x from AVX-512 where a memory-bound kernel gains
+little, so figures do not carry across classes; a class with no record yet is only printed).
+Stdlib only.
 
 Called by benches/track.sh, which runs the benches first.
 """
@@ -19,7 +22,26 @@ import subprocess
 import sys
 
 REFERENCE = "track/reference_matmul_256"
-FIELDS = ["commit", "date", "mode", "bench", "median_ns", "fastest_ns", "normalised"]
+FIELDS = ["commit", "date", "mode", "bench", "median_ns", "fastest_ns", "normalised", "machine"]
+
+
+def machine():
+    """The machine class: CPU model and its widest vector unit (from /proc/cpuinfo)."""
+    model, flags = "", set()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                if key.strip() == "model name" and not model:
+                    model = value.strip()
+                elif key.strip() == "flags" and not flags:
+                    flags = set(value.split())
+    except OSError:
+        import platform
+        model = platform.processor() or platform.machine()
+    simd = next((u for u, f in [("avx512", "avx512f"), ("avx2", "avx2"), ("neon", "asimd")]
+                 if f in flags), "other")
+    return f"{model} ({simd})"
 
 
 def estimates(criterion_dir, baseline):
@@ -38,14 +60,17 @@ def estimates(criterion_dir, baseline):
     return out
 
 
-def last_recorded(history):
-    """{bench: last normalised figure} from the history file."""
-    last = {}
-    if os.path.exists(history):
-        with open(history, newline="") as f:
-            for row in csv.DictReader(f):
-                last[row["bench"]] = float(row["normalised"])
-    return last
+def read_history(history):
+    """The history's rows (rows written before the machine column have machine "")."""
+    if not os.path.exists(history):
+        return []
+    with open(history, newline="") as f:
+        return [{k: (v or "") for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def last_recorded(rows, cls):
+    """{bench: last normalised figure recorded on machine class cls}."""
+    return {r["bench"]: float(r["normalised"]) for r in rows if r.get("machine", "") == cls}
 
 
 def main():
@@ -62,7 +87,9 @@ def main():
     if REFERENCE not in est:
         sys.exit(f"no {REFERENCE} in baseline {a.baseline} under {a.criterion}")
     ref = est[REFERENCE][1]
-    last = last_recorded(a.history)
+    history = read_history(a.history)
+    cls = machine()
+    last = last_recorded(history, cls)
     commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True,
                             text=True).stdout.strip() or "unknown"
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
@@ -70,8 +97,10 @@ def main():
     if dirty:
         commit += "+dirty"
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M")
-    print(f"baseline {a.baseline}, {commit}; reference {REFERENCE} = {ref / 1e3:.1f} us "
-          "(fastest sample); normalised = fastest sample / the reference's")
+    print(f"baseline {a.baseline}, {commit}; machine {cls}; reference {REFERENCE} = "
+          f"{ref / 1e3:.1f} us (fastest sample); normalised = fastest sample / the reference's")
+    if not last:
+        print("no figures recorded on this machine class yet: printed, not checked")
     print(f"{'bench':<44} {'median':>12} {'fastest':>12} {'normalised':>11} {'last':>11} {'change':>8}")
     rows, slow = [], []
     for bench in sorted(est):
@@ -84,16 +113,18 @@ def main():
               f"{prev if prev else float('nan'):>11.4g} {change:>8}")
         rows.append({"commit": commit, "date": date, "mode": a.mode, "bench": bench,
                      "median_ns": f"{med:.1f}", "fastest_ns": f"{fast:.1f}",
-                     "normalised": f"{norm:.6g}"})
+                     "normalised": f"{norm:.6g}", "machine": cls})
         if prev and norm > a.limit * prev and bench != REFERENCE:
             slow.append(f"{bench}: {norm / prev:.2f}x the last recorded figure")
     if not a.no_append:
-        new = not os.path.exists(a.history)
-        with open(a.history, "a", newline="") as f:
+        # the whole file is rewritten with the current header (older rows gain an empty
+        # machine column), through a temporary file renamed: no partial history
+        tmp = a.history + ".partial"
+        with open(tmp, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=FIELDS)
-            if new:
-                w.writeheader()
-            w.writerows(rows)
+            w.writeheader()
+            w.writerows([{k: r.get(k, "") for k in FIELDS} for r in history] + rows)
+        os.replace(tmp, a.history)
         print(f"appended {len(rows)} rows to {a.history}")
     if a.check and slow:
         print(f"slower than {a.limit}x the last recorded figure:\n  " + "\n  ".join(slow))
