@@ -5,11 +5,13 @@ the machine's speed cancels — the fastest, not the median: on these VMs the sa
 bench can step from 9 to 18 ms within a run as the host's load changes, and such noise only
 ever slows a sample down —
 prints each figure beside the last one recorded in benches/history.csv, and appends the new
-figures (unless --no-append). --check fails (exit 1) when a normalised figure is more than
---limit times the last one recorded on the same machine class (CPU model and widest vector
-unit: the reference matrix product gains 4x from AVX-512 where a memory-bound kernel gains
-little, so figures do not carry across classes; a class with no record yet is only printed).
-Stdlib only.
+figures (unless --no-append). Figures are compared within one machine class (CPU model and
+widest vector unit: the reference product gains 4x from AVX-512 where a memory-bound kernel
+gains little, so they do not carry across classes; a class with no record yet is only
+printed). --check fails (exit 1) when a figure's change since the last one recorded on this
+class is more than --limit times the run's common factor, the median change over the benches
+(the reference itself moves by up to 1.4x between runs, and with it every normalised figure;
+a kernel that slows down alone stands out). Stdlib only.
 
 Called by benches/track.sh, which runs the benches first.
 """
@@ -102,7 +104,7 @@ def main():
     if not last:
         print("no figures recorded on this machine class yet: printed, not checked")
     print(f"{'bench':<44} {'median':>12} {'fastest':>12} {'normalised':>11} {'last':>11} {'change':>8}")
-    rows, slow = [], []
+    rows, slow, changes = [], [], {}
     for bench in sorted(est):
         med, fast = est[bench]
         norm = fast / ref
@@ -114,8 +116,17 @@ def main():
         rows.append({"commit": commit, "date": date, "mode": a.mode, "bench": bench,
                      "median_ns": f"{med:.1f}", "fastest_ns": f"{fast:.1f}",
                      "normalised": f"{norm:.6g}", "machine": cls})
-        if prev and norm > a.limit * prev and bench != REFERENCE:
-            slow.append(f"{bench}: {norm / prev:.2f}x the last recorded figure")
+        if prev and bench != REFERENCE:
+            changes[bench] = norm / prev
+    # the run's common factor: the median change over the benches (the reference itself moves
+    # by up to 1.4x between runs on these VMs, and with it every normalised figure); a kernel
+    # is slow when its change is beyond the limit times the common one
+    common = sorted(changes.values())[len(changes) // 2] if len(changes) >= 3 else 1.0
+    if changes:
+        print(f"common factor of this run (median change): {common:.2f}x")
+    for bench, ch in sorted(changes.items()):
+        if ch > a.limit * common:
+            slow.append(f"{bench}: {ch:.2f}x the last recorded figure, {ch / common:.2f}x the run's common factor")
     if not a.no_append:
         # the whole file is rewritten with the current header (older rows gain an empty
         # machine column), through a temporary file renamed: no partial history
@@ -127,7 +138,7 @@ def main():
         os.replace(tmp, a.history)
         print(f"appended {len(rows)} rows to {a.history}")
     if a.check and slow:
-        print(f"slower than {a.limit}x the last recorded figure:\n  " + "\n  ".join(slow))
+        print(f"slower than {a.limit}x the run's common factor:\n  " + "\n  ".join(slow))
         sys.exit(1)
 
 
