@@ -30,10 +30,11 @@ use faer::linalg::matmul::triangular::BlockStructure;
 use faer::{Accum, Mat, MatRef, Par};
 use nalgebra::DMatrix;
 
+use super::sign_iteration::{halve_sum, mirror_lower, SignIterate, Stopping, Verdict, SIGN_CAP};
 use super::sylvester::{quasi_triangular_sylvester, schur};
 use super::{
-    check_finite, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2, LinalgError,
-    MatrixEquationOutcome, MatrixEquationRoute,
+    check_finite, finite_result, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2,
+    LinalgError, MatrixEquationOutcome, MatrixEquationRoute,
 };
 
 /// How to solve a Lyapunov equation.
@@ -78,9 +79,6 @@ pub const SIGN_MIN_ORDER: usize = 64;
 /// answer: 16ε, the size of Bartels–Stewart's residuals on data of order 10²–10³ (measured in
 /// `proptests/sylvester.rs`: 10⁻¹⁷–10⁻¹⁵).
 pub const SIGN_ACCEPT: f64 = 16.0 * f64::EPSILON;
-
-/// Steps of the sign iteration at most.
-const SIGN_CAP: usize = 100;
 
 /// Solves the continuous Lyapunov equation `AᵀX + XA + Q = 0` (A n × n, Q n × n symmetric) by
 /// [`LyapunovMethod::Auto`]; see [`lyapunov_with`].
@@ -201,7 +199,7 @@ fn solve(
                 if method == LyapunovMethod::Sign
                     || (relative_residual.is_finite() && relative_residual <= accept) =>
             {
-                finite(&x)?;
+                finite_result(x.as_ref(), "Lyapunov solution, column")?;
                 return Ok(MatrixEquationOutcome {
                     x,
                     relative_residual,
@@ -219,24 +217,12 @@ fn solve(
         }
     }
     let (x, min_pivot) = bartels_stewart(an.as_ref(), qn.as_ref())?;
-    finite(&x)?;
+    finite_result(x.as_ref(), "Lyapunov solution, column")?;
     Ok(MatrixEquationOutcome {
         relative_residual: residual(a, q, &x, Par::Seq),
         x,
         route: MatrixEquationRoute::BartelsStewart { min_pivot },
     })
-}
-
-fn finite(x: &Mat<f64>) -> Result<(), LinalgError> {
-    for j in 0..x.ncols() {
-        if (0..x.nrows()).any(|i| !x[(i, j)].is_finite()) {
-            return Err(LinalgError::Overflow {
-                what: "Lyapunov solution, column",
-                index: j,
-            });
-        }
-    }
-    Ok(())
 }
 
 /// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)` (X symmetric, so AᵀX = (XA)ᵀ).
@@ -278,14 +264,9 @@ pub(crate) fn symmetric_sum_norm(m: MatRef<'_, f64>, q: MatRef<'_, f64>) -> f64 
 /// The sign iteration of the module doc: (X, steps, relative residual), or `None` when Aₖ does
 /// not reach −I (A not stable, an eigenvalue on the axis, or a singular iterate). `early`: stop
 /// in the quadratic phase at a change of at most this size; `accept`: the residual at which an
-/// answer taken one step before convergence is kept; `residual`: the relative residual of a
-/// candidate X on the data as given; `par`: the parallelism of the LU, the inverse and the
-/// products.
-///
-/// In the quadratic phase the next step would change Aₖ by about the square of this one's
-/// change, so from a change of √(10nε) the iterate is at its limit to rounding and the step that
-/// would only confirm it is skipped (Higham, *Functions of Matrices*, 2008, §5.3); that answer
-/// is kept when its residual passes `accept`, else the iteration goes on to convergence.
+/// answer taken one step before convergence is kept (else the iteration goes on to
+/// convergence; the rule is [`Stopping`]'s); `residual`: the relative residual of a candidate
+/// X on the data as given; `par`: the parallelism of the LU, the inverse and the products.
 fn sign(
     a: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
@@ -294,64 +275,25 @@ fn sign(
     residual: &dyn Fn(&Mat<f64>) -> f64,
     par: Par,
 ) -> Option<(Mat<f64>, usize, f64)> {
-    use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-    use faer::linalg::lu::partial_pivoting::{factor, inverse};
     let n = a.nrows();
-    let mut ak = a.to_owned();
+    let mut ai = SignIterate::new(a, par);
     let mut qk = q.to_owned();
     let mut y = Mat::<f64>::zeros(n, n);
     let mut z = Mat::<f64>::zeros(n, n);
-    // the LU in place, its permutation and the inverse: kept across steps
-    let mut lu = Mat::<f64>::zeros(n, n);
-    let mut inv = Mat::<f64>::zeros(n, n);
-    let (mut perm, mut perm_inv) = (vec![0usize; n], vec![0usize; n]);
-    let mut mem = MemBuffer::new(StackReq::any_of(&[
-        factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()),
-        inverse::inverse_scratch::<usize, f64>(n, par),
-    ]));
-    let tol = 10.0 * n as f64 * f64::EPSILON;
-    let mut scaling = true;
-    let mut one_early = early.is_none();
-    let mut last = f64::INFINITY;
+    let mut stop = Stopping::new(n, early);
     for it in 1..=SIGN_CAP {
-        lu.copy_from(&ak);
-        let (_, p) = factor::lu_in_place(
-            lu.as_mut(),
-            &mut perm,
-            &mut perm_inv,
-            par,
-            MemStack::new(&mut mem),
-            Default::default(),
-        );
-        let mut logdet = 0.0;
-        for i in 0..n {
-            let d = lu[(i, i)].abs();
-            if d == 0.0 || !d.is_finite() {
-                return None;
-            }
-            logdet += d.ln();
-        }
-        // L (unit lower) and U share the in-place factor; each inverse reads its own triangle
-        inverse::inverse(
-            inv.as_mut(),
-            lu.as_ref(),
-            lu.as_ref(),
-            p,
-            par,
-            MemStack::new(&mut mem),
-        );
-        let c = if scaling {
+        let logdet = ai.invert(par)?;
+        let c = if stop.scaling() {
             (logdet / n as f64).exp()
         } else {
             1.0
         };
-        let rc = 1.0 / c;
         // Qₖ₊₁ = (Qₖ/c + c Aₖ⁻ᵀ Qₖ Aₖ⁻¹)/2: Y = QₖAₖ⁻¹, then the lower half of Aₖ⁻ᵀY
         faer::linalg::matmul::matmul(
             y.as_mut(),
             Accum::Replace,
             qk.as_ref(),
-            inv.as_ref(),
+            ai.inv.as_ref(),
             1.0,
             par,
         );
@@ -359,115 +301,40 @@ fn sign(
             z.as_mut(),
             BlockStructure::TriangularLower,
             Accum::Replace,
-            inv.transpose(),
+            ai.inv.transpose(),
             BlockStructure::Rectangular,
             y.as_ref(),
             BlockStructure::Rectangular,
             1.0,
             par,
         );
-        halve_sum_lower(&mut qk, &z, rc, c);
+        halve_sum(&mut qk, &z, c, true);
         mirror_lower(&mut qk);
-        let diff = halve_sum_change(&mut ak, &inv, rc, c);
+        let (dd, nn) = ai.update(c);
+        let diff = (dd / nn).sqrt();
         if !diff.is_finite() {
             return None;
         }
-        if diff < 1e-2 {
-            // near convergence scaling only slows the quadratic phase
-            scaling = false;
-        }
-        // converged, or (unscaled, so converging quadratically) no longer gaining, or the
-        // early stop of a Newton direction
-        let quadratic = !scaling && diff < 1e-4;
-        let converged =
-            diff <= tol || (quadratic && (diff > 0.5 * last || early.is_some_and(|e| diff <= e)));
-        let skip = one_early && quadratic && diff * diff <= tol;
-        last = diff;
-        if !(converged || skip) {
+        let verdict = stop.judge(diff);
+        if verdict == Verdict::Continue {
             continue;
         }
         // the limit is sign(A): −I exactly when A is stable
-        if distance_to_minus_identity(&ak) > 1e-6 * (n as f64).sqrt() {
-            if converged {
+        if ai.distance_to(-1.0) > 1e-6 * (n as f64).sqrt() {
+            if verdict == Verdict::Converged {
                 return None;
             }
-            one_early = false;
+            stop.decline_early();
             continue;
         }
         let x = Mat::from_fn(n, n, |i, j| 0.5 * qk[(i, j)]);
         let res = residual(&x);
-        if converged || (res.is_finite() && res <= accept) {
+        if verdict == Verdict::Converged || (res.is_finite() && res <= accept) {
             return Some((x, it, res));
         }
-        one_early = false;
+        stop.decline_early();
     }
     None
-}
-
-/// `Q ← (Q/c + cZ)/2` on the lower triangle (`rc` = 1/c).
-fn halve_sum_lower(q: &mut Mat<f64>, z: &Mat<f64>, rc: f64, c: f64) {
-    for j in 0..q.ncols() {
-        let zj = &z.col_as_slice(j)[j..];
-        for (x, &v) in q.col_as_slice_mut(j)[j..].iter_mut().zip(zj) {
-            *x = 0.5 * (*x * rc + c * v);
-        }
-    }
-}
-
-/// `A ← (A/c + cV)/2` (`rc` = 1/c) and the relative change `‖ΔA‖_F / ‖A_new‖_F`, the sums
-/// in eight lanes.
-fn halve_sum_change(a: &mut Mat<f64>, v: &Mat<f64>, rc: f64, c: f64) -> f64 {
-    let (mut dd, mut nn) = ([0.0f64; 8], [0.0f64; 8]);
-    for j in 0..a.ncols() {
-        let vj = v.col_as_slice(j);
-        let mut ac = a.col_as_slice_mut(j).chunks_exact_mut(8);
-        let mut vc = vj.chunks_exact(8);
-        for (xs, vs) in (&mut ac).zip(&mut vc) {
-            for l in 0..8 {
-                let new = 0.5 * (xs[l] * rc + c * vs[l]);
-                let d = new - xs[l];
-                dd[l] += d * d;
-                nn[l] += new * new;
-                xs[l] = new;
-            }
-        }
-        for (x, &y) in ac.into_remainder().iter_mut().zip(vc.remainder()) {
-            let new = 0.5 * (*x * rc + c * y);
-            let d = new - *x;
-            dd[0] += d * d;
-            nn[0] += new * new;
-            *x = new;
-        }
-    }
-    (dd.iter().sum::<f64>() / nn.iter().sum::<f64>()).sqrt()
-}
-
-/// `‖A + I‖_F`.
-fn distance_to_minus_identity(a: &Mat<f64>) -> f64 {
-    let mut off = 0.0;
-    for j in 0..a.ncols() {
-        for (i, &v) in a.col_as_slice(j).iter().enumerate() {
-            let d = v + if i == j { 1.0 } else { 0.0 };
-            off += d * d;
-        }
-    }
-    off.sqrt()
-}
-
-/// Copies the lower triangle of a square matrix onto its upper one, by tiles (the writes go
-/// along rows).
-pub(crate) fn mirror_lower(m: &mut Mat<f64>) {
-    const T: usize = 32;
-    let n = m.nrows();
-    for jb in (0..n).step_by(T) {
-        for ib in (jb..n).step_by(T) {
-            for j in jb..(jb + T).min(n) {
-                for i in ib.max(j + 1)..(ib + T).min(n) {
-                    m[(j, i)] = m[(i, j)];
-                }
-            }
-        }
-    }
 }
 
 /// Bartels–Stewart on one Schur form (module doc): (X, the smallest relative pivot).

@@ -10,6 +10,7 @@ pub(crate) mod dd;
 mod eig;
 pub(crate) mod lyapunov;
 mod rank;
+mod sign_iteration;
 mod stein;
 pub(crate) mod svd;
 mod sylvester;
@@ -305,6 +306,18 @@ pub(crate) fn first_asymmetry(m: faer::MatRef<'_, f64>, tol: f64) -> Option<(usi
     (0..n)
         .flat_map(|j| (0..j).map(move |i| (i, j)))
         .find(|&(i, j)| (m[(i, j)] - m[(j, i)]).abs() > tol)
+}
+
+/// Refuses a computed result with a NaN/±Inf entry ([`LinalgError::Overflow`], naming the
+/// first such column under `what`): a solution is returned finite or not at all.
+pub(crate) fn finite_result(
+    x: faer::MatRef<'_, f64>,
+    what: &'static str,
+) -> Result<(), LinalgError> {
+    match (0..x.ncols()).find(|&j| x.col(j).iter().any(|v| !v.is_finite())) {
+        Some(index) => Err(LinalgError::Overflow { what, index }),
+        None => Ok(()),
+    }
 }
 
 /// Rejects NaN/±Inf entries of a dense matrix, naming the first one.

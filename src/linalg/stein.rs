@@ -140,14 +140,7 @@ pub fn stein(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<SteinOutcome, Lin
         }
     }
     let (x, lyapunov) = cayley(a, &qs)?;
-    for j in 0..n {
-        if (0..n).any(|i| !x[(i, j)].is_finite()) {
-            return Err(LinalgError::Overflow {
-                what: "Stein solution, column",
-                index: j,
-            });
-        }
-    }
+    super::finite_result(x.as_ref(), "Stein solution, column")?;
     let res = stein_residual(a, q, &x);
     Ok(SteinOutcome {
         x,

@@ -6,7 +6,7 @@ use faer::{Mat, MatRef};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::{check_finite, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
+use super::{check_finite, finite_result, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
 
 /// How a Sylvester or Lyapunov equation was solved.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -345,13 +345,15 @@ pub fn sylvester_with(
         SylvesterMethod::Sign => true,
         SylvesterMethod::BartelsStewart => false,
     };
+    // one exact power of two for all three (the equation is homogeneous): both routes solve
+    // the scaled data, and X is unchanged
+    let (an, bn, cn) = (
+        scaled_by_pow2(a, e),
+        scaled_by_pow2(b, e),
+        scaled_by_pow2(c, e),
+    );
     if try_sign {
         let par = opts.threads.par();
-        let (an, bn, cn) = (
-            scaled_by_pow2(a, e),
-            scaled_by_pow2(b, e),
-            scaled_by_pow2(c, e),
-        );
         let check = |x: &Mat<f64>| sign_residual(a, b, c, x, par);
         let accept = super::SIGN_ACCEPT;
         let sol =
@@ -361,7 +363,7 @@ pub fn sylvester_with(
                 if opts.method == SylvesterMethod::Sign
                     || (relative_residual.is_finite() && relative_residual <= accept) =>
             {
-                finite(&x)?;
+                finite_result(x.as_ref(), "Sylvester solution, column")?;
                 return Ok(MatrixEquationOutcome {
                     x,
                     relative_residual,
@@ -377,11 +379,8 @@ pub fn sylvester_with(
             _ => {}
         }
     }
-    let scale = |m: MatRef<'_, f64>| {
-        let s = scaled_by_pow2(m, e);
-        DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| s[(i, j)])
-    };
-    let (an, bn, cn) = (scale(a), scale(b), scale(c));
+    let nalgebra = |m: &Mat<f64>| DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)]);
+    let (an, bn, cn) = (nalgebra(&an), nalgebra(&bn), nalgebra(&cn));
     let (u, s) = schur(an.clone(), "Schur form of the Sylvester A")?;
     let (v, t) = schur(bn.clone(), "Schur form of the Sylvester B")?;
     let mut f = u.transpose() * &cn * &v;
@@ -392,7 +391,7 @@ pub fn sylvester_with(
     let relative_residual = if den == 0.0 { 0.0 } else { frob(&res) / den };
     let x = Mat::<f64>::from_fn(xn.nrows(), xn.ncols(), |i, j| xn[(i, j)]);
     // X scales like C / A: both were scaled by 2^e, so X is unscaled
-    finite(&x)?;
+    finite_result(x.as_ref(), "Sylvester solution, column")?;
     Ok(MatrixEquationOutcome {
         x,
         relative_residual,
@@ -400,18 +399,6 @@ pub fn sylvester_with(
             min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
         },
     })
-}
-
-fn finite(x: &Mat<f64>) -> Result<(), LinalgError> {
-    for j in 0..x.ncols() {
-        if (0..x.nrows()).any(|i| !x[(i, j)].is_finite()) {
-            return Err(LinalgError::Overflow {
-                what: "Sylvester solution, column",
-                index: j,
-            });
-        }
-    }
-    Ok(())
 }
 
 /// `‖AX + XB − C‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)` by faer's products.

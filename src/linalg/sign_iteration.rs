@@ -1,0 +1,220 @@
+//! The pieces the sign-function routes of the Lyapunov and Sylvester solvers share: one
+//! matrix's scaled Newton iterate `Xₖ₊₁ = (Xₖ/c + cXₖ⁻¹)/2` with its LU, inverse and
+//! determinant, the halved sums of the coupled blocks, and the stopping rule (scaling while the
+//! iterate moves by 1 % or more, the quadratic phase from 10⁻⁴, and the step that would only
+//! confirm convergence left out — Higham, *Functions of Matrices*, 2008, §5.3 — when the answer
+//! passes its caller's residual check).
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::lu::partial_pivoting::{factor, inverse};
+use faer::{Mat, MatRef, Par};
+
+/// Steps of a sign iteration at most.
+pub(super) const SIGN_CAP: usize = 100;
+
+/// One matrix's share of a sign iteration: the iterate, its LU in place and its inverse (the
+/// work arrays kept from one step to the next).
+pub(super) struct SignIterate {
+    /// The iterate Xₖ.
+    pub(super) x: Mat<f64>,
+    /// Xₖ⁻¹ after [`SignIterate::invert`].
+    pub(super) inv: Mat<f64>,
+    lu: Mat<f64>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    mem: MemBuffer,
+}
+
+impl SignIterate {
+    /// The iteration from X₀ = `a`, its factorisations at parallelism `par`.
+    pub(super) fn new(a: MatRef<'_, f64>, par: Par) -> Self {
+        let n = a.nrows();
+        SignIterate {
+            x: a.to_owned(),
+            inv: Mat::zeros(n, n),
+            lu: Mat::zeros(n, n),
+            perm: vec![0; n],
+            perm_inv: vec![0; n],
+            mem: MemBuffer::new(StackReq::any_of(&[
+                factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()),
+                inverse::inverse_scratch::<usize, f64>(n, par),
+            ])),
+        }
+    }
+
+    /// Xₖ⁻¹ into `inv` (partial-pivoting LU and its inverse) and `ln |det Xₖ|`, or `None` when
+    /// a pivot is zero or not finite.
+    pub(super) fn invert(&mut self, par: Par) -> Option<f64> {
+        self.lu.copy_from(&self.x);
+        let (_, p) = factor::lu_in_place(
+            self.lu.as_mut(),
+            &mut self.perm,
+            &mut self.perm_inv,
+            par,
+            MemStack::new(&mut self.mem),
+            Default::default(),
+        );
+        let mut logdet = 0.0;
+        for i in 0..self.lu.nrows() {
+            let d = self.lu[(i, i)].abs();
+            if d == 0.0 || !d.is_finite() {
+                return None;
+            }
+            logdet += d.ln();
+        }
+        // L (unit lower) and U share the in-place factor; each inverse reads its own triangle
+        inverse::inverse(
+            self.inv.as_mut(),
+            self.lu.as_ref(),
+            self.lu.as_ref(),
+            p,
+            par,
+            MemStack::new(&mut self.mem),
+        );
+        Some(logdet)
+    }
+
+    /// `Xₖ₊₁ = (Xₖ/c + cXₖ⁻¹)/2` in place: (‖ΔX‖²_F, ‖Xₖ₊₁‖²_F), the sums in eight lanes.
+    pub(super) fn update(&mut self, c: f64) -> (f64, f64) {
+        let rc = 1.0 / c;
+        let (mut dd, mut nn) = ([0.0f64; 8], [0.0f64; 8]);
+        for j in 0..self.x.ncols() {
+            let vj = self.inv.col_as_slice(j);
+            let mut xc = self.x.col_as_slice_mut(j).chunks_exact_mut(8);
+            let mut vc = vj.chunks_exact(8);
+            for (xs, vs) in (&mut xc).zip(&mut vc) {
+                for l in 0..8 {
+                    let new = 0.5 * (xs[l] * rc + c * vs[l]);
+                    let d = new - xs[l];
+                    dd[l] += d * d;
+                    nn[l] += new * new;
+                    xs[l] = new;
+                }
+            }
+            for (x, &y) in xc.into_remainder().iter_mut().zip(vc.remainder()) {
+                let new = 0.5 * (*x * rc + c * y);
+                let d = new - *x;
+                dd[0] += d * d;
+                nn[0] += new * new;
+                *x = new;
+            }
+        }
+        (dd.iter().sum(), nn.iter().sum())
+    }
+
+    /// `‖Xₖ − sI‖_F`.
+    pub(super) fn distance_to(&self, s: f64) -> f64 {
+        let mut off = 0.0;
+        for j in 0..self.x.ncols() {
+            for (i, &v) in self.x.col_as_slice(j).iter().enumerate() {
+                let d = v - if i == j { s } else { 0.0 };
+                off += d * d;
+            }
+        }
+        off.sqrt()
+    }
+
+    /// `Some(±1)` when the iterate is within 10⁻⁶ √n (Frobenius) of ±I: the limit sign(X₀) of a
+    /// matrix with all its eigenvalues on one side of the imaginary axis.
+    pub(super) fn limit(&self) -> Option<f64> {
+        let tol = 1e-6 * (self.x.nrows() as f64).sqrt();
+        [-1.0, 1.0]
+            .into_iter()
+            .find(|&s| self.distance_to(s) <= tol)
+    }
+}
+
+/// `X ← (X/c + cV)/2` on every entry, or (`lower`) on the lower triangle only.
+pub(super) fn halve_sum(x: &mut Mat<f64>, v: &Mat<f64>, c: f64, lower: bool) {
+    let rc = 1.0 / c;
+    for j in 0..x.ncols() {
+        let r0 = if lower { j } else { 0 };
+        let vj = &v.col_as_slice(j)[r0..];
+        for (e, &w) in x.col_as_slice_mut(j)[r0..].iter_mut().zip(vj) {
+            *e = 0.5 * (*e * rc + c * w);
+        }
+    }
+}
+
+/// What the stopping rule makes of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Verdict {
+    /// Iterate on.
+    Continue,
+    /// Converged, or no longer gaining in the quadratic phase: the answer is final.
+    Converged,
+    /// One step before convergence: the answer is kept if it passes the residual check, else
+    /// call [`Stopping::decline_early`] and iterate on.
+    Early,
+}
+
+/// The stopping rule of a sign iteration on matrices of total order n.
+pub(super) struct Stopping {
+    tol: f64,
+    early: Option<f64>,
+    scaling: bool,
+    one_early: bool,
+    last: f64,
+}
+
+impl Stopping {
+    /// Convergence at a relative change of 10nε; `early`: stop in the quadratic phase at a
+    /// change of at most this size (a Newton direction, whose accuracy need not be full; the
+    /// one-step-early stop is then not tried).
+    pub(super) fn new(n: usize, early: Option<f64>) -> Self {
+        Stopping {
+            tol: 10.0 * n as f64 * f64::EPSILON,
+            early,
+            scaling: true,
+            one_early: early.is_none(),
+            last: f64::INFINITY,
+        }
+    }
+
+    /// Whether the next step is scaled (determinant scaling; near convergence it only slows
+    /// the quadratic phase).
+    pub(super) fn scaling(&self) -> bool {
+        self.scaling
+    }
+
+    /// The verdict on a step whose relative change is `diff` (finite).
+    pub(super) fn judge(&mut self, diff: f64) -> Verdict {
+        if diff < 1e-2 {
+            self.scaling = false;
+        }
+        let quadratic = !self.scaling && diff < 1e-4;
+        let converged = diff <= self.tol
+            || (quadratic && (diff > 0.5 * self.last || self.early.is_some_and(|e| diff <= e)));
+        // in the quadratic phase the next step would change the iterate by about diff²
+        let skip = self.one_early && quadratic && diff * diff <= self.tol;
+        self.last = diff;
+        if converged {
+            Verdict::Converged
+        } else if skip {
+            Verdict::Early
+        } else {
+            Verdict::Continue
+        }
+    }
+
+    /// The early answer failed its check: no further early stop, iterate to convergence.
+    pub(super) fn decline_early(&mut self) {
+        self.one_early = false;
+    }
+}
+
+/// Copies the lower triangle of a square matrix onto its upper one, by tiles (the writes go
+/// along rows).
+pub(crate) fn mirror_lower(m: &mut Mat<f64>) {
+    const T: usize = 32;
+    let n = m.nrows();
+    for jb in (0..n).step_by(T) {
+        for ib in (jb..n).step_by(T) {
+            for j in jb..(jb + T).min(n) {
+                for i in ib.max(j + 1)..(ib + T).min(n) {
+                    m[(j, i)] = m[(i, j)];
+                }
+            }
+        }
+    }
+}
