@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use flexspace::linalg::{LyapunovMethod, LyapunovOptions, MatrixEquationRoute};
+use flexspace::linalg::{LyapunovMethod, LyapunovOptions, MatrixEquationRoute, SylvesterMethod};
 use serde::Serialize;
 
 use super::lqr::Timings;
@@ -33,14 +33,14 @@ pub struct Args {
     json: bool,
 }
 
-/// The Lyapunov method of `flexspace lyapunov`.
+/// The route of `flexspace lyapunov` and `flexspace sylvester`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum MethodArg {
     /// Sign function when it applies and passes its check, else Bartels–Stewart.
     Auto,
-    /// Bartels–Stewart on the real Schur form.
+    /// Bartels–Stewart on the real Schur forms.
     Schur,
-    /// The sign function only (A stable).
+    /// The sign function only (fails on a spectrum it does not apply to).
     Sign,
 }
 
@@ -50,6 +50,15 @@ impl MethodArg {
             MethodArg::Auto => LyapunovMethod::Auto,
             MethodArg::Schur => LyapunovMethod::BartelsStewart,
             MethodArg::Sign => LyapunovMethod::Sign,
+        }
+    }
+
+    /// The same route for the Sylvester solver.
+    pub(crate) fn sylvester(self) -> SylvesterMethod {
+        match self {
+            MethodArg::Auto => SylvesterMethod::Auto,
+            MethodArg::Schur => SylvesterMethod::BartelsStewart,
+            MethodArg::Sign => SylvesterMethod::Sign,
         }
     }
 }

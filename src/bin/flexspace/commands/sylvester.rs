@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use flexspace::linalg::{MatrixEquationRoute, SylvesterMethod, SylvesterOptions};
+use flexspace::linalg::{MatrixEquationRoute, SylvesterOptions};
 use serde::Serialize;
 
 use super::lqr::Timings;
+use super::lyapunov::MethodArg;
 use crate::input::{read_dense, read_dense_square};
 use crate::outln;
 use crate::output::{ms, print_x, x_or_file, CliError};
@@ -34,27 +35,6 @@ pub struct Args {
     /// JSON output.
     #[arg(long)]
     json: bool,
-}
-
-/// The Sylvester method of `flexspace sylvester`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum MethodArg {
-    /// Sign function when it applies and passes its check, else Bartels–Stewart.
-    Auto,
-    /// Bartels–Stewart on the real Schur forms.
-    Schur,
-    /// The sign function only (A and B both stable or both anti-stable).
-    Sign,
-}
-
-impl MethodArg {
-    fn library(self) -> SylvesterMethod {
-        match self {
-            MethodArg::Auto => SylvesterMethod::Auto,
-            MethodArg::Schur => SylvesterMethod::BartelsStewart,
-            MethodArg::Sign => SylvesterMethod::Sign,
-        }
-    }
 }
 
 /// The output of `flexspace sylvester`.
@@ -97,7 +77,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let c = read_dense(&args.c)?;
     let read = ms(t0);
     let t1 = Instant::now();
-    let mut opts = SylvesterOptions::with_method(args.method.library());
+    let mut opts = SylvesterOptions::with_method(args.method.sylvester());
     opts.threads = crate::input::threads();
     let sol = flexspace::linalg::sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &opts)?;
     let solve = ms(t1);
