@@ -5,23 +5,16 @@ problems written as Matrix Market files (m = n/10 or n/4 with --m-div). Prints s
 solve alone (flexspace's own timing of the kernel, file reading excluded; the peers timed in
 Python around the call), ratios, and the relative residual of each answer by one definition
 computed here in NumPy. Peers are yardsticks, never runtime dependencies."""
-import argparse, json, os, subprocess, time
+import argparse, json, os, subprocess
 import numpy as np
 import scipy.io, scipy.linalg
+from timing import median_time
 
 def residual(a, b, q, r, x):
     k = np.linalg.solve(r, b.T @ x)
     res = a.T @ x + x @ a - x @ b @ k + q
     den = np.linalg.norm(q) + 2 * np.linalg.norm(a) * np.linalg.norm(x) + np.linalg.norm(x @ b) * np.linalg.norm(k)
     return np.linalg.norm(res) / den
-
-def best_of(f, min_time):
-    ts = []
-    t_end = time.perf_counter() + min_time
-    while True:
-        t0 = time.perf_counter(); out = f(); ts.append(time.perf_counter() - t0)
-        if time.perf_counter() > t_end and len(ts) >= 3:
-            return out, 1e3 * float(np.median(ts))
 
 def main():
     p = argparse.ArgumentParser()
@@ -61,7 +54,7 @@ def main():
             row[f"flexspace_{method}_ms"] = float(np.median(ts))
             row[f"flexspace_{method}_res"] = residual(a, b, q, r, x)
         if n <= args.scipy_max_n:
-            x, t = best_of(lambda: scipy.linalg.solve_continuous_are(a, b, q, r), args.min_time)
+            x, t = median_time(lambda: scipy.linalg.solve_continuous_are(a, b, q, r), args.min_time)
             row["scipy_ms"] = t; row["scipy_res"] = residual(a, b, q, r, x)
         else:
             row["scipy_ms"] = float("nan"); row["scipy_res"] = float("nan")
@@ -69,10 +62,10 @@ def main():
             g = b @ np.linalg.solve(r, b.T)
             def sb02md():
                 return slycot.sb02md(n, a.copy(), g.copy(), q.copy(), 'C')[0]
-            x, t = best_of(sb02md, args.min_time)
+            x, t = median_time(sb02md, args.min_time)
             row["slicot_ms"] = t; row["slicot_res"] = residual(a, b, q, r, x)
             if n <= args.sb02od_max_n:
-                x, t = best_of(lambda: slycot.sb02od(n, m, a.copy(), b.copy(), q.copy(), r.copy(), 'C')[0], args.min_time)
+                x, t = median_time(lambda: slycot.sb02od(n, m, a.copy(), b.copy(), q.copy(), r.copy(), 'C')[0], args.min_time)
                 row["sb02od_ms"] = t; row["sb02od_res"] = residual(a, b, q, r, x)
             else:
                 row["sb02od_ms"] = float("nan"); row["sb02od_res"] = float("nan")

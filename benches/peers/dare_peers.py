@@ -11,6 +11,7 @@ OPENBLAS_NUM_THREADS=1."""
 import argparse, json, os, subprocess, time
 import numpy as np
 import scipy.io, scipy.linalg
+from timing import median_time
 
 def residual(a, b, q, r, x):
     axb = a.T @ x @ b
@@ -19,14 +20,6 @@ def residual(a, b, q, r, x):
     nx = np.linalg.norm(x)
     den = np.linalg.norm(q) + np.linalg.norm(a) ** 2 * nx + nx + np.linalg.norm(axb) * np.linalg.norm(k)
     return np.linalg.norm(res) / den
-
-def best_of(f, min_time):
-    ts = []
-    t_end = time.perf_counter() + min_time
-    while True:
-        t0 = time.perf_counter(); out = f(); ts.append(time.perf_counter() - t0)
-        if time.perf_counter() > t_end and len(ts) >= 3:
-            return out, 1e3 * float(np.median(ts))
 
 def flexspace_dare(exe, files, runs):
     ts, x = [], None
@@ -93,10 +86,10 @@ def main():
         row = {"n": n, "m": m, "rho_a": float(np.abs(np.linalg.eigvals(a)).max())}
         x, t = flexspace_dare(args.flexspace, files, 5 if n <= 100 else 3)
         row["flexspace_ms"] = t; row["flexspace_res"] = residual(a, b, q, r, x)
-        x, t = best_of(lambda: scipy.linalg.solve_discrete_are(a, b, q, r), args.min_time)
+        x, t = median_time(lambda: scipy.linalg.solve_discrete_are(a, b, q, r), args.min_time)
         row["scipy_ms"] = t; row["scipy_res"] = residual(a, b, q, r, x)
         if slycot is not None:
-            x, t = best_of(lambda: slycot.sb02od(n, m, a.copy(), b.copy(), q.copy(), r.copy(), 'D')[0], args.min_time)
+            x, t = median_time(lambda: slycot.sb02od(n, m, a.copy(), b.copy(), q.copy(), r.copy(), 'D')[0], args.min_time)
             row["slicot_ms"] = t; row["slicot_res"] = residual(a, b, q, r, x)
         rows.append(row)
         print(json.dumps(row))

@@ -5,21 +5,14 @@ Prints sizes, medians (ms) of the solve alone (flexspace's own timing of the ker
 reading excluded; the peers timed in Python around the call), ratios, and the relative
 residual of each answer by one definition computed here in NumPy. Peers are yardsticks, never
 runtime dependencies."""
-import argparse, json, os, subprocess, time
+import argparse, json, os, subprocess
 import numpy as np
 import scipy.io, scipy.linalg
+from timing import median_time
 
 def residual(a, q, x):
     res = a.T @ x + x @ a + q
     return np.linalg.norm(res) / (2 * np.linalg.norm(a) * np.linalg.norm(x) + np.linalg.norm(q))
-
-def best_of(f, min_time):
-    ts = []
-    t_end = time.perf_counter() + min_time
-    while True:
-        t0 = time.perf_counter(); out = f(); ts.append(time.perf_counter() - t0)
-        if time.perf_counter() > t_end and len(ts) >= 3:
-            return out, 1e3 * float(np.median(ts))
 
 def main():
     p = argparse.ArgumentParser()
@@ -53,13 +46,13 @@ def main():
             row[f"flexspace_{method}_ms"] = float(np.median(ts))
             row[f"flexspace_{method}_res"] = residual(a, q, x)
             row[f"flexspace_{method}_route"] = list(route)[0]
-        x, t = best_of(lambda: scipy.linalg.solve_continuous_lyapunov(a.T, -q), args.min_time)
+        x, t = median_time(lambda: scipy.linalg.solve_continuous_lyapunov(a.T, -q), args.min_time)
         row["scipy_ms"] = t; row["scipy_res"] = residual(a, q, x)
         if slycot is not None:
             def sb03md():
                 x, scale = slycot.sb03md(n, -q.copy(), a.copy(), np.zeros((n, n)), 'C', job='X', fact='N', trana='N')[:2]
                 return x / scale
-            x, t = best_of(sb03md, args.min_time)
+            x, t = median_time(sb03md, args.min_time)
             row["slicot_ms"] = t; row["slicot_res"] = residual(a, q, x)
         rows.append(row)
         print(json.dumps(row), flush=True)

@@ -7,22 +7,15 @@ automatic route then declines after its sign steps and solves by Bartels-Stewart
 medians (ms) of the solve alone (flexspace's own timing of the kernel, file reading excluded;
 the peers timed in Python around the call), ratios, and the relative residual of each answer by
 one definition computed here in NumPy. Peers are yardsticks, never runtime dependencies."""
-import argparse, json, os, subprocess, time
+import argparse, json, os, subprocess
 import numpy as np
 import scipy.io, scipy.linalg
+from timing import median_time
 
 def residual(a, b, c, x):
     res = a @ x + x @ b - c
     nx = np.linalg.norm(x)
     return np.linalg.norm(res) / (np.linalg.norm(a) * nx + nx * np.linalg.norm(b) + np.linalg.norm(c))
-
-def best_of(f, min_time):
-    ts = []
-    t_end = time.perf_counter() + min_time
-    while True:
-        t0 = time.perf_counter(); out = f(); ts.append(time.perf_counter() - t0)
-        if time.perf_counter() > t_end and len(ts) >= 3:
-            return out, 1e3 * float(np.median(ts))
 
 def main():
     p = argparse.ArgumentParser()
@@ -65,10 +58,10 @@ def main():
                 row[f"flexspace_{method}_ms"] = float(np.median(ts))
                 row[f"flexspace_{method}_res"] = residual(a, b, c, x)
                 row[f"flexspace_{method}_route"] = list(route)[0]
-            x, t = best_of(lambda: scipy.linalg.solve_sylvester(a, b, c), args.min_time)
+            x, t = median_time(lambda: scipy.linalg.solve_sylvester(a, b, c), args.min_time)
             row["scipy_ms"] = t; row["scipy_res"] = residual(a, b, c, x)
             if slycot is not None:
-                x, t = best_of(lambda: slycot.sb04md(m, n, a.copy(), b.copy(), c.copy()), args.min_time)
+                x, t = median_time(lambda: slycot.sb04md(m, n, a.copy(), b.copy(), c.copy()), args.min_time)
                 row["slicot_ms"] = t; row["slicot_res"] = residual(a, b, c, x)
             rows.append(row)
             print(json.dumps(row), flush=True)
