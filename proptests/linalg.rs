@@ -143,16 +143,26 @@ proptest! {
     #[test]
     fn numerical_rank_of_products_of_known_rank(m in 0usize..9, n in 0usize..9, r in 0usize..9, seed in any::<u64>(), e in -250i32..250) {
         let r = r.min(m).min(n);
-        let full = |rows: usize, cols: usize, s: u64| fill(&Pattern::from_entries(rows, cols, (0..rows).flat_map(|i| (0..cols).map(move |j| (i, j)))).unwrap(), s);
+        // Factors on a grid of 2⁻¹⁸ (|x| ≤ 2, at most 19 bits) and a power-of-two scale: every
+        // product, sum and scaling below is exact, so the matrix the kernel sees has rank r
+        // exactly. (Random doubles and a decimal scale do not: their rounding perturbs the
+        // product by up to ~r·ε·Σ|x||y| per entry, which can exceed the default threshold
+        // max(m, n)·ε·σ₁ and give the formed matrix rank r + 1.)
+        let grid = |v: f64| (v * 262144.0).round() / 262144.0;
+        let full = |rows: usize, cols: usize, s: u64| {
+            let f = fill(&Pattern::from_entries(rows, cols, (0..rows).flat_map(|i| (0..cols).map(move |j| (i, j)))).unwrap(), s);
+            faer::Mat::<f64>::from_fn(rows, cols, |i, j| grid(f[(i, j)]))
+        };
         let x = full(m, r, seed);
         let y = full(r, n, seed ^ 0xabcdef);
-        let scale = 10f64.powi(e);
+        // 10^e rounded to a power of two: the same range of magnitudes, 1e±250
+        let scale = 2f64.powi((e as f64 * std::f64::consts::LOG2_10).round() as i32);
         let a = faer::Mat::<f64>::from_fn(m, n, |i, j| (0..r).map(|k| x[(i, k)] * y[(k, j)]).sum::<f64>() * scale);
         let out = numerical_rank(a.as_ref(), RankTolerance::Default).unwrap();
         prop_assert_eq!(out.rank, r, "singular values {:?}", out.singular_values);
-        // Scaling never changes the rank decision (kept inside the normal range: subnormals
-        // carry fewer digits, so there the rank may legitimately change).
-        let f = if e > 0 { 1e-100 } else { 1e100 };
+        // Scaling by 2^∓332 (≈ 1e∓100, exact) never changes the rank decision (kept inside the
+        // normal range: subnormals carry fewer digits, so there the rank may legitimately change).
+        let f = if e > 0 { 2f64.powi(-332) } else { 2f64.powi(332) };
         let b = faer::Mat::<f64>::from_fn(m, n, |i, j| a[(i, j)] * f);
         let ob = numerical_rank(b.as_ref(), RankTolerance::Default).unwrap();
         prop_assert_eq!(ob.rank, r, "scaled singular values {:?} thr {:e}", ob.singular_values, ob.threshold);
