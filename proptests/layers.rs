@@ -320,8 +320,14 @@ fn function_lengths(text: &str) -> Vec<(String, usize, usize)> {
 #[test]
 fn no_function_is_longer_than_150_lines() {
     const LIMIT: usize = 150;
+    // adapted third-party code, kept line for line beside its source (its header names it)
+    const ADAPTED: &[&str] = &["linalg/real_schur/francis.rs"];
     let mut long = Vec::new();
     for (rel, text) in src_files() {
+        if ADAPTED.iter().any(|a| rel == std::path::Path::new(a)) {
+            assert!(text.contains("Adapted from"), "src/{} is listed as adapted code but does not say from what", rel.display());
+            continue;
+        }
         for (name, line, n) in function_lengths(&text) {
             if n > LIMIT {
                 long.push(format!(

@@ -26,6 +26,7 @@ mod model;
 mod orbit;
 mod place;
 mod riccati;
+mod schur;
 mod solar;
 mod structure;
 mod sylvester;

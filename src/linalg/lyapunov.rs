@@ -262,7 +262,8 @@ pub(crate) fn symmetric_sum_norm(m: MatRef<'_, f64>, q: MatRef<'_, f64>) -> f64 
 }
 
 /// The sign iteration of the module doc: (X, steps, relative residual), or `None` when Aₖ does
-/// not reach −I (A not stable, an eigenvalue on the axis, or a singular iterate). `early`: stop
+/// not reach −I (A not stable, an eigenvalue on the axis, or a singular iterate) or is not
+/// headed for it after the first steps ([`SignIterate::heading`]). `early`: stop
 /// in the quadratic phase at a change of at most this size; `accept`: the residual at which an
 /// answer taken one step before convergence is kept (else the iteration goes on to
 /// convergence; the rule is [`Stopping`]'s); `residual`: the relative residual of a candidate
@@ -281,6 +282,9 @@ fn sign(
     let mut y = Mat::<f64>::zeros(n, n);
     let mut z = Mat::<f64>::zeros(n, n);
     let mut stop = Stopping::new(n, early);
+    if ai.heading(0) != Some(-1.0) {
+        return None;
+    }
     for it in 1..=SIGN_CAP {
         let logdet = ai.invert(par)?;
         let c = if stop.scaling() {
@@ -312,7 +316,8 @@ fn sign(
         mirror_lower(&mut qk);
         let (dd, nn) = ai.update(c);
         let diff = (dd / nn).sqrt();
-        if !diff.is_finite() {
+        // not finite, or not headed for −I (`SignIterate::heading`): decline now
+        if !diff.is_finite() || ai.heading(it) != Some(-1.0) {
             return None;
         }
         let verdict = stop.judge(diff);

@@ -10,6 +10,7 @@ pub(crate) mod dd;
 mod eig;
 pub(crate) mod lyapunov;
 mod rank;
+mod real_schur;
 mod sign_iteration;
 mod stein;
 pub(crate) mod svd;
@@ -27,6 +28,7 @@ pub use lyapunov::{
     lyapunov, lyapunov_with, LyapunovMethod, LyapunovOptions, SIGN_ACCEPT, SIGN_MIN_ORDER,
 };
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub use real_schur::{real_schur, RealSchur, SchurOptions};
 pub use stein::{stein, SteinOutcome, SteinRoute};
 pub use svd::{SvdCheck, SvdRoute};
 pub(crate) use sylvester::schur;

@@ -114,6 +114,32 @@ impl SignIterate {
         off.sqrt()
     }
 
+    /// The side of the imaginary axis the iteration heads for, judged after `step` steps from
+    /// `t = tr(Xₖ)/n`, the mean real part of the iterate's eigenvalues. The scaled Newton map
+    /// keeps every eigenvalue in its half-plane, so `t < 0` at any step excludes an
+    /// anti-stable X₀ and `t > 0` a stable one (`None` at `t = 0`: neither). From the second
+    /// step on the answer also needs `|t| ≥ ½`: the eigenvalues away from the axis are near
+    /// ±1 by then (the first determinant-scaled step already maps them close to the unit
+    /// circle), so a mean still inside (−½, ½) means a mixed spectrum or most eigenvalues near
+    /// the axis — a limit other than ±I, or many more steps. `t` depends on the spectrum
+    /// alone (the maps and the determinant scaling are functions of the eigenvalues), not on
+    /// the non-normality.
+    pub(super) fn heading(&self, step: usize) -> Option<f64> {
+        let n = self.x.nrows();
+        if n == 0 {
+            return None;
+        }
+        let t = (0..n).map(|i| self.x[(i, i)]).sum::<f64>() / n as f64;
+        let margin = if step >= 2 { 0.5 } else { 0.0 };
+        if t < -margin {
+            Some(-1.0)
+        } else if t > margin {
+            Some(1.0)
+        } else {
+            None
+        }
+    }
+
     /// `Some(±1)` when the iterate is within 10⁻⁶ √n (Frobenius) of ±I: the limit sign(X₀) of a
     /// matrix with all its eigenvalues on one side of the imaginary axis.
     pub(super) fn limit(&self) -> Option<f64> {

@@ -52,19 +52,30 @@ fn frob(a: &DMatrix<f64>) -> f64 {
     a.norm()
 }
 
-/// Real Schur form `A = Q S Qᵀ` (nalgebra's; faer 0.24 keeps its Schur reduction crate-private),
-/// with the subdiagonal entries nalgebra leaves below `ε (|s_ii| + |s_{i+1,i+1}|)` set to zero so
-/// that the 1 × 1 / 2 × 2 block structure is unambiguous.
+/// Real Schur form `A = Q S Qᵀ` by [`super::real_schur`] (blocked Hessenberg reduction and
+/// multishift QR), with nalgebra's unblocked Francis iteration, then [`schur_fallback`], as
+/// the fallbacks should it not converge; subdiagonal entries below
+/// `ε (|s_ii| + |s_{i+1,i+1}|)` are set to zero so that the 1 × 1 / 2 × 2 block structure is
+/// unambiguous.
 pub(crate) fn schur(
     a: DMatrix<f64>,
     what: &'static str,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
     let n = a.nrows();
-    let (q, mut t) =
-        match nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 100 * n.max(10)) {
-            Some(s) => s.unpack(),
-            None => schur_fallback(a).ok_or(LinalgError::NoConvergence { what, block: None })?,
-        };
+    let af = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
+    let (q, mut t) = match super::real_schur::real_schur_of(af.as_ref(), &super::SchurOptions::default(), what) {
+        Ok(s) => (
+            DMatrix::from_fn(n, n, |i, j| s.u[(i, j)]),
+            DMatrix::from_fn(n, n, |i, j| s.t[(i, j)]),
+        ),
+        Err(LinalgError::NoConvergence { .. }) => {
+            match nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 100 * n.max(10)) {
+                Some(s) => s.unpack(),
+                None => schur_fallback(a).ok_or(LinalgError::NoConvergence { what, block: None })?,
+            }
+        }
+        Err(e) => return Err(e),
+    };
     for i in 0..n.saturating_sub(1) {
         if t[(i + 1, i)].abs() <= f64::EPSILON * (t[(i, i)].abs() + t[(i + 1, i + 1)].abs()) {
             t[(i + 1, i)] = 0.0;

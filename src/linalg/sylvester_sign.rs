@@ -15,7 +15,8 @@ use faer::{Accum, Mat, MatRef, Par};
 use super::sign_iteration::{halve_sum, SignIterate, Stopping, Verdict, SIGN_CAP};
 
 /// The sign iteration: (X, steps, relative residual), or `None` when A and B do not both reach
-/// −I or both +I (a mixed or imaginary-axis spectrum, a singular iterate). `accept`: the
+/// −I or both +I (a mixed or imaginary-axis spectrum, a singular iterate), or are not headed
+/// for one side after the first steps ([`SignIterate::heading`]). `accept`: the
 /// residual at which an answer taken one step before convergence is kept (else the iteration
 /// goes on to convergence; the rule is [`Stopping`]'s); `residual`: the relative residual of a
 /// candidate on the data as given.
@@ -34,6 +35,12 @@ pub(super) fn sign(
     let mut af = Mat::<f64>::zeros(m, n);
     let mut afb = Mat::<f64>::zeros(m, n);
     let mut stop = Stopping::new(m + n, None);
+    let one_side = |ai: &SignIterate, bi: &SignIterate, step: usize| {
+        matches!((ai.heading(step), bi.heading(step)), (Some(sa), Some(sb)) if sa == sb)
+    };
+    if !one_side(&ai, &bi, 0) {
+        return None;
+    }
     for it in 1..=SIGN_CAP {
         let la = ai.invert(par)?;
         let lb = bi.invert(par)?;
@@ -64,6 +71,11 @@ pub(super) fn sign(
         let (db, nb) = bi.update(s);
         let diff = ((da + db) / (na + nb)).sqrt();
         if !diff.is_finite() {
+            return None;
+        }
+        // A and B headed for different sides, or for neither (`SignIterate::heading`): decline
+        // now rather than after the many steps of a mixed spectrum
+        if !one_side(&ai, &bi, it) {
             return None;
         }
         let verdict = stop.judge(diff);

@@ -1,0 +1,142 @@
+//! The real Schur decomposition `A = U T Uᵀ`: U orthogonal, T upper quasi-triangular with
+//! 1 × 1 blocks for the real eigenvalues and standardised 2 × 2 blocks (equal diagonal,
+//! off-diagonals of opposite sign) for the complex pairs.
+//!
+//! Algorithm: faer's blocked Householder reduction to upper Hessenberg form
+//! (`hessenberg_in_place`, its reflectors accumulated into U), then the small-bulge
+//! multishift Francis QR with aggressive early deflation of Braman, Byers and Mathias (LAPACK
+//! xLAQR0; the code in [`francis`] is faer's, which keeps it crate-private). About 10 n³
+//! flops for T alone and 25 n³ with U, most of them in matrix products; backward stable:
+//! `‖A − U T Uᵀ‖_F ≤ c n ε ‖A‖_F` and `‖UᵀU − I‖_F ≤ c n ε`.
+//!
+//! Reference: K. Braman, R. Byers, R. Mathias, "The multishift QR algorithm. Parts I and
+//! II", SIAM J. Matrix Anal. Appl. 23 (2002) 929–973; LAPACK Users' Guide §2.4.8.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::evd::SchurParams;
+use faer::linalg::evd::hessenberg;
+use faer::linalg::householder;
+use faer::{Mat, MatRef};
+
+use super::LinalgError;
+
+/// A zeroed m × n matrix on the stack (faer's internal `stack_mat!`).
+macro_rules! stack_mat {
+    ($name:ident, $m:expr, $n:expr, $A:expr, $N:expr, $T:ty $(,)?) => {
+        let mut __tmp = {
+            #[repr(align(64))]
+            struct __Col<T, const A: usize>([T; A]);
+            struct __Mat<T, const A: usize, const N: usize>([__Col<T, A>; N]);
+            core::mem::MaybeUninit::<__Mat<$T, $A, $N>>::uninit()
+        };
+        let __stack = faer::dyn_stack::MemStack::new_any(core::slice::from_mut(&mut __tmp));
+        let mut $name = faer::linalg::temp_mat_zeroed::<$T, _, _>($m, $n, __stack).0;
+        let mut $name = faer::mat::AsMatMut::as_mat_mut(&mut $name);
+    };
+    ($name:ident, $m:expr, $n:expr, $T:ty $(,)?) => {
+        stack_mat!($name, $m, $n, $m, $n, $T)
+    };
+}
+
+mod francis;
+
+/// What the adapted Francis code names from faer's internal prelude, spelled with faer's
+/// public paths.
+mod prelude {
+    pub use core::{assert, debug_assert};
+    pub use faer::dyn_stack::MemStack;
+    pub use faer::linalg;
+    pub use faer::linalg::evd::SchurParams;
+    pub use faer::linalg::temp_mat_uninit;
+    pub use faer::mat::AsMatMut;
+    pub use faer::prelude::*;
+    pub use faer::traits::ext::*;
+    pub use faer::traits::math_utils::*;
+    pub use faer::traits::RealField;
+    pub use faer::{unzip, zip as z, Accum, ColMut, Conj, MatMut, MatRef, Par};
+}
+
+/// Options of [`real_schur`].
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct SchurOptions {
+    /// Threads for the Hessenberg reduction and the QR sweeps' products (default one; see
+    /// [`crate::threads`]).
+    pub threads: crate::Threads,
+}
+
+/// A real Schur decomposition `A = U T Uᵀ`.
+#[derive(Clone, Debug)]
+pub struct RealSchur {
+    /// The orthogonal factor U.
+    pub u: Mat<f64>,
+    /// The upper quasi-triangular factor T (zero below its subdiagonal; a nonzero
+    /// subdiagonal entry marks a 2 × 2 block).
+    pub t: Mat<f64>,
+}
+
+/// The real Schur form `A = U T Uᵀ` of a square matrix (see the module documentation for
+/// the algorithm, its cost and accuracy).
+///
+/// Errors: [`LinalgError::NotSquare`], [`LinalgError::NonFinite`] for a NaN/Inf entry,
+/// [`LinalgError::NoConvergence`] when the QR iteration has not deflated every eigenvalue
+/// after `30 · max(10, n)` sweeps (LAPACK's cap).
+pub fn real_schur(a: MatRef<'_, f64>, options: &SchurOptions) -> Result<RealSchur, LinalgError> {
+    real_schur_of(a, options, "real Schur form")
+}
+
+/// [`real_schur`] with `what` naming the operand in its errors.
+pub(crate) fn real_schur_of(
+    a: MatRef<'_, f64>,
+    options: &SchurOptions,
+    what: &'static str,
+) -> Result<RealSchur, LinalgError> {
+    let par = options.threads.par();
+    let n = a.nrows();
+    if a.ncols() != n {
+        return Err(LinalgError::NotSquare { what, nrows: n, ncols: a.ncols() });
+    }
+    super::check_finite(a, what)?;
+    let mut t = a.to_owned();
+    let mut u = Mat::<f64>::identity(n, n);
+    if n <= 1 {
+        return Ok(RealSchur { u, t });
+    }
+    let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(n - 1, n - 1);
+    let params: SchurParams = faer::auto!(f64);
+    let req = StackReq::any_of(&[
+        hessenberg::hessenberg_in_place_scratch::<f64>(n, bs, par, Default::default()),
+        householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, n),
+        faer::linalg::evd::schur::multishift_qr_scratch::<f64>(n, n, true, true, par, params),
+    ]);
+    let mut buf = MemBuffer::new(req);
+    let stack = MemStack::new(&mut buf);
+    let mut reflectors = Mat::<f64>::zeros(bs, n - 1);
+    hessenberg::hessenberg_in_place(t.as_mut(), reflectors.as_mut(), par, stack, Default::default());
+    householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
+        t.as_ref().submatrix(1, 0, n - 1, n - 1),
+        reflectors.as_ref(),
+        faer::Conj::No,
+        u.as_mut().submatrix_mut(1, 1, n - 1, n - 1),
+        par,
+        stack,
+    );
+    for j in 0..n {
+        for i in j + 2..n {
+            t[(i, j)] = 0.0;
+        }
+    }
+    let mut w_re = faer::Col::<f64>::zeros(n);
+    let mut w_im = faer::Col::<f64>::zeros(n);
+    let (info, _, _) = francis::multishift_qr(true, t.as_mut(), Some(u.as_mut()), w_re.as_mut(), w_im.as_mut(), 0, n, par, stack, params);
+    if info != 0 {
+        return Err(LinalgError::NoConvergence { what, block: None });
+    }
+    // the iteration leaves rounding-level entries below the subdiagonal untouched
+    for j in 0..n {
+        for i in j + 2..n {
+            t[(i, j)] = 0.0;
+        }
+    }
+    super::finite_result(t.as_ref(), what)?;
+    Ok(RealSchur { u, t })
+}
