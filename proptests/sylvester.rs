@@ -170,7 +170,7 @@ fn lyapunov_sign_route_agrees_with_bartels_stewart() {
                     ra <= SIGN_ACCEPT,
                     "n {n} skew {skew}: sign route kept at {ra:e}"
                 ),
-                MatrixEquationRoute::BartelsStewart { .. } => assert_eq!(ra, rb),
+                MatrixEquationRoute::BartelsStewart { .. } | MatrixEquationRoute::HessenbergSchur { .. } => assert_eq!(ra, rb),
             }
             cases += 1;
             if let MatrixEquationRoute::Sign { .. } = auto.route {
@@ -338,7 +338,7 @@ fn sylvester_sign_route_agrees_with_bartels_stewart() {
                         "{m} x {n} skew {skew}: routes differ by {d:e} (pivot {pivot:e})"
                     );
                 }
-                MatrixEquationRoute::BartelsStewart { .. } => {
+                MatrixEquationRoute::BartelsStewart { .. } | MatrixEquationRoute::HessenbergSchur { .. } => {
                     assert_eq!(ra, rb);
                     // the fast route must be the one taken on mildly non-normal data
                     assert!(skew > 2.0, "{m} x {n} skew {skew}: Bartels–Stewart taken");
@@ -353,7 +353,7 @@ fn sylvester_sign_route_agrees_with_bartels_stewart() {
 }
 
 #[test]
-fn sylvester_on_a_mixed_spectrum_takes_bartels_stewart_and_the_sign_route_refuses() {
+fn sylvester_on_a_mixed_spectrum_takes_hessenberg_schur_and_the_sign_route_refuses() {
     let n = SIGN_MIN_ORDER + 6;
     // A stable, B with eigenvalues in both half planes (none with λ + μ = 0)
     let a = stable_nonnormal(n, 3, 0.5);
@@ -373,7 +373,7 @@ fn sylvester_on_a_mixed_spectrum_takes_bartels_stewart_and_the_sign_route_refuse
     let c = gaussian(n, n, 9);
     let out = sylvester(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
     assert!(
-        matches!(out.route, MatrixEquationRoute::BartelsStewart { .. }),
+        matches!(out.route, MatrixEquationRoute::HessenbergSchur { .. }),
         "{:?}",
         out.route
     );
@@ -395,4 +395,70 @@ fn sylvester_on_a_mixed_spectrum_takes_bartels_stewart_and_the_sign_route_refuse
         &SylvesterOptions::with_method(SylvesterMethod::Sign),
     )
     .is_err());
+}
+
+proptest! {
+    #![proptest_config(cases(64))]
+
+    /// B's complex pairs in 2 × 2 blocks far from normal (|b/c| up to 10¹⁰ before the
+    /// similarity): the Hessenberg–Schur route's rotation and column scaling against the
+    /// Kronecker solution, for m ≥ n and (transposed) m < n.
+    #[test]
+    fn hessenberg_schur_on_non_normal_complex_pairs_matches_the_kronecker_solution(m in 1usize..9, n in 2usize..9, seed in any::<u64>(), k in 0i32..6, shift in 0.5f64..3.0) {
+        let r = 10f64.powi(k);
+        let g = gaussian(n, 2, seed ^ 3);
+        let mut d = Mat::<f64>::zeros(n, n);
+        let mut i = 0;
+        while i < n {
+            if i + 1 < n {
+                let (al, be) = (g[(i, 0)], 0.2 + g[(i, 1)].abs());
+                d[(i, i)] = al;
+                d[(i + 1, i + 1)] = al;
+                d[(i, i + 1)] = be * r;
+                d[(i + 1, i)] = -be / r;
+                i += 2;
+            } else {
+                d[(i, i)] = g[(i, 0)];
+                i += 1;
+            }
+        }
+        let q = gaussian(n, n, seed ^ 4).qr().compute_Q();
+        let b = &q * &d * q.transpose();
+        let ga = gaussian(m, m, seed);
+        let a = Mat::<f64>::from_fn(m, m, |i, j| ga[(i, j)] + if i == j { shift + ga.norm_l2() } else { 0.0 });
+        let c = gaussian(m, n, seed ^ 2);
+        let out = sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &SylvesterOptions::with_method(SylvesterMethod::BartelsStewart)).unwrap();
+        prop_assert!(matches!(out.route, MatrixEquationRoute::HessenbergSchur { .. }), "{:?}", out.route);
+        let res = sylvester_residual(&a, &b, &c, &out.x);
+        prop_assert!(res <= 1e-13, "residual {res:e}");
+        let kx = kronecker_solve(&a, &b, &c);
+        let err = max_abs(&(&out.x - &kx)) / max_abs(&kx).max(1e-300);
+        let tol = 1e-10 / out.min_pivot().unwrap().max(1e-6);
+        prop_assert!(err <= tol, "relative difference from the Kronecker solution {err:e} > {tol:e}");
+    }
+}
+
+/// Beyond the Hessenberg–Schur route's order: Bartels–Stewart on two Schur forms (the
+/// recursive quasi-triangular solve) against the sign route on both-stable data, and on a
+/// mixed spectrum by its residual.
+#[test]
+fn large_sylvester_takes_two_schur_forms_and_agrees_with_the_sign_route() {
+    let (m, n) = (310, 304);
+    let a = stable_nonnormal(m, 21, 0.5);
+    let b = stable_nonnormal(n, 22, 0.5);
+    let c = gaussian(m, n, 23);
+    let bs = sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &SylvesterOptions::with_method(SylvesterMethod::BartelsStewart)).unwrap();
+    assert!(matches!(bs.route, MatrixEquationRoute::BartelsStewart { .. }), "{:?}", bs.route);
+    let sign = sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &SylvesterOptions::with_method(SylvesterMethod::Sign)).unwrap();
+    let (rb, rs) = (sylvester_residual(&a, &b, &c, &bs.x), sylvester_residual(&a, &b, &c, &sign.x));
+    assert!(rb <= 1e-13 && rs <= 1e-13, "residuals {rb:e} / {rs:e}");
+    let d = (&bs.x - &sign.x).norm_l2() / bs.x.norm_l2();
+    assert!(d <= 1e-12 / bs.min_pivot().unwrap().max(1e-4), "routes differ by {d:e}");
+    // B with eigenvalues on both sides: the sign route declines, Bartels–Stewart answers
+    let g = gaussian(n, n, 24);
+    let bm = Mat::<f64>::from_fn(n, n, |i, j| g[(i, j)] / (n as f64).sqrt() + if i == j { 0.3 } else { 0.0 });
+    let out = sylvester(a.as_ref(), bm.as_ref(), c.as_ref()).unwrap();
+    assert!(matches!(out.route, MatrixEquationRoute::BartelsStewart { .. }), "{:?}", out.route);
+    let r = sylvester_residual(&a, &bm, &c, &out.x);
+    assert!(r <= 1e-13, "mixed spectrum: residual {r:e}");
 }

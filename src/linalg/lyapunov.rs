@@ -28,10 +28,9 @@
 
 use faer::linalg::matmul::triangular::BlockStructure;
 use faer::{Accum, Mat, MatRef, Par};
-use nalgebra::DMatrix;
 
 use super::sign_iteration::{halve_sum, mirror_lower, SignIterate, Stopping, Verdict, SIGN_CAP};
-use super::sylvester::{quasi_triangular_sylvester, schur};
+use super::sylvester::{quasi_triangular_sylvester, schur_of};
 use super::{
     check_finite, finite_result, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2,
     LinalgError, MatrixEquationOutcome, MatrixEquationRoute,
@@ -345,18 +344,16 @@ fn sign(
 /// Bartels–Stewart on one Schur form (module doc): (X, the smallest relative pivot).
 fn bartels_stewart(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(Mat<f64>, f64), LinalgError> {
     let n = a.nrows();
-    let ad = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
-    let (u, s) = schur(ad, "Schur form of the Lyapunov A")?;
+    let (u, s) = schur_of(a, "Schur form of the Lyapunov A")?;
     // Aᵀ = (UP) Ŝ (UP)ᵀ with Ŝ = P Sᵀ P upper quasi-triangular; Y = Uᵀ X U solves
     // Sᵀ Y + Y S = F = −Uᵀ Q U, and Ỹ = P Y solves Ŝ Ỹ + Ỹ S = P F
-    let s_hat = DMatrix::from_fn(n, n, |i, j| s[(n - 1 - j, n - 1 - i)]);
-    let qd = DMatrix::from_fn(n, n, |i, j| -q[(i, j)]);
-    let f = u.transpose() * qd * &u;
-    let mut pf = DMatrix::from_fn(n, n, |i, j| f[(n - 1 - i, j)]);
+    let s_hat = Mat::from_fn(n, n, |i, j| s[(n - 1 - j, n - 1 - i)]);
+    let f = super::mul(super::mul(u.transpose(), q, Par::Seq).as_ref(), u.as_ref(), Par::Seq);
+    let mut pf = Mat::from_fn(n, n, |i, j| -f[(n - 1 - i, j)]);
     let piv = quasi_triangular_sylvester(&s_hat, &s, &mut pf)?;
-    let y = DMatrix::from_fn(n, n, |i, j| pf[(n - 1 - i, j)]);
-    let x = &u * y * u.transpose();
-    let scale = s.norm() * 2.0;
+    let y = Mat::from_fn(n, n, |i, j| pf[(n - 1 - i, j)]);
+    let x = super::mul(super::mul(u.as_ref(), y.as_ref(), Par::Seq).as_ref(), u.transpose(), Par::Seq);
+    let scale = s.norm_l2() * 2.0;
     Ok((
         Mat::from_fn(n, n, |i, j| 0.5 * (x[(i, j)] + x[(j, i)])),
         piv / scale.max(f64::MIN_POSITIVE),

@@ -8,6 +8,7 @@
 mod charpoly;
 pub(crate) mod dd;
 mod eig;
+mod hessenberg_schur;
 pub(crate) mod lyapunov;
 mod rank;
 mod real_schur;

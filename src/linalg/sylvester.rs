@@ -2,11 +2,11 @@
 //! NASA CR-169360 Chapter II §IV's regulator design), and the real Schur form and
 //! quasi-triangular solve the Lyapunov solver shares.
 
-use faer::{Mat, MatRef};
+use faer::{Mat, MatRef, Par};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::{check_finite, finite_result, max_abs, pow2_exponent, scaled_by_pow2, LinalgError};
+use super::{check_finite, finite_result, max_abs, mul, pow2_exponent, scaled_by_pow2, LinalgError};
 
 /// How a Sylvester or Lyapunov equation was solved.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -15,6 +15,13 @@ pub enum MatrixEquationRoute {
     BartelsStewart {
         /// The smallest pivot met in the quasi-triangular solve, relative to `‖S‖_F + ‖T‖_F`:
         /// an (optimistic) indicator of `sep(A, −B)`; near ε the solution is ill-conditioned.
+        min_pivot: f64,
+    },
+    /// The Hessenberg–Schur method (Sylvester equations whose larger matrix has order at most
+    /// 300): the larger of A and B in Hessenberg form, the other in real Schur form.
+    HessenbergSchur {
+        /// The smallest pivot of the Hessenberg column solves, relative to `‖H‖_F + ‖T‖_F`:
+        /// the same indicator as Bartels–Stewart's.
         min_pivot: f64,
     },
     /// The matrix sign function (Lyapunov equations with a stable A, Sylvester equations with
@@ -42,14 +49,11 @@ impl MatrixEquationOutcome {
     /// [`MatrixEquationRoute::BartelsStewart`]), `None` on the sign route.
     pub fn min_pivot(&self) -> Option<f64> {
         match self.route {
-            MatrixEquationRoute::BartelsStewart { min_pivot } => Some(min_pivot),
+            MatrixEquationRoute::BartelsStewart { min_pivot }
+            | MatrixEquationRoute::HessenbergSchur { min_pivot } => Some(min_pivot),
             MatrixEquationRoute::Sign { .. } => None,
         }
     }
-}
-
-fn frob(a: &DMatrix<f64>) -> f64 {
-    a.norm()
 }
 
 /// Real Schur form `A = Q S Qᵀ` by [`super::real_schur`] (blocked Hessenberg reduction and
@@ -57,22 +61,17 @@ fn frob(a: &DMatrix<f64>) -> f64 {
 /// the fallbacks should it not converge; subdiagonal entries below
 /// `ε (|s_ii| + |s_{i+1,i+1}|)` are set to zero so that the 1 × 1 / 2 × 2 block structure is
 /// unambiguous.
-pub(crate) fn schur(
-    a: DMatrix<f64>,
-    what: &'static str,
-) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
+pub(crate) fn schur_of(a: MatRef<'_, f64>, what: &'static str) -> Result<(Mat<f64>, Mat<f64>), LinalgError> {
     let n = a.nrows();
-    let af = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-    let (q, mut t) = match super::real_schur::real_schur_of(af.as_ref(), &super::SchurOptions::default(), what) {
-        Ok(s) => (
-            DMatrix::from_fn(n, n, |i, j| s.u[(i, j)]),
-            DMatrix::from_fn(n, n, |i, j| s.t[(i, j)]),
-        ),
+    let (q, mut t) = match super::real_schur::real_schur_of(a, &super::SchurOptions::default(), what) {
+        Ok(s) => (s.u, s.t),
         Err(LinalgError::NoConvergence { .. }) => {
-            match nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 100 * n.max(10)) {
+            let ad = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+            let (q, t) = match nalgebra::linalg::Schur::try_new(ad.clone(), f64::EPSILON, 100 * n.max(10)) {
                 Some(s) => s.unpack(),
-                None => schur_fallback(a).ok_or(LinalgError::NoConvergence { what, block: None })?,
-            }
+                None => schur_fallback(ad).ok_or(LinalgError::NoConvergence { what, block: None })?,
+            };
+            (Mat::from_fn(n, n, |i, j| q[(i, j)]), Mat::from_fn(n, n, |i, j| t[(i, j)]))
         }
         Err(e) => return Err(e),
     };
@@ -87,6 +86,17 @@ pub(crate) fn schur(
         }
     }
     Ok((q, t))
+}
+
+/// [`schur_of`] on nalgebra matrices.
+pub(crate) fn schur(
+    a: DMatrix<f64>,
+    what: &'static str,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
+    let n = a.nrows();
+    let af = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
+    let (q, t) = schur_of(af.as_ref(), what)?;
+    Ok((DMatrix::from_fn(n, n, |i, j| q[(i, j)]), DMatrix::from_fn(n, n, |i, j| t[(i, j)])))
 }
 
 /// When nalgebra's Francis iteration stalls (seen on symmetric matrices with clustered
@@ -116,7 +126,7 @@ fn schur_fallback(a: DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
 }
 
 /// The diagonal blocks of a quasi-triangular matrix: (start, size ∈ {1, 2}).
-fn blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
+fn blocks(t: MatRef<'_, f64>) -> Vec<(usize, usize)> {
     let n = t.nrows();
     let mut out = Vec::new();
     let mut i = 0;
@@ -185,35 +195,82 @@ fn small_solve(m: &mut [[f64; 4]; 4], r: &mut [f64; 4], k: usize) -> Option<f64>
 
 /// Solves `S Y + Y T = F` for upper quasi-triangular S (m × m) and T (n × n), in place in F.
 /// Returns the smallest pivot, or an error when `S` and `−T` share an eigenvalue exactly.
+///
+/// Recursive blocking (Jonsson and Kågström, ACM TOMS 28, 2002): the larger of S and T is
+/// split at a block boundary near its middle, one half solved, its contribution subtracted from
+/// the other half's right-hand side by one matrix product, the other half solved; below order
+/// [`QTS_BASE`] the blocks are solved one by one. (m²n + mn²) flops, most in the products.
 pub(super) fn quasi_triangular_sylvester(
-    s: &DMatrix<f64>,
-    t: &DMatrix<f64>,
-    f: &mut DMatrix<f64>,
+    s: &Mat<f64>,
+    t: &Mat<f64>,
+    f: &mut Mat<f64>,
 ) -> Result<f64, LinalgError> {
+    qts_recursive(s.as_ref(), t.as_ref(), f.as_mut())
+}
+
+/// Order below which [`quasi_triangular_sylvester`] solves block by block.
+const QTS_BASE: usize = 48;
+
+/// A block boundary of the quasi-triangular `q` near its middle (never inside a 2 × 2 block).
+fn middle_boundary(q: MatRef<'_, f64>) -> usize {
+    let k = q.nrows() / 2;
+    if k > 0 && q[(k, k - 1)] != 0.0 {
+        k + 1
+    } else {
+        k
+    }
+}
+
+fn qts_recursive(s: MatRef<'_, f64>, t: MatRef<'_, f64>, f: faer::MatMut<'_, f64>) -> Result<f64, LinalgError> {
+    let (m, n) = (s.nrows(), t.nrows());
+    if m <= QTS_BASE && n <= QTS_BASE {
+        return qts_blocks(s, t, f);
+    }
+    let matmul = |dst: faer::MatMut<'_, f64>, a: MatRef<'_, f64>, b: MatRef<'_, f64>| {
+        faer::linalg::matmul::matmul(dst, faer::Accum::Add, a, b, -1.0, Par::Seq)
+    };
+    if m >= n {
+        // [[S11, S12], [0, S22]]: S22 Y2 + Y2 T = F2, then S11 Y1 + Y1 T = F1 − S12 Y2
+        let k = middle_boundary(s);
+        let (mut f1, mut f2) = f.split_at_row_mut(k);
+        let p2 = qts_recursive(s.submatrix(k, k, m - k, m - k), t, f2.as_mut())?;
+        matmul(f1.as_mut(), s.submatrix(0, k, k, m - k), f2.as_ref());
+        let p1 = qts_recursive(s.submatrix(0, 0, k, k), t, f1)?;
+        Ok(p1.min(p2))
+    } else {
+        // [[T11, T12], [0, T22]]: S Y1 + Y1 T11 = F1, then S Y2 + Y2 T22 = F2 − Y1 T12
+        let k = middle_boundary(t);
+        let (mut f1, mut f2) = f.split_at_col_mut(k);
+        let p1 = qts_recursive(s, t.submatrix(0, 0, k, k), f1.as_mut())?;
+        matmul(f2.as_mut(), f1.as_ref(), t.submatrix(0, k, k, n - k));
+        let p2 = qts_recursive(s, t.submatrix(k, k, n - k, n - k), f2)?;
+        Ok(p1.min(p2))
+    }
+}
+
+/// The base case of [`quasi_triangular_sylvester`]: column block by column block of T, first
+/// `F_J −= Y_{<J} T_{<J,J}`, then the blocks of S from the bottom, each a ≤ 4 × 4 system whose
+/// solution is subtracted from the rows above it along S's columns.
+fn qts_blocks(s: MatRef<'_, f64>, t: MatRef<'_, f64>, mut f: faer::MatMut<'_, f64>) -> Result<f64, LinalgError> {
     let (sb, tb) = (blocks(s), blocks(t));
     let mut min_piv = f64::INFINITY;
     for &(j0, q) in &tb {
-        // F_J −= Σ_{K<J} Y_K T_{K,J}  (columns before j0 are solved)
         for jj in j0..j0 + q {
             for k in 0..j0 {
                 let tkj = t[(k, jj)];
                 if tkj != 0.0 {
                     for i in 0..s.nrows() {
-                        f[(i, jj)] -= f[(i, k)] * tkj;
+                        let v = f[(i, k)];
+                        f[(i, jj)] -= v * tkj;
                     }
                 }
             }
         }
         for &(i0, p) in sb.iter().rev() {
-            // rhs = F_IJ − Σ_{L>I} S_IL Y_LJ
             let mut r = [0.0; 4];
             for jj in 0..q {
                 for ii in 0..p {
-                    let mut v = f[(i0 + ii, j0 + jj)];
-                    for l in i0 + p..s.ncols() {
-                        v -= s[(i0 + ii, l)] * f[(l, j0 + jj)];
-                    }
-                    r[jj * p + ii] = v;
+                    r[jj * p + ii] = f[(i0 + ii, j0 + jj)];
                 }
             }
             // (I_q ⊗ S_II + T_JJᵀ ⊗ I_p) vec(Y_IJ) = vec(rhs), column-major vec
@@ -235,7 +292,12 @@ pub(super) fn quasi_triangular_sylvester(
             min_piv = min_piv.min(piv);
             for jj in 0..q {
                 for ii in 0..p {
-                    f[(i0 + ii, j0 + jj)] = r[jj * p + ii];
+                    let y = r[jj * p + ii];
+                    f[(i0 + ii, j0 + jj)] = y;
+                    // rows above: F_{<I, j} −= S_{<I, i} y
+                    for l in 0..i0 {
+                        f[(l, j0 + jj)] -= s[(l, i0 + ii)] * y;
+                    }
                 }
             }
         }
@@ -390,24 +452,30 @@ pub fn sylvester_with(
             _ => {}
         }
     }
-    let nalgebra = |m: &Mat<f64>| DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)]);
-    let (an, bn, cn) = (nalgebra(&an), nalgebra(&bn), nalgebra(&cn));
-    let (u, s) = schur(an.clone(), "Schur form of the Sylvester A")?;
-    let (v, t) = schur(bn.clone(), "Schur form of the Sylvester B")?;
-    let mut f = u.transpose() * &cn * &v;
+    if a.nrows().max(b.nrows()) <= super::hessenberg_schur::HESSENBERG_SCHUR_MAX {
+        if let Some((x, min_pivot)) = super::hessenberg_schur::hessenberg_schur(an.as_ref(), bn.as_ref(), cn.as_ref())? {
+            let relative_residual = sign_residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
+            finite_result(x.as_ref(), "Sylvester solution, column")?;
+            return Ok(MatrixEquationOutcome {
+                x,
+                relative_residual,
+                route: MatrixEquationRoute::HessenbergSchur { min_pivot },
+            });
+        }
+    }
+    let (u, s) = schur_of(an.as_ref(), "Schur form of the Sylvester A")?;
+    let (v, t) = schur_of(bn.as_ref(), "Schur form of the Sylvester B")?;
+    let mut f = mul(mul(u.transpose(), cn.as_ref(), Par::Seq).as_ref(), v.as_ref(), Par::Seq);
     let piv = quasi_triangular_sylvester(&s, &t, &mut f)?;
-    let xn = &u * f * v.transpose();
-    let res = &an * &xn + &xn * &bn - &cn;
-    let den = frob(&an) * frob(&xn) + frob(&xn) * frob(&bn) + frob(&cn);
-    let relative_residual = if den == 0.0 { 0.0 } else { frob(&res) / den };
-    let x = Mat::<f64>::from_fn(xn.nrows(), xn.ncols(), |i, j| xn[(i, j)]);
+    let x = mul(mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(), v.transpose(), Par::Seq);
+    let relative_residual = sign_residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
     // X scales like C / A: both were scaled by 2^e, so X is unscaled
     finite_result(x.as_ref(), "Sylvester solution, column")?;
     Ok(MatrixEquationOutcome {
         x,
         relative_residual,
         route: MatrixEquationRoute::BartelsStewart {
-            min_pivot: piv / (frob(&s) + frob(&t)).max(f64::MIN_POSITIVE),
+            min_pivot: piv / (s.norm_l2() + t.norm_l2()).max(f64::MIN_POSITIVE),
         },
     })
 }

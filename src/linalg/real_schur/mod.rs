@@ -101,12 +101,38 @@ pub(crate) fn real_schur_of(
     if n <= 1 {
         return Ok(RealSchur { u, t });
     }
-    let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(n - 1, n - 1);
     let params: SchurParams = faer::auto!(f64);
+    hessenberg_in_place(&mut t, &mut u, par);
+    let mut buf = MemBuffer::new(faer::linalg::evd::schur::multishift_qr_scratch::<f64>(n, n, true, true, par, params));
+    let stack = MemStack::new(&mut buf);
+    let mut w_re = faer::Col::<f64>::zeros(n);
+    let mut w_im = faer::Col::<f64>::zeros(n);
+    let (info, _, _) = francis::multishift_qr(true, t.as_mut(), Some(u.as_mut()), w_re.as_mut(), w_im.as_mut(), 0, n, par, stack, params);
+    if info != 0 {
+        return Err(LinalgError::NoConvergence { what, block: None });
+    }
+    // the iteration leaves rounding-level entries below the subdiagonal untouched
+    for j in 0..n {
+        for i in j + 2..n {
+            t[(i, j)] = 0.0;
+        }
+    }
+    super::finite_result(t.as_ref(), what)?;
+    Ok(RealSchur { u, t })
+}
+
+/// The Hessenberg form `A = U H Uᵀ` (faer's blocked Householder reduction, its reflectors
+/// accumulated into U): `t` holds A on entry and H on exit (zero below the subdiagonal), `u`
+/// the identity on entry and U on exit. About (10/3 + 4/3) n³ flops.
+pub(crate) fn hessenberg_in_place(t: &mut Mat<f64>, u: &mut Mat<f64>, par: faer::Par) {
+    let n = t.nrows();
+    if n <= 2 {
+        return;
+    }
+    let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(n - 1, n - 1);
     let req = StackReq::any_of(&[
         hessenberg::hessenberg_in_place_scratch::<f64>(n, bs, par, Default::default()),
         householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, n),
-        faer::linalg::evd::schur::multishift_qr_scratch::<f64>(n, n, true, true, par, params),
     ]);
     let mut buf = MemBuffer::new(req);
     let stack = MemStack::new(&mut buf);
@@ -125,18 +151,4 @@ pub(crate) fn real_schur_of(
             t[(i, j)] = 0.0;
         }
     }
-    let mut w_re = faer::Col::<f64>::zeros(n);
-    let mut w_im = faer::Col::<f64>::zeros(n);
-    let (info, _, _) = francis::multishift_qr(true, t.as_mut(), Some(u.as_mut()), w_re.as_mut(), w_im.as_mut(), 0, n, par, stack, params);
-    if info != 0 {
-        return Err(LinalgError::NoConvergence { what, block: None });
-    }
-    // the iteration leaves rounding-level entries below the subdiagonal untouched
-    for j in 0..n {
-        for i in j + 2..n {
-            t[(i, j)] = 0.0;
-        }
-    }
-    super::finite_result(t.as_ref(), what)?;
-    Ok(RealSchur { u, t })
 }

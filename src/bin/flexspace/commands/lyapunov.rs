@@ -88,6 +88,9 @@ pub(crate) fn route_text(route: MatrixEquationRoute) -> String {
         MatrixEquationRoute::BartelsStewart { min_pivot } => {
             format!("Bartels-Stewart (smallest relative pivot {min_pivot:.2e})")
         }
+        MatrixEquationRoute::HessenbergSchur { min_pivot } => {
+            format!("Hessenberg-Schur (smallest relative pivot {min_pivot:.2e})")
+        }
         MatrixEquationRoute::Sign { iterations } => format!("sign function ({iterations} steps)"),
     }
 }

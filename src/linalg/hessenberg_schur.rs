@@ -1,0 +1,284 @@
+//! The Hessenberg–Schur route of the Sylvester equation `AX + XB = C` (Golub, Nash and Van
+//! Loan, IEEE TAC 24, 1979; SLICOT SB04MD's method): the larger of A and B is reduced to
+//! Hessenberg form only, the other to real Schur form, and the transformed equation
+//! `H Y + Y T = F` is solved column block by column block of T:
+//!
+//! * a 1 × 1 block t: `(H + tI) y = f`, a Hessenberg system, by Gaussian elimination with
+//!   adjacent-row partial pivoting (m² flops);
+//! * a 2 × 2 block with eigenvalues α ± iβ: a rotation and a diagonal scaling P bring it to
+//!   `[[α, β], [−β, α]]` (the scaling is a column scaling: it adds no mixing error), and the two
+//!   columns of `Z = Y_J P` are the real and imaginary parts of the solution of one complex
+//!   Hessenberg system `(H + (α + iβ) I) w = k₁ + i k₂`.
+//!
+//! Against Bartels–Stewart on two Schur forms it saves one Schur reduction (about 25 m³ flops)
+//! for `(10/3 + 4/3) m³` of the Hessenberg reduction, but its column solves run at memory
+//! (level-2) rather than matrix-product rate — the reason it is taken up to
+//! [`HESSENBERG_SCHUR_MAX`] only.
+
+use faer::{c64, Mat, MatRef, Par};
+
+use super::sylvester::schur_of;
+use super::{mul, LinalgError};
+
+/// The largest order (of the matrix reduced to Hessenberg form) for which the Sylvester solver
+/// takes this route; beyond it, Bartels–Stewart on two Schur forms.
+pub(super) const HESSENBERG_SCHUR_MAX: usize = 300;
+
+/// X and the smallest pivot of the column solves relative to `‖H‖_F + ‖T‖_F`; `None` when a
+/// 2 × 2 block of T's Schur form has real eigenvalues (a form only the fallback Schur routine
+/// leaves; the caller then takes Bartels–Stewart).
+pub(super) fn hessenberg_schur(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+) -> Result<Option<(Mat<f64>, f64)>, LinalgError> {
+    let (m, n) = (a.nrows(), b.nrows());
+    if m < n {
+        // Bᵀ Xᵀ + Xᵀ Aᵀ = Cᵀ: the larger matrix is the one reduced to Hessenberg form
+        return Ok(hessenberg_schur(b.transpose(), a.transpose(), c.transpose())?
+            .map(|(xt, piv)| (xt.transpose().to_owned(), piv)));
+    }
+    let mut h = a.to_owned();
+    let mut u = Mat::<f64>::identity(m, m);
+    super::real_schur::hessenberg_in_place(&mut h, &mut u, Par::Seq);
+    let (v, t) = schur_of(b, "Schur form of the Sylvester B")?;
+    let mut f = mul(mul(u.transpose(), c, Par::Seq).as_ref(), v.as_ref(), Par::Seq);
+    let Some(piv) = solve_columns(&h, &t, &mut f)? else {
+        return Ok(None);
+    };
+    let x = mul(mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(), v.transpose(), Par::Seq);
+    let scale = (h.norm_l2() + t.norm_l2()).max(f64::MIN_POSITIVE);
+    Ok(Some((x, piv / scale)))
+}
+
+/// `H Y + Y T = F` in place in F (H upper Hessenberg, T upper quasi-triangular): the smallest
+/// pivot, `None` for a 2 × 2 block with real eigenvalues.
+fn solve_columns(h: &Mat<f64>, t: &Mat<f64>, f: &mut Mat<f64>) -> Result<Option<f64>, LinalgError> {
+    let (m, n) = (h.nrows(), t.nrows());
+    let mut work = HessenbergWork::new(m);
+    let mut min_piv = f64::INFINITY;
+    let mut j = 0;
+    while j < n {
+        let q = if j + 1 < n && t[(j + 1, j)] != 0.0 { 2 } else { 1 };
+        if j > 0 {
+            // F_J −= Y_{<J} T_{<J, J}
+            let (done, rest) = f.as_mut().split_at_col_mut(j);
+            faer::linalg::matmul::matmul(
+                rest.subcols_mut(0, q),
+                faer::Accum::Add,
+                done.as_ref(),
+                t.as_ref().submatrix(0, j, j, q),
+                -1.0,
+                Par::Seq,
+            );
+        }
+        if q == 1 {
+            let rhs: Vec<f64> = f.col_as_slice(j).to_vec();
+            let (y, piv) = work.solve_real(h, t[(j, j)], &rhs)?;
+            f.col_as_slice_mut(j).copy_from_slice(&y);
+            min_piv = min_piv.min(piv);
+        } else {
+            let Some(p) = Canonical2::of([[t[(j, j)], t[(j, j + 1)]], [t[(j + 1, j)], t[(j + 1, j + 1)]]]) else {
+                return Ok(None);
+            };
+            // K = F_J P, w = k₁ + i k₂ solves (H + λI) w = K, Y_J = [Re w, Im w] P⁻¹
+            let rhs: Vec<c64> = (0..m)
+                .map(|i| {
+                    let (f1, f2) = (f[(i, j)], f[(i, j + 1)]);
+                    c64::new(f1 * p.p[0][0] + f2 * p.p[1][0], f1 * p.p[0][1] + f2 * p.p[1][1])
+                })
+                .collect();
+            let (w, piv) = work.solve_complex(h, c64::new(p.alpha, p.beta), &rhs)?;
+            for (i, wi) in w.iter().enumerate() {
+                f[(i, j)] = wi.re * p.inv[0][0] + wi.im * p.inv[1][0];
+                f[(i, j + 1)] = wi.re * p.inv[0][1] + wi.im * p.inv[1][1];
+            }
+            min_piv = min_piv.min(piv);
+        }
+        j += q;
+    }
+    Ok(Some(min_piv))
+}
+
+/// A real 2 × 2 block with complex eigenvalues α ± iβ in the real canonical form
+/// `P⁻¹ T P = [[α, β], [−β, α]]`, P a rotation times a diagonal scaling.
+struct Canonical2 {
+    alpha: f64,
+    beta: f64,
+    p: [[f64; 2]; 2],
+    inv: [[f64; 2]; 2],
+}
+
+impl Canonical2 {
+    fn of(t: [[f64; 2]; 2]) -> Option<Self> {
+        let [[a, b], [e, d]] = t;
+        // the rotation G = [[c, −s], [s, c]] with equal diagonal entries of GᵀTG:
+        // tan 2θ = (d − a)/(b + e)
+        let theta = 0.5 * (d - a).atan2(b + e);
+        let (s, c) = theta.sin_cos();
+        let g = [[c, -s], [s, c]];
+        let r = |i: usize, j: usize| -> f64 {
+            // (Gᵀ T G)_ij
+            (0..2)
+                .map(|k| (0..2).map(|l| g[k][i] * t[k][l] * g[l][j]).sum::<f64>())
+                .sum()
+        };
+        let (b1, c1) = (r(0, 1), r(1, 0));
+        if b1 * c1 >= 0.0 || !(b1 * c1).is_finite() {
+            return None;
+        }
+        let alpha = 0.5 * (r(0, 0) + r(1, 1));
+        // D = diag(1, δ), δ² = −c₁/b₁: D⁻¹ (GᵀTG) D = [[α, b₁δ], [c₁/δ, α]] with c₁/δ = −b₁δ
+        let delta = (-c1 / b1).sqrt();
+        let beta = b1 * delta;
+        let p = [[g[0][0], g[0][1] * delta], [g[1][0], g[1][1] * delta]];
+        // P⁻¹ = D⁻¹ Gᵀ
+        let inv = [[g[0][0], g[1][0]], [g[0][1] / delta, g[1][1] / delta]];
+        Some(Canonical2 { alpha, beta, p, inv })
+    }
+}
+
+/// The row-major work copy of `H + shift·I` the Hessenberg solves eliminate in.
+struct HessenbergWork {
+    m: usize,
+    real: Vec<f64>,
+    imag: Vec<f64>,
+}
+
+impl HessenbergWork {
+    fn new(m: usize) -> Self {
+        HessenbergWork { m, real: Vec::new(), imag: Vec::new() }
+    }
+
+    /// `(H + τI) y = r` for real τ: (y, smallest pivot magnitude).
+    fn solve_real(&mut self, h: &Mat<f64>, tau: f64, r: &[f64]) -> Result<(Vec<f64>, f64), LinalgError> {
+        let m = self.m;
+        self.real.resize(m * m, 0.0);
+        fill_row_major(&mut self.real, h, |v| v, tau);
+        let mut y = r.to_vec();
+        let piv = eliminate(&mut self.real, m, &mut y, |v: &f64| v.abs())?;
+        Ok((y, piv))
+    }
+
+    /// `(H + λI) w = r` for complex λ: (w, smallest pivot magnitude `|re| + |im|`). Real and imaginary
+    /// parts in separate arrays, so that the row operations vectorise.
+    fn solve_complex(&mut self, h: &Mat<f64>, lambda: c64, r: &[c64]) -> Result<(Vec<c64>, f64), LinalgError> {
+        let m = self.m;
+        self.real.resize(m * m, 0.0);
+        self.imag.resize(m * m, 0.0);
+        fill_row_major(&mut self.real, h, |v| v, lambda.re);
+        self.imag.fill(0.0);
+        for j in 0..m {
+            self.imag[j * m + j] = lambda.im;
+        }
+        let (are, aim) = (&mut self.real, &mut self.imag);
+        let mut yr: Vec<f64> = r.iter().map(|z| z.re).collect();
+        let mut yi: Vec<f64> = r.iter().map(|z| z.im).collect();
+        let singular = LinalgError::Singular { what: "Sylvester equation: A and -B share an eigenvalue" };
+        let mut min_piv = f64::INFINITY;
+        let at = |are: &[f64], aim: &[f64], k: usize| c64::new(are[k], aim[k]);
+        // |re| + |im|: LAPACK's pivot measure (no square root)
+        let abs1 = |z: c64| z.re.abs() + z.im.abs();
+        for k in 0..m.saturating_sub(1) {
+            if abs1(at(are, aim, (k + 1) * m + k)) > abs1(at(are, aim, k * m + k)) {
+                for a in [&mut *are, &mut *aim] {
+                    let (top, bottom) = a.split_at_mut((k + 1) * m);
+                    top[k * m + k..(k + 1) * m].swap_with_slice(&mut bottom[k..m]);
+                }
+                yr.swap(k, k + 1);
+                yi.swap(k, k + 1);
+            }
+            let pivot = at(are, aim, k * m + k);
+            if abs1(pivot) == 0.0 {
+                return Err(singular);
+            }
+            min_piv = min_piv.min(abs1(pivot));
+            let l = at(are, aim, (k + 1) * m + k) / pivot;
+            let (tr, br) = are.split_at_mut((k + 1) * m);
+            let (ti, bi) = aim.split_at_mut((k + 1) * m);
+            let (pr, pi) = (&tr[k * m + k + 1..(k + 1) * m], &ti[k * m + k + 1..(k + 1) * m]);
+            for (((xr, xi), &a), &b) in br[k + 1..m].iter_mut().zip(bi[k + 1..m].iter_mut()).zip(pr).zip(pi) {
+                *xr -= l.re * a - l.im * b;
+                *xi -= l.re * b + l.im * a;
+            }
+            let (rr, ri) = (yr[k], yi[k]);
+            yr[k + 1] -= l.re * rr - l.im * ri;
+            yi[k + 1] -= l.re * ri + l.im * rr;
+        }
+        for i in (0..m).rev() {
+            let (rowr, rowi) = (&are[i * m + i + 1..(i + 1) * m], &aim[i * m + i + 1..(i + 1) * m]);
+            let (mut sr, mut si) = (yr[i], yi[i]);
+            for (((&a, &b), &xr), &xi) in rowr.iter().zip(rowi).zip(&yr[i + 1..]).zip(&yi[i + 1..]) {
+                sr -= a * xr - b * xi;
+                si -= a * xi + b * xr;
+            }
+            let d = at(are, aim, i * m + i);
+            if abs1(d) == 0.0 {
+                return Err(singular);
+            }
+            min_piv = min_piv.min(abs1(d));
+            let z = c64::new(sr, si) / d;
+            yr[i] = z.re;
+            yi[i] = z.im;
+        }
+        Ok((yr.iter().zip(&yi).map(|(&a, &b)| c64::new(a, b)).collect(), min_piv))
+    }
+}
+
+/// Rows i of `H + shift·I` from column i − 1 on, row-major into `out`.
+fn fill_row_major<T: Copy + std::ops::Add<Output = T>>(out: &mut [T], h: &Mat<f64>, conv: impl Fn(f64) -> T, shift: T) {
+    let m = h.nrows();
+    for j in 0..m {
+        let col = h.col_as_slice(j);
+        for i in 0..(j + 2).min(m) {
+            out[i * m + j] = conv(col[i]);
+        }
+        out[j * m + j] = out[j * m + j] + shift;
+    }
+}
+
+/// Gaussian elimination of the row-major upper Hessenberg `a` (m × m) with adjacent-row
+/// partial pivoting, applied to `rhs`, then back substitution: the solution in `rhs` and the
+/// smallest pivot magnitude; a zero pivot is [`LinalgError::Singular`].
+fn eliminate<T>(a: &mut [T], m: usize, rhs: &mut [T], abs: impl Fn(&T) -> f64) -> Result<f64, LinalgError>
+where
+    T: Copy + std::ops::Sub<Output = T> + std::ops::Mul<Output = T> + std::ops::Div<Output = T>,
+{
+    let singular = LinalgError::Singular { what: "Sylvester equation: A and -B share an eigenvalue" };
+    let mut min_piv = f64::INFINITY;
+    for k in 0..m.saturating_sub(1) {
+        if abs(&a[(k + 1) * m + k]) > abs(&a[k * m + k]) {
+            let (top, bottom) = a.split_at_mut((k + 1) * m);
+            top[k * m + k..(k + 1) * m].swap_with_slice(&mut bottom[k..m]);
+            rhs.swap(k, k + 1);
+        }
+        let pivot = a[k * m + k];
+        let pm = abs(&pivot);
+        if pm == 0.0 {
+            return Err(singular);
+        }
+        min_piv = min_piv.min(pm);
+        let l = a[(k + 1) * m + k] / pivot;
+        let (top, bottom) = a.split_at_mut((k + 1) * m);
+        let row_k = &top[k * m + k + 1..(k + 1) * m];
+        for (x, &p) in bottom[k + 1..m].iter_mut().zip(row_k) {
+            *x = *x - l * p;
+        }
+        rhs[k + 1] = rhs[k + 1] - l * rhs[k];
+    }
+    for i in (0..m).rev() {
+        let row = &a[i * m..(i + 1) * m];
+        let mut s = rhs[i];
+        for (&aij, &yj) in row[i + 1..].iter().zip(&rhs[i + 1..]) {
+            s = s - aij * yj;
+        }
+        let d = row[i];
+        let pm = abs(&d);
+        if pm == 0.0 {
+            return Err(singular);
+        }
+        min_piv = min_piv.min(pm);
+        rhs[i] = s / d;
+    }
+    Ok(min_piv)
+}
