@@ -75,7 +75,8 @@ fn controllability_tests(c: &mut Criterion) {
 
 fn matrix_equations(c: &mut Criterion) {
     use flexspace::linalg::{
-        lyapunov, sylvester, sylvester_with, SylvesterMethod, SylvesterOptions,
+        lyapunov, real_schur, sylvester, sylvester_with, SchurOptions, SylvesterMethod,
+        SylvesterOptions,
     };
     let bs = SylvesterOptions::with_method(SylvesterMethod::BartelsStewart);
     let mut g = c.benchmark_group("matrix_equations");
@@ -99,6 +100,10 @@ fn matrix_equations(c: &mut Criterion) {
         let bst = a.transpose().to_owned();
         g.bench_with_input(BenchmarkId::new("sylvester_sign", n), &n, |bch, _| {
             bch.iter(|| sylvester(a.as_ref(), bst.as_ref(), cm.as_ref()).unwrap())
+        });
+        // the real Schur form (U and T) of the Gaussian B
+        g.bench_with_input(BenchmarkId::new("real_schur", n), &n, |bch, _| {
+            bch.iter(|| real_schur(b.as_ref(), &SchurOptions::default()).unwrap())
         });
     }
     g.finish();

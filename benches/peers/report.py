@@ -178,9 +178,10 @@ included, is blind: a 150-state pair with a hidden 50-state block left the coupl
 step 100 (no small number anywhere in the staircase) while each hidden mode's PBH margin was
 below 4 · 10⁻¹⁵ (`proptests/control.rs`, `hidden_blocks_of_order_40_and_80`).
 
-Sylvester by Bartels–Stewart (`cargo bench --bench linalg -- matrix_equations`, the
-`sylvester` rows, criterion medians): n = 10: 25 µs; 50: 1.1 ms; 100: 7.0 ms; 200: 50 ms —
-dominated by nalgebra's Schur form. The sign routes of both solvers (`sylvester_sign` and
+Sylvester with a mixed spectrum (`cargo bench --bench linalg -- matrix_equations`, the
+`sylvester` rows: Hessenberg–Schur to order 300, Bartels–Stewart on two Schur forms beyond) and
+the real Schur form alone (`real_schur` rows), criterion medians in `target/criterion`; the
+side-by-side figures are in the generated Sylvester section. The sign routes of both solvers (`sylvester_sign` and
 `lyapunov` rows from n = 64) are in the generated Lyapunov and Sylvester sections.
 
 ### CARE
@@ -195,8 +196,11 @@ one-thread sections of the same run (the sign iteration's Bunch–Kaufman factor
 triangular kernels on the 2n × 2n W scale less than its products and the Lyapunov solves).
 
 Laub's ordered Schur method (`flexspace care --method schur`) gives the same X and residuals as
-the sign method on the peer inputs, but is slower, nalgebra's Schur form being unblocked:
-n = 400 in 5.5 s against 0.8 s.
+the sign method on the peer inputs, but is slower: the real Schur form itself is a few percent of
+its time, the rest is the complex triangularisation and the reordering by complex Givens swaps
+(79 % of the samples of `perf record` on the n = 400 peer input; whole processes 4.4 s against
+the sign method's 0.54 s in one run; a reordering on the real Schur form, as LAPACK's DTRSEN
+does, would remove it).
 
 ### Pole placement
 
@@ -350,7 +354,7 @@ def main():
          "Stable random A (spectrum about -1.5), Q = LL^T + I; medians of the solve alone; flexspace's automatic route and its Bartels-Stewart route; residuals by one NumPy definition.",
          [py, f"{here}/lyap_peers.py", "--flexspace", fx, "--out", f"{a.out}/lyap", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
         ("Sylvester (SciPy solve_sylvester, SLICOT SB04MD via slycot)",
-         "A X + X B = C with A, B of one order: both stable (spectra about -1.5, the sign route's case), then B with a mixed spectrum (flexspace's automatic route spends its sign steps, declines and solves by Bartels-Stewart; to n = 400); medians of the solve alone; residuals by one NumPy definition.",
+         "A X + X B = C with A, B of one order: both stable (spectra about -1.5, the sign route's case), then B with a mixed spectrum (flexspace's automatic route declines the sign route after at most two steps when the iterates' mean eigenvalue real part shows the mixed spectrum, then solves by Hessenberg-Schur to n = 300 and Bartels-Stewart beyond); medians of the solve alone; residuals by one NumPy definition.",
          [py, f"{here}/sylvester_peers.py", "--flexspace", fx, "--out", f"{a.out}/sylvester", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
         ("CAREX forward errors (SciPy, SLICOT SB02MD and SB02OD)",
          "The CAREX examples with a closed-form solution (Abels & Benner 1999, SLICOT BB01AD) over their parameter ranges; the reference X is the stabilizing solution of the data as written (every digit), computed in 60-digit arithmetic (mpmath) by Newton from the closed form.",

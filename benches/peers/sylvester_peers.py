@@ -22,7 +22,7 @@ def main():
     p.add_argument("--flexspace", required=True)
     p.add_argument("--out", required=True)
     p.add_argument("--sizes", type=int, nargs="+", default=[100, 200, 400, 800])
-    p.add_argument("--mixed-max-n", type=int, default=400, help="largest order of the mixed-spectrum rows (Bartels-Stewart on nalgebra's unblocked Schur form: seconds a solve beyond)")
+    p.add_argument("--mixed-max-n", type=int, default=800, help="largest order of the mixed-spectrum rows")
     p.add_argument("--min-time", type=float, default=0.3)
     p.add_argument("--threads", type=int, default=1, help="flexspace --threads (the peers' BLAS threads: OPENBLAS_NUM_THREADS of the environment)")
     args = p.parse_args()

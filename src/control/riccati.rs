@@ -94,8 +94,9 @@ pub enum CareMethod {
     #[default]
     Sign,
     /// Laub's method: the stable invariant subspace of the Hamiltonian from its ordered Schur
-    /// form (nalgebra's real Schur form, made complex triangular and reordered by Givens swaps
-    /// of adjacent eigenvalues as LAPACK's ZTREXC does), then Newton refinement.
+    /// form (the real Schur form of [`crate::linalg::real_schur`], made complex triangular and
+    /// reordered by Givens swaps of adjacent eigenvalues as LAPACK's ZTREXC does), then Newton
+    /// refinement.
     Schur,
     /// Newton–Kleinman with exact line search from a stabilizing gain (computed when `None`).
     NewtonKleinman {
@@ -1019,8 +1020,9 @@ fn schur_solution(red: &Reduced) -> Result<Mat<f64>, ControlError> {
     let nn = 2 * n;
     let c = symplectic_scale(red);
     let h = hamiltonian(red, c);
-    // nalgebra's Schur iteration judges convergence by an absolute threshold: scale H by an
-    // exact power of two into [0.5, 1) first (measured: CAREX 2.5 did not converge unscaled)
+    // scale H by an exact power of two into [0.5, 1) first: nalgebra's Schur iteration, the
+    // fallback, judges convergence by an absolute threshold (measured: CAREX 2.5 did not
+    // converge unscaled)
     let e = crate::linalg::pow2_exponent(crate::linalg::max_abs(h.as_ref()));
     let hd = nalgebra::DMatrix::from_fn(nn, nn, |i, j| crate::linalg::ldexp(h[(i, j)], e));
     let (q, t) = match crate::linalg::schur(hd, "Hamiltonian real Schur form") {

@@ -16,11 +16,12 @@
 //!   64–124: a triangular A with eigenvalues in [−2.2, −0.2] under an orthogonal similarity
 //!   gives residuals of 10⁻¹⁷–10⁻¹⁶ when its upper entries are of size 2/√n, 10⁻⁴–10⁻³ at
 //!   6/√n, and from 12/√n the iterates no longer reach −I), so its answer is checked.
-//! * **Bartels–Stewart**: one real Schur form `A = U S Uᵀ` (nalgebra's; faer 0.24 keeps its
-//!   own crate-private), which also gives `Aᵀ = (UP)(P SᵀP)(UP)ᵀ` with P the reversal (P SᵀP is
-//!   upper quasi-triangular), then the quasi-triangular Sylvester solve. Backward stable in the
-//!   Schur form; any A with no eigenvalue pair `λᵢ + λⱼ = 0`. O(n³), at the unblocked Schur
-//!   form's rate.
+//! * **Bartels–Stewart**: one real Schur form `A = U S Uᵀ` ([`super::real_schur`]: blocked
+//!   Hessenberg reduction and multishift QR), which also gives `Aᵀ = (UP)(P SᵀP)(UP)ᵀ` with P
+//!   the reversal (P SᵀP is upper quasi-triangular), then the recursive blocked quasi-triangular
+//!   Sylvester solve. Backward stable in the Schur form; any A with no eigenvalue pair
+//!   `λᵢ + λⱼ = 0`. About 25n³ flops for the Schur form, 2n³ for the solve, 8n³ for the
+//!   transformations.
 //!
 //! [`LyapunovMethod::Auto`] takes the sign route for n ≥ [`SIGN_MIN_ORDER`] and keeps its
 //! answer when the iteration reaches −I and the relative residual is at most

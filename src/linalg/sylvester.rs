@@ -320,11 +320,13 @@ pub fn sylvester(
 pub enum SylvesterMethod {
     /// The sign function from order [`super::SIGN_MIN_ORDER`] (the larger of m and n) when A
     /// and B are both stable or both anti-stable and its answer's relative residual is at most
-    /// [`super::SIGN_ACCEPT`]; else Bartels–Stewart. On a mixed spectrum the sign iteration's
-    /// steps are spent before it declines.
+    /// [`super::SIGN_ACCEPT`]; else the Schur routes. The sign iteration declines after at most
+    /// two steps when the mean real part of its iterates' eigenvalues (their trace over the
+    /// order) shows a mixed spectrum; a spectrum with only a few eigenvalues on the other side
+    /// is found at convergence.
     #[default]
     Auto,
-    /// Bartels–Stewart only.
+    /// The Schur routes only: Hessenberg–Schur up to order 300, Bartels–Stewart beyond.
     BartelsStewart,
     /// The sign function only (A and B both stable or both anti-stable).
     Sign,
@@ -355,17 +357,25 @@ impl SylvesterOptions {
 ///
 /// # Algorithm
 /// The data are first scaled by one exact power of two (A, B, C alike: the equation is
-/// homogeneous), then solved by one of two routes:
+/// homogeneous), then solved by one of three routes:
 /// * **Sign function** (`sylvester_sign.rs`): Newton's iteration for
 ///   `sign([[A, −C], [0, −B]])` on the blocks, with determinant scaling; about
 ///   2m³ + 2n³ + 2m²n + 2mn² flops a step at matrix-multiply rate, 5–8 steps for well-separated
 ///   spectra, then one residual (2m²n + 2mn²). Its accuracy degrades with the non-normality of
 ///   A and B, so its answer is checked by the residual.
-/// * **Bartels–Stewart**: real Schur forms `A = U S Uᵀ`, `B = V T Vᵀ` (nalgebra), `F = Uᵀ C V`,
-///   then `S Y + Y T = F` column block by column block of T and row block by row block of S
-///   (bottom up), each 1 × 1 / 2 × 2 block pair a Kronecker system of order ≤ 4 solved by
-///   complete pivoting; `X = U Y Vᵀ`. O(m³ + n³) for the Schur forms (unblocked), O(m²n + mn²)
-///   for the solve. Any A, B with no eigenvalue pair `λᵢ(A) + μⱼ(B) = 0`.
+/// * **Hessenberg–Schur** (`hessenberg_schur.rs`, when the larger of m and n is at most 300):
+///   the larger of A and B in Hessenberg form, the other in real Schur form, then one
+///   Hessenberg system per column of the Schur form — real for a 1 × 1 block, complex for a
+///   2 × 2 block brought to `[[α, β], [−β, α]]` by a rotation and a column scaling. Saves one
+///   Schur reduction; its column solves run at memory rate (O(m²) each), which is why it stops
+///   at order 300 (measured crossover between 200 and 400).
+/// * **Bartels–Stewart**: real Schur forms `A = U S Uᵀ`, `B = V T Vᵀ` ([`super::real_schur`]),
+///   `F = Uᵀ C V`, then `S Y + Y T = F` by recursive blocking (Jonsson–Kågström: split the
+///   larger of S and T at a block boundary, solve one half, update the other by a product),
+///   each 1 × 1 / 2 × 2 block pair at the leaves a Kronecker system of order ≤ 4 solved by
+///   complete pivoting; `X = U Y Vᵀ`. About 25(m³ + n³) flops for the Schur forms and
+///   m²n + mn² for the solve, most at matrix-multiply rate. Any A, B with no eigenvalue pair
+///   `λᵢ(A) + μⱼ(B) = 0`.
 ///
 /// # Numerical behaviour
 /// Bartels–Stewart is backward stable in the Schur forms; the forward error is bounded by about
