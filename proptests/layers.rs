@@ -325,7 +325,11 @@ fn no_function_is_longer_than_150_lines() {
     let mut long = Vec::new();
     for (rel, text) in src_files() {
         if ADAPTED.iter().any(|a| rel == std::path::Path::new(a)) {
-            assert!(text.contains("Adapted from"), "src/{} is listed as adapted code but does not say from what", rel.display());
+            assert!(
+                text.contains("Adapted from"),
+                "src/{} is listed as adapted code but does not say from what",
+                rel.display()
+            );
             continue;
         }
         for (name, line, n) in function_lengths(&text) {

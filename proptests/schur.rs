@@ -107,7 +107,14 @@ fn matrix(kind: u8, n: usize, seed: u64, e: i32) -> (Mat<f64>, Option<Vec<c64>>)
         _ => {
             let g = gaussian(n, n, seed);
             let zero = seed.is_multiple_of(4);
-            (Mat::from_fn(n, n, |i, j| if i <= j && !zero { g[(i, j)] * s } else { 0.0 }), None)
+            (
+                Mat::from_fn(
+                    n,
+                    n,
+                    |i, j| if i <= j && !zero { g[(i, j)] * s } else { 0.0 },
+                ),
+                None,
+            )
         }
     }
 }
@@ -174,23 +181,34 @@ fn real_schur_rejects_bad_input() {
         other => panic!("NaN entry: {other:?}"),
     }
     a[(2, 4)] = f64::INFINITY;
-    assert!(matches!(real_schur(a.as_ref(), &SchurOptions::default()), Err(LinalgError::NonFinite { row: 2, col: 4, .. })));
+    assert!(matches!(
+        real_schur(a.as_ref(), &SchurOptions::default()),
+        Err(LinalgError::NonFinite { row: 2, col: 4, .. })
+    ));
     let r = gaussian(3, 4, 1);
     match real_schur(r.as_ref(), &SchurOptions::default()) {
-        Err(LinalgError::NotSquare { nrows: 3, ncols: 4, .. }) => {}
+        Err(LinalgError::NotSquare {
+            nrows: 3, ncols: 4, ..
+        }) => {}
         other => panic!("3 x 4: {other:?}"),
     }
     // order 0 and 1
     let e = real_schur(Mat::<f64>::zeros(0, 0).as_ref(), &SchurOptions::default()).unwrap();
     assert_eq!((e.u.nrows(), e.t.nrows()), (0, 0));
-    let one = real_schur(Mat::<f64>::from_fn(1, 1, |_, _| -3.5).as_ref(), &SchurOptions::default()).unwrap();
+    let one = real_schur(
+        Mat::<f64>::from_fn(1, 1, |_, _| -3.5).as_ref(),
+        &SchurOptions::default(),
+    )
+    .unwrap();
     assert_eq!((one.u[(0, 0)], one.t[(0, 0)]), (1.0, -3.5));
 }
 
 #[test]
 fn real_schur_on_two_threads_is_a_schur_form() {
     let a = gaussian(300, 300, 11);
-    let opts = SchurOptions { threads: flexspace::Threads::new(2) };
+    let opts = SchurOptions {
+        threads: flexspace::Threads::new(2),
+    };
     let out = real_schur(a.as_ref(), &opts).unwrap();
     let back = frob(&(&out.u * &out.t * out.u.transpose() - &a));
     assert!(back <= 50.0 * 300.0 * f64::EPSILON * frob(&a), "{back:e}");

@@ -170,7 +170,8 @@ fn lyapunov_sign_route_agrees_with_bartels_stewart() {
                     ra <= SIGN_ACCEPT,
                     "n {n} skew {skew}: sign route kept at {ra:e}"
                 ),
-                MatrixEquationRoute::BartelsStewart { .. } | MatrixEquationRoute::HessenbergSchur { .. } => assert_eq!(ra, rb),
+                MatrixEquationRoute::BartelsStewart { .. }
+                | MatrixEquationRoute::HessenbergSchur { .. } => assert_eq!(ra, rb),
             }
             cases += 1;
             if let MatrixEquationRoute::Sign { .. } = auto.route {
@@ -338,7 +339,8 @@ fn sylvester_sign_route_agrees_with_bartels_stewart() {
                         "{m} x {n} skew {skew}: routes differ by {d:e} (pivot {pivot:e})"
                     );
                 }
-                MatrixEquationRoute::BartelsStewart { .. } | MatrixEquationRoute::HessenbergSchur { .. } => {
+                MatrixEquationRoute::BartelsStewart { .. }
+                | MatrixEquationRoute::HessenbergSchur { .. } => {
                     assert_eq!(ra, rb);
                     // the fast route must be the one taken on mildly non-normal data
                     assert!(skew > 2.0, "{m} x {n} skew {skew}: Bartels–Stewart taken");
@@ -447,18 +449,46 @@ fn large_sylvester_takes_two_schur_forms_and_agrees_with_the_sign_route() {
     let a = stable_nonnormal(m, 21, 0.5);
     let b = stable_nonnormal(n, 22, 0.5);
     let c = gaussian(m, n, 23);
-    let bs = sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &SylvesterOptions::with_method(SylvesterMethod::BartelsStewart)).unwrap();
-    assert!(matches!(bs.route, MatrixEquationRoute::BartelsStewart { .. }), "{:?}", bs.route);
-    let sign = sylvester_with(a.as_ref(), b.as_ref(), c.as_ref(), &SylvesterOptions::with_method(SylvesterMethod::Sign)).unwrap();
-    let (rb, rs) = (sylvester_residual(&a, &b, &c, &bs.x), sylvester_residual(&a, &b, &c, &sign.x));
+    let bs = sylvester_with(
+        a.as_ref(),
+        b.as_ref(),
+        c.as_ref(),
+        &SylvesterOptions::with_method(SylvesterMethod::BartelsStewart),
+    )
+    .unwrap();
+    assert!(
+        matches!(bs.route, MatrixEquationRoute::BartelsStewart { .. }),
+        "{:?}",
+        bs.route
+    );
+    let sign = sylvester_with(
+        a.as_ref(),
+        b.as_ref(),
+        c.as_ref(),
+        &SylvesterOptions::with_method(SylvesterMethod::Sign),
+    )
+    .unwrap();
+    let (rb, rs) = (
+        sylvester_residual(&a, &b, &c, &bs.x),
+        sylvester_residual(&a, &b, &c, &sign.x),
+    );
     assert!(rb <= 1e-13 && rs <= 1e-13, "residuals {rb:e} / {rs:e}");
     let d = (&bs.x - &sign.x).norm_l2() / bs.x.norm_l2();
-    assert!(d <= 1e-12 / bs.min_pivot().unwrap().max(1e-4), "routes differ by {d:e}");
+    assert!(
+        d <= 1e-12 / bs.min_pivot().unwrap().max(1e-4),
+        "routes differ by {d:e}"
+    );
     // B with eigenvalues on both sides: the sign route declines, Bartels–Stewart answers
     let g = gaussian(n, n, 24);
-    let bm = Mat::<f64>::from_fn(n, n, |i, j| g[(i, j)] / (n as f64).sqrt() + if i == j { 0.3 } else { 0.0 });
+    let bm = Mat::<f64>::from_fn(n, n, |i, j| {
+        g[(i, j)] / (n as f64).sqrt() + if i == j { 0.3 } else { 0.0 }
+    });
     let out = sylvester(a.as_ref(), bm.as_ref(), c.as_ref()).unwrap();
-    assert!(matches!(out.route, MatrixEquationRoute::BartelsStewart { .. }), "{:?}", out.route);
+    assert!(
+        matches!(out.route, MatrixEquationRoute::BartelsStewart { .. }),
+        "{:?}",
+        out.route
+    );
     let r = sylvester_residual(&a, &bm, &c, &out.x);
     assert!(r <= 1e-13, "mixed spectrum: residual {r:e}");
 }

@@ -35,18 +35,28 @@ pub(super) fn hessenberg_schur(
     let (m, n) = (a.nrows(), b.nrows());
     if m < n {
         // Bᵀ Xᵀ + Xᵀ Aᵀ = Cᵀ: the larger matrix is the one reduced to Hessenberg form
-        return Ok(hessenberg_schur(b.transpose(), a.transpose(), c.transpose())?
-            .map(|(xt, piv)| (xt.transpose().to_owned(), piv)));
+        return Ok(
+            hessenberg_schur(b.transpose(), a.transpose(), c.transpose())?
+                .map(|(xt, piv)| (xt.transpose().to_owned(), piv)),
+        );
     }
     let mut h = a.to_owned();
     let mut u = Mat::<f64>::identity(m, m);
     super::real_schur::hessenberg_in_place(&mut h, &mut u, Par::Seq);
     let (v, t) = schur_of(b, "Schur form of the Sylvester B")?;
-    let mut f = mul(mul(u.transpose(), c, Par::Seq).as_ref(), v.as_ref(), Par::Seq);
+    let mut f = mul(
+        mul(u.transpose(), c, Par::Seq).as_ref(),
+        v.as_ref(),
+        Par::Seq,
+    );
     let Some(piv) = solve_columns(&h, &t, &mut f)? else {
         return Ok(None);
     };
-    let x = mul(mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(), v.transpose(), Par::Seq);
+    let x = mul(
+        mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(),
+        v.transpose(),
+        Par::Seq,
+    );
     let scale = (h.norm_l2() + t.norm_l2()).max(f64::MIN_POSITIVE);
     Ok(Some((x, piv / scale)))
 }
@@ -59,7 +69,11 @@ fn solve_columns(h: &Mat<f64>, t: &Mat<f64>, f: &mut Mat<f64>) -> Result<Option<
     let mut min_piv = f64::INFINITY;
     let mut j = 0;
     while j < n {
-        let q = if j + 1 < n && t[(j + 1, j)] != 0.0 { 2 } else { 1 };
+        let q = if j + 1 < n && t[(j + 1, j)] != 0.0 {
+            2
+        } else {
+            1
+        };
         if j > 0 {
             // F_J −= Y_{<J} T_{<J, J}
             let (done, rest) = f.as_mut().split_at_col_mut(j);
@@ -78,14 +92,20 @@ fn solve_columns(h: &Mat<f64>, t: &Mat<f64>, f: &mut Mat<f64>) -> Result<Option<
             f.col_as_slice_mut(j).copy_from_slice(&y);
             min_piv = min_piv.min(piv);
         } else {
-            let Some(p) = Canonical2::of([[t[(j, j)], t[(j, j + 1)]], [t[(j + 1, j)], t[(j + 1, j + 1)]]]) else {
+            let Some(p) = Canonical2::of([
+                [t[(j, j)], t[(j, j + 1)]],
+                [t[(j + 1, j)], t[(j + 1, j + 1)]],
+            ]) else {
                 return Ok(None);
             };
             // K = F_J P, w = k₁ + i k₂ solves (H + λI) w = K, Y_J = [Re w, Im w] P⁻¹
             let rhs: Vec<c64> = (0..m)
                 .map(|i| {
                     let (f1, f2) = (f[(i, j)], f[(i, j + 1)]);
-                    c64::new(f1 * p.p[0][0] + f2 * p.p[1][0], f1 * p.p[0][1] + f2 * p.p[1][1])
+                    c64::new(
+                        f1 * p.p[0][0] + f2 * p.p[1][0],
+                        f1 * p.p[0][1] + f2 * p.p[1][1],
+                    )
                 })
                 .collect();
             let (w, piv) = work.solve_complex(h, c64::new(p.alpha, p.beta), &rhs)?;
@@ -134,7 +154,12 @@ impl Canonical2 {
         let p = [[g[0][0], g[0][1] * delta], [g[1][0], g[1][1] * delta]];
         // P⁻¹ = D⁻¹ Gᵀ
         let inv = [[g[0][0], g[1][0]], [g[0][1] / delta, g[1][1] / delta]];
-        Some(Canonical2 { alpha, beta, p, inv })
+        Some(Canonical2 {
+            alpha,
+            beta,
+            p,
+            inv,
+        })
     }
 }
 
@@ -147,11 +172,20 @@ struct HessenbergWork {
 
 impl HessenbergWork {
     fn new(m: usize) -> Self {
-        HessenbergWork { m, real: Vec::new(), imag: Vec::new() }
+        HessenbergWork {
+            m,
+            real: Vec::new(),
+            imag: Vec::new(),
+        }
     }
 
     /// `(H + τI) y = r` for real τ: (y, smallest pivot magnitude).
-    fn solve_real(&mut self, h: &Mat<f64>, tau: f64, r: &[f64]) -> Result<(Vec<f64>, f64), LinalgError> {
+    fn solve_real(
+        &mut self,
+        h: &Mat<f64>,
+        tau: f64,
+        r: &[f64],
+    ) -> Result<(Vec<f64>, f64), LinalgError> {
         let m = self.m;
         self.real.resize(m * m, 0.0);
         fill_row_major(&mut self.real, h, |v| v, tau);
@@ -162,7 +196,12 @@ impl HessenbergWork {
 
     /// `(H + λI) w = r` for complex λ: (w, smallest pivot magnitude `|re| + |im|`). Real and imaginary
     /// parts in separate arrays, so that the row operations vectorise.
-    fn solve_complex(&mut self, h: &Mat<f64>, lambda: c64, r: &[c64]) -> Result<(Vec<c64>, f64), LinalgError> {
+    fn solve_complex(
+        &mut self,
+        h: &Mat<f64>,
+        lambda: c64,
+        r: &[c64],
+    ) -> Result<(Vec<c64>, f64), LinalgError> {
         let m = self.m;
         self.real.resize(m * m, 0.0);
         self.imag.resize(m * m, 0.0);
@@ -174,7 +213,9 @@ impl HessenbergWork {
         let (are, aim) = (&mut self.real, &mut self.imag);
         let mut yr: Vec<f64> = r.iter().map(|z| z.re).collect();
         let mut yi: Vec<f64> = r.iter().map(|z| z.im).collect();
-        let singular = LinalgError::Singular { what: "Sylvester equation: A and -B share an eigenvalue" };
+        let singular = LinalgError::Singular {
+            what: "Sylvester equation: A and -B share an eigenvalue",
+        };
         let mut min_piv = f64::INFINITY;
         let at = |are: &[f64], aim: &[f64], k: usize| c64::new(are[k], aim[k]);
         // |re| + |im|: LAPACK's pivot measure (no square root)
@@ -196,8 +237,16 @@ impl HessenbergWork {
             let l = at(are, aim, (k + 1) * m + k) / pivot;
             let (tr, br) = are.split_at_mut((k + 1) * m);
             let (ti, bi) = aim.split_at_mut((k + 1) * m);
-            let (pr, pi) = (&tr[k * m + k + 1..(k + 1) * m], &ti[k * m + k + 1..(k + 1) * m]);
-            for (((xr, xi), &a), &b) in br[k + 1..m].iter_mut().zip(bi[k + 1..m].iter_mut()).zip(pr).zip(pi) {
+            let (pr, pi) = (
+                &tr[k * m + k + 1..(k + 1) * m],
+                &ti[k * m + k + 1..(k + 1) * m],
+            );
+            for (((xr, xi), &a), &b) in br[k + 1..m]
+                .iter_mut()
+                .zip(bi[k + 1..m].iter_mut())
+                .zip(pr)
+                .zip(pi)
+            {
                 *xr -= l.re * a - l.im * b;
                 *xi -= l.re * b + l.im * a;
             }
@@ -206,9 +255,13 @@ impl HessenbergWork {
             yi[k + 1] -= l.re * ri + l.im * rr;
         }
         for i in (0..m).rev() {
-            let (rowr, rowi) = (&are[i * m + i + 1..(i + 1) * m], &aim[i * m + i + 1..(i + 1) * m]);
+            let (rowr, rowi) = (
+                &are[i * m + i + 1..(i + 1) * m],
+                &aim[i * m + i + 1..(i + 1) * m],
+            );
             let (mut sr, mut si) = (yr[i], yi[i]);
-            for (((&a, &b), &xr), &xi) in rowr.iter().zip(rowi).zip(&yr[i + 1..]).zip(&yi[i + 1..]) {
+            for (((&a, &b), &xr), &xi) in rowr.iter().zip(rowi).zip(&yr[i + 1..]).zip(&yi[i + 1..])
+            {
                 sr -= a * xr - b * xi;
                 si -= a * xi + b * xr;
             }
@@ -221,12 +274,20 @@ impl HessenbergWork {
             yr[i] = z.re;
             yi[i] = z.im;
         }
-        Ok((yr.iter().zip(&yi).map(|(&a, &b)| c64::new(a, b)).collect(), min_piv))
+        Ok((
+            yr.iter().zip(&yi).map(|(&a, &b)| c64::new(a, b)).collect(),
+            min_piv,
+        ))
     }
 }
 
 /// Rows i of `H + shift·I` from column i − 1 on, row-major into `out`.
-fn fill_row_major<T: Copy + std::ops::Add<Output = T>>(out: &mut [T], h: &Mat<f64>, conv: impl Fn(f64) -> T, shift: T) {
+fn fill_row_major<T: Copy + std::ops::Add<Output = T>>(
+    out: &mut [T],
+    h: &Mat<f64>,
+    conv: impl Fn(f64) -> T,
+    shift: T,
+) {
     let m = h.nrows();
     for j in 0..m {
         let col = h.col_as_slice(j);
@@ -240,11 +301,18 @@ fn fill_row_major<T: Copy + std::ops::Add<Output = T>>(out: &mut [T], h: &Mat<f6
 /// Gaussian elimination of the row-major upper Hessenberg `a` (m × m) with adjacent-row
 /// partial pivoting, applied to `rhs`, then back substitution: the solution in `rhs` and the
 /// smallest pivot magnitude; a zero pivot is [`LinalgError::Singular`].
-fn eliminate<T>(a: &mut [T], m: usize, rhs: &mut [T], abs: impl Fn(&T) -> f64) -> Result<f64, LinalgError>
+fn eliminate<T>(
+    a: &mut [T],
+    m: usize,
+    rhs: &mut [T],
+    abs: impl Fn(&T) -> f64,
+) -> Result<f64, LinalgError>
 where
     T: Copy + std::ops::Sub<Output = T> + std::ops::Mul<Output = T> + std::ops::Div<Output = T>,
 {
-    let singular = LinalgError::Singular { what: "Sylvester equation: A and -B share an eigenvalue" };
+    let singular = LinalgError::Singular {
+        what: "Sylvester equation: A and -B share an eigenvalue",
+    };
     let mut min_piv = f64::INFINITY;
     for k in 0..m.saturating_sub(1) {
         if abs(&a[(k + 1) * m + k]) > abs(&a[k * m + k]) {

@@ -349,11 +349,19 @@ fn bartels_stewart(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(Mat<f64>, 
     // Aᵀ = (UP) Ŝ (UP)ᵀ with Ŝ = P Sᵀ P upper quasi-triangular; Y = Uᵀ X U solves
     // Sᵀ Y + Y S = F = −Uᵀ Q U, and Ỹ = P Y solves Ŝ Ỹ + Ỹ S = P F
     let s_hat = Mat::from_fn(n, n, |i, j| s[(n - 1 - j, n - 1 - i)]);
-    let f = super::mul(super::mul(u.transpose(), q, Par::Seq).as_ref(), u.as_ref(), Par::Seq);
+    let f = super::mul(
+        super::mul(u.transpose(), q, Par::Seq).as_ref(),
+        u.as_ref(),
+        Par::Seq,
+    );
     let mut pf = Mat::from_fn(n, n, |i, j| -f[(n - 1 - i, j)]);
     let piv = quasi_triangular_sylvester(&s_hat, &s, &mut pf)?;
     let y = Mat::from_fn(n, n, |i, j| pf[(n - 1 - i, j)]);
-    let x = super::mul(super::mul(u.as_ref(), y.as_ref(), Par::Seq).as_ref(), u.transpose(), Par::Seq);
+    let x = super::mul(
+        super::mul(u.as_ref(), y.as_ref(), Par::Seq).as_ref(),
+        u.transpose(),
+        Par::Seq,
+    );
     let scale = s.norm_l2() * 2.0;
     Ok((
         Mat::from_fn(n, n, |i, j| 0.5 * (x[(i, j)] + x[(j, i)])),

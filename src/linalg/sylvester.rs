@@ -6,7 +6,9 @@ use faer::{Mat, MatRef, Par};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use super::{check_finite, finite_result, max_abs, mul, pow2_exponent, scaled_by_pow2, LinalgError};
+use super::{
+    check_finite, finite_result, max_abs, mul, pow2_exponent, scaled_by_pow2, LinalgError,
+};
 
 /// How a Sylvester or Lyapunov equation was solved.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -61,20 +63,32 @@ impl MatrixEquationOutcome {
 /// the fallbacks should it not converge; subdiagonal entries below
 /// `ε (|s_ii| + |s_{i+1,i+1}|)` are set to zero so that the 1 × 1 / 2 × 2 block structure is
 /// unambiguous.
-pub(crate) fn schur_of(a: MatRef<'_, f64>, what: &'static str) -> Result<(Mat<f64>, Mat<f64>), LinalgError> {
+pub(crate) fn schur_of(
+    a: MatRef<'_, f64>,
+    what: &'static str,
+) -> Result<(Mat<f64>, Mat<f64>), LinalgError> {
     let n = a.nrows();
-    let (q, mut t) = match super::real_schur::real_schur_of(a, &super::SchurOptions::default(), what) {
-        Ok(s) => (s.u, s.t),
-        Err(LinalgError::NoConvergence { .. }) => {
-            let ad = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
-            let (q, t) = match nalgebra::linalg::Schur::try_new(ad.clone(), f64::EPSILON, 100 * n.max(10)) {
-                Some(s) => s.unpack(),
-                None => schur_fallback(ad).ok_or(LinalgError::NoConvergence { what, block: None })?,
-            };
-            (Mat::from_fn(n, n, |i, j| q[(i, j)]), Mat::from_fn(n, n, |i, j| t[(i, j)]))
-        }
-        Err(e) => return Err(e),
-    };
+    let (q, mut t) =
+        match super::real_schur::real_schur_of(a, &super::SchurOptions::default(), what) {
+            Ok(s) => (s.u, s.t),
+            Err(LinalgError::NoConvergence { .. }) => {
+                let ad = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+                let (q, t) = match nalgebra::linalg::Schur::try_new(
+                    ad.clone(),
+                    f64::EPSILON,
+                    100 * n.max(10),
+                ) {
+                    Some(s) => s.unpack(),
+                    None => schur_fallback(ad)
+                        .ok_or(LinalgError::NoConvergence { what, block: None })?,
+                };
+                (
+                    Mat::from_fn(n, n, |i, j| q[(i, j)]),
+                    Mat::from_fn(n, n, |i, j| t[(i, j)]),
+                )
+            }
+            Err(e) => return Err(e),
+        };
     for i in 0..n.saturating_sub(1) {
         if t[(i + 1, i)].abs() <= f64::EPSILON * (t[(i, i)].abs() + t[(i + 1, i + 1)].abs()) {
             t[(i + 1, i)] = 0.0;
@@ -96,7 +110,10 @@ pub(crate) fn schur(
     let n = a.nrows();
     let af = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
     let (q, t) = schur_of(af.as_ref(), what)?;
-    Ok((DMatrix::from_fn(n, n, |i, j| q[(i, j)]), DMatrix::from_fn(n, n, |i, j| t[(i, j)])))
+    Ok((
+        DMatrix::from_fn(n, n, |i, j| q[(i, j)]),
+        DMatrix::from_fn(n, n, |i, j| t[(i, j)]),
+    ))
 }
 
 /// When nalgebra's Francis iteration stalls (seen on symmetric matrices with clustered
@@ -221,7 +238,11 @@ fn middle_boundary(q: MatRef<'_, f64>) -> usize {
     }
 }
 
-fn qts_recursive(s: MatRef<'_, f64>, t: MatRef<'_, f64>, f: faer::MatMut<'_, f64>) -> Result<f64, LinalgError> {
+fn qts_recursive(
+    s: MatRef<'_, f64>,
+    t: MatRef<'_, f64>,
+    f: faer::MatMut<'_, f64>,
+) -> Result<f64, LinalgError> {
     let (m, n) = (s.nrows(), t.nrows());
     if m <= QTS_BASE && n <= QTS_BASE {
         return qts_blocks(s, t, f);
@@ -251,7 +272,11 @@ fn qts_recursive(s: MatRef<'_, f64>, t: MatRef<'_, f64>, f: faer::MatMut<'_, f64
 /// The base case of [`quasi_triangular_sylvester`]: column block by column block of T, first
 /// `F_J −= Y_{<J} T_{<J,J}`, then the blocks of S from the bottom, each a ≤ 4 × 4 system whose
 /// solution is subtracted from the rows above it along S's columns.
-fn qts_blocks(s: MatRef<'_, f64>, t: MatRef<'_, f64>, mut f: faer::MatMut<'_, f64>) -> Result<f64, LinalgError> {
+fn qts_blocks(
+    s: MatRef<'_, f64>,
+    t: MatRef<'_, f64>,
+    mut f: faer::MatMut<'_, f64>,
+) -> Result<f64, LinalgError> {
     let (sb, tb) = (blocks(s), blocks(t));
     let mut min_piv = f64::INFINITY;
     for &(j0, q) in &tb {
@@ -463,8 +488,11 @@ pub fn sylvester_with(
         }
     }
     if a.nrows().max(b.nrows()) <= super::hessenberg_schur::HESSENBERG_SCHUR_MAX {
-        if let Some((x, min_pivot)) = super::hessenberg_schur::hessenberg_schur(an.as_ref(), bn.as_ref(), cn.as_ref())? {
-            let relative_residual = sign_residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
+        if let Some((x, min_pivot)) =
+            super::hessenberg_schur::hessenberg_schur(an.as_ref(), bn.as_ref(), cn.as_ref())?
+        {
+            let relative_residual =
+                sign_residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
             finite_result(x.as_ref(), "Sylvester solution, column")?;
             return Ok(MatrixEquationOutcome {
                 x,
@@ -475,9 +503,17 @@ pub fn sylvester_with(
     }
     let (u, s) = schur_of(an.as_ref(), "Schur form of the Sylvester A")?;
     let (v, t) = schur_of(bn.as_ref(), "Schur form of the Sylvester B")?;
-    let mut f = mul(mul(u.transpose(), cn.as_ref(), Par::Seq).as_ref(), v.as_ref(), Par::Seq);
+    let mut f = mul(
+        mul(u.transpose(), cn.as_ref(), Par::Seq).as_ref(),
+        v.as_ref(),
+        Par::Seq,
+    );
     let piv = quasi_triangular_sylvester(&s, &t, &mut f)?;
-    let x = mul(mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(), v.transpose(), Par::Seq);
+    let x = mul(
+        mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(),
+        v.transpose(),
+        Par::Seq,
+    );
     let relative_residual = sign_residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
     // X scales like C / A: both were scaled by 2^e, so X is unscaled
     finite_result(x.as_ref(), "Sylvester solution, column")?;

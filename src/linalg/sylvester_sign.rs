@@ -35,9 +35,7 @@ pub(super) fn sign(
     let mut af = Mat::<f64>::zeros(m, n);
     let mut afb = Mat::<f64>::zeros(m, n);
     let mut stop = Stopping::new(m + n, None);
-    let one_side = |ai: &SignIterate, bi: &SignIterate, step: usize| {
-        matches!((ai.heading(step), bi.heading(step)), (Some(sa), Some(sb)) if sa == sb)
-    };
+    let one_side = |ai: &SignIterate, bi: &SignIterate, step: usize| matches!((ai.heading(step), bi.heading(step)), (Some(sa), Some(sb)) if sa == sb);
     if !one_side(&ai, &bi, 0) {
         return None;
     }

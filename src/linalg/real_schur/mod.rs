@@ -13,8 +13,8 @@
 //! II", SIAM J. Matrix Anal. Appl. 23 (2002) 929–973; LAPACK Users' Guide §2.4.8.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::evd::SchurParams;
 use faer::linalg::evd::hessenberg;
+use faer::linalg::evd::SchurParams;
 use faer::linalg::householder;
 use faer::{Mat, MatRef};
 
@@ -93,7 +93,11 @@ pub(crate) fn real_schur_of(
     let par = options.threads.par();
     let n = a.nrows();
     if a.ncols() != n {
-        return Err(LinalgError::NotSquare { what, nrows: n, ncols: a.ncols() });
+        return Err(LinalgError::NotSquare {
+            what,
+            nrows: n,
+            ncols: a.ncols(),
+        });
     }
     super::check_finite(a, what)?;
     let mut t = a.to_owned();
@@ -103,11 +107,24 @@ pub(crate) fn real_schur_of(
     }
     let params: SchurParams = faer::auto!(f64);
     hessenberg_in_place(&mut t, &mut u, par);
-    let mut buf = MemBuffer::new(faer::linalg::evd::schur::multishift_qr_scratch::<f64>(n, n, true, true, par, params));
+    let mut buf = MemBuffer::new(faer::linalg::evd::schur::multishift_qr_scratch::<f64>(
+        n, n, true, true, par, params,
+    ));
     let stack = MemStack::new(&mut buf);
     let mut w_re = faer::Col::<f64>::zeros(n);
     let mut w_im = faer::Col::<f64>::zeros(n);
-    let (info, _, _) = francis::multishift_qr(true, t.as_mut(), Some(u.as_mut()), w_re.as_mut(), w_im.as_mut(), 0, n, par, stack, params);
+    let (info, _, _) = francis::multishift_qr(
+        true,
+        t.as_mut(),
+        Some(u.as_mut()),
+        w_re.as_mut(),
+        w_im.as_mut(),
+        0,
+        n,
+        par,
+        stack,
+        params,
+    );
     if info != 0 {
         return Err(LinalgError::NoConvergence { what, block: None });
     }
@@ -132,12 +149,22 @@ pub(crate) fn hessenberg_in_place(t: &mut Mat<f64>, u: &mut Mat<f64>, par: faer:
     let bs = faer::linalg::qr::no_pivoting::factor::recommended_block_size::<f64>(n - 1, n - 1);
     let req = StackReq::any_of(&[
         hessenberg::hessenberg_in_place_scratch::<f64>(n, bs, par, Default::default()),
-        householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(n - 1, bs, n),
+        householder::apply_block_householder_sequence_on_the_right_in_place_scratch::<f64>(
+            n - 1,
+            bs,
+            n,
+        ),
     ]);
     let mut buf = MemBuffer::new(req);
     let stack = MemStack::new(&mut buf);
     let mut reflectors = Mat::<f64>::zeros(bs, n - 1);
-    hessenberg::hessenberg_in_place(t.as_mut(), reflectors.as_mut(), par, stack, Default::default());
+    hessenberg::hessenberg_in_place(
+        t.as_mut(),
+        reflectors.as_mut(),
+        par,
+        stack,
+        Default::default(),
+    );
     householder::apply_block_householder_sequence_on_the_right_in_place_with_conj(
         t.as_ref().submatrix(1, 0, n - 1, n - 1),
         reflectors.as_ref(),
