@@ -196,11 +196,10 @@ one-thread sections of the same run (the sign iteration's Bunch–Kaufman factor
 triangular kernels on the 2n × 2n W scale less than its products and the Lyapunov solves).
 
 Laub's ordered Schur method (`flexspace care --method schur`) gives the same X and residuals as
-the sign method on the peer inputs, but is slower: the real Schur form itself is a few percent of
-its time, the rest is the complex triangularisation and the reordering by complex Givens swaps
-(79 % of the samples of `perf record` on the n = 400 peer input; whole processes 4.4 s against
-the sign method's 0.54 s in one run; a reordering on the real Schur form, as LAPACK's DTRSEN
-does, would remove it).
+the sign method on the peer inputs (X within 3·10⁻¹² relative, residuals 1.8–3.3·10⁻¹⁵ at
+n = 100, 400, 800), but is slower: whole processes 0.06 / 1.0 / 7.0 s against the sign
+method's 0.02 / 0.47 / 2.6 s in one run; the reordering by swaps of adjacent blocks (DTRSEN's)
+is unblocked.
 
 ### Pole placement
 

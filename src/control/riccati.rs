@@ -24,11 +24,11 @@
 //!   least squares (QR), then symmetrised and refined by Newton steps. O(n³) per iteration,
 //!   typically 6–12 iterations.
 //! * [`CareMethod::Schur`]: Laub's method. The real Schur form of the (symplectically scaled)
-//!   Hamiltonian (nalgebra's: faer 0.24 keeps its own private, and neither reorders), its 2 × 2
-//!   blocks split by complex Givens rotations into a complex triangular form, reordered so the n
-//!   stable eigenvalues come first by adjacent swaps (the rotation of LAPACK's ZTREXC), then
-//!   `X = U₂₁U₁₁⁻¹` from the first n Schur vectors, symmetrised and refined by Newton steps like
-//!   the sign method. O(n³) (the Schur form dominates; up to n² swaps of O(n) each).
+//!   Hamiltonian ([`crate::linalg::real_schur`]: blocked Hessenberg reduction, multishift QR),
+//!   its stable 1 × 1 and 2 × 2 blocks moved first by orthogonal swaps of adjacent blocks
+//!   (LAPACK's DTRSEN / DLAEXC), then `X = U₂₁U₁₁⁻¹` from the first n Schur vectors,
+//!   symmetrised and refined by Newton steps like the sign method. O(n³): about 25(2n)³ flops
+//!   for the Schur form, up to n² swaps of O(n) each for the reordering.
 //! * [`CareMethod::NewtonKleinman`]: ORACLS's method. From a stabilizing gain K₀ (given, or
 //!   Bass's `K₀ = BᵀZ⁻¹` with `(A + βI)Z + Z(A + βI)ᵀ = 2BBᵀ`, β = ‖A‖_F + 1, when (A, B) is
 //!   controllable and Newton converges from it within the iteration cap — else the sign
@@ -94,8 +94,8 @@ pub enum CareMethod {
     #[default]
     Sign,
     /// Laub's method: the stable invariant subspace of the Hamiltonian from its ordered Schur
-    /// form (the real Schur form of [`crate::linalg::real_schur`], made complex triangular and
-    /// reordered by Givens swaps of adjacent eigenvalues as LAPACK's ZTREXC does), then Newton
+    /// form (the real Schur form of [`crate::linalg::real_schur`], its stable blocks moved
+    /// first by orthogonal swaps of adjacent blocks as LAPACK's DTRSEN does), then Newton
     /// refinement.
     Schur,
     /// Newton–Kleinman with exact line search from a stabilizing gain (computed when `None`).
@@ -1000,20 +1000,7 @@ fn symplectic_scale(red: &Reduced) -> f64 {
     }
 }
 
-/// `(cs, sn)` with `[cs sn; −conj(sn) cs] [f; g] = [r; 0]` (LAPACK's ZLARTG).
-fn lartg(f: c64, g: c64) -> (f64, c64) {
-    let (fa, ga) = (f.norm(), g.norm());
-    if ga == 0.0 {
-        return (1.0, c64::new(0.0, 0.0));
-    }
-    if fa == 0.0 {
-        return (0.0, g.conj() / ga);
-    }
-    let norm = fa.hypot(ga);
-    (fa / norm, (f / fa) * g.conj() / norm)
-}
-
-/// Laub's method ([`CareMethod::Schur`]): X from the ordered complex Schur form of the
+/// Laub's method ([`CareMethod::Schur`]): X from the ordered real Schur form of the
 /// Hamiltonian.
 fn schur_solution(red: &Reduced) -> Result<Mat<f64>, ControlError> {
     let n = red.n;
@@ -1024,110 +1011,52 @@ fn schur_solution(red: &Reduced) -> Result<Mat<f64>, ControlError> {
     // fallback, judges convergence by an absolute threshold (measured: CAREX 2.5 did not
     // converge unscaled)
     let e = crate::linalg::pow2_exponent(crate::linalg::max_abs(h.as_ref()));
-    let hd = nalgebra::DMatrix::from_fn(nn, nn, |i, j| crate::linalg::ldexp(h[(i, j)], e));
-    let (q, t) = match crate::linalg::schur(hd, "Hamiltonian real Schur form") {
-        Ok(qt) => qt,
-        // nalgebra's Francis iteration can stall (measured: CAREX 2.5 at eps = 1e-6, a 4 × 4
-        // Hamiltonian with eigenvalues ±eps near the axis): the stable eigenvectors (faer)
-        // span the same subspace when H is diagonalizable
+    let hs = Mat::<f64>::from_fn(nn, nn, |i, j| crate::linalg::ldexp(h[(i, j)], e));
+    let (mut u, mut t) = match crate::linalg::schur_of(hs.as_ref(), "Hamiltonian real Schur form") {
+        Ok(ut) => ut,
+        // the Francis iterations can stall (measured with nalgebra's: CAREX 2.5 at eps = 1e-6,
+        // a 4 × 4 Hamiltonian with eigenvalues ±eps near the axis): the stable eigenvectors
+        // (faer) span the same subspace when H is diagonalizable
         Err(_) => return eigenvector_solution(&h, n, c),
     };
-    let t = t.map(|v| crate::linalg::ldexp(v, -e));
-    let mut tc: Vec<Vec<c64>> = (0..nn)
-        .map(|i| (0..nn).map(|j| c64::new(t[(i, j)], 0.0)).collect())
-        .collect();
-    let mut z: Vec<Vec<c64>> = (0..nn)
-        .map(|i| (0..nn).map(|j| c64::new(q[(i, j)], 0.0)).collect())
-        .collect();
-    // T ← Gᴴ T G and Z ← Z G for the unitary G acting on (k, k+1) with columns (g0, g1)
-    let rotate = |tc: &mut Vec<Vec<c64>>, z: &mut Vec<Vec<c64>>, k: usize, g: [[c64; 2]; 2]| {
-        let (top, bottom) = tc.split_at_mut(k + 1);
-        for (p, q) in top[k].iter_mut().zip(bottom[0].iter_mut()) {
-            let (x, y) = (*p, *q);
-            *p = g[0][0].conj() * x + g[1][0].conj() * y;
-            *q = g[0][1].conj() * x + g[1][1].conj() * y;
-        }
-        for row in tc.iter_mut().chain(z.iter_mut()) {
-            let (x, y) = (row[k], row[k + 1]);
-            row[k] = x * g[0][0] + y * g[1][0];
-            row[k + 1] = x * g[0][1] + y * g[1][1];
-        }
-    };
-    // split the 2 × 2 blocks: G's first column an eigenvector of the block
-    let mut k = 0;
-    while k + 1 < nn {
-        if tc[k + 1][k].norm() == 0.0 {
-            k += 1;
-            continue;
-        }
-        let (a11, a12, a21, a22) = (tc[k][k], tc[k][k + 1], tc[k + 1][k], tc[k + 1][k + 1]);
-        let half = (a11 + a22) * 0.5;
-        let disc = ((a11 - a22) * 0.5) * ((a11 - a22) * 0.5) + a12 * a21;
-        let lam = half + disc.sqrt();
-        let (mut v0, mut v1) = (a12, lam - a11);
-        if v0.norm() + v1.norm() == 0.0 {
-            v0 = lam - a22;
-            v1 = a21;
-        }
-        let nv = (v0.norm_sqr() + v1.norm_sqr()).sqrt();
-        let (v0, v1) = (v0 / nv, v1 / nv);
-        rotate(&mut tc, &mut z, k, [[v0, -v1.conj()], [v1, v0.conj()]]);
-        tc[k + 1][k] = c64::new(0.0, 0.0);
-        k += 2;
-    }
-    // reorder: the stable eigenvalues first (adjacent swaps, ZTREXC's rotation)
+    // the real parts of the eigenvalues, block by block, against the axis
     let scale = (0..nn)
-        .map(|i| tc[i][i].norm())
+        .map(|i| t[(i, i)].abs() + if i + 1 < nn { t[(i + 1, i)].abs() } else { 0.0 })
         .fold(0.0, f64::max)
         .max(f64::MIN_POSITIVE);
     let axis_tol = 100.0 * nn as f64 * f64::EPSILON * scale;
-    if let Some(i) = (0..nn).find(|&i| tc[i][i].re.abs() <= axis_tol) {
-        return Err(ControlError::ImaginaryAxis {
-            re: tc[i][i].re,
-            im: tc[i][i].im,
-            tol: axis_tol,
-        });
-    }
-    let stable = |v: c64| v.re < 0.0;
-    let mut swapped = true;
-    while swapped {
-        swapped = false;
-        for k in 0..nn - 1 {
-            if !stable(tc[k][k]) && stable(tc[k + 1][k + 1]) {
-                let (t11, t22) = (tc[k][k], tc[k + 1][k + 1]);
-                let (cs, sn) = lartg(tc[k][k + 1], t22 - t11);
-                let (top, bottom) = tc.split_at_mut(k + 1);
-                for (p, q) in top[k][k + 2..]
-                    .iter_mut()
-                    .zip(bottom[0][k + 2..].iter_mut())
-                {
-                    let (x, y) = (*p, *q);
-                    *p = x * cs + sn * y;
-                    *q = y * cs - sn.conj() * x;
-                }
-                for row in tc.iter_mut().take(k).chain(z.iter_mut()) {
-                    let (x, y) = (row[k], row[k + 1]);
-                    row[k] = x * cs + sn.conj() * y;
-                    row[k + 1] = y * cs - sn * x;
-                }
-                tc[k][k] = t22;
-                tc[k + 1][k + 1] = t11;
-                swapped = true;
-            }
+    let mut i = 0;
+    while i < nn {
+        let two = i + 1 < nn && t[(i + 1, i)] != 0.0;
+        let re = if two {
+            0.5 * (t[(i, i)] + t[(i + 1, i + 1)])
+        } else {
+            t[(i, i)]
+        };
+        if re.abs() <= axis_tol {
+            let im = if two {
+                (t[(i, i + 1)] * t[(i + 1, i)]).abs().sqrt()
+            } else {
+                0.0
+            };
+            return Err(ControlError::ImaginaryAxis {
+                re: crate::linalg::ldexp(re, -e),
+                im: crate::linalg::ldexp(im, -e),
+                tol: crate::linalg::ldexp(axis_tol, -e),
+            });
         }
+        i += if two { 2 } else { 1 };
     }
-    if (0..n).any(|i| !stable(tc[i][i])) || (n..nn).any(|i| stable(tc[i][i])) {
-        return Err(ControlError::SignStalled {
-            re: f64::NAN,
-            im: f64::NAN,
-            iterations: 0,
-        });
+    // the stable eigenvalues first (DTRSEN's adjacent swaps on the real Schur form)
+    match crate::linalg::reorder_schur(&mut t, &mut u, |re| re < 0.0) {
+        Some(k) if k == n => {}
+        _ => return eigenvector_solution(&h, n, c),
     }
     // Y U₁₁ = U₂₁: U₁₁ᵀ Yᵀ = U₂₁ᵀ
-    let u11t = Mat::<c64>::from_fn(n, n, |i, j| z[j][i]);
-    let u21t = Mat::<c64>::from_fn(n, n, |i, j| z[n + j][i]);
+    let u11t = u.as_ref().submatrix(0, 0, n, n).transpose().to_owned();
+    let u21t = u.as_ref().submatrix(n, 0, n, n).transpose().to_owned();
     let yt = u11t.partial_piv_lu().solve(u21t);
-    let x = Mat::<f64>::from_fn(n, n, |i, j| c * yt[(j, i)].re);
+    let x = Mat::<f64>::from_fn(n, n, |i, j| c * yt[(j, i)]);
     check_finite(x.as_ref(), "CARE solution (Schur)")?;
     Ok(sym(&x))
 }

@@ -29,10 +29,11 @@ pub use lyapunov::{
     lyapunov, lyapunov_with, LyapunovMethod, LyapunovOptions, SIGN_ACCEPT, SIGN_MIN_ORDER,
 };
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
+pub(crate) use real_schur::reorder_schur;
 pub use real_schur::{real_schur, RealSchur, SchurOptions};
 pub use stein::{stein, SteinOutcome, SteinRoute};
 pub use svd::{SvdCheck, SvdRoute};
-pub(crate) use sylvester::schur;
+pub(crate) use sylvester::schur_of;
 pub use sylvester::{
     sylvester, sylvester_with, MatrixEquationOutcome, MatrixEquationRoute, SylvesterMethod,
     SylvesterOptions,

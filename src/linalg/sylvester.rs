@@ -102,20 +102,6 @@ pub(crate) fn schur_of(
     Ok((q, t))
 }
 
-/// [`schur_of`] on nalgebra matrices.
-pub(crate) fn schur(
-    a: DMatrix<f64>,
-    what: &'static str,
-) -> Result<(DMatrix<f64>, DMatrix<f64>), LinalgError> {
-    let n = a.nrows();
-    let af = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-    let (q, t) = schur_of(af.as_ref(), what)?;
-    Ok((
-        DMatrix::from_fn(n, n, |i, j| q[(i, j)]),
-        DMatrix::from_fn(n, n, |i, j| t[(i, j)]),
-    ))
-}
-
 /// When nalgebra's Francis iteration stalls (seen on symmetric matrices with clustered
 /// eigenvalues, e.g. the closed loops of the circulant CAREX example): a symmetric matrix gets
 /// its eigendecomposition (a real Schur form with T diagonal), any other matrix one retry after

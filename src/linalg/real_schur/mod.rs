@@ -179,3 +179,61 @@ pub(crate) fn hessenberg_in_place(t: &mut Mat<f64>, u: &mut Mat<f64>, par: faer:
         }
     }
 }
+
+/// Reorders a real Schur form `A = U T Uᵀ` in place so that the diagonal blocks (1 × 1, or
+/// 2 × 2 for a complex pair, judged by the real part of their eigenvalues) with
+/// `select(re)` come first, keeping `A = U T Uᵀ` (LAPACK's DTRSEN by adjacent swaps, DTREXC /
+/// DLAEXC: each selected block is carried up past the unselected ones before it by orthogonal
+/// swaps of neighbouring blocks, O(n²) per swap). Returns the order of the leading selected
+/// part, or `None` when a swap splits or merges blocks so that the selection can no longer be
+/// read off (the caller takes another route).
+pub(crate) fn reorder_schur(
+    t: &mut Mat<f64>,
+    u: &mut Mat<f64>,
+    select: impl Fn(f64) -> bool,
+) -> Option<usize> {
+    let n = t.nrows();
+    let size_at = |t: &Mat<f64>, k: usize| {
+        if k + 1 < n && t[(k + 1, k)] != 0.0 {
+            2
+        } else {
+            1
+        }
+    };
+    let re_at = |t: &Mat<f64>, k: usize, nb: usize| {
+        if nb == 1 {
+            t[(k, k)]
+        } else {
+            0.5 * (t[(k, k)] + t[(k + 1, k + 1)])
+        }
+    };
+    let mut ks = 0;
+    let mut k = 0;
+    while k < n {
+        let nb = size_at(t, k);
+        if select(re_at(t, k, nb)) {
+            // carry the block at k up to ks
+            let mut pos = k;
+            while pos > ks {
+                let prev = if pos >= 2 && t[(pos - 1, pos - 2)] != 0.0 {
+                    2
+                } else {
+                    1
+                };
+                francis::schur_swap(t.as_mut(), Some(u.as_mut()), pos - prev, prev, nb);
+                pos -= prev;
+                if size_at(t, pos) != nb {
+                    return None;
+                }
+            }
+            ks += nb;
+        }
+        k += nb;
+    }
+    for j in 0..n {
+        for i in j + 2..n {
+            t[(i, j)] = 0.0;
+        }
+    }
+    Some(ks)
+}
