@@ -268,6 +268,22 @@ fn singular_sylvester_is_an_error_and_bad_shapes_are_rejected() {
     assert!((x[(0, 0)] - 1.0).abs() < 1e-15 && x[(0, 1)].abs() < 1e-15);
 }
 
+/// The Sylvester solution by one named method (it must succeed).
+fn solve_by(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    c: &Mat<f64>,
+    method: SylvesterMethod,
+) -> flexspace::linalg::MatrixEquationOutcome {
+    sylvester_with(
+        a.as_ref(),
+        b.as_ref(),
+        c.as_ref(),
+        &SylvesterOptions::with_method(method),
+    )
+    .unwrap()
+}
+
 /// `‖AX + XB − C‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)`, computed here.
 fn sylvester_residual(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, x: &Mat<f64>) -> f64 {
     let r = a * x + x * b - c;
@@ -312,13 +328,7 @@ fn sylvester_sign_route_agrees_with_bartels_stewart() {
             let b = stable_nonnormal(n, 200 * k as u64 + seed, skew) * faer::Scale(flip);
             let c = gaussian(m, n, seed ^ 7);
             let auto = sylvester(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
-            let bs = sylvester_with(
-                a.as_ref(),
-                b.as_ref(),
-                c.as_ref(),
-                &SylvesterOptions::with_method(SylvesterMethod::BartelsStewart),
-            )
-            .unwrap();
+            let bs = solve_by(&a, &b, &c, SylvesterMethod::BartelsStewart);
             let (ra, rb) = (
                 sylvester_residual(&a, &b, &c, &auto.x),
                 sylvester_residual(&a, &b, &c, &bs.x),
@@ -449,25 +459,13 @@ fn large_sylvester_takes_two_schur_forms_and_agrees_with_the_sign_route() {
     let a = stable_nonnormal(m, 21, 0.5);
     let b = stable_nonnormal(n, 22, 0.5);
     let c = gaussian(m, n, 23);
-    let bs = sylvester_with(
-        a.as_ref(),
-        b.as_ref(),
-        c.as_ref(),
-        &SylvesterOptions::with_method(SylvesterMethod::BartelsStewart),
-    )
-    .unwrap();
+    let bs = solve_by(&a, &b, &c, SylvesterMethod::BartelsStewart);
     assert!(
         matches!(bs.route, MatrixEquationRoute::BartelsStewart { .. }),
         "{:?}",
         bs.route
     );
-    let sign = sylvester_with(
-        a.as_ref(),
-        b.as_ref(),
-        c.as_ref(),
-        &SylvesterOptions::with_method(SylvesterMethod::Sign),
-    )
-    .unwrap();
+    let sign = solve_by(&a, &b, &c, SylvesterMethod::Sign);
     let (rb, rs) = (
         sylvester_residual(&a, &b, &c, &bs.x),
         sylvester_residual(&a, &b, &c, &sign.x),
