@@ -56,8 +56,8 @@ enum Command {
     /// The solution X of the continuous Lyapunov equation A^T X + X A + Q = 0 (the cost and
     /// Gramian equation of Ch. II section IV), by the sign function or Bartels-Stewart.
     Lyapunov(lyapunov::Args),
-    /// The solution X of the Sylvester equation A X + X B = C, by the sign function or
-    /// Bartels-Stewart.
+    /// The solution X of the Sylvester equation A X + X B = C, by the sign function,
+    /// Hessenberg-Schur or Bartels-Stewart.
     Sylvester(sylvester::Args),
     /// State feedback K placing the eigenvalues of A - BK (robust KNV method, or Ackermann's
     /// formula for one input).

@@ -36,9 +36,10 @@ pub struct Args {
 /// The route of `flexspace lyapunov` and `flexspace sylvester`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum MethodArg {
-    /// Sign function when it applies and passes its check, else Bartels–Stewart.
+    /// Sign function when it applies and passes its check, else a Schur route.
     Auto,
-    /// Bartels–Stewart on the real Schur forms.
+    /// The Schur routes: Bartels–Stewart (Lyapunov; Sylvester above order 300), Hessenberg–Schur
+    /// (Sylvester up to order 300).
     Schur,
     /// The sign function only (fails on a spectrum it does not apply to).
     Sign,

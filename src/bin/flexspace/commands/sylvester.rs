@@ -25,8 +25,9 @@ pub struct Args {
     /// C (Matrix Market, m x n).
     #[arg(long)]
     c: PathBuf,
-    /// auto (sign function when A and B are both stable or both anti-stable, checked, else
-    /// Bartels-Stewart), schur (Bartels-Stewart only) or sign (sign function only).
+    /// auto (sign function when A and B are both stable or both anti-stable, checked, else a
+    /// Schur route), schur (Hessenberg-Schur up to order 300, Bartels-Stewart beyond) or sign
+    /// (sign function only).
     #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
     method: MethodArg,
     /// Write X to this Matrix Market file instead of printing it.
