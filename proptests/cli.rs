@@ -2023,3 +2023,118 @@ fn lyapunov_and_sylvester_cli_json_out_file_and_errors() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn schur_cli_json_out_files_and_errors() {
+    // A with a complex pair and a real eigenvalue: U T Uᵀ = A, UᵀU = I and T quasi-triangular,
+    // checked here on the printed factors; the eigenvalues against the characteristic
+    // polynomial's roots (A = [[0, -2, 0], [1, 0, 0], [0, 0, 3]]: ±i√2 and 3)
+    let a = tmp(
+        "schur_a.mtx",
+        b"%%MatrixMarket matrix array real general\n3 3\n0\n1\n0\n-2\n0\n0\n0\n0\n3\n",
+    );
+    let am = [[0.0, -2.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 3.0]];
+    let a_s = a.to_str().unwrap();
+    let (code, out, err) = run(&["schur", a_s, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in [
+        "n",
+        "eigenvalues",
+        "residual_rel",
+        "orthogonality",
+        "u",
+        "t",
+        "timings_ms",
+    ] {
+        assert!(v.get(k).is_some(), "schur: key {k} missing");
+    }
+    let m = |key: &str| -> [[f64; 3]; 3] {
+        let mut x = [[0.0; 3]; 3];
+        for (i, row) in x.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate() {
+                *e = v[key][i][j].as_f64().unwrap();
+            }
+        }
+        x
+    };
+    let (u, t) = (m("u"), m("t"));
+    for i in 0..3 {
+        for j in 0..3 {
+            let utu: f64 = (0..3)
+                .flat_map(|k| (0..3).map(move |l| (k, l)))
+                .map(|(k, l)| u[i][k] * t[k][l] * u[j][l])
+                .sum();
+            assert!(
+                (utu - am[i][j]).abs() < 1e-14,
+                "(U T U^T)[{i}][{j}] = {utu}"
+            );
+            let g: f64 = (0..3).map(|k| u[k][i] * u[k][j]).sum();
+            assert!((g - if i == j { 1.0 } else { 0.0 }).abs() < 1e-14, "U^T U");
+        }
+    }
+    assert_eq!(t[2][0], 0.0);
+    let mut eig: Vec<(f64, f64)> = v["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|z| (z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
+        .collect();
+    eig.sort_by(|p, q| p.partial_cmp(q).unwrap());
+    let want = [(0.0, -(2f64.sqrt())), (0.0, 2f64.sqrt()), (3.0, 0.0)];
+    for (g, w) in eig.iter().zip(&want) {
+        assert!(
+            (g.0 - w.0).abs() < 1e-14 && (g.1 - w.1).abs() < 1e-14,
+            "{eig:?}"
+        );
+    }
+    assert!(v["residual_rel"].as_f64().unwrap() < 1e-15);
+    // text output, and the factors to files (left out of the JSON)
+    let (code, out, _) = run(&["schur", a_s]);
+    assert!(
+        code == 0 && out.contains("real Schur form of order 3") && out.contains("T:"),
+        "{out}"
+    );
+    let dir = std::env::temp_dir().join(format!("flexspace-schur-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (uf, tf) = (dir.join("u.mtx"), dir.join("t.mtx"));
+    let (code, out, err) = run(&[
+        "schur",
+        a_s,
+        "--out-u",
+        uf.to_str().unwrap(),
+        "--out-t",
+        tf.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let w: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(w.get("u").is_none() && w.get("t").is_none() && w["u_file"] == uf.to_str().unwrap());
+    assert!(
+        flexspace::io::read_matrix_market(&uf).is_ok()
+            && flexspace::io::read_matrix_market(&tf).is_ok()
+    );
+    // bad inputs: a rectangular matrix and a NaN entry are errors naming the problem, and no
+    // output file is left behind
+    let rect = tmp(
+        "schur_rect.mtx",
+        b"%%MatrixMarket matrix array real general\n2 3\n1\n2\n3\n4\n5\n6\n",
+    );
+    let nan = tmp(
+        "schur_nan.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n1\nnan\n3\n4\n",
+    );
+    for (bad, what) in [(&rect, "square"), (&nan, "")] {
+        let f = dir.join("never.mtx");
+        let (code, _, err) = run(&[
+            "schur",
+            bad.to_str().unwrap(),
+            "--out-u",
+            f.to_str().unwrap(),
+        ]);
+        assert_ne!(code, 0, "{}: {err}", bad.display());
+        assert!(err.contains(what), "{err}");
+        assert!(!f.exists(), "a failed run left {}", f.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

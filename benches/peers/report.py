@@ -33,6 +33,7 @@ benches/peers/run_control.sh                  # controllability beside NumPy and
 benches/peers/run_care.sh [--m-div 4] [--threads 2]   # CARE beside SciPy, SLICOT SB02MD and SB02OD
 benches/peers/run_lyap.sh [--threads 2]       # Lyapunov beside SciPy and SLICOT SB03MD
 benches/peers/run_sylvester.sh [--threads 2]  # Sylvester beside SciPy and SLICOT SB04MD
+benches/peers/run_schur.sh [--threads 2]      # the real Schur form beside SciPy (LAPACK DGEES)
 benches/peers/.venv/bin/python benches/peers/carex_peers.py --flexspace FLEXSPACE --out DIR   # CAREX forward errors
 benches/peers/run_dare.sh                     # DARE beside SciPy and SLICOT SB02OD, DAREX
 benches/track.sh [--full] [--check]           # criterion baselines normalised by a reference matmul; benches/history.csv
@@ -355,6 +356,9 @@ def main():
         ("Sylvester (SciPy solve_sylvester, SLICOT SB04MD via slycot)",
          "A X + X B = C with A, B of one order: both stable (spectra about -1.5, the sign route's case), then B with a mixed spectrum (flexspace's automatic route declines the sign route after at most two steps when the iterates' mean eigenvalue real part shows the mixed spectrum, then solves by Hessenberg-Schur to n = 300 and Bartels-Stewart beyond); medians of the solve alone; residuals by one NumPy definition.",
          [py, f"{here}/sylvester_peers.py", "--flexspace", fx, "--out", f"{a.out}/sylvester", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
+        ("Real Schur form (SciPy schur, LAPACK DGEES)",
+         "Gaussian A; `flexspace schur` (its time includes the two products that check U and T) beside `scipy.linalg.schur`; medians of the decomposition alone; backward errors and orthogonality by one NumPy definition.",
+         [py, f"{here}/schur_peers.py", "--flexspace", fx, "--out", f"{a.out}/schur", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
         ("CAREX forward errors (SciPy, SLICOT SB02MD and SB02OD)",
          "The CAREX examples with a closed-form solution (Abels & Benner 1999, SLICOT BB01AD) over their parameter ranges; the reference X is the stabilizing solution of the data as written (every digit), computed in 60-digit arithmetic (mpmath) by Newton from the closed form.",
          [py, f"{here}/carex_peers.py", "--flexspace", fx, "--out", f"{a.out}/carex"]),

@@ -1,9 +1,10 @@
 """Sylvester equation A X + X B = C side by side: flexspace `sylvester` (sign function when A
-and B are both stable, checked, else Bartels-Stewart) beside SciPy's solve_sylvester (LAPACK
+and B are both stable, checked, else a Schur route) beside SciPy's solve_sylvester (LAPACK
 Schur forms + trsyl) and SLICOT's SB04MD (slycot, Hessenberg-Schur), on identical seeded
 problems written as Matrix Market files. Two spectra: A and B both stable (the sign route's
 case, as in the Gramian and Newton equations), and B with a mixed spectrum (flexspace's
-automatic route then declines after its sign steps and solves by Bartels-Stewart). Prints
+automatic route then declines its sign route and solves by Hessenberg-Schur, or by
+Bartels-Stewart above order 300). Prints
 medians (ms) of the solve alone (flexspace's own timing of the kernel, file reading excluded;
 the peers timed in Python around the call), ratios, and the relative residual of each answer by
 one definition computed here in NumPy. Peers are yardsticks, never runtime dependencies."""

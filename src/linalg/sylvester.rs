@@ -70,7 +70,7 @@ pub(crate) fn schur_of(
     let n = a.nrows();
     let (q, mut t) =
         match super::real_schur::real_schur_of(a, &super::SchurOptions::default(), what) {
-            Ok(s) => (s.u, s.t),
+            Ok(ut) => ut,
             Err(LinalgError::NoConvergence { .. }) => {
                 let ad = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
                 let (q, t) = match nalgebra::linalg::Schur::try_new(

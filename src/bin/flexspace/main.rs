@@ -25,7 +25,7 @@ struct Cli {
     command: Command,
     /// Threads the kernels may use (0: every core the machine offers): the Matrix Market
     /// reader's number parsing (results do not depend on the number) and the dense work of
-    /// care, lqr, lyapunov, sylvester and dare (results agree to rounding).
+    /// care, lqr, lyapunov, schur, sylvester and dare (results agree to rounding).
     #[arg(long, global = true, default_value_t = 1, value_name = "N")]
     threads: usize,
 }
@@ -56,6 +56,9 @@ enum Command {
     /// The solution X of the continuous Lyapunov equation A^T X + X A + Q = 0 (the cost and
     /// Gramian equation of Ch. II section IV), by the sign function or Bartels-Stewart.
     Lyapunov(lyapunov::Args),
+    /// The real Schur form A = U T U^T (blocked Hessenberg reduction, multishift QR), with
+    /// its backward error.
+    Schur(schur::Args),
     /// The solution X of the Sylvester equation A X + X B = C, by the sign function,
     /// Hessenberg-Schur or Bartels-Stewart.
     Sylvester(sylvester::Args),
@@ -101,6 +104,7 @@ fn run(command: Command, out: &mut String) -> Result<ExitCode, output::CliError>
         Command::Dare(a) => dare::run(a, out),
         Command::Lqr(a) => lqr::run(a, out),
         Command::Lyapunov(a) => lyapunov::run(a, out),
+        Command::Schur(a) => schur::run(a, out),
         Command::Sylvester(a) => sylvester::run(a, out),
         Command::Place(a) => place::run(a, out),
         Command::Coupling(a) => coupling::run(a, out),

@@ -64,7 +64,7 @@ pub struct SchurOptions {
     pub threads: crate::Threads,
 }
 
-/// A real Schur decomposition `A = U T Uᵀ`.
+/// A real Schur decomposition `A = U T Uᵀ` with its evidence.
 #[derive(Clone, Debug)]
 pub struct RealSchur {
     /// The orthogonal factor U.
@@ -72,16 +72,85 @@ pub struct RealSchur {
     /// The upper quasi-triangular factor T (zero below its subdiagonal; a nonzero
     /// subdiagonal entry marks a 2 × 2 block).
     pub t: Mat<f64>,
+    /// The eigenvalues, block by block down T's diagonal (a 2 × 2 block's pair `α ± iβ`).
+    pub eigenvalues: Vec<faer::c64>,
+    /// `‖A − U T Uᵀ‖_F / ‖A‖_F` (0 for A = 0), by faer's products on the data as given.
+    pub relative_residual: f64,
+    /// `‖UᵀU − I‖_F`.
+    pub orthogonality: f64,
 }
 
 /// The real Schur form `A = U T Uᵀ` of a square matrix (see the module documentation for
-/// the algorithm, its cost and accuracy).
+/// the algorithm, its cost and accuracy), with its backward error and U's orthogonality
+/// measured (two more products, about 6 n³ flops).
 ///
 /// Errors: [`LinalgError::NotSquare`], [`LinalgError::NonFinite`] for a NaN/Inf entry,
 /// [`LinalgError::NoConvergence`] when the QR iteration has not deflated every eigenvalue
 /// after `30 · max(10, n)` sweeps (LAPACK's cap).
+///
+/// ```
+/// use flexspace::linalg::{real_schur, SchurOptions};
+/// let a = faer::mat![[0.0, 1.0], [-2.0, -3.0]];
+/// let s = real_schur(a.as_ref(), &SchurOptions::default()).unwrap();
+/// let mut re: Vec<f64> = s.eigenvalues.iter().map(|z| z.re).collect();
+/// re.sort_by(f64::total_cmp);
+/// assert!((re[0] + 2.0).abs() < 1e-14 && (re[1] + 1.0).abs() < 1e-14);
+/// assert!(s.relative_residual < 1e-15);
+/// ```
 pub fn real_schur(a: MatRef<'_, f64>, options: &SchurOptions) -> Result<RealSchur, LinalgError> {
-    real_schur_of(a, options, "real Schur form")
+    let (u, t) = real_schur_of(a, options, "real Schur form")?;
+    let n = a.nrows();
+    let par = options.threads.par();
+    let ut = super::mul(u.as_ref(), t.as_ref(), par);
+    let mut r = a.to_owned();
+    faer::linalg::matmul::matmul(
+        r.as_mut(),
+        faer::Accum::Add,
+        ut.as_ref(),
+        u.transpose(),
+        -1.0,
+        par,
+    );
+    let na = a.norm_l2();
+    let relative_residual = if na == 0.0 { 0.0 } else { r.norm_l2() / na };
+    let mut g = super::mul(u.transpose(), u.as_ref(), par);
+    for i in 0..n {
+        g[(i, i)] -= 1.0;
+    }
+    Ok(RealSchur {
+        eigenvalues: block_eigenvalues(t.as_ref()),
+        u,
+        t,
+        relative_residual,
+        orthogonality: g.norm_l2(),
+    })
+}
+
+/// The eigenvalues of a quasi-triangular T, block by block.
+fn block_eigenvalues(t: MatRef<'_, f64>) -> Vec<faer::c64> {
+    let n = t.nrows();
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        if i + 1 < n && t[(i + 1, i)] != 0.0 {
+            let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
+            let mean = 0.5 * (a + d);
+            let disc = 0.25 * (a - d) * (a - d) + b * c;
+            if disc < 0.0 {
+                let im = (-disc).sqrt();
+                out.push(faer::c64::new(mean, im));
+                out.push(faer::c64::new(mean, -im));
+            } else {
+                out.push(faer::c64::new(mean + disc.sqrt(), 0.0));
+                out.push(faer::c64::new(mean - disc.sqrt(), 0.0));
+            }
+            i += 2;
+        } else {
+            out.push(faer::c64::new(t[(i, i)], 0.0));
+            i += 1;
+        }
+    }
+    out
 }
 
 /// [`real_schur`] with `what` naming the operand in its errors.
@@ -89,7 +158,7 @@ pub(crate) fn real_schur_of(
     a: MatRef<'_, f64>,
     options: &SchurOptions,
     what: &'static str,
-) -> Result<RealSchur, LinalgError> {
+) -> Result<(Mat<f64>, Mat<f64>), LinalgError> {
     let par = options.threads.par();
     let n = a.nrows();
     if a.ncols() != n {
@@ -103,7 +172,7 @@ pub(crate) fn real_schur_of(
     let mut t = a.to_owned();
     let mut u = Mat::<f64>::identity(n, n);
     if n <= 1 {
-        return Ok(RealSchur { u, t });
+        return Ok((u, t));
     }
     let params: SchurParams = faer::auto!(f64);
     hessenberg_in_place(&mut t, &mut u, par);
@@ -135,7 +204,7 @@ pub(crate) fn real_schur_of(
         }
     }
     super::finite_result(t.as_ref(), what)?;
-    Ok(RealSchur { u, t })
+    Ok((u, t))
 }
 
 /// The Hessenberg form `A = U H Uᵀ` (faer's blocked Householder reduction, its reflectors

@@ -16,6 +16,7 @@ pub mod lyapunov;
 pub mod modes;
 pub mod place;
 pub mod reproduce;
+pub mod schur;
 pub mod simulate;
 pub mod solar;
 pub mod structure;
