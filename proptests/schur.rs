@@ -14,32 +14,6 @@ fn orthogonal(n: usize, seed: u64) -> Mat<f64> {
     gaussian(n, n, seed).qr().compute_Q()
 }
 
-/// The eigenvalues of a quasi-triangular T, block by block (2 × 2 blocks by their quadratic).
-fn block_eigenvalues(t: &Mat<f64>) -> Vec<c64> {
-    let n = t.nrows();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < n {
-        if i + 1 < n && t[(i + 1, i)] != 0.0 {
-            let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
-            let mean = 0.5 * (a + d);
-            let disc = 0.25 * (a - d) * (a - d) + b * c;
-            if disc < 0.0 {
-                out.push(c64::new(mean, (-disc).sqrt()));
-                out.push(c64::new(mean, -(-disc).sqrt()));
-            } else {
-                out.push(c64::new(mean + disc.sqrt(), 0.0));
-                out.push(c64::new(mean - disc.sqrt(), 0.0));
-            }
-            i += 2;
-        } else {
-            out.push(c64::new(t[(i, i)], 0.0));
-            i += 1;
-        }
-    }
-    out
-}
-
 /// The test matrices: (A, its exact eigenvalues when known).
 fn matrix(kind: u8, n: usize, seed: u64, e: i32) -> (Mat<f64>, Option<Vec<c64>>) {
     let s = 2f64.powi(e);
@@ -153,7 +127,24 @@ proptest! {
                 prop_assert!(0.25 * (p - s) * (p - s) + q * r < 0.0, "2 × 2 block at {} has real eigenvalues", i);
             }
         }
-        let eig = block_eigenvalues(t);
+        // the returned eigenvalues: n of them, real ones on T's 1 × 1 blocks, each complex one
+        // beside its conjugate; checked below by their backward errors
+        let eig = out.eigenvalues.clone();
+        prop_assert_eq!(eig.len(), n);
+        let mut i = 0;
+        while i < n {
+            if i + 1 < n && t[(i + 1, i)] != 0.0 {
+                prop_assert!(eig[i].im != 0.0 && eig[i + 1] == eig[i].conj(), "block {}: {} {}", i, eig[i], eig[i + 1]);
+                i += 2;
+            } else {
+                prop_assert!(eig[i] == c64::new(t[(i, i)], 0.0), "1 × 1 block {}: {}", i, eig[i]);
+                i += 1;
+            }
+        }
+        // the evidence the decomposition returns: within the same bounds (both are rounding-level
+        // quantities, so they are bounded, not compared digit by digit)
+        prop_assert!(out.relative_residual <= 50.0 * (n.max(1) as f64) * eps, "returned residual {:e}", out.relative_residual);
+        prop_assert!(out.orthogonality <= 50.0 * (n.max(1) as f64) * eps, "returned orthogonality {:e}", out.orthogonality);
         // each eigenvalue's backward error: σ_min(A − λI) ≤ c n ε ‖A‖ (faer's SVD, on up to
         // six eigenvalues spread over T's diagonal; scaled by a power of two for the SVD)
         let k = 2f64.powi(-e);
