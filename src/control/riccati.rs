@@ -1019,33 +1019,20 @@ fn schur_solution(red: &Reduced) -> Result<Mat<f64>, ControlError> {
         // (faer) span the same subspace when H is diagonalizable
         Err(_) => return eigenvector_solution(&h, n, c),
     };
-    // the real parts of the eigenvalues, block by block, against the axis
-    let scale = (0..nn)
-        .map(|i| t[(i, i)].abs() + if i + 1 < nn { t[(i + 1, i)].abs() } else { 0.0 })
+    // the eigenvalues' real parts against the axis, relative to the largest modulus
+    let eig = crate::linalg::block_eigenvalues(t.as_ref());
+    let scale = eig
+        .iter()
+        .map(|z| z.norm())
         .fold(0.0, f64::max)
         .max(f64::MIN_POSITIVE);
     let axis_tol = 100.0 * nn as f64 * f64::EPSILON * scale;
-    let mut i = 0;
-    while i < nn {
-        let two = i + 1 < nn && t[(i + 1, i)] != 0.0;
-        let re = if two {
-            0.5 * (t[(i, i)] + t[(i + 1, i + 1)])
-        } else {
-            t[(i, i)]
-        };
-        if re.abs() <= axis_tol {
-            let im = if two {
-                (t[(i, i + 1)] * t[(i + 1, i)]).abs().sqrt()
-            } else {
-                0.0
-            };
-            return Err(ControlError::ImaginaryAxis {
-                re: crate::linalg::ldexp(re, -e),
-                im: crate::linalg::ldexp(im, -e),
-                tol: crate::linalg::ldexp(axis_tol, -e),
-            });
-        }
-        i += if two { 2 } else { 1 };
+    if let Some(z) = eig.iter().find(|z| z.re.abs() <= axis_tol) {
+        return Err(ControlError::ImaginaryAxis {
+            re: crate::linalg::ldexp(z.re, -e),
+            im: crate::linalg::ldexp(z.im, -e),
+            tol: crate::linalg::ldexp(axis_tol, -e),
+        });
     }
     // the stable eigenvalues first (DTRSEN's adjacent swaps on the real Schur form)
     match crate::linalg::reorder_schur(&mut t, &mut u, |re| re < 0.0) {

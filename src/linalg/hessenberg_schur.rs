@@ -17,8 +17,9 @@
 
 use faer::{c64, Mat, MatRef, Par};
 
+use super::real_schur::blocks;
 use super::sylvester::schur_of;
-use super::{mul, LinalgError};
+use super::{mul3, LinalgError};
 
 /// The largest order (of the matrix reduced to Hessenberg form) for which the Sylvester solver
 /// takes this route; beyond it, Bartels–Stewart on two Schur forms.
@@ -44,19 +45,11 @@ pub(super) fn hessenberg_schur(
     let mut u = Mat::<f64>::identity(m, m);
     super::real_schur::hessenberg_in_place(&mut h, &mut u, Par::Seq);
     let (v, t) = schur_of(b, "Schur form of the Sylvester B")?;
-    let mut f = mul(
-        mul(u.transpose(), c, Par::Seq).as_ref(),
-        v.as_ref(),
-        Par::Seq,
-    );
+    let mut f = mul3(u.transpose(), c, v.as_ref(), Par::Seq);
     let Some(piv) = solve_columns(&h, &t, &mut f)? else {
         return Ok(None);
     };
-    let x = mul(
-        mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(),
-        v.transpose(),
-        Par::Seq,
-    );
+    let x = mul3(u.as_ref(), f.as_ref(), v.transpose(), Par::Seq);
     let scale = (h.norm_l2() + t.norm_l2()).max(f64::MIN_POSITIVE);
     Ok(Some((x, piv / scale)))
 }
@@ -64,16 +57,10 @@ pub(super) fn hessenberg_schur(
 /// `H Y + Y T = F` in place in F (H upper Hessenberg, T upper quasi-triangular): the smallest
 /// pivot, `None` for a 2 × 2 block with real eigenvalues.
 fn solve_columns(h: &Mat<f64>, t: &Mat<f64>, f: &mut Mat<f64>) -> Result<Option<f64>, LinalgError> {
-    let (m, n) = (h.nrows(), t.nrows());
+    let m = h.nrows();
     let mut work = HessenbergWork::new(m);
     let mut min_piv = f64::INFINITY;
-    let mut j = 0;
-    while j < n {
-        let q = if j + 1 < n && t[(j + 1, j)] != 0.0 {
-            2
-        } else {
-            1
-        };
+    for (j, q) in blocks(t.as_ref()) {
         if j > 0 {
             // F_J −= Y_{<J} T_{<J, J}
             let (done, rest) = f.as_mut().split_at_col_mut(j);
@@ -115,7 +102,6 @@ fn solve_columns(h: &Mat<f64>, t: &Mat<f64>, f: &mut Mat<f64>) -> Result<Option<
             }
             min_piv = min_piv.min(piv);
         }
-        j += q;
     }
     Ok(Some(min_piv))
 }
@@ -188,9 +174,9 @@ impl HessenbergWork {
     ) -> Result<(Vec<f64>, f64), LinalgError> {
         let m = self.m;
         self.real.resize(m * m, 0.0);
-        fill_row_major(&mut self.real, h, |v| v, tau);
+        fill_row_major(&mut self.real, h, tau);
         let mut y = r.to_vec();
-        let piv = eliminate(&mut self.real, m, &mut y, |v: &f64| v.abs())?;
+        let piv = eliminate(&mut self.real, m, &mut y)?;
         Ok((y, piv))
     }
 
@@ -205,7 +191,7 @@ impl HessenbergWork {
         let m = self.m;
         self.real.resize(m * m, 0.0);
         self.imag.resize(m * m, 0.0);
-        fill_row_major(&mut self.real, h, |v| v, lambda.re);
+        fill_row_major(&mut self.real, h, lambda.re);
         self.imag.fill(0.0);
         for j in 0..m {
             self.imag[j * m + j] = lambda.im;
@@ -282,70 +268,55 @@ impl HessenbergWork {
 }
 
 /// Rows i of `H + shift·I` from column i − 1 on, row-major into `out`.
-fn fill_row_major<T: Copy + std::ops::Add<Output = T>>(
-    out: &mut [T],
-    h: &Mat<f64>,
-    conv: impl Fn(f64) -> T,
-    shift: T,
-) {
+fn fill_row_major(out: &mut [f64], h: &Mat<f64>, shift: f64) {
     let m = h.nrows();
     for j in 0..m {
         let col = h.col_as_slice(j);
         for i in 0..(j + 2).min(m) {
-            out[i * m + j] = conv(col[i]);
+            out[i * m + j] = col[i];
         }
-        out[j * m + j] = out[j * m + j] + shift;
+        out[j * m + j] += shift;
     }
 }
 
 /// Gaussian elimination of the row-major upper Hessenberg `a` (m × m) with adjacent-row
 /// partial pivoting, applied to `rhs`, then back substitution: the solution in `rhs` and the
 /// smallest pivot magnitude; a zero pivot is [`LinalgError::Singular`].
-fn eliminate<T>(
-    a: &mut [T],
-    m: usize,
-    rhs: &mut [T],
-    abs: impl Fn(&T) -> f64,
-) -> Result<f64, LinalgError>
-where
-    T: Copy + std::ops::Sub<Output = T> + std::ops::Mul<Output = T> + std::ops::Div<Output = T>,
-{
+fn eliminate(a: &mut [f64], m: usize, rhs: &mut [f64]) -> Result<f64, LinalgError> {
     let singular = LinalgError::Singular {
         what: "Sylvester equation: A and -B share an eigenvalue",
     };
     let mut min_piv = f64::INFINITY;
     for k in 0..m.saturating_sub(1) {
-        if abs(&a[(k + 1) * m + k]) > abs(&a[k * m + k]) {
+        if a[(k + 1) * m + k].abs() > a[k * m + k].abs() {
             let (top, bottom) = a.split_at_mut((k + 1) * m);
             top[k * m + k..(k + 1) * m].swap_with_slice(&mut bottom[k..m]);
             rhs.swap(k, k + 1);
         }
         let pivot = a[k * m + k];
-        let pm = abs(&pivot);
-        if pm == 0.0 {
+        if pivot == 0.0 {
             return Err(singular);
         }
-        min_piv = min_piv.min(pm);
+        min_piv = min_piv.min(pivot.abs());
         let l = a[(k + 1) * m + k] / pivot;
         let (top, bottom) = a.split_at_mut((k + 1) * m);
         let row_k = &top[k * m + k + 1..(k + 1) * m];
         for (x, &p) in bottom[k + 1..m].iter_mut().zip(row_k) {
-            *x = *x - l * p;
+            *x -= l * p;
         }
-        rhs[k + 1] = rhs[k + 1] - l * rhs[k];
+        rhs[k + 1] -= l * rhs[k];
     }
     for i in (0..m).rev() {
         let row = &a[i * m..(i + 1) * m];
         let mut s = rhs[i];
         for (&aij, &yj) in row[i + 1..].iter().zip(&rhs[i + 1..]) {
-            s = s - aij * yj;
+            s -= aij * yj;
         }
         let d = row[i];
-        let pm = abs(&d);
-        if pm == 0.0 {
+        if d == 0.0 {
             return Err(singular);
         }
-        min_piv = min_piv.min(pm);
+        min_piv = min_piv.min(d.abs());
         rhs[i] = s / d;
     }
     Ok(min_piv)

@@ -33,8 +33,8 @@ use faer::{Accum, Mat, MatRef, Par};
 use super::sign_iteration::{halve_sum, mirror_lower, SignIterate, Stopping, Verdict, SIGN_CAP};
 use super::sylvester::{quasi_triangular_sylvester, schur_of};
 use super::{
-    check_finite, finite_result, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2,
-    LinalgError, MatrixEquationOutcome, MatrixEquationRoute,
+    check_finite, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2, LinalgError,
+    MatrixEquationOutcome, MatrixEquationRoute,
 };
 
 /// How to solve a Lyapunov equation.
@@ -199,12 +199,12 @@ fn solve(
                 if method == LyapunovMethod::Sign
                     || (relative_residual.is_finite() && relative_residual <= accept) =>
             {
-                finite_result(x.as_ref(), "Lyapunov solution, column")?;
-                return Ok(MatrixEquationOutcome {
+                return MatrixEquationOutcome::finished(
                     x,
                     relative_residual,
-                    route: MatrixEquationRoute::Sign { iterations },
-                });
+                    MatrixEquationRoute::Sign { iterations },
+                    SOLUTION,
+                );
             }
             Some(_) => {}
             None if method == LyapunovMethod::Sign => {
@@ -217,13 +217,17 @@ fn solve(
         }
     }
     let (x, min_pivot) = bartels_stewart(an.as_ref(), qn.as_ref())?;
-    finite_result(x.as_ref(), "Lyapunov solution, column")?;
-    Ok(MatrixEquationOutcome {
-        relative_residual: residual(a, q, &x, Par::Seq),
+    let relative_residual = residual(a, q, &x, Par::Seq);
+    MatrixEquationOutcome::finished(
         x,
-        route: MatrixEquationRoute::BartelsStewart { min_pivot },
-    })
+        relative_residual,
+        MatrixEquationRoute::BartelsStewart { min_pivot },
+        SOLUTION,
+    )
 }
+
+/// What a Lyapunov solution with a NaN/±Inf entry is called in the error.
+const SOLUTION: &str = "Lyapunov solution, column";
 
 /// `‖AᵀX + XA + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F)` (X symmetric, so AᵀX = (XA)ᵀ).
 fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>, par: Par) -> f64 {
@@ -325,7 +329,7 @@ fn sign(
             continue;
         }
         // the limit is sign(A): −I exactly when A is stable
-        if ai.distance_to(-1.0) > 1e-6 * (n as f64).sqrt() {
+        if ai.limit() != Some(-1.0) {
             if verdict == Verdict::Converged {
                 return None;
             }
@@ -349,19 +353,11 @@ fn bartels_stewart(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<(Mat<f64>, 
     // Aᵀ = (UP) Ŝ (UP)ᵀ with Ŝ = P Sᵀ P upper quasi-triangular; Y = Uᵀ X U solves
     // Sᵀ Y + Y S = F = −Uᵀ Q U, and Ỹ = P Y solves Ŝ Ỹ + Ỹ S = P F
     let s_hat = Mat::from_fn(n, n, |i, j| s[(n - 1 - j, n - 1 - i)]);
-    let f = super::mul(
-        super::mul(u.transpose(), q, Par::Seq).as_ref(),
-        u.as_ref(),
-        Par::Seq,
-    );
+    let f = super::mul3(u.transpose(), q, u.as_ref(), Par::Seq);
     let mut pf = Mat::from_fn(n, n, |i, j| -f[(n - 1 - i, j)]);
     let piv = quasi_triangular_sylvester(&s_hat, &s, &mut pf)?;
     let y = Mat::from_fn(n, n, |i, j| pf[(n - 1 - i, j)]);
-    let x = super::mul(
-        super::mul(u.as_ref(), y.as_ref(), Par::Seq).as_ref(),
-        u.transpose(),
-        Par::Seq,
-    );
+    let x = super::mul3(u.as_ref(), y.as_ref(), u.transpose(), Par::Seq);
     let scale = s.norm_l2() * 2.0;
     Ok((
         Mat::from_fn(n, n, |i, j| 0.5 * (x[(i, j)] + x[(j, i)])),

@@ -29,7 +29,7 @@ pub use lyapunov::{
     lyapunov, lyapunov_with, LyapunovMethod, LyapunovOptions, SIGN_ACCEPT, SIGN_MIN_ORDER,
 };
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
-pub(crate) use real_schur::reorder_schur;
+pub(crate) use real_schur::{block_eigenvalues, reorder_schur};
 pub use real_schur::{real_schur, RealSchur, SchurOptions};
 pub use stein::{stein, SteinOutcome, SteinRoute};
 pub use svd::{SvdCheck, SvdRoute};
@@ -236,6 +236,16 @@ pub(crate) fn serialize_pairs<S: serde::Serializer>(
 /// The serializer's.
 pub(crate) fn serialize_pair<S: serde::Serializer>(z: &faer::c64, s: S) -> Result<S::Ok, S::Error> {
     serde::Serialize::serialize(&[z.re, z.im], s)
+}
+
+/// `a · b · c` by faer's matmul at parallelism `par` (`(a · b) · c`).
+pub(crate) fn mul3(
+    a: faer::MatRef<'_, f64>,
+    b: faer::MatRef<'_, f64>,
+    c: faer::MatRef<'_, f64>,
+    par: faer::Par,
+) -> faer::Mat<f64> {
+    mul(mul(a, b, par).as_ref(), c, par)
 }
 
 /// `a · b` by faer's matmul at parallelism `par`.

@@ -7,7 +7,7 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::{
-    check_finite, finite_result, max_abs, mul, pow2_exponent, scaled_by_pow2, LinalgError,
+    check_finite, finite_result, max_abs, mul3, pow2_exponent, scaled_by_pow2, LinalgError,
 };
 
 /// How a Sylvester or Lyapunov equation was solved.
@@ -47,6 +47,22 @@ pub struct MatrixEquationOutcome {
 }
 
 impl MatrixEquationOutcome {
+    /// The outcome of a route's answer, refused when X has a NaN/±Inf entry
+    /// ([`LinalgError::Overflow`] naming the first such column under `what`).
+    pub(super) fn finished(
+        x: Mat<f64>,
+        relative_residual: f64,
+        route: MatrixEquationRoute,
+        what: &'static str,
+    ) -> Result<Self, LinalgError> {
+        finite_result(x.as_ref(), what)?;
+        Ok(MatrixEquationOutcome {
+            x,
+            relative_residual,
+            route,
+        })
+    }
+
     /// The Bartels–Stewart solve's smallest relative pivot (see
     /// [`MatrixEquationRoute::BartelsStewart`]), `None` on the sign route.
     pub fn min_pivot(&self) -> Option<f64> {
@@ -126,23 +142,6 @@ fn schur_fallback(a: DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
     let b = &h * &a * &h;
     let (q, t) = nalgebra::linalg::Schur::try_new(b, f64::EPSILON, 1000 * n.max(10))?.unpack();
     Some((h * q, t))
-}
-
-/// The diagonal blocks of a quasi-triangular matrix: (start, size ∈ {1, 2}).
-fn blocks(t: MatRef<'_, f64>) -> Vec<(usize, usize)> {
-    let n = t.nrows();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < n {
-        if i + 1 < n && t[(i + 1, i)] != 0.0 {
-            out.push((i, 2));
-            i += 2;
-        } else {
-            out.push((i, 1));
-            i += 1;
-        }
-    }
-    out
 }
 
 /// Solves the ≤ 4 × 4 system `M z = r` by Gaussian elimination with complete pivoting;
@@ -263,7 +262,7 @@ fn qts_blocks(
     t: MatRef<'_, f64>,
     mut f: faer::MatMut<'_, f64>,
 ) -> Result<f64, LinalgError> {
-    let (sb, tb) = (blocks(s), blocks(t));
+    let (sb, tb) = (super::real_schur::blocks(s), super::real_schur::blocks(t));
     let mut min_piv = f64::INFINITY;
     for &(j0, q) in &tb {
         for jj in j0..j0 + q {
@@ -448,7 +447,7 @@ pub fn sylvester_with(
     );
     if try_sign {
         let par = opts.threads.par();
-        let check = |x: &Mat<f64>| sign_residual(a, b, c, x, par);
+        let check = |x: &Mat<f64>| residual(a, b, c, x, par);
         let accept = super::SIGN_ACCEPT;
         let sol =
             super::sylvester_sign::sign(an.as_ref(), bn.as_ref(), cn.as_ref(), accept, &check, par);
@@ -457,12 +456,12 @@ pub fn sylvester_with(
                 if opts.method == SylvesterMethod::Sign
                     || (relative_residual.is_finite() && relative_residual <= accept) =>
             {
-                finite_result(x.as_ref(), "Sylvester solution, column")?;
-                return Ok(MatrixEquationOutcome {
+                return MatrixEquationOutcome::finished(
                     x,
                     relative_residual,
-                    route: MatrixEquationRoute::Sign { iterations },
-                });
+                    MatrixEquationRoute::Sign { iterations },
+                    SOLUTION,
+                );
             }
             None if opts.method == SylvesterMethod::Sign => {
                 return Err(LinalgError::NoConvergence {
@@ -473,47 +472,44 @@ pub fn sylvester_with(
             _ => {}
         }
     }
-    if a.nrows().max(b.nrows()) <= super::hessenberg_schur::HESSENBERG_SCHUR_MAX {
-        if let Some((x, min_pivot)) =
+    let hessenberg_schur =
+        if a.nrows().max(b.nrows()) <= super::hessenberg_schur::HESSENBERG_SCHUR_MAX {
             super::hessenberg_schur::hessenberg_schur(an.as_ref(), bn.as_ref(), cn.as_ref())?
-        {
-            let relative_residual =
-                sign_residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
-            finite_result(x.as_ref(), "Sylvester solution, column")?;
-            return Ok(MatrixEquationOutcome {
-                x,
-                relative_residual,
-                route: MatrixEquationRoute::HessenbergSchur { min_pivot },
-            });
+        } else {
+            None
+        };
+    let (x, route) = match hessenberg_schur {
+        Some((x, min_pivot)) => (x, MatrixEquationRoute::HessenbergSchur { min_pivot }),
+        None => {
+            let (x, min_pivot) = bartels_stewart(an.as_ref(), bn.as_ref(), cn.as_ref())?;
+            (x, MatrixEquationRoute::BartelsStewart { min_pivot })
         }
-    }
-    let (u, s) = schur_of(an.as_ref(), "Schur form of the Sylvester A")?;
-    let (v, t) = schur_of(bn.as_ref(), "Schur form of the Sylvester B")?;
-    let mut f = mul(
-        mul(u.transpose(), cn.as_ref(), Par::Seq).as_ref(),
-        v.as_ref(),
-        Par::Seq,
-    );
-    let piv = quasi_triangular_sylvester(&s, &t, &mut f)?;
-    let x = mul(
-        mul(u.as_ref(), f.as_ref(), Par::Seq).as_ref(),
-        v.transpose(),
-        Par::Seq,
-    );
-    let relative_residual = sign_residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
+    };
     // X scales like C / A: both were scaled by 2^e, so X is unscaled
-    finite_result(x.as_ref(), "Sylvester solution, column")?;
-    Ok(MatrixEquationOutcome {
-        x,
-        relative_residual,
-        route: MatrixEquationRoute::BartelsStewart {
-            min_pivot: piv / (s.norm_l2() + t.norm_l2()).max(f64::MIN_POSITIVE),
-        },
-    })
+    let relative_residual = residual(an.as_ref(), bn.as_ref(), cn.as_ref(), &x, Par::Seq);
+    MatrixEquationOutcome::finished(x, relative_residual, route, SOLUTION)
+}
+
+/// What a Sylvester solution with a NaN/±Inf entry is called in the error.
+const SOLUTION: &str = "Sylvester solution, column";
+
+/// Bartels–Stewart on the two real Schur forms ([`sylvester_with`]'s doc): X and the smallest
+/// pivot relative to `‖S‖_F + ‖T‖_F`.
+fn bartels_stewart(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+) -> Result<(Mat<f64>, f64), LinalgError> {
+    let (u, s) = schur_of(a, "Schur form of the Sylvester A")?;
+    let (v, t) = schur_of(b, "Schur form of the Sylvester B")?;
+    let mut f = mul3(u.transpose(), c, v.as_ref(), Par::Seq);
+    let piv = quasi_triangular_sylvester(&s, &t, &mut f)?;
+    let x = mul3(u.as_ref(), f.as_ref(), v.transpose(), Par::Seq);
+    Ok((x, piv / (s.norm_l2() + t.norm_l2()).max(f64::MIN_POSITIVE)))
 }
 
 /// `‖AX + XB − C‖_F / (‖A‖_F‖X‖_F + ‖X‖_F‖B‖_F + ‖C‖_F)` by faer's products.
-fn sign_residual(
+fn residual(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,

@@ -126,28 +126,42 @@ pub fn real_schur(a: MatRef<'_, f64>, options: &SchurOptions) -> Result<RealSchu
     })
 }
 
-/// The eigenvalues of a quasi-triangular T, block by block.
-fn block_eigenvalues(t: MatRef<'_, f64>) -> Vec<faer::c64> {
+/// The diagonal blocks of a quasi-triangular matrix: (start, size ∈ {1, 2}), a nonzero
+/// subdiagonal entry marking a 2 × 2 block.
+pub(crate) fn blocks(t: MatRef<'_, f64>) -> Vec<(usize, usize)> {
     let n = t.nrows();
-    let mut out = Vec::with_capacity(n);
+    let mut out = Vec::new();
     let mut i = 0;
     while i < n {
-        if i + 1 < n && t[(i + 1, i)] != 0.0 {
-            let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
-            let mean = 0.5 * (a + d);
-            let disc = 0.25 * (a - d) * (a - d) + b * c;
-            if disc < 0.0 {
-                let im = (-disc).sqrt();
-                out.push(faer::c64::new(mean, im));
-                out.push(faer::c64::new(mean, -im));
-            } else {
-                out.push(faer::c64::new(mean + disc.sqrt(), 0.0));
-                out.push(faer::c64::new(mean - disc.sqrt(), 0.0));
-            }
-            i += 2;
+        let size = if i + 1 < n && t[(i + 1, i)] != 0.0 {
+            2
         } else {
+            1
+        };
+        out.push((i, size));
+        i += size;
+    }
+    out
+}
+
+/// The eigenvalues of a quasi-triangular T, block by block (a complex pair `α + iβ` first).
+pub(crate) fn block_eigenvalues(t: MatRef<'_, f64>) -> Vec<faer::c64> {
+    let mut out = Vec::with_capacity(t.nrows());
+    for (i, size) in blocks(t) {
+        if size == 1 {
             out.push(faer::c64::new(t[(i, i)], 0.0));
-            i += 1;
+            continue;
+        }
+        let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
+        let mean = 0.5 * (a + d);
+        let disc = 0.25 * (a - d) * (a - d) + b * c;
+        if disc < 0.0 {
+            let im = (-disc).sqrt();
+            out.push(faer::c64::new(mean, im));
+            out.push(faer::c64::new(mean, -im));
+        } else {
+            out.push(faer::c64::new(mean + disc.sqrt(), 0.0));
+            out.push(faer::c64::new(mean - disc.sqrt(), 0.0));
         }
     }
     out
