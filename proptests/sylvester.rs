@@ -194,23 +194,31 @@ fn lyapunov_sign_route_agrees_with_bartels_stewart() {
     );
 }
 
-#[test]
-fn lyapunov_on_an_unstable_a_takes_bartels_stewart_and_the_sign_route_refuses() {
-    let n = SIGN_MIN_ORDER + 6;
-    // eigenvalues ±(1 … 2)-ish in both half planes, none with λᵢ + λⱼ = 0
-    let a = Mat::<f64>::from_fn(n, n, |i, j| {
+/// An upper triangular matrix with eigenvalues on both sides of the axis: `right + 0.01 i` on
+/// the even diagonal entries, `−1.5 − 0.01 i` on the odd ones, Gaussian entries of size
+/// 0.3/√n above the diagonal.
+fn two_sided(n: usize, right: f64, seed: u64) -> Mat<f64> {
+    let g = gaussian(n, n, seed);
+    Mat::<f64>::from_fn(n, n, |i, j| {
         if i == j {
             if i % 2 == 0 {
-                1.0 + 0.01 * i as f64
+                right + 0.01 * i as f64
             } else {
                 -1.5 - 0.01 * i as f64
             }
         } else if j > i {
-            0.3 * gaussian(n, n, 7)[(i, j)] / (n as f64).sqrt()
+            0.3 * g[(i, j)] / (n as f64).sqrt()
         } else {
             0.0
         }
-    });
+    })
+}
+
+#[test]
+fn lyapunov_on_an_unstable_a_takes_bartels_stewart_and_the_sign_route_refuses() {
+    let n = SIGN_MIN_ORDER + 6;
+    // eigenvalues ±(1 … 2)-ish in both half planes, none with λᵢ + λⱼ = 0
+    let a = two_sided(n, 1.0, 7);
     let q = Mat::<f64>::identity(n, n);
     let out = lyapunov(a.as_ref(), q.as_ref()).unwrap();
     assert!(
@@ -369,19 +377,7 @@ fn sylvester_on_a_mixed_spectrum_takes_hessenberg_schur_and_the_sign_route_refus
     let n = SIGN_MIN_ORDER + 6;
     // A stable, B with eigenvalues in both half planes (none with λ + μ = 0)
     let a = stable_nonnormal(n, 3, 0.5);
-    let b = Mat::<f64>::from_fn(n, n, |i, j| {
-        if i == j {
-            if i % 2 == 0 {
-                3.0 + 0.01 * i as f64
-            } else {
-                -1.5 - 0.01 * i as f64
-            }
-        } else if j > i {
-            0.3 * gaussian(n, n, 8)[(i, j)] / (n as f64).sqrt()
-        } else {
-            0.0
-        }
-    });
+    let b = two_sided(n, 3.0, 8);
     let c = gaussian(n, n, 9);
     let out = sylvester(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
     assert!(

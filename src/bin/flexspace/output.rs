@@ -172,17 +172,22 @@ pub fn x_or_file(x: &faer::Mat<f64>, path: Option<&Path>) -> Result<XOutput, Cli
     }
 }
 
-/// Prints X row by row (12 significant digits), or the file it was written to.
-pub fn print_x(out: &mut String, x: &Option<Vec<Vec<f64>>>, file: &Option<String>) {
-    match (x, file) {
-        (Some(x), _) => {
-            crate::outln!(out, "X:");
-            for row in x {
+/// Prints the matrix `name` row by row (12 significant digits), or the file it was written to.
+pub fn print_matrix(
+    out: &mut String,
+    name: &str,
+    m: &Option<Vec<Vec<f64>>>,
+    file: &Option<String>,
+) {
+    match (m, file) {
+        (Some(m), _) => {
+            crate::outln!(out, "{name}:");
+            for row in m {
                 let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
                 crate::outln!(out, "  {}", r.join(" "));
             }
         }
-        (None, Some(f)) => crate::outln!(out, "X written to {f}"),
+        (None, Some(f)) => crate::outln!(out, "{name} written to {f}"),
         _ => {}
     }
 }

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::input::RiccatiFiles;
 use crate::outln;
-use crate::output::{pairs, print_x, rows, x_or_file, CliError};
+use crate::output::{pairs, print_matrix, rows, x_or_file, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -178,7 +178,7 @@ fn print(out: &mut String, s: &Summary) {
             e.condition
         );
     }
-    print_x(out, &s.x, &s.x_file);
+    print_matrix(out, "X", &s.x, &s.x_file);
     outln!(out, "closed-loop eigenvalues:");
     for z in &s.closed_loop_eigenvalues {
         outln!(out, "  {:.10e} {:+.10e}i", z[0], z[1]);

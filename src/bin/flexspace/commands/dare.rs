@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::input::RiccatiFiles;
 use crate::outln;
-use crate::output::{pairs, print_x, rows, x_or_file, CliError};
+use crate::output::{pairs, print_matrix, rows, x_or_file, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -93,7 +93,7 @@ fn print(out: &mut String, s: &Summary) {
         s.doubling_iterations,
         s.newton_steps.len()
     );
-    print_x(out, &s.x, &s.x_file);
+    print_matrix(out, "X", &s.x, &s.x_file);
     outln!(
         out,
         "closed-loop eigenvalues (radius {}, largest modulus {:.6e}):",

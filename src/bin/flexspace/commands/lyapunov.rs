@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::lqr::Timings;
 use crate::input::{read_dense, read_dense_square};
 use crate::outln;
-use crate::output::{ms, print_x, x_or_file, CliError};
+use crate::output::{ms, print_matrix, x_or_file, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -104,7 +104,7 @@ fn print(out: &mut String, s: &Summary) {
         s.n,
         s.residual_rel
     );
-    print_x(out, &s.x, &s.x_file);
+    print_matrix(out, "X", &s.x, &s.x_file);
 }
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::lqr::Timings;
 use crate::input::read_dense_square;
 use crate::outln;
-use crate::output::{ms, x_or_file, CliError};
+use crate::output::{ms, pairs, print_matrix, x_or_file, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -65,19 +65,8 @@ fn print(out: &mut String, s: &Summary) {
     for [re, im] in &s.eigenvalues {
         outln!(out, "  {re:.12e} {im:+.12e}i");
     }
-    for (name, m, file) in [("U", &s.u, &s.u_file), ("T", &s.t, &s.t_file)] {
-        match (m, file) {
-            (Some(m), _) => {
-                outln!(out, "{name}:");
-                for row in m {
-                    let r: Vec<String> = row.iter().map(|v| format!("{v:.12e}")).collect();
-                    outln!(out, "  {}", r.join(" "));
-                }
-            }
-            (None, Some(f)) => outln!(out, "{name} written to {f}"),
-            (None, None) => {}
-        }
-    }
+    print_matrix(out, "U", &s.u, &s.u_file);
+    print_matrix(out, "T", &s.t, &s.t_file);
 }
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
@@ -96,7 +85,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let (t, t_file) = x_or_file(&s.t, args.out_t.as_deref())?;
     let summary = Summary {
         n: a.nrows(),
-        eigenvalues: s.eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
+        eigenvalues: pairs(&s.eigenvalues),
         residual_rel: s.relative_residual,
         orthogonality: s.orthogonality,
         u,
