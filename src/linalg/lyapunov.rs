@@ -30,8 +30,9 @@
 use faer::linalg::matmul::triangular::BlockStructure;
 use faer::{Accum, Mat, MatRef, Par};
 
-use super::sign_iteration::{halve_sum, mirror_lower, SignIterate, Stopping, Verdict, SIGN_CAP};
+use super::sign_iteration::{SignIterate, Stopping, Verdict, SIGN_CAP};
 use super::sylvester::{quasi_triangular_sylvester, schur_of};
+use super::tiles::{halve_sum_symmetric, symmetric_sum_norm};
 use super::{
     check_finite, first_asymmetry, max_abs, pow2_exponent, scaled_by_pow2, LinalgError,
     MatrixEquationOutcome, MatrixEquationRoute,
@@ -240,31 +241,6 @@ fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: &Mat<f64>, par: Par) -> f
     }
 }
 
-/// `‖M + Mᵀ + Q‖_F` for square M and Q, by tiles of the lower triangle (each pair of entries
-/// (i, j), (j, i) from one read of M's).
-pub(crate) fn symmetric_sum_norm(m: MatRef<'_, f64>, q: MatRef<'_, f64>) -> f64 {
-    const T: usize = 32;
-    let n = m.nrows();
-    let mut sum = 0.0;
-    for jb in (0..n).step_by(T) {
-        for ib in (jb..n).step_by(T) {
-            for j in jb..(jb + T).min(n) {
-                for i in ib.max(j)..(ib + T).min(n) {
-                    let s = m[(i, j)] + m[(j, i)];
-                    let r = s + q[(i, j)];
-                    if i == j {
-                        sum += r * r;
-                    } else {
-                        let t = s + q[(j, i)];
-                        sum += r * r + t * t;
-                    }
-                }
-            }
-        }
-    }
-    sum.sqrt()
-}
-
 /// The sign iteration of the module doc: (X, steps, relative residual), or `None` when Aₖ does
 /// not reach −I (A not stable, an eigenvalue on the axis, or a singular iterate) or is not
 /// headed for it after the first steps ([`SignIterate::heading`]). `early`: stop
@@ -316,8 +292,7 @@ fn sign(
             1.0,
             par,
         );
-        halve_sum(&mut qk, &z, c, true);
-        mirror_lower(&mut qk);
+        halve_sum_symmetric(&mut qk, &z, c);
         let (dd, nn) = ai.update(c);
         let diff = (dd / nn).sqrt();
         // not finite, or not headed for −I (`SignIterate::heading`): decline now
@@ -336,7 +311,10 @@ fn sign(
             stop.decline_early();
             continue;
         }
-        let x = Mat::from_fn(n, n, |i, j| 0.5 * qk[(i, j)]);
+        let mut x = qk.clone();
+        for j in 0..n {
+            x.col_as_slice_mut(j).iter_mut().for_each(|v| *v *= 0.5);
+        }
         let res = residual(&x);
         if verdict == Verdict::Converged || (res.is_finite() && res <= accept) {
             return Some((x, it, res));

@@ -18,6 +18,7 @@ pub(crate) mod svd;
 mod sylvester;
 mod sylvester_sign;
 mod sym_inverse;
+mod tiles;
 
 pub use charpoly::{
     charpoly, leverrier, CharpolyMethod, CharpolyOptions, CharpolyOutcome, LeverrierOutcome,
@@ -306,8 +307,8 @@ pub(crate) fn lstsq(
 pub(crate) fn max_abs(a: faer::MatRef<'_, f64>) -> f64 {
     let mut m: f64 = 0.0;
     for j in 0..a.ncols() {
-        for i in 0..a.nrows() {
-            m = m.max(a[(i, j)].abs());
+        for &v in a.col(j).iter() {
+            m = m.max(v.abs());
         }
     }
     m
@@ -316,10 +317,7 @@ pub(crate) fn max_abs(a: faer::MatRef<'_, f64>) -> f64 {
 /// The first (i, j), i < j (column by column), with `|m_ij − m_ji| > tol`: where a matrix that
 /// must be symmetric is not.
 pub(crate) fn first_asymmetry(m: faer::MatRef<'_, f64>, tol: f64) -> Option<(usize, usize)> {
-    let n = m.nrows();
-    (0..n)
-        .flat_map(|j| (0..j).map(move |i| (i, j)))
-        .find(|&(i, j)| (m[(i, j)] - m[(j, i)]).abs() > tol)
+    tiles::first_pair(m, |a, b| (a - b).abs() > tol)
 }
 
 /// Refuses a computed result with a NaN/±Inf entry ([`LinalgError::Overflow`], naming the
@@ -340,8 +338,7 @@ pub(crate) fn check_finite(
     what: &'static str,
 ) -> Result<(), LinalgError> {
     for j in 0..a.ncols() {
-        for i in 0..a.nrows() {
-            let v = a[(i, j)];
+        for (i, &v) in a.col(j).iter().enumerate() {
             if !v.is_finite() {
                 return Err(LinalgError::NonFinite {
                     what,

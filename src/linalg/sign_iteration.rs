@@ -74,32 +74,16 @@ impl SignIterate {
         Some(logdet)
     }
 
-    /// `Xₖ₊₁ = (Xₖ/c + cXₖ⁻¹)/2` in place: (‖ΔX‖²_F, ‖Xₖ₊₁‖²_F), the sums in eight lanes.
+    /// `Xₖ₊₁ = (Xₖ/c + cXₖ⁻¹)/2` in place: (‖ΔX‖²_F, ‖Xₖ₊₁‖²_F), the sums in eight lanes
+    /// (compiled for AVX2 too and chosen at run time: the same operations, four lanes a
+    /// register, no fused multiply–adds, so the same rounding on every machine).
     pub(super) fn update(&mut self, c: f64) -> (f64, f64) {
-        let rc = 1.0 / c;
-        let (mut dd, mut nn) = ([0.0f64; 8], [0.0f64; 8]);
-        for j in 0..self.x.ncols() {
-            let vj = self.inv.col_as_slice(j);
-            let mut xc = self.x.col_as_slice_mut(j).chunks_exact_mut(8);
-            let mut vc = vj.chunks_exact(8);
-            for (xs, vs) in (&mut xc).zip(&mut vc) {
-                for l in 0..8 {
-                    let new = 0.5 * (xs[l] * rc + c * vs[l]);
-                    let d = new - xs[l];
-                    dd[l] += d * d;
-                    nn[l] += new * new;
-                    xs[l] = new;
-                }
-            }
-            for (x, &y) in xc.into_remainder().iter_mut().zip(vc.remainder()) {
-                let new = 0.5 * (*x * rc + c * y);
-                let d = new - *x;
-                dd[0] += d * d;
-                nn[0] += new * new;
-                *x = new;
-            }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { update_avx2(&mut self.x, &self.inv, c) };
         }
-        (dd.iter().sum(), nn.iter().sum())
+        update_body(&mut self.x, &self.inv, c)
     }
 
     /// `‖Xₖ − sI‖_F`.
@@ -150,13 +134,46 @@ impl SignIterate {
     }
 }
 
-/// `X ← (X/c + cV)/2` on every entry, or (`lower`) on the lower triangle only.
-pub(super) fn halve_sum(x: &mut Mat<f64>, v: &Mat<f64>, c: f64, lower: bool) {
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn update_avx2(x: &mut Mat<f64>, inv: &Mat<f64>, c: f64) -> (f64, f64) {
+    update_body(x, inv, c)
+}
+
+/// The loop of [`SignIterate::update`].
+#[inline(always)]
+fn update_body(x: &mut Mat<f64>, inv: &Mat<f64>, c: f64) -> (f64, f64) {
+    let rc = 1.0 / c;
+    let (mut dd, mut nn) = ([0.0f64; 8], [0.0f64; 8]);
+    for j in 0..x.ncols() {
+        let vj = inv.col_as_slice(j);
+        let mut xc = x.col_as_slice_mut(j).chunks_exact_mut(8);
+        let mut vc = vj.chunks_exact(8);
+        for (xs, vs) in (&mut xc).zip(&mut vc) {
+            for l in 0..8 {
+                let new = 0.5 * (xs[l] * rc + c * vs[l]);
+                let d = new - xs[l];
+                dd[l] += d * d;
+                nn[l] += new * new;
+                xs[l] = new;
+            }
+        }
+        for (x, &y) in xc.into_remainder().iter_mut().zip(vc.remainder()) {
+            let new = 0.5 * (*x * rc + c * y);
+            let d = new - *x;
+            dd[0] += d * d;
+            nn[0] += new * new;
+            *x = new;
+        }
+    }
+    (dd.iter().sum(), nn.iter().sum())
+}
+
+/// `X ← (X/c + cV)/2` on every entry.
+pub(super) fn halve_sum(x: &mut Mat<f64>, v: &Mat<f64>, c: f64) {
     let rc = 1.0 / c;
     for j in 0..x.ncols() {
-        let r0 = if lower { j } else { 0 };
-        let vj = &v.col_as_slice(j)[r0..];
-        for (e, &w) in x.col_as_slice_mut(j)[r0..].iter_mut().zip(vj) {
+        for (e, &w) in x.col_as_slice_mut(j).iter_mut().zip(v.col_as_slice(j)) {
             *e = 0.5 * (*e * rc + c * w);
         }
     }
@@ -226,21 +243,5 @@ impl Stopping {
     /// The early answer failed its check: no further early stop, iterate to convergence.
     pub(super) fn decline_early(&mut self) {
         self.one_early = false;
-    }
-}
-
-/// Copies the lower triangle of a square matrix onto its upper one, by tiles (the writes go
-/// along rows).
-pub(crate) fn mirror_lower(m: &mut Mat<f64>) {
-    const T: usize = 32;
-    let n = m.nrows();
-    for jb in (0..n).step_by(T) {
-        for ib in (jb..n).step_by(T) {
-            for j in jb..(jb + T).min(n) {
-                for i in ib.max(j + 1)..(ib + T).min(n) {
-                    m[(j, i)] = m[(i, j)];
-                }
-            }
-        }
     }
 }

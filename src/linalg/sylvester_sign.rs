@@ -64,7 +64,7 @@ pub(super) fn sign(
             1.0,
             par,
         );
-        halve_sum(&mut f, &afb, s, false);
+        halve_sum(&mut f, &afb, s);
         let (da, na) = ai.update(s);
         let (db, nb) = bi.update(s);
         let diff = ((da + db) / (na + nb)).sqrt();

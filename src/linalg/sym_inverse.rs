@@ -163,7 +163,7 @@ impl SymmetricInverse {
         );
         // mirror the lower triangle and undo the permutation, W⁻¹ = Pᵀ V' P: column j of V'
         // goes to column fwd[j], its row i to row fwd[i]
-        super::sign_iteration::mirror_lower(&mut self.v);
+        super::tiles::mirror_lower(&mut self.v);
         let (v, out, fwd) = (&self.v, &mut self.out, &self.fwd);
         for j in 0..n {
             let src = v.col_as_slice(j);
