@@ -2,7 +2,7 @@
 //! explicit Rayleigh–Ritz, and a dense solver (faer) as its oracle for small models.
 
 use faer::linalg::solvers::Solve;
-use faer::reborrow::{IntoConst, ReborrowMut};
+use faer::reborrow::ReborrowMut;
 use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::SparseColMat;
 use faer::{Accum, Mat, MatRef, Par, Side};
@@ -580,10 +580,12 @@ fn krylov(
     // block of a few columns they lose more to synchronisation than they gain
     let par = Par::Seq;
     let (kr, mr, ar) = (Csr::of(&pencil.k), Csr::of(&pencil.m), Csr::of(&amat));
-    let op = |x: MatRef<'_, f64>| -> Mat<f64> {
-        let mut y = mr.mul(x);
+    // the operator on a block given as `M x`: (A⁻¹ M x, M x) — the second is `A` times the
+    // first to the accuracy of the solve, which is all the first projection needs
+    let op = |mx: Mat<f64>| -> (Mat<f64>, Mat<f64>) {
+        let mut y = mx.clone();
         llt.solve_in_place(y.as_mut(), par);
-        y
+        (y, mx)
     };
     let b = opts.block.min(n);
     let max_dim = opts
@@ -607,7 +609,9 @@ fn krylov(
     // definite even when M is singular, so rounding in the massless directions cannot be
     // amplified into the basis.
     let mut basis = Basis::new(n, 4 * (count + b), max_dim);
-    let mut block = op(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref());
+    let fresh =
+        |rng: &mut SplitMix64| op(mr.mul(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref()));
+    let (mut block, mut hint) = fresh(&mut rng);
     let (nk, nmn) = (norm1(&pencil.k), norm1(&pencil.m));
     let ritz = Ritz {
         k: &kr,
@@ -633,7 +637,7 @@ fn krylov(
     let mut last_was_fresh = false;
     let mut invariant_found = false;
     loop {
-        let added = basis.extend(&ar, &mr, block, par)?;
+        let added = basis.extend(&ar, &mr, block, hint, par)?;
         let dim = basis.len;
         invariant_found = invariant_found || (added == 0 && last_was_fresh) || dim >= n;
         let exhausted = invariant_found || dim >= max_dim;
@@ -674,10 +678,10 @@ fn krylov(
         }
         // next block: the operator on the newest vectors, or a fresh random block
         if added == 0 {
-            block = op(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref());
+            (block, hint) = fresh(&mut rng);
             last_was_fresh = true;
         } else {
-            block = op(basis.q.subcols(dim - added, added));
+            (block, hint) = op(std::mem::replace(&mut basis.last_mw, Mat::zeros(0, 0)));
             last_was_fresh = false;
         }
     }
@@ -852,7 +856,13 @@ struct Csr<'a> {
     ptr: std::borrow::Cow<'a, [usize]>,
     idx: std::borrow::Cow<'a, [usize]>,
     val: std::borrow::Cow<'a, [f64]>,
+    /// The products' work rows (the input block and the output by rows, eight columns),
+    /// kept from one product to the next.
+    work: std::cell::RefCell<(Vec<Lanes>, Vec<Lanes>)>,
 }
+
+/// One row of a block of eight columns.
+type Lanes = [f64; 8];
 
 impl<'a> Csr<'a> {
     /// A symmetric matrix's columns read as its rows (compact storage).
@@ -861,6 +871,7 @@ impl<'a> Csr<'a> {
             ptr: a.symbolic().col_ptr().into(),
             idx: a.symbolic().row_idx().into(),
             val: a.val().into(),
+            work: Default::default(),
         }
     }
 
@@ -893,38 +904,77 @@ impl<'a> Csr<'a> {
             ptr: ptr.into(),
             idx: idx.into(),
             val: val.into(),
+            work: Default::default(),
         }
     }
 
     /// `a x` for a dense block `x`: row by row on the block transposed, eight columns at a
     /// time (each entry of `a` read once for all eight), O(nnz · cols).
     fn mul(&self, x: MatRef<'_, f64>) -> Mat<f64> {
+        let mut y = Mat::<f64>::zeros(self.ptr.len() - 1, x.ncols());
+        self.mul_into(x, y.as_mut());
+        y
+    }
+
+    /// [`Csr::mul`] into `y` (every entry written). Compiled for AVX2 with fused
+    /// multiply–adds too and chosen at run time (the sums then round once per term, as faer's
+    /// own kernels do on such machines).
+    fn mul_into(&self, x: MatRef<'_, f64>, y: faer::MatMut<'_, f64>) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+            return unsafe { self.mul_avx2(x, y) };
+        }
+        self.mul_body::<false>(x, y)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn mul_avx2(&self, x: MatRef<'_, f64>, y: faer::MatMut<'_, f64>) {
+        self.mul_body::<true>(x, y)
+    }
+
+    #[inline(always)]
+    fn mul_body<const FMA: bool>(&self, x: MatRef<'_, f64>, mut y: faer::MatMut<'_, f64>) {
         const W: usize = 8;
         let (n, b) = (self.ptr.len() - 1, x.ncols());
-        let mut y = Mat::<f64>::zeros(n, b);
-        let mut xt: Vec<[f64; W]> = vec![[0.0; W]; x.nrows()];
+        let mut work = self.work.borrow_mut();
+        let (xt, yt) = &mut *work;
+        xt.resize(x.nrows(), [0.0; W]);
+        yt.resize(n, [0.0; W]);
         for c0 in (0..b).step_by(W) {
             let w = W.min(b - c0);
-            for (i, row) in xt.iter_mut().enumerate() {
-                for j in 0..W {
-                    row[j] = if j < w { x[(i, c0 + j)] } else { 0.0 };
+            for j in 0..W {
+                if j < w {
+                    for (row, &v) in xt.iter_mut().zip(x.col(c0 + j).iter()) {
+                        row[j] = v;
+                    }
+                } else {
+                    xt.iter_mut().for_each(|row| row[j] = 0.0);
                 }
             }
-            for i in 0..n {
+            for (i, out) in yt.iter_mut().enumerate() {
                 let mut acc = [0.0; W];
                 let (lo, hi) = (self.ptr[i], self.ptr[i + 1]);
                 for (&a, &col) in self.val[lo..hi].iter().zip(&self.idx[lo..hi]) {
                     let xr = &xt[col];
                     for j in 0..W {
-                        acc[j] += a * xr[j];
+                        acc[j] = if FMA {
+                            a.mul_add(xr[j], acc[j])
+                        } else {
+                            acc[j] + a * xr[j]
+                        };
                     }
                 }
-                for j in 0..w {
-                    y[(i, c0 + j)] = acc[j];
+                *out = acc;
+            }
+            for j in 0..w {
+                for (d, row) in y.rb_mut().col_mut(c0 + j).iter_mut().zip(yt.iter()) {
+                    *d = row[j];
                 }
             }
         }
-        y
     }
 }
 
@@ -965,6 +1015,13 @@ impl SplitMix64 {
     }
 }
 
+/// Below this share of its A-norm left after the two passes against Q, a kept column is
+/// projected a third time: two passes of classical Gram–Schmidt leave a column orthogonal to
+/// the basis to about ε divided by the share kept ("twice is enough": Giraud, Langou,
+/// Rozložník, *Numer. Math.* 101, 2005), so above 10⁻³ the loss is at most 10³ ε, and the
+/// Rayleigh–Ritz step measures what is left (it works on QᵀAQ as computed, not on I).
+const REPROJECT_BELOW: f64 = 1e-3;
+
 /// The Krylov basis: the first `len` columns of `q` (grown by doubling up to `limit` columns), and its
 /// projections `ga = QᵀAQ` and `gm = QᵀMQ` (leading len × len), grown block by block from the
 /// products of each new block alone.
@@ -974,6 +1031,8 @@ struct Basis {
     gm: Mat<f64>,
     len: usize,
     limit: usize,
+    /// `M` times the columns appended last (see [`Basis::extend`]).
+    last_mw: Mat<f64>,
 }
 
 impl Basis {
@@ -986,6 +1045,7 @@ impl Basis {
             ga: Mat::zeros(c, c),
             gm: Mat::zeros(c, c),
             len: 0,
+            last_mw: Mat::zeros(0, 0),
             limit,
         }
     }
@@ -1011,27 +1071,31 @@ impl Basis {
 
     /// A-orthonormalises the columns of `block` against the basis and each other and appends
     /// those that are not rounding noise after the projection (at most the free capacity);
-    /// returns how many were appended.
+    /// returns how many were appended, and keeps `M` times them in `last_mw` (the next
+    /// block's right-hand side).
     ///
-    /// Block classical Gram–Schmidt against Q, twice (two matrix products each), then within
-    /// the block column by column, twice, each column dropped when less than 10⁻¹⁰ of its
-    /// A-norm remains; the kept columns once more against Q, and against each other by the
-    /// Cholesky factor of their Gram matrix (the columns amplified by the normalisation carry
-    /// their rounding with them). `A v` is formed afresh after every pass.
+    /// `av` is `A v` to the accuracy of the solve that made `v` (for `v = A⁻¹ M w`, `M w`
+    /// itself): it serves only the first projection and the drop threshold. Block classical
+    /// Gram–Schmidt against Q, twice (two matrix products each), then within the block column
+    /// by column, twice, each column dropped when less than 10⁻¹⁰ of its A-norm remains; the
+    /// kept columns once more against Q when one kept less than [`REPROJECT_BELOW`] of its
+    /// A-norm, and against each other by the Cholesky factor of their Gram matrix (the columns
+    /// amplified by the normalisation carry their rounding with them). `A v` is formed afresh
+    /// after every pass against Q.
     fn extend(
         &mut self,
         amat: &Csr<'_>,
         m: &Csr<'_>,
         mut v: Mat<f64>,
+        mut av: Mat<f64>,
         par: Par,
     ) -> Result<usize, FeError> {
         self.reserve(v.ncols());
         let (n, d) = (self.q.nrows(), self.len);
         let free = self.q.ncols() - d;
         let b = v.ncols();
-        let mut av = amat.mul(v.as_ref());
         let norm0: Vec<f64> = (0..b)
-            .map(|c| dot(v.col(c), av.col(c)).max(0.0).sqrt())
+            .map(|c| dot(v.col_as_slice(c), av.col_as_slice(c)).max(0.0).sqrt())
             .collect();
         // twice before a remainder is judged: after one pass it still holds the rounding of
         // the projection, which lies in span(Q)
@@ -1039,64 +1103,82 @@ impl Basis {
         self.project(&mut v, &mut av, amat, par);
         // within the block: modified Gram–Schmidt, twice, on the columns kept so far
         let mut kept: Vec<usize> = Vec::new();
+        // the smallest share of its A-norm a kept column retained
+        let mut least_kept = f64::INFINITY;
         for c in 0..b {
             if kept.len() == free {
                 break;
             }
             for _pass in 0..2 {
                 for &p in &kept {
-                    let h = dot(av.col(p), v.col(c));
-                    let (vp, mut vc) = two_cols(&mut v, p, c);
-                    axpy(vc.rb_mut(), -h, vp);
-                    let (avp, mut avc) = two_cols(&mut av, p, c);
-                    axpy(avc.rb_mut(), -h, avp);
+                    let h = dot(av.col_as_slice(p), v.col_as_slice(c));
+                    let (vp, vc) = two_cols(&mut v, p, c);
+                    axpy(vc, -h, vp);
+                    let (avp, avc) = two_cols(&mut av, p, c);
+                    axpy(avc, -h, avp);
                 }
             }
-            let nv = dot(v.col(c), av.col(c)).max(0.0).sqrt();
+            let nv = dot(v.col_as_slice(c), av.col_as_slice(c)).max(0.0).sqrt();
             // below 1e-10 of its length a remainder is rounding noise
             if nv > 1e-10 * norm0[c] && nv > 0.0 {
                 let s = 1.0 / nv;
-                v.col_mut(c).iter_mut().for_each(|x| *x *= s);
-                av.col_mut(c).iter_mut().for_each(|x| *x *= s);
+                v.col_as_slice_mut(c).iter_mut().for_each(|x| *x *= s);
+                av.col_as_slice_mut(c).iter_mut().for_each(|x| *x *= s);
                 kept.push(c);
+                least_kept = least_kept.min(nv / norm0[c]);
             }
         }
         let k = kept.len();
         if k == 0 {
             return Ok(0);
         }
-        let mut w = Mat::<f64>::from_fn(n, k, |i, c| v[(i, kept[c])]);
+        let mut w = Mat::<f64>::zeros(n, k);
+        for (c, &src) in kept.iter().enumerate() {
+            w.col_as_slice_mut(c).copy_from_slice(v.col_as_slice(src));
+        }
         drop(v);
-        // once more against Q, then a Cholesky re-orthonormalisation of the block (its Gram
-        // matrix is the identity to the rounding amplified by the normalisation above)
-        let mut aw = amat.mul(w.as_ref());
-        self.project(&mut w, &mut aw, amat, par);
-        let g = Mat::<f64>::from_fn(k, k, |i, j| {
-            0.5 * (dot(w.col(i), aw.col(j)) + dot(w.col(j), aw.col(i)))
-        });
+        // once more against Q when a kept column lost more than REPROJECT_BELOW of its
+        // A-norm (its rounding, amplified by the normalisation, may lean into span(Q)); then a
+        // Cholesky re-orthonormalisation of the block (its Gram matrix is the identity to the
+        // rounding amplified by the normalisation above)
+        let mut aw = Mat::<f64>::zeros(n, k);
+        amat.mul_into(w.as_ref(), aw.as_mut());
+        if least_kept < REPROJECT_BELOW {
+            self.project(&mut w, &mut aw, amat, par);
+        }
+        let mut g = Mat::<f64>::zeros(k, k);
+        gemm(g.as_mut(), false, w.transpose(), aw.as_ref(), 1.0, par);
+        let g = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
         let l = g.llt(Side::Lower).map_err(|e| FeError::NoConvergence {
             what: "block shift-invert eigensolver",
             detail: format!("a new block lost its A-orthonormality ({e:?})"),
         })?;
-        // w ← w L⁻ᵀ, solved on the transpose: wᵀ ← L⁻¹ wᵀ
-        faer::linalg::triangular_solve::solve_lower_triangular_in_place(
-            l.L(),
-            w.as_mut().transpose_mut(),
-            par,
-        );
-        let aw = amat.mul(w.as_ref());
-        let mw = m.mul(w.as_ref());
-        self.q.subcols_mut(d, k).copy_from(&w);
-        let all = self.q.subcols(0, d + k);
-        for (g, img) in [(&mut self.ga, &aw), (&mut self.gm, &mw)] {
-            gemm(
-                g.as_mut().submatrix_mut(0, d, d + k, k),
-                false,
-                all.transpose(),
-                img.as_ref(),
-                1.0,
+        // w ← w L⁻ᵀ and A w ← (A w) L⁻ᵀ, solved on the transposes: wᵀ ← L⁻¹ wᵀ
+        for x in [&mut w, &mut aw] {
+            faer::linalg::triangular_solve::solve_lower_triangular_in_place(
+                l.L(),
+                x.as_mut().transpose_mut(),
                 par,
             );
+        }
+        // [A w, M w] against the whole basis in one product: the new columns of QᵀAQ, QᵀMQ
+        let mut img = Mat::<f64>::zeros(n, 2 * k);
+        img.subcols_mut(0, k).copy_from(&aw);
+        m.mul_into(w.as_ref(), img.as_mut().subcols_mut(k, k));
+        self.q.subcols_mut(d, k).copy_from(&w);
+        let all = self.q.subcols(0, d + k);
+        let mut proj = Mat::<f64>::zeros(d + k, 2 * k);
+        gemm(
+            proj.as_mut(),
+            false,
+            all.transpose(),
+            img.as_ref(),
+            1.0,
+            par,
+        );
+        for (half, g) in [&mut self.ga, &mut self.gm].into_iter().enumerate() {
+            let p = proj.subcols(half * k, k);
+            g.as_mut().submatrix_mut(0, d, d + k, k).copy_from(p);
             for i in 0..d + k {
                 for j in d..d + k {
                     if i < j {
@@ -1105,6 +1187,7 @@ impl Basis {
                 }
             }
         }
+        self.last_mw = img.subcols(k, k).to_owned();
         self.len = d + k;
         Ok(k)
     }
@@ -1120,33 +1203,53 @@ impl Basis {
         let mut h = Mat::<f64>::zeros(d, v.ncols());
         gemm(h.as_mut(), false, q.transpose(), av.as_ref(), 1.0, par);
         gemm(v.as_mut(), true, q, h.as_ref(), -1.0, par);
-        *av = amat.mul(v.as_ref());
+        amat.mul_into(v.as_ref(), av.as_mut());
     }
 }
 
-/// `xᵀy`.
-fn dot(x: faer::ColRef<'_, f64>, y: faer::ColRef<'_, f64>) -> f64 {
-    x.iter().zip(y.iter()).map(|(a, b)| a * b).sum()
+/// `xᵀy`, in eight independent sums (a single running sum is one dependent chain of
+/// additions, which IEEE order forbids the compiler to split).
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (xc, yc) = (x.chunks_exact(8), y.chunks_exact(8));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        for l in 0..8 {
+            acc[l] += a[l] * b[l];
+        }
+    }
+    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for (a, b) in xr.iter().zip(yr) {
+        s += a * b;
+    }
+    s
 }
 
 /// `y ← y + a x`.
-fn axpy(y: faer::ColMut<'_, f64>, a: f64, x: faer::ColRef<'_, f64>) {
-    y.iter_mut().zip(x.iter()).for_each(|(y, x)| *y += a * x);
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    y.iter_mut().zip(x).for_each(|(y, x)| *y += a * x);
 }
 
 /// Column `p` (read) and column `c` (written) of one matrix, `p ≠ c`.
-fn two_cols(
-    a: &mut Mat<f64>,
-    p: usize,
-    c: usize,
-) -> (faer::ColRef<'_, f64>, faer::ColMut<'_, f64>) {
+fn two_cols(a: &mut Mat<f64>, p: usize, c: usize) -> (&[f64], &mut [f64]) {
     debug_assert!(p != c);
+    let (lo, hi) = (p.min(c), p.max(c));
+    let (left, right) = a.as_mut().split_at_col_mut(hi);
+    let contiguous = "the columns of an owned matrix are contiguous";
+    let low = left
+        .col_mut(lo)
+        .try_as_col_major_mut()
+        .expect(contiguous)
+        .as_slice_mut();
+    let high = right
+        .col_mut(0)
+        .try_as_col_major_mut()
+        .expect(contiguous)
+        .as_slice_mut();
     if p < c {
-        let (left, right) = a.as_mut().split_at_col_mut(c);
-        (left.into_const().col(p), right.col_mut(0))
+        (low, high)
     } else {
-        let (left, right) = a.as_mut().split_at_col_mut(p);
-        (right.into_const().col(0), left.col_mut(c))
+        (high, low)
     }
 }
 
