@@ -102,18 +102,24 @@ fn residual_norms(
     phi: MatRef<'_, f64>,
     lam: &[f64],
 ) -> Vec<[f64; 3]> {
+    let mut r = vec![0.0; phi.nrows()];
     (0..phi.ncols())
         .map(|c| {
-            let (mut r2, mut p2, mut m2) = (0.0, 0.0, 0.0);
-            for i in 0..phi.nrows() {
-                let r = kphi[(i, c)] - lam[c] * mphi[(i, c)];
-                r2 += r * r;
-                p2 += phi[(i, c)] * phi[(i, c)];
-                m2 += mphi[(i, c)] * mphi[(i, c)];
+            let (kc, mc, pc) = (col(kphi, c), col(mphi, c), col(phi, c));
+            for ((ri, &k), &m) in r.iter_mut().zip(kc).zip(mc) {
+                *ri = k - lam[c] * m;
             }
-            [r2.sqrt(), p2.sqrt(), m2.sqrt()]
+            [dot(&r, &r).sqrt(), dot(pc, pc).sqrt(), dot(mc, mc).sqrt()]
         })
         .collect()
+}
+
+/// Column `j` of a matrix with contiguous columns (every matrix built here).
+fn col(a: MatRef<'_, f64>, j: usize) -> &[f64] {
+    a.col(j)
+        .try_as_col_major()
+        .expect("the columns of an owned matrix are contiguous")
+        .as_slice()
 }
 
 /// The normwise relative residual `‖Kφ − λMφ‖ / ((‖K‖₁ + |λ|‖M‖₁)‖φ‖)` of [`ModesOutcome::residuals`].
@@ -150,25 +156,26 @@ fn rayleigh_sorted(
     mut mphi: Mat<f64>,
     fallback: impl Fn(usize) -> f64,
 ) -> (Vec<f64>, Mat<f64>, Mat<f64>, Mat<f64>) {
-    let (n, nc) = (phi.nrows(), phi.ncols());
+    let nc = phi.ncols();
     let mut lam = Vec::with_capacity(nc);
     for c in 0..nc {
-        let (mut pk, mut pm) = (0.0, 0.0);
-        for i in 0..n {
-            pk += phi[(i, c)] * kphi[(i, c)];
-            pm += phi[(i, c)] * mphi[(i, c)];
-        }
+        let pk = dot(phi.col_as_slice(c), kphi.col_as_slice(c));
+        let pm = dot(phi.col_as_slice(c), mphi.col_as_slice(c));
         let inv = 1.0 / pm.max(f64::MIN_POSITIVE).sqrt();
-        for i in 0..n {
-            phi[(i, c)] *= inv;
-            mphi[(i, c)] *= inv;
-            kphi[(i, c)] *= inv;
+        for a in [&mut phi, &mut mphi, &mut kphi] {
+            a.col_as_slice_mut(c).iter_mut().for_each(|x| *x *= inv);
         }
         lam.push(if pm > 0.0 { pk / pm } else { fallback(c) });
     }
     let mut ord: Vec<usize> = (0..nc).collect();
     ord.sort_by(|&x, &y| lam[x].total_cmp(&lam[y]));
-    let pick = |a: &Mat<f64>| Mat::<f64>::from_fn(n, nc, |i, c| a[(i, ord[c])]);
+    let pick = |a: &Mat<f64>| {
+        let mut out = Mat::<f64>::zeros(a.nrows(), nc);
+        for (c, &o) in ord.iter().enumerate() {
+            out.col_as_slice_mut(c).copy_from_slice(a.col_as_slice(o));
+        }
+        out
+    };
     (
         ord.iter().map(|&o| lam[o]).collect(),
         pick(&phi),
@@ -612,6 +619,7 @@ fn krylov(
     let fresh =
         |rng: &mut SplitMix64| op(mr.mul(Mat::<f64>::from_fn(n, b, |_, _| rng.next()).as_ref()));
     let (mut block, mut hint) = fresh(&mut rng);
+    let mut first_h = None;
     let (nk, nmn) = (norm1(&pencil.k), norm1(&pencil.m));
     let ritz = Ritz {
         k: &kr,
@@ -637,7 +645,7 @@ fn krylov(
     let mut last_was_fresh = false;
     let mut invariant_found = false;
     loop {
-        let added = basis.extend(&ar, &mr, block, hint, par)?;
+        let added = basis.extend(&ar, &mr, block, hint, first_h.take(), par)?;
         let dim = basis.len;
         invariant_found = invariant_found || (added == 0 && last_was_fresh) || dim >= n;
         let exhausted = invariant_found || dim >= max_dim;
@@ -682,6 +690,7 @@ fn krylov(
             last_was_fresh = true;
         } else {
             (block, hint) = op(std::mem::replace(&mut basis.last_mw, Mat::zeros(0, 0)));
+            first_h = Some(std::mem::replace(&mut basis.last_qmw, Mat::zeros(0, 0)));
             last_was_fresh = false;
         }
     }
@@ -1033,6 +1042,9 @@ struct Basis {
     limit: usize,
     /// `M` times the columns appended last (see [`Basis::extend`]).
     last_mw: Mat<f64>,
+    /// `QᵀM` times the columns appended last, Q the whole basis after them: the first
+    /// projection's coefficients for the block `A⁻¹ M w` (its `A v` taken as `M w`).
+    last_qmw: Mat<f64>,
 }
 
 impl Basis {
@@ -1046,6 +1058,7 @@ impl Basis {
             gm: Mat::zeros(c, c),
             len: 0,
             last_mw: Mat::zeros(0, 0),
+            last_qmw: Mat::zeros(0, 0),
             limit,
         }
     }
@@ -1072,10 +1085,11 @@ impl Basis {
     /// A-orthonormalises the columns of `block` against the basis and each other and appends
     /// those that are not rounding noise after the projection (at most the free capacity);
     /// returns how many were appended, and keeps `M` times them in `last_mw` (the next
-    /// block's right-hand side).
+    /// block's right-hand side) and `QᵀM` times them in `last_qmw`.
     ///
     /// `av` is `A v` to the accuracy of the solve that made `v` (for `v = A⁻¹ M w`, `M w`
-    /// itself): it serves only the first projection and the drop threshold. Block classical
+    /// itself): it serves only the first projection and the drop threshold; `first_h`, when
+    /// given, is that projection's `Qᵀ av` (for `av = M w`, `last_qmw`). Block classical
     /// Gram–Schmidt against Q, twice (two matrix products each), then within the block column
     /// by column, twice, each column dropped when less than 10⁻¹⁰ of its A-norm remains; the
     /// kept columns once more against Q when one kept less than [`REPROJECT_BELOW`] of its
@@ -1088,6 +1102,7 @@ impl Basis {
         m: &Csr<'_>,
         mut v: Mat<f64>,
         mut av: Mat<f64>,
+        first_h: Option<Mat<f64>>,
         par: Par,
     ) -> Result<usize, FeError> {
         self.reserve(v.ncols());
@@ -1099,7 +1114,12 @@ impl Basis {
             .collect();
         // twice before a remainder is judged: after one pass it still holds the rounding of
         // the projection, which lies in span(Q)
-        self.project(&mut v, &mut av, amat, par);
+        match first_h {
+            Some(h) if h.nrows() == d && h.ncols() == b => {
+                self.project_by(&mut v, &mut av, h.as_ref(), amat, par)
+            }
+            _ => self.project(&mut v, &mut av, amat, par),
+        }
         self.project(&mut v, &mut av, amat, par);
         // within the block: modified Gram–Schmidt, twice, on the columns kept so far
         let mut kept: Vec<usize> = Vec::new();
@@ -1188,6 +1208,7 @@ impl Basis {
             }
         }
         self.last_mw = img.subcols(k, k).to_owned();
+        self.last_qmw = proj.subcols(k, k).to_owned();
         self.len = d + k;
         Ok(k)
     }
@@ -1199,11 +1220,24 @@ impl Basis {
         if d == 0 {
             return;
         }
-        let q = self.q.subcols(0, d);
         let mut h = Mat::<f64>::zeros(d, v.ncols());
-        gemm(h.as_mut(), false, q.transpose(), av.as_ref(), 1.0, par);
-        gemm(v.as_mut(), true, q, h.as_ref(), -1.0, par);
-        amat.mul_into(v.as_ref(), av.as_mut());
+        gemm(h.as_mut(), false, self.q.subcols(0, d).transpose(), av.as_ref(), 1.0, par);
+        self.project_by(v, av, h.as_ref(), amat, par);
+    }
+
+    /// `v ← v − Q h` (h = Qᵀ av computed by the caller), `av = A v` formed afresh after it.
+    fn project_by(
+        &self,
+        v: &mut Mat<f64>,
+        av: &mut Mat<f64>,
+        h: MatRef<'_, f64>,
+        amat: &Csr<'_>,
+        par: Par,
+    ) {
+        if self.len > 0 {
+            gemm(v.as_mut(), true, self.q.subcols(0, self.len), h, -1.0, par);
+            amat.mul_into(v.as_ref(), av.as_mut());
+        }
     }
 }
 
