@@ -295,11 +295,37 @@ fn placement(c: &mut Criterion) {
     g.finish();
 }
 
+/// Balanced truncation to order 10 of a stable random model (spectrum about −1.5, m = p = 2),
+/// n = 50 … 200: two Lyapunov solves, the square roots, the SVD and the projection.
+fn model_reduction(c: &mut Criterion) {
+    use flexspace::control::{balanced_reduction, ReductionOptions};
+    let mut g = c.benchmark_group("model_reduction");
+    g.sample_size(10);
+    for n in [50usize, 100, 200] {
+        let gm = gaussian(n, n, 10_000 + n as u64);
+        let s = 1.0 / (n as f64).sqrt();
+        let a =
+            faer::Mat::<f64>::from_fn(n, n, |i, j| s * gm[(i, j)] - if i == j { 1.5 } else { 0.0 });
+        let b = gaussian(n, 2, 11_000 + n as u64);
+        let cm = gaussian(2, n, 12_000 + n as u64);
+        let d = faer::Mat::<f64>::zeros(2, 2);
+        let mut opts = ReductionOptions::default();
+        opts.order = Some(10);
+        g.bench_with_input(BenchmarkId::new("balanced_truncation", n), &n, |bch, _| {
+            bch.iter(|| {
+                balanced_reduction(a.as_ref(), b.as_ref(), cm.as_ref(), d.as_ref(), &opts).unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     charpolys,
     controllability_tests,
     matrix_equations,
+    model_reduction,
     riccati,
     discrete_riccati,
     placement

@@ -148,6 +148,7 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
     let a2 = file("a2.mtx", format!("{H}2 2 2\n2 1 1\n1 2 -1\n").as_bytes());
     let b2 = file("b2.mtx", format!("{H}2 1 1\n2 1 1\n").as_bytes());
     let q2 = file("q2.mtx", format!("{H}2 2 2\n1 1 1\n2 2 1\n").as_bytes());
+    let c2 = file("c2.mtx", format!("{H}1 2 1\n1 1 1\n").as_bytes());
     // the Matrix Market catalogue, as the square matrix A of every matrix command
     let mm: Vec<(&str, Vec<u8>, &str)> = vec![
         ("empty file", b"".to_vec(), "empty"),
@@ -258,6 +259,7 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
             ("care", s(&["care", "--a", &a, "--b", &b2])),
             ("lqr", s(&["lqr", "--a", &a, "--b", &b2])),
             ("modes", s(&["modes", &a, &q2])),
+            ("reduce", s(&["reduce", "--a", &a, "--b", &b2, "--c", &c2])),
         ];
         for (cmd, args) in commands {
             let mut ok = accepted(cmd, case);
@@ -273,6 +275,13 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
                     "not symmetric"
                 }
                 ("modes", "1 x 1 matrix") => "square of one order",
+                // the summed [[3, 0], [1, 0]] and the array [[1, 3], [2, 4]] are not stable;
+                // a 1 x 1 A does not match the 2-row B
+                ("reduce", "duplicate entries" | "array format") => {
+                    ok = None;
+                    "not stable"
+                }
+                ("reduce", "1 x 1 matrix") => "B: expected 1 x m",
                 // the summed entry 1 + 2 = 3 leaves state 1 unreachable from B = e2
                 ("care" | "lqr", "duplicate entries") => {
                     ok = None;

@@ -2138,3 +2138,106 @@ fn schur_cli_json_out_files_and_errors() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn reduce_cli_json_and_errors() {
+    // ẋ = diag(−1, −3) x + [1, 1]ᵀ u, y = [1, 1] x: W_c = W_o = [[1/2, 1/4], [1/4, 1/6]], so
+    // σ = its eigenvalues 1/3 ± √13/12; G(0) = 1 + 1/3
+    let a = tmp(
+        "reduce_a.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n-1\n0\n0\n-3\n",
+    );
+    let b = tmp(
+        "reduce_b.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n1\n1\n",
+    );
+    let c = tmp(
+        "reduce_c.mtx",
+        b"%%MatrixMarket matrix array real general\n1 2\n1\n1\n",
+    );
+    let (a_s, b_s, c_s) = (
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        c.to_str().unwrap(),
+    );
+    let s13 = 13f64.sqrt() / 12.0;
+    for method in ["truncation", "spa"] {
+        let (code, out, err) = run(&[
+            "reduce", "--a", a_s, "--b", b_s, "--c", c_s, "--order", "1", "--method", method,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        for k in [
+            "n",
+            "order",
+            "method",
+            "hankel_singular_values",
+            "error_bound",
+            "numerical_order",
+            "balance_error",
+            "gramian_residuals",
+            "a",
+            "b",
+            "c",
+            "d",
+            "timings_ms",
+        ] {
+            assert!(v.get(k).is_some(), "reduce: key {k} missing");
+        }
+        let hsv: Vec<f64> = v["hankel_singular_values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!((hsv[0] - (1.0 / 3.0 + s13)).abs() < 1e-14, "{hsv:?}");
+        assert!((hsv[1] - (1.0 / 3.0 - s13)).abs() < 1e-14, "{hsv:?}");
+        let bound = v["error_bound"].as_f64().unwrap();
+        assert!((bound - 2.0 * (1.0 / 3.0 - s13)).abs() < 1e-14);
+        let f = |k: &str| v[k][0][0].as_f64().unwrap();
+        let (ar, br, cr, dr) = (f("a"), f("b"), f("c"), f("d"));
+        assert!(ar < 0.0);
+        // the reduced steady-state gain: exact for singular perturbation; for truncation of
+        // this state-space symmetric model (A = Aᵀ, C = Bᵀ) the bound 2σ₂ is attained at ω = 0
+        let g0 = dr - cr * br / ar;
+        if method == "spa" {
+            assert!((g0 - 4.0 / 3.0).abs() < 1e-13, "G_r(0) = {g0}");
+        } else {
+            assert_eq!(dr, 0.0);
+            assert!(
+                ((4.0 / 3.0 - g0) - bound).abs() < 1e-13,
+                "G_r(0) = {g0}, bound {bound}"
+            );
+        }
+    }
+    // the text output names the method and the bound
+    let (code, out, _) = run(&["reduce", "--a", a_s, "--b", b_s, "--c", c_s]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("balanced truncation") && out.contains("<="),
+        "{out}"
+    );
+    // errors: an unstable A, an order beyond the model, B of the wrong shape
+    let unstable = tmp(
+        "reduce_unstable.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n1\n0\n0\n-3\n",
+    );
+    assert_clean_error(
+        &[
+            "reduce",
+            "--a",
+            unstable.to_str().unwrap(),
+            "--b",
+            b_s,
+            "--c",
+            c_s,
+        ],
+        "not stable",
+    );
+    assert_clean_error(
+        &["reduce", "--a", a_s, "--b", b_s, "--c", c_s, "--order", "3"],
+        "reduced order",
+    );
+    assert_clean_error(&["reduce", "--a", a_s, "--b", c_s, "--c", c_s], "B:");
+}

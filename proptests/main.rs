@@ -7,6 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod audit;
+mod balanced;
 mod beam;
 mod charpoly;
 mod cli;

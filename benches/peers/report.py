@@ -34,6 +34,7 @@ benches/peers/run_care.sh [--m-div 4] [--threads 2]   # CARE beside SciPy, SLICO
 benches/peers/run_lyap.sh [--threads 2]       # Lyapunov beside SciPy and SLICOT SB03MD
 benches/peers/run_sylvester.sh [--threads 2]  # Sylvester beside SciPy and SLICOT SB04MD
 benches/peers/run_schur.sh [--threads 2]      # the real Schur form beside SciPy (LAPACK DGEES)
+benches/peers/run_reduce.sh                   # balanced truncation beside SLICOT AB09AD and python-control
 benches/peers/.venv/bin/python benches/peers/carex_peers.py --flexspace FLEXSPACE --out DIR   # CAREX forward errors
 benches/peers/run_dare.sh                     # DARE beside SciPy and SLICOT SB02OD, DAREX
 benches/track.sh [--full] [--check]           # criterion baselines normalised by a reference matmul; benches/history.csv
@@ -359,6 +360,9 @@ def main():
         ("Real Schur form (SciPy schur, LAPACK DGEES)",
          "Gaussian A; `flexspace schur` (its time includes the two products that check U and T) beside `scipy.linalg.schur`; medians of the decomposition alone; backward errors and orthogonality by one NumPy definition.",
          [py, f"{here}/schur_peers.py", "--flexspace", fx, "--out", f"{a.out}/schur", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
+        ("Balanced truncation (SLICOT AB09AD via slycot, python-control balanced_reduction)",
+         "Stable random A (spectrum about -1.5), m = p = 2, reduced to order min(n/10, 10); medians of the reduction alone; the Hankel singular values against AB09AD's (Hammarling's factored Lyapunov solver); each reduced model's largest error over a 61-point frequency sweep (NumPy) beside the bound 2 sum_{i>r} sigma_i.",
+         [py, f"{here}/reduce_peers.py", "--flexspace", fx, "--out", f"{a.out}/reduce", "--sizes"] + (["50", "100"] if q else ["50", "100", "200", "400"])),
         ("CAREX forward errors (SciPy, SLICOT SB02MD and SB02OD)",
          "The CAREX examples with a closed-form solution (Abels & Benner 1999, SLICOT BB01AD) over their parameter ranges; the reference X is the stabilizing solution of the data as written (every digit), computed in 60-digit arithmetic (mpmath) by Newton from the closed form.",
          [py, f"{here}/carex_peers.py", "--flexspace", fx, "--out", f"{a.out}/carex"]),

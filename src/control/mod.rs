@@ -12,6 +12,7 @@
 //! still miss (see [`ControllabilityOptions::modal_check`]).
 
 mod actuators;
+mod balanced;
 pub mod carex;
 mod dare;
 pub mod darex;
@@ -26,6 +27,10 @@ mod staircase;
 pub use actuators::{
     modal_actuators, ActuatorsNumerical, ActuatorsStructural, ModalActuatorsOptions,
     ModalActuatorsOutcome,
+};
+pub use balanced::{
+    balanced_reduction, gramians, Gramians, ReductionMethod, ReductionOptions, ReductionOutcome,
+    StabilityEvidence,
 };
 pub use dare::{dare, DareOptions, DareOutcome, DareRoute};
 pub use lqr::{prescribed_stability, prescribed_stability_discrete};
@@ -213,6 +218,13 @@ pub enum ControlError {
     /// The given initial gain does not stabilize A − BK₀.
     #[error("the initial gain does not stabilize A - B K0: an eigenvalue has real part {max_re}")]
     InitialGainNotStabilizing {
+        /// The largest real part.
+        max_re: f64,
+    },
+    /// A has an eigenvalue in the closed right half-plane: the Gramians (integrals over all
+    /// time) do not exist.
+    #[error("A is not stable: an eigenvalue has real part {max_re:e} >= 0, so the Gramians are not defined (reduce the stable part, or shift A)")]
+    NotStable {
         /// The largest real part.
         max_re: f64,
     },

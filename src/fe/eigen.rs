@@ -1221,7 +1221,14 @@ impl Basis {
             return;
         }
         let mut h = Mat::<f64>::zeros(d, v.ncols());
-        gemm(h.as_mut(), false, self.q.subcols(0, d).transpose(), av.as_ref(), 1.0, par);
+        gemm(
+            h.as_mut(),
+            false,
+            self.q.subcols(0, d).transpose(),
+            av.as_ref(),
+            1.0,
+            par,
+        );
         self.project_by(v, av, h.as_ref(), amat, par);
     }
 

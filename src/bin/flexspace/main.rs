@@ -56,6 +56,10 @@ enum Command {
     /// The solution X of the continuous Lyapunov equation A^T X + X A + Q = 0 (the cost and
     /// Gramian equation of Ch. II section IV), by the sign function or Bartels-Stewart.
     Lyapunov(lyapunov::Args),
+    /// Hankel singular values and a reduced model of a stable (A, B, C, D) by balanced
+    /// truncation or singular perturbation, with the bound ||G - G_r||_inf <= 2 sum of the
+    /// discarded Hankel singular values.
+    Reduce(reduce::Args),
     /// The real Schur form A = U T U^T (blocked Hessenberg reduction, multishift QR), with
     /// its backward error.
     Schur(schur::Args),
@@ -104,6 +108,7 @@ fn run(command: Command, out: &mut String) -> Result<ExitCode, output::CliError>
         Command::Dare(a) => dare::run(a, out),
         Command::Lqr(a) => lqr::run(a, out),
         Command::Lyapunov(a) => lyapunov::run(a, out),
+        Command::Reduce(a) => reduce::run(a, out),
         Command::Schur(a) => schur::run(a, out),
         Command::Sylvester(a) => sylvester::run(a, out),
         Command::Place(a) => place::run(a, out),

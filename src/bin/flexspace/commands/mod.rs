@@ -15,6 +15,7 @@ pub mod lqr;
 pub mod lyapunov;
 pub mod modes;
 pub mod place;
+pub mod reduce;
 pub mod reproduce;
 pub mod schur;
 pub mod simulate;
