@@ -260,6 +260,11 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
             ("lqr", s(&["lqr", "--a", &a, "--b", &b2])),
             ("modes", s(&["modes", &a, &q2])),
             ("reduce", s(&["reduce", "--a", &a, "--b", &b2, "--c", &c2])),
+            ("norm", s(&["norm", "--a", &a, "--b", &b2, "--c", &c2])),
+            (
+                "freqresp",
+                s(&["freqresp", "--a", &a, "--b", &b2, "--c", &c2]),
+            ),
         ];
         for (cmd, args) in commands {
             let mut ok = accepted(cmd, case);
@@ -277,11 +282,11 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
                 ("modes", "1 x 1 matrix") => "square of one order",
                 // the summed [[3, 0], [1, 0]] and the array [[1, 3], [2, 4]] are not stable;
                 // a 1 x 1 A does not match the 2-row B
-                ("reduce", "duplicate entries" | "array format") => {
+                ("reduce" | "norm", "duplicate entries" | "array format") => {
                     ok = None;
                     "not stable"
                 }
-                ("reduce", "1 x 1 matrix") => "B: expected 1 x m",
+                ("reduce" | "norm" | "freqresp", "1 x 1 matrix") => "B: expected 1 x m",
                 // the summed entry 1 + 2 = 3 leaves state 1 unreachable from B = e2
                 ("care" | "lqr", "duplicate entries") => {
                     ok = None;
@@ -302,12 +307,40 @@ fn every_subcommand_rejects_a_catalogue_of_bad_inputs() {
     let b_unstab = file("b_unstab.mtx", format!("{H}2 1 1\n2 1 1\n").as_bytes());
     let x_out = dir().join("x_out.mtx");
     let xo = x_out.to_str().unwrap().to_string();
+    let svg_out = dir().join("fr_out.svg");
+    let so = svg_out.to_str().unwrap().to_string();
     for (cmd, case, args, needle, leaves) in [
         (
             "controllability",
             "B with 3 rows for a 2 x 2 A",
             s(&["controllability", "--a", &a2, "--b", &b3]),
             "rows",
+            None,
+        ),
+        (
+            "freqresp",
+            "a pole of A on the grid (A = [[0, -1], [1, 0]], w = 1)",
+            s(&[
+                "freqresp", "--a", &a2, "--b", &b2, "--c", &c2, "--from", "1", "--to", "2",
+                "--points", "2", "--svg", &so,
+            ]),
+            "eigenvalue of A",
+            Some(svg_out.as_path()),
+        ),
+        (
+            "freqresp",
+            "an empty grid (--from 2 --to 1)",
+            s(&[
+                "freqresp", "--a", &a2, "--b", &b2, "--c", &c2, "--from", "2", "--to", "1",
+            ]),
+            "0 < from < to",
+            None,
+        ),
+        (
+            "norm",
+            "A with eigenvalues on the imaginary axis",
+            s(&["norm", "--a", &a2, "--b", &b2, "--c", &c2]),
+            "not stable",
             None,
         ),
         (

@@ -10,12 +10,13 @@ use faer::{c64, Mat};
 use flexspace::control::{
     balanced_reduction, gramians, ControlError, ReductionMethod, ReductionOptions,
 };
+use flexspace::linalg::LinalgError;
 use proptest::prelude::*;
 
 use crate::common::{cases_skipping_at_most_half, gaussian};
 
 /// `G(s) = C (sI − A)⁻¹ B + D` by a complex LU solve.
-fn response(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>, s: c64) -> Mat<c64> {
+pub(crate) fn response(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>, s: c64) -> Mat<c64> {
     let n = a.nrows();
     let m = Mat::<c64>::from_fn(n, n, |i, j| {
         let v = c64::new(-a[(i, j)], 0.0);
@@ -37,14 +38,14 @@ fn response(a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>, s: c64) -> M
 }
 
 /// The largest singular value of a complex matrix (faer's SVD).
-fn sigma_max(g: &Mat<c64>) -> f64 {
+pub(crate) fn sigma_max(g: &Mat<c64>) -> f64 {
     let s = g.singular_values().expect("SVD of a small matrix");
     s.iter().copied().fold(0.0, f64::max)
 }
 
 /// A stable test model: Gaussian A shifted left of its spectral abscissa by a random margin,
 /// and optionally made non-normal by a similarity with a badly scaled diagonal.
-fn stable_model(
+pub(crate) fn stable_model(
     n: usize,
     m: usize,
     p: usize,
@@ -250,9 +251,84 @@ fn bad_inputs_are_errors() {
     };
     assert!(shape(red(Some(0), 1e-6, &d)));
     assert!(shape(red(Some(5), 1e-6, &d)));
-    assert!(shape(red(None, 0.0, &d)));
-    assert!(shape(red(None, f64::NAN, &d)));
+    let bad_tol = |r: Result<(), ControlError>| {
+        matches!(
+            r,
+            Err(ControlError::Linalg(LinalgError::BadTolerance { .. }))
+        )
+    };
+    assert!(bad_tol(red(None, 0.0, &d)));
+    assert!(bad_tol(red(None, f64::NAN, &d)));
+    // a given order makes the tolerance irrelevant
+    assert!(red(Some(1), f64::NAN, &d).is_ok());
     assert!(shape(red(None, 1e-6, &Mat::<f64>::zeros(2, 1))));
+    // B = 0: every σ is 0, nothing to reduce
+    let zero_b = Mat::<f64>::zeros(4, 1);
+    let z = balanced_reduction(
+        a.as_ref(),
+        zero_b.as_ref(),
+        c.as_ref(),
+        d.as_ref(),
+        &ReductionOptions::default(),
+    );
+    assert!(matches!(z, Err(ControlError::ZeroModel)), "{z:?}");
+    // two identical decoupled modes seen alike: σ = (1/2, 1/2); order 1 would split the pair
+    let a3 = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { -1.0 } else { 0.0 });
+    let i2 = Mat::<f64>::identity(2, 2);
+    let mut o1 = ReductionOptions::default();
+    o1.order = Some(1);
+    let split = balanced_reduction(
+        a3.as_ref(),
+        i2.as_ref(),
+        i2.as_ref(),
+        Mat::<f64>::zeros(2, 2).as_ref(),
+        &o1,
+    );
+    assert!(
+        matches!(
+            split,
+            Err(ControlError::OrderSplitsCluster { order: 1, .. })
+        ),
+        "{split:?}"
+    );
+    // chosen by the tolerance, the pair stays together
+    let mut loose = ReductionOptions::default();
+    loose.tol = 0.9;
+    let both = balanced_reduction(
+        a3.as_ref(),
+        i2.as_ref(),
+        i2.as_ref(),
+        Mat::<f64>::zeros(2, 2).as_ref(),
+        &loose,
+    )
+    .unwrap();
+    assert_eq!(both.order, 2);
+    // σ = (1, 0.01, 0.01): the tolerance 0.03 is met from order 2, which would split the
+    // equal pair, so the order chosen is 3
+    let a4 = Mat::<f64>::from_fn(3, 3, |i, j| if i == j { -1.0 } else { 0.0 });
+    let w = [2f64.sqrt(), 0.02f64.sqrt(), 0.02f64.sqrt()];
+    let b4 = Mat::<f64>::from_fn(3, 3, |i, j| if i == j { w[i] } else { 0.0 });
+    let mut o3 = ReductionOptions::default();
+    o3.tol = 0.03;
+    let r3 = balanced_reduction(
+        a4.as_ref(),
+        b4.as_ref(),
+        b4.as_ref(),
+        Mat::<f64>::zeros(3, 3).as_ref(),
+        &o3,
+    )
+    .unwrap();
+    assert_eq!(r3.order, 3, "{:?}", r3.hankel_singular_values);
+    o3.tol = 0.05;
+    let r1 = balanced_reduction(
+        a4.as_ref(),
+        b4.as_ref(),
+        b4.as_ref(),
+        Mat::<f64>::zeros(3, 3).as_ref(),
+        &o3,
+    )
+    .unwrap();
+    assert_eq!(r1.order, 1);
     // a state no input reaches has σ = 0: keeping it is refused, naming the largest order
     let a2 = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { -1.0 - i as f64 } else { 0.0 });
     let b2 = Mat::<f64>::from_fn(2, 1, |i, _| if i == 0 { 1.0 } else { 0.0 });

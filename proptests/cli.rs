@@ -2241,3 +2241,114 @@ fn reduce_cli_json_and_errors() {
     );
     assert_clean_error(&["reduce", "--a", a_s, "--b", c_s, "--c", c_s], "B:");
 }
+
+#[test]
+fn norm_and_freqresp_cli_json() {
+    // G(s) = 1 / (s² + 2ζs + 1), ζ = 0.1: ‖G‖_∞ = 1/(2ζ√(1−ζ²)) at √(1 − 2ζ²), ‖G‖₂ = √(1/(4ζ)),
+    // G(j) = 1/(2ζ j)
+    let a = tmp(
+        "norm_a.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n-1\n1\n-0.2\n",
+    );
+    let b = tmp(
+        "norm_b.mtx",
+        b"%%MatrixMarket matrix array real general\n2 1\n0\n1\n",
+    );
+    let c = tmp(
+        "norm_c.mtx",
+        b"%%MatrixMarket matrix array real general\n1 2\n1\n0\n",
+    );
+    let d = tmp(
+        "norm_d.mtx",
+        b"%%MatrixMarket matrix array real general\n1 1\n0.5\n",
+    );
+    let (a_s, b_s, c_s, d_s) = (
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        c.to_str().unwrap(),
+        d.to_str().unwrap(),
+    );
+    let z: f64 = 0.1;
+    let (code, out, err) = run(&["norm", "--a", a_s, "--b", b_s, "--c", c_s, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let hinf = v["hinf"].as_f64().unwrap();
+    let exact = 1.0 / (2.0 * z * (1.0 - z * z).sqrt());
+    assert!((hinf - exact).abs() < 1e-9 * exact, "{hinf} vs {exact}");
+    let wp = v["peak_frequency"].as_f64().unwrap();
+    assert!((wp - (1.0 - 2.0 * z * z).sqrt()).abs() < 1e-4, "{wp}");
+    let upper = v["hinf_upper_bound"].as_f64().unwrap();
+    assert!(upper >= exact && upper <= exact * (1.0 + 1e-9));
+    let h2 = v["h2"].as_f64().unwrap();
+    assert!((h2 - (0.25 / z).sqrt()).abs() < 1e-12, "{h2}");
+    // with D ≠ 0 the H2 norm is infinite (null) and the H∞ norm moves
+    let (code, out, err) = run(&[
+        "norm", "--a", a_s, "--b", b_s, "--c", c_s, "--d", d_s, "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["h2"].is_null());
+    assert!(v["hinf"].as_f64().unwrap() > exact);
+    let (code, out, _) = run(&["norm", "--a", a_s, "--b", b_s, "--c", c_s]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("||G||_inf") && out.contains("||G||_2"),
+        "{out}"
+    );
+    // the response on 0.1, 1, 10: |G(j)| = 5 at phase −90°, and the SVG plot
+    let svg = std::env::temp_dir().join(format!("flexspace-fr-{}.svg", std::process::id()));
+    let (code, out, err) = run(&[
+        "freqresp",
+        "--a",
+        a_s,
+        "--b",
+        b_s,
+        "--c",
+        c_s,
+        "--from",
+        "0.1",
+        "--to",
+        "10",
+        "--points",
+        "3",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let pts = v["response"].as_array().unwrap();
+    assert_eq!(pts.len(), 3);
+    let mid = &pts[1];
+    assert!((mid["omega"].as_f64().unwrap() - 1.0).abs() < 1e-15);
+    assert!((mid["magnitude"].as_f64().unwrap() - 5.0).abs() < 1e-13);
+    assert!((mid["phase_deg"].as_f64().unwrap() + 90.0).abs() < 1e-11);
+    assert!((mid["singular_values"][0].as_f64().unwrap() - 5.0).abs() < 1e-13);
+    // at ω = 0.1: 1/(0.99 + 0.02 j)
+    let lo = pts[0]["magnitude"].as_f64().unwrap();
+    assert!(
+        (lo - 1.0 / (0.99f64 * 0.99 + 0.0004).sqrt()).abs() < 1e-14,
+        "{lo}"
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("sigma_1"));
+    let _ = std::fs::remove_file(&svg);
+    // errors: an unstable A for the norm, B of the wrong shape
+    let unstable = tmp(
+        "norm_unstable.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0\n-1\n1\n0.2\n",
+    );
+    assert_clean_error(
+        &[
+            "norm",
+            "--a",
+            unstable.to_str().unwrap(),
+            "--b",
+            b_s,
+            "--c",
+            c_s,
+        ],
+        "not stable",
+    );
+    assert_clean_error(&["freqresp", "--a", a_s, "--b", c_s, "--c", c_s], "B:");
+}

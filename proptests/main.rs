@@ -24,6 +24,7 @@ mod matrix_market;
 mod modal;
 mod modal_files;
 mod model;
+mod norms;
 mod orbit;
 mod place;
 mod riccati;

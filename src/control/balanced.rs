@@ -14,7 +14,8 @@
 //! r states of largest σ: with `RᵀS = UΣVᵀ`, `T = S V_r Σ_r^{-1/2}`, `T⁺ = Σ_r^{-1/2} U_rᵀ Rᵀ`,
 //! the reduced model is `(T⁺AT, T⁺B, CT, D)`; singular perturbation (Liu & Anderson 1989) sets
 //! the derivatives of the discarded states of the balanced minimal realisation to zero instead,
-//! which keeps the steady-state gain `G(0)`. Both are stable when `σ_r > σ_{r+1}`, and both
+//! which keeps the steady-state gain `G(0)` of that realisation (of the model itself up to the
+//! bound of the states beyond it, whose σ the Gramians do not resolve). Both are stable when `σ_r > σ_{r+1}`, and both
 //! obey `‖G − G_r‖_∞ ≤ 2 Σ_{i>r} σᵢ` (Enns 1984, Glover 1984), which the outcome returns.
 
 use faer::{Mat, MatRef, Side};
@@ -78,7 +79,10 @@ pub enum ReductionMethod {
 #[non_exhaustive]
 pub struct ReductionOptions {
     /// The reduced order; `None` means the smallest order whose error bound
-    /// `2 Σ_{i>r} σᵢ` is at most `tol · σ₁` (and at least 1).
+    /// `2 Σ_{i>r} σᵢ` is at most `tol · σ₁` and that does not split a cluster of nearly equal
+    /// σ (or, when none within the numerically minimal order meets `tol`, that order: the
+    /// outcome's `error_bound` then exceeds `tol · σ₁`). An order given here must not split
+    /// a cluster either ([`ControlError::OrderSplitsCluster`]).
     pub order: Option<usize>,
     /// The relative error bound used when `order` is `None`. Default 10⁻⁶.
     pub tol: f64,
@@ -135,11 +139,14 @@ fn resolved(n: usize) -> f64 {
     (n as f64 * f64::EPSILON).sqrt()
 }
 
-/// The checks shared by [`gramians`] and [`balanced_reduction`]: shapes and finite entries. Returns (n, m, p).
-fn check(
+/// The checks shared by the model kernels ([`gramians`], [`balanced_reduction`], the norms):
+/// shapes (A square n ≥ 1, B n × m, C p × n, m, p ≥ 1, D p × m when given) and finite entries.
+/// Returns (n, m, p).
+pub(crate) fn check_model(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
+    d: Option<MatRef<'_, f64>>,
 ) -> Result<(usize, usize, usize), ControlError> {
     let n = a.nrows();
     let shape = |what: &'static str, expected: String, r: usize, k: usize| ControlError::Shape {
@@ -161,18 +168,36 @@ fn check(
     if c.ncols() != n || c.nrows() == 0 {
         return Err(shape("C", format!("p x {n}, p >= 1"), c.nrows(), c.ncols()));
     }
+    let (m, p) = (b.ncols(), c.nrows());
+    if let Some(d) = d {
+        if d.nrows() != p || d.ncols() != m {
+            return Err(shape(
+                "D",
+                format!("{p} x {m} (outputs x inputs)"),
+                d.nrows(),
+                d.ncols(),
+            ));
+        }
+    }
     check_finite(a, "A")?;
     check_finite(b, "B")?;
     check_finite(c, "C")?;
-    Ok((n, b.ncols(), c.nrows()))
+    if let Some(d) = d {
+        check_finite(d, "D")?;
+    }
+    Ok((n, m, p))
 }
 
 /// A stable by its spectrum, or [`ControlError::NotStable`].
 fn spectrum_stable(a: MatRef<'_, f64>) -> Result<StabilityEvidence, ControlError> {
-    let max_re = dense_eigenvalues(a)?
-        .iter()
-        .map(|z| z.re)
-        .fold(f64::NEG_INFINITY, f64::max);
+    stable_by_eigenvalues(&dense_eigenvalues(a)?)
+}
+
+/// Stability read from the eigenvalues of A, or [`ControlError::NotStable`].
+pub(crate) fn stable_by_eigenvalues(
+    poles: &[faer::c64],
+) -> Result<StabilityEvidence, ControlError> {
+    let max_re = poles.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
     if max_re < 0.0 {
         Ok(StabilityEvidence::Spectrum {
             max_real_part: max_re,
@@ -189,10 +214,9 @@ fn square_root(w: &Mat<f64>) -> Result<Mat<f64>, ControlError> {
     let sym = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (w[(i, j)] + w[(j, i)]));
     let eig = sym
         .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| ControlError::NoConvergence {
+        .map_err(|_| LinalgError::NoConvergence {
             what: "Gramian eigendecomposition",
-            iterations: 0,
-            last: f64::NAN,
+            block: None,
         })?;
     let mut s = eig.U().to_owned();
     for j in 0..n {
@@ -236,11 +260,11 @@ struct Factors {
     stability: StabilityEvidence,
 }
 
-fn factors(
+/// The controllability Gramian's Lyapunov solve and the evidence that A is stable.
+pub(crate) fn controllability_gramian(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
-    c: MatRef<'_, f64>,
-) -> Result<Factors, ControlError> {
+) -> Result<(MatrixEquationOutcome, StabilityEvidence), ControlError> {
     // A W_c + W_c Aᵀ + BBᵀ = 0 is the library's AᵀX + XA + Q = 0 with Aᵀ in place of A; its
     // sign route certifies A stable, a Schur route leaves the spectrum to be checked (and an
     // unstable A may fail the solve itself: the spectrum then says why)
@@ -255,6 +279,15 @@ fn factors(
         MatrixEquationRoute::Sign { iterations } => StabilityEvidence::SignFunction { iterations },
         _ => spectrum_stable(a)?,
     };
+    Ok((wc, stability))
+}
+
+fn factors(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+) -> Result<Factors, ControlError> {
+    let (wc, stability) = controllability_gramian(a, b)?;
     let wo = lyapunov_sign_first(a, (c.transpose() * c).as_ref())?;
     let (s, r) = (square_root(&wc.x)?, square_root(&wo.x)?);
     let rs = r.transpose() * &s;
@@ -306,7 +339,7 @@ pub fn gramians(
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
 ) -> Result<Gramians, ControlError> {
-    check(a, b, c)?;
+    check_model(a, b, c, None)?;
     let f = factors(a, b, c)?;
     Ok(Gramians {
         hankel_singular_values: f.svd.s.clone(),
@@ -356,34 +389,34 @@ pub fn balanced_reduction(
     d: MatRef<'_, f64>,
     opts: &ReductionOptions,
 ) -> Result<ReductionOutcome, ControlError> {
-    let (n, m, p) = check(a, b, c)?;
-    if d.nrows() != p || d.ncols() != m {
-        return Err(ControlError::Shape {
-            what: "D",
-            expected: format!("{p} x {m} (outputs x inputs)"),
-            found: format!("{} x {}", d.nrows(), d.ncols()),
-        });
-    }
-    check_finite(d, "D")?;
-    if !(opts.tol > 0.0 && opts.tol < 1.0) {
-        return Err(ControlError::Shape {
-            what: "reduction tolerance",
-            expected: "a value in (0, 1)".into(),
-            found: format!("{}", opts.tol),
-        });
+    let (n, _, _) = check_model(a, b, c, Some(d))?;
+    if opts.order.is_none() && !(opts.tol > 0.0 && opts.tol < 1.0) {
+        return Err(LinalgError::BadTolerance {
+            what: "reduction tolerance (in (0, 1))",
+            value: opts.tol,
+        }
+        .into());
     }
     let f = factors(a, b, c)?;
     let sigma = f.svd.s.clone();
     let top = sigma[0];
+    if top <= 0.0 || top.is_nan() {
+        return Err(ControlError::ZeroModel);
+    }
     // σ at or below √(nε) σ₁ are not resolved by the Gramians (accuracy in the doc of
     // `gramians`): no state of theirs can be balanced
     let numerical_order = sigma.iter().filter(|&&s| s > resolved(n) * top).count();
     let tail = |r: usize| 2.0 * sigma[r..].iter().sum::<f64>();
+    // a clean split: the last kept σ and the first discarded one apart by more than √ε σ
+    // (nearly equal σ — the pairs of lightly damped modes — go together or not at all)
+    let splits = |r: usize| {
+        r >= numerical_order || sigma[r - 1] - sigma[r] > f64::EPSILON.sqrt() * sigma[r - 1]
+    };
     let order = match opts.order {
         Some(r) => r,
-        None => (1..=numerical_order.max(1))
-            .find(|&r| tail(r) <= opts.tol * top)
-            .unwrap_or(numerical_order.max(1)),
+        None => (1..=numerical_order)
+            .find(|&r| tail(r) <= opts.tol * top && splits(r))
+            .unwrap_or(numerical_order),
     };
     if order == 0 || order > numerical_order {
         return Err(ControlError::Shape {
@@ -392,6 +425,13 @@ pub fn balanced_reduction(
                 "1 to {numerical_order} (the Hankel singular values above sqrt(n eps) sigma_1)"
             ),
             found: format!("{order}"),
+        });
+    }
+    if !splits(order) {
+        return Err(ControlError::OrderSplitsCluster {
+            order,
+            kept: sigma[order - 1],
+            discarded: sigma[order],
         });
     }
     // the projection onto the k largest σ: T = S V_k Σ_k^{-1/2}, T⁺ = Σ_k^{-1/2} U_kᵀ Rᵀ
@@ -423,6 +463,14 @@ pub fn balanced_reduction(
         ReductionMethod::Truncation => (ab, bb, cb, d.to_owned()),
         ReductionMethod::SingularPerturbation => singular_perturbation(&ab, &bb, &cb, d, order)?,
     };
+    for (m, what) in [
+        (&ar, "reduced A"),
+        (&br, "reduced B"),
+        (&cr, "reduced C"),
+        (&dr, "reduced D"),
+    ] {
+        crate::linalg::finite_result(m.as_ref(), what)?;
+    }
     Ok(ReductionOutcome {
         a: ar,
         b: br,
@@ -462,13 +510,20 @@ fn singular_perturbation(
     let (c1, c2) = (c.subcols(0, r), c.subcols(r, q));
     let lu = a22.partial_piv_lu();
     // A₂₂ is stable (a principal block of a balanced stable realisation with σ_r > σ_{r+1}),
-    // so nonsingular; a pivot at rounding level means the σ split is not clean
+    // so nonsingular; a pivot at rounding level (q ε ‖A₂₂‖_max) means it is not, numerically
+    let u = lu.U();
+    let big = a22.norm_max();
+    let small = (0..q)
+        .map(|i| u[(i, i)].abs())
+        .fold(f64::INFINITY, f64::min);
     let x21 = lu.solve(a21);
     let x2 = lu.solve(b2);
-    if x21
-        .col_iter()
-        .chain(x2.col_iter())
-        .any(|col| col.iter().any(|v| !v.is_finite()))
+    if small <= q as f64 * f64::EPSILON * big
+        || small.is_nan()
+        || x21
+            .col_iter()
+            .chain(x2.col_iter())
+            .any(|col| col.iter().any(|v| !v.is_finite()))
     {
         return Err(crate::linalg::LinalgError::Singular {
             what: "the discarded block A22 of the singular perturbation",

@@ -18,6 +18,7 @@ mod dare;
 pub mod darex;
 mod lqr;
 mod modal;
+mod norms;
 mod pbh;
 mod place;
 mod riccati;
@@ -40,6 +41,10 @@ pub use modal::{
     state_feedback_decoupling, ClosedLoopMatrices, CoordinateDecouplingOutcome, ModalCluster,
     ModalControllabilityOptions, ModalControllabilityOutcome, ModalDecouplingOutcome, ModalModel,
     ModeTarget, SpilloverOutcome, SpilloverPole,
+};
+pub use norms::{
+    frequency_response, h2_norm, hinf_norm, FrequencyResponse, H2Outcome, HinfOptions, HinfOutcome,
+    IMAGINARY_AXIS,
 };
 pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,
@@ -220,6 +225,21 @@ pub enum ControlError {
     InitialGainNotStabilizing {
         /// The largest real part.
         max_re: f64,
+    },
+    /// Every Hankel singular value is zero (B or C zero, or no input reaches a state any
+    /// output sees): there is nothing to reduce.
+    #[error("every Hankel singular value is 0 (no state is both reached by an input and seen by an output): the transfer function is D alone, nothing to reduce")]
+    ZeroModel,
+    /// The requested reduced order separates two nearly equal Hankel singular values: the
+    /// stability of the reduced model and the error bound need `σ_r > σ_{r+1}`.
+    #[error("reduced order {order} splits the Hankel singular values {kept:e} (kept) and {discarded:e} (discarded), equal to sqrt(eps): keep both or neither (a lightly damped mode's pair)")]
+    OrderSplitsCluster {
+        /// The order requested.
+        order: usize,
+        /// The last σ kept.
+        kept: f64,
+        /// The first σ discarded.
+        discarded: f64,
     },
     /// A has an eigenvalue in the closed right half-plane: the Gramians (integrals over all
     /// time) do not exist.

@@ -30,7 +30,7 @@ pub use lyapunov::{
     lyapunov, lyapunov_with, LyapunovMethod, LyapunovOptions, SIGN_ACCEPT, SIGN_MIN_ORDER,
 };
 pub use rank::{numerical_rank, RankOutcome, RankTolerance};
-pub(crate) use real_schur::{block_eigenvalues, reorder_schur};
+pub(crate) use real_schur::{block_eigenvalues, hessenberg_in_place, reorder_schur};
 pub use real_schur::{real_schur, RealSchur, SchurOptions};
 pub use stein::{stein, SteinOutcome, SteinRoute};
 pub use svd::{SvdCheck, SvdRoute};

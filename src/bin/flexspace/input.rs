@@ -17,6 +17,38 @@ use crate::output::{usage, CliError};
 /// one core, so the request is refused up front.
 pub const MAX_DENSE_ORDER: usize = 4000;
 
+/// The state-space model (A, B, C and an optional D) of the model commands (`reduce`, `norm`,
+/// `freqresp`), as Matrix Market files.
+#[derive(clap::Args)]
+pub struct ModelFiles {
+    /// The state matrix A (Matrix Market, n x n).
+    #[arg(long)]
+    pub a: PathBuf,
+    /// The input matrix B (Matrix Market, n x m).
+    #[arg(long)]
+    pub b: PathBuf,
+    /// The output matrix C (Matrix Market, p x n).
+    #[arg(long)]
+    pub c: PathBuf,
+    /// The feedthrough D (Matrix Market, p x m; zero when absent).
+    #[arg(long)]
+    pub d: Option<PathBuf>,
+}
+
+impl ModelFiles {
+    /// (A, B, C, D), D zero when its file is absent; the shapes are the kernels' to check.
+    pub fn read(&self) -> Result<[faer::Mat<f64>; 4], CliError> {
+        let a = read_dense_square(&self.a)?;
+        let b = read_dense(&self.b)?;
+        let c = read_dense(&self.c)?;
+        let d = match &self.d {
+            Some(p) => read_dense(p)?,
+            None => faer::Mat::zeros(c.nrows(), b.ncols()),
+        };
+        Ok([a, b, c, d])
+    }
+}
+
 /// The whole text of a file.
 pub fn read_text(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))

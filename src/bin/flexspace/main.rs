@@ -60,6 +60,12 @@ enum Command {
     /// truncation or singular perturbation, with the bound ||G - G_r||_inf <= 2 sum of the
     /// discarded Hankel singular values.
     Reduce(reduce::Args),
+    /// The H-infinity norm (level-set iteration on the Hamiltonian, with the peak frequency)
+    /// and the H2 norm (from the controllability Gramian) of a stable (A, B, C, D).
+    Norm(norm::Args),
+    /// The frequency response G(jw) = C (jwI - A)^-1 B + D on a logarithmic grid (Hessenberg
+    /// solves, Laub's method): singular values, magnitude and phase, an SVG plot.
+    Freqresp(freqresp::Args),
     /// The real Schur form A = U T U^T (blocked Hessenberg reduction, multishift QR), with
     /// its backward error.
     Schur(schur::Args),
@@ -109,6 +115,8 @@ fn run(command: Command, out: &mut String) -> Result<ExitCode, output::CliError>
         Command::Lqr(a) => lqr::run(a, out),
         Command::Lyapunov(a) => lyapunov::run(a, out),
         Command::Reduce(a) => reduce::run(a, out),
+        Command::Norm(a) => norm::run(a, out),
+        Command::Freqresp(a) => freqresp::run(a, out),
         Command::Schur(a) => schur::run(a, out),
         Command::Sylvester(a) => sylvester::run(a, out),
         Command::Place(a) => place::run(a, out),

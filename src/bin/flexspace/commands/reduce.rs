@@ -2,7 +2,6 @@
 //! the Hankel singular values of a stable model and a reduced model by balanced truncation or
 //! singular perturbation, with the error bound `‖G − G_r‖_∞ ≤ 2 Σ_{i>r} σᵢ`.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -10,29 +9,19 @@ use flexspace::control::{ReductionMethod, ReductionOptions};
 use serde::Serialize;
 
 use super::lqr::Timings;
-use crate::input::{read_dense, read_dense_square};
+use crate::input::ModelFiles;
 use crate::outln;
 use crate::output::{ms, rows, CliError};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The state matrix A (Matrix Market, n x n, stable).
-    #[arg(long)]
-    a: PathBuf,
-    /// The input matrix B (Matrix Market, n x m).
-    #[arg(long)]
-    b: PathBuf,
-    /// The output matrix C (Matrix Market, p x n).
-    #[arg(long)]
-    c: PathBuf,
-    /// The feedthrough D (Matrix Market, p x m; zero when absent).
-    #[arg(long)]
-    d: Option<PathBuf>,
+    #[command(flatten)]
+    model: ModelFiles,
     /// The reduced order (default: the smallest whose error bound is within --tol).
     #[arg(long)]
     order: Option<usize>,
     /// The error bound 2 sum_{i>r} sigma_i relative to sigma_1 that chooses the order.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = 1e-6, conflicts_with = "order")]
     tol: f64,
     /// truncation (exact at high frequency) or spa, singular perturbation (exact at zero
     /// frequency).
@@ -58,7 +47,7 @@ struct Summary {
     n: usize,
     /// The reduced order.
     order: usize,
-    /// `"truncation"` or `"singular perturbation"`.
+    /// `"balanced truncation"` or `"singular perturbation"`.
     method: &'static str,
     /// The Hankel singular values, non-increasing.
     hankel_singular_values: Vec<f64>,
@@ -102,23 +91,13 @@ fn print(out: &mut String, s: &Summary) {
         outln!(out, "  {i:>4}  {v:.6e}  {kept}");
     }
     for (name, m) in [("A_r", &s.a), ("B_r", &s.b), ("C_r", &s.c), ("D_r", &s.d)] {
-        outln!(out, "{name} =");
-        for row in m {
-            let line: Vec<String> = row.iter().map(|v| format!("{v:>13.6e}")).collect();
-            outln!(out, "  {}", line.join(" "));
-        }
+        crate::output::print_matrix(out, name, &Some(m.clone()), &None);
     }
 }
 
 pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let t0 = Instant::now();
-    let a = read_dense_square(&args.a)?;
-    let b = read_dense(&args.b)?;
-    let c = read_dense(&args.c)?;
-    let d = match &args.d {
-        Some(p) => read_dense(p)?,
-        None => faer::Mat::zeros(c.nrows(), b.ncols()),
-    };
+    let [a, b, c, d] = args.model.read()?;
     let read = ms(t0);
     let t1 = Instant::now();
     let mut opts = ReductionOptions::default();

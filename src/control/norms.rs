@@ -1,0 +1,571 @@
+//! The frequency response `G(jω) = C (jωI − A)⁻¹ B + D` of a state-space model and its system
+//! norms: H2 from a Gramian, H∞ by the level-set iteration on the Hamiltonian's imaginary
+//! eigenvalues.
+//!
+//! **Frequency response** (Laub 1981; SLICOT TB05AD): A is reduced once to Hessenberg form
+//! `A = U H Uᵀ` (O(n³)), B and C carried along (`Uᵀ B`, `C U`); each frequency is then one
+//! complex Hessenberg solve `(jωI − H) X = UᵀB` by Gaussian elimination with adjacent-row
+//! pivoting — O(n²) for the elimination and O(n² m) for the m right-hand sides, against
+//! O(n³) for a dense solve.
+//!
+//! **H∞ norm** (Boyd & Balakrishnan 1990, Bruinsma & Steinbuch 1990): for γ above `σ_max(D)`,
+//! γ is a singular value of `G(jω)` exactly when `jω` is an eigenvalue of the Hamiltonian
+//!
+//! ```text
+//! H(γ) = [ A − B R⁻¹ Dᵀ C      −γ B R⁻¹ Bᵀ       ]     R = DᵀD − γ² I,
+//!        [ γ Cᵀ S⁻¹ C          −Aᵀ + Cᵀ D R⁻¹ Bᵀ ]     S = DDᵀ − γ² I.
+//! ```
+//!
+//! Starting from a lower bound (`σ_max` of D, of `G(0)` and of G at the poles' moduli), each
+//! step tests the level `γ = (1 + 2 tol) γ_lb`: no imaginary eigenvalue means `‖G‖_∞ < γ`
+//! (the upper bound); otherwise the midpoints of the imaginary eigenvalues' frequencies are
+//! where `σ_max(G(jω)) > γ`, and the largest σ there is the new lower bound. The iteration
+//! converges quadratically (Boyd & Balakrishnan), typically in 2–5 steps, each one
+//! eigenvalue problem of order 2n (O(n³)).
+//!
+//! **H2 norm**: `‖G‖₂² = tr(C W_c Cᵀ)`, `W_c` the controllability Gramian (one Lyapunov
+//! solve), finite only for a strictly proper model (D = 0).
+//!
+//! References: A. J. Laub, "Efficient multivariable frequency response computations", IEEE
+//! TAC 26 (1981) 407–408; S. Boyd, V. Balakrishnan, "A regularity result for the singular
+//! values of a transfer matrix and a quadratically convergent algorithm for computing its
+//! L∞-norm", Systems & Control Letters 15 (1990) 1–7; N. A. Bruinsma, M. Steinbuch, "A fast
+//! algorithm to compute the H∞-norm of a transfer function matrix", Systems & Control
+//! Letters 14 (1990) 287–293.
+
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat, MatRef, Par};
+use serde::Serialize;
+
+use super::balanced::{check_model, stable_by_eigenvalues, StabilityEvidence};
+use super::ControlError;
+use crate::linalg::{dense_eigenvalues, LinalgError};
+
+/// `G(jω)` at a list of frequencies, with the evidence of the solves.
+#[derive(Clone, Debug)]
+pub struct FrequencyResponse {
+    /// The frequencies ω (rad per unit time), as given.
+    pub omegas: Vec<f64>,
+    /// `G(jω)` for each ω (p × m).
+    pub values: Vec<Mat<c64>>,
+    /// The smallest pivot of the Hessenberg solves relative to `‖A‖_F` (`|re| + |im|`, as
+    /// LAPACK): how close a `jω` came to an eigenvalue of A (small: the response there is
+    /// large and its relative accuracy about ε over this figure).
+    pub min_relative_pivot: f64,
+}
+
+/// A in Hessenberg form with B and C carried along: the state of Laub's method.
+pub(crate) struct HessenbergModel {
+    /// H = Uᵀ A U, upper Hessenberg.
+    h: Mat<f64>,
+    /// Uᵀ B.
+    b: Mat<f64>,
+    /// C U.
+    c: Mat<f64>,
+    d: Mat<f64>,
+    /// ‖A‖_F (at least the smallest positive number).
+    scale: f64,
+}
+
+impl HessenbergModel {
+    pub(crate) fn new(
+        a: MatRef<'_, f64>,
+        b: MatRef<'_, f64>,
+        c: MatRef<'_, f64>,
+        d: MatRef<'_, f64>,
+    ) -> Self {
+        let n = a.nrows();
+        let mut h = a.to_owned();
+        let mut u = Mat::<f64>::identity(n, n);
+        crate::linalg::hessenberg_in_place(&mut h, &mut u, Par::Seq);
+        HessenbergModel {
+            b: u.transpose() * b,
+            c: c * &u,
+            d: d.to_owned(),
+            scale: a.norm_l2().max(f64::MIN_POSITIVE),
+            h,
+        }
+    }
+
+    /// `G(jω)` and the smallest pivot of its solve (absolute).
+    pub(crate) fn eval(&self, omega: f64) -> Result<(Mat<c64>, f64), LinalgError> {
+        let (n, m, p) = (self.h.nrows(), self.b.ncols(), self.c.nrows());
+        // row-major copies: M = jωI − H, R = UᵀB (real and imaginary parts apart)
+        let mut mr = vec![0.0; n * n];
+        let mut mi = vec![0.0; n * n];
+        for i in 0..n {
+            for j in i.saturating_sub(1)..n {
+                mr[i * n + j] = -self.h[(i, j)];
+            }
+            mi[i * n + i] = omega;
+        }
+        let mut xr = vec![0.0; n * m];
+        let mut xi = vec![0.0; n * m];
+        for i in 0..n {
+            for k in 0..m {
+                xr[i * m + k] = self.b[(i, k)];
+            }
+        }
+        let piv = hessenberg_solve(n, m, &mut mr, &mut mi, &mut xr, &mut xi)?;
+        let g = Mat::<c64>::from_fn(p, m, |i, k| {
+            let (mut re, mut im) = (self.d[(i, k)], 0.0);
+            for l in 0..n {
+                let cl = self.c[(i, l)];
+                re += cl * xr[l * m + k];
+                im += cl * xi[l * m + k];
+            }
+            c64::new(re, im)
+        });
+        Ok((g, piv))
+    }
+}
+
+/// `M X = R` in place for an upper Hessenberg complex M (row-major n × n, real and imaginary
+/// parts apart) and R (row-major n × k): Gaussian elimination with adjacent-row partial
+/// pivoting, then back substitution. Returns the smallest pivot `|re| + |im|`.
+fn hessenberg_solve(
+    n: usize,
+    k: usize,
+    mr: &mut [f64],
+    mi: &mut [f64],
+    xr: &mut [f64],
+    xi: &mut [f64],
+) -> Result<f64, LinalgError> {
+    let singular = LinalgError::Singular {
+        what: "frequency response: jw is an eigenvalue of A (a pole on the imaginary axis)",
+    };
+    let abs1 = |re: f64, im: f64| re.abs() + im.abs();
+    let mut min_piv = f64::INFINITY;
+    for r in 0..n.saturating_sub(1) {
+        let (d, s) = (r * n + r, (r + 1) * n + r);
+        if abs1(mr[s], mi[s]) > abs1(mr[d], mi[d]) {
+            for a in [&mut *mr, &mut *mi] {
+                let (top, bottom) = a.split_at_mut((r + 1) * n);
+                top[r * n + r..(r + 1) * n].swap_with_slice(&mut bottom[r..n]);
+            }
+            for x in [&mut *xr, &mut *xi] {
+                let (top, bottom) = x.split_at_mut((r + 1) * k);
+                top[r * k..].swap_with_slice(&mut bottom[..k]);
+            }
+        }
+        let piv = c64::new(mr[d], mi[d]);
+        if abs1(piv.re, piv.im) == 0.0 {
+            return Err(singular);
+        }
+        min_piv = min_piv.min(abs1(piv.re, piv.im));
+        let l = c64::new(mr[s], mi[s]) / piv;
+        for a in [
+            (&mut *mr, &mut *mi, n, r + 1, n - r - 1),
+            (&mut *xr, &mut *xi, k, 0, k),
+        ] {
+            let (ar, ai, stride, from, len) = a;
+            let (tr, br) = ar.split_at_mut((r + 1) * stride);
+            let (ti, bi) = ai.split_at_mut((r + 1) * stride);
+            let (pr, pi) = (
+                &tr[r * stride + from..r * stride + from + len],
+                &ti[r * stride + from..r * stride + from + len],
+            );
+            for (((yr, yi), &u), &v) in br[from..from + len]
+                .iter_mut()
+                .zip(bi[from..from + len].iter_mut())
+                .zip(pr)
+                .zip(pi)
+            {
+                *yr -= l.re * u - l.im * v;
+                *yi -= l.re * v + l.im * u;
+            }
+        }
+    }
+    for i in (0..n).rev() {
+        let dd = c64::new(mr[i * n + i], mi[i * n + i]);
+        if abs1(dd.re, dd.im) == 0.0 {
+            return Err(singular);
+        }
+        min_piv = min_piv.min(abs1(dd.re, dd.im));
+        let inv = dd.inv();
+        let (done_r, rest_r) = xr.split_at_mut((i + 1) * k);
+        let (done_i, rest_i) = xi.split_at_mut((i + 1) * k);
+        let (rowr, rowi) = (&mut done_r[i * k..], &mut done_i[i * k..]);
+        for j in i + 1..n {
+            let (hr, hi) = (mr[i * n + j], mi[i * n + j]);
+            if hr == 0.0 && hi == 0.0 {
+                continue;
+            }
+            let (sr, si) = (
+                &rest_r[(j - i - 1) * k..(j - i) * k],
+                &rest_i[(j - i - 1) * k..(j - i) * k],
+            );
+            for (((yr, yi), &u), &v) in rowr.iter_mut().zip(rowi.iter_mut()).zip(sr).zip(si) {
+                *yr -= hr * u - hi * v;
+                *yi -= hr * v + hi * u;
+            }
+        }
+        for (yr, yi) in rowr.iter_mut().zip(rowi.iter_mut()) {
+            let z = c64::new(*yr, *yi) * inv;
+            *yr = z.re;
+            *yi = z.im;
+        }
+    }
+    Ok(min_piv)
+}
+
+/// The frequency response `G(jω) = C (jωI − A)⁻¹ B + D` at the frequencies `omegas`.
+///
+/// # Algorithm
+/// Laub's method (module doc): one Hessenberg reduction of A (about (10/3 + 4/3) n³ flops),
+/// then per frequency one complex Hessenberg elimination (O(n²)) and the solve of its m
+/// right-hand sides (O(n² m)) and the product with C (O(n m p)). A need not be stable.
+///
+/// # Accuracy
+/// Backward stable per frequency (the Hessenberg reduction and the pivoted elimination):
+/// `G(jω)` is accurate to about `ε ‖A‖ / pivot` relative, the figure
+/// [`FrequencyResponse::min_relative_pivot`] reports.
+///
+/// # Errors
+/// Shapes (A square n ≥ 1, B n × m, C p × n, D p × m), non-finite entries or frequencies,
+/// [`LinalgError::Singular`] when a `jω` is an eigenvalue of A (to rounding: an exactly zero
+/// pivot).
+///
+/// # Example
+/// ```
+/// use faer::Mat;
+/// // G(s) = 1/(s + 1): |G(j)| = 1/√2
+/// let a = Mat::<f64>::from_fn(1, 1, |_, _| -1.0);
+/// let one = Mat::<f64>::from_fn(1, 1, |_, _| 1.0);
+/// let zero = Mat::<f64>::zeros(1, 1);
+/// let g = flexspace::control::frequency_response(
+///     a.as_ref(), one.as_ref(), one.as_ref(), zero.as_ref(), &[1.0])?;
+/// assert!((g.values[0][(0, 0)].norm() - 0.5f64.sqrt()).abs() < 1e-15);
+/// # Ok::<(), flexspace::control::ControlError>(())
+/// ```
+pub fn frequency_response(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+    omegas: &[f64],
+) -> Result<FrequencyResponse, ControlError> {
+    check_model(a, b, c, Some(d))?;
+    if let Some((i, &w)) = omegas.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+        return Err(LinalgError::NonFinite {
+            what: "frequency list",
+            row: i,
+            col: 0,
+            value: w,
+        }
+        .into());
+    }
+    let model = HessenbergModel::new(a, b, c, d);
+    let mut values = Vec::with_capacity(omegas.len());
+    let mut min_piv = f64::INFINITY;
+    for &w in omegas {
+        let (g, piv) = model.eval(w)?;
+        values.push(g);
+        min_piv = min_piv.min(piv);
+    }
+    Ok(FrequencyResponse {
+        omegas: omegas.to_vec(),
+        values,
+        min_relative_pivot: min_piv / model.scale,
+    })
+}
+
+/// The largest singular value of a complex matrix.
+pub(crate) fn sigma_max(g: &Mat<c64>) -> Result<f64, LinalgError> {
+    if g.nrows() == 0 || g.ncols() == 0 {
+        return Ok(0.0);
+    }
+    let s = g
+        .singular_values()
+        .map_err(|_| LinalgError::NoConvergence {
+            what: "singular values of G(jw)",
+            block: None,
+        })?;
+    Ok(s.iter().copied().fold(0.0, f64::max))
+}
+
+/// Options of [`hinf_norm`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct HinfOptions {
+    /// The relative gap between the bounds at which the iteration stops: the outcome's
+    /// `upper_bound ≤ (1 + 2 tol) norm`. Default 10⁻¹⁰.
+    pub tol: f64,
+    /// The most level tests. Default 50.
+    pub max_iterations: usize,
+}
+
+impl Default for HinfOptions {
+    fn default() -> Self {
+        HinfOptions {
+            tol: 1e-10,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// The H∞ norm of a stable model and its evidence.
+#[derive(Clone, Debug, Serialize)]
+pub struct HinfOutcome {
+    /// `‖G‖_∞`: the largest `σ_max(G(jω))` found, attained at `peak_frequency` (a lower bound
+    /// that is a value of the function).
+    pub norm: f64,
+    /// The frequency of the peak (rad per unit time; `f64::INFINITY` when the peak is
+    /// `σ_max(D)` at infinite frequency).
+    pub peak_frequency: f64,
+    /// A level γ with no imaginary eigenvalue of `H(γ)`, so `‖G‖_∞ < γ`; `None` when the last
+    /// level still showed eigenvalues near the imaginary axis whose midpoints raised nothing
+    /// (they were rounding of eigenvalues off the axis).
+    pub upper_bound: Option<f64>,
+    /// Level tests (Hamiltonian eigenvalue problems) taken.
+    pub iterations: usize,
+    /// At the last level, the smallest `|Re λ| / ‖H‖_F` over the eigenvalues read as off the
+    /// imaginary axis: how clear the last test was (the threshold is [`IMAGINARY_AXIS`]).
+    pub last_level_margin: f64,
+    /// The eigenvalues of A show it stable.
+    pub stability: StabilityEvidence,
+}
+
+/// An eigenvalue λ of `H(γ)` is read as imaginary when `|Re λ| ≤ IMAGINARY_AXIS · ‖H‖_F`:
+/// above the rounding of a well-conditioned eigenvalue (ε‖H‖) by far, below the real parts
+/// of the eigenvalues of lightly damped models at levels away from their peaks. An eigenvalue
+/// read wrongly as imaginary only costs a function evaluation (its midpoints raise nothing);
+/// one read wrongly as off the axis is a near double root, whose peak exceeds the level by a
+/// second-order amount.
+pub const IMAGINARY_AXIS: f64 = 1e-8;
+
+/// The Hamiltonian `H(γ)` of the module doc.
+fn hamiltonian(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+    gamma: f64,
+) -> Result<Mat<f64>, ControlError> {
+    let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
+    let g2 = gamma * gamma;
+    let r = Mat::<f64>::from_fn(m, m, |i, j| {
+        (d.transpose() * d)[(i, j)] - if i == j { g2 } else { 0.0 }
+    });
+    let s = Mat::<f64>::from_fn(p, p, |i, j| {
+        (d * d.transpose())[(i, j)] - if i == j { g2 } else { 0.0 }
+    });
+    // R, S negative definite for γ > σ_max(D): R⁻¹ [Dᵀ C, Bᵀ] and S⁻¹ C by LU
+    let rl = r.partial_piv_lu();
+    let sl = s.partial_piv_lu();
+    let rdc = rl.solve(d.transpose() * c);
+    let rbt = rl.solve(b.transpose());
+    let sc = sl.solve(c);
+    let h11 = a - b * &rdc;
+    let h12 = (b * &rbt) * (-gamma);
+    let h21 = (c.transpose() * &sc) * gamma;
+    let h22 = -a.transpose() + c.transpose() * d * &rbt;
+    let h = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => h11[(i, j)],
+        (true, false) => h12[(i, j - n)],
+        (false, true) => h21[(i - n, j)],
+        (false, false) => h22[(i - n, j - n)],
+    });
+    crate::linalg::finite_result(h.as_ref(), "Hamiltonian of the H-infinity level test")?;
+    Ok(h)
+}
+
+/// The H∞ norm `‖G‖_∞ = sup_ω σ_max(G(jω))` of the stable model (A, B, C, D), with the peak
+/// frequency.
+///
+/// # Algorithm
+/// The level-set iteration of Boyd–Balakrishnan and Bruinsma–Steinbuch (module doc): the
+/// eigenvalues of A (stability, and the poles' moduli as starting frequencies), then per
+/// level the eigenvalues of the 2n × 2n Hamiltonian (faer's dense eigensolver, about
+/// 10 (2n)³ flops) and `G` at the midpoints by [`frequency_response`]'s Hessenberg solves.
+/// O(n³) per level, quadratic convergence.
+///
+/// # Accuracy
+/// `norm` is a value of `σ_max(G(jω))`, computed to about ε relative; it is below the true
+/// norm by at most the stopping gap `2 tol` plus the eigensolver's reading of the axis (a
+/// peak is missed only when it exceeds the level by a second-order amount, [`IMAGINARY_AXIS`]).
+/// The Hamiltonian's structure is not preserved (SLICOT AB13DD uses a symplectic URV
+/// method, MB03XD): eigenvalues near the axis carry errors up to `√ε ‖H‖`, which this
+/// threshold absorbs.
+///
+/// # Errors
+/// Shapes, non-finite entries, [`ControlError::NotStable`] (the norm is infinite or the
+/// model's L∞ norm is not its H∞ norm), a tolerance not in (0, 0.1), the iteration limit
+/// ([`ControlError::NoConvergence`]), an eigensolver failure.
+///
+/// # Example
+/// ```
+/// use faer::Mat;
+/// // G(s) = 1/(s² + 2ζs + 1), ζ = 0.1: the peak 1/(2ζ√(1−ζ²)) at ω = √(1 − 2ζ²)
+/// let z = 0.1;
+/// let a = Mat::<f64>::from_fn(2, 2, |i, j| [[0.0, 1.0], [-1.0, -2.0 * z]][i][j]);
+/// let b = Mat::<f64>::from_fn(2, 1, |i, _| i as f64);
+/// let c = Mat::<f64>::from_fn(1, 2, |_, j| 1.0 - j as f64);
+/// let d = Mat::<f64>::zeros(1, 1);
+/// let h = flexspace::control::hinf_norm(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(),
+///     &Default::default())?;
+/// let exact = 1.0 / (2.0 * z * (1.0 - z * z as f64).sqrt());
+/// assert!((h.norm - exact).abs() < 1e-9 * exact);
+/// assert!((h.peak_frequency - (1.0 - 2.0 * z * z as f64).sqrt()).abs() < 1e-4);
+/// # Ok::<(), flexspace::control::ControlError>(())
+/// ```
+pub fn hinf_norm(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+    opts: &HinfOptions,
+) -> Result<HinfOutcome, ControlError> {
+    check_model(a, b, c, Some(d))?;
+    if !(opts.tol > 0.0 && opts.tol < 0.1) {
+        return Err(LinalgError::BadTolerance {
+            what: "H-infinity tolerance (in (0, 0.1))",
+            value: opts.tol,
+        }
+        .into());
+    }
+    let poles = dense_eigenvalues(a)?;
+    let stability = stable_by_eigenvalues(&poles)?;
+    let model = HessenbergModel::new(a, b, c, d);
+    // the starting lower bound: D (infinite frequency), G(0), and G at the poles' moduli
+    let dc = Mat::<c64>::from_fn(d.nrows(), d.ncols(), |i, j| c64::new(d[(i, j)], 0.0));
+    let (mut lower, mut peak) = (sigma_max(&dc)?, f64::INFINITY);
+    let mut starts: Vec<f64> = poles
+        .iter()
+        .filter(|z| z.im >= 0.0)
+        .map(|z| z.norm())
+        .collect();
+    starts.push(0.0);
+    starts.sort_by(f64::total_cmp);
+    starts.dedup_by(|x, y| (*x - *y).abs() <= 1e-12 * y.abs());
+    for w in starts {
+        let s = sigma_max(&model.eval(w)?.0)?;
+        if s > lower {
+            (lower, peak) = (s, w);
+        }
+    }
+    if lower <= 0.0 || lower.is_nan() {
+        // G ≡ 0 to rounding (B or C zero): the norm is 0
+        return Ok(HinfOutcome {
+            norm: 0.0,
+            peak_frequency: 0.0,
+            upper_bound: Some(0.0),
+            iterations: 0,
+            last_level_margin: f64::INFINITY,
+            stability,
+        });
+    }
+    for it in 1..=opts.max_iterations {
+        let gamma = (1.0 + 2.0 * opts.tol) * lower;
+        let h = hamiltonian(a, b, c, d, gamma)?;
+        let hn = h.norm_l2();
+        let eig = dense_eigenvalues(h.as_ref())?;
+        let mut freqs: Vec<f64> = Vec::new();
+        let mut margin = f64::INFINITY;
+        for z in &eig {
+            let re = z.re.abs() / hn;
+            if re <= IMAGINARY_AXIS {
+                if z.im > 0.0 {
+                    freqs.push(z.im);
+                }
+            } else {
+                margin = margin.min(re);
+            }
+        }
+        if freqs.is_empty() {
+            return Ok(HinfOutcome {
+                norm: lower,
+                peak_frequency: peak,
+                upper_bound: Some(gamma),
+                iterations: it,
+                last_level_margin: margin,
+                stability,
+            });
+        }
+        freqs.push(0.0);
+        freqs.sort_by(f64::total_cmp);
+        for pair in freqs.windows(2) {
+            let w = 0.5 * (pair[0] + pair[1]);
+            let s = sigma_max(&model.eval(w)?.0)?;
+            if s > lower {
+                (lower, peak) = (s, w);
+            }
+        }
+        if lower <= gamma || lower.is_nan() {
+            // no midpoint rose above the level: the eigenvalues read as imaginary were not
+            // crossings of σ_max; the norm is `lower` to the gap, without an upper level
+            return Ok(HinfOutcome {
+                norm: lower,
+                peak_frequency: peak,
+                upper_bound: None,
+                iterations: it,
+                last_level_margin: margin,
+                stability,
+            });
+        }
+    }
+    Err(ControlError::NoConvergence {
+        what: "H-infinity level-set iteration",
+        iterations: opts.max_iterations,
+        last: lower,
+    })
+}
+
+/// The H2 norm of a stable strictly proper model and its evidence.
+#[derive(Clone, Debug, Serialize)]
+pub struct H2Outcome {
+    /// `‖G‖₂ = √tr(C W_c Cᵀ)`.
+    pub norm: f64,
+    /// The relative residual of the Gramian's Lyapunov solve.
+    pub gramian_residual: f64,
+    /// What shows A stable.
+    pub stability: StabilityEvidence,
+}
+
+/// The H2 norm `‖G‖₂ = (1/2π ∫ ‖G(jω)‖_F² dω)^{1/2} = √tr(C W_c Cᵀ)` of the stable strictly
+/// proper model (A, B, C) (`G(s) = C (sI − A)⁻¹ B`; with a nonzero D the norm is infinite).
+///
+/// # Algorithm
+/// The controllability Gramian by one Lyapunov solve (O(n³), [`super::gramians`]' route: the
+/// sign iteration, which certifies A stable, else Bartels–Stewart and A's eigenvalues), then
+/// the trace, O(n² p).
+///
+/// # Accuracy
+/// The Gramian to its residual (about ε κ); the trace of the positive semidefinite
+/// `C W_c Cᵀ` loses nothing more.
+///
+/// # Errors
+/// Shapes, non-finite entries, [`ControlError::NotStable`], a Lyapunov failure.
+///
+/// # Example
+/// ```
+/// use faer::Mat;
+/// // G(s) = 1/(s + 2): ‖G‖₂² = ∫₀^∞ e^{−4t} dt = 1/4
+/// let a = Mat::<f64>::from_fn(1, 1, |_, _| -2.0);
+/// let one = Mat::<f64>::from_fn(1, 1, |_, _| 1.0);
+/// let h2 = flexspace::control::h2_norm(a.as_ref(), one.as_ref(), one.as_ref())?;
+/// assert!((h2.norm - 0.5).abs() < 1e-15);
+/// # Ok::<(), flexspace::control::ControlError>(())
+/// ```
+pub fn h2_norm(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+) -> Result<H2Outcome, ControlError> {
+    check_model(a, b, c, None)?;
+    let (wc, stability) = super::balanced::controllability_gramian(a, b)?;
+    let cw = c * &wc.x;
+    let mut t = 0.0;
+    for i in 0..c.nrows() {
+        for k in 0..a.nrows() {
+            t += cw[(i, k)] * c[(i, k)];
+        }
+    }
+    let norm = t.max(0.0).sqrt();
+    crate::linalg::finite_result(Mat::<f64>::from_fn(1, 1, |_, _| norm).as_ref(), "H2 norm")?;
+    Ok(H2Outcome {
+        norm,
+        gramian_residual: wc.relative_residual,
+        stability,
+    })
+}
