@@ -320,12 +320,61 @@ fn model_reduction(c: &mut Criterion) {
     g.finish();
 }
 
+/// The seeded stable model of the norm benches (m = p = 2): as `benches/peers/norm_peers.py`.
+fn norm_model(n: usize) -> [faer::Mat<f64>; 4] {
+    let gm = gaussian(n, n, 20_000 + n as u64);
+    let s = 1.0 / (n as f64).sqrt();
+    let a = faer::Mat::<f64>::from_fn(n, n, |i, j| s * gm[(i, j)] - if i == j { 1.5 } else { 0.0 });
+    [
+        a,
+        gaussian(n, 2, 21_000 + n as u64),
+        gaussian(2, n, 22_000 + n as u64),
+        faer::Mat::<f64>::zeros(2, 2),
+    ]
+}
+
+fn system_norms(c: &mut Criterion) {
+    use flexspace::control::{frequency_response, hinf_norm, HinfOptions};
+    let mut g = c.benchmark_group("system_norms");
+    g.sample_size(10);
+    for n in [50usize, 100, 200] {
+        let [a, b, cm, d] = norm_model(n);
+        g.bench_with_input(BenchmarkId::new("hinf_norm", n), &n, |bch, _| {
+            bch.iter(|| {
+                hinf_norm(
+                    a.as_ref(),
+                    b.as_ref(),
+                    cm.as_ref(),
+                    d.as_ref(),
+                    &HinfOptions::default(),
+                )
+                .unwrap()
+            })
+        });
+        let omegas: Vec<f64> = (0..100)
+            .map(|k| 10f64.powf(-2.0 + 4.0 * k as f64 / 99.0))
+            .collect();
+        g.bench_with_input(
+            BenchmarkId::new("frequency_response_100", n),
+            &n,
+            |bch, _| {
+                bch.iter(|| {
+                    frequency_response(a.as_ref(), b.as_ref(), cm.as_ref(), d.as_ref(), &omegas)
+                        .unwrap()
+                })
+            },
+        );
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     charpolys,
     controllability_tests,
     matrix_equations,
     model_reduction,
+    system_norms,
     riccati,
     discrete_riccati,
     placement

@@ -8,7 +8,7 @@
 use faer::{c64, Mat};
 use flexspace::control::{
     balanced_reduction, frequency_response, gramians, h2_norm, hinf_norm, ControlError,
-    HinfOptions, ReductionOptions,
+    HinfOptions, ReductionOptions, NEAR_D_GAP,
 };
 use flexspace::linalg::LinalgError;
 use proptest::prelude::*;
@@ -163,7 +163,10 @@ proptest! {
         prop_assert!(h.norm >= sweep * (1.0 - 1e-9), "norm {} below the sweep's {sweep}", h.norm);
         prop_assert!(h.norm <= sweep * (1.0 + 1e-6), "norm {} above the sweep's {sweep}", h.norm);
         if let Some(u) = h.upper_bound {
-            prop_assert!(u >= sweep && u <= h.norm * (1.0 + 3e-10), "upper {u}, norm {}, sweep {sweep}", h.norm);
+            // the documented gap: 2 tol, or NEAR_D_GAP above σ_max(D) for a norm that close to it
+            let sd = sigma_max(&Mat::<c64>::from_fn(p, m, |i, j| c64::new(d[(i, j)], 0.0)));
+            let allowed = (h.norm * (1.0 + 3e-10)).max(sd * (1.0 + NEAR_D_GAP) * (1.0 + 1e-15));
+            prop_assert!(u >= sweep && u <= allowed, "upper {u}, norm {}, sweep {sweep}", h.norm);
         }
         // the Hankel singular values bound the norm of a strictly proper model
         if !with_d {

@@ -35,6 +35,7 @@ benches/peers/run_lyap.sh [--threads 2]       # Lyapunov beside SciPy and SLICOT
 benches/peers/run_sylvester.sh [--threads 2]  # Sylvester beside SciPy and SLICOT SB04MD
 benches/peers/run_schur.sh [--threads 2]      # the real Schur form beside SciPy (LAPACK DGEES)
 benches/peers/run_reduce.sh                   # balanced truncation beside SLICOT AB09AD and python-control
+benches/peers/run_norm.sh                     # H-infinity norm beside AB13DD, frequency response beside python-control
 benches/peers/.venv/bin/python benches/peers/carex_peers.py --flexspace FLEXSPACE --out DIR   # CAREX forward errors
 benches/peers/run_dare.sh                     # DARE beside SciPy and SLICOT SB02OD, DAREX
 benches/track.sh [--full] [--check]           # criterion baselines normalised by a reference matmul; benches/history.csv
@@ -363,6 +364,9 @@ def main():
         ("Balanced truncation (SLICOT AB09AD via slycot, python-control balanced_reduction)",
          "Stable random A (spectrum about -1.5), m = p = 2, reduced to order min(n/10, 10); medians of the reduction alone; the Hankel singular values against AB09AD's (Hammarling's factored Lyapunov solver); each reduced model's largest error over a 61-point frequency sweep (NumPy) beside the bound 2 sum_{i>r} sigma_i.",
          [py, f"{here}/reduce_peers.py", "--flexspace", fx, "--out", f"{a.out}/reduce", "--sizes"] + (["50", "100"] if q else ["50", "100", "200", "400"])),
+        ("System norms and frequency response (SLICOT AB13DD via slycot, python-control frequency_response / TB05AD)",
+         "m = p = 2: a stable random A (spectrum about -1.5) and a lightly damped modal model (n/2 modes from 1 to 100 rad/s, damping 0.005, block-diagonal first-order form). H-infinity: `flexspace norm` (its `hinf` timing alone) beside AB13DD (tol 1e-10); the two values' difference and sigma_max(G(jw)) at each one's peak frequency by NumPy (a value of the function: the larger is the better peak). Frequency response: 200 log-spaced frequencies from 1e-2 to 1e3, `flexspace freqresp` (its solve timing, which includes the singular values of every point) beside python-control's `frequency_response` and NumPy solves; the largest relative difference from NumPy's solves.",
+         [py, f"{here}/norm_peers.py", "--flexspace", fx, "--out", f"{a.out}/norm", "--sizes"] + (["100", "200"] if q else ["100", "200", "400", "800"])),
         ("CAREX forward errors (SciPy, SLICOT SB02MD and SB02OD)",
          "The CAREX examples with a closed-form solution (Abels & Benner 1999, SLICOT BB01AD) over their parameter ranges; the reference X is the stabilizing solution of the data as written (every digit), computed in 60-digit arithmetic (mpmath) by Newton from the closed form.",
          [py, f"{here}/carex_peers.py", "--flexspace", fx, "--out", f"{a.out}/carex"]),

@@ -44,7 +44,7 @@ pub use modal::{
 };
 pub use norms::{
     frequency_response, h2_norm, hinf_norm, FrequencyResponse, H2Outcome, HinfOptions, HinfOutcome,
-    IMAGINARY_AXIS,
+    CROSSING, IMAGINARY_AXIS, NEAR_D_GAP,
 };
 pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,

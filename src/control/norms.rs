@@ -16,7 +16,8 @@
 //!        [ γ Cᵀ S⁻¹ C          −Aᵀ + Cᵀ D R⁻¹ Bᵀ ]     S = DDᵀ − γ² I.
 //! ```
 //!
-//! Starting from a lower bound (`σ_max` of D, of `G(0)` and of G at the poles' moduli), each
+//! Starting from a lower bound (`σ_max` of D, of `G(0)` and of G at the moduli of the 16 least
+//! damped poles), each
 //! step tests the level `γ = (1 + 2 tol) γ_lb`: no imaginary eigenvalue means `‖G‖_∞ < γ`
 //! (the upper bound); otherwise the midpoints of the imaginary eigenvalues' frequencies are
 //! where `σ_max(G(jω)) > γ`, and the largest σ there is the new lower bound. The iteration
@@ -56,15 +57,24 @@ pub struct FrequencyResponse {
 
 /// A in Hessenberg form with B and C carried along: the state of Laub's method.
 pub(crate) struct HessenbergModel {
-    /// H = Uᵀ A U, upper Hessenberg.
-    h: Mat<f64>,
-    /// Uᵀ B.
-    b: Mat<f64>,
+    /// −H = −Uᵀ A U, row-major (H upper Hessenberg).
+    neg_h: Vec<f64>,
+    /// Uᵀ B, its columns one after the other.
+    b: Vec<f64>,
     /// C U.
     c: Mat<f64>,
     d: Mat<f64>,
     /// ‖A‖_F (at least the smallest positive number).
     scale: f64,
+    n: usize,
+}
+
+/// The work arrays of [`HessenbergModel::eval`], kept between frequencies.
+pub(crate) struct EvalWork {
+    mr: Vec<f64>,
+    mi: Vec<f64>,
+    xr: Vec<f64>,
+    xi: Vec<f64>,
 }
 
 impl HessenbergModel {
@@ -78,41 +88,63 @@ impl HessenbergModel {
         let mut h = a.to_owned();
         let mut u = Mat::<f64>::identity(n, n);
         crate::linalg::hessenberg_in_place(&mut h, &mut u, Par::Seq);
+        let ub = u.transpose() * b;
+        let m = b.ncols();
+        let mut neg_h = vec![0.0; n * n];
+        for j in 0..n {
+            for (i, &v) in h.col_as_slice(j).iter().enumerate().take((j + 2).min(n)) {
+                neg_h[i * n + j] = -v;
+            }
+        }
+        let mut br = vec![0.0; n * m];
+        for k in 0..m {
+            br[k * n..(k + 1) * n].copy_from_slice(ub.col_as_slice(k));
+        }
         HessenbergModel {
-            b: u.transpose() * b,
+            neg_h,
+            b: br,
             c: c * &u,
             d: d.to_owned(),
             scale: a.norm_l2().max(f64::MIN_POSITIVE),
-            h,
+            n,
+        }
+    }
+
+    /// Work arrays for [`Self::eval`].
+    pub(crate) fn work(&self) -> EvalWork {
+        let (n, m) = (self.n, self.d.ncols());
+        EvalWork {
+            mr: vec![0.0; n * n],
+            mi: vec![0.0; n * n],
+            xr: vec![0.0; n * m],
+            xi: vec![0.0; n * m],
         }
     }
 
     /// `G(jω)` and the smallest pivot of its solve (absolute).
-    pub(crate) fn eval(&self, omega: f64) -> Result<(Mat<c64>, f64), LinalgError> {
-        let (n, m, p) = (self.h.nrows(), self.b.ncols(), self.c.nrows());
-        // row-major copies: M = jωI − H, R = UᵀB (real and imaginary parts apart)
-        let mut mr = vec![0.0; n * n];
-        let mut mi = vec![0.0; n * n];
+    pub(crate) fn eval(
+        &self,
+        omega: f64,
+        w: &mut EvalWork,
+    ) -> Result<(Mat<c64>, f64), LinalgError> {
+        let (n, m, p) = (self.n, self.d.ncols(), self.c.nrows());
+        // M = jωI − H and R = UᵀB, row-major, real and imaginary parts apart
+        // (only the Hessenberg part of each row: the solve never reads left of it)
         for i in 0..n {
-            for j in i.saturating_sub(1)..n {
-                mr[i * n + j] = -self.h[(i, j)];
-            }
-            mi[i * n + i] = omega;
+            let row = i * n + i.saturating_sub(1)..(i + 1) * n;
+            w.mr[row.clone()].copy_from_slice(&self.neg_h[row.clone()]);
+            w.mi[row].fill(0.0);
+            w.mi[i * n + i] = omega;
         }
-        let mut xr = vec![0.0; n * m];
-        let mut xi = vec![0.0; n * m];
-        for i in 0..n {
-            for k in 0..m {
-                xr[i * m + k] = self.b[(i, k)];
-            }
-        }
-        let piv = hessenberg_solve(n, m, &mut mr, &mut mi, &mut xr, &mut xi)?;
+        w.xr.copy_from_slice(&self.b);
+        w.xi.fill(0.0);
+        let piv = hessenberg_solve(n, m, &mut w.mr, &mut w.mi, &mut w.xr, &mut w.xi)?;
         let g = Mat::<c64>::from_fn(p, m, |i, k| {
             let (mut re, mut im) = (self.d[(i, k)], 0.0);
             for l in 0..n {
                 let cl = self.c[(i, l)];
-                re += cl * xr[l * m + k];
-                im += cl * xi[l * m + k];
+                re += cl * w.xr[k * n + l];
+                im += cl * w.xi[k * n + l];
             }
             c64::new(re, im)
         });
@@ -121,9 +153,72 @@ impl HessenbergModel {
 }
 
 /// `M X = R` in place for an upper Hessenberg complex M (row-major n × n, real and imaginary
-/// parts apart) and R (row-major n × k): Gaussian elimination with adjacent-row partial
-/// pivoting, then back substitution. Returns the smallest pivot `|re| + |im|`.
+/// parts apart) and R (k columns of length n, one after the other): Gaussian elimination with
+/// adjacent-row partial pivoting, then back substitution by rows (each entry one complex dot
+/// product of a row of M with a column of X, both contiguous). Returns the smallest pivot
+/// `|re| + |im|`.
 fn hessenberg_solve(
+    n: usize,
+    k: usize,
+    mr: &mut [f64],
+    mi: &mut [f64],
+    xr: &mut [f64],
+    xi: &mut [f64],
+) -> Result<f64, LinalgError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        return unsafe { hessenberg_solve_avx2(n, k, mr, mi, xr, xi) };
+    }
+    hessenberg_solve_body(n, k, mr, mi, xr, xi)
+}
+
+/// [`hessenberg_solve`] compiled with AVX2 and FMA (four lanes, fused multiply–adds: at least
+/// as accurate; the last bit can differ from the baseline build).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn hessenberg_solve_avx2(
+    n: usize,
+    k: usize,
+    mr: &mut [f64],
+    mi: &mut [f64],
+    xr: &mut [f64],
+    xi: &mut [f64],
+) -> Result<f64, LinalgError> {
+    hessenberg_solve_body(n, k, mr, mi, xr, xi)
+}
+
+/// `Σ (a + ib)(u + iv)` over the slices, in four lanes of independent sums (a single chain
+/// of additions cannot be vectorised: IEEE order forbids reassociating it).
+#[inline(always)]
+fn complex_dot(a: &[f64], b: &[f64], u: &[f64], v: &[f64]) -> (f64, f64) {
+    const L: usize = 4;
+    let (mut re, mut im) = ([0.0; L], [0.0; L]);
+    let split = a.len() / L * L;
+    for (((a4, b4), u4), v4) in a[..split]
+        .chunks_exact(L)
+        .zip(b[..split].chunks_exact(L))
+        .zip(u[..split].chunks_exact(L))
+        .zip(v[..split].chunks_exact(L))
+    {
+        for l in 0..L {
+            re[l] += a4[l] * u4[l] - b4[l] * v4[l];
+            im[l] += a4[l] * v4[l] + b4[l] * u4[l];
+        }
+    }
+    let (mut sr, mut si) = (
+        (re[0] + re[1]) + (re[2] + re[3]),
+        (im[0] + im[1]) + (im[2] + im[3]),
+    );
+    for j in split..a.len() {
+        sr += a[j] * u[j] - b[j] * v[j];
+        si += a[j] * v[j] + b[j] * u[j];
+    }
+    (sr, si)
+}
+
+#[inline(always)]
+fn hessenberg_solve_body(
     n: usize,
     k: usize,
     mr: &mut [f64],
@@ -143,9 +238,9 @@ fn hessenberg_solve(
                 let (top, bottom) = a.split_at_mut((r + 1) * n);
                 top[r * n + r..(r + 1) * n].swap_with_slice(&mut bottom[r..n]);
             }
-            for x in [&mut *xr, &mut *xi] {
-                let (top, bottom) = x.split_at_mut((r + 1) * k);
-                top[r * k..].swap_with_slice(&mut bottom[..k]);
+            for c in 0..k {
+                xr.swap(c * n + r, c * n + r + 1);
+                xi.swap(c * n + r, c * n + r + 1);
             }
         }
         let piv = c64::new(mr[d], mi[d]);
@@ -153,27 +248,30 @@ fn hessenberg_solve(
             return Err(singular);
         }
         min_piv = min_piv.min(abs1(piv.re, piv.im));
+        if mr[s] == 0.0 && mi[s] == 0.0 {
+            // a zero subdiagonal (a block of a modal or reducible A): nothing to eliminate
+            continue;
+        }
         let l = c64::new(mr[s], mi[s]) / piv;
-        for a in [
-            (&mut *mr, &mut *mi, n, r + 1, n - r - 1),
-            (&mut *xr, &mut *xi, k, 0, k),
-        ] {
-            let (ar, ai, stride, from, len) = a;
-            let (tr, br) = ar.split_at_mut((r + 1) * stride);
-            let (ti, bi) = ai.split_at_mut((r + 1) * stride);
-            let (pr, pi) = (
-                &tr[r * stride + from..r * stride + from + len],
-                &ti[r * stride + from..r * stride + from + len],
-            );
-            for (((yr, yi), &u), &v) in br[from..from + len]
-                .iter_mut()
-                .zip(bi[from..from + len].iter_mut())
-                .zip(pr)
-                .zip(pi)
-            {
-                *yr -= l.re * u - l.im * v;
-                *yi -= l.re * v + l.im * u;
-            }
+        let (tr, br) = mr.split_at_mut((r + 1) * n);
+        let (ti, bi) = mi.split_at_mut((r + 1) * n);
+        let (pr, pi) = (
+            &tr[r * n + r + 1..(r + 1) * n],
+            &ti[r * n + r + 1..(r + 1) * n],
+        );
+        for (((yr, yi), &u), &v) in br[r + 1..n]
+            .iter_mut()
+            .zip(bi[r + 1..n].iter_mut())
+            .zip(pr)
+            .zip(pi)
+        {
+            *yr -= l.re * u - l.im * v;
+            *yi -= l.re * v + l.im * u;
+        }
+        for c in 0..k {
+            let (u, v) = (xr[c * n + r], xi[c * n + r]);
+            xr[c * n + r + 1] -= l.re * u - l.im * v;
+            xi[c * n + r + 1] -= l.re * v + l.im * u;
         }
     }
     for i in (0..n).rev() {
@@ -183,27 +281,19 @@ fn hessenberg_solve(
         }
         min_piv = min_piv.min(abs1(dd.re, dd.im));
         let inv = dd.inv();
-        let (done_r, rest_r) = xr.split_at_mut((i + 1) * k);
-        let (done_i, rest_i) = xi.split_at_mut((i + 1) * k);
-        let (rowr, rowi) = (&mut done_r[i * k..], &mut done_i[i * k..]);
-        for j in i + 1..n {
-            let (hr, hi) = (mr[i * n + j], mi[i * n + j]);
-            if hr == 0.0 && hi == 0.0 {
-                continue;
-            }
-            let (sr, si) = (
-                &rest_r[(j - i - 1) * k..(j - i) * k],
-                &rest_i[(j - i - 1) * k..(j - i) * k],
+        let (hr, hi) = (
+            &mr[i * n + i + 1..(i + 1) * n],
+            &mi[i * n + i + 1..(i + 1) * n],
+        );
+        for c in 0..k {
+            let (cr, ci) = (
+                &xr[c * n + i + 1..(c + 1) * n],
+                &xi[c * n + i + 1..(c + 1) * n],
             );
-            for (((yr, yi), &u), &v) in rowr.iter_mut().zip(rowi.iter_mut()).zip(sr).zip(si) {
-                *yr -= hr * u - hi * v;
-                *yi -= hr * v + hi * u;
-            }
-        }
-        for (yr, yi) in rowr.iter_mut().zip(rowi.iter_mut()) {
-            let z = c64::new(*yr, *yi) * inv;
-            *yr = z.re;
-            *yi = z.im;
+            let (re, im) = complex_dot(hr, hi, cr, ci);
+            let z = c64::new(xr[c * n + i] - re, xi[c * n + i] - im) * inv;
+            xr[c * n + i] = z.re;
+            xi[c * n + i] = z.im;
         }
     }
     Ok(min_piv)
@@ -256,10 +346,11 @@ pub fn frequency_response(
         .into());
     }
     let model = HessenbergModel::new(a, b, c, d);
+    let mut work = model.work();
     let mut values = Vec::with_capacity(omegas.len());
     let mut min_piv = f64::INFINITY;
     for &w in omegas {
-        let (g, piv) = model.eval(w)?;
+        let (g, piv) = model.eval(w, &mut work)?;
         values.push(g);
         min_piv = min_piv.min(piv);
     }
@@ -270,18 +361,20 @@ pub fn frequency_response(
     })
 }
 
+/// The singular values of a complex matrix (faer's SVD).
+fn singular_values(g: &Mat<c64>) -> Result<Vec<f64>, LinalgError> {
+    if g.nrows() == 0 || g.ncols() == 0 {
+        return Ok(Vec::new());
+    }
+    g.singular_values().map_err(|_| LinalgError::NoConvergence {
+        what: "singular values of G(jw)",
+        block: None,
+    })
+}
+
 /// The largest singular value of a complex matrix.
 pub(crate) fn sigma_max(g: &Mat<c64>) -> Result<f64, LinalgError> {
-    if g.nrows() == 0 || g.ncols() == 0 {
-        return Ok(0.0);
-    }
-    let s = g
-        .singular_values()
-        .map_err(|_| LinalgError::NoConvergence {
-            what: "singular values of G(jw)",
-            block: None,
-        })?;
-    Ok(s.iter().copied().fold(0.0, f64::max))
+    Ok(singular_values(g)?.iter().copied().fold(0.0, f64::max))
 }
 
 /// Options of [`hinf_norm`].
@@ -289,7 +382,8 @@ pub(crate) fn sigma_max(g: &Mat<c64>) -> Result<f64, LinalgError> {
 #[non_exhaustive]
 pub struct HinfOptions {
     /// The relative gap between the bounds at which the iteration stops: the outcome's
-    /// `upper_bound ≤ (1 + 2 tol) norm`. Default 10⁻¹⁰.
+    /// `upper_bound ≤ (1 + 2 tol) norm`, or `≤ (1 + NEAR_D_GAP) σ_max(D)` for a norm within
+    /// [`NEAR_D_GAP`] of `σ_max(D)`. Default 10⁻¹⁰.
     pub tol: f64,
     /// The most level tests. Default 50.
     pub max_iterations: usize,
@@ -319,20 +413,41 @@ pub struct HinfOutcome {
     pub upper_bound: Option<f64>,
     /// Level tests (Hamiltonian eigenvalue problems) taken.
     pub iterations: usize,
-    /// At the last level, the smallest `|Re λ| / ‖H‖_F` over the eigenvalues read as off the
-    /// imaginary axis: how clear the last test was (the threshold is [`IMAGINARY_AXIS`]).
+    /// At the last level, the smallest `|Re λ| / ‖H‖_F` over the eigenvalues (upper half-plane)
+    /// not taken as crossings: how clear the last test was ([`IMAGINARY_AXIS`], [`CROSSING`]).
     pub last_level_margin: f64,
     /// The eigenvalues of A show it stable.
     pub stability: StabilityEvidence,
 }
 
-/// An eigenvalue λ of `H(γ)` is read as imaginary when `|Re λ| ≤ IMAGINARY_AXIS · ‖H‖_F`:
-/// above the rounding of a well-conditioned eigenvalue (ε‖H‖) by far, below the real parts
-/// of the eigenvalues of lightly damped models at levels away from their peaks. An eigenvalue
-/// read wrongly as imaginary only costs a function evaluation (its midpoints raise nothing);
-/// one read wrongly as off the axis is a near double root, whose peak exceeds the level by a
+/// An eigenvalue λ of `H(γ)` is a candidate crossing when `|Re λ| ≤ IMAGINARY_AXIS · ‖H‖_F`:
+/// above the rounding of a well-conditioned eigenvalue (ε‖H‖) by far. A candidate is a
+/// crossing when γ is a singular value of `G(j Im λ)` to within [`CROSSING`] relative: the
+/// check that removes eigenvalues near the axis that are not crossings (the poles of a lightly
+/// damped model, or any eigenvalue when γ is near `σ_max(D)`, where `H` has entries of order
+/// `1/(γ² − σ_max(D)²)` and its rounding `ε‖H‖` exceeds the model's scale). An eigenvalue
+/// read wrongly as off the axis is a near double root, whose peak exceeds the level by a
 /// second-order amount.
 pub const IMAGINARY_AXIS: f64 = 1e-8;
+
+/// The relative distance `min_k |σ_k(G(jω)) − γ| / γ` within which a candidate frequency is
+/// taken as a crossing of the level γ ([`IMAGINARY_AXIS`]): loose, since a rejected true
+/// crossing can hide a peak while an accepted false one costs one evaluation.
+pub const CROSSING: f64 = 1e-3;
+
+/// The number of poles (the least damped) at whose moduli the H∞ iteration's lower bound
+/// starts, beside ω = 0 and ∞.
+const START_POLES: usize = 16;
+
+/// `|Re λ| / |λ|` (1 for λ = 0).
+fn damping(z: c64) -> f64 {
+    let r = z.norm();
+    if r > 0.0 {
+        z.re.abs() / r
+    } else {
+        1.0
+    }
+}
 
 /// The Hamiltonian `H(γ)` of the module doc.
 fn hamiltonian(
@@ -344,12 +459,9 @@ fn hamiltonian(
 ) -> Result<Mat<f64>, ControlError> {
     let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
     let g2 = gamma * gamma;
-    let r = Mat::<f64>::from_fn(m, m, |i, j| {
-        (d.transpose() * d)[(i, j)] - if i == j { g2 } else { 0.0 }
-    });
-    let s = Mat::<f64>::from_fn(p, p, |i, j| {
-        (d * d.transpose())[(i, j)] - if i == j { g2 } else { 0.0 }
-    });
+    let (dtd, ddt) = (d.transpose() * d, d * d.transpose());
+    let r = Mat::<f64>::from_fn(m, m, |i, j| dtd[(i, j)] - if i == j { g2 } else { 0.0 });
+    let s = Mat::<f64>::from_fn(p, p, |i, j| ddt[(i, j)] - if i == j { g2 } else { 0.0 });
     // R, S negative definite for γ > σ_max(D): R⁻¹ [Dᵀ C, Bᵀ] and S⁻¹ C by LU
     let rl = r.partial_piv_lu();
     let sl = s.partial_piv_lu();
@@ -370,12 +482,23 @@ fn hamiltonian(
     Ok(h)
 }
 
+/// The first level tested above `σ_max(D)` sits this far above it (relative), then a hundred
+/// times closer at each level that finds no crossing, down to [`NEAR_D_GAP`]: the
+/// Hamiltonian's `R⁻¹` has entries of order `1/(γ² − σ_max(D)²)`, and at a relative gap of
+/// 10⁻¹⁰ its rounding swamps crossings at the model's own frequencies (measured: a crossing at
+/// ω = 6.8 disappears from the computed spectrum at γ = (1 + 2·10⁻¹⁰) σ_max(D)).
+const D_GAP_START: f64 = 1e-4;
+
+/// The closest relative gap to `σ_max(D)` a level is tested at: a norm within it of
+/// `σ_max(D)` is returned with the bounds this far apart instead of `2 tol`.
+pub const NEAR_D_GAP: f64 = 1e-8;
+
 /// The H∞ norm `‖G‖_∞ = sup_ω σ_max(G(jω))` of the stable model (A, B, C, D), with the peak
 /// frequency.
 ///
 /// # Algorithm
 /// The level-set iteration of Boyd–Balakrishnan and Bruinsma–Steinbuch (module doc): the
-/// eigenvalues of A (stability, and the poles' moduli as starting frequencies), then per
+/// eigenvalues of A (stability, and the least damped poles' moduli as starting frequencies), then per
 /// level the eigenvalues of the 2n × 2n Hamiltonian (faer's dense eigensolver, about
 /// 10 (2n)³ flops) and `G` at the midpoints by [`frequency_response`]'s Hessenberg solves.
 /// O(n³) per level, quadratic convergence.
@@ -427,19 +550,25 @@ pub fn hinf_norm(
     let poles = dense_eigenvalues(a)?;
     let stability = stable_by_eigenvalues(&poles)?;
     let model = HessenbergModel::new(a, b, c, d);
+    let mut work = model.work();
     // the starting lower bound: D (infinite frequency), G(0), and G at the poles' moduli
     let dc = Mat::<c64>::from_fn(d.nrows(), d.ncols(), |i, j| c64::new(d[(i, j)], 0.0));
-    let (mut lower, mut peak) = (sigma_max(&dc)?, f64::INFINITY);
-    let mut starts: Vec<f64> = poles
+    let sigma_d = sigma_max(&dc)?;
+    let (mut lower, mut peak) = (sigma_d, f64::INFINITY);
+    // the least damped poles (smallest |Re λ| / |λ|) are where resonant peaks sit; a bounded
+    // number of them keeps the start at O(n² m) per frequency, not O(n³ m) for all n
+    let mut resonant: Vec<c64> = poles.iter().copied().filter(|z| z.im >= 0.0).collect();
+    resonant.sort_by(|x, y| damping(*x).total_cmp(&damping(*y)));
+    let mut starts: Vec<f64> = resonant
         .iter()
-        .filter(|z| z.im >= 0.0)
+        .take(START_POLES)
         .map(|z| z.norm())
         .collect();
     starts.push(0.0);
     starts.sort_by(f64::total_cmp);
     starts.dedup_by(|x, y| (*x - *y).abs() <= 1e-12 * y.abs());
     for w in starts {
-        let s = sigma_max(&model.eval(w)?.0)?;
+        let s = sigma_max(&model.eval(w, &mut work)?.0)?;
         if s > lower {
             (lower, peak) = (s, w);
         }
@@ -455,24 +584,44 @@ pub fn hinf_norm(
             stability,
         });
     }
+    // levels near σ_max(D) are approached from above (D_GAP_START, NEAR_D_GAP)
+    let mut d_gap = D_GAP_START;
     for it in 1..=opts.max_iterations {
-        let gamma = (1.0 + 2.0 * opts.tol) * lower;
+        let mut gamma = (1.0 + 2.0 * opts.tol) * lower;
+        let raised = sigma_d > 0.0 && gamma < (1.0 + d_gap) * sigma_d;
+        if raised {
+            gamma = (1.0 + d_gap) * sigma_d;
+        }
         let h = hamiltonian(a, b, c, d, gamma)?;
         let hn = h.norm_l2();
         let eig = dense_eigenvalues(h.as_ref())?;
+        // candidates: eigenvalues within the prefilter of the axis; crossings: the candidates
+        // at whose frequency γ is a singular value of G (a computed eigenvalue of a badly
+        // scaled H — γ near σ_max(D) — can sit near the axis without being a crossing)
         let mut freqs: Vec<f64> = Vec::new();
         let mut margin = f64::INFINITY;
         for z in &eig {
             let re = z.re.abs() / hn;
-            if re <= IMAGINARY_AXIS {
-                if z.im > 0.0 {
+            if re <= IMAGINARY_AXIS && z.im > 0.0 {
+                let sv = singular_values(&model.eval(z.im, &mut work)?.0)?;
+                let off = sv
+                    .iter()
+                    .map(|&x| (x - gamma).abs())
+                    .fold(f64::INFINITY, f64::min);
+                if off <= CROSSING * gamma {
                     freqs.push(z.im);
+                    continue;
                 }
-            } else {
+            }
+            if z.im >= 0.0 {
                 margin = margin.min(re);
             }
         }
         if freqs.is_empty() {
+            if raised && d_gap > NEAR_D_GAP {
+                d_gap /= 100.0;
+                continue;
+            }
             return Ok(HinfOutcome {
                 norm: lower,
                 peak_frequency: peak,
@@ -486,10 +635,14 @@ pub fn hinf_norm(
         freqs.sort_by(f64::total_cmp);
         for pair in freqs.windows(2) {
             let w = 0.5 * (pair[0] + pair[1]);
-            let s = sigma_max(&model.eval(w)?.0)?;
+            let s = sigma_max(&model.eval(w, &mut work)?.0)?;
             if s > lower {
                 (lower, peak) = (s, w);
             }
+        }
+        if (lower <= gamma || lower.is_nan()) && raised && d_gap > NEAR_D_GAP {
+            d_gap /= 100.0;
+            continue;
         }
         if lower <= gamma || lower.is_nan() {
             // no midpoint rose above the level: the eigenvalues read as imaginary were not

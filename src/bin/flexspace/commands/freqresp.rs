@@ -42,6 +42,8 @@ pub struct Args {
 struct Point {
     /// ω (rad per unit time).
     omega: f64,
+    /// `G(jω)`, p rows of m `[re, im]` pairs.
+    g: Vec<Vec<[f64; 2]>>,
     /// The singular values of `G(jω)`, non-increasing.
     singular_values: Vec<f64>,
     /// `|G(jω)|` and its phase in degrees, for one input and one output only.
@@ -148,8 +150,16 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
             .map_err(|_| usage("the SVD of G(jw) did not converge"))?;
         singular_values.sort_by(|x, y| y.total_cmp(x));
         let z = g[(0, 0)];
+        let rows = (0..g.nrows())
+            .map(|i| {
+                (0..g.ncols())
+                    .map(|j| [g[(i, j)].re, g[(i, j)].im])
+                    .collect()
+            })
+            .collect();
         response.push(Point {
             omega,
+            g: rows,
             singular_values,
             magnitude: siso.then(|| z.norm()),
             phase_deg: siso.then(|| z.im.atan2(z.re).to_degrees()),

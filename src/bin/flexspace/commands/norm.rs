@@ -7,7 +7,6 @@ use std::time::Instant;
 use flexspace::control::HinfOptions;
 use serde::Serialize;
 
-use super::lqr::Timings;
 use crate::input::ModelFiles;
 use crate::outln;
 use crate::output::{ms, CliError};
@@ -44,8 +43,19 @@ struct Summary {
     h2_gramian_residual: Option<f64>,
     /// The largest real part of A's eigenvalues (negative).
     max_real_part: Option<f64>,
-    /// Milliseconds: reading the files, the two norms.
-    timings_ms: Timings,
+    /// Milliseconds.
+    timings_ms: NormTimings,
+}
+
+/// Milliseconds of `flexspace norm`.
+#[derive(Clone, Debug, Serialize)]
+struct NormTimings {
+    /// Reading and validating the files.
+    read: f64,
+    /// The H∞ norm.
+    hinf: f64,
+    /// The H2 norm (0 when not computed).
+    h2: f64,
 }
 
 fn print(out: &mut String, s: &Summary) {
@@ -79,6 +89,8 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let mut opts = HinfOptions::default();
     opts.tol = args.tol;
     let h = flexspace::control::hinf_norm(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), &opts)?;
+    let hinf_ms = ms(t1);
+    let t2 = Instant::now();
     let h2 = if d.norm_max() == 0.0 {
         Some(flexspace::control::h2_norm(
             a.as_ref(),
@@ -88,7 +100,7 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     } else {
         None
     };
-    let solve = ms(t1);
+    let h2_ms = ms(t2);
     let max_real_part = match h.stability {
         flexspace::control::StabilityEvidence::Spectrum { max_real_part } => Some(max_real_part),
         _ => None,
@@ -102,7 +114,11 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
         h2: h2.as_ref().map(|x| x.norm),
         h2_gramian_residual: h2.as_ref().map(|x| x.gramian_residual),
         max_real_part,
-        timings_ms: Timings { read, solve },
+        timings_ms: NormTimings {
+            read,
+            hinf: hinf_ms,
+            h2: h2_ms,
+        },
     };
     crate::output::emit(out, args.json, &s, print)
 }
