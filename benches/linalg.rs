@@ -365,6 +365,30 @@ fn system_norms(c: &mut Criterion) {
             },
         );
     }
+    // a modal model of 500 modes (the scale of a large antenna's FE model) on 200 frequencies
+    let modes = 500;
+    let w: Vec<f64> = (0..modes).map(|i| 0.1 * 1.01f64.powi(i as i32)).collect();
+    let z = vec![0.005; modes];
+    let (bm, cm) = (gaussian(modes, 2, 23_000), gaussian(2, modes, 24_000));
+    let model = flexspace::control::ModalModel {
+        frequencies: &w,
+        damping: &z,
+        modal_input: bm.as_ref(),
+        modal_output: cm.as_ref(),
+    };
+    let omegas: Vec<f64> = (0..200)
+        .map(|k| 10f64.powf(-2.0 + 5.0 * k as f64 / 199.0))
+        .collect();
+    g.bench_function("modal_frequency_response_200/500", |bch| {
+        bch.iter(|| {
+            flexspace::control::modal_frequency_response(
+                &model,
+                &omegas,
+                flexspace::control::ModalSensor::Displacement,
+            )
+            .unwrap()
+        })
+    });
     g.finish();
 }
 

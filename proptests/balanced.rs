@@ -166,6 +166,50 @@ proptest! {
     }
 
     #[test]
+    fn lightly_damped_modes_have_the_closed_form_hankel_pairs(
+        modes in 1usize..6, m in 1usize..3, p in 1usize..3, seed in 0u64..1_000_000,
+    ) {
+        // q̈ᵢ + 2ζᵢωᵢq̇ᵢ + ωᵢ²qᵢ = bᵢᵀu, y = Σ cᵢ qᵢ, frequencies at least 1.5 apart in ratio,
+        // ζ ≤ 10⁻²: to first order in ζ the Gramians are block diagonal with
+        // W_c,i = ‖bᵢ‖²/(4ζᵢωᵢ) diag(1/ωᵢ², 1), W_o,i = ‖cᵢ‖²/(4ζᵢωᵢ) diag(1, 1/ωᵢ²), so each mode
+        // gives a pair of nearly equal σ ≈ ‖bᵢ‖‖cᵢ‖/(4ζᵢωᵢ²) (Gawronski)
+        let mut w = vec![0.5];
+        for i in 1..modes {
+            let ratio = 1.5 + ((seed >> (3 * i)) % 5) as f64 * 0.25;
+            w.push(w[i - 1] * ratio);
+        }
+        let z: Vec<f64> = (0..modes).map(|i| 1e-4 * 100f64.powf(((seed >> (2 * i + 1)) % 11) as f64 / 10.0)).collect();
+        let (bm, cm) = (gaussian(modes, m, seed + 3), gaussian(p, modes, seed + 4));
+        let n = 2 * modes;
+        let a = Mat::<f64>::from_fn(n, n, |i, j| match (i / 2 == j / 2, i % 2, j % 2) {
+            (true, 0, 1) => 1.0,
+            (true, 1, 0) => -w[i / 2] * w[i / 2],
+            (true, 1, 1) => -2.0 * z[i / 2] * w[i / 2],
+            _ => 0.0,
+        });
+        let b = Mat::<f64>::from_fn(n, m, |i, k| if i % 2 == 1 { bm[(i / 2, k)] } else { 0.0 });
+        let c = Mat::<f64>::from_fn(p, n, |l, j| if j % 2 == 0 { cm[(l, j / 2)] } else { 0.0 });
+        let g = gramians(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
+        let norm = |v: Vec<f64>| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut want: Vec<f64> = (0..modes)
+            .flat_map(|i| {
+                let s = norm((0..m).map(|k| bm[(i, k)]).collect()) * norm((0..p).map(|l| cm[(l, i)]).collect()) / (4.0 * z[i] * w[i] * w[i]);
+                [s, s]
+            })
+            .collect();
+        want.sort_by(|x, y| y.total_cmp(x));
+        // first order in ζ: the neglected terms are O(ζ) relative for separated modes; σ below
+        // 10⁻⁵ σ₁ are left out (the Gramians resolve them to ε σ₁²/σ only)
+        let zmax = z.iter().copied().fold(0.0, f64::max);
+        for (i, (&s, &e)) in g.hankel_singular_values.iter().zip(&want).enumerate() {
+            if e < 1e-5 * want[0] {
+                break;
+            }
+            prop_assert!((s - e).abs() <= 30.0 * zmax * e, "sigma {i}: {s:e} vs closed form {e:e} (zeta max {zmax:e})");
+        }
+    }
+
+    #[test]
     fn the_full_minimal_order_reproduces_the_model(
         n in 1usize..10, seed in 0u64..1_000_000, skew in prop_oneof![Just(1.0f64), Just(10.0)],
     ) {
@@ -272,18 +316,23 @@ fn bad_inputs_are_errors() {
         &ReductionOptions::default(),
     );
     assert!(matches!(z, Err(ControlError::ZeroModel)), "{z:?}");
+    // the square test models below have C = B and D = 0
+    let symmetric = |a: &Mat<f64>, b: &Mat<f64>, o: &ReductionOptions| {
+        let n = a.nrows();
+        balanced_reduction(
+            a.as_ref(),
+            b.as_ref(),
+            b.as_ref(),
+            Mat::<f64>::zeros(n, n).as_ref(),
+            o,
+        )
+    };
     // two identical decoupled modes seen alike: σ = (1/2, 1/2); order 1 would split the pair
     let a3 = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { -1.0 } else { 0.0 });
     let i2 = Mat::<f64>::identity(2, 2);
     let mut o1 = ReductionOptions::default();
     o1.order = Some(1);
-    let split = balanced_reduction(
-        a3.as_ref(),
-        i2.as_ref(),
-        i2.as_ref(),
-        Mat::<f64>::zeros(2, 2).as_ref(),
-        &o1,
-    );
+    let split = symmetric(&a3, &i2, &o1);
     assert!(
         matches!(
             split,
@@ -294,14 +343,7 @@ fn bad_inputs_are_errors() {
     // chosen by the tolerance, the pair stays together
     let mut loose = ReductionOptions::default();
     loose.tol = 0.9;
-    let both = balanced_reduction(
-        a3.as_ref(),
-        i2.as_ref(),
-        i2.as_ref(),
-        Mat::<f64>::zeros(2, 2).as_ref(),
-        &loose,
-    )
-    .unwrap();
+    let both = symmetric(&a3, &i2, &loose).unwrap();
     assert_eq!(both.order, 2);
     // σ = (1, 0.01, 0.01): the tolerance 0.03 is met from order 2, which would split the
     // equal pair, so the order chosen is 3
@@ -310,24 +352,10 @@ fn bad_inputs_are_errors() {
     let b4 = Mat::<f64>::from_fn(3, 3, |i, j| if i == j { w[i] } else { 0.0 });
     let mut o3 = ReductionOptions::default();
     o3.tol = 0.03;
-    let r3 = balanced_reduction(
-        a4.as_ref(),
-        b4.as_ref(),
-        b4.as_ref(),
-        Mat::<f64>::zeros(3, 3).as_ref(),
-        &o3,
-    )
-    .unwrap();
+    let r3 = symmetric(&a4, &b4, &o3).unwrap();
     assert_eq!(r3.order, 3, "{:?}", r3.hankel_singular_values);
     o3.tol = 0.05;
-    let r1 = balanced_reduction(
-        a4.as_ref(),
-        b4.as_ref(),
-        b4.as_ref(),
-        Mat::<f64>::zeros(3, 3).as_ref(),
-        &o3,
-    )
-    .unwrap();
+    let r1 = symmetric(&a4, &b4, &o3).unwrap();
     assert_eq!(r1.order, 1);
     // a state no input reaches has σ = 0: keeping it is refused, naming the largest order
     let a2 = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { -1.0 - i as f64 } else { 0.0 });

@@ -3,12 +3,13 @@
 //! second-order modes, a dense frequency sweep refined by golden-section search (its value can
 //! only be below the true norm), the Hankel singular values' bounds `σ₁ ≤ ‖G − D‖_∞ ≤ 2 Σ σᵢ`
 //! and, for balanced truncation, `σ_{r+1} ≤ ‖G − G_r‖_∞ ≤ 2 Σ_{i>r} σᵢ`; the H2 norm against
-//! closed forms and against quadrature of `‖G(jω)‖_F²` computed by the test.
+//! closed forms and against quadrature of `‖G(jω)‖_F²` computed by the test; the modal response
+//! against the test's dense solve of the first-order form.
 
 use faer::{c64, Mat};
 use flexspace::control::{
-    balanced_reduction, frequency_response, gramians, h2_norm, hinf_norm, ControlError,
-    HinfOptions, ReductionOptions, NEAR_D_GAP,
+    balanced_reduction, frequency_response, gramians, h2_norm, hinf_norm, modal_frequency_response,
+    ControlError, HinfOptions, ModalModel, ModalSensor, ReductionOptions, NEAR_D_GAP,
 };
 use flexspace::linalg::LinalgError;
 use proptest::prelude::*;
@@ -140,6 +141,48 @@ proptest! {
         let h2 = h2_norm(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
         let exact2 = (k * k / (4.0 * zeta * w0 * w0 * w0)).sqrt();
         prop_assert!((h2.norm - exact2).abs() <= 1e-9 * exact2, "H2 {} vs {exact2}", h2.norm);
+    }
+}
+
+proptest! {
+    #![proptest_config(cases(64))]
+
+    #[test]
+    fn the_modal_response_matches_a_dense_solve_of_the_first_order_form(
+        modes in 1usize..12, m in 1usize..4, p in 1usize..4, seed in 0u64..1_000_000,
+        undamped in any::<bool>(), rate in any::<bool>(),
+    ) {
+        let w: Vec<f64> = (0..modes).map(|i| 0.1 * 1000f64.powf(((seed >> (2 * i)) % 101) as f64 / 100.0)).collect();
+        let z: Vec<f64> = (0..modes).map(|i| if undamped && i % 3 == 0 { 0.0 } else { 1e-3 + 0.2 * ((seed >> i) % 13) as f64 / 12.0 }).collect();
+        let (bm, cm) = (gaussian(modes, m, seed + 1), gaussian(p, modes, seed + 2));
+        let model = ModalModel { frequencies: &w, damping: &z, modal_input: bm.as_ref(), modal_output: cm.as_ref() };
+        let sensor = if rate { ModalSensor::Rate } else { ModalSensor::Displacement };
+        // frequencies between and beside the modes, none on them
+        let omegas: Vec<f64> = (0..30).map(|k| 0.013 * 1.37f64.powi(k)).collect();
+        let fr = modal_frequency_response(&model, &omegas, sensor).unwrap();
+        // the test's first-order form: x = [q; q̇], A = [[0, I], [−Ω², −2ZΩ]]
+        let n = 2 * modes;
+        let a = Mat::<f64>::from_fn(n, n, |i, j| match (i < modes, j < modes) {
+            (true, false) if j - modes == i => 1.0,
+            (false, true) if i - modes == j => -w[j] * w[j],
+            (false, false) if i == j => -2.0 * z[i - modes] * w[i - modes],
+            _ => 0.0,
+        });
+        let b = Mat::<f64>::from_fn(n, m, |i, k| if i >= modes { bm[(i - modes, k)] } else { 0.0 });
+        let c = Mat::<f64>::from_fn(p, n, |l, j| match (rate, j < modes) {
+            (false, true) => cm[(l, j)],
+            (true, false) => cm[(l, j - modes)],
+            _ => 0.0,
+        });
+        let d = Mat::<f64>::zeros(p, m);
+        for (om, g) in omegas.iter().zip(&fr.values) {
+            let want = response(&a, &b, &c, &d, c64::new(0.0, *om));
+            let scale = (0..p).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| want[(i, j)].norm()).fold(0.0, f64::max);
+            let err = (0..p).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| (g[(i, j)] - want[(i, j)]).norm()).fold(0.0, f64::max);
+            // the dense solve's own error grows near a mode (its pivot)
+            let allowed = 1e-11 * (scale + 1e-300) / fr.min_relative_pivot.min(1.0) + 1e-13 * scale;
+            prop_assert!(err <= allowed, "at w = {om}: {err:e} (scale {scale:e}, pivot {:e})", fr.min_relative_pivot);
+        }
     }
 }
 
@@ -310,6 +353,32 @@ fn bad_inputs_are_errors() {
         ),
         Err(ControlError::Linalg(LinalgError::NonFinite { row: 1, .. }))
     ));
+    // modal models: shapes, values, an undamped mode at its own frequency
+    let one = Mat::<f64>::from_fn(1, 1, |_, _| 1.0);
+    let modal = |w: &[f64], z: &[f64], om: f64| {
+        let model = ModalModel {
+            frequencies: w,
+            damping: z,
+            modal_input: one.as_ref(),
+            modal_output: one.as_ref(),
+        };
+        modal_frequency_response(&model, &[om], ModalSensor::Displacement).map(|_| ())
+    };
+    assert!(shape(modal(&[1.0], &[0.1, 0.2], 1.0)));
+    assert!(shape(modal(&[1.0, 2.0], &[0.1, 0.2], 1.0)));
+    assert!(matches!(
+        modal(&[1.0], &[-0.1], 1.0),
+        Err(ControlError::BadTarget { .. })
+    ));
+    assert!(matches!(
+        modal(&[1.0], &[0.0], 1.0),
+        Err(ControlError::Linalg(LinalgError::Singular { .. }))
+    ));
+    assert!(matches!(
+        modal(&[1.0], &[0.1], f64::INFINITY),
+        Err(ControlError::Linalg(LinalgError::NonFinite { .. }))
+    ));
+    assert!(modal(&[1.0], &[0.0], 0.5).is_ok());
     // B = 0: the norm is ‖D‖ at infinite frequency, or 0
     let zb = Mat::<f64>::zeros(2, 1);
     let h = hinf_norm(

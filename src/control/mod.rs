@@ -43,8 +43,8 @@ pub use modal::{
     ModeTarget, SpilloverOutcome, SpilloverPole,
 };
 pub use norms::{
-    frequency_response, h2_norm, hinf_norm, FrequencyResponse, H2Outcome, HinfOptions, HinfOutcome,
-    CROSSING, IMAGINARY_AXIS, NEAR_D_GAP,
+    frequency_response, h2_norm, hinf_norm, modal_frequency_response, FrequencyResponse, H2Outcome,
+    HinfOptions, HinfOutcome, ModalSensor, CROSSING, IMAGINARY_AXIS, NEAR_D_GAP,
 };
 pub use pbh::{
     distance_estimate, distance_estimate_from_pbh, kalman_rank, pbh, pbh_margin_at,

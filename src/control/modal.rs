@@ -569,18 +569,10 @@ pub(crate) fn modal_open_loop(w: &[f64], z: &[f64], i: usize, dim: usize) -> Mat
     })
 }
 
-/// The matrices of the closed loop that [`spillover`] analyses: `A_cl` (2N × 2N, state
-/// `[q; q̇]` of all N modes), the feedback `K_F = K blockdiag(F, F)` (m × 2N: the actuator forces
-/// are `u = −K_F x`) and the modal filter `F = (CΦᵣ)⁺CΦ` (r × N), for simulations of the
-/// closed loop.
-///
-/// # Errors
-/// As [`spillover`].
-pub fn closed_loop_matrices(
-    model: &ModalModel<'_>,
-    retained: usize,
-    gain: MatRef<'_, f64>,
-) -> Result<ClosedLoopMatrices, ControlError> {
+/// The checks of a [`ModalModel`]: one damping ratio per frequency, at least one mode, finite
+/// frequencies and damping ratios ≥ 0, the modal input matrix with a row and the modal output
+/// matrix with a column per mode, finite entries. Returns the number of modes.
+pub(crate) fn check_modal_model(model: &ModalModel<'_>) -> Result<usize, ControlError> {
     let nm = model.frequencies.len();
     if model.damping.len() != nm {
         return Err(ControlError::Shape {
@@ -607,8 +599,7 @@ pub fn closed_loop_matrices(
             }
         }
     }
-    let bm = model.modal_input;
-    let cm = model.modal_output;
+    let (bm, cm) = (model.modal_input, model.modal_output);
     if bm.nrows() != nm {
         return Err(ControlError::Shape {
             what: "modal input matrix",
@@ -623,6 +614,26 @@ pub fn closed_loop_matrices(
             found: format!("{} columns", cm.ncols()),
         });
     }
+    check_finite(bm, "modal input matrix")?;
+    check_finite(cm, "modal output matrix")?;
+    Ok(nm)
+}
+
+/// The matrices of the closed loop that [`spillover`] analyses: `A_cl` (2N × 2N, state
+/// `[q; q̇]` of all N modes), the feedback `K_F = K blockdiag(F, F)` (m × 2N: the actuator forces
+/// are `u = −K_F x`) and the modal filter `F = (CΦᵣ)⁺CΦ` (r × N), for simulations of the
+/// closed loop.
+///
+/// # Errors
+/// As [`spillover`].
+pub fn closed_loop_matrices(
+    model: &ModalModel<'_>,
+    retained: usize,
+    gain: MatRef<'_, f64>,
+) -> Result<ClosedLoopMatrices, ControlError> {
+    let nm = check_modal_model(model)?;
+    let bm = model.modal_input;
+    let cm = model.modal_output;
     if retained == 0 || retained > nm {
         return Err(ControlError::TargetCount {
             available: nm,
@@ -632,8 +643,6 @@ pub fn closed_loop_matrices(
     let r = retained;
     let m = bm.ncols();
     same_shape(gain, m, 2 * r, "gain K (inputs x 2 retained modes)")?;
-    check_finite(bm, "modal input matrix")?;
-    check_finite(cm, "modal output matrix")?;
     check_finite(gain, "gain K")?;
     let (cr_pinv, rank) = pseudo_inverse(cm.subcols(0, r), None)?;
     if rank < r {

@@ -336,15 +336,7 @@ pub fn frequency_response(
     omegas: &[f64],
 ) -> Result<FrequencyResponse, ControlError> {
     check_model(a, b, c, Some(d))?;
-    if let Some((i, &w)) = omegas.iter().enumerate().find(|(_, w)| !w.is_finite()) {
-        return Err(LinalgError::NonFinite {
-            what: "frequency list",
-            row: i,
-            col: 0,
-            value: w,
-        }
-        .into());
-    }
+    check_frequencies(omegas)?;
     let model = HessenbergModel::new(a, b, c, d);
     let mut work = model.work();
     let mut values = Vec::with_capacity(omegas.len());
@@ -359,6 +351,124 @@ pub fn frequency_response(
         values,
         min_relative_pivot: min_piv / model.scale,
     })
+}
+
+/// What the sensors of a modal model read.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub enum ModalSensor {
+    /// The displacements `y = CΦ q`.
+    #[default]
+    Displacement,
+    /// The rates `ẏ = CΦ q̇`.
+    Rate,
+}
+
+/// The frequency response of the modal model `q̈ᵢ + 2ζᵢωᵢq̇ᵢ + ωᵢ²qᵢ = (ΦᵀE u)ᵢ`, `y = CΦ q`
+/// (or its rate), summed mode by mode in modal form:
+///
+/// ```text
+/// G(jω) = Σᵢ (CΦ)ᵢ (ΦᵀE)ᵢᵀ / (ωᵢ² − ω² + 2j ζᵢ ωᵢ ω)      (times jω for the rates)
+/// ```
+///
+/// # Algorithm
+/// One complex reciprocal per mode and a rank-one update of the p × m response: O(N p m) per
+/// frequency for N modes, exact in modal form (no reduction, no solve) — against O(N³) once and
+/// O(N² m) per frequency for [`frequency_response`] on the 2N-state first-order form.
+///
+/// # Accuracy
+/// Each term to a few ε relative; the sum loses accuracy only by cancellation between modes
+/// (an antiresonance). [`FrequencyResponse::min_relative_pivot`] reports the smallest
+/// `|ωᵢ² − ω² + 2jζᵢωᵢω| / max ωᵢ²` (`|re| + |im|`): how close a frequency came to a mode.
+///
+/// # Errors
+/// The modal model's shapes and values ([`super::spillover`]'s checks), non-finite frequencies,
+/// [`LinalgError::Singular`] at an undamped mode's own frequency (or ω = 0 with a rigid mode).
+///
+/// # Example
+/// ```
+/// use faer::Mat;
+/// use flexspace::control::{modal_frequency_response, ModalModel, ModalSensor};
+/// // one mode, ω₁ = 2, ζ = 0.05, unit input and output: G(2j) = 1/(2j ζ ω₁²) = −2.5j
+/// let one = Mat::<f64>::from_fn(1, 1, |_, _| 1.0);
+/// let model = ModalModel {
+///     frequencies: &[2.0],
+///     damping: &[0.05],
+///     modal_input: one.as_ref(),
+///     modal_output: one.as_ref(),
+/// };
+/// let g = modal_frequency_response(&model, &[2.0], ModalSensor::Displacement)?;
+/// assert!((g.values[0][(0, 0)] - faer::c64::new(0.0, -2.5)).norm() < 1e-14);
+/// # Ok::<(), flexspace::control::ControlError>(())
+/// ```
+pub fn modal_frequency_response(
+    model: &super::ModalModel<'_>,
+    omegas: &[f64],
+    sensor: ModalSensor,
+) -> Result<FrequencyResponse, ControlError> {
+    let nm = super::modal::check_modal_model(model)?;
+    check_frequencies(omegas)?;
+    let (bm, cm) = (model.modal_input, model.modal_output);
+    let (m, p) = (bm.ncols(), cm.nrows());
+    let scale = model
+        .frequencies
+        .iter()
+        .map(|w| w * w)
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let mut values = Vec::with_capacity(omegas.len());
+    let mut min_piv = f64::INFINITY;
+    // the modes' input rows and output columns, contiguous
+    let rows: Vec<Vec<f64>> = (0..nm)
+        .map(|i| (0..m).map(|k| bm[(i, k)]).collect())
+        .collect();
+    let cols: Vec<Vec<f64>> = (0..nm)
+        .map(|i| (0..p).map(|l| cm[(l, i)]).collect())
+        .collect();
+    for &w in omegas {
+        let mut g = Mat::<c64>::zeros(p, m);
+        for i in 0..nm {
+            let (wi, zi) = (model.frequencies[i], model.damping[i]);
+            let den = c64::new(wi * wi - w * w, 2.0 * zi * wi * w);
+            let size = den.re.abs() + den.im.abs();
+            if size == 0.0 {
+                return Err(LinalgError::Singular {
+                    what: "modal frequency response: a frequency equals an undamped mode's (a pole on the imaginary axis)",
+                }
+                .into());
+            }
+            min_piv = min_piv.min(size);
+            let f = match sensor {
+                ModalSensor::Displacement => den.inv(),
+                ModalSensor::Rate => c64::new(0.0, w) * den.inv(),
+            };
+            for (k, &b) in rows[i].iter().enumerate() {
+                let fb = f * b;
+                for (l, &c) in cols[i].iter().enumerate() {
+                    g[(l, k)] += fb * c;
+                }
+            }
+        }
+        values.push(g);
+    }
+    Ok(FrequencyResponse {
+        omegas: omegas.to_vec(),
+        values,
+        min_relative_pivot: min_piv / scale,
+    })
+}
+
+/// Every frequency finite.
+fn check_frequencies(omegas: &[f64]) -> Result<(), ControlError> {
+    if let Some((i, &w)) = omegas.iter().enumerate().find(|(_, w)| !w.is_finite()) {
+        return Err(LinalgError::NonFinite {
+            what: "frequency list",
+            row: i,
+            col: 0,
+            value: w,
+        }
+        .into());
+    }
+    Ok(())
 }
 
 /// The singular values of a complex matrix (faer's SVD).
