@@ -8,7 +8,8 @@
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use flexspace::control::{
-    balanced_reduction, gramians, ControlError, ReductionMethod, ReductionOptions,
+    balanced_reduction, discrete_gramians, gramians, ControlError, ReductionMethod,
+    ReductionOptions, TimeDomain,
 };
 use flexspace::linalg::LinalgError;
 use proptest::prelude::*;
@@ -231,6 +232,85 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(cases_skipping_at_most_half(64))]
+
+    #[test]
+    fn discrete_gramians_have_closed_forms_and_match_the_continuous_ones_under_tustin(
+        n in 1usize..10, m in 1usize..3, p in 1usize..3, seed in 0u64..1_000_000,
+    ) {
+        // diagonal A, |aᵢ| < 1 of both signs: W_c,ij = (BBᵀ)ij / (1 − aᵢaⱼ)
+        let diag: Vec<f64> = (0..n).map(|i| 0.98 * (((seed >> (2 * i)) % 41) as f64 / 20.0 - 1.0)).collect();
+        let ad = Mat::<f64>::from_fn(n, n, |i, j| if i == j { diag[i] } else { 0.0 });
+        let (b, c) = (gaussian(n, m, seed), gaussian(p, n, seed + 1));
+        let (bb, cc) = (&b * b.transpose(), c.transpose() * &c);
+        let wc = Mat::<f64>::from_fn(n, n, |i, j| bb[(i, j)] / (1.0 - diag[i] * diag[j]));
+        let wo = Mat::<f64>::from_fn(n, n, |i, j| cc[(i, j)] / (1.0 - diag[i] * diag[j]));
+        let g = discrete_gramians(ad.as_ref(), b.as_ref(), c.as_ref()).unwrap();
+        prop_assert!(rel(&g.controllability, &wc) < 1e-11, "W_c {}", rel(&g.controllability, &wc));
+        prop_assert!(rel(&g.observability, &wo) < 1e-11, "W_o {}", rel(&g.observability, &wo));
+        // Tustin: A_d = (I + A)(I − A)⁻¹, B_d = √2 (I − A)⁻¹B, C_d = √2 C(I − A)⁻¹ has the
+        // continuous model's Gramians, so its σ (Lyapunov against Stein solves)
+        let (a, bc, cc, _) = stable_model(n, m, p, seed + 5, 1.0);
+        let i_n = Mat::<f64>::identity(n, n);
+        let inv = (&i_n - &a).partial_piv_lu().solve(&i_n);
+        let adt = (&i_n + &a) * &inv;
+        let bdt = &inv * &bc * faer::Scale(2f64.sqrt());
+        let cdt = &cc * &inv * faer::Scale(2f64.sqrt());
+        let gc = gramians(a.as_ref(), bc.as_ref(), cc.as_ref()).unwrap();
+        let gd = discrete_gramians(adt.as_ref(), bdt.as_ref(), cdt.as_ref()).unwrap();
+        let top = gc.hankel_singular_values[0];
+        for (i, (&x, &y)) in gc.hankel_singular_values.iter().zip(&gd.hankel_singular_values).enumerate() {
+            prop_assert!((x - y).abs() <= 1e-9 * top + 1e-7 * x, "sigma {i}: continuous {x:e}, Tustin {y:e}");
+        }
+        let radius_ok = matches!(gd.stability, flexspace::control::StabilityEvidence::SpectralRadius { radius } if radius < 1.0);
+        prop_assert!(radius_ok, "stability evidence {:?}", gd.stability);
+    }
+
+    #[test]
+    fn discrete_reduction_is_within_the_bound_on_the_unit_circle(
+        n in 2usize..12, seed in 0u64..1_000_000, spa in any::<bool>(), pick in 0.0f64..1.0,
+    ) {
+        // a Schur-stable A: a Gaussian scaled to spectral radius in (0.3, 0.95)
+        let g0 = gaussian(n, n, seed);
+        let rho = flexspace::linalg::dense_eigenvalues(g0.as_ref()).unwrap().iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let target = 0.3 + 0.65 * ((seed % 97) as f64 / 96.0);
+        let a = Mat::<f64>::from_fn(n, n, |i, j| g0[(i, j)] * target / rho);
+        let (b, c, d) = (gaussian(n, 2, seed + 1), gaussian(2, n, seed + 2), gaussian(2, 2, seed + 3));
+        let full = discrete_gramians(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
+        let sigma = &full.hankel_singular_values;
+        let minimal = sigma.iter().filter(|&&s| s > 1e-7 * sigma[0]).count();
+        let r = 1 + ((minimal - 1) as f64 * pick) as usize;
+        if r < n && sigma[r] >= (1.0 - 1e-6) * sigma[r - 1] {
+            return Err(crate::common::skip("no clean split at the order picked"));
+        }
+        let mut opts = ReductionOptions::default();
+        opts.order = Some(r);
+        opts.time = TimeDomain::Discrete;
+        opts.method = if spa { ReductionMethod::SingularPerturbation } else { ReductionMethod::Truncation };
+        let red = balanced_reduction(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), &opts).unwrap();
+        let rad = flexspace::linalg::dense_eigenvalues(red.a.as_ref()).unwrap().iter().map(|z| z.norm()).fold(0.0, f64::max);
+        prop_assert!(rad < 1.0, "reduced A has spectral radius {rad}");
+        // G(z) = C (zI − A)⁻¹ B + D on the unit circle, by the test's dense solves
+        let scale = sigma_max(&response(&a, &b, &c, &d, c64::new(1.0, 0.0))).max(sigma[0]);
+        let mut worst: f64 = 0.0;
+        for k in 0..=120 {
+            let t = std::f64::consts::PI * k as f64 / 120.0;
+            let z = c64::new(t.cos(), t.sin());
+            let e = response(&a, &b, &c, &d, z) - response(&red.a, &red.b, &red.c, &red.d, z);
+            worst = worst.max(sigma_max(&e));
+        }
+        prop_assert!(worst <= red.error_bound * (1.0 + 1e-6) + 1e-9 * scale, "sweep {worst:e} > bound {:e}", red.error_bound);
+        if spa {
+            // singular perturbation keeps G(1) (the discrete steady state) of the minimal part
+            let one = c64::new(1.0, 0.0);
+            let e = sigma_max(&(response(&a, &b, &c, &d, one) - response(&red.a, &red.b, &red.c, &red.d, one)));
+            let beyond = 2.0 * sigma[red.numerical_order..].iter().sum::<f64>();
+            prop_assert!(e <= beyond * (1.0 + 1e-6) + 1e-8 * scale, "G(1) moved by {e:e}");
+        }
+    }
+}
+
 #[test]
 fn the_order_chosen_by_tolerance_is_the_smallest_within_it() {
     let (a, b, c, d) = stable_model(12, 1, 1, 42, 1.0);
@@ -357,6 +437,12 @@ fn bad_inputs_are_errors() {
     o3.tol = 0.05;
     let r1 = symmetric(&a4, &b4, &o3).unwrap();
     assert_eq!(r1.order, 1);
+    // a discrete A with an eigenvalue outside the unit circle
+    let big = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { 1.5 - i as f64 } else { 0.0 });
+    assert!(matches!(
+        discrete_gramians(big.as_ref(), i2.as_ref(), i2.as_ref()),
+        Err(ControlError::NotDiscreteStable { .. })
+    ));
     // a state no input reaches has σ = 0: keeping it is refused, naming the largest order
     let a2 = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { -1.0 - i as f64 } else { 0.0 });
     let b2 = Mat::<f64>::from_fn(2, 1, |i, _| if i == 0 { 1.0 } else { 0.0 });

@@ -2240,6 +2240,44 @@ fn reduce_cli_json_and_errors() {
         "reduced order",
     );
     assert_clean_error(&["reduce", "--a", a_s, "--b", c_s, "--c", c_s], "B:");
+    // discrete time: A = diag(1/2, −1/4), B = Cᵀ = [1, 1]ᵀ: W_c = W_o = M, Mᵢⱼ = 1/(1 − aᵢaⱼ),
+    // so σ are M's eigenvalues
+    let ad = tmp(
+        "reduce_ad.mtx",
+        b"%%MatrixMarket matrix array real general\n2 2\n0.5\n0\n0\n-0.25\n",
+    );
+    let (code, out, err) = run(&[
+        "reduce",
+        "--a",
+        ad.to_str().unwrap(),
+        "--b",
+        b_s,
+        "--c",
+        c_s,
+        "--order",
+        "1",
+        "--discrete",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (m11, m12, m22): (f64, f64, f64) = (4.0 / 3.0, 8.0 / 9.0, 16.0 / 15.0);
+    let mid = 0.5 * (m11 + m22);
+    let rad = (0.25 * (m11 - m22) * (m11 - m22) + m12 * m12).sqrt();
+    let hsv = &v["hankel_singular_values"];
+    assert!(
+        (hsv[0].as_f64().unwrap() - (mid + rad)).abs() < 1e-14,
+        "{hsv}"
+    );
+    assert!(
+        (hsv[1].as_f64().unwrap() - (mid - rad)).abs() < 1e-14,
+        "{hsv}"
+    );
+    // the continuous A of the first case has eigenvalue -3: not Schur stable
+    assert_clean_error(
+        &["reduce", "--a", a_s, "--b", b_s, "--c", c_s, "--discrete"],
+        "Schur stable",
+    );
 }
 
 #[test]

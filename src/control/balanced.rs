@@ -1,5 +1,9 @@
 //! Gramians, Hankel singular values and balanced model reduction of a stable continuous-time
-//! model `ẋ = Ax + Bu, y = Cx + Du`.
+//! model `ẋ = Ax + Bu, y = Cx + Du`, and of a Schur-stable discrete-time one
+//! `x_{k+1} = Ax_k + Bu_k` ([`TimeDomain::Discrete`]: the Gramians from the Stein equations
+//! `A W_c Aᵀ − W_c + BBᵀ = 0`, `Aᵀ W_o A − W_o + CᵀC = 0`, the same square-root projection, the
+//! same bound on the unit circle — Al-Saggaf & Franklin 1987 — and singular perturbation exact
+//! at z = 1).
 //!
 //! The controllability Gramian `W_c` solves `A W_c + W_c Aᵀ + BBᵀ = 0`, the observability
 //! Gramian `W_o` solves `Aᵀ W_o + W_o A + CᵀC = 0` (both by [`crate::linalg::lyapunov`]); the
@@ -60,6 +64,23 @@ pub enum StabilityEvidence {
         /// The largest real part (negative).
         max_real_part: f64,
     },
+    /// A discrete-time model's spectral radius (below 1), from the eigenvalues the Stein
+    /// solver computes.
+    SpectralRadius {
+        /// `max |λ|`.
+        radius: f64,
+    },
+}
+
+/// Whether the model is `ẋ = Ax + Bu` or `x_{k+1} = A x_k + B u_k`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub enum TimeDomain {
+    /// Continuous time: A stable (Re λ < 0), Gramians from Lyapunov equations.
+    #[default]
+    Continuous,
+    /// Discrete time: A Schur stable (|λ| < 1), Gramians from Stein equations
+    /// `A W_c Aᵀ − W_c + BBᵀ = 0`, `Aᵀ W_o A − W_o + CᵀC = 0`.
+    Discrete,
 }
 
 /// How the discarded states are removed.
@@ -88,6 +109,8 @@ pub struct ReductionOptions {
     pub tol: f64,
     /// Truncation or singular perturbation.
     pub method: ReductionMethod,
+    /// Continuous (default) or discrete time.
+    pub time: TimeDomain,
 }
 
 impl Default for ReductionOptions {
@@ -96,6 +119,7 @@ impl Default for ReductionOptions {
             order: None,
             tol: 1e-6,
             method: ReductionMethod::Truncation,
+            time: TimeDomain::Continuous,
         }
     }
 }
@@ -286,17 +310,58 @@ fn factors(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
+    time: TimeDomain,
 ) -> Result<Factors, ControlError> {
-    let (wc, stability) = controllability_gramian(a, b)?;
-    let wo = lyapunov_sign_first(a, (c.transpose() * c).as_ref())?;
-    let (s, r) = (square_root(&wc.x)?, square_root(&wo.x)?);
+    let ((wc, res_c), (wo, res_o), stability) = match time {
+        TimeDomain::Continuous => {
+            let (wc, stability) = controllability_gramian(a, b)?;
+            let wo = lyapunov_sign_first(a, (c.transpose() * c).as_ref())?;
+            (
+                (wc.x, wc.relative_residual),
+                (wo.x, wo.relative_residual),
+                stability,
+            )
+        }
+        TimeDomain::Discrete => {
+            // A W_c Aᵀ − W_c + BBᵀ = 0 is the library's AᵀXA − X + Q = 0 with Aᵀ in place of A
+            // (an A with ρ ≥ 1 may fail the solve itself: its spectrum then says why)
+            let wc = match crate::linalg::stein(a.transpose(), (b * b.transpose()).as_ref()) {
+                Ok(wc) => wc,
+                Err(e) => {
+                    let radius = dense_eigenvalues(a)?
+                        .iter()
+                        .map(|z| z.norm())
+                        .fold(0.0, f64::max);
+                    if radius >= 1.0 {
+                        return Err(ControlError::NotDiscreteStable { radius });
+                    }
+                    return Err(e.into());
+                }
+            };
+            if wc.spectral_radius >= 1.0 || wc.spectral_radius.is_nan() {
+                return Err(ControlError::NotDiscreteStable {
+                    radius: wc.spectral_radius,
+                });
+            }
+            let stability = StabilityEvidence::SpectralRadius {
+                radius: wc.spectral_radius,
+            };
+            let wo = crate::linalg::stein(a, (c.transpose() * c).as_ref())?;
+            (
+                (wc.x, wc.relative_residual),
+                (wo.x, wo.relative_residual),
+                stability,
+            )
+        }
+    };
+    let (s, r) = (square_root(&wc)?, square_root(&wo)?);
     let rs = r.transpose() * &s;
     let svd =
         crate::linalg::svd::thin_svd_checked(rs.as_ref(), "Hankel singular value decomposition")?;
     Ok(Factors {
-        residuals: [wc.relative_residual, wo.relative_residual],
-        wc: wc.x,
-        wo: wo.x,
+        residuals: [res_c, res_o],
+        wc,
+        wo,
         s,
         r,
         svd,
@@ -340,7 +405,43 @@ pub fn gramians(
     c: MatRef<'_, f64>,
 ) -> Result<Gramians, ControlError> {
     check_model(a, b, c, None)?;
-    let f = factors(a, b, c)?;
+    gramians_in(a, b, c, TimeDomain::Continuous)
+}
+
+/// The Gramians and Hankel singular values of the Schur-stable discrete-time model
+/// `x_{k+1} = A x_k + B u_k`, `y_k = C x_k`: `A W_c Aᵀ − W_c + BBᵀ = 0`,
+/// `Aᵀ W_o A − W_o + CᵀC = 0` ([`crate::linalg::stein`]: the squared Smith iteration), then as
+/// [`gramians`].
+///
+/// # Errors
+/// As [`gramians`], with [`ControlError::NotDiscreteStable`] for a spectral radius ≥ 1.
+///
+/// # Example
+/// ```
+/// use faer::Mat;
+/// // x_{k+1} = x_k / 2 + u_k, y = x: W_c = W_o = 1/(1 − 1/4) = 4/3, σ₁ = 4/3
+/// let a = Mat::<f64>::from_fn(1, 1, |_, _| 0.5);
+/// let b = Mat::<f64>::from_fn(1, 1, |_, _| 1.0);
+/// let g = flexspace::control::discrete_gramians(a.as_ref(), b.as_ref(), b.transpose())?;
+/// assert!((g.hankel_singular_values[0] - 4.0 / 3.0).abs() < 1e-15);
+/// # Ok::<(), flexspace::control::ControlError>(())
+/// ```
+pub fn discrete_gramians(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+) -> Result<Gramians, ControlError> {
+    check_model(a, b, c, None)?;
+    gramians_in(a, b, c, TimeDomain::Discrete)
+}
+
+fn gramians_in(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    time: TimeDomain,
+) -> Result<Gramians, ControlError> {
+    let f = factors(a, b, c, time)?;
     Ok(Gramians {
         hankel_singular_values: f.svd.s.clone(),
         controllability: f.wc,
@@ -397,7 +498,7 @@ pub fn balanced_reduction(
         }
         .into());
     }
-    let f = factors(a, b, c)?;
+    let f = factors(a, b, c, opts.time)?;
     let sigma = f.svd.s.clone();
     let top = sigma[0];
     if top <= 0.0 || top.is_nan() {
@@ -461,7 +562,9 @@ pub fn balanced_reduction(
     };
     let (ar, br, cr, dr) = match opts.method {
         ReductionMethod::Truncation => (ab, bb, cb, d.to_owned()),
-        ReductionMethod::SingularPerturbation => singular_perturbation(&ab, &bb, &cb, d, order)?,
+        ReductionMethod::SingularPerturbation => {
+            singular_perturbation(&ab, &bb, &cb, d, order, opts.time)?
+        }
     };
     for (m, what) in [
         (&ar, "reduced A"),
@@ -497,6 +600,7 @@ fn singular_perturbation(
     c: &Mat<f64>,
     d: MatRef<'_, f64>,
     r: usize,
+    time: TimeDomain,
 ) -> Result<StateSpace, ControlError> {
     use faer::linalg::solvers::Solve;
     let k = a.nrows();
@@ -505,7 +609,15 @@ fn singular_perturbation(
     }
     let q = k - r;
     let (a11, a12) = (a.submatrix(0, 0, r, r), a.submatrix(0, r, r, q));
-    let (a21, a22) = (a.submatrix(r, 0, q, r), a.submatrix(r, r, q, q));
+    // the discarded states at rest: A₂₂ x₂ + … = 0 (continuous), x₂ = A₂₂ x₂ + … (discrete,
+    // the same elimination with A₂₂ − I)
+    let mut a22 = a.submatrix(r, r, q, q).to_owned();
+    if time == TimeDomain::Discrete {
+        for i in 0..q {
+            a22[(i, i)] -= 1.0;
+        }
+    }
+    let (a21, a22) = (a.submatrix(r, 0, q, r), a22.as_ref());
     let (b1, b2) = (b.subrows(0, r), b.subrows(r, q));
     let (c1, c2) = (c.subcols(0, r), c.subcols(r, q));
     let lu = a22.partial_piv_lu();

@@ -30,8 +30,8 @@ pub use actuators::{
     ModalActuatorsOutcome,
 };
 pub use balanced::{
-    balanced_reduction, gramians, Gramians, ReductionMethod, ReductionOptions, ReductionOutcome,
-    StabilityEvidence,
+    balanced_reduction, discrete_gramians, gramians, Gramians, ReductionMethod, ReductionOptions,
+    ReductionOutcome, StabilityEvidence, TimeDomain,
 };
 pub use dare::{dare, DareOptions, DareOutcome, DareRoute};
 pub use lqr::{prescribed_stability, prescribed_stability_discrete};
@@ -240,6 +240,13 @@ pub enum ControlError {
         kept: f64,
         /// The first σ discarded.
         discarded: f64,
+    },
+    /// A discrete-time A has an eigenvalue on or outside the unit circle: the Gramians (sums
+    /// over all steps) do not exist.
+    #[error("A is not Schur stable: its spectral radius {radius:e} is >= 1, so the discrete Gramians are not defined")]
+    NotDiscreteStable {
+        /// The spectral radius.
+        radius: f64,
     },
     /// A has an eigenvalue in the closed right half-plane: the Gramians (integrals over all
     /// time) do not exist.

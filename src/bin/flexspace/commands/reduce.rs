@@ -1,4 +1,5 @@
-//! `flexspace reduce --a A --b B --c C [--d D] [--order R | --tol T] [--method truncation|spa]`:
+//! `flexspace reduce --a A --b B --c C [--d D] [--order R | --tol T] [--method truncation|spa]
+//! [--discrete]`:
 //! the Hankel singular values of a stable model and a reduced model by balanced truncation or
 //! singular perturbation, with the error bound `‖G − G_r‖_∞ ≤ 2 Σ_{i>r} σᵢ`.
 
@@ -27,6 +28,10 @@ pub struct Args {
     /// frequency).
     #[arg(long, value_enum, default_value_t = MethodArg::Truncation)]
     method: MethodArg,
+    /// The model is discrete time (x_{k+1} = A x_k + B u_k, A Schur stable): Gramians from
+    /// Stein equations, the error bound on the unit circle.
+    #[arg(long)]
+    discrete: bool,
     /// JSON output.
     #[arg(long)]
     json: bool,
@@ -103,6 +108,9 @@ pub fn run(args: Args, out: &mut String) -> Result<ExitCode, CliError> {
     let mut opts = ReductionOptions::default();
     opts.order = args.order;
     opts.tol = args.tol;
+    if args.discrete {
+        opts.time = flexspace::control::TimeDomain::Discrete;
+    }
     opts.method = match args.method {
         MethodArg::Truncation => ReductionMethod::Truncation,
         MethodArg::Spa => ReductionMethod::SingularPerturbation,
