@@ -138,7 +138,13 @@ impl HessenbergModel {
         }
         w.xr.copy_from_slice(&self.b);
         w.xi.fill(0.0);
-        let piv = hessenberg_solve(n, m, &mut w.mr, &mut w.mi, &mut w.xr, &mut w.xi)?;
+        let piv = crate::linalg::complex_hessenberg_solve(
+            n,
+            m,
+            [&mut w.mr, &mut w.mi],
+            [&mut w.xr, &mut w.xi],
+            "frequency response: jw is an eigenvalue of A (a pole on the imaginary axis)",
+        )?;
         let g = Mat::<c64>::from_fn(p, m, |i, k| {
             let (mut re, mut im) = (self.d[(i, k)], 0.0);
             for l in 0..n {
@@ -150,153 +156,6 @@ impl HessenbergModel {
         });
         Ok((g, piv))
     }
-}
-
-/// `M X = R` in place for an upper Hessenberg complex M (row-major n × n, real and imaginary
-/// parts apart) and R (k columns of length n, one after the other): Gaussian elimination with
-/// adjacent-row partial pivoting, then back substitution by rows (each entry one complex dot
-/// product of a row of M with a column of X, both contiguous). Returns the smallest pivot
-/// `|re| + |im|`.
-fn hessenberg_solve(
-    n: usize,
-    k: usize,
-    mr: &mut [f64],
-    mi: &mut [f64],
-    xr: &mut [f64],
-    xi: &mut [f64],
-) -> Result<f64, LinalgError> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
-        return unsafe { hessenberg_solve_avx2(n, k, mr, mi, xr, xi) };
-    }
-    hessenberg_solve_body(n, k, mr, mi, xr, xi)
-}
-
-/// [`hessenberg_solve`] compiled with AVX2 and FMA (four lanes, fused multiply–adds: at least
-/// as accurate; the last bit can differ from the baseline build).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn hessenberg_solve_avx2(
-    n: usize,
-    k: usize,
-    mr: &mut [f64],
-    mi: &mut [f64],
-    xr: &mut [f64],
-    xi: &mut [f64],
-) -> Result<f64, LinalgError> {
-    hessenberg_solve_body(n, k, mr, mi, xr, xi)
-}
-
-/// `Σ (a + ib)(u + iv)` over the slices, in four lanes of independent sums (a single chain
-/// of additions cannot be vectorised: IEEE order forbids reassociating it).
-#[inline(always)]
-fn complex_dot(a: &[f64], b: &[f64], u: &[f64], v: &[f64]) -> (f64, f64) {
-    const L: usize = 4;
-    let (mut re, mut im) = ([0.0; L], [0.0; L]);
-    let split = a.len() / L * L;
-    for (((a4, b4), u4), v4) in a[..split]
-        .chunks_exact(L)
-        .zip(b[..split].chunks_exact(L))
-        .zip(u[..split].chunks_exact(L))
-        .zip(v[..split].chunks_exact(L))
-    {
-        for l in 0..L {
-            re[l] += a4[l] * u4[l] - b4[l] * v4[l];
-            im[l] += a4[l] * v4[l] + b4[l] * u4[l];
-        }
-    }
-    let (mut sr, mut si) = (
-        (re[0] + re[1]) + (re[2] + re[3]),
-        (im[0] + im[1]) + (im[2] + im[3]),
-    );
-    for j in split..a.len() {
-        sr += a[j] * u[j] - b[j] * v[j];
-        si += a[j] * v[j] + b[j] * u[j];
-    }
-    (sr, si)
-}
-
-#[inline(always)]
-fn hessenberg_solve_body(
-    n: usize,
-    k: usize,
-    mr: &mut [f64],
-    mi: &mut [f64],
-    xr: &mut [f64],
-    xi: &mut [f64],
-) -> Result<f64, LinalgError> {
-    let singular = LinalgError::Singular {
-        what: "frequency response: jw is an eigenvalue of A (a pole on the imaginary axis)",
-    };
-    let abs1 = |re: f64, im: f64| re.abs() + im.abs();
-    let mut min_piv = f64::INFINITY;
-    for r in 0..n.saturating_sub(1) {
-        let (d, s) = (r * n + r, (r + 1) * n + r);
-        if abs1(mr[s], mi[s]) > abs1(mr[d], mi[d]) {
-            for a in [&mut *mr, &mut *mi] {
-                let (top, bottom) = a.split_at_mut((r + 1) * n);
-                top[r * n + r..(r + 1) * n].swap_with_slice(&mut bottom[r..n]);
-            }
-            for c in 0..k {
-                xr.swap(c * n + r, c * n + r + 1);
-                xi.swap(c * n + r, c * n + r + 1);
-            }
-        }
-        let piv = c64::new(mr[d], mi[d]);
-        if abs1(piv.re, piv.im) == 0.0 {
-            return Err(singular);
-        }
-        min_piv = min_piv.min(abs1(piv.re, piv.im));
-        if mr[s] == 0.0 && mi[s] == 0.0 {
-            // a zero subdiagonal (a block of a modal or reducible A): nothing to eliminate
-            continue;
-        }
-        let l = c64::new(mr[s], mi[s]) / piv;
-        let (tr, br) = mr.split_at_mut((r + 1) * n);
-        let (ti, bi) = mi.split_at_mut((r + 1) * n);
-        let (pr, pi) = (
-            &tr[r * n + r + 1..(r + 1) * n],
-            &ti[r * n + r + 1..(r + 1) * n],
-        );
-        for (((yr, yi), &u), &v) in br[r + 1..n]
-            .iter_mut()
-            .zip(bi[r + 1..n].iter_mut())
-            .zip(pr)
-            .zip(pi)
-        {
-            *yr -= l.re * u - l.im * v;
-            *yi -= l.re * v + l.im * u;
-        }
-        for c in 0..k {
-            let (u, v) = (xr[c * n + r], xi[c * n + r]);
-            xr[c * n + r + 1] -= l.re * u - l.im * v;
-            xi[c * n + r + 1] -= l.re * v + l.im * u;
-        }
-    }
-    for i in (0..n).rev() {
-        let dd = c64::new(mr[i * n + i], mi[i * n + i]);
-        if abs1(dd.re, dd.im) == 0.0 {
-            return Err(singular);
-        }
-        min_piv = min_piv.min(abs1(dd.re, dd.im));
-        let inv = dd.inv();
-        let (hr, hi) = (
-            &mr[i * n + i + 1..(i + 1) * n],
-            &mi[i * n + i + 1..(i + 1) * n],
-        );
-        for c in 0..k {
-            let (cr, ci) = (
-                &xr[c * n + i + 1..(c + 1) * n],
-                &xi[c * n + i + 1..(c + 1) * n],
-            );
-            let (re, im) = complex_dot(hr, hi, cr, ci);
-            let z = c64::new(xr[c * n + i] - re, xi[c * n + i] - im) * inv;
-            xr[c * n + i] = z.re;
-            xi[c * n + i] = z.im;
-        }
-    }
-    Ok(min_piv)
 }
 
 /// The frequency response `G(jω) = C (jωI − A)⁻¹ B + D` at the frequencies `omegas`.

@@ -14,6 +14,9 @@
 //! for `(10/3 + 4/3) m³` of the Hessenberg reduction, but its column solves run at memory
 //! (level-2) rather than matrix-product rate — the reason it is taken up to
 //! [`HESSENBERG_SCHUR_MAX`] only.
+//!
+//! The complex Hessenberg solve ([`complex_hessenberg_solve`], any number of right-hand sides)
+//! also serves the per-frequency solves of transfer-function evaluations.
 
 use faer::{c64, Mat, MatRef, Par};
 
@@ -180,8 +183,8 @@ impl HessenbergWork {
         Ok((y, piv))
     }
 
-    /// `(H + λI) w = r` for complex λ: (w, smallest pivot magnitude `|re| + |im|`). Real and imaginary
-    /// parts in separate arrays, so that the row operations vectorise.
+    /// `(H + λI) w = r` for complex λ: (w, smallest pivot magnitude `|re| + |im|`), by
+    /// [`complex_hessenberg_solve`].
     fn solve_complex(
         &mut self,
         h: &Mat<f64>,
@@ -196,70 +199,15 @@ impl HessenbergWork {
         for j in 0..m {
             self.imag[j * m + j] = lambda.im;
         }
-        let (are, aim) = (&mut self.real, &mut self.imag);
         let mut yr: Vec<f64> = r.iter().map(|z| z.re).collect();
         let mut yi: Vec<f64> = r.iter().map(|z| z.im).collect();
-        let singular = LinalgError::Singular {
-            what: "Sylvester equation: A and -B share an eigenvalue",
-        };
-        let mut min_piv = f64::INFINITY;
-        let at = |are: &[f64], aim: &[f64], k: usize| c64::new(are[k], aim[k]);
-        // |re| + |im|: LAPACK's pivot measure (no square root)
-        let abs1 = |z: c64| z.re.abs() + z.im.abs();
-        for k in 0..m.saturating_sub(1) {
-            if abs1(at(are, aim, (k + 1) * m + k)) > abs1(at(are, aim, k * m + k)) {
-                for a in [&mut *are, &mut *aim] {
-                    let (top, bottom) = a.split_at_mut((k + 1) * m);
-                    top[k * m + k..(k + 1) * m].swap_with_slice(&mut bottom[k..m]);
-                }
-                yr.swap(k, k + 1);
-                yi.swap(k, k + 1);
-            }
-            let pivot = at(are, aim, k * m + k);
-            if abs1(pivot) == 0.0 {
-                return Err(singular);
-            }
-            min_piv = min_piv.min(abs1(pivot));
-            let l = at(are, aim, (k + 1) * m + k) / pivot;
-            let (tr, br) = are.split_at_mut((k + 1) * m);
-            let (ti, bi) = aim.split_at_mut((k + 1) * m);
-            let (pr, pi) = (
-                &tr[k * m + k + 1..(k + 1) * m],
-                &ti[k * m + k + 1..(k + 1) * m],
-            );
-            for (((xr, xi), &a), &b) in br[k + 1..m]
-                .iter_mut()
-                .zip(bi[k + 1..m].iter_mut())
-                .zip(pr)
-                .zip(pi)
-            {
-                *xr -= l.re * a - l.im * b;
-                *xi -= l.re * b + l.im * a;
-            }
-            let (rr, ri) = (yr[k], yi[k]);
-            yr[k + 1] -= l.re * rr - l.im * ri;
-            yi[k + 1] -= l.re * ri + l.im * rr;
-        }
-        for i in (0..m).rev() {
-            let (rowr, rowi) = (
-                &are[i * m + i + 1..(i + 1) * m],
-                &aim[i * m + i + 1..(i + 1) * m],
-            );
-            let (mut sr, mut si) = (yr[i], yi[i]);
-            for (((&a, &b), &xr), &xi) in rowr.iter().zip(rowi).zip(&yr[i + 1..]).zip(&yi[i + 1..])
-            {
-                sr -= a * xr - b * xi;
-                si -= a * xi + b * xr;
-            }
-            let d = at(are, aim, i * m + i);
-            if abs1(d) == 0.0 {
-                return Err(singular);
-            }
-            min_piv = min_piv.min(abs1(d));
-            let z = c64::new(sr, si) / d;
-            yr[i] = z.re;
-            yi[i] = z.im;
-        }
+        let min_piv = complex_hessenberg_solve(
+            m,
+            1,
+            [&mut self.real, &mut self.imag],
+            [&mut yr, &mut yi],
+            "Sylvester equation: A and -B share an eigenvalue",
+        )?;
         Ok((
             yr.iter().zip(&yi).map(|(&a, &b)| c64::new(a, b)).collect(),
             min_piv,
@@ -318,6 +266,153 @@ fn eliminate(a: &mut [f64], m: usize, rhs: &mut [f64]) -> Result<f64, LinalgErro
         }
         min_piv = min_piv.min(d.abs());
         rhs[i] = s / d;
+    }
+    Ok(min_piv)
+}
+
+/// `M X = R` in place for an upper Hessenberg complex M (row-major n × n, real and imaginary
+/// parts apart) and R (k columns of length n, one after the other): Gaussian elimination with
+/// adjacent-row partial pivoting, then back substitution by rows (each entry one complex dot
+/// product of a row of M with a column of X, both contiguous). Returns the smallest pivot
+/// `|re| + |im|` (LAPACK's measure, no square root); a zero pivot is [`LinalgError::Singular`]
+/// naming `singular`.
+pub(crate) fn complex_hessenberg_solve(
+    n: usize,
+    k: usize,
+    [mr, mi]: [&mut [f64]; 2],
+    [xr, xi]: [&mut [f64]; 2],
+    singular: &'static str,
+) -> Result<f64, LinalgError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX2 and FMA (checked just above).
+        return unsafe { hessenberg_solve_avx2(n, k, mr, mi, xr, xi, singular) };
+    }
+    hessenberg_solve_body(n, k, mr, mi, xr, xi, singular)
+}
+
+/// [`complex_hessenberg_solve`] compiled with AVX2 and FMA (four lanes, fused multiply–adds: at least
+/// as accurate; the last bit can differ from the baseline build).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn hessenberg_solve_avx2(
+    n: usize,
+    k: usize,
+    mr: &mut [f64],
+    mi: &mut [f64],
+    xr: &mut [f64],
+    xi: &mut [f64],
+    singular: &'static str,
+) -> Result<f64, LinalgError> {
+    hessenberg_solve_body(n, k, mr, mi, xr, xi, singular)
+}
+
+/// `Σ (a + ib)(u + iv)` over the slices, in four lanes of independent sums (a single chain
+/// of additions cannot be vectorised: IEEE order forbids reassociating it).
+#[inline(always)]
+fn complex_dot(a: &[f64], b: &[f64], u: &[f64], v: &[f64]) -> (f64, f64) {
+    const L: usize = 4;
+    let (mut re, mut im) = ([0.0; L], [0.0; L]);
+    let split = a.len() / L * L;
+    for (((a4, b4), u4), v4) in a[..split]
+        .chunks_exact(L)
+        .zip(b[..split].chunks_exact(L))
+        .zip(u[..split].chunks_exact(L))
+        .zip(v[..split].chunks_exact(L))
+    {
+        for l in 0..L {
+            re[l] += a4[l] * u4[l] - b4[l] * v4[l];
+            im[l] += a4[l] * v4[l] + b4[l] * u4[l];
+        }
+    }
+    let (mut sr, mut si) = (
+        (re[0] + re[1]) + (re[2] + re[3]),
+        (im[0] + im[1]) + (im[2] + im[3]),
+    );
+    for j in split..a.len() {
+        sr += a[j] * u[j] - b[j] * v[j];
+        si += a[j] * v[j] + b[j] * u[j];
+    }
+    (sr, si)
+}
+
+#[inline(always)]
+fn hessenberg_solve_body(
+    n: usize,
+    k: usize,
+    mr: &mut [f64],
+    mi: &mut [f64],
+    xr: &mut [f64],
+    xi: &mut [f64],
+    what: &'static str,
+) -> Result<f64, LinalgError> {
+    let singular = LinalgError::Singular { what };
+    let abs1 = |re: f64, im: f64| re.abs() + im.abs();
+    let mut min_piv = f64::INFINITY;
+    for r in 0..n.saturating_sub(1) {
+        let (d, s) = (r * n + r, (r + 1) * n + r);
+        if abs1(mr[s], mi[s]) > abs1(mr[d], mi[d]) {
+            for a in [&mut *mr, &mut *mi] {
+                let (top, bottom) = a.split_at_mut((r + 1) * n);
+                top[r * n + r..(r + 1) * n].swap_with_slice(&mut bottom[r..n]);
+            }
+            for c in 0..k {
+                xr.swap(c * n + r, c * n + r + 1);
+                xi.swap(c * n + r, c * n + r + 1);
+            }
+        }
+        let piv = c64::new(mr[d], mi[d]);
+        if abs1(piv.re, piv.im) == 0.0 {
+            return Err(singular);
+        }
+        min_piv = min_piv.min(abs1(piv.re, piv.im));
+        if mr[s] == 0.0 && mi[s] == 0.0 {
+            // a zero subdiagonal (a block of a modal or reducible A): nothing to eliminate
+            continue;
+        }
+        let l = c64::new(mr[s], mi[s]) / piv;
+        let (tr, br) = mr.split_at_mut((r + 1) * n);
+        let (ti, bi) = mi.split_at_mut((r + 1) * n);
+        let (pr, pi) = (
+            &tr[r * n + r + 1..(r + 1) * n],
+            &ti[r * n + r + 1..(r + 1) * n],
+        );
+        for (((yr, yi), &u), &v) in br[r + 1..n]
+            .iter_mut()
+            .zip(bi[r + 1..n].iter_mut())
+            .zip(pr)
+            .zip(pi)
+        {
+            *yr -= l.re * u - l.im * v;
+            *yi -= l.re * v + l.im * u;
+        }
+        for c in 0..k {
+            let (u, v) = (xr[c * n + r], xi[c * n + r]);
+            xr[c * n + r + 1] -= l.re * u - l.im * v;
+            xi[c * n + r + 1] -= l.re * v + l.im * u;
+        }
+    }
+    for i in (0..n).rev() {
+        let dd = c64::new(mr[i * n + i], mi[i * n + i]);
+        if abs1(dd.re, dd.im) == 0.0 {
+            return Err(singular);
+        }
+        min_piv = min_piv.min(abs1(dd.re, dd.im));
+        let inv = dd.inv();
+        let (hr, hi) = (
+            &mr[i * n + i + 1..(i + 1) * n],
+            &mi[i * n + i + 1..(i + 1) * n],
+        );
+        for c in 0..k {
+            let (cr, ci) = (
+                &xr[c * n + i + 1..(c + 1) * n],
+                &xi[c * n + i + 1..(c + 1) * n],
+            );
+            let (re, im) = complex_dot(hr, hi, cr, ci);
+            let z = c64::new(xr[c * n + i] - re, xi[c * n + i] - im) * inv;
+            xr[c * n + i] = z.re;
+            xi[c * n + i] = z.im;
+        }
     }
     Ok(min_piv)
 }

@@ -26,6 +26,7 @@ pub use charpoly::{
 };
 pub(crate) use eig::dense_eigenvalues_par;
 pub use eig::{dense_eigenvalues, eigenvalues_by_blocks, BlockEigenOutcome, EigOptions};
+pub(crate) use hessenberg_schur::complex_hessenberg_solve;
 pub use lyapunov::{
     lyapunov, lyapunov_with, LyapunovMethod, LyapunovOptions, SIGN_ACCEPT, SIGN_MIN_ORDER,
 };
